@@ -1,0 +1,736 @@
+"""Movements: simple movements, super movements, and open attributes (Sec. 2.2).
+
+A :class:`SimpleMovement` is one joint rotation: an ``angle`` (radians) about
+an ``axis`` (unit vector in the joint's own frame), an interpolation function
+and a ``duration`` (seconds). Angle and axis are kept separately, so a
+movement of more than half a turn (or a full turn) is what it says and not
+the short way round.
+
+A :class:`SuperMovement` maps joints to sequences of :class:`Step`
+``(delay, simple movement)``: on one joint each movement waits ``delay``
+seconds after the previous one on that joint ends; joints run at the same
+time (Definition 2.5).
+
+Open movements
+--------------
+Any attribute (angle, axis, interpolation, duration) and any delay may be
+
+* a single value (closed),
+* a :class:`Range` ``[lo, hi]`` (numbers only),
+* a :class:`Choice` of finitely many values, or
+* :data:`FREE`, left undefined.
+
+A movement is *open* when any attribute is not a single value. It stands for
+the set of closed movements it admits (:meth:`admits`), can be closed by
+binding values (:meth:`close`), and yields seeded random members
+(:meth:`members`). Attributes are addressed by paths such as
+``"right_elbow[0].duration"`` or ``"right_shoulder[1].delay"``.
+
+All values are immutable and hashable; every operation returns a new value.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any, Iterable, Iterator, Mapping, Sequence, Union
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import rotation as R
+from .timing import LINEAR, Ease, InterpFn, interp_from_dict
+
+__all__ = [
+    "MovementError",
+    "Free",
+    "FREE",
+    "Range",
+    "Choice",
+    "SimpleMovement",
+    "Step",
+    "SuperMovement",
+    "simple",
+    "super_movement",
+    "cycle",
+    "is_open",
+]
+
+Array = NDArray[np.float64]
+_TOL = 1e-9
+
+
+class MovementError(ValueError):
+    """A movement attribute is invalid; the message names the attribute path and value."""
+
+
+# ---------------------------------------------------------------------------
+# Open attribute values
+
+
+class Free:
+    """An attribute left undefined: any value is admitted. Use the singleton :data:`FREE`."""
+
+    _instance: "Free | None" = None
+
+    def __new__(cls) -> "Free":
+        if cls._instance is None:
+            cls._instance = super().__new__(cls)
+        return cls._instance
+
+    def __repr__(self) -> str:
+        return "FREE"
+
+    def __reduce__(self):  # keep the singleton under copy
+        return (Free, ())
+
+
+FREE = Free()
+
+
+@dataclass(frozen=True)
+class Range:
+    """A closed interval ``[lo, hi]`` of numbers (radians or seconds)."""
+
+    lo: float
+    hi: float
+
+    def __post_init__(self) -> None:
+        lo, hi = float(self.lo), float(self.hi)
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            raise MovementError(f"Range({self.lo!r}, {self.hi!r}): bounds must be finite")
+        if lo > hi:
+            raise MovementError(f"Range({self.lo!r}, {self.hi!r}): lo must not exceed hi")
+        object.__setattr__(self, "lo", lo)
+        object.__setattr__(self, "hi", hi)
+
+    def __contains__(self, x: object) -> bool:
+        try:
+            v = float(x)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            return False
+        tol = _TOL * max(1.0, abs(self.lo), abs(self.hi))
+        return self.lo - tol <= v <= self.hi + tol
+
+
+@dataclass(frozen=True)
+class Choice:
+    """A finite set of admitted values (kept in the given order, duplicates removed)."""
+
+    values: tuple
+
+    def __post_init__(self) -> None:
+        vals = tuple(self.values)
+        if not vals:
+            raise MovementError("Choice(): needs at least one value")
+        uniq: list = []
+        for v in vals:
+            if v not in uniq:
+                uniq.append(v)
+        object.__setattr__(self, "values", tuple(uniq))
+
+
+Number = Union[float, Range, Choice, Free]
+
+
+def _is_open_value(v: object) -> bool:
+    return isinstance(v, (Range, Choice, Free))
+
+
+# ---------------------------------------------------------------------------
+# attribute normalisation
+
+
+def _number(value: object, path: str, *, positive: bool = False, minimum: float = 0.0, signed: bool = False) -> Number:
+    """Validate a numeric attribute: a finite number, Range, Choice of numbers or FREE."""
+    if isinstance(value, Free):
+        return value
+    if isinstance(value, Range):
+        if not signed:
+            if positive and value.lo <= 0:
+                raise MovementError(f"{path}: must be > 0, got range [{value.lo:g}, {value.hi:g}]")
+            if value.lo < minimum:
+                raise MovementError(f"{path}: must be >= {minimum:g}, got range [{value.lo:g}, {value.hi:g}]")
+        return value
+    if isinstance(value, Choice):
+        return Choice(tuple(_number(v, path, positive=positive, minimum=minimum, signed=signed) for v in value.values))
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise MovementError(f"{path}: expected a number, Range, Choice or FREE, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise MovementError(f"{path}: must be finite, got {value!r}")
+    if not signed:
+        if positive and v <= 0:
+            raise MovementError(f"{path}: must be > 0, got {value!r}")
+        if v < minimum:
+            raise MovementError(f"{path}: must be >= {minimum:g}, got {value!r}")
+    return v
+
+
+def _axis(value: object, path: str):
+    if isinstance(value, Free):
+        return value
+    if isinstance(value, Choice):
+        return Choice(tuple(_axis(v, path) for v in value.values))
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise MovementError(f"{path}: expected an axis (x, y, z), Choice or FREE, got {value!r}") from None
+    if arr.shape != (3,):
+        raise MovementError(f"{path}: expected an axis of 3 numbers, got {value!r}")
+    if not np.all(np.isfinite(arr)):
+        raise MovementError(f"{path}: must be finite, got {value!r}")
+    n = float(np.linalg.norm(arr))
+    if n < 1e-12:
+        raise MovementError(f"{path}: a rotation axis cannot have zero length")
+    return tuple(float(x) for x in arr / n)
+
+
+def _interp(value: object, path: str):
+    if isinstance(value, (Free, InterpFn)):
+        return value
+    if isinstance(value, Choice):
+        return Choice(tuple(_interp(v, path) for v in value.values))
+    raise MovementError(f"{path}: expected an interpolation function, Choice or FREE, got {value!r}")
+
+
+def _split_rotation(rotation: object, path: str) -> tuple[Any, Any]:
+    """(angle, axis) from a quaternion, an (angle, axis) pair or FREE."""
+    if isinstance(rotation, Free):
+        return FREE, FREE
+    if isinstance(rotation, tuple) and len(rotation) == 2:
+        return rotation
+    if isinstance(rotation, Choice):
+        raise MovementError(f"{path}: give a Choice for the angle or the axis, not for the whole rotation")
+    q = R.check_quaternion(rotation, name=f"{path}.rotation")
+    if q.shape != (4,):
+        raise MovementError(f"{path}: expected one quaternion (4,), got shape {q.shape}")
+    angle, ax = R.as_angle_axis(q)
+    return float(angle), tuple(float(x) for x in ax)
+
+
+# ---------------------------------------------------------------------------
+# simple movements
+
+
+@dataclass(frozen=True)
+class SimpleMovement:
+    """One joint rotation (Definition 2.4).
+
+    Parameters
+    ----------
+    angle : float, Range, Choice or FREE
+        Radians; any sign and size (``2 pi`` is a full turn).
+    axis : (x, y, z), Choice or FREE
+        Unit vector in the joint's own frame (normalised here).
+    interp : InterpFn, Choice or FREE
+        Pace along the rotation.
+    duration : float, Range, Choice or FREE
+        Seconds, ``> 0``.
+    """
+
+    angle: Any = FREE
+    axis: Any = FREE
+    interp: Any = FREE
+    duration: Any = FREE
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "angle", _number(self.angle, "angle", signed=True))
+        object.__setattr__(self, "axis", _axis(self.axis, "axis"))
+        object.__setattr__(self, "interp", _interp(self.interp, "interp"))
+        object.__setattr__(self, "duration", _number(self.duration, "duration", positive=True))
+
+    # -- state ----------------------------------------------------------------
+    @property
+    def is_open(self) -> bool:
+        return any(_is_open_value(v) for v in (self.angle, self.axis, self.interp, self.duration))
+
+    def open_attributes(self) -> list[str]:
+        """Names of the attributes that are not single values."""
+        return [k for k in ("angle", "axis", "interp", "duration") if _is_open_value(getattr(self, k))]
+
+    @property
+    def rotation(self) -> Array:
+        """The rotation quaternion ``(4,)``; ``MovementError`` while angle or axis is open."""
+        if _is_open_value(self.angle) or _is_open_value(self.axis):
+            raise MovementError(f"the rotation of an open movement is not one quaternion (angle {self.angle!r}, axis {self.axis!r})")
+        return R.quat(self.angle, self.axis)
+
+    @property
+    def rotvec(self) -> Array:
+        """``angle * axis`` ``(3,)``, keeping angles beyond pi."""
+        self.rotation  # validates closedness of angle and axis
+        return self.angle * np.asarray(self.axis)
+
+    def _require_closed(self, what: str) -> None:
+        if self.is_open:
+            raise MovementError(f"{what} needs a closed movement; open attributes: {', '.join(self.open_attributes())}")
+
+    # -- closing and membership ----------------------------------------------
+    def close(self, **values: Any) -> "SimpleMovement":
+        """Bind attributes (``angle=``, ``axis=``, ``interp=``, ``duration=``).
+
+        A bound value must be admitted by the open attribute it replaces;
+        otherwise ``MovementError`` names the attribute, value and range. An
+        attribute already closed may only be bound to its own value.
+        """
+        unknown = set(values) - {"angle", "axis", "interp", "duration"}
+        if unknown:
+            raise MovementError(f"close: unknown attribute(s) {sorted(unknown)}; expected angle, axis, interp, duration")
+        new = {}
+        for k, v in values.items():
+            checked = {"angle": lambda x: _number(x, "angle", signed=True), "axis": lambda x: _axis(x, "axis"),
+                       "interp": lambda x: _interp(x, "interp"), "duration": lambda x: _number(x, "duration", positive=True)}[k](v)
+            if _is_open_value(checked):
+                new[k] = _narrow(getattr(self, k), checked, k)
+                continue
+            if not _attr_admits(getattr(self, k), checked, k):
+                raise MovementError(f"close: {k}={_show(checked)} is outside {_show(getattr(self, k))}")
+            new[k] = checked
+        return replace(self, **new)
+
+    def admits(self, other: "SimpleMovement") -> bool:
+        """Whether the closed movement ``other`` is one of the movements this one stands for.
+
+        A rotation by ``a`` about ``n`` is also read as ``-a`` about ``-n``.
+        Numbers compare with a relative tolerance of 1e-9.
+        """
+        if not isinstance(other, SimpleMovement):
+            return False
+        if other.is_open:
+            raise MovementError(f"admits: expected a closed movement, got open attributes {other.open_attributes()}")
+        ok_interp = _attr_admits(self.interp, other.interp, "interp")
+        ok_dur = _attr_admits(self.duration, other.duration, "duration")
+        if not (ok_interp and ok_dur):
+            return False
+        for a, n in ((other.angle, other.axis), (-other.angle, tuple(-x for x in other.axis))):
+            if _attr_admits(self.angle, a, "angle") and _attr_admits(self.axis, n, "axis"):
+                return True
+        return False
+
+    def sample_member(self, rng: np.random.Generator) -> "SimpleMovement":
+        """One closed member drawn with ``rng`` (see :meth:`SuperMovement.members`)."""
+        return SimpleMovement(
+            _draw(self.angle, rng, "angle"),
+            _draw(self.axis, rng, "axis"),
+            _draw(self.interp, rng, "interp"),
+            _draw(self.duration, rng, "duration"),
+        )
+
+    def members(self, count: int, seed: int = 0) -> list["SimpleMovement"]:
+        """``count`` closed members, reproducible from ``seed``."""
+        rng = np.random.default_rng(seed)
+        return [self.sample_member(rng) for _ in range(count)]
+
+    # -- plain data -----------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "angle": _num_to_data(self.angle),
+            "axis": _axis_to_data(self.axis),
+            "interp": _interp_to_data(self.interp),
+            "duration": _num_to_data(self.duration),
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> "SimpleMovement":
+        return cls(
+            _num_from_data(data.get("angle", "free")),
+            _axis_from_data(data.get("axis", "free")),
+            _interp_from_data(data.get("interp", "free")),
+            _num_from_data(data.get("duration", "free")),
+        )
+
+    def __repr__(self) -> str:
+        return f"simple(angle={_show(self.angle)}, axis={_show(self.axis)}, interp={_show(self.interp)}, duration={_show(self.duration)})"
+
+
+def simple(rotation: Any = FREE, interp: Any = FREE, duration: Any = FREE) -> SimpleMovement:
+    """A simple movement, as the reference writes it: ``simple(quat(a, axis), interp, duration)``.
+
+    ``rotation`` is a quaternion ``(4,)`` (its angle is read back in
+    ``[0, 2 pi)``), an ``(angle, axis)`` pair whose parts may be open
+    (``(Range(0.5, 1.0), axis(-1, 0, 0))``, ``(0.5, FREE)``), or :data:`FREE`.
+    Use the pair form for a full turn or more, which a quaternion cannot tell
+    from rest.
+    """
+    angle, ax = _split_rotation(rotation, "simple")
+    try:
+        return SimpleMovement(angle, ax, interp, duration)
+    except MovementError as exc:
+        raise MovementError(f"simple: {exc}") from None
+
+
+# ---------------------------------------------------------------------------
+# super movements
+
+
+@dataclass(frozen=True)
+class Step:
+    """``(delay, movement)``: wait ``delay`` seconds after the previous movement on the joint ends."""
+
+    delay: Any
+    movement: SimpleMovement
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "delay", _number(self.delay, "delay", minimum=0.0))
+        if not isinstance(self.movement, SimpleMovement):
+            raise MovementError(f"a step needs a SimpleMovement, got {self.movement!r}")
+
+    @property
+    def is_open(self) -> bool:
+        return _is_open_value(self.delay) or self.movement.is_open
+
+
+def _steps(joint: str, seq: object) -> tuple[Step, ...]:
+    if isinstance(seq, (SimpleMovement, Step)):
+        seq = [seq]
+    if not isinstance(seq, Iterable) or isinstance(seq, (str, bytes)):
+        raise MovementError(f"{joint}: expected a list of (delay, simple movement) pairs, got {seq!r}")
+    out = []
+    for i, item in enumerate(seq):
+        path = f"{joint}[{i}]"
+        try:
+            if isinstance(item, Step):
+                out.append(item)
+            elif isinstance(item, SimpleMovement):
+                out.append(Step(0.0, item))
+            elif isinstance(item, (tuple, list)) and len(item) == 2:
+                out.append(Step(item[0], item[1]))
+            else:
+                raise MovementError(f"expected a (delay, simple movement) pair, got {item!r}")
+        except MovementError as exc:
+            raise MovementError(f"{path}: {exc}") from None
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class SuperMovement:
+    """Simple movement sequences on several joints (Definition 2.5).
+
+    Build with :func:`super_movement`. ``tracks`` is a tuple of
+    ``(joint, steps)`` in the order given; a joint appears once.
+    """
+
+    tracks: tuple[tuple[str, tuple[Step, ...]], ...]
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        tracks = tuple((str(j), tuple(s)) for j, s in self.tracks)
+        names = [j for j, _ in tracks]
+        dup = sorted({j for j in names if names.count(j) > 1})
+        if dup:
+            raise MovementError(f"super movement: joint(s) {dup} appear twice; give each joint one sequence")
+        object.__setattr__(self, "tracks", tracks)
+
+    # -- access ---------------------------------------------------------------
+    @property
+    def joints(self) -> tuple[str, ...]:
+        return tuple(j for j, _ in self.tracks)
+
+    def __getitem__(self, joint: str) -> tuple[Step, ...]:
+        for j, s in self.tracks:
+            if j == joint:
+                return s
+        raise KeyError(f"the movement has no track for joint {joint!r}; it moves {', '.join(self.joints) or 'no joint'}")
+
+    def __iter__(self) -> Iterator[tuple[str, tuple[Step, ...]]]:
+        return iter(self.tracks)
+
+    def __len__(self) -> int:
+        return len(self.tracks)
+
+    def steps(self) -> Iterator[tuple[str, int, Step]]:
+        """Every ``(joint, index, step)``."""
+        for j, seq in self.tracks:
+            for i, s in enumerate(seq):
+                yield j, i, s
+
+    @property
+    def step_count(self) -> int:
+        return sum(len(s) for _, s in self.tracks)
+
+    @property
+    def is_open(self) -> bool:
+        return any(s.is_open for _, _, s in self.steps())
+
+    def open_attributes(self) -> list[str]:
+        """Paths of the open attributes, e.g. ``["right_shoulder[0].angle"]``."""
+        out = []
+        for j, i, s in self.steps():
+            if _is_open_value(s.delay):
+                out.append(f"{j}[{i}].delay")
+            out.extend(f"{j}[{i}].{a}" for a in s.movement.open_attributes())
+        return out
+
+    def _require_closed(self, what: str) -> None:
+        if self.is_open:
+            raise MovementError(f"{what} needs a closed movement; open attributes: {', '.join(self.open_attributes())}")
+
+    @property
+    def end(self) -> float:
+        """Time (s) at which the last movement ends (closed movements only)."""
+        self._require_closed("end")
+        return max((sum(s.delay + s.movement.duration for s in seq) for _, seq in self.tracks), default=0.0)
+
+    def end_bounds(self) -> tuple[float, float]:
+        """Smallest and largest end time over the admitted members (``inf`` if unbounded)."""
+        lo_all, hi_all = 0.0, 0.0
+        for _, seq in self.tracks:
+            lo = sum(_bounds(s.delay, 0.0)[0] + _bounds(s.movement.duration, 0.0)[0] for s in seq)
+            hi = sum(_bounds(s.delay, math.inf)[1] + _bounds(s.movement.duration, math.inf)[1] for s in seq)
+            lo_all, hi_all = max(lo_all, lo), max(hi_all, hi)
+        return lo_all, hi_all
+
+    # -- closing and membership ----------------------------------------------
+    def close(self, bindings: Mapping[str, Any] | None = None, **by_path: Any) -> "SuperMovement":
+        """Bind attributes by path: ``m.close({"right_elbow[0].duration": 2.0})``.
+
+        Paths are ``joint[index].attribute`` with attribute one of ``angle``,
+        ``axis``, ``interp``, ``duration``, ``delay``. Values outside the
+        open attribute are refused (``MovementError``). Attributes not bound
+        stay as they are; check :attr:`is_open` for the result.
+        """
+        binds = dict(bindings or {})
+        binds.update(by_path)
+        tracks = {j: list(seq) for j, seq in self.tracks}
+        for path, value in binds.items():
+            joint, idx, attr = _parse_path(path)
+            if joint not in tracks or not (0 <= idx < len(tracks[joint])):
+                raise MovementError(f"close: no step {joint}[{idx}] in this movement")
+            step = tracks[joint][idx]
+            try:
+                if attr == "delay":
+                    v = _number(value, "delay", minimum=0.0)
+                    if _is_open_value(v):
+                        v = _narrow(step.delay, v, "delay")
+                    elif not _attr_admits(step.delay, v, "delay"):
+                        raise MovementError(f"delay={_show(v)} is outside {_show(step.delay)}")
+                    tracks[joint][idx] = Step(v, step.movement)
+                else:
+                    tracks[joint][idx] = Step(step.delay, step.movement.close(**{attr: value}))
+            except MovementError as exc:
+                raise MovementError(f"close {path}: {str(exc).removeprefix('close: ')}") from None
+        return SuperMovement(tuple((j, tuple(s)) for j, s in tracks.items()), self.name)
+
+    def admits(self, other: "SuperMovement") -> bool:
+        """Whether the closed ``other`` is a member: same joints, same step counts, each step admitted."""
+        if not isinstance(other, SuperMovement):
+            return False
+        other._require_closed("admits")
+        if set(self.joints) != set(other.joints):
+            return False
+        for j, seq in self.tracks:
+            oseq = other[j]
+            if len(seq) != len(oseq):
+                return False
+            for s, o in zip(seq, oseq):
+                if not _attr_admits(s.delay, o.delay, "delay") or not s.movement.admits(o.movement):
+                    return False
+        return True
+
+    def sample_member(self, rng: np.random.Generator) -> "SuperMovement":
+        return SuperMovement(
+            tuple((j, tuple(Step(_draw(s.delay, rng, "delay"), s.movement.sample_member(rng)) for s in seq)) for j, seq in self.tracks),
+            self.name,
+        )
+
+    def members(self, count: int, seed: int = 0) -> list["SuperMovement"]:
+        """``count`` closed members drawn reproducibly from ``seed``.
+
+        Ranges are drawn uniformly, choices with equal weight. Free
+        attributes draw from documented defaults: angle uniform in
+        ``[0, pi]``, axis uniform on the sphere, interpolation one of linear
+        and the three easing presets, duration uniform in ``[0.5, 4]`` s,
+        delay uniform in ``[0, 1]`` s.
+        """
+        rng = np.random.default_rng(seed)
+        return [self.sample_member(rng) for _ in range(count)]
+
+    # -- plain data -----------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "tracks": {j: [{"delay": _num_to_data(s.delay), **s.movement.to_dict()} for s in seq] for j, seq in self.tracks},
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> "SuperMovement":
+        tracks = []
+        for j, seq in data.get("tracks", {}).items():
+            tracks.append((j, tuple(Step(_num_from_data(s.get("delay", 0.0)), SimpleMovement.from_dict(s)) for s in seq)))
+        return cls(tuple(tracks), data.get("name", ""))
+
+    def renamed(self, name: str) -> "SuperMovement":
+        return replace(self, name=name)
+
+    def __repr__(self) -> str:
+        inner = ", ".join(f"{j}: [{', '.join(f'({_show(s.delay)}, {s.movement!r})' for s in seq)}]" for j, seq in self.tracks)
+        label = f"{self.name!r}, " if self.name else ""
+        return f"super_movement({label}{{{inner}}})"
+
+
+def super_movement(tracks: Mapping[str, Any] | Iterable[tuple[str, Any]], name: str = "") -> SuperMovement:
+    """Build a :class:`SuperMovement` from ``{joint: [(delay, simple), ...]}``.
+
+    A bare simple movement in a sequence means delay 0. Joint names are
+    checked against a body when the movement is applied.
+    """
+    items = tracks.items() if isinstance(tracks, Mapping) else tracks
+    return SuperMovement(tuple((str(j), _steps(str(j), seq)) for j, seq in items), name)
+
+
+def cycle(steps: Sequence[Any], count: int) -> list[Any]:
+    """The first ``count`` items of ``steps`` repeated: the reference's ``(take count (cycle steps))``."""
+    if count < 0:
+        raise MovementError(f"cycle: count must be >= 0, got {count}")
+    if not steps:
+        raise MovementError("cycle: needs at least one step")
+    return [steps[i % len(steps)] for i in range(count)]
+
+
+def is_open(movement: SimpleMovement | SuperMovement) -> bool:
+    """Whether any attribute of the movement is not a single value."""
+    return movement.is_open
+
+
+# ---------------------------------------------------------------------------
+# helpers for attribute values
+
+
+def _parse_path(path: str) -> tuple[str, int, str]:
+    try:
+        head, attr = path.rsplit(".", 1)
+        joint, rest = head.split("[", 1)
+        idx = int(rest.rstrip("]"))
+    except ValueError:
+        raise MovementError(f"bad attribute path {path!r}; expected joint[index].attribute, e.g. right_elbow[0].duration") from None
+    if attr not in ("angle", "axis", "interp", "duration", "delay"):
+        raise MovementError(f"bad attribute path {path!r}: unknown attribute {attr!r}")
+    return joint, idx, attr
+
+
+def _attr_admits(open_v: Any, v: Any, kind: str) -> bool:
+    if isinstance(open_v, Free):
+        return True
+    if isinstance(open_v, Choice):
+        return any(_attr_admits(c, v, kind) for c in open_v.values)
+    if isinstance(v, (Range, Choice, Free)):
+        return False
+    if isinstance(open_v, Range):
+        return v in open_v
+    if kind == "axis":
+        return bool(np.allclose(open_v, v, atol=1e-9, rtol=0))
+    if kind == "interp":
+        return open_v == v
+    return math.isclose(float(open_v), float(v), rel_tol=_TOL, abs_tol=_TOL)
+
+
+def _narrow(current: Any, new: Any, kind: str) -> Any:
+    """Replace an open attribute by a narrower open one, refusing values it does not admit."""
+    if isinstance(current, Free):
+        return new
+    if isinstance(new, Range) and isinstance(current, Range):
+        if new.lo in current and new.hi in current:
+            return new
+    elif isinstance(new, Choice):
+        if all(_attr_admits(current, v, kind) for v in new.values):
+            return new
+    raise MovementError(f"close: {kind}={_show(new)} is not within {_show(current)}")
+
+
+def _bounds(v: Any, free_hi: float) -> tuple[float, float]:
+    if isinstance(v, Free):
+        return 0.0, free_hi
+    if isinstance(v, Range):
+        return v.lo, v.hi
+    if isinstance(v, Choice):
+        vals = [_bounds(x, free_hi) for x in v.values]
+        return min(a for a, _ in vals), max(b for _, b in vals)
+    return float(v), float(v)
+
+
+_FREE_INTERPS = (LINEAR, Ease("in_out"), Ease("in"), Ease("out"))
+
+
+def _draw(v: Any, rng: np.random.Generator, kind: str) -> Any:
+    if isinstance(v, Choice):
+        return _draw(v.values[int(rng.integers(len(v.values)))], rng, kind)
+    if isinstance(v, Range):
+        return float(rng.uniform(v.lo, v.hi))
+    if isinstance(v, Free):
+        if kind == "angle":
+            return float(rng.uniform(0.0, math.pi))
+        if kind == "axis":
+            x = rng.normal(size=3)
+            return tuple(x / np.linalg.norm(x))
+        if kind == "interp":
+            return _FREE_INTERPS[int(rng.integers(len(_FREE_INTERPS)))]
+        if kind == "duration":
+            return float(rng.uniform(0.5, 4.0))
+        return float(rng.uniform(0.0, 1.0))
+    return v
+
+
+def _show(v: Any) -> str:
+    if isinstance(v, Free):
+        return "FREE"
+    if isinstance(v, Range):
+        return f"Range({v.lo:g}, {v.hi:g})"
+    if isinstance(v, Choice):
+        return "Choice(" + ", ".join(_show(x) for x in v.values) + ")"
+    if isinstance(v, tuple):
+        return "(" + ", ".join(f"{x:.6g}" for x in v) + ")"
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return repr(v)
+
+
+# plain-data encoding: a number, [x, y, z], an interp dict, "free",
+# {"range": [lo, hi]} or {"choice": [...]}
+
+
+def _open_to_data(v: Any, leaf) -> Any:
+    if isinstance(v, Free):
+        return "free"
+    if isinstance(v, Range):
+        return {"range": [v.lo, v.hi]}
+    if isinstance(v, Choice):
+        return {"choice": [leaf(x) for x in v.values]}
+    return leaf(v)
+
+
+def _open_from_data(d: Any, leaf) -> Any:
+    if d == "free" or d is None:
+        return FREE
+    if isinstance(d, Mapping) and "range" in d:
+        lo, hi = d["range"]
+        return Range(lo, hi)
+    if isinstance(d, Mapping) and "choice" in d:
+        return Choice(tuple(leaf(x) for x in d["choice"]))
+    return leaf(d)
+
+
+def _num_to_data(v: Any) -> Any:
+    return _open_to_data(v, float)
+
+
+def _num_from_data(d: Any) -> Any:
+    return _open_from_data(d, float)
+
+
+def _axis_to_data(v: Any) -> Any:
+    return _open_to_data(v, list)
+
+
+def _axis_from_data(d: Any) -> Any:
+    return _open_from_data(d, tuple)
+
+
+def _interp_to_data(v: Any) -> Any:
+    return _open_to_data(v, lambda f: f.to_dict())
+
+
+def _interp_from_data(d: Any) -> Any:
+    if isinstance(d, Mapping) and "kind" in d:
+        return interp_from_dict(d)
+    return _open_from_data(d, interp_from_dict)
