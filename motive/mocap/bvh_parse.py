@@ -1,0 +1,440 @@
+"""BVH reader: a small recursive-descent parser for HIERARCHY, numpy for MOTION.
+
+The MOTION section is parsed as one token stream (so frame rows may wrap over
+several lines) with one numpy conversion, never a Python loop per frame. The
+hierarchy parser is iterative (an explicit stack, no recursion) and consumes a
+token at every step, so it ends on any input.
+
+What is accepted: keywords in any letter case (``End Site``, ``END SITE``,
+``EndSite``); 0 to 6 distinct channels on any joint in any order; several
+ROOTs; joint names running to the end of the line (``:`` and spaces kept), with
+``{`` optionally on the name's line; LF, CRLF or lone CR line ends, tabs;
+numbers such as ``.0083333``, ``-.2E1``, ``3e+00``; ``Frames: 0``; leaf joints
+without an End Site. Rejected with a :class:`BVHError` naming file, line and
+column: anything else, including ``nan``/``inf`` and values that overflow.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import re
+import warnings
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+
+from .bvh_types import BVH, CHANNEL_NAMES, BVHError, BVHJoint, PositionMode
+
+__all__ = ["read_bvh", "parse_bvh", "BVHWarning"]
+
+
+class BVHWarning(UserWarning):
+    """A BVH file was read leniently (``strict=False``) and something was off."""
+
+
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\Z")
+_INT = re.compile(r"\d+\Z")
+_TOKEN = re.compile(r"\S+")
+_CHANNELS = {c.lower(): c for c in CHANNEL_NAMES}
+
+# bytes allowed in the MOTION section
+_ALLOWED = np.zeros(256, dtype=bool)
+_ALLOWED[np.frombuffer(b"0123456789+-.eE \t\n\v\f", dtype=np.uint8)] = True
+_SPACE = np.zeros(256, dtype=bool)
+_SPACE[np.frombuffer(b" \t\n\v\f", dtype=np.uint8)] = True
+
+
+class _Tok:
+    __slots__ = ("text", "start", "end", "line", "col")
+
+    def __init__(self, text: str, start: int, end: int, line: int, col: int) -> None:
+        self.text, self.start, self.end, self.line, self.col = text, start, end, line, col
+
+
+class _Lexer:
+    """Whitespace tokens of the header with 1-based line and column."""
+
+    def __init__(self, text: str, source: str) -> None:
+        self.text = text
+        self.source = source
+        self._it: Iterator[re.Match[str]] = _TOKEN.finditer(text)
+        self._peeked: _Tok | None = None
+        self._line = 1
+        self._line_start = 0
+        self._scanned = 0
+        self.eof_line = text.count("\n") + 1
+
+    def _advance(self) -> _Tok | None:
+        m = next(self._it, None)
+        if m is None:
+            return None
+        s = m.start()
+        n = self.text.count("\n", self._scanned, s)
+        if n:
+            self._line += n
+            self._line_start = self.text.rindex("\n", self._scanned, s) + 1
+        self._scanned = s
+        return _Tok(m.group(), s, m.end(), self._line, s - self._line_start + 1)
+
+    def peek(self) -> _Tok | None:
+        if self._peeked is None:
+            self._peeked = self._advance()
+        return self._peeked
+
+    def next(self, expected: str) -> _Tok:
+        t = self.peek()
+        if t is None:
+            raise BVHError(f"unexpected end of file; expected {expected}", source=self.source, line=self.eof_line)
+        self._peeked = None
+        return t
+
+    def error(self, tok: _Tok, expected: str) -> BVHError:
+        return BVHError(f"found {tok.text[:40]!r}; expected {expected}", source=self.source, line=tok.line, column=tok.col)
+
+    def keyword(self, *words: str) -> _Tok:
+        t = self.next(" or ".join(words))
+        if t.text.lower() not in {w.lower() for w in words}:
+            raise self.error(t, " or ".join(repr(w) for w in words))
+        return t
+
+    def number(self, what: str) -> float:
+        t = self.next(what)
+        if not _NUMBER.match(t.text):
+            raise self.error(t, what)
+        v = float(t.text)
+        if not np.isfinite(v):
+            raise BVHError(f"{what} {t.text!r} is not finite", source=self.source, line=t.line, column=t.col)
+        return v
+
+    def integer(self, what: str) -> tuple[int, _Tok]:
+        t = self.next(what)
+        if not _INT.match(t.text):
+            raise self.error(t, what)
+        return int(t.text), t
+
+    def name(self, kw: _Tok) -> tuple[str, bool]:
+        """The rest of ``kw``'s line as a name; True if it ended with ``{``."""
+        toks: list[_Tok] = []
+        while (t := self.peek()) is not None and t.line == kw.line:
+            toks.append(self.next("a name"))
+        brace = False
+        if toks and toks[-1].text == "{":
+            toks.pop()
+            brace = True
+        name = self.text[toks[0].start : toks[-1].end] if toks else ""
+        if name.endswith("{") and not brace:
+            name, brace = name[:-1].rstrip(), True
+        if not name or any(c in name for c in "{}"):
+            raise BVHError(
+                f"expected a joint name after {kw.text!r} on the same line, found {name!r}",
+                source=self.source,
+                line=kw.line,
+                column=kw.col + len(kw.text) + 1,
+            )
+        return name, brace
+
+
+class _Node:
+    __slots__ = ("name", "parent", "offset", "channels", "end_site", "index")
+
+    def __init__(self, name: str, parent: int) -> None:
+        self.name, self.parent = name, parent
+        self.offset: tuple[float, float, float] | None = None
+        self.channels: tuple[str, ...] | None = None
+        self.end_site: tuple[float, float, float] | None = None
+
+
+def _offset(lx: _Lexer) -> tuple[float, float, float]:
+    return (lx.number("an OFFSET x value"), lx.number("an OFFSET y value"), lx.number("an OFFSET z value"))
+
+
+def _is_end_site(lx: _Lexer, t: _Tok) -> bool:
+    low = t.text.lower()
+    if low == "endsite":
+        return True
+    if low == "end":
+        s = lx.next("'Site' after 'End'")
+        if s.text.lower() != "site":
+            raise lx.error(s, "'Site' after 'End'")
+        return True
+    return False
+
+
+def _parse_hierarchy(lx: _Lexer) -> list[_Node]:
+    first = lx.next("'HIERARCHY'")
+    if first.text.lstrip("\ufeff").upper() != "HIERARCHY":
+        raise lx.error(first, "'HIERARCHY' at the start of the file")
+    nodes: list[_Node] = []
+    while True:
+        t = lx.next("'ROOT' or 'MOTION'")
+        up = t.text.upper()
+        if up == "MOTION":
+            if not nodes:
+                raise lx.error(t, "'ROOT' (a hierarchy needs at least one joint)")
+            return nodes
+        if up != "ROOT":
+            raise lx.error(t, "'ROOT' or 'MOTION'")
+        name, brace = lx.name(t)
+        if not brace:
+            lx.keyword("{")
+        stack: list[_Node] = [_Node(name, -1)]
+        nodes.append(stack[0])
+        stack[0].index = len(nodes) - 1
+        while stack:
+            node = stack[-1]
+            t = lx.next("OFFSET, CHANNELS, JOINT, End Site or '}'")
+            up = t.text.upper()
+            if up == "OFFSET":
+                if node.offset is not None:
+                    raise lx.error(t, "one OFFSET per joint")
+                node.offset = _offset(lx)
+            elif up == "CHANNELS":
+                if node.channels is not None:
+                    raise lx.error(t, "one CHANNELS line per joint")
+                n, nt = lx.integer("the number of channels (0 to 6)")
+                if n > 6:
+                    raise lx.error(nt, "a number of channels from 0 to 6")
+                chans = []
+                for _ in range(n):
+                    c = lx.next(f"{n} channel names")
+                    canon = _CHANNELS.get(c.text.lower())
+                    if canon is None:
+                        raise lx.error(c, f"a channel name ({', '.join(CHANNEL_NAMES)}); CHANNELS says {n}")
+                    if canon in chans:
+                        raise lx.error(c, f"distinct channels (repeated {canon})")
+                    chans.append(canon)
+                node.channels = tuple(chans)
+            elif up == "JOINT":
+                if node.offset is None:
+                    raise lx.error(t, f"OFFSET of joint {node.name!r} before its children")
+                name, brace = lx.name(t)
+                if not brace:
+                    lx.keyword("{")
+                child = _Node(name, node.index)
+                nodes.append(child)
+                child.index = len(nodes) - 1
+                stack.append(child)
+            elif _is_end_site(lx, t):
+                if node.end_site is not None:
+                    raise lx.error(t, f"one End Site in joint {node.name!r}")
+                lx.keyword("{")
+                lx.keyword("OFFSET")
+                node.end_site = _offset(lx)
+                lx.keyword("}")
+            elif t.text == "}":
+                if node.offset is None:
+                    raise lx.error(t, f"OFFSET in joint {node.name!r}")
+                stack.pop()
+            else:
+                raise lx.error(t, f"OFFSET, CHANNELS, JOINT, End Site or '}}' in joint {node.name!r}")
+
+
+def _motion_header(lx: _Lexer) -> tuple[int, _Tok, float, int]:
+    """Parse ``Frames: N`` and ``Frame Time: T``; return N, its token, T, end offset."""
+    t = lx.next("'Frames:'")
+    low = t.text.lower()
+    if low == "frames":
+        lx.keyword(":")
+    elif low != "frames:":
+        raise lx.error(t, "'Frames:'")
+    n, nt = lx.integer("the number of frames (an integer >= 0)")
+    lx.keyword("Frame")
+    t = lx.next("'Time:'")
+    low = t.text.lower()
+    if low == "time":
+        lx.keyword(":")
+    elif low != "time:":
+        raise lx.error(t, "'Time:' after 'Frame'")
+    ft_tok = lx.peek()
+    ft = lx.number("the frame time in seconds")
+    if ft < 0:
+        raise lx.error(ft_tok, "a frame time >= 0")  # type: ignore[arg-type]
+    return n, nt, ft, ft_tok.end  # type: ignore[union-attr]
+
+
+def _locate(text: str, pos: int) -> tuple[int, int]:
+    line = text.count("\n", 0, pos) + 1
+    col = pos - (text.rfind("\n", 0, pos) + 1) + 1
+    return line, col
+
+
+def _fast_motion(body: str, n_frames: int, n_ch: int) -> np.ndarray | None:
+    """One row of ``n_ch`` finite numbers per line, ``n_frames`` rows: numpy's C reader.
+
+    Returns None for anything else; the token-stream reader then parses the
+    data (wrapped rows) or reports exactly where and what is wrong.
+    """
+    if n_frames == 0 or n_ch == 0:
+        return None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            values = np.loadtxt(io.StringIO(body), dtype=np.float64, comments=None, ndmin=2)
+    except ValueError:
+        return None
+    if values.shape != (n_frames, n_ch) or not np.isfinite(values).all():
+        return None
+    return values
+
+
+def _parse_motion(
+    text: str, start: int, n_frames: int, n_ch: int, frames_tok: _Tok, source: str, strict: bool
+) -> np.ndarray:
+    body = text[start:]
+    fast = _fast_motion(body, n_frames, n_ch)
+    if fast is not None:
+        return fast
+    try:
+        raw = body.encode("ascii")
+    except UnicodeEncodeError as e:
+        line, col = _locate(text, start + e.start)
+        raise BVHError("non-ASCII character in MOTION data; expected numbers", source=source, line=line, column=col) from None
+    b = np.frombuffer(raw, dtype=np.uint8)
+    bad = np.flatnonzero(~_ALLOWED[b])
+    if bad.size:
+        line, col = _locate(text, start + int(bad[0]))
+        tok = _TOKEN.match(text, start + int(bad[0])) or _TOKEN.search(text, start + int(bad[0]))
+        found = tok.group()[:40] if tok else body[int(bad[0])]
+        raise BVHError(f"found {found!r} in MOTION data; expected a number", source=source, line=line, column=col)
+    space = _SPACE[b]
+    starts = np.flatnonzero(~space & np.r_[True, space[:-1]]) if b.size else np.zeros(0, np.int64)
+    tokens = body.split()
+    n_tok = len(tokens)
+    assert n_tok == starts.size
+    try:
+        values = np.array(tokens, dtype=np.float64)
+    except ValueError:
+        for k, tk in enumerate(tokens):
+            if not _NUMBER.match(tk):
+                line, col = _locate(text, start + int(starts[k]))
+                raise BVHError(f"found {tk[:40]!r} in MOTION data; expected a number", source=source, line=line, column=col) from None
+        raise  # pragma: no cover
+    if not np.all(np.isfinite(values)):
+        k = int(np.flatnonzero(~np.isfinite(values))[0])
+        line, col = _locate(text, start + int(starts[k]))
+        raise BVHError(f"value {tokens[k][:40]!r} is not finite", source=source, line=line, column=col)
+
+    def where(k: int) -> tuple[int, int]:
+        return _locate(text, start + int(starts[k])) if k < n_tok else (text.count("\n") + 1, None)  # type: ignore[return-value]
+
+    expected = n_frames * n_ch
+    frames = n_frames
+    if n_tok != expected:
+        if n_ch == 0:
+            line, col = where(0)
+            raise BVHError("values in MOTION but the hierarchy has no channels", source=source, line=line, column=col)
+        full, part = divmod(n_tok, n_ch)
+        if n_tok < expected:
+            msg = (
+                f"'Frames: {n_frames}' declares {n_frames} frames of {n_ch} values but the file holds "
+                f"{full} complete frames" + (f" and {part} values of frame {full + 1}" if part else "")
+            )
+            if strict:
+                line, col = where(n_tok - 1 if n_tok else 0)
+                raise BVHError(msg + " (strict=False reads the complete frames with a warning)", source=source, line=line, column=col)
+            warnings.warn(f"{source}: {msg}; reading the {full} complete frames", BVHWarning, stacklevel=4)
+            frames = full
+        else:
+            line, col = where(expected)
+            msg = f"'Frames: {n_frames}' declares {n_frames} frames of {n_ch} values; found {n_tok - expected} more values after them"
+            if strict:
+                raise BVHError(msg, source=source, line=line, column=col)
+            warnings.warn(f"{source}:{line}: {msg}; ignoring them", BVHWarning, stacklevel=4)
+    values = values[: frames * n_ch]
+    if frames > 1 and n_ch > 0:
+        # every frame must start on a new line: a short row cannot shift the rest unnoticed
+        nl_before = np.cumsum(b == 10)
+        row_starts = starts[n_ch : frames * n_ch : n_ch]
+        prev_ends = starts[n_ch - 1 : frames * n_ch - 1 : n_ch]
+        same_line = nl_before[row_starts] == nl_before[prev_ends]
+        if np.any(same_line):
+            k = int(np.flatnonzero(same_line)[0])
+            line, col = _locate(text, start + int(row_starts[k]))
+            msg = f"frame {k + 2} starts in the middle of a line (rows of {n_ch} values expected; a row is short or long)"
+            if strict:
+                raise BVHError(msg, source=source, line=line, column=col)
+            warnings.warn(f"{source}:{line}:{col}: {msg}; read as one stream of values", BVHWarning, stacklevel=4)
+    return values.reshape(frames, n_ch)
+
+
+def parse_bvh(
+    text: str,
+    *,
+    source: str = "<string>",
+    strict: bool = True,
+    position_mode: PositionMode = "replace",
+    scale: float = 1.0,
+) -> BVH:
+    """Parse BVH text.
+
+    Parameters
+    ----------
+    text : str
+        The whole file. LF, CRLF and lone CR line ends are accepted.
+    source : str
+        Name used in error messages.
+    strict : bool
+        If True (default), a file holding fewer or more values than ``Frames:``
+        declares, or rows that do not start on their own line, is an error.
+        If False, a :class:`BVHWarning` is issued and the complete frames that
+        exist are returned (never padded, never shifted).
+    position_mode : {"replace", "add"}
+        Position channels replace the OFFSET (default, Blender's reading) or
+        are added to it. Stored on the result; the raw values are kept as read.
+    scale : float
+        Multiply offsets, End Sites and position channels (e.g. ``0.01`` for
+        centimetres to metres). BVH declares no unit; the default keeps the
+        file's.
+
+    Returns
+    -------
+    BVH
+
+    Raises
+    ------
+    BVHError
+        On malformed input, naming line, column and what was expected.
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"parse_bvh expects str, got {type(text).__name__}")
+    if position_mode not in ("replace", "add"):
+        raise ValueError(f"position_mode {position_mode!r}: expected 'replace' or 'add'")
+    if "\r" in text:
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    lx = _Lexer(text, source)
+    nodes = _parse_hierarchy(lx)
+    n_frames, frames_tok, frame_time, end = _motion_header(lx)
+    joints = tuple(
+        BVHJoint(n.name, n.parent, n.offset, n.channels or (), n.end_site)  # type: ignore[arg-type]
+        for n in nodes
+    )
+    n_ch = sum(len(j.channels) for j in joints)
+    motion = _parse_motion(text, end, n_frames, n_ch, frames_tok, source, strict)
+    bvh = BVH(joints, frame_time, motion, position_mode)
+    if scale != 1.0:
+        bvh = bvh.scaled(scale)
+    return bvh
+
+
+def read_bvh(
+    path: str | os.PathLike[str],
+    *,
+    strict: bool = True,
+    position_mode: PositionMode = "replace",
+    scale: float = 1.0,
+    encoding: str = "utf-8",
+) -> BVH:
+    """Read a BVH file; see :func:`parse_bvh` for the parameters.
+
+    Bytes that are not valid ``encoding`` fall back to Latin-1 (names only;
+    numbers are ASCII). Lengths are in the file's unit times ``scale``.
+    """
+    p = Path(path)
+    data = p.read_bytes()
+    try:
+        text = data.decode(encoding)
+    except UnicodeDecodeError:
+        text = data.decode("latin-1")
+    return parse_bvh(text, source=str(p), strict=strict, position_mode=position_mode, scale=scale)

@@ -1,0 +1,332 @@
+"""Value types for BVH motion capture: :class:`BVHJoint`, :class:`BVH`, :class:`BVHError`.
+
+Conventions
+-----------
+* A BVH file lists joints depth first; ``BVH.joints`` keeps that order, so a
+  joint's parent always comes before it (``parent < index``; ``-1`` for a ROOT).
+  A file may hold several ROOT hierarchies.
+* ``BVH.motion`` is the MOTION section as written, shape ``(F, C)`` with
+  ``C = sum(len(j.channels))``: rotation channels in **degrees**, position
+  channels and offsets in the **file's length unit** (BVH declares none; CMU
+  files use about 1/0.45 inch, Bandai files centimetres), times ``scale`` if a
+  scale was applied on reading.
+* Rotation channels of a joint are applied **intrinsically in the listed
+  order**: ``Zrotation Yrotation Xrotation`` means ``R = Rz @ Ry @ Rx``.
+  Position channels may sit anywhere in the list; their place does not matter.
+* Position channels (on any joint) *replace* the matching OFFSET component
+  (``position_mode="replace"``, as Blender reads them); ``"add"`` adds them to
+  the OFFSET instead. Components without a channel keep the OFFSET value.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "BVHError",
+    "BVHJoint",
+    "BVH",
+    "CHANNEL_NAMES",
+    "PositionMode",
+]
+
+Array = NDArray[np.float64]
+PositionMode = Literal["replace", "add"]
+
+#: The six channel names, as written by :func:`~motive.mocap.bvh_write.format_bvh`.
+CHANNEL_NAMES: tuple[str, ...] = (
+    "Xposition",
+    "Yposition",
+    "Zposition",
+    "Xrotation",
+    "Yrotation",
+    "Zrotation",
+)
+
+
+class BVHError(ValueError):
+    """A malformed BVH file or value, located by file, line and column.
+
+    Parameters
+    ----------
+    message : str
+        What was found and what was expected.
+    source : str, optional
+        File name (or ``"<string>"``).
+    line, column : int, optional
+        1-based position of the offending token.
+
+    Attributes
+    ----------
+    message, source, line, column
+        As given; ``str(err)`` is ``"source:line:column: message"``.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        source: str | None = None,
+        line: int | None = None,
+        column: int | None = None,
+    ) -> None:
+        self.message = message
+        self.source = source
+        self.line = line
+        self.column = column
+        where = source or "<bvh>"
+        if line is not None:
+            where += f":{line}"
+            if column is not None:
+                where += f":{column}"
+        super().__init__(f"{where}: {message}")
+
+
+def _frozen_array(a: ArrayLike, shape: tuple[int | None, ...], what: str) -> Array:
+    arr = np.array(a, dtype=np.float64, copy=True)
+    if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
+        raise BVHError(f"{what}: expected shape {shape}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise BVHError(f"{what}: values must be finite")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class BVHJoint:
+    """One joint of a BVH hierarchy.
+
+    Parameters
+    ----------
+    name : str
+        As in the file (may contain ``:`` or spaces; no line breaks or braces).
+    parent : int
+        Index of the parent joint in :attr:`BVH.joints`, ``-1`` for a ROOT.
+    offset : array, shape ``(3,)``
+        Rest offset from the parent, file length unit.
+    channels : tuple of str
+        Channel names in file order, each one of :data:`CHANNEL_NAMES`, no repeats.
+    end_site : array, shape ``(3,)``, or None
+        The ``End Site`` offset, or ``None`` when the joint has none.
+    """
+
+    name: str
+    parent: int
+    offset: Array
+    channels: tuple[str, ...] = ()
+    end_site: Array | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name or self.name != self.name.strip():
+            raise BVHError(f"joint name {self.name!r}: must be a non-empty string without surrounding spaces")
+        if any(c in self.name for c in "{}\n\r"):
+            raise BVHError(f"joint name {self.name!r}: must not contain braces or line breaks")
+        object.__setattr__(self, "offset", _frozen_array(self.offset, (3,), f"joint {self.name!r} offset"))
+        if self.end_site is not None:
+            object.__setattr__(
+                self, "end_site", _frozen_array(self.end_site, (3,), f"joint {self.name!r} End Site")
+            )
+        chans = tuple(self.channels)
+        for c in chans:
+            if c not in CHANNEL_NAMES:
+                raise BVHError(f"joint {self.name!r}: unknown channel {c!r}; expected one of {CHANNEL_NAMES}")
+        if len(set(chans)) != len(chans):
+            raise BVHError(f"joint {self.name!r}: repeated channel in {chans}")
+        object.__setattr__(self, "channels", chans)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, BVHJoint):
+            return NotImplemented
+        same_end = (self.end_site is None and other.end_site is None) or (
+            self.end_site is not None
+            and other.end_site is not None
+            and np.array_equal(self.end_site, other.end_site)
+        )
+        return (
+            self.name == other.name
+            and self.parent == other.parent
+            and np.array_equal(self.offset, other.offset)
+            and self.channels == other.channels
+            and same_end
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+@dataclass(frozen=True, eq=False)
+class BVH:
+    """A BVH skeleton and its motion.
+
+    Parameters
+    ----------
+    joints : tuple of BVHJoint
+        Depth-first order of the file; each parent precedes its children.
+    frame_time : float
+        Seconds per frame (finite, ``>= 0``).
+    motion : array, shape ``(F, C)``
+        Channel values per frame in file order (degrees; file length unit).
+    position_mode : {"replace", "add"}
+        How position channels combine with OFFSET (see module docs).
+
+    Notes
+    -----
+    Arrays are copied and made read-only. Use :meth:`local_rotations`,
+    :meth:`local_positions` and :meth:`forward_kinematics` to get poses.
+    """
+
+    joints: tuple[BVHJoint, ...]
+    frame_time: float
+    motion: Array = field(default_factory=lambda: np.zeros((0, 0)))
+    position_mode: PositionMode = "replace"
+
+    def __post_init__(self) -> None:
+        joints = tuple(self.joints)
+        if not joints:
+            raise BVHError("a BVH needs at least one joint")
+        for i, j in enumerate(joints):
+            if not isinstance(j, BVHJoint):
+                raise BVHError(f"joint {i}: expected a BVHJoint, got {type(j).__name__}")
+            if not -1 <= j.parent < i:
+                raise BVHError(f"joint {i} {j.name!r}: parent {j.parent} must be -1 or an earlier joint")
+        object.__setattr__(self, "joints", joints)
+        ft = float(self.frame_time)
+        if not np.isfinite(ft) or ft < 0:
+            raise BVHError(f"frame time {self.frame_time!r}: must be finite and >= 0")
+        object.__setattr__(self, "frame_time", ft)
+        n_ch = sum(len(j.channels) for j in joints)
+        m = np.asarray(self.motion, dtype=np.float64)
+        if m.size == 0 and m.ndim != 2:
+            m = m.reshape(0, n_ch)
+        object.__setattr__(self, "motion", _frozen_array(m, (None, n_ch), "motion"))
+        if self.position_mode not in ("replace", "add"):
+            raise BVHError(f"position_mode {self.position_mode!r}: expected 'replace' or 'add'")
+
+    # -- shape -----------------------------------------------------------
+    @property
+    def n_frames(self) -> int:
+        """Number of frames ``F``."""
+        return int(self.motion.shape[0])
+
+    @property
+    def n_joints(self) -> int:
+        """Number of joints ``J`` (End Sites not counted)."""
+        return len(self.joints)
+
+    @property
+    def n_channels(self) -> int:
+        """Number of channels per frame ``C``."""
+        return int(self.motion.shape[1])
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Joint names in order."""
+        return tuple(j.name for j in self.joints)
+
+    @property
+    def parents(self) -> NDArray[np.int64]:
+        """Parent indices, shape ``(J,)``, ``-1`` for roots."""
+        return np.array([j.parent for j in self.joints], dtype=np.int64)
+
+    @property
+    def offsets(self) -> Array:
+        """Rest offsets, shape ``(J, 3)``, file length unit."""
+        return np.stack([j.offset for j in self.joints])
+
+    @property
+    def channel_starts(self) -> tuple[int, ...]:
+        """First motion column of each joint, length ``J``."""
+        out, k = [], 0
+        for j in self.joints:
+            out.append(k)
+            k += len(j.channels)
+        return tuple(out)
+
+    @property
+    def duration(self) -> float:
+        """``(F - 1) * frame_time`` in seconds (0 for fewer than two frames)."""
+        return max(self.n_frames - 1, 0) * self.frame_time
+
+    def index(self, name: str) -> int:
+        """Index of the joint called ``name``; ``KeyError`` if absent."""
+        for i, j in enumerate(self.joints):
+            if j.name == name:
+                return i
+        raise KeyError(f"no joint named {name!r}; joints: {self.names}")
+
+    def channel(self, joint: str | int, channel: str) -> Array:
+        """Values of one channel over all frames, shape ``(F,)`` (read-only view)."""
+        ji = self.index(joint) if isinstance(joint, str) else int(joint)
+        j = self.joints[ji]
+        if channel not in j.channels:
+            raise KeyError(f"joint {j.name!r} has no channel {channel!r}; it has {j.channels}")
+        return self.motion[:, self.channel_starts[ji] + j.channels.index(channel)]
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, BVH):
+            return NotImplemented
+        return (
+            self.joints == other.joints
+            and self.frame_time == other.frame_time
+            and self.position_mode == other.position_mode
+            and self.motion.shape == other.motion.shape
+            and np.array_equal(self.motion, other.motion)
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    # -- derived values ----------------------------------------------------
+    def scaled(self, factor: float) -> "BVH":
+        """A copy with offsets, End Sites and position channels multiplied by ``factor``."""
+        factor = float(factor)
+        if not np.isfinite(factor) or factor <= 0:
+            raise BVHError(f"scale {factor!r}: must be finite and > 0")
+        joints = tuple(
+            BVHJoint(
+                j.name,
+                j.parent,
+                j.offset * factor,
+                j.channels,
+                None if j.end_site is None else j.end_site * factor,
+            )
+            for j in self.joints
+        )
+        motion = np.array(self.motion)
+        cols = [
+            s + k
+            for s, j in zip(self.channel_starts, self.joints)
+            for k, c in enumerate(j.channels)
+            if c.endswith("position")
+        ]
+        motion[:, cols] *= factor
+        return BVH(joints, self.frame_time, motion, self.position_mode)
+
+    def local_rotations(self) -> Array:
+        """Local joint rotations as unit quaternions ``(F, J, 4)`` (w, x, y, z).
+
+        See :func:`motive.mocap.bvh_fk.local_rotations`.
+        """
+        from .bvh_fk import local_rotations
+
+        return local_rotations(self)
+
+    def local_positions(self) -> Array:
+        """Local joint translations from the parent ``(F, J, 3)``, file length unit.
+
+        See :func:`motive.mocap.bvh_fk.local_positions`.
+        """
+        from .bvh_fk import local_positions
+
+        return local_positions(self)
+
+    def forward_kinematics(self) -> tuple[Array, Array]:
+        """Global orientations ``(F, J, 4)`` and positions ``(F, J, 3)``.
+
+        See :func:`motive.mocap.bvh_fk.forward_kinematics`.
+        """
+        from .bvh_fk import forward_kinematics
+
+        return forward_kinematics(self)

@@ -1,0 +1,116 @@
+"""BVH writer: exact round trip by default, atomic on disk.
+
+By default every float is written with Python's shortest round-trip ``repr``,
+so ``read_bvh(write_bvh(b))`` gives back bit-identical offsets, End Sites,
+motion values and frame time. ``precision=n`` writes ``n`` significant digits
+instead (``'%.{n}g'``), which then is the precision preserved.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from .bvh_types import BVH
+
+__all__ = ["format_bvh", "write_bvh"]
+
+
+def _formatter(precision: int | None) -> Callable[[float], str]:
+    if precision is None:
+        return float.__repr__
+    if not isinstance(precision, int) or not 1 <= precision <= 17:
+        raise ValueError(f"precision {precision!r}: expected an int from 1 to 17, or None for exact")
+    return f"%.{precision}g".__mod__
+
+
+def format_bvh(bvh: BVH, *, precision: int | None = None) -> str:
+    """BVH text of ``bvh`` (LF line ends, tab indents).
+
+    Parameters
+    ----------
+    bvh : BVH
+    precision : int, optional
+        Significant digits for every number; ``None`` (default) writes the
+        shortest text that reads back to the same float64.
+
+    Returns
+    -------
+    str
+    """
+    fmt = _formatter(precision)
+
+    def vec(v: np.ndarray) -> str:
+        return " ".join(fmt(float(x)) for x in v)
+
+    children: list[list[int]] = [[] for _ in bvh.joints]
+    roots: list[int] = []
+    for i, j in enumerate(bvh.joints):
+        (roots if j.parent < 0 else children[j.parent]).append(i)
+    lines = ["HIERARCHY"]
+    # iterative depth-first walk; "close" markers emit the closing brace
+    todo: list[tuple[int, int, bool]] = [(r, 0, False) for r in reversed(roots)]
+    order: list[int] = []
+    while todo:
+        i, depth, close = todo.pop()
+        ind = "\t" * depth
+        j = bvh.joints[i]
+        if close:
+            if j.end_site is not None:
+                lines += [f"{ind}\tEnd Site", f"{ind}\t{{", f"{ind}\t\tOFFSET {vec(j.end_site)}", f"{ind}\t}}"]
+            lines.append(f"{ind}}}")
+            continue
+        order.append(i)
+        lines += [f"{ind}{'ROOT' if j.parent < 0 else 'JOINT'} {j.name}", f"{ind}{{", f"{ind}\tOFFSET {vec(j.offset)}"]
+        if j.channels:
+            lines.append(f"{ind}\tCHANNELS {len(j.channels)} {' '.join(j.channels)}")
+        todo.append((i, depth, True))
+        todo += [(c, depth + 1, False) for c in reversed(children[i])]
+    if order != list(range(bvh.n_joints)):
+        raise ValueError("joints are not in depth-first order (children after their parent, subtrees contiguous)")
+    lines += ["MOTION", f"Frames: {bvh.n_frames}", f"Frame Time: {float(bvh.frame_time)!r}"]
+    head = "\n".join(lines) + "\n"
+    if bvh.n_frames == 0 or bvh.n_channels == 0:
+        return head + ("\n" * bvh.n_frames if bvh.n_channels == 0 else "")
+    strs = np.array(list(map(fmt, bvh.motion.ravel().tolist())), dtype=object).reshape(bvh.motion.shape)
+    return head + "\n".join(map(" ".join, strs)) + "\n"
+
+
+def write_bvh(bvh: BVH, path: str | os.PathLike[str], *, precision: int | None = None) -> Path:
+    """Write ``bvh`` to ``path`` atomically (temporary file in the same folder, then ``os.replace``).
+
+    A crash or error while writing leaves any previous file at ``path``
+    untouched and no partial file behind.
+
+    Parameters
+    ----------
+    bvh : BVH
+    path : str or PathLike
+    precision : int, optional
+        See :func:`format_bvh`.
+
+    Returns
+    -------
+    Path
+        The path written.
+    """
+    p = Path(path)
+    text = format_bvh(bvh, precision=precision)
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent if str(p.parent) else ".")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, p)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    return p

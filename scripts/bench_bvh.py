@@ -1,0 +1,145 @@
+"""Benchmark motive's BVH reader, forward kinematics and writer.
+
+Usage::
+
+    python scripts/bench_bvh.py [FILE.bvh] [--repeats N]
+
+Default file: ``cmu_01_01.bvh`` from the shared data folder
+(``$MOTIVE_SHARED_DATA`` or ``../shared/data`` beside the repository).
+Times the best of N runs of read, forward kinematics (all frames, all joints)
+and write, in frames per second. When ``pybvh`` and ``bvhio`` are importable
+(``pip install motive[bench]``) the same work is timed with them in the same
+process and the ratios printed. bvhio's forward kinematics is a Python loop per
+frame, so it is timed on the first ``--bvhio-fk-frames`` frames and scaled.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from motive.mocap.bvh import forward_kinematics, read_bvh, write_bvh  # noqa: E402
+
+
+def shared_data() -> Path:
+    env = os.environ.get("MOTIVE_SHARED_DATA")
+    return Path(env) if env else Path(__file__).resolve().parents[2] / "shared" / "data"
+
+
+def best(fn: Callable[[], object], repeats: int) -> float:
+    t_best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        t_best = min(t_best, time.perf_counter() - t0)
+    return t_best
+
+
+def bench_motive(path: Path, out: Path, repeats: int) -> dict[str, float]:
+    b = read_bvh(path)
+    return {
+        "read": best(lambda: read_bvh(path), repeats),
+        "fk": best(lambda: forward_kinematics(b), repeats),
+        "write": best(lambda: write_bvh(b, out), repeats),
+    }
+
+
+def bench_pybvh(path: Path, out: Path, repeats: int) -> dict[str, float] | None:
+    try:
+        import pybvh
+    except ImportError:
+        return None
+
+    def read() -> object:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return pybvh.read_bvh_file(path, world_up="+y")
+
+    b = read()
+
+    def fk() -> object:
+        b._invalidate_motion_caches()  # pybvh caches FK; time the computation
+        return b.joint_positions()
+
+    return {
+        "read": best(read, repeats),
+        "fk": best(fk, repeats),
+        "write": best(lambda: pybvh.write_bvh_file(b, out), repeats),
+    }
+
+
+def bench_bvhio(path: Path, out: Path, repeats: int, fk_frames: int, n_frames: int) -> dict[str, float] | None:
+    try:
+        import bvhio
+    except ImportError:
+        return None
+    container = bvhio.readAsBvh(str(path))
+    root = bvhio.readAsHierarchy(str(path))
+    joints = [j for j, _, _ in root.layout()]
+    k = min(fk_frames, n_frames)
+
+    def fk() -> object:
+        pos = []
+        for f in range(k):
+            root.loadPose(f)
+            pos.append([tuple(j.PositionWorld) for j in joints])
+        return pos
+
+    return {
+        "read": best(lambda: bvhio.readAsBvh(str(path)), repeats),
+        "fk": best(fk, max(1, repeats // 2)) * n_frames / max(k, 1),
+        "write": best(lambda: bvhio.writeBvh(str(out), container), repeats),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("file", nargs="?", type=Path, default=shared_data() / "bvh-samples" / "cmu_01_01.bvh")
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--bvhio-fk-frames", type=int, default=200)
+    args = ap.parse_args(argv)
+    if not args.file.exists():
+        print(f"no BVH file at {args.file} (set MOTIVE_SHARED_DATA)", file=sys.stderr)
+        return 2
+    b = read_bvh(args.file)
+    F = b.n_frames
+    print(f"{args.file.name}: {F} frames, {b.n_joints} joints, {b.n_channels} channels; best of {args.repeats}")
+    results: dict[str, dict[str, float]] = {}
+    with tempfile.TemporaryDirectory() as d:
+        out = Path(d) / "out.bvh"
+        results["motive"] = bench_motive(args.file, out, args.repeats)
+        r = bench_pybvh(args.file, out, args.repeats)
+        if r is not None:
+            results["pybvh"] = r
+        r = bench_bvhio(args.file, out, args.repeats, args.bvhio_fk_frames, F)
+        if r is not None:
+            results["bvhio"] = r
+    for v in results.values():
+        v["read+fk"] = v["read"] + v["fk"]
+    cols = ["read", "fk", "read+fk", "write"]
+    print(f"\n{'library':<8} " + " ".join(f"{c + ' ms':>11} {c + ' fps':>13}" for c in cols))
+    for name, v in results.items():
+        print(f"{name:<8} " + " ".join(f"{v[c] * 1e3:>11.2f} {F / v[c]:>13,.0f}" for c in cols))
+    others = [n for n in results if n != "motive"]
+    if others:
+        print("\nspeed-up of motive (other time / motive time):")
+        print(f"{'vs':<8} " + " ".join(f"{c:>11}" for c in cols))
+        for name in others:
+            print(f"{name:<8} " + " ".join(f"{results[name][c] / results['motive'][c]:>10.1f}x" for c in cols))
+    else:
+        print("\n(pybvh / bvhio not installed: pip install 'motive[bench]' for comparisons)")
+    if "bvhio" in results:
+        print(f"bvhio fk timed on {min(args.bvhio_fk_frames, F)} frames and scaled to {F}.")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
