@@ -53,7 +53,9 @@ class InterpFn:
     def __call__(self, u: ArrayLike) -> Array:
         """Fraction done at normalised times ``u`` (any shape); clipped to ``[0, 1]``."""
         uu = np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0)
-        return np.clip(self._eval(uu), 0.0, 1.0)
+        out = np.clip(self._eval(uu), 0.0, 1.0)
+        # exact at the ends whatever the rounding inside the spline
+        return np.where(uu >= 1.0, 1.0, np.where(uu <= 0.0, 0.0, out))
 
     def derivative(self, u: ArrayLike) -> Array:
         """``df/du`` at ``u`` (any shape); 0 outside ``[0, 1]``."""
