@@ -294,9 +294,13 @@ def _parse_motion(
     b = np.frombuffer(raw, dtype=np.uint8)
     bad = np.flatnonzero(~_ALLOWED[b])
     if bad.size:
-        line, col = _locate(text, start + int(bad[0]))
-        tok = _TOKEN.match(text, start + int(bad[0])) or _TOKEN.search(text, start + int(bad[0]))
-        found = tok.group()[:40] if tok else body[int(bad[0])]
+        k = int(bad[0])
+        if _SPACE[b[k]] or b[k] == 13:  # pragma: no cover - spaces are allowed
+            k += 1
+        tstart = max(body.rfind(c, 0, k) for c in " \t\n\v\f") + 1
+        line, col = _locate(text, start + tstart)
+        tok = _TOKEN.match(text, start + tstart)
+        found = tok.group()[:40] if tok else body[k]
         raise BVHError(f"found {found!r} in MOTION data; expected a number", source=source, line=line, column=col)
     space = _SPACE[b]
     starts = np.flatnonzero(~space & np.r_[True, space[:-1]]) if b.size else np.zeros(0, np.int64)

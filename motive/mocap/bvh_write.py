@@ -36,7 +36,9 @@ def format_bvh(bvh: BVH, *, precision: int | None = None) -> str:
     bvh : BVH
     precision : int, optional
         Significant digits for every number; ``None`` (default) writes the
-        shortest text that reads back to the same float64.
+        shortest text that reads back to the same float64. Rounding values
+        within ``10**-precision`` of the largest float64 can overflow to a
+        value the reader rejects.
 
     Returns
     -------

@@ -1,0 +1,113 @@
+"""BVH writer: exact round trips (hypothesis), precision option, atomic writes."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from motive.mocap import bvh_write
+from motive.mocap.bvh import BVH, CHANNEL_NAMES, BVHJoint, format_bvh, parse_bvh, read_bvh, write_bvh
+
+floats = st.floats(allow_nan=False, allow_infinity=False, width=64)
+# rounding to a few digits may carry the largest floats over to inf: keep the
+# precision round trip below that
+small_floats = st.floats(min_value=-1e300, max_value=1e300, allow_nan=False)
+name_chars = st.characters(codec="utf-8", exclude_characters="{}\r\n\x0b\x0c\x1c\x1d\x1e\x1f\x85\u2028\u2029",
+                           exclude_categories=("Zs", "Cc", "Cs"))
+names = st.builds(
+    lambda a, b, c: a + (" " + b if b else "") + c,
+    st.text(name_chars, min_size=1, max_size=8),
+    st.text(name_chars | st.just(":"), max_size=5),
+    st.sampled_from(["", ":x", "_1"]),
+)
+
+
+@st.composite
+def bvhs(draw: st.DrawFn, floats: st.SearchStrategy[float] = floats) -> BVH:
+    n = draw(st.integers(1, 7))
+    joints = []
+    for i in range(n):
+        # depth-first order: the parent is on the path from the last joint up to a root
+        if i == 0:
+            parent = -1
+        else:
+            path = [i - 1]
+            while joints[path[-1]].parent >= 0:
+                path.append(joints[path[-1]].parent)
+            parent = draw(st.sampled_from(path + [-1]))
+        k = draw(st.integers(0, 6))
+        chans = tuple(draw(st.permutations(CHANNEL_NAMES))[:k])
+        end = draw(st.none() | st.lists(floats, min_size=3, max_size=3))
+        joints.append(BVHJoint(draw(names), parent, draw(st.lists(floats, min_size=3, max_size=3)), chans, end))
+    C = sum(len(j.channels) for j in joints)
+    F = draw(st.integers(0, 4))
+    motion = draw(st.lists(floats, min_size=F * C, max_size=F * C))
+    ft = draw(st.floats(min_value=0, max_value=10, allow_nan=False))
+    return BVH(tuple(joints), ft, np.array(motion, dtype=np.float64).reshape(F, C))
+
+
+def same_bits(a: BVH, b: BVH) -> bool:
+    return a == b and np.array_equal(np.signbit(a.motion), np.signbit(b.motion))
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(bvhs())
+def test_round_trip_exact(b: BVH) -> None:
+    text = format_bvh(b)
+    back = parse_bvh(text)
+    assert same_bits(back, b)
+    assert format_bvh(back) == text
+
+
+@settings(max_examples=50, deadline=None)
+@given(bvhs(small_floats), st.integers(1, 10))
+def test_round_trip_to_precision(b: BVH, p: int) -> None:
+    back = parse_bvh(format_bvh(b, precision=p))
+    assert back.names == b.names and [j.channels for j in back.joints] == [j.channels for j in b.joints]
+    np.testing.assert_allclose(back.motion, b.motion, rtol=10.0 ** (1 - p), atol=0)
+    assert parse_bvh(format_bvh(back, precision=p)) == back
+
+
+def test_write_read_file(tmp_path: Path) -> None:
+    rng = np.random.default_rng(1)
+    j = (
+        BVHJoint("mixamorig:Hips", -1, [0.1, 0.2, 1 / 3], ("Xposition", "Yposition", "Zposition", "Zrotation", "Yrotation", "Xrotation")),
+        BVHJoint("Left Arm", 0, [1e-300, -0.0, 5e20], ("Xrotation",), [1, 2, 3]),
+        BVHJoint("Prop", -1, [0, 0, 0], ()),
+    )
+    b = BVH(j, 1 / 120, rng.normal(size=(10, 7)) * 100)
+    p = write_bvh(b, tmp_path / "out.bvh")
+    assert p == tmp_path / "out.bvh"
+    back = read_bvh(p)
+    assert same_bits(back, b) and back.frame_time == 1 / 120
+    assert [f.name for f in tmp_path.iterdir()] == ["out.bvh"]
+
+
+def test_atomic_write_leaves_old_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    b = BVH((BVHJoint("a", -1, [0, 0, 0], ("Xrotation",)),), 0.1, [[1.0]])
+    target = tmp_path / "x.bvh"
+    target.write_text("old")
+
+    def boom(src: str, dst: str) -> None:
+        raise OSError("disk full")
+
+    monkeypatch.setattr(bvh_write.os, "replace", boom)
+    with pytest.raises(OSError, match="disk full"):
+        write_bvh(b, target)
+    assert target.read_text() == "old"
+    assert sorted(os.listdir(tmp_path)) == ["x.bvh"]
+
+
+def test_bad_precision_and_bad_order() -> None:
+    b = BVH((BVHJoint("a", -1, [0, 0, 0]),), 0.1)
+    with pytest.raises(ValueError):
+        format_bvh(b, precision=0)
+    # a joint after another root's subtree claiming the first root as parent is not depth first
+    bad = BVH((BVHJoint("a", -1, [0, 0, 0]), BVHJoint("b", -1, [0, 0, 0]), BVHJoint("c", 0, [0, 0, 0])), 0.1)
+    with pytest.raises(ValueError, match="depth-first"):
+        format_bvh(bad)
