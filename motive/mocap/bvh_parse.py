@@ -16,7 +16,6 @@ column: anything else, including ``nan``/``inf`` and values that overflow.
 
 from __future__ import annotations
 
-import io
 import os
 import re
 import warnings
@@ -271,7 +270,7 @@ def _fast_motion(body: str, n_frames: int, n_ch: int) -> np.ndarray | None:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            values = np.loadtxt(io.StringIO(body), dtype=np.float64, comments=None, ndmin=2)
+            values = np.loadtxt(body.split("\n"), dtype=np.float64, comments=None, ndmin=2)
     except ValueError:
         return None
     if values.shape != (n_frames, n_ch) or not np.isfinite(values).all():
