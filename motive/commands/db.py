@@ -1,0 +1,74 @@
+"""``motive db``: create the library database, load library files into it, show its state."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..cli import CommandError, emit
+from ._dbopts import PROGRESS_THRESHOLD, db_options, open_library
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = sub.add_parser("db", parents=[common], help="create and load the movement library database",
+                       description="Create the movement library database and load library files (TOML) into it.")
+    dsub = p.add_subparsers(dest="db_command", metavar="ACTION")
+    dbo = db_options()
+    pi = dsub.add_parser("init", parents=[common, dbo], help="create the database (no change if it exists)",
+                         description="Create the library tables; an existing library of this schema version is left as it is.")
+    pi.set_defaults(func=run_init)
+    pl = dsub.add_parser("load", parents=[common, dbo], help="load library files or folders (one transaction)",
+                         description="Load library files (folders are searched for *.toml) in one transaction: entries are "
+                                     "added or replaced by name, unchanged ones left alone; if any file has a problem every "
+                                     "problem is listed and nothing changes.")
+    pl.add_argument("paths", nargs="+", metavar="PATH", help="library file or folder")
+    pl.set_defaults(func=run_load)
+    pf = dsub.add_parser("info", parents=[common, dbo], help="where the database is, its schema version and entry counts")
+    pf.set_defaults(func=run_info)
+    p.set_defaults(func=lambda a: (p.print_help(), 0)[1])
+
+
+def run_init(args: argparse.Namespace) -> int:
+    with open_library(args, create=True) as lib:
+        counts = lib.counts()
+        emit(args, {"db": lib.location, "schema_version": lib.schema_version, "counts": counts},
+             f"library ready at {lib.location} (schema version {lib.schema_version}; "
+             + ", ".join(f"{n} {k}" for k, n in counts.items()) + ")")
+    return 0
+
+
+def run_load(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    missing = [p for p in args.paths if not Path(p).exists()]
+    if missing:
+        raise CommandError(f"no such file or folder: {', '.join(missing)}")
+    bar = {"bar": None}
+
+    def on_count(n: int) -> None:
+        if n > PROGRESS_THRESHOLD:
+            from tqdm import tqdm
+
+            bar["bar"] = tqdm(total=n, unit="entry", file=sys.stderr, disable=not sys.stderr.isatty(), desc="loading")
+
+    def on_progress(n: int) -> None:
+        if bar["bar"] is not None:
+            bar["bar"].update(n)
+
+    try:
+        with open_library(args, create=True) as lib:
+            report = lib.load(args.paths, on_progress=on_progress, on_count=on_count)
+            location = lib.location
+    finally:
+        if bar["bar"] is not None:
+            bar["bar"].close()
+    emit(args, {"db": location, **report.to_dict()}, f"loaded into {location}: {report}")
+    return 0
+
+
+def run_info(args: argparse.Namespace) -> int:
+    with open_library(args) as lib:
+        counts = lib.counts()
+        emit(args, {"db": lib.location, "schema_version": lib.schema_version, "counts": counts},
+             f"{lib.location}\nschema version {lib.schema_version}\n" + "\n".join(f"{k:>9}: {n}" for k, n in counts.items()))
+    return 0

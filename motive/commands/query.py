@@ -1,0 +1,75 @@
+"""``motive query``: ask the movement library questions."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..cli import CommandError, emit
+from ._dbopts import db_options, open_library
+from .list import describe
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = sub.add_parser(
+        "query", parents=[common, db_options()], help="find movements by text, joint, open/closed; classes; what admits a movement",
+        description="Find movements in the library. Conditions combine: `motive query wave --joint right_elbow --closed`. "
+                    "--classes lists classes with their exemplars; --admits lists the stored movements (and classes) that "
+                    "admit a closed movement, given by library name or as a TOML file defining one movement.")
+    p.add_argument("text", nargs="?", help="text in the name or description")
+    p.add_argument("--joint", action="append", metavar="JOINT", help="moves this joint (repeat for several)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--open", dest="is_open", action="store_const", const=True, help="open movements only")
+    g.add_argument("--closed", dest="is_open", action="store_const", const=False, help="closed movements only")
+    p.add_argument("--limit", type=int, metavar="N", help="at most N results")
+    p.add_argument("--classes", nargs="?", const="", metavar="CLASS", help="list classes (or CLASS) with their exemplars")
+    p.add_argument("--admits", metavar="NAME|FILE", help="stored movements and classes that admit this closed movement")
+    p.set_defaults(func=run)
+
+
+def _movement_arg(lib, spec: str):
+    from ..notation import read_file
+
+    path = Path(spec)
+    if path.suffix == ".toml" or path.exists():
+        if not path.is_file():
+            raise CommandError(f"no such file: {spec}")
+        doc = read_file(path)
+        movs = doc.movements
+        if len(movs) != 1:
+            raise CommandError(f"{spec}: expected one movement to test, found {len(movs)}")
+        return movs[0]
+    return lib.movement(spec)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.limit is not None and args.limit <= 0:
+        raise CommandError(f"--limit must be > 0, got {args.limit}")
+    with open_library(args) as lib:
+        if args.admits:
+            entry = _movement_arg(lib, args.admits)
+            if entry.is_open:
+                raise CommandError(f"--admits needs a closed movement; {entry.name!r} is open ({', '.join(entry.movement.open_attributes())})")
+            found = lib.admitting(entry.movement)
+            classes = lib.classes_admitting(entry.movement)
+            data = {"movement": entry.name, "admitted_by": [e.name for e in found], "classes": [c.name for c in classes]}
+            lines = [f"{entry.name} is admitted by {len(found)} stored movement(s):"] + [f"  {e.name:<34} {e.description}" for e in found]
+            lines.append("classes: " + (", ".join(c.name for c in classes) or "(none)"))
+            emit(args, data, "\n".join(lines))
+            return 0
+        if args.classes is not None:
+            rows = lib.classes_with_exemplars(args.classes or None)
+            if args.classes and not rows:
+                lib.movement_class(args.classes)  # raises with suggestions
+            data = [{**c.to_dict(), "exemplar_movements": [m.to_dict() for m in ms]} for c, ms in rows]
+            lines = []
+            for c, ms in rows:
+                extra = f" (refines {', '.join(c.refines)}; {c.adverb})" if c.refines else ""
+                lines.append(f"{c.name}{extra}: {c.description}")
+                lines.append(f"  defined by: {', '.join(c.definitions) or '-'}")
+                lines += [f"  exemplar {m.name:<30} {m.description}" for m in ms]
+            emit(args, data, "\n".join(lines) or "(no classes)")
+            return 0
+        rows = lib.query(args.text, joint=args.joint, is_open=args.is_open, limit=args.limit)
+    emit(args, [s.to_dict() for s in rows], "\n".join(describe(s) for s in rows) or "(no movement matches)")
+    return 0

@@ -1,0 +1,49 @@
+"""Problems found while reading library files, each with file, line and key."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable
+
+__all__ = ["Problem", "NotationError"]
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One thing wrong in a library file.
+
+    Attributes
+    ----------
+    file : str
+        The file as given (``library/arm.toml``), or ``"<text>"``.
+    line : int
+        1-based line number, 0 when unknown.
+    where : str
+        The entry, e.g. ``"movement 'salute'"`` (empty for the file as a whole).
+    key : str
+        The key path inside the entry, e.g. ``"right_elbow[0].duration"``.
+    message : str
+        What is wrong, e.g. ``"must be > 0, got -6"``.
+    """
+
+    file: str
+    line: int
+    where: str
+    key: str
+    message: str
+
+    def __str__(self) -> str:
+        loc = f"{self.file}:{self.line}" if self.line else self.file
+        parts = [loc] + [p for p in (self.where, self.key) if p] + [self.message]
+        return ": ".join(parts)
+
+
+class NotationError(ValueError):
+    """Library text could not be read; :attr:`problems` lists every problem found.
+
+    ``str(error)`` has one line per problem.
+    """
+
+    def __init__(self, problems: Iterable[Problem]):
+        self.problems: list[Problem] = list(problems)
+        super().__init__("\n".join(str(p) for p in self.problems) or "invalid library text")

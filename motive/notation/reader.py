@@ -1,0 +1,505 @@
+"""Reading library files (TOML) into entries, reporting every problem.
+
+See ``library/README.md`` for the format. In short, a file holds tables
+``[body.NAME]``, ``[pose.NAME]``, ``[movement.NAME]`` and ``[class.NAME]``;
+a movement's keys other than ``description``, ``kind``, ``pose`` and
+``body`` are joints, each an array of steps
+``{delay, angle, axis, interp, duration}``.
+
+Nothing is evaluated: the text is data (``tomllib``), every value is checked
+and converted by :mod:`motive.notation.values` and the core constructors.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+from .. import rotation as R
+from ..body import Body, BodyError, Joint, Limb, Pose
+from ..movement import FREE, MovementError, SimpleMovement, Step, super_movement
+from .entries import KINDS, NAME_RE, BodyEntry, Document, MovementClass, MovementEntry, PoseEntry, check_criteria
+from .errors import NotationError, Problem
+from .locate import Key, Locator
+from .values import parse_angle, parse_axis, parse_interp, parse_open, parse_seconds, unit_fixed_point
+
+__all__ = ["read_text", "read_file", "read_paths", "collect_paths", "library_files", "check_references", "FORMAT_VERSION"]
+
+#: The version of the text format this module reads and writes (``format = 1``).
+FORMAT_VERSION = 1
+
+MOVEMENT_META = ("description", "kind", "pose", "body")
+STEP_KEYS = ("delay", "angle", "axis", "interp", "duration")
+SIMPLE_KEYS = ("angle", "axis", "interp", "duration")
+POSE_META = ("description", "body")
+CLASS_KEYS = ("description", "definitions", "exemplars", "refines", "adverb", "symbol", "criteria")
+BODY_KEYS = ("description", "root_position", "limbs")
+
+
+class _Ctx:
+    """Collects problems for one file, knowing how to find their lines."""
+
+    def __init__(self, file: str, locator: Locator):
+        self.file = file
+        self.loc = locator
+        self.problems: list[Problem] = []
+
+    def add(self, path: Sequence[Key], message: str, where: str | None = None, key: str | None = None) -> None:
+        path = tuple(path)
+        if where is None:
+            where = f"{path[0]} {path[1]!r}" if len(path) >= 2 else ""
+        if key is None:
+            key = _key_text(path[2:])
+        self.problems.append(Problem(self.file, self.loc.line(path), where, key, message))
+
+
+def _key_text(parts: Sequence[Key]) -> str:
+    out = ""
+    for p in parts:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out
+
+
+def _strip_attr(msg: str, attr: str) -> str:
+    for pre in (f"simple: {attr}: ", f"{attr}: "):
+        if msg.startswith(pre):
+            return msg[len(pre):]
+    return msg
+
+
+_LEAVES: dict[str, tuple[Callable[[Any], Any], bool]] = {
+    "angle": (parse_angle, True),
+    "duration": (parse_seconds, True),
+    "delay": (parse_seconds, True),
+    "axis": (parse_axis, False),
+    "interp": (parse_interp, False),
+}
+
+
+def _attr(ctx: _Ctx, path: tuple[Key, ...], attr: str, raw: Any) -> tuple[bool, Any]:
+    """Parse and check one attribute; returns (ok, value)."""
+    leaf, numeric = _LEAVES[attr]
+    try:
+        v = parse_open(raw, leaf, numeric=numeric)
+        if attr == "delay":
+            Step(v, SimpleMovement())
+        else:
+            SimpleMovement(**{attr: v})
+        return True, v
+    except (ValueError, TypeError) as exc:
+        ctx.add(path + (attr,), _strip_attr(str(exc), attr))
+        return False, None
+
+
+def _simple(ctx: _Ctx, path: tuple[Key, ...], table: Mapping[str, Any], allowed: Sequence[str], extra: Sequence[str] = ()) -> tuple[bool, Any, SimpleMovement | None]:
+    """Parse a step table (or a simple movement's own table). Returns (ok, delay, movement)."""
+    ok = True
+    vals: dict[str, Any] = {}
+    for k, raw in table.items():
+        if k in extra:
+            continue
+        if k not in allowed:
+            ctx.add(path + (k,), f"unknown key {k!r}; a step has {', '.join(allowed)}")
+            ok = False
+            continue
+        good, v = _attr(ctx, path, k, raw)
+        ok &= good
+        vals[k] = v
+    if not ok:
+        return False, None, None
+    delay = vals.pop("delay", 0.0)
+    try:
+        return True, delay, SimpleMovement(**{k: vals.get(k, FREE) for k in SIMPLE_KEYS})
+    except MovementError as exc:
+        ctx.add(path, str(exc))
+        return False, None, None
+
+
+def _text(ctx: _Ctx, path: tuple[Key, ...], v: Any, *, name: bool = False) -> str | None:
+    if not isinstance(v, str):
+        ctx.add(path, f"expected a string, got {v!r}")
+        return None
+    if name and not NAME_RE.match(v):
+        ctx.add(path, f"{v!r} is not a name (letters, digits and _, starting with a letter)")
+        return None
+    return v
+
+
+def _movement(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> MovementEntry | None:
+    base: tuple[Key, ...] = ("movement", name)
+    ok = True
+    meta: dict[str, Any] = {}
+    for k in MOVEMENT_META:
+        if k in t:
+            v = _text(ctx, base + (k,), t[k], name=k in ("pose", "body"))
+            ok &= v is not None
+            meta[k] = v
+    kind = meta.get("kind")
+    if kind not in (None, "simple", "super"):
+        ctx.add(base + ("kind",), f'expected "simple" or "super", got {kind!r}')
+        return None
+    is_simple = kind == "simple" or (kind is None and any(k in t for k in SIMPLE_KEYS))
+    if is_simple:
+        good, delay, sm = _simple(ctx, base, t, SIMPLE_KEYS, MOVEMENT_META)
+        movement: Any = sm
+        ok &= good
+    else:
+        tracks = []
+        for joint, seq in t.items():
+            if joint in MOVEMENT_META:
+                continue
+            jpath = base + (joint,)
+            if isinstance(seq, Mapping):
+                seq = [seq]
+            if not isinstance(seq, list):
+                ctx.add(jpath, f"expected an array of steps {{delay, angle, axis, interp, duration}} for joint {joint!r}, got {seq!r}"
+                        + (f" (a movement's own keys are {', '.join(MOVEMENT_META)})" if not isinstance(seq, (list, Mapping)) else ""))
+                ok = False
+                continue
+            try:
+                Joint(joint)  # joint names follow the body's rule
+            except BodyError as exc:
+                ctx.add(jpath, str(exc))
+                ok = False
+                continue
+            steps = []
+            for i, st in enumerate(seq):
+                if not isinstance(st, Mapping):
+                    ctx.add(jpath + (i,), f"expected a step table {{delay, angle, axis, interp, duration}}, got {st!r}")
+                    ok = False
+                    continue
+                good, delay, sm = _simple(ctx, jpath + (i,), st, STEP_KEYS)
+                ok &= good
+                if good:
+                    steps.append(Step(delay, sm))
+            tracks.append((joint, steps))
+        movement = None
+        if ok:
+            try:
+                movement = super_movement(tracks, name=name)
+            except MovementError as exc:
+                ctx.add(base, str(exc))
+                ok = False
+    if not ok or movement is None:
+        return None
+    return MovementEntry(name, movement, meta.get("description") or "", meta.get("pose"), meta.get("body"))
+
+
+def _orientation(ctx: _Ctx, path: tuple[Key, ...], v: Any) -> tuple[float, ...] | None:
+    try:
+        if isinstance(v, list):
+            v = {"quat": v}
+        if not isinstance(v, Mapping):
+            raise ValueError(f"expected {{angle = ..., axis = [x, y, z]}} or {{quat = [w, x, y, z]}}, got {v!r}")
+        keys = set(v)
+        if keys == {"quat"}:
+            q = v["quat"]
+            if not isinstance(q, list) or len(q) != 4 or any(isinstance(x, bool) or not isinstance(x, (int, float)) for x in q):
+                raise ValueError(f"quat: expected 4 numbers [w, x, y, z] (scalar first), got {q!r}")
+            q = R.check_quaternion(q, name="quat")
+        elif keys == {"angle", "axis"}:
+            q = R.quat(float(parse_angle(v["angle"])), parse_axis(v["axis"]))
+        else:
+            raise ValueError(f"expected keys angle and axis, or quat; got {', '.join(sorted(keys)) or 'none'}")
+        return unit_fixed_point(q)
+    except ValueError as exc:
+        ctx.add(path, str(exc))
+        return None
+
+
+def _pose(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> PoseEntry | None:
+    base: tuple[Key, ...] = ("pose", name)
+    ok = True
+    meta: dict[str, Any] = {}
+    orient = {}
+    for k, v in t.items():
+        if k in POSE_META:
+            meta[k] = _text(ctx, base + (k,), v, name=k == "body")
+            ok &= meta[k] is not None
+            continue
+        q = _orientation(ctx, base + (k,), v)
+        ok &= q is not None
+        orient[k] = q
+    if not ok:
+        return None
+    try:
+        return PoseEntry(name, Pose(orient, name), meta.get("description") or "", meta.get("body"))
+    except (BodyError, ValueError) as exc:
+        ctx.add(base, str(exc))
+        return None
+
+
+def _body(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> BodyEntry | None:
+    base: tuple[Key, ...] = ("body", name)
+    ok = True
+    for k in t:
+        if k not in BODY_KEYS:
+            ctx.add(base + (k,), f"unknown key {k!r}; a body has {', '.join(BODY_KEYS)}")
+            ok = False
+    desc = _text(ctx, base + ("description",), t.get("description", ""))
+    ok &= desc is not None
+    limbs = []
+    raw_limbs = t.get("limbs")
+    if not isinstance(raw_limbs, list) or not raw_limbs:
+        ctx.add(base + ("limbs",), "expected an array of limbs {name, joints = [...], offsets = [[x, y, z], ...]}")
+        return None
+    for i, lt in enumerate(raw_limbs):
+        p = base + ("limbs", i)
+        try:
+            if not isinstance(lt, Mapping) or set(lt) - {"name", "joints", "offsets"}:
+                raise ValueError(f"expected a limb {{name, joints = [...], offsets = [[x, y, z], ...]}}, got {lt!r}")
+            limbs.append(Limb.chain(list(lt.get("joints", [])), [tuple(o) for o in lt.get("offsets", [])], str(lt.get("name", ""))))
+        except (ValueError, TypeError) as exc:
+            ctx.add(p, str(exc))
+            ok = False
+    rp = t.get("root_position", [0.0, 0.0, 0.0])
+    if not ok:
+        return None
+    try:
+        return BodyEntry(name, Body(limbs, rp, name), desc or "")
+    except (ValueError, TypeError) as exc:
+        ctx.add(base, str(exc))
+        return None
+
+
+def _class(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> MovementClass | None:
+    base: tuple[Key, ...] = ("class", name)
+    ok = True
+    vals: dict[str, Any] = {}
+    for k, v in t.items():
+        p = base + (k,)
+        if k not in CLASS_KEYS:
+            ctx.add(p, f"unknown key {k!r}; a class has {', '.join(CLASS_KEYS)}")
+            ok = False
+        elif k in ("definitions", "exemplars", "refines"):
+            if isinstance(v, str):
+                v = [v]
+            if not isinstance(v, list):
+                ctx.add(p, f"expected an array of names, got {v!r}")
+                ok = False
+                continue
+            for i, x in enumerate(v):
+                ok &= _text(ctx, p + (i,), x, name=True) is not None
+            vals[k] = tuple(v)
+        elif k == "criteria":
+            try:
+                vals[k] = check_criteria(v)
+            except ValueError as exc:
+                ctx.add(p, str(exc).removeprefix("criteria: "))
+                ok = False
+        else:
+            vals[k] = _text(ctx, p, v)
+            ok &= vals[k] is not None
+    if not ok:
+        return None
+    try:
+        return MovementClass(name, **vals)
+    except ValueError as exc:
+        ctx.add(base, str(exc))
+        return None
+
+
+_PARSERS = {"body": _body, "pose": _pose, "movement": _movement, "class": _class}
+
+
+def _parse(ctx: _Ctx, data: Mapping[str, Any], doc: Document) -> None:
+    for top, v in data.items():
+        if top == "format":
+            if v != FORMAT_VERSION:
+                ctx.add((top,), f"this motive reads format {FORMAT_VERSION}, the file says {v!r}", where="", key="format")
+            continue
+        if top not in _PARSERS:
+            ctx.add((top,), f"unknown table {top!r}; a library file has body, pose, movement and class tables (and format = {FORMAT_VERSION})", where="", key=top)
+            continue
+        if not isinstance(v, Mapping):
+            ctx.add((top,), f"expected tables [{top}.NAME], got {v!r}", where="", key=top)
+            continue
+        for name, t in v.items():
+            if not NAME_RE.match(name):
+                ctx.add((top, name), f"{top} name {name!r}: use letters, digits and _ (start with a letter)", key="")
+                continue
+            if not isinstance(t, Mapping):
+                ctx.add((top, name), f"expected a table [{top}.{name}], got {t!r}", key="")
+                continue
+            entry = _PARSERS[top](ctx, name, t)
+            doc.sources[(top, name)] = (ctx.file, ctx.loc.line((top, name)))
+            if entry is not None:
+                doc.entries.append(entry)
+
+
+def _read(text: str, file: str) -> tuple[Document, list[Problem], Locator]:
+    doc = Document()
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        msg = str(exc)
+        line = 0
+        if "(at line " in msg:
+            try:
+                line = int(msg.split("(at line ", 1)[1].split(",", 1)[0])
+            except ValueError:
+                pass
+            msg = msg.split(" (at line ", 1)[0]
+        return doc, [Problem(file, line, "", "", f"not valid TOML: {msg}")], Locator("")
+    loc = Locator(text)
+    ctx = _Ctx(file, loc)
+    _parse(ctx, data, doc)
+    doc.locators[file] = loc
+    return doc, ctx.problems, loc
+
+
+def read_text(text: str, file: str = "<text>", *, check_refs: bool = True) -> Document:
+    """Entries defined in library text.
+
+    Parameters
+    ----------
+    text : str
+        TOML text.
+    file : str
+        Name used in messages.
+    check_refs : bool
+        Also check that names referred to (poses, bodies, exemplars, ...) are
+        defined in the same text.
+
+    Raises
+    ------
+    NotationError
+        Listing every problem with file, line and key.
+    """
+    doc, problems = _read_many([(text, file)])
+    if check_refs:
+        problems += check_references(doc)
+    if problems:
+        raise NotationError(problems)
+    return doc
+
+
+def _read_many(items: Iterable[tuple[str, str]]) -> tuple[Document, list[Problem]]:
+    doc = Document()
+    problems: list[Problem] = []
+    for text, file in items:
+        sub, probs, loc = _read(text, file)
+        problems += probs
+        doc.locators[file] = loc
+        for key, where in sub.sources.items():
+            if key in doc.sources:
+                f0, l0 = doc.sources[key]
+                problems.append(Problem(where[0], where[1], f"{key[0]} {key[1]!r}", "", f"defined twice (first at {f0}:{l0})"))
+        for e in sub.entries:
+            key = (e.kind, e.name)
+            if key not in doc.sources:
+                doc.entries.append(e)
+        for key, where in sub.sources.items():
+            doc.sources.setdefault(key, where)
+    return doc, problems
+
+
+def read_file(path: str | os.PathLike, *, check_refs: bool = True) -> Document:
+    """Entries of one library file (see :func:`read_text`)."""
+    return read_paths([path], check_refs=check_refs)
+
+
+def library_files(paths: Iterable[str | os.PathLike]) -> list[Path]:
+    """The ``.toml`` files named by ``paths``: files as given, folders searched recursively, sorted."""
+    out: list[Path] = []
+    for p in paths:
+        p = Path(p)
+        if p.is_dir():
+            out.extend(sorted(q for q in p.rglob("*.toml") if q.is_file()))
+        else:
+            out.append(p)
+    return out
+
+
+def collect_paths(paths: Iterable[str | os.PathLike]) -> tuple[Document, list[Problem]]:
+    """Entries of every library file under ``paths`` and the problems found, without raising.
+
+    References are not checked (see :func:`check_references`).
+    """
+    items = []
+    problems: list[Problem] = []
+    paths = list(paths)
+    files = library_files(paths)
+    if not files:
+        problems.append(Problem(", ".join(str(p) for p in paths) or "(no path)", 0, "", "", "no .toml library files found"))
+    for f in files:
+        try:
+            items.append((f.read_text(encoding="utf-8"), str(f)))
+        except FileNotFoundError:
+            problems.append(Problem(str(f), 0, "", "", "no such file"))
+        except (OSError, UnicodeDecodeError) as exc:
+            problems.append(Problem(str(f), 0, "", "", f"cannot read: {exc}"))
+    doc, probs = _read_many(items)
+    return doc, problems + probs
+
+
+def read_paths(paths: Iterable[str | os.PathLike], *, check_refs: bool = True, known: Mapping[str, Iterable[str]] | None = None) -> Document:
+    """Entries of every library file under ``paths`` (files or folders, searched for ``*.toml``).
+
+    Names must be unique within a kind across all the files. ``known`` adds
+    names defined elsewhere (e.g. already in the store) that references may
+    use: ``{"movement": [...], "pose": [...], ...}``.
+
+    Raises
+    ------
+    NotationError
+        Every problem in every file (missing and unreadable files included).
+    """
+    doc, problems = collect_paths(paths)
+    if check_refs:
+        problems += check_references(doc, known)
+    if problems:
+        raise NotationError(problems)
+    return doc
+
+
+def check_references(doc: Document, known: Mapping[str, Iterable[str]] | None = None) -> list[Problem]:
+    """Problems with names the entries refer to but nobody defines.
+
+    Checks a movement's ``pose`` and ``body``, a pose's ``body``, a class's
+    ``definitions`` and ``exemplars`` (movements) and ``refines`` (classes),
+    and, when a movement or pose names a body defined here, that its joints
+    belong to that body.
+    """
+    names: dict[str, set[str]] = {k: set() for k in KINDS}
+    for e in doc.entries:
+        names[e.kind].add(e.name)
+    for kind, name in doc.sources:  # entries defined but refused count as defined
+        names.setdefault(kind, set()).add(name)
+    for k, v in (known or {}).items():
+        names.setdefault(k, set()).update(v)
+    bodies = {e.name: e.body for e in doc.bodies}
+    locs: dict[str, Locator] = doc.locators
+    problems: list[Problem] = []
+
+    def add(e: Any, path: tuple[Key, ...], msg: str) -> None:
+        file, line = doc.sources.get((e.kind, e.name), ("<value>", 0))
+        loc = locs.get(file)
+        full = (e.kind, e.name) + path
+        problems.append(Problem(file, (loc.line(full) if loc else 0) or line, f"{e.kind} {e.name!r}", _key_text(path), msg))
+
+    def ref(e: Any, path: tuple[Key, ...], kind: str, name: str | None) -> None:
+        if name is not None and name not in names[kind]:
+            add(e, path, f"no {kind} named {name!r} is defined")
+
+    for e in doc.entries:
+        if isinstance(e, MovementEntry):
+            ref(e, ("pose",), "pose", e.pose)
+            ref(e, ("body",), "body", e.body)
+            if e.body in bodies and not e.is_simple:
+                missing = [j for j in e.movement.joints if j not in bodies[e.body]]
+                for j in missing:
+                    add(e, (j,), f"body {e.body!r} has no joint {j!r}")
+        elif isinstance(e, PoseEntry):
+            ref(e, ("body",), "body", e.body)
+            if e.body in bodies:
+                for j in e.pose.orientations:
+                    if j not in bodies[e.body]:
+                        add(e, (j,), f"body {e.body!r} has no joint {j!r}")
+        elif isinstance(e, MovementClass):
+            for k, kind in (("definitions", "movement"), ("exemplars", "movement"), ("refines", "class")):
+                for i, n in enumerate(getattr(e, k)):
+                    ref(e, (k, i), kind, n)
+    return problems

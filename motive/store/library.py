@@ -1,0 +1,653 @@
+"""The movement library as a Python API over the database.
+
+>>> from motive.store import Library
+>>> with Library("sqlite:////tmp/lib.db", create=True) as lib:      # doctest: +SKIP
+...     lib.load(["library/"])
+...     lib.admitting(motive.examples.salute())                     # stored movements that admit it
+
+Every public method that changes the database runs in one transaction: it
+either happens entirely or not at all. On SQLite a writing transaction
+starts with ``BEGIN IMMEDIATE`` (see :mod:`motive.store.engine`), so two
+processes writing at once queue behind the busy timeout.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable, Iterator, Mapping, Sequence
+
+from sqlalchemy import Select, and_, delete, exists, func, insert, inspect, or_, select
+from sqlalchemy.engine import make_url
+from sqlalchemy.orm import Session
+
+from ..movement import Choice, Free, Range, SimpleMovement, SuperMovement
+from ..notation.entries import KINDS, BodyEntry, Entry, MovementClass, MovementEntry, PoseEntry, entry_from_dict
+from ..notation.errors import NotationError, Problem
+from ..notation.reader import check_references, collect_paths, library_files
+from ..notation.writer import write_library
+from .engine import make_engine, resolve_url
+from .models import SCHEMA_VERSION, UNBOUNDED, Base, BodyRow, ClassRow, ExemplarRow, MetaRow, MovementRow, PoseRow, StepRow
+
+__all__ = ["Library", "LibraryError", "SchemaError", "NotInitialisedError", "Summary", "LoadReport"]
+
+_ROW = {"body": BodyRow, "pose": PoseRow, "movement": MovementRow, "class": ClassRow}
+_CHUNK = 500  # names per IN (...) list
+_INSERT_CHUNK = 20_000
+_TOL = 1e-9  # the core's relative tolerance; the SQL pre-filter widens bounds by more
+
+
+class LibraryError(ValueError):
+    """A request the library refuses (unknown name, duplicate, reference to nothing)."""
+
+
+class SchemaError(RuntimeError):
+    """The database has another schema version (or is not a motive library)."""
+
+
+class NotInitialisedError(LibraryError):
+    """There is no library at the URL yet."""
+
+
+@dataclass(frozen=True)
+class Summary:
+    """One line about an entry, for listings.
+
+    ``is_open``, ``joints`` and ``steps`` describe movements (``None`` / empty otherwise);
+    ``source`` is the library file the entry was loaded from.
+    """
+
+    kind: str
+    name: str
+    description: str = ""
+    is_open: bool | None = None
+    simple: bool | None = None
+    joints: tuple[str, ...] = ()
+    steps: int | None = None
+    source: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"kind": self.kind, "name": self.name, "description": self.description, "is_open": self.is_open,
+                "simple": self.simple, "joints": list(self.joints), "steps": self.steps, "source": self.source}
+
+
+@dataclass
+class LoadReport:
+    """What a load did: ``(kind, name)`` lists of added, replaced and unchanged entries."""
+
+    added: list[tuple[str, str]] = field(default_factory=list)
+    replaced: list[tuple[str, str]] = field(default_factory=list)
+    unchanged: list[tuple[str, str]] = field(default_factory=list)
+    files: int = 0
+
+    @property
+    def changed(self) -> bool:
+        return bool(self.added or self.replaced)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"files": self.files, "added": len(self.added), "replaced": len(self.replaced), "unchanged": len(self.unchanged),
+                "added_names": [f"{k}:{n}" for k, n in self.added], "replaced_names": [f"{k}:{n}" for k, n in self.replaced]}
+
+    def __str__(self) -> str:
+        return f"{self.files} file(s): {len(self.added)} added, {len(self.replaced)} replaced, {len(self.unchanged)} unchanged"
+
+
+def _chunks(seq: Sequence[Any], n: int) -> Iterator[Sequence[Any]]:
+    for i in range(0, len(seq), n):
+        yield seq[i:i + n]
+
+
+def _bounds(v: Any, free: tuple[float, float]) -> tuple[float, float]:
+    if isinstance(v, Free):
+        return free
+    if isinstance(v, Range):
+        return v.lo, v.hi
+    if isinstance(v, Choice):
+        bs = [_bounds(x, free) for x in v.values]
+        return min(b[0] for b in bs), max(b[1] for b in bs)
+    return float(v), float(v)
+
+
+_ANGLE_FREE = (-UNBOUNDED, UNBOUNDED)
+_TIME_FREE = (0.0, UNBOUNDED)
+
+
+def _step_row(mid: int, joint: str, idx: int, delay: Any, m: SimpleMovement) -> dict[str, Any]:
+    a = _bounds(m.angle, _ANGLE_FREE)
+    d = _bounds(m.duration, _TIME_FREE)
+    e = _bounds(delay, _TIME_FREE)
+    ax = m.axis if isinstance(m.axis, tuple) else (None, None, None)
+    return {"movement_id": mid, "joint": joint, "idx": idx, "angle_lo": a[0], "angle_hi": a[1], "duration_lo": d[0], "duration_hi": d[1],
+            "delay_lo": e[0], "delay_hi": e[1], "axis_x": ax[0], "axis_y": ax[1], "axis_z": ax[2]}
+
+
+def _dumps(entry: Entry) -> str:
+    return json.dumps(entry.to_dict(), separators=(",", ":"), ensure_ascii=False)
+
+
+def _rows(entry: Entry, rid: int, data: str, source: str) -> tuple[dict[str, Any], list[dict[str, Any]], list[dict[str, Any]]]:
+    """(main row, step rows, exemplar rows) for one entry."""
+    base = {"id": rid, "name": entry.name, "description": entry.description, "source": source, "data": data}
+    if isinstance(entry, MovementEntry):
+        m = entry.movement
+        if isinstance(m, SimpleMovement):
+            steps = [_step_row(rid, "", 0, 0.0, m)]
+            joints: tuple[str, ...] = ()
+        else:
+            steps = [_step_row(rid, j, i, s.delay, s.movement) for j, i, s in m.steps()]
+            joints = m.joints
+        base.update(simple=entry.is_simple, is_open=m.is_open, pose=entry.pose, body=entry.body, joints_key=",".join(sorted(joints)),
+                    joint_count=len(joints), step_count=len(steps))
+        return base, steps, []
+    if isinstance(entry, MovementClass):
+        base.update(symbol=entry.symbol, adverb=entry.adverb)
+        return base, [], [{"class_id": rid, "movement": n, "position": i} for i, n in enumerate(entry.exemplars)]
+    if isinstance(entry, PoseEntry):
+        base.update(body=entry.body)
+    return base, [], []
+
+
+def _like(text: str) -> str:
+    return "%" + text.replace("\\", "\\\\").replace("%", "\\%").replace("_", "\\_") + "%"
+
+
+def _references(entry: Entry) -> list[tuple[str, str]]:
+    if isinstance(entry, MovementEntry):
+        return [(k, getattr(entry, k)) for k in ("pose", "body") if getattr(entry, k)]
+    if isinstance(entry, PoseEntry):
+        return [("body", entry.body)] if entry.body else []
+    if isinstance(entry, MovementClass):
+        return [("movement", n) for n in entry.definitions + entry.exemplars] + [("class", n) for n in entry.refines]
+    return []
+
+
+class Library:
+    """A movement library in a database.
+
+    Parameters
+    ----------
+    url : str, optional
+        Any SQLAlchemy URL, or a file path (SQLite). Default ``$MOTIVE_DB``,
+        else ``$XDG_DATA_HOME/motive/library.db`` (``~/.local/share/...``).
+    create : bool
+        Create the tables when the database is empty (``motive db init``).
+        Without it, a missing library raises :class:`NotInitialisedError`.
+
+    Raises
+    ------
+    SchemaError
+        The database was written with another schema version (or is not a
+        motive library); it is never changed silently.
+    """
+
+    def __init__(self, url: str | None = None, *, create: bool = False):
+        self.url = resolve_url(url)
+        u = make_url(self.url)
+        self._sqlite_file = None
+        if u.get_backend_name() == "sqlite" and u.database and u.database != ":memory:":
+            self._sqlite_file = Path(u.database).expanduser()
+            if not create and not self._sqlite_file.exists():
+                raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with `motive db init` (or `motive db load PATH`)")
+        self.engine = make_engine(self.url)
+        self._writer = self.engine.execution_options(motive_write=True)
+        try:
+            self._check_schema(create)
+        except BaseException:
+            self.engine.dispose()
+            raise
+
+    # -- lifetime -----------------------------------------------------------
+    def close(self) -> None:
+        """Release the database connections."""
+        self.engine.dispose()
+
+    def __enter__(self) -> "Library":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"Library({self.url!r})"
+
+    def _read(self) -> Session:
+        return Session(self.engine)
+
+    def _write(self) -> Session:
+        return Session(self._writer)
+
+    # -- schema ---------------------------------------------------------------
+    @property
+    def location(self) -> str:
+        """The SQLite file, or the URL with any password hidden."""
+        return str(self._sqlite_file) if self._sqlite_file else make_url(self.url).render_as_string(hide_password=True)
+
+    def _check_schema(self, create: bool) -> None:
+        tables = set(inspect(self.engine).get_table_names())
+        ours = set(Base.metadata.tables)
+        if MetaRow.__tablename__ not in tables:
+            if tables & ours or (tables and not create):
+                raise SchemaError(f"{self.location} is not a motive library (it has tables {', '.join(sorted(tables))} but no motive_meta); use another --db")
+            if not create:
+                raise NotInitialisedError(f"no motive library at {self.location}; create it with `motive db init`")
+            with self._writer.begin() as conn:  # one transaction; a second creator waits and finds the tables
+                Base.metadata.create_all(conn, checkfirst=True)
+                have = conn.execute(select(MetaRow.value).where(MetaRow.key == "schema_version")).scalar()
+                if have is None:
+                    conn.execute(insert(MetaRow), [{"key": "schema_version", "value": str(SCHEMA_VERSION)}])
+        with self.engine.connect() as conn:
+            have = conn.execute(select(MetaRow.value).where(MetaRow.key == "schema_version")).scalar()
+        try:
+            version = int(have)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            raise SchemaError(f"{self.location}: motive_meta has no valid schema_version ({have!r}); it is not a library this motive can read") from None
+        if version != SCHEMA_VERSION:
+            if version > SCHEMA_VERSION:
+                how = "upgrade motive (pip install -U motive) to read it"
+            else:
+                how = ("to upgrade it, export it with the motive version that wrote it (`motive export DIR`), move the file aside, "
+                       "then `motive db init` and `motive db load DIR` with this version")
+            raise SchemaError(f"{self.location} has library schema version {version}, this motive uses version {SCHEMA_VERSION}; "
+                              f"it was left unchanged. {how}")
+        self.schema_version = version
+
+    # -- writing --------------------------------------------------------------
+    def add(self, entry: Entry, source: str = "") -> LoadReport:
+        """Add one entry, replacing an entry of the same kind and name."""
+        return self.add_all([entry], sources={(entry.kind, entry.name): source})
+
+    def add_all(self, entries: Iterable[Entry], *, sources: Mapping[tuple[str, str], str] | None = None,
+                on_progress: Callable[[int], None] | None = None) -> LoadReport:
+        """Add or replace entries by ``(kind, name)``, all in one transaction.
+
+        An entry equal to the stored one is left alone (loading twice changes
+        nothing). Names referred to (exemplars, poses, ...) must be among the
+        entries or already stored, else :class:`LibraryError` and nothing changes.
+
+        Parameters
+        ----------
+        entries : iterable of entries
+        sources : mapping, optional
+            ``(kind, name) -> library file`` to remember (used by :meth:`export`).
+        on_progress : callable, optional
+            Called with the number of entries just written, as writing goes.
+        """
+        entries = list(entries)
+        with self._write() as s, s.begin():
+            missing = self._missing_references(s, entries)
+            if missing:
+                raise LibraryError("; ".join(f"{e.kind} {e.name!r} refers to {k} {n!r}, which is not defined" for e, k, n in missing))
+            return self._add(s, entries, sources or {}, on_progress)
+
+    def load(self, paths: Iterable[str | os.PathLike], *, on_progress: Callable[[int], None] | None = None,
+             on_count: Callable[[int], None] | None = None) -> LoadReport:
+        """Read library files (files or folders) and add their entries in one transaction.
+
+        Raises
+        ------
+        NotationError
+            Every problem in every file, references to names neither in the
+            files nor in the library included; the database is not changed.
+        """
+        paths = list(paths)
+        doc, problems = collect_paths(paths)
+        rel: dict[str, str] = {}
+        for p in paths:
+            p = Path(p)
+            for f in library_files([p]):
+                rel[str(f)] = f.relative_to(p).as_posix() if p.is_dir() else f.name
+        if on_count:
+            on_count(len(doc.entries))
+        with self._write() as s, s.begin():
+            wanted: dict[str, set[str]] = {}
+            for e in doc.entries:
+                for k, n in _references(e):
+                    wanted.setdefault(k, set()).add(n)
+            known = {k: self._existing(s, k, sorted(ns)) for k, ns in wanted.items()}
+            problems += check_references(doc, known)
+            if problems:
+                raise NotationError(problems)
+            sources = {key: rel.get(f, Path(f).name) for key, (f, _line) in doc.sources.items()}
+            report = self._add(s, doc.entries, sources, on_progress)
+        report.files = len(rel)
+        return report
+
+    def _existing(self, s: Session, kind: str, names: Sequence[str]) -> set[str]:
+        row = _ROW[kind]
+        out: set[str] = set()
+        for chunk in _chunks(list(names), _CHUNK):
+            out.update(s.execute(select(row.name).where(row.name.in_(chunk))).scalars())
+        return out
+
+    def _missing_references(self, s: Session, entries: Sequence[Entry]) -> list[tuple[Entry, str, str]]:
+        batch = {(e.kind, e.name) for e in entries}
+        wanted: dict[str, set[str]] = {}
+        for e in entries:
+            for k, n in _references(e):
+                if (k, n) not in batch:
+                    wanted.setdefault(k, set()).add(n)
+        known = {k: self._existing(s, k, sorted(ns)) for k, ns in wanted.items()}
+        return [(e, k, n) for e in entries for k, n in _references(e) if (k, n) not in batch and n not in known.get(k, set())]
+
+    def _add(self, s: Session, entries: Sequence[Entry], sources: Mapping[tuple[str, str], str],
+             on_progress: Callable[[int], None] | None) -> LoadReport:
+        report = LoadReport()
+        seen: set[tuple[str, str]] = set()
+        for e in entries:
+            key = (e.kind, e.name)
+            if key in seen:
+                raise LibraryError(f"{e.kind} {e.name!r} is given twice")
+            seen.add(key)
+        for kind in KINDS:
+            batch = [e for e in entries if e.kind == kind]
+            if not batch:
+                continue
+            row = _ROW[kind]
+            names = [e.name for e in batch]
+            if len(batch) > 4 * _CHUNK:
+                existing = {n: (i, d, src) for n, i, d, src in s.execute(select(row.name, row.id, row.data, row.source))}
+            else:
+                existing = {}
+                for chunk in _chunks(names, _CHUNK):
+                    existing.update({n: (i, d, src) for n, i, d, src in s.execute(select(row.name, row.id, row.data, row.source).where(row.name.in_(chunk)))})
+            new: list[tuple[Entry, str, str]] = []
+            old_ids: list[int] = []
+            for e in batch:
+                data = _dumps(e)
+                src = sources.get((kind, e.name), "")
+                if e.name in existing:
+                    oid, odata, osrc = existing[e.name]
+                    if odata == data and (osrc == src or not src):
+                        report.unchanged.append((kind, e.name))
+                        if on_progress:
+                            on_progress(1)
+                        continue
+                    old_ids.append(oid)
+                    report.replaced.append((kind, e.name))
+                else:
+                    report.added.append((kind, e.name))
+                new.append((e, data, src))
+            for chunk in _chunks(old_ids, _CHUNK):
+                if kind == "movement":
+                    s.execute(delete(StepRow).where(StepRow.movement_id.in_(chunk)))
+                if kind == "class":
+                    s.execute(delete(ExemplarRow).where(ExemplarRow.class_id.in_(chunk)))
+                s.execute(delete(row).where(row.id.in_(chunk)))
+            next_id = (s.execute(select(func.max(row.id))).scalar() or 0) + 1
+            for chunk in _chunks(new, _INSERT_CHUNK):
+                mains, steps, exemplars = [], [], []
+                for e, data, src in chunk:
+                    m, st, ex = _rows(e, next_id, data, src)
+                    next_id += 1
+                    mains.append(m)
+                    steps += st
+                    exemplars += ex
+                s.execute(insert(row), mains)
+                if steps:
+                    s.execute(insert(StepRow), steps)
+                if exemplars:
+                    s.execute(insert(ExemplarRow), exemplars)
+                if on_progress:
+                    on_progress(len(chunk))
+        return report
+
+    def delete(self, name: str, kind: str = "movement", *, force: bool = False) -> bool:
+        """Delete an entry; ``False`` if there was none.
+
+        A movement that a class names (as definition or exemplar), a class
+        another refines, or a pose or body a movement names is kept unless
+        ``force=True``; :class:`LibraryError` says who refers to it.
+        """
+        row = _ROW[_kind(kind)]
+        with self._write() as s, s.begin():
+            rid = s.execute(select(row.id).where(row.name == name)).scalar()
+            if rid is None:
+                return False
+            if not force:
+                users = self._users(s, kind, name)
+                if users:
+                    raise LibraryError(f"{kind} {name!r} is used by {', '.join(users)}; delete those first or force")
+            if kind == "movement":
+                s.execute(delete(StepRow).where(StepRow.movement_id == rid))
+            if kind == "class":
+                s.execute(delete(ExemplarRow).where(ExemplarRow.class_id == rid))
+            s.execute(delete(row).where(row.id == rid))
+            return True
+
+    def _users(self, s: Session, kind: str, name: str) -> list[str]:
+        users = []
+        for (data,) in s.execute(select(ClassRow.data)):
+            c = MovementClass.from_dict(json.loads(data))
+            if ("movement", name) in [(k, n) for k, n in _references(c)] and kind == "movement" or (kind == "class" and name in c.refines):
+                users.append(f"class {c.name!r}")
+        if kind in ("pose", "body"):
+            col = MovementRow.pose if kind == "pose" else MovementRow.body
+            users += [f"movement {n!r}" for n in s.execute(select(MovementRow.name).where(col == name).limit(5)).scalars()]
+            if kind == "body":
+                users += [f"pose {n!r}" for n in s.execute(select(PoseRow.name).where(PoseRow.body == name).limit(5)).scalars()]
+        return users
+
+    # -- reading --------------------------------------------------------------
+    def get(self, name: str, kind: str | None = None) -> Entry:
+        """The entry called ``name`` (of ``kind``; without it: movement, class, pose, body in that order).
+
+        Raises ``LibraryError`` naming the close matches when there is none.
+        """
+        found = self.find(name, [kind] if kind else ["movement", "class", "pose", "body"])
+        if not found:
+            similar = self.search_names(name, limit=5)
+            hint = f"; similar: {', '.join(similar)}" if similar else ""
+            raise LibraryError(f"no {kind or 'entry'} named {name!r} in the library{hint}")
+        return found[0]
+
+    def find(self, name: str, kinds: Iterable[str] = KINDS) -> list[Entry]:
+        """Every entry called ``name``, one per kind."""
+        out = []
+        with self._read() as s:
+            for k in kinds:
+                data = s.execute(select(_ROW[_kind(k)].data).where(_ROW[k].name == name)).scalar()
+                if data is not None:
+                    out.append(entry_from_dict(json.loads(data)))
+        return out
+
+    def movement(self, name: str) -> MovementEntry:
+        return self.get(name, "movement")  # type: ignore[return-value]
+
+    def movement_class(self, name: str) -> MovementClass:
+        return self.get(name, "class")  # type: ignore[return-value]
+
+    def pose(self, name: str) -> PoseEntry:
+        return self.get(name, "pose")  # type: ignore[return-value]
+
+    def body(self, name: str) -> BodyEntry:
+        return self.get(name, "body")  # type: ignore[return-value]
+
+    def entries(self, kind: str | None = None) -> list[Entry]:
+        """Every stored entry (of ``kind``), by kind then name."""
+        out: list[Entry] = []
+        with self._read() as s:
+            for k in [_kind(kind)] if kind else KINDS:
+                row = _ROW[k]
+                out += [entry_from_dict(json.loads(d)) for d in s.execute(select(row.data).order_by(row.name)).scalars()]
+        return out
+
+    def list(self, kind: str | None = None) -> list[Summary]:
+        """A :class:`Summary` of every entry (of ``kind``), by kind then name."""
+        out: list[Summary] = []
+        with self._read() as s:
+            for k in [_kind(kind)] if kind else KINDS:
+                if k == "movement":
+                    out += self._movement_summaries(s, select(MovementRow).order_by(MovementRow.name))
+                else:
+                    row = _ROW[k]
+                    out += [Summary(k, n, d, source=src) for n, d, src in s.execute(select(row.name, row.description, row.source).order_by(row.name))]
+        return out
+
+    def _movement_summaries(self, s: Session, stmt: Select) -> list[Summary]:
+        return [Summary("movement", r.name, r.description, r.is_open, r.simple, tuple(j for j in r.joints_key.split(",") if j), r.step_count, r.source)
+                for r in s.execute(stmt).scalars()]
+
+    def counts(self) -> dict[str, int]:
+        """Number of stored entries of each kind."""
+        with self._read() as s:
+            return {k: int(s.execute(select(func.count()).select_from(_ROW[k])).scalar() or 0) for k in KINDS}
+
+    def search_names(self, text: str, limit: int = 20) -> list[str]:
+        """Names of entries (any kind) containing ``text``."""
+        out: list[str] = []
+        with self._read() as s:
+            for k in KINDS:
+                row = _ROW[k]
+                out += s.execute(select(row.name).where(row.name.like(_like(text), escape="\\")).order_by(row.name).limit(limit)).scalars()
+        return sorted(set(out))[:limit]
+
+    def query(self, text: str | None = None, *, joint: str | Sequence[str] | None = None, is_open: bool | None = None,
+              simple: bool | None = None, limit: int | None = None) -> list[Summary]:
+        """Movements matching every condition given, by name.
+
+        Parameters
+        ----------
+        text : str, optional
+            Found in the name or the description (case-insensitive on SQLite).
+        joint : str or list of str, optional
+            Moves this joint (every one of these joints).
+        is_open : bool, optional
+            Open (``True``) or closed (``False``) movements only.
+        simple : bool, optional
+            Simple (``True``) or super (``False``) movements only.
+        limit : int, optional
+        """
+        stmt = select(MovementRow)
+        if text:
+            pat = _like(text)
+            stmt = stmt.where(or_(MovementRow.name.like(pat, escape="\\"), MovementRow.description.like(pat, escape="\\")))
+        for j in [joint] if isinstance(joint, str) else list(joint or []):
+            stmt = stmt.where(exists().where(StepRow.movement_id == MovementRow.id, StepRow.joint == j))
+        if is_open is not None:
+            stmt = stmt.where(MovementRow.is_open == is_open)
+        if simple is not None:
+            stmt = stmt.where(MovementRow.simple == simple)
+        stmt = stmt.order_by(MovementRow.name)
+        if limit:
+            stmt = stmt.limit(limit)
+        with self._read() as s:
+            return self._movement_summaries(s, stmt)
+
+    def classes_with_exemplars(self, name: str | None = None) -> list[tuple[MovementClass, list[MovementEntry]]]:
+        """Classes (or the class ``name``) with their exemplar movements, by class name."""
+        stmt = select(ClassRow.data).order_by(ClassRow.name)
+        if name is not None:
+            stmt = stmt.where(ClassRow.name == name)
+        with self._read() as s:
+            classes = [MovementClass.from_dict(json.loads(d)) for d in s.execute(stmt).scalars()]
+            wanted = sorted({n for c in classes for n in c.exemplars})
+            movs: dict[str, MovementEntry] = {}
+            for chunk in _chunks(wanted, _CHUNK):
+                for d in s.execute(select(MovementRow.data).where(MovementRow.name.in_(chunk))).scalars():
+                    m = MovementEntry.from_dict(json.loads(d))
+                    movs[m.name] = m
+        return [(c, [movs[n] for n in c.exemplars if n in movs]) for c in classes]
+
+    def classes_of(self, movement: str) -> list[str]:
+        """Names of the classes that list ``movement`` as an exemplar."""
+        stmt = (select(ClassRow.name).join(ExemplarRow, ExemplarRow.class_id == ClassRow.id)
+                .where(ExemplarRow.movement == movement).order_by(ClassRow.name).distinct())
+        with self._read() as s:
+            return list(s.execute(stmt).scalars())
+
+    # -- admits ---------------------------------------------------------------
+    def admits_statement(self, movement: SimpleMovement | SuperMovement) -> Select:
+        """The SQL pre-filter of :meth:`admitting`: ids of stored movements whose bounds could admit ``movement``.
+
+        Same kind (simple/super), same joints and step count, and for every
+        step of ``movement`` a stored step on the same joint and index whose
+        angle range holds the angle (or its negative, with the axis
+        reversed), whose fixed axis (if any) matches, and whose duration and
+        delay ranges hold the step's. Bounds are widened by a tolerance
+        larger than the core's, so nothing admitted is filtered out. Values
+        go in as bound parameters.
+        """
+        if movement.is_open:
+            raise LibraryError(f"admits: give a closed movement; open attributes: {', '.join(movement.open_attributes())}")
+        if isinstance(movement, SimpleMovement):
+            steps = [("", 0, 0.0, movement)]
+            joints_key, simple = "", True
+        else:
+            steps = [(j, i, s.delay, s.movement) for j, i, s in movement.steps()]
+            joints_key, simple = ",".join(sorted(movement.joints)), False
+        S = StepRow
+        conds = []
+        for joint, idx, delay, m in steps:
+            a, d, e = float(m.angle), float(m.duration), float(delay)
+            ta, td, te = (10 * _TOL * max(1.0, abs(x)) for x in (a, d, e))
+            branches = []
+            for sign in (1.0, -1.0):
+                ax = [sign * c for c in m.axis]
+                tol = 1e-8
+                branches.append(and_(
+                    S.angle_lo <= sign * a + ta, S.angle_hi >= sign * a - ta,
+                    or_(S.axis_x.is_(None), and_(S.axis_x.between(ax[0] - tol, ax[0] + tol), S.axis_y.between(ax[1] - tol, ax[1] + tol),
+                                                 S.axis_z.between(ax[2] - tol, ax[2] + tol)))))
+            conds.append(and_(S.joint == joint, S.idx == idx, S.duration_lo <= d + td, S.duration_hi >= d - td,
+                              S.delay_lo <= e + te, S.delay_hi >= e - te, or_(*branches)))
+        return (select(S.movement_id)
+                .join(MovementRow, MovementRow.id == S.movement_id)
+                .where(MovementRow.simple == simple, MovementRow.joints_key == joints_key, MovementRow.step_count == len(steps), or_(*conds))
+                .group_by(S.movement_id)
+                .having(func.count() == len(steps)))
+
+    def admitting(self, movement: SimpleMovement | SuperMovement) -> list[MovementEntry]:
+        """Stored movements that admit the closed ``movement``, by name.
+
+        An SQL pre-filter on the indexed bounds (:meth:`admits_statement`),
+        then the exact check of the core (``stored.admits(movement)``). A
+        simple movement is matched against stored simple movements, a super
+        movement against stored super movements.
+        """
+        stmt = self.admits_statement(movement)
+        with self._read() as s:
+            ids = list(s.execute(stmt).scalars())
+            out = []
+            for chunk in _chunks(ids, _CHUNK):
+                for d in s.execute(select(MovementRow.data).where(MovementRow.id.in_(chunk))).scalars():
+                    e = MovementEntry.from_dict(json.loads(d))
+                    if e.movement.admits(movement):
+                        out.append(e)
+        return sorted(out, key=lambda e: e.name)
+
+    def classes_admitting(self, movement: SimpleMovement | SuperMovement) -> list[MovementClass]:
+        """Classes one of whose definitions admits the closed ``movement``."""
+        names = {e.name for e in self.admitting(movement)}
+        return [c for c in (MovementClass.from_dict(json.loads(d)) for d in self._class_data()) if names & set(c.definitions)]
+
+    def _class_data(self) -> list[str]:
+        with self._read() as s:
+            return list(s.execute(select(ClassRow.data).order_by(ClassRow.name)).scalars())
+
+    # -- export ---------------------------------------------------------------
+    def export(self, folder: str | os.PathLike) -> list[Path]:
+        """Write every entry back to library files in ``folder``, one per source file.
+
+        Entries keep the file they were loaded from (``arm.toml``); entries
+        added through the API go to ``bodies.toml``, ``poses.toml``,
+        ``movements.toml`` or ``classes.toml``. Files are written in a
+        deterministic order and format, and loading them back gives equal
+        entries.
+        """
+        fallback = {"body": "bodies.toml", "pose": "poses.toml", "movement": "movements.toml", "class": "classes.toml"}
+        files: dict[str, list[Entry]] = {}
+        with self._read() as s:
+            for k in KINDS:
+                row = _ROW[k]
+                for d, src in s.execute(select(row.data, row.source).order_by(row.name)):
+                    files.setdefault(src or fallback[k], []).append(entry_from_dict(json.loads(d)))
+        return write_library(folder, files)
+
+
+def _kind(kind: str | None) -> str:
+    if kind not in _ROW:
+        raise LibraryError(f"unknown kind {kind!r}; expected one of {', '.join(KINDS)}")
+    return kind  # type: ignore[return-value]

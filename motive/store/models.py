@@ -1,0 +1,135 @@
+"""ORM models of the movement library (SQLAlchemy 2.0 typed declarative).
+
+Tables
+------
+``motive_meta``        key/value; ``schema_version`` says which layout a file has.
+``bodies``, ``poses``  one row per named entry, the full definition as JSON text.
+``movements``          one row per movement: kind, open or closed, the joints it
+                       moves (``joints_key``: sorted, comma separated), counts, JSON.
+``movement_steps``     one row per step ``(joint, index)`` with the bounds of its
+                       open attributes in indexed numeric columns: angle (radians),
+                       duration and delay (seconds), and the axis when fixed.
+                       A free bound is stored as +-:data:`UNBOUNDED`.
+``classes``            movement classes; criteria and the rest as JSON text.
+``class_exemplars``    one row per (class, exemplar movement name, position).
+
+Definitions are plain JSON (the entries' ``to_dict()``), never pickles.
+"""
+
+from __future__ import annotations
+
+from typing import Optional
+
+from sqlalchemy import Boolean, Float, ForeignKey, Index, Integer, String, Text
+from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
+
+__all__ = ["SCHEMA_VERSION", "UNBOUNDED", "Base", "MetaRow", "BodyRow", "PoseRow", "MovementRow", "StepRow", "ClassRow", "ExemplarRow"]
+
+#: The table layout this code reads and writes. Bump it with any change.
+SCHEMA_VERSION = 1
+
+#: Stands for an unbounded end of a range (a free attribute) in bound columns.
+UNBOUNDED = 1.0e300
+
+
+class Base(DeclarativeBase):
+    """Declarative base of the library tables."""
+
+
+class MetaRow(Base):
+    __tablename__ = "motive_meta"
+
+    key: Mapped[str] = mapped_column(String(64), primary_key=True)
+    value: Mapped[str] = mapped_column(Text)
+
+
+class BodyRow(Base):
+    __tablename__ = "bodies"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    name: Mapped[str] = mapped_column(String(200), unique=True)
+    description: Mapped[str] = mapped_column(Text, default="")
+    source: Mapped[str] = mapped_column(String(500), default="")
+    data: Mapped[str] = mapped_column(Text)
+
+
+class PoseRow(Base):
+    __tablename__ = "poses"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    name: Mapped[str] = mapped_column(String(200), unique=True)
+    description: Mapped[str] = mapped_column(Text, default="")
+    body: Mapped[Optional[str]] = mapped_column(String(200))
+    source: Mapped[str] = mapped_column(String(500), default="")
+    data: Mapped[str] = mapped_column(Text)
+
+
+class MovementRow(Base):
+    __tablename__ = "movements"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    name: Mapped[str] = mapped_column(String(200), unique=True)
+    simple: Mapped[bool] = mapped_column(Boolean)
+    is_open: Mapped[bool] = mapped_column(Boolean, index=True)
+    description: Mapped[str] = mapped_column(Text, default="")
+    pose: Mapped[Optional[str]] = mapped_column(String(200))
+    body: Mapped[Optional[str]] = mapped_column(String(200))
+    joints_key: Mapped[str] = mapped_column(String(1000))
+    joint_count: Mapped[int] = mapped_column(Integer)
+    step_count: Mapped[int] = mapped_column(Integer)
+    source: Mapped[str] = mapped_column(String(500), default="")
+    data: Mapped[str] = mapped_column(Text)
+
+    steps: Mapped[list["StepRow"]] = relationship(back_populates="movement", cascade="all, delete-orphan", passive_deletes=True)
+
+    __table_args__ = (Index("ix_movements_shape", "simple", "joints_key", "step_count"),)
+
+
+class StepRow(Base):
+    __tablename__ = "movement_steps"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    movement_id: Mapped[int] = mapped_column(ForeignKey("movements.id", ondelete="CASCADE"), index=True)
+    joint: Mapped[str] = mapped_column(String(200))
+    idx: Mapped[int] = mapped_column(Integer)
+    angle_lo: Mapped[float] = mapped_column(Float)
+    angle_hi: Mapped[float] = mapped_column(Float)
+    duration_lo: Mapped[float] = mapped_column(Float)
+    duration_hi: Mapped[float] = mapped_column(Float)
+    delay_lo: Mapped[float] = mapped_column(Float)
+    delay_hi: Mapped[float] = mapped_column(Float)
+    axis_x: Mapped[Optional[float]] = mapped_column(Float)
+    axis_y: Mapped[Optional[float]] = mapped_column(Float)
+    axis_z: Mapped[Optional[float]] = mapped_column(Float)
+
+    movement: Mapped[MovementRow] = relationship(back_populates="steps")
+
+    __table_args__ = (
+        Index("ix_steps_joint_angle", "joint", "idx", "angle_lo", "angle_hi"),
+        Index("ix_steps_joint_duration", "joint", "idx", "duration_lo", "duration_hi"),
+    )
+
+
+class ClassRow(Base):
+    __tablename__ = "classes"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    name: Mapped[str] = mapped_column(String(200), unique=True)
+    description: Mapped[str] = mapped_column(Text, default="")
+    symbol: Mapped[Optional[str]] = mapped_column(String(200))
+    adverb: Mapped[Optional[str]] = mapped_column(String(200))
+    source: Mapped[str] = mapped_column(String(500), default="")
+    data: Mapped[str] = mapped_column(Text)
+
+    exemplars: Mapped[list["ExemplarRow"]] = relationship(back_populates="movement_class", cascade="all, delete-orphan", passive_deletes=True)
+
+
+class ExemplarRow(Base):
+    __tablename__ = "class_exemplars"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    class_id: Mapped[int] = mapped_column(ForeignKey("classes.id", ondelete="CASCADE"), index=True)
+    movement: Mapped[str] = mapped_column(String(200), index=True)
+    position: Mapped[int] = mapped_column(Integer)
+
+    movement_class: Mapped[ClassRow] = relationship(back_populates="exemplars")
