@@ -1,0 +1,104 @@
+"""``motive render``: draw a movement to a PNG still, a strip of frames, a GIF or an MP4, without a display."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..cli import CommandError, emit
+from ._resolve import resolve_movement
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``"640x480"`` -> ``(640, 480)``; raises ``argparse.ArgumentTypeError`` otherwise."""
+    try:
+        w, h = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must be WIDTHxHEIGHT in pixels, e.g. 640x480, got {text!r}") from None
+    if not (16 <= w <= 8192 and 16 <= h <= 8192):
+        raise argparse.ArgumentTypeError(f"size {w}x{h}: each side must be 16..8192 pixels")
+    return w, h
+
+
+def parse_times(text: str) -> list[float]:
+    """``"7"`` or ``"0,2.5,5"`` -> seconds."""
+    try:
+        out = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--at takes seconds, or several separated by commas, got {text!r}") from None
+    if not out:
+        raise argparse.ArgumentTypeError("--at needs at least one time")
+    return out
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = sub.add_parser(
+        "render",
+        parents=[common],
+        help="render a movement to .png, .gif or .mp4 (no display needed)",
+        description=(
+            "Render a movement on the body offscreen (CPU). A .png is a still at --at SECONDS (default: the end), "
+            "or a strip of frames when --at lists several times or --frames N is given; .gif and .mp4 are "
+            "animations at --fps frames per second."
+        ),
+    )
+    p.add_argument("movement", metavar="NAME|FILE", help="a movement name (salute, flagging_wave, a library movement) or a .bvh file")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file: .png, .gif or .mp4")
+    p.add_argument("--size", type=parse_size, default=None, metavar="WxH", help="image size in pixels (default 480x640 stills, 240x320 GIF, 640x480 MP4)")
+    p.add_argument("--fps", type=float, default=None, metavar="N", help="animation frame rate (default 12 for GIF, 30 for MP4)")
+    p.add_argument("--at", type=parse_times, default=None, metavar="SECONDS", help="time of the still, or times of a strip (comma separated)")
+    p.add_argument("--frames", type=int, default=None, metavar="N", help="a .png strip of N frames spread over the movement")
+    p.add_argument("--speed", type=float, default=1.0, help="animation speed, movement seconds per second (default 1)")
+    p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    out = Path(args.output)
+    ext = out.suffix.lower()
+    if ext not in (".png", ".gif", ".mp4"):
+        raise CommandError(f"{out}: the output must end in .png, .gif or .mp4")
+    if out.parent and not out.parent.exists():
+        raise CommandError(f"{out}: directory {out.parent} does not exist")
+    if args.fps is not None and not args.fps > 0:
+        raise CommandError(f"--fps must be > 0, got {args.fps}")
+    if not args.speed > 0:
+        raise CommandError(f"--speed must be > 0, got {args.speed}")
+    if args.frames is not None and (args.frames < 1 or ext != ".png"):
+        raise CommandError("--frames N needs N >= 1 and a .png output (a strip)")
+    if args.at is not None and ext != ".png":
+        raise CommandError("--at picks stills: use it with a .png output")
+    resolved = resolve_movement(args.movement, args)
+    import numpy as np  # noqa: PLC0415
+
+    from ..view import ViewUnavailable  # noqa: PLC0415
+    from ..view.offscreen import Renderer, frame_times, save  # noqa: PLC0415
+    from ..view.scene import Clip, Scene  # noqa: PLC0415
+
+    traj = resolved.trajectory(60.0)
+    clip = Clip.from_trajectory(traj, resolved.name)
+    default_size = {".png": (480, 640), ".gif": (240, 320), ".mp4": (640, 480)}[ext]
+    w, h = args.size or default_size
+    fps = args.fps or (12.0 if ext == ".gif" else 30.0)
+    if ext == ".png":
+        if args.frames:
+            times = np.linspace(clip.start, clip.end, args.frames)
+        else:
+            times = np.asarray(args.at if args.at is not None else [clip.end], dtype=float)
+    else:
+        # wall-clock frames: at speed s, frame k shows movement time start + k * s / fps
+        times = clip.start + frame_times(0.0, clip.duration / args.speed, fps) * args.speed
+        times = np.minimum(times, clip.end)
+    try:
+        with Renderer(Scene([clip]), w, h) as r:
+            images = r.frames(times)
+    except ViewUnavailable as exc:
+        raise CommandError(str(exc)) from None
+    path = save(images, out, fps)
+    kind = "still" if len(images) == 1 else ("strip" if ext == ".png" else "animation")
+    text = f"{path}: {resolved.name} {kind}, {len(images)} frame{'s' if len(images) != 1 else ''}, {w}x{h}"
+    if ext != ".png":
+        text += f", {fps:g} fps"
+    emit(args, {"path": str(path), "movement": resolved.name, "frames": len(images), "width": w, "height": h,
+                "fps": fps if ext != ".png" else None, "times": [float(t) for t in times]}, text)
+    return 0

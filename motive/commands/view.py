@@ -1,0 +1,56 @@
+"""``motive view``: play a movement on the body in a real-time window."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..cli import CommandError, emit
+from ._resolve import resolve_movement
+from .render import parse_size
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = sub.add_parser(
+        "view",
+        parents=[common],
+        help="play a movement in a window (needs a display; see 'motive render' without one)",
+        description=(
+            "Open a window and play the movement on the body in real time, looping. Keys: space pause, "
+            "right/left arrow or . , step, R restart, +/- speed, Q or Esc quit. The mouse turns the view."
+        ),
+    )
+    p.add_argument("movement", metavar="NAME|FILE", help="a movement name (salute, flagging_wave, a library movement) or a .bvh file")
+    p.add_argument("--speed", type=float, default=1.0, help="movement seconds per second (default 1)")
+    p.add_argument("--once", action="store_true", help="play once and close at the end instead of looping")
+    p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS", help="close after this many seconds")
+    p.add_argument("--size", type=parse_size, default=(800, 600), metavar="WxH", help="window size (default 800x600)")
+    p.add_argument("--matches", action="store_true", help="show the movement beside an exemplar of each class it matches")
+    p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..view import ViewUnavailable  # noqa: PLC0415
+    from ..view.window import NoDisplay, display_problem, play  # noqa: PLC0415
+
+    if not args.speed > 0:
+        raise CommandError(f"--speed must be > 0, got {args.speed}")
+    if args.time_limit is not None and not args.time_limit > 0:
+        raise CommandError(f"--time-limit must be > 0, got {args.time_limit}")
+    resolved = resolve_movement(args.movement, args)
+    problem = display_problem()
+    if problem:
+        raise CommandError(f"{problem}: render to a file instead, e.g. motive render {args.movement} -o {resolved.name}.gif")
+    if args.matches:
+        raise CommandError("--matches needs the classifier (motive.classify), which is not built yet")
+    try:
+        result = play(resolved.trajectory(60.0), speed=args.speed, loop=not args.once, exit_at_end=args.once,
+                      time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name}")
+    except NoDisplay as exc:
+        raise CommandError(f"{exc}, e.g. motive render {args.movement} -o {resolved.name}.gif") from None
+    except ViewUnavailable as exc:
+        raise CommandError(str(exc)) from None
+    emit(args, {"movement": resolved.name, "reason": result.reason, "frames": result.frames,
+                "seconds": round(result.seconds, 3), "fps": round(result.fps, 1)},
+         f"{resolved.name}: {result.frames} frames in {result.seconds:.1f} s ({result.fps:.0f} fps), {result.reason}")
+    return {"interrupt": 130, "sigterm": 143}.get(result.reason, 0)

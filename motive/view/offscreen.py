@@ -1,0 +1,246 @@
+"""Render clips to RGB arrays and image files without a display.
+
+Uses open3d's legacy ``Visualizer`` with a hidden window; with no X server
+open3d renders through EGL with Mesa on the CPU. Output is deterministic
+(pixel-identical across runs).
+
+Arrays are ``(H, W, 3)`` ``uint8``, row 0 at the top, in the pixel layout of
+:meth:`motive.view.camera.Camera.project`.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._o3d import open3d
+from .camera import Camera, frame_points
+from .scene import Clip, Scene
+
+__all__ = [
+    "BACKGROUND",
+    "Renderer",
+    "apply_camera",
+    "default_camera",
+    "frame_times",
+    "render_frames",
+    "save_png",
+    "save_strip",
+    "save_gif",
+    "save_mp4",
+    "save",
+]
+
+Image = NDArray[np.uint8]
+
+#: Background colour, RGB in [0, 1] (a pale blue-grey, so black means "nothing rendered").
+BACKGROUND = (0.93, 0.95, 0.98)
+
+
+def default_camera(scene: Scene, width: int, height: int) -> Camera:
+    """A camera that frames every pose of the scene's clips, and the floor under them."""
+    return frame_points(scene.points(), width, height, floor_y=scene.floor_height())
+
+
+def apply_camera(vis: Any, camera: Camera) -> None:
+    """Set an open3d visualizer's view to ``camera`` exactly (call after ``add_geometry``)."""
+    o3d = open3d()
+    params = o3d.camera.PinholeCameraParameters()
+    k = camera.intrinsic()
+    params.intrinsic = o3d.camera.PinholeCameraIntrinsic(camera.width, camera.height, k[0, 0], k[1, 1], k[0, 2], k[1, 2])
+    params.extrinsic = camera.extrinsic()
+    ok = vis.get_view_control().convert_from_pinhole_camera_parameters(params, allow_arbitrary=True)
+    if ok is False:  # pragma: no cover - open3d refuses only on size mismatch
+        raise RuntimeError(f"open3d refused the camera for a {camera.width}x{camera.height} view")
+
+
+def configure(vis: Any) -> None:
+    """Background, lighting and back faces of a legacy visualizer."""
+    opt = vis.get_render_option()
+    opt.background_color = np.asarray(BACKGROUND)
+    opt.light_on = True
+    opt.mesh_show_back_face = True
+    o3d = open3d()
+    # open3d's binding names its SmoothShade value (1) "Color"; the default is
+    # flat shading from triangle normals, which these meshes do not carry
+    opt.mesh_shade_option = o3d.visualization.MeshShadeOption(1)
+
+
+class Renderer:
+    """Offscreen renderer of a :class:`~motive.view.scene.Scene`.
+
+    Parameters
+    ----------
+    scene : Scene
+    width, height : int
+        Image size in pixels.
+    camera : Camera, optional
+        Default :func:`default_camera`.
+
+    Use as a context manager, or call :meth:`close`.
+    """
+
+    def __init__(self, scene: Scene, width: int = 640, height: int = 480, camera: Camera | None = None):
+        o3d = open3d()
+        self.scene = scene
+        self.camera = (camera or default_camera(scene, width, height)).resized(width, height)
+        self.width, self.height = int(width), int(height)
+        self._vis = o3d.visualization.Visualizer()
+        if not self._vis.create_window(window_name="motive", width=self.width, height=self.height, visible=False):
+            raise RuntimeError("open3d could not create an offscreen rendering context")
+        configure(self._vis)
+        for g in scene.geometries():
+            self._vis.add_geometry(g)
+        apply_camera(self._vis, self.camera)
+        self._closed = False
+
+    def render(self, t: float) -> Image:
+        """The scene at time ``t`` seconds, ``(height, width, 3)`` uint8."""
+        self.scene.set_time(t)
+        for g in self.scene.moving_geometries():
+            self._vis.update_geometry(g)
+        buf = self._vis.capture_screen_float_buffer(do_render=True)
+        img = np.asarray(buf)
+        img *= 255.0
+        img += 0.5
+        np.clip(img, 0.0, 255.0, out=img)
+        return img.astype(np.uint8)
+
+    def frames(self, times: Iterable[float]) -> list[Image]:
+        """One image per time."""
+        return [self.render(float(t)) for t in times]
+
+    def close(self) -> None:
+        """Destroy the hidden window and free the visualizer.
+
+        The visualizer object is dropped here, not left to the garbage
+        collector: open3d's destructor tears down the current GL context, and
+        run later it would blank the next renderer's images.
+        """
+        if not self._closed:
+            self._closed = True
+            vis, self._vis = self._vis, None
+            vis.destroy_window()
+            del vis
+
+    def __enter__(self) -> "Renderer":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:  # pragma: no cover - best effort
+        try:
+            self.close()
+        except Exception:
+            pass
+
+
+def frame_times(start: float, end: float, fps: float) -> NDArray[np.float64]:
+    """Times from ``start`` to ``end`` (both included) at ``fps`` frames per second."""
+    if not fps > 0:
+        raise ValueError(f"fps must be > 0, got {fps}")
+    n = int(np.floor((end - start) * fps + 1e-9)) + 1
+    t = start + np.arange(n) / fps
+    if t[-1] < end - 1e-9:
+        t = np.append(t, end)
+    return t
+
+
+def render_frames(clips: Clip | Sequence[Clip], times: Iterable[float], width: int = 640, height: int = 480,
+                  *, labels: Sequence[str] | None = None, camera: Camera | None = None) -> list[Image]:
+    """Render one or more clips (side by side) at ``times`` seconds."""
+    cl = [clips] if isinstance(clips, Clip) else list(clips)
+    with Renderer(Scene(cl, labels=labels), width, height, camera) as r:
+        return r.frames(times)
+
+
+def _pil():
+    try:
+        from PIL import Image as PILImage  # noqa: PLC0415
+    except ImportError:  # pragma: no cover
+        raise RuntimeError("writing images needs Pillow: pip install -e '.[view]'") from None
+    return PILImage
+
+
+def _parent(path: str | os.PathLike[str]) -> Path:
+    p = Path(path)
+    if p.parent and not p.parent.exists():
+        raise FileNotFoundError(f"{p}: directory {p.parent} does not exist")
+    return p
+
+
+def save_png(image: Image, path: str | os.PathLike[str]) -> Path:
+    """Write one ``(H, W, 3)`` uint8 image as PNG."""
+    p = _parent(path)
+    _pil().fromarray(np.ascontiguousarray(image)).save(p, format="PNG", optimize=True)
+    return p
+
+
+def save_strip(images: Sequence[Image], path: str | os.PathLike[str], gap: int = 4) -> Path:
+    """Write images left to right (a strip of frames) as one PNG, ``gap`` pixels apart."""
+    if not images:
+        raise ValueError("save_strip: no images")
+    h, w = images[0].shape[:2]
+    bg = np.asarray(np.asarray(BACKGROUND) * 255, dtype=np.uint8) // 2
+    out = np.empty((h, len(images) * w + (len(images) - 1) * gap, 3), dtype=np.uint8)
+    out[:] = bg
+    for k, im in enumerate(images):
+        out[:, k * (w + gap): k * (w + gap) + w] = im
+    return save_png(out, path)
+
+
+def save_gif(images: Sequence[Image], path: str | os.PathLike[str], fps: float) -> Path:
+    """Write an animated, looping GIF (Pillow) at ``fps`` frames per second.
+
+    Frames share one adaptive palette so the file stays small.
+    """
+    if not images:
+        raise ValueError("save_gif: no images")
+    PILImage = _pil()
+    p = _parent(path)
+    # one palette for every frame, taken from a mosaic of a few frames
+    pick = images[:: max(1, len(images) // 6)]
+    mosaic = PILImage.fromarray(np.vstack(pick))
+    palette = mosaic.quantize(colors=64, method=PILImage.Quantize.MEDIANCUT)
+    frames = [PILImage.fromarray(im).quantize(palette=palette, dither=PILImage.Dither.NONE) for im in images]
+    duration = max(20, int(round(1000.0 / fps)))
+    frames[0].save(p, format="GIF", save_all=True, append_images=frames[1:], duration=duration, loop=0,
+                   optimize=False, disposal=1)
+    return p
+
+
+def save_mp4(images: Sequence[Image], path: str | os.PathLike[str], fps: float) -> Path:
+    """Write an H.264 MP4 (imageio + imageio-ffmpeg). Sizes are padded to even numbers."""
+    if not images:
+        raise ValueError("save_mp4: no images")
+    try:
+        import imageio.v2 as imageio  # noqa: PLC0415
+    except ImportError:  # pragma: no cover
+        raise RuntimeError("writing MP4 needs imageio and imageio-ffmpeg: pip install -e '.[view]'") from None
+    p = _parent(path)
+    h, w = images[0].shape[:2]
+    ph, pw = h + h % 2, w + w % 2
+    with imageio.get_writer(p, format="FFMPEG", fps=fps, codec="libx264", pixelformat="yuv420p",
+                            macro_block_size=1, quality=7) as writer:
+        for im in images:
+            if (ph, pw) != (h, w):
+                im = np.pad(im, ((0, ph - h), (0, pw - w), (0, 0)), mode="edge")
+            writer.append_data(im)
+    return p
+
+
+def save(images: Sequence[Image], path: str | os.PathLike[str], fps: float = 12.0) -> Path:
+    """Write by extension: ``.png`` (one image, or a strip of several), ``.gif``, ``.mp4``."""
+    ext = Path(path).suffix.lower()
+    if ext == ".png":
+        return save_png(images[0], path) if len(images) == 1 else save_strip(images, path)
+    if ext == ".gif":
+        return save_gif(images, path, fps)
+    if ext == ".mp4":
+        return save_mp4(images, path, fps)
+    raise ValueError(f"{path}: unknown image type {ext or '(none)'}; use .png, .gif or .mp4")

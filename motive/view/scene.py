@@ -1,0 +1,569 @@
+"""The body on screen: meshes for any :class:`~motive.body.Body`, posed by a trajectory.
+
+A body is drawn as
+
+* a tube (cylinder) along every segment of non-zero length,
+* a sphere at every joint (joints that coincide with their parent at rest,
+  as captured skeletons have, get none),
+* a head sphere with a small nose that shows which way the body faces,
+* a tiled floor under the feet, and optional text labels.
+
+Colours separate the sides: the body's **left** (``left_*`` joints, or
+``+x`` when names say nothing) is blue, its **right** red, the middle grey.
+
+All of a body's parts are one triangle mesh. Every vertex belongs to one
+joint (a segment's tube to its heavy joint, whose orientation turns it, Eq.
+2.4) and is stored relative to that joint's rest position, so a pose is one
+vectorised expression::
+
+    vertices = R[owner] @ rest_local + positions[owner] + offset
+
+with ``R`` the joints' body-frame rotation matrices. No Python loop runs per
+vertex or per joint when a frame changes.
+
+The geometry is built with numpy; open3d is touched only by
+:meth:`BodyMesh.to_open3d`, :func:`floor_geometry` and :func:`label_geometry`.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..body import Body
+from ..rotation import as_matrix
+from ._o3d import open3d
+
+__all__ = [
+    "LEFT",
+    "RIGHT",
+    "MIDDLE",
+    "Clip",
+    "BodyMesh",
+    "Scene",
+    "side_of",
+    "joint_sides",
+    "floor_geometry",
+    "label_geometry",
+]
+
+Array = NDArray[np.float64]
+
+LEFT = np.array([0.22, 0.42, 0.88])
+RIGHT = np.array([0.88, 0.24, 0.20])
+MIDDLE = np.array([0.78, 0.76, 0.72])
+HEAD = np.array([0.93, 0.80, 0.66])
+NOSE = np.array([0.55, 0.35, 0.25])
+FLOOR = (np.array([0.62, 0.63, 0.66]), np.array([0.72, 0.73, 0.76]))
+
+
+# ---------------------------------------------------------------------------
+# Trajectories as clips
+
+
+@dataclass(frozen=True, eq=False)
+class Clip:
+    """Joint poses over time for one body, queried at any time.
+
+    Parameters
+    ----------
+    body : Body
+    times : array, shape ``(T,)``
+        Seconds, increasing.
+    orientations : array, shape ``(T, J, 4)``
+        Body-frame joint orientations, scalar first.
+    positions : array, shape ``(T, J, 3)``
+        Joint positions, metres.
+    name : str
+        A label.
+
+    :meth:`at` interpolates between samples (positions linearly,
+    orientations by normalised linear blend on the short hemisphere) and holds
+    the first/last pose outside ``[times[0], times[-1]]``.
+    """
+
+    body: Body
+    times: Array
+    orientations: Array
+    positions: Array
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.times, dtype=np.float64).ravel()
+        o = np.asarray(self.orientations, dtype=np.float64)
+        p = np.asarray(self.positions, dtype=np.float64)
+        J = len(self.body)
+        if t.size == 0:
+            raise ValueError("clip: needs at least one sample")
+        if o.shape != (t.size, J, 4) or p.shape != (t.size, J, 3):
+            raise ValueError(
+                f"clip: expected orientations ({t.size}, {J}, 4) and positions ({t.size}, {J}, 3), got {o.shape} and {p.shape}"
+            )
+        if np.any(np.diff(t) < 0):
+            raise ValueError("clip: times must be increasing")
+        object.__setattr__(self, "times", t)
+        object.__setattr__(self, "orientations", o)
+        object.__setattr__(self, "positions", p)
+
+    @classmethod
+    def from_trajectory(cls, trajectory: Any, name: str | None = None) -> "Clip":
+        """A clip of a :class:`~motive.kinematics.Trajectory` (or anything with
+        ``body``, ``times``, ``orientations`` and ``positions``)."""
+        if isinstance(trajectory, Clip):
+            return trajectory
+        if name is None:
+            mv = getattr(trajectory, "movement", None)
+            name = getattr(mv, "name", "") or ""
+        return cls(trajectory.body, trajectory.times, trajectory.orientations, trajectory.positions, name)
+
+    @property
+    def start(self) -> float:
+        return float(self.times[0])
+
+    @property
+    def end(self) -> float:
+        return float(self.times[-1])
+
+    @property
+    def duration(self) -> float:
+        return self.end - self.start
+
+    def at(self, t: float) -> tuple[Array, Array]:
+        """Orientations ``(J, 4)`` and positions ``(J, 3)`` at time ``t`` seconds."""
+        times = self.times
+        if t <= times[0] or times.size == 1:
+            return self.orientations[0], self.positions[0]
+        if t >= times[-1]:
+            return self.orientations[-1], self.positions[-1]
+        k = int(np.searchsorted(times, t, side="right")) - 1
+        dt = times[k + 1] - times[k]
+        u = 0.0 if dt <= 0 else (t - times[k]) / dt
+        if u <= 1e-12:
+            return self.orientations[k], self.positions[k]
+        q0, q1 = self.orientations[k], self.orientations[k + 1]
+        sign = np.where(np.sum(q0 * q1, axis=-1, keepdims=True) < 0, -1.0, 1.0)
+        q = (1 - u) * q0 + u * sign * q1
+        q /= np.linalg.norm(q, axis=-1, keepdims=True)
+        p = (1 - u) * self.positions[k] + u * self.positions[k + 1]
+        return q, p
+
+
+# ---------------------------------------------------------------------------
+# Sides
+
+
+_NAMESPACE = re.compile(r"^.*[:|]")
+
+
+def side_of(name: str) -> int:
+    """``+1`` for a left joint, ``-1`` for a right one, ``0`` when the name does not say.
+
+    Recognises ``left_*``/``right_*`` (motive), ``LeftArm``/``RightUpLeg``
+    (BVH, with or without a ``namespace:``), ``l_*``/``r_*`` and ``LShoulder``.
+    """
+    n = _NAMESPACE.sub("", name)
+    low = n.lower()
+    if "left" in low:
+        return 1
+    if "right" in low:
+        return -1
+    if re.match(r"^(l[_.\s]|L(?=[A-Z]))", n):
+        return 1
+    if re.match(r"^(r[_.\s]|R(?=[A-Z]))", n):
+        return -1
+    return 0
+
+
+def joint_sides(body: Body) -> NDArray[np.int64]:
+    """Side of every joint, ``(J,)``: ``+1`` left, ``-1`` right, ``0`` middle.
+
+    From the names when any joint's name is sided; otherwise from the rest
+    position's ``x`` relative to the base (``+x`` is the body's left).
+    """
+    sides = np.array([side_of(j) for j in body.joints], dtype=np.int64)
+    if np.any(sides != 0):
+        return sides
+    x = body.rest_positions[:, 0] - body.rest_positions[0, 0]
+    tol = 0.03 * body.height
+    return np.where(x > tol, 1, np.where(x < -tol, -1, 0)).astype(np.int64)
+
+
+def _side_colour(side: int) -> Array:
+    return LEFT if side > 0 else RIGHT if side < 0 else MIDDLE
+
+
+# ---------------------------------------------------------------------------
+# Primitive geometry (numpy)
+
+
+def _sphere(radius: float, n_lat: int = 10, n_lon: int = 16) -> tuple[Array, Array, NDArray[np.int32]]:
+    """UV sphere centred at the origin: vertices, normals ``(V, 3)``, triangles ``(F, 3)``."""
+    lat = np.linspace(0.0, np.pi, n_lat + 1)
+    lon = np.linspace(0.0, 2 * np.pi, n_lon, endpoint=False)
+    la, lo = np.meshgrid(lat[1:-1], lon, indexing="ij")
+    ring = np.stack([np.sin(la) * np.cos(lo), np.cos(la), np.sin(la) * np.sin(lo)], -1).reshape(-1, 3)
+    normals = np.vstack([[0.0, 1.0, 0.0], ring, [0.0, -1.0, 0.0]])
+    tris = []
+    top, bottom = 0, len(normals) - 1
+    idx = lambda i, j: 1 + i * n_lon + (j % n_lon)  # noqa: E731
+    for j in range(n_lon):
+        tris.append((top, idx(0, j + 1), idx(0, j)))
+        tris.append((bottom, idx(n_lat - 2, j), idx(n_lat - 2, j + 1)))
+    for i in range(n_lat - 2):
+        for j in range(n_lon):
+            a, b, c, d = idx(i, j), idx(i, j + 1), idx(i + 1, j), idx(i + 1, j + 1)
+            tris.append((a, b, d))
+            tris.append((a, d, c))
+    return radius * normals, normals.copy(), np.asarray(tris, dtype=np.int32)
+
+
+def _tube(start: Array, end: Array, radius: float, n: int = 14) -> tuple[Array, Array, NDArray[np.int32]]:
+    """Open cylinder from ``start`` to ``end`` (metres): vertices, normals, triangles."""
+    axis = end - start
+    length = float(np.linalg.norm(axis))
+    a = axis / length
+    helper = np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
+    u = np.cross(a, helper)
+    u /= np.linalg.norm(u)
+    w = np.cross(a, u)
+    ang = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+    ring = np.cos(ang)[:, None] * u + np.sin(ang)[:, None] * w  # (n, 3), outward normals
+    verts = np.vstack([start + radius * ring, end + radius * ring])
+    normals = np.vstack([ring, ring])
+    tris = []
+    for j in range(n):
+        k = (j + 1) % n
+        tris.append((j, n + j, k))
+        tris.append((k, n + j, n + k))
+    return verts, normals, np.asarray(tris, dtype=np.int32)[:, ::-1].copy()
+
+
+def _triangle_normals(verts: Array, tris: NDArray[np.int32]) -> Array:
+    """Unit normals ``(F, 3)`` of counter-clockwise triangles."""
+    a, b, c = verts[tris[:, 0]], verts[tris[:, 1]], verts[tris[:, 2]]
+    n = np.cross(b - a, c - a)
+    return n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-12)
+
+
+# ---------------------------------------------------------------------------
+# The body mesh
+
+
+@dataclass
+class _Parts:
+    verts: list[Array] = field(default_factory=list)
+    normals: list[Array] = field(default_factory=list)
+    tris: list[NDArray[np.int32]] = field(default_factory=list)
+    colours: list[Array] = field(default_factory=list)
+    owner: list[NDArray[np.int64]] = field(default_factory=list)
+    count: int = 0
+
+    def add(self, v: Array, n: Array, t: NDArray[np.int32], colour: Array, owner: int) -> None:
+        self.verts.append(v)
+        self.normals.append(n)
+        self.tris.append(t + self.count)
+        self.colours.append(np.broadcast_to(colour, v.shape))
+        self.owner.append(np.full(len(v), owner, dtype=np.int64))
+        self.count += len(v)
+
+
+def _head_joint(body: Body) -> int | None:
+    names = [_NAMESPACE.sub("", j).lower() for j in body.joints]
+    for i, n in enumerate(names):
+        if n == "head":
+            return i
+    for i, n in enumerate(names):
+        if n.endswith("head") and "end" not in n:
+            return i
+    return None
+
+
+class BodyMesh:
+    """One body as a single posable triangle mesh.
+
+    Parameters
+    ----------
+    body : Body
+        Any body: the default humanoid, a retargeted or captured skeleton
+        (zero-length segments are skipped).
+    offset : (3,) array-like
+        World translation added to every pose, metres (to stand several
+        bodies side by side).
+    radius : float, optional
+        Tube radius of limb segments, metres; default ``0.02 * body.height``.
+
+    Attributes
+    ----------
+    rest_local : ndarray, shape ``(V, 3)``
+        Vertices relative to their owning joint's rest position, metres.
+    normals_local : ndarray, shape ``(V, 3)``
+    owner : ndarray of int, shape ``(V,)``
+        The joint whose orientation and position carry each vertex.
+    triangles : ndarray of int32, shape ``(F, 3)``
+    colours : ndarray, shape ``(V, 3)``
+        RGB in ``[0, 1]``.
+    """
+
+    def __init__(self, body: Body, offset: ArrayLike = (0.0, 0.0, 0.0), radius: float | None = None):
+        self.body = body
+        self.offset = np.asarray(offset, dtype=np.float64).reshape(3)
+        h = body.height
+        r_limb = 0.02 * h if radius is None else float(radius)
+        r_trunk = 2.2 * r_limb
+        rest = body.rest_positions
+        sides = joint_sides(body)
+        parents = body.parents
+        lengths = np.linalg.norm(body.offsets, axis=1)
+        tiny = 1e-6 * max(h, 1e-9)
+        head = _head_joint(body)
+        parts = _Parts()
+        seg_radius = np.full(len(body), r_limb)
+        # the head sphere stands in for the segment it sits on and its end joint
+        covered: set[int] = set()
+        if head is not None:
+            kids = np.nonzero(parents == head)[0]
+            covered = {int(kids[0])} if len(kids) and lengths[kids[0]] > tiny else {head}
+        for i in range(1, len(body)):
+            p = int(parents[i])
+            side = sides[i] if sides[i] != 0 else sides[p]
+            seg_radius[i] = r_trunk if side == 0 else r_limb
+            if lengths[i] <= tiny or i in covered:
+                continue
+            v, n, t = _tube(rest[p], rest[i], seg_radius[i])
+            parts.add(v - rest[p], n, t, _side_colour(side), p)
+        for i in range(len(body)):
+            if i > 0 and lengths[i] <= tiny or i in covered:
+                continue
+            kids = np.nonzero(parents == i)[0]
+            rs = [seg_radius[i]] if i > 0 else []
+            rs += [seg_radius[k] for k in kids]
+            r = 1.25 * max(rs) if rs else r_limb
+            if len(kids) > 2:  # a branch point (neck, pelvis) would make a ball
+                r = 1.05 * min(rs)
+            v, n, t = _sphere(r, 8, 12)
+            parts.add(v, n, t, _side_colour(sides[i]), i)
+        if head is not None:
+            self._add_head(parts, head, rest, r_limb)
+        self.rest_local = np.vstack(parts.verts)
+        self.normals_local = np.vstack(parts.normals)
+        self.triangles = np.vstack(parts.tris).astype(np.int32)
+        self.colours = np.vstack(parts.colours).astype(np.float64)
+        self.owner = np.concatenate(parts.owner)
+        self.vertices = rest[self.owner] + self.rest_local + self.offset
+        self.normals = self.normals_local.copy()
+        self._mesh: Any = None
+
+    def _add_head(self, parts: _Parts, head: int, rest: Array, r_limb: float) -> None:
+        body = self.body
+        kids = np.nonzero(body.parents == head)[0]
+        if len(kids) and np.linalg.norm(body.offsets[kids[0]]) > 1e-9:
+            owner, base, up = head, rest[head], body.offsets[kids[0]]
+            centre = base + 0.55 * up
+            size = np.linalg.norm(up)
+        else:  # the head joint is the top of the head: ride on the neck
+            owner = int(body.parents[head])
+            up = body.offsets[head]
+            size = np.linalg.norm(up)
+            centre = rest[owner] + 0.6 * up
+        radius = float(np.clip(0.45 * size, 2.5 * r_limb, 4.0 * r_limb)) if size > 0 else 3.5 * r_limb
+        v, n, t = _sphere(radius, 12, 18)
+        parts.add(v + centre - rest[owner], n, t, HEAD, owner)
+        # nose: the body faces +z at rest
+        v, n, t = _sphere(0.22 * radius, 6, 8)
+        parts.add(v + centre + np.array([0.0, -0.1, 0.95]) * radius - rest[owner], n, t, NOSE, owner)
+
+    # -- posing -----------------------------------------------------------------
+    def pose(self, orientations: ArrayLike, positions: ArrayLike) -> None:
+        """Move the vertices to a pose (vectorised; updates the open3d mesh if made).
+
+        Parameters
+        ----------
+        orientations : array, shape ``(J, 4)``
+            Body-frame orientations, scalar first.
+        positions : array, shape ``(J, 3)``
+            Joint positions, metres.
+        """
+        rot = as_matrix(np.asarray(orientations, dtype=np.float64))  # (J, 3, 3)
+        pos = np.asarray(positions, dtype=np.float64) + self.offset
+        ro = rot[self.owner]
+        np.einsum("vij,vj->vi", ro, self.rest_local, out=self.vertices)
+        self.vertices += pos[self.owner]
+        np.einsum("vij,vj->vi", ro, self.normals_local, out=self.normals)
+        if self._mesh is not None:
+            np.asarray(self._mesh.vertices)[:] = self.vertices
+            np.asarray(self._mesh.vertex_normals)[:] = self.normals
+
+    def to_open3d(self) -> Any:
+        """The ``open3d.geometry.TriangleMesh`` kept in step with :meth:`pose`."""
+        if self._mesh is None:
+            o3d = open3d()
+            m = o3d.geometry.TriangleMesh()
+            m.vertices = o3d.utility.Vector3dVector(self.vertices)
+            m.triangles = o3d.utility.Vector3iVector(self.triangles)
+            m.vertex_normals = o3d.utility.Vector3dVector(self.normals)
+            m.vertex_colors = o3d.utility.Vector3dVector(self.colours)
+            # the legacy renderer lights a mesh only when it has triangle normals;
+            # with smooth shading it then uses the vertex normals, so these stay as built
+            m.triangle_normals = o3d.utility.Vector3dVector(_triangle_normals(self.vertices, self.triangles))
+            self._mesh = m
+        return self._mesh
+
+
+def floor_geometry(x: tuple[float, float], z: tuple[float, float], y: float, tile: float = 0.5) -> Any:
+    """A tiled floor (two greys) covering ``x`` by ``z`` metres at height ``y``."""
+    o3d = open3d()
+    nx = max(1, int(np.ceil((x[1] - x[0]) / tile)))
+    nz = max(1, int(np.ceil((z[1] - z[0]) / tile)))
+    x0 = (x[0] + x[1]) / 2 - nx * tile / 2
+    z0 = (z[0] + z[1]) / 2 - nz * tile / 2
+    i, k = np.meshgrid(np.arange(nx), np.arange(nz), indexing="ij")
+    i, k = i.ravel(), k.ravel()
+    corners = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float64)
+    xs = x0 + (i[:, None] + corners[None, :, 0]) * tile
+    zs = z0 + (k[:, None] + corners[None, :, 1]) * tile
+    verts = np.stack([xs, np.full_like(xs, y), zs], -1).reshape(-1, 3)
+    base = 4 * np.arange(len(i))[:, None]
+    tris = np.vstack([base + [0, 2, 1], base + [0, 3, 2]]).astype(np.int32)
+    colours = np.where(((i + k) % 2 == 0)[:, None, None], FLOOR[0], FLOOR[1])
+    colours = np.broadcast_to(colours, (len(i), 4, 3)).reshape(-1, 3)
+    m = o3d.geometry.TriangleMesh()
+    m.vertices = o3d.utility.Vector3dVector(verts)
+    m.triangles = o3d.utility.Vector3iVector(tris)
+    m.vertex_normals = o3d.utility.Vector3dVector(np.tile([0.0, 1.0, 0.0], (len(verts), 1)))
+    m.vertex_colors = o3d.utility.Vector3dVector(colours)
+    m.triangle_normals = o3d.utility.Vector3dVector(np.tile([0.0, 1.0, 0.0], (len(tris), 1)))
+    return m
+
+
+def label_geometry(text: str, centre: ArrayLike, height: float = 0.12, colour: ArrayLike = (0.1, 0.1, 0.12)) -> Any:
+    """Flat text lying on the floor, readable from the front, centred at ``centre``.
+
+    ``height`` is the letter height in metres. Uses open3d's text mesh
+    (``open3d.t.geometry.TriangleMesh.create_text``).
+    """
+    o3d = open3d()
+    m = o3d.t.geometry.TriangleMesh.create_text(text or " ", depth=0.5).to_legacy()
+    v = np.asarray(m.vertices)
+    if len(v) == 0:
+        return m
+    lo, hi = v.min(0), v.max(0)
+    scale = height / max(hi[1] - lo[1], 1e-9)
+    v = (v - (lo + hi) / 2) * scale
+    # text is drawn in the x-y plane: stand it up facing +z, tilted back 60 degrees so it reads on the floor
+    tilt = np.radians(-60.0)
+    c, s = np.cos(tilt), np.sin(tilt)
+    rot = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    v = v @ rot.T + np.asarray(centre, dtype=np.float64)
+    m.vertices = o3d.utility.Vector3dVector(v)
+    m.compute_vertex_normals()
+    m.paint_uniform_color(np.asarray(colour, dtype=np.float64))
+    return m
+
+
+# ---------------------------------------------------------------------------
+# A scene of one or more clips
+
+
+class Scene:
+    """Bodies playing clips side by side, a floor and optional labels.
+
+    Parameters
+    ----------
+    clips : sequence of Clip
+        Shown from the image's left to its right (``-x`` to ``+x``).
+    labels : sequence of str, optional
+        One per clip, written on the floor in front of its body.
+    spacing : float, optional
+        Distance between body centres, metres; default wide enough that the
+        clips' reaches do not overlap.
+    floor : bool
+        Draw the floor.
+    """
+
+    def __init__(self, clips: Sequence[Clip], labels: Sequence[str] | None = None, spacing: float | None = None, floor: bool = True):
+        if not clips:
+            raise ValueError("scene: needs at least one clip")
+        if labels is not None and len(labels) != len(clips):
+            raise ValueError(f"scene: {len(clips)} clips but {len(labels)} labels")
+        self.clips = list(clips)
+        self.labels = list(labels) if labels is not None else None
+        n = len(self.clips)
+        widths = []
+        for c in self.clips:
+            x = c.positions[..., 0] - c.positions[:, :1, 0]
+            widths.append(float(np.ptp(c.positions[..., 0])) if x.size else 1.0)
+        if spacing is None:
+            spacing = max(widths + [0.0]) + 0.35 * max(c.body.height for c in self.clips)
+        self.spacing = float(spacing)
+        self.bodies: list[BodyMesh] = []
+        for k, c in enumerate(self.clips):
+            centre_x = float(np.mean(c.positions[0, :, 0]))
+            off = np.array([(k - (n - 1) / 2) * self.spacing - centre_x, 0.0, 0.0]) if n > 1 else np.zeros(3)
+            self.bodies.append(BodyMesh(c.body, offset=off))
+        self.floor = floor
+        self._static: list[Any] | None = None
+        self.time = 0.0
+        self.set_time(min(c.start for c in self.clips))
+
+    @property
+    def start(self) -> float:
+        return min(c.start for c in self.clips)
+
+    @property
+    def end(self) -> float:
+        """Last time any clip moves, seconds."""
+        return max(c.end for c in self.clips)
+
+    def floor_height(self) -> float:
+        """The lowest point any clip reaches, minus a little (metres)."""
+        lows = [float(np.min(c.positions[..., 1])) for c in self.clips]
+        return min(lows) - 0.02 * max(c.body.height for c in self.clips)
+
+    def points(self) -> Array:
+        """Joint positions of every clip at every sample, with the bodies' offsets, ``(N, 3)``."""
+        pts = [(c.positions + b.offset).reshape(-1, 3) for c, b in zip(self.clips, self.bodies)]
+        heads = []
+        for c, b in zip(self.clips, self.bodies):
+            h = _head_joint(c.body)
+            if h is not None:  # leave room above the head sphere
+                heads.append(c.positions[:, h] + b.offset + [0.0, 0.06 * c.body.height, 0.0])
+        return np.vstack(pts + heads)
+
+    def set_time(self, t: float) -> None:
+        """Pose every body at time ``t`` seconds (clips hold their last pose)."""
+        self.time = float(t)
+        for c, b in zip(self.clips, self.bodies):
+            b.pose(*c.at(self.time))
+
+    def moving_geometries(self) -> list[Any]:
+        """The open3d meshes :meth:`set_time` changes (one per body)."""
+        return [b.to_open3d() for b in self.bodies]
+
+    def static_geometries(self) -> list[Any]:
+        """Floor and labels (open3d geometries built once)."""
+        if self._static is None:
+            out = []
+            pts = self.points()
+            y = self.floor_height()
+            h = max(c.body.height for c in self.clips)
+            if self.floor:
+                lo, hi = pts.min(0), pts.max(0)
+                # a patch under the bodies: the software rasteriser pays per lit pixel,
+                # and a floor to the horizon would halve the frame rate
+                pad = 0.4 * h
+                out.append(floor_geometry((lo[0] - pad, hi[0] + pad), (lo[2] - pad, hi[2] + pad), y, tile=0.2 * h))
+            if self.labels:
+                zfront = float(pts[:, 2].max()) + 0.12 * h
+                for c, b, text in zip(self.clips, self.bodies, self.labels):
+                    x = float(np.mean(c.positions[0, :, 0]) + b.offset[0])
+                    out.append(label_geometry(text, (x, y + 0.01, zfront), height=0.07 * h))
+            self._static = out
+        return self._static
+
+    def geometries(self) -> list[Any]:
+        """Everything to add to a visualizer: bodies first, then floor and labels."""
+        return self.moving_geometries() + self.static_geometries()
