@@ -22,6 +22,9 @@ after the end the final pose holds (no error at the ends).
 
 from __future__ import annotations
 
+import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -157,61 +160,320 @@ def _initial_local(body: Body, initial: Pose | ArrayLike | None) -> Array:
     return q
 
 
-def local_orientations(movement: SuperMovement, body: Body, times: ArrayLike, initial: Pose | ArrayLike | None = None) -> Array:
-    """Local joint orientations ``(T, J, 4)`` at ``times`` ``(T,)``.
+def _qmul_py(a: tuple, b: tuple) -> tuple:
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
 
-    Vectorised over times: the only loops run over joints and steps.
+
+_BEFORE_ALL = -1e300  # start time of the virtual step that holds the initial pose
+
+
+@dataclass(frozen=True, eq=False)
+class _StepTable:
+    """Every step of a closed movement on a body, as flat arrays (see :func:`_local_soa`)."""
+
+    columns: NDArray[np.int64]  # (C,) body index of each moving joint
+    joint_starts: tuple  # C arrays: start times of the joint's steps, virtual step first
+    bases: NDArray[np.int64]  # (C,) index of each joint's virtual step in the table
+    starts: Array  # (S,)
+    inv_durations: Array  # (S,)
+    half_angles: Array  # (S,)
+    fn_ids: NDArray[np.int64]  # (S,)
+    fns: tuple  # distinct interpolation functions, by id
+    before: Array  # (4, S) orientation before each step, B
+    before_axis: Array  # (4, S) B * [0, n]
+    piece_offset: Array | None  # (S,) first row of the step's function in ``pieces``
+    piece_count: Array | None  # (S,) number of uniform pieces of the step's function
+    pieces: Array | None  # (4, P) cubic coefficients of every function, or None if one has no uniform pieces
+
+
+def _step_table(movement: SuperMovement, body: Body, q0: Array) -> _StepTable:
+    starts: list[float] = []
+    inv_durations: list[float] = []
+    half_angles: list[float] = []
+    table_b: list[tuple] = []
+    table_p: list[tuple] = []
+    fn_ids: list[int] = []
+    fns: dict = {}
+    columns, bases, joint_starts = [], [], []
+    cos, sin = math.cos, math.sin
+    for joint, seq in movement.tracks:
+        if not seq:
+            continue
+        j = body.index(joint)
+        columns.append(j)
+        bases.append(len(starts))
+        acc = tuple(float(x) for x in q0[j])
+        # virtual step: angle 0 holds q0 whatever f returns
+        starts.append(_BEFORE_ALL)
+        inv_durations.append(1.0)
+        half_angles.append(0.0)
+        table_b.append(acc)
+        table_p.append((0.0, 0.0, 0.0, 0.0))
+        fn_ids.append(fns.setdefault(seq[0].movement.interp, len(fns)))
+        clock = 0.0
+        js = [_BEFORE_ALL]
+        for s in seq:
+            m = s.movement
+            start = clock + s.delay
+            clock = start + m.duration
+            n = m.axis
+            starts.append(start)
+            js.append(start)
+            inv_durations.append(1.0 / m.duration)
+            half_angles.append(0.5 * m.angle)
+            table_b.append(acc)
+            table_p.append(_qmul_py(acc, (0.0, n[0], n[1], n[2])))
+            fn_ids.append(fns.setdefault(m.interp, len(fns)))
+            h = 0.5 * m.angle
+            sh = sin(h)
+            acc = _qmul_py(acc, (cos(h), sh * n[0], sh * n[1], sh * n[2]))
+        joint_starts.append(np.asarray(js))
+    fn_list = tuple(fns)
+    fid = np.asarray(fn_ids, dtype=np.int64)
+    tables = [f.uniform_pieces() for f in fn_list]
+    if all(c is not None for c in tables):
+        counts = np.array([c.shape[1] for c in tables], dtype=np.float64)
+        offsets = np.concatenate([[0.0], np.cumsum(counts)[:-1]])
+        pieces = np.concatenate(tables, axis=1)
+        piece_offset, piece_count = offsets[fid], counts[fid]
+    else:
+        pieces = piece_offset = piece_count = None
+    return _StepTable(
+        np.asarray(columns, dtype=np.int64), tuple(joint_starts), np.asarray(bases, dtype=np.int64),
+        np.asarray(starts), np.asarray(inv_durations), np.asarray(half_angles), fid,
+        fn_list, np.asarray(table_b).T.copy(), np.asarray(table_p).T.copy(), piece_offset, piece_count, pieces,
+    )
+
+
+_CHUNK = 8192  # samples evaluated together: keeps the temporaries in cache
+
+
+def _step_ids(tab: _StepTable, t: Array) -> NDArray[np.int64]:
+    """``(C, T)`` table row of the step each sample falls in, per moving joint."""
+    C, T = len(tab.columns), t.shape[0]
+    ids = np.empty((C, T), dtype=np.int64)
+    ascending = T < 2 or bool(np.all(t[1:] >= t[:-1]))
+    for c in range(C):
+        js = tab.joint_starts[c]
+        if ascending:
+            # the steps cut the sorted times into runs: repeat each step id over its run
+            cuts = np.searchsorted(t, js[1:], side="left")
+            counts = np.diff(np.concatenate([[0], cuts, [T]]))
+            ids[c] = np.repeat(np.arange(tab.bases[c], tab.bases[c] + len(js)), counts)
+        else:
+            ids[c] = np.searchsorted(js, t, side="right")
+            ids[c] += tab.bases[c] - 1
+    return ids
+
+
+def _fractions(tab: _StepTable, u: Array, idc: NDArray[np.int64]) -> Array:
+    """Interpolation function values ``f_k(u)`` for samples in steps ``idc``."""
+    if tab.pieces is not None:
+        # one evaluation for every function: uniform cubic pieces in one table
+        n = np.take(tab.piece_count, idc)
+        uc = np.clip(u, 0.0, 1.0)
+        k = np.minimum(np.floor(uc * n), n - 1.0)
+        x = uc - k / n
+        row = (k + np.take(tab.piece_offset, idc)).astype(np.intp)
+        c = tab.pieces
+        v = np.take(c[0], row)
+        v *= x
+        v += np.take(c[1], row)
+        v *= x
+        v += np.take(c[2], row)
+        v *= x
+        v += np.take(c[3], row)
+        np.clip(v, 0.0, 1.0, out=v)
+        v[uc >= 1.0] = 1.0
+        return v
+    if len(tab.fns) == 1:
+        return tab.fns[0](u)
+    frac = np.empty_like(u)
+    fid = np.take(tab.fn_ids, idc)
+    for k, f in enumerate(tab.fns):
+        where = fid == k
+        if where.any():
+            frac[where] = f(u[where])
+    return frac
+
+
+def _local_chunk(tab: _StepTable, t: Array, idc: NDArray[np.int64], out: Array) -> None:
+    """Fill ``out`` ``(4, J, n)`` (already holding q0) for the moving joints."""
+    u = t - np.take(tab.starts, idc)
+    u *= np.take(tab.inv_durations, idc)
+    half = _fractions(tab, u, idc)
+    half *= np.take(tab.half_angles, idc)
+    ch, sh = np.cos(half), np.sin(half)
+    for k in range(4):
+        b = np.take(tab.before[k], idc)
+        b *= ch
+        p = np.take(tab.before_axis[k], idc)
+        p *= sh
+        b += p
+        out[k, tab.columns] = b
+
+
+def _chunks(T: int) -> list[tuple[int, int]]:
+    return [(lo, min(T, lo + _CHUNK)) for lo in range(0, T, _CHUNK)]
+
+
+def _run_chunks(work, spans: list[tuple[int, int]]) -> None:
+    """Run ``work(lo, hi)`` over the spans; on two threads when there are many.
+
+    numpy releases the GIL in its loops, so the chunks of one long movement
+    run in parallel on a multi-core machine; the chunks write disjoint slices.
     """
+    if len(spans) >= 8 and _THREADS > 1:
+        with ThreadPoolExecutor(_THREADS) as pool:
+            list(pool.map(lambda span: work(*span), spans))
+    else:
+        for lo, hi in spans:
+            work(lo, hi)
+
+
+_THREADS = min(2, os.cpu_count() or 1)
+
+
+def _local_soa(movement: SuperMovement, body: Body, t: Array, q0: Array, tab: _StepTable | None = None) -> Array:
+    """Local orientations as components ``(4, J, T)`` (contiguous per joint).
+
+    All steps of all joints go into one table, with a virtual step per joint
+    that holds the initial orientation before its first movement. Each sample
+    finds its step (``searchsorted``, or runs of sorted times); during step
+    ``k`` (start ``s``, duration ``d``, angle ``a``, axis ``n``, orientation
+    before it ``B``)
+
+        ``q(t) = B * [cos h, sin h n] = cos h * B + sin h * (B * [0, n])``
+
+    with ``h = f((t - s) / d) a / 2``, so the table keeps ``B`` and
+    ``P = B * [0, n]`` and a sample costs a few gathers and a blend. In a
+    delay or after the end ``f`` is 1 and the orientation after the step
+    holds. The interpolation functions are evaluated together from a table of
+    their cubic pieces. No loop runs over samples.
+    """
+    J, T = len(body), t.shape[0]
+    out = np.empty((4, J, T))
+    out[:] = q0.T[:, :, None]
+    if T == 0 or not any(seq for _, seq in movement.tracks):
+        return out
+    tab = _step_table(movement, body, q0) if tab is None else tab
+    ids = _step_ids(tab, t)
+    _run_chunks(lambda lo, hi: _local_chunk(tab, t[lo:hi], ids[:, lo:hi], out[:, :, lo:hi]), _chunks(T))
+    return out
+
+
+def _prepare(movement: SuperMovement, body: Body, times: ArrayLike, initial) -> tuple[Array, Array]:
     movement._require_closed("sampling")
     body.check_joints(movement.joints)
     t = np.asarray(times, dtype=np.float64).ravel()
     if not np.all(np.isfinite(t)):
         raise ValueError("sample: times must be finite")
-    q0 = _initial_local(body, initial)
-    T = t.shape[0]
-    out = np.broadcast_to(q0, (T, len(body), 4)).copy()
-    if T == 0:
-        return out
-    order = np.argsort(t, kind="stable")
-    ts = t[order]
-    for joint, seq in movement.tracks:
-        if not seq:
+    return t, _initial_local(body, initial)
+
+
+def local_orientations(movement: SuperMovement, body: Body, times: ArrayLike, initial: Pose | ArrayLike | None = None) -> Array:
+    """Local joint orientations ``(T, J, 4)`` at ``times`` ``(T,)`` (any order).
+
+    Vectorised over times, joints and steps (see :func:`_local_soa`).
+    """
+    t, q0 = _prepare(movement, body, times, initial)
+    return _local_soa(movement, body, t, q0).transpose(2, 1, 0)
+
+
+def _fk_soa(body: Body, lq: Array, root_position: ArrayLike | None) -> tuple[Array, Array]:
+    """Forward kinematics on component arrays: ``lq`` ``(4, J, T)`` -> ``(4, J, T)``, ``(3, J, T)``.
+
+    Runs over chunks of samples so each joint's temporaries stay in cache.
+    """
+    _, J, T = lq.shape
+    g = np.empty_like(lq)
+    p = np.empty((3, J, T))
+    g[:, 0] = lq[:, 0]
+    rp = body.root_position if root_position is None else np.asarray(root_position, dtype=np.float64)
+    p[:, 0] = rp.T if rp.ndim == 2 else rp[:, None]
+    for lo in range(0, T, _CHUNK):
+        hi = min(T, lo + _CHUNK)
+        _fk_chunk(body, lq[:, :, lo:hi], g[:, :, lo:hi], p[:, :, lo:hi])
+    return g, p
+
+
+def _sample_soa(movement: SuperMovement, body: Body, t: Array, q0: Array) -> tuple[Array, Array, Array]:
+    """Local orientations, orientations and positions ``(4|3, J, T)``, chunk by chunk."""
+    J, T = len(body), t.shape[0]
+    lq = np.empty((4, J, T))
+    lq[:] = q0.T[:, :, None]
+    g = np.empty_like(lq)
+    p = np.empty((3, J, T))
+    moving = any(seq for _, seq in movement.tracks)
+    tab = _step_table(movement, body, q0) if moving and T else None
+    ids = _step_ids(tab, t) if tab is not None else None
+    g[:, 0] = lq[:, 0]
+    p[:, 0] = body.root_position[:, None]
+
+    def work(lo: int, hi: int) -> None:
+        if tab is not None:
+            _local_chunk(tab, t[lo:hi], ids[:, lo:hi], lq[:, :, lo:hi])
+            g[:, 0, lo:hi] = lq[:, 0, lo:hi]
+        _fk_chunk(body, lq[:, :, lo:hi], g[:, :, lo:hi], p[:, :, lo:hi])
+
+    _run_chunks(work, _chunks(T))
+    return lq, g, p
+
+
+def _fk_chunk(body: Body, lq: Array, g: Array, p: Array) -> None:
+    _, J, T = lq.shape
+    parents = body.parents
+    offsets = [tuple(float(x) for x in o) for o in body.offsets]
+    # preallocated temporaries: large fresh arrays per operation cost more
+    # than the arithmetic (page faults), so every product writes into these
+    t1, t2, t3, tx, ty, tz = (np.empty(T) for _ in range(6))
+    mul, add, sub = np.multiply, np.add, np.subtract
+    for i in range(1, J):
+        k = parents[i]
+        aw, ax, ay, az = g[0, k], g[1, k], g[2, k], g[3, k]
+        bw, bx, by, bz = lq[0, i], lq[1, i], lq[2, i], lq[3, i]
+        for dst, terms in (
+            (g[0, i], ((aw, bw, 1), (ax, bx, -1), (ay, by, -1), (az, bz, -1))),
+            (g[1, i], ((aw, bx, 1), (ax, bw, 1), (ay, bz, 1), (az, by, -1))),
+            (g[2, i], ((aw, by, 1), (ax, bz, -1), (ay, bw, 1), (az, bx, 1))),
+            (g[3, i], ((aw, bz, 1), (ax, by, 1), (ay, bx, -1), (az, bw, 1))),
+        ):
+            (a0, b0, _), *rest = terms
+            mul(a0, b0, out=dst)
+            for a1, b1, sign in rest:
+                mul(a1, b1, out=t1)
+                (add if sign > 0 else sub)(dst, t1, out=dst)
+        vx, vy, vz = offsets[i]
+        if vx == 0.0 and vy == 0.0 and vz == 0.0:
+            p[:, i] = p[:, k]
             continue
-        j = body.index(joint)
-        n = len(seq)
-        durations = np.array([s.movement.duration for s in seq])
-        delays = np.array([s.delay for s in seq])
-        starts = np.cumsum(delays + durations) - durations
-        rotq = R.exp_map(np.stack([s.movement.rotvec for s in seq]))
-        # orientation after each step: Q_0 = q0, Q_k = Q_{k-1} r_k
-        before = np.empty((n, 4))
-        acc = q0[j]
-        for k in range(n):
-            before[k] = acc
-            acc = R.qmul(acc, rotq[k])
-        res = np.empty((T, 4))
-        # each sample belongs to the last step started at or before it; samples
-        # before the first start hold q0, samples in a delay or after the end
-        # hold Q_k (the interpolation function is 1 past its step)
-        seg = np.searchsorted(starts, ts, side="right") - 1
-        first = np.searchsorted(seg, 0, side="left")
-        res[:first] = q0[j]
-        for k in range(n):
-            lo = np.searchsorted(seg, k, side="left")
-            hi = np.searchsorted(seg, k, side="right")
-            if hi <= lo:
-                continue
-            u = (ts[lo:hi] - starts[k]) / durations[k]
-            m = seq[k].movement
-            frac = m.interp(u)
-            delta = R.exp_map((frac * m.angle)[:, None] * np.asarray(m.axis))
-            res[lo:hi] = R.qmul(before[k], delta)
-        out[order, j] = res
-    return out
+        # v' = v + w t + u x t with t = 2 u x v (u = vector part of the parent)
+        mul(ay, 2.0 * vz, out=tx); mul(az, 2.0 * vy, out=t1); sub(tx, t1, out=tx)
+        mul(az, 2.0 * vx, out=ty); mul(ax, 2.0 * vz, out=t1); sub(ty, t1, out=ty)
+        mul(ax, 2.0 * vy, out=tz); mul(ay, 2.0 * vx, out=t1); sub(tz, t1, out=tz)
+        for dst, pk, v, tt, (c1, d1), (c2, d2) in (
+            (p[0, i], p[0, k], vx, tx, (ay, tz), (az, ty)),
+            (p[1, i], p[1, k], vy, ty, (az, tx), (ax, tz)),
+            (p[2, i], p[2, k], vz, tz, (ax, ty), (ay, tx)),
+        ):
+            mul(aw, tt, out=t2)
+            mul(c1, d1, out=t3)
+            add(t2, t3, out=t2)
+            mul(c2, d2, out=t3)
+            sub(t2, t3, out=t2)
+            add(pk, v, out=dst)
+            add(dst, t2, out=dst)
 
 
 def forward_kinematics(body: Body, local: Array, root_position: ArrayLike | None = None) -> tuple[Array, Array]:
-    """Body-frame orientations and positions from local orientations.
+    """Body-frame orientations and positions from local orientations (Eq. 2.4, 2.5).
 
     Parameters
     ----------
@@ -225,20 +487,11 @@ def forward_kinematics(body: Body, local: Array, root_position: ArrayLike | None
     orientations : ndarray, shape ``(T, J, 4)``
     positions : ndarray, shape ``(T, J, 3)``
     """
-    T, J = local.shape[:2]
-    if J != len(body):
-        raise BodyError(f"forward_kinematics: local orientations for {J} joints, body has {len(body)}")
-    glob = np.empty_like(local)
-    pos = np.empty((T, J, 3))
-    glob[:, 0] = local[:, 0]
-    pos[:, 0] = body.root_position if root_position is None else root_position
-    parents = body.parents
-    offsets = body.offsets
-    for i in range(1, J):
-        p = parents[i]
-        glob[:, i] = R.qmul(glob[:, p], local[:, i])
-        pos[:, i] = pos[:, p] + R.rotate(glob[:, p], offsets[i])
-    return glob, pos
+    local = np.asarray(local, dtype=np.float64)
+    if local.ndim != 3 or local.shape[1:] != (len(body), 4):
+        raise BodyError(f"forward_kinematics: expected local orientations of shape (T, {len(body)}, 4), got {local.shape}")
+    g, p = _fk_soa(body, np.ascontiguousarray(local.transpose(2, 1, 0)), root_position)
+    return g.transpose(2, 1, 0), p.transpose(2, 1, 0)
 
 
 def sample(
@@ -286,9 +539,10 @@ def sample(
         if rate is not None:
             raise ValueError("sample: give times or rate, not both")
         t = np.asarray(times, dtype=np.float64).ravel()
-    local = local_orientations(sm, body, t, initial)
-    glob, pos = forward_kinematics(body, local)
-    return Trajectory(t, body.joints, local, glob, pos, body, sm)
+    t, q0 = _prepare(sm, body, t, initial)
+    lq, g, p = _sample_soa(sm, body, t, q0)
+    # (T, J, 4) and (T, J, 3) views of the component arrays; no copy
+    return Trajectory(t, body.joints, lq.transpose(2, 1, 0), g.transpose(2, 1, 0), p.transpose(2, 1, 0), body, sm)
 
 
 def end_pose(movement: SuperMovement | SimpleMovement, body: Body | None = None, initial: Pose | ArrayLike | None = None, *, joint: str | None = None) -> Array:

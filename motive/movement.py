@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any, Iterable, Iterator, Mapping, Sequence, Union
 
 import numpy as np
@@ -241,7 +242,7 @@ class SimpleMovement:
         object.__setattr__(self, "duration", _number(self.duration, "duration", positive=True))
 
     # -- state ----------------------------------------------------------------
-    @property
+    @cached_property
     def is_open(self) -> bool:
         return any(_is_open_value(v) for v in (self.angle, self.axis, self.interp, self.duration))
 
@@ -449,7 +450,7 @@ class SuperMovement:
     def step_count(self) -> int:
         return sum(len(s) for _, s in self.tracks)
 
-    @property
+    @cached_property
     def is_open(self) -> bool:
         return any(s.is_open for _, _, s in self.steps())
 

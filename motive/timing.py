@@ -68,6 +68,16 @@ class InterpFn:
         """Largest ``df/du`` on ``[0, 1]`` (1 for a linear function), from 513 samples."""
         return float(np.max(self.derivative(np.linspace(0.0, 1.0, 513))))
 
+    def uniform_pieces(self) -> Array | None:
+        """Cubic pieces on a uniform grid, or ``None`` when the function has none.
+
+        Returns ``c`` of shape ``(4, n)``: on ``[k/n, (k+1)/n]`` the function is
+        ``c[0,k] x^3 + c[1,k] x^2 + c[2,k] x + c[3,k]`` with ``x = u - k/n``
+        (scipy's ``PPoly`` layout). The sampler evaluates many functions at
+        once from these tables.
+        """
+        return None
+
     def to_dict(self) -> dict[str, Any]:  # pragma: no cover - abstract
         raise NotImplementedError
 
@@ -90,6 +100,9 @@ class Linear(InterpFn):
     def _deriv(self, u: Array) -> Array:
         return np.ones_like(u)
 
+    def uniform_pieces(self) -> Array:
+        return np.array([[0.0], [0.0], [1.0], [0.0]])
+
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "linear"}
 
@@ -104,6 +117,8 @@ _EASES = {
     "out": (lambda u: 1.0 - (1.0 - u) ** 2, lambda u: 2.0 * (1.0 - u)),
     "in_out": (lambda u: u * u * (3.0 - 2.0 * u), lambda u: 6.0 * u * (1.0 - u)),
 }
+
+_EASE_PIECES = {"in": (0, 1, 0, 0), "out": (0, -1, 2, 0), "in_out": (-2, 3, 0, 0)}
 
 
 @dataclass(frozen=True)
@@ -123,6 +138,9 @@ class Ease(InterpFn):
 
     def _deriv(self, u: Array) -> Array:
         return _EASES[self.shape][1](u)
+
+    def uniform_pieces(self) -> Array:
+        return np.array(_EASE_PIECES[self.shape], dtype=np.float64).reshape(4, 1)
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "ease", "shape": self.shape}
@@ -196,6 +214,9 @@ class Profile(InterpFn):
 
     def _deriv(self, u: Array) -> Array:
         return self._spline(u, 1)
+
+    def uniform_pieces(self) -> Array:
+        return np.asarray(self._spline.c)
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "profile", "accelerations": list(self.accelerations)}
