@@ -6,6 +6,7 @@ Only :mod:`motive.view` imports open3d, and only through :func:`open3d`.
 from __future__ import annotations
 
 import os
+import tempfile
 from types import ModuleType
 
 __all__ = ["ViewUnavailable", "open3d", "have_display"]
@@ -30,6 +31,7 @@ def open3d() -> ModuleType:
     global _MODULE
     if _MODULE is not None:
         return _MODULE
+    _quiet_runtime_dir()
     try:
         import open3d as o3d  # noqa: PLC0415
     except ImportError as exc:
@@ -48,6 +50,20 @@ def open3d() -> ModuleType:
         pass
     _MODULE = o3d
     return o3d
+
+
+def _quiet_runtime_dir() -> None:
+    """Give Mesa a private ``XDG_RUNTIME_DIR`` when none is set (else it prints an error per context)."""
+    if os.environ.get("XDG_RUNTIME_DIR"):
+        return
+    path = os.path.join(tempfile.gettempdir(), f"motive-runtime-{os.getuid()}")
+    try:
+        os.makedirs(path, mode=0o700, exist_ok=True)
+        if os.stat(path).st_uid == os.getuid():
+            os.chmod(path, 0o700)
+            os.environ["XDG_RUNTIME_DIR"] = path
+    except OSError:  # pragma: no cover - only a warning is lost
+        pass
 
 
 def have_display() -> bool:

@@ -212,8 +212,8 @@ def play(
         With ``loop=False``, close when the clip ends.
     poll : callable, optional
         Called once per frame; may return a new clip, sequence of clips or
-        ``(clips, labels)`` to show instead (the camera is reframed and the
-        clock restarts), or the string ``"quit"``.
+        ``(clips, labels)`` or ``(clips, labels, loop)`` to show instead (the
+        camera is reframed and the clock restarts), or the string ``"quit"``.
     quiet : bool
         Do not print the key help.
 
@@ -304,7 +304,9 @@ def play(
                     stop("quit")
                     break
                 if got is not None:
-                    new_clips, new_labels = got if isinstance(got, tuple) else (got, None)
+                    new_clips, new_labels, new_loop = (tuple(got) + (None, None))[:3] if isinstance(got, tuple) else (got, None, None)
+                    if new_loop is not None:
+                        loop = bool(new_loop)
                     show(Scene(_as_clips(new_clips), labels=new_labels))
             scene.set_time(clock.time())
             for g in scene.moving_geometries():

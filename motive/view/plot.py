@@ -1,0 +1,109 @@
+"""Plots of a movement over time (matplotlib, Agg backend: no display needed).
+
+:func:`plot_movement` draws three panels sharing the time axis:
+
+1. the angle of every moved joint away from its rest orientation (degrees,
+   the geodesic angle of the joint's local orientation, in ``[0, 180]``),
+2. the height (``y``, metres) of the wrists and hands (any joint whose name
+   says ``wrist`` or ``hand``; the limb tips otherwise),
+3. the schedule: one bar per simple movement on its joint's row, from
+   :func:`motive.kinematics.schedule`.
+
+The simple movements are also shaded as spans in the first two panels, in
+their joint's colour.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..kinematics import Trajectory, schedule
+from ..rotation import angle_between, identity
+
+__all__ = ["plot_movement", "height_joints"]
+
+
+def height_joints(body: Any) -> list[str]:
+    """Joints whose heights are plotted: wrists and hands, else the limb tips."""
+    names = [j for j in body.joints if "wrist" in j.lower() or "hand" in j.lower()]
+    if names:
+        return names
+    return [j for j in body.joints if not body.children(j)]
+
+
+def plot_movement(trajectory: Trajectory, path: str | os.PathLike[str], *, size: tuple[float, float] = (9.0, 7.5),
+                  dpi: int = 100, title: str | None = None) -> Path:
+    """Write joint angles, hand heights and the movement's schedule over time as an image.
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        A sampled movement (its ``movement`` gives the schedule).
+    path : path
+        Output file; the format follows the extension (``.png``, ``.svg``, ``.pdf``).
+    size : (float, float)
+        Figure size in inches.
+    dpi : int
+        Pixels per inch for raster output.
+    title : str, optional
+        Default: the movement's name.
+
+    Returns
+    -------
+    Path
+    """
+    import matplotlib  # noqa: PLC0415
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt  # noqa: PLC0415
+
+    out = Path(path)
+    mv = trajectory.movement
+    steps = schedule(mv)
+    moved = list(dict.fromkeys(s.joint for s in steps))
+    t = trajectory.times
+    colours = {j: plt.cm.tab10(k % 10) for k, j in enumerate(moved)}
+    fig, (ax_a, ax_h, ax_s) = plt.subplots(3, 1, figsize=size, sharex=True,
+                                           gridspec_kw={"height_ratios": [3, 3, max(1.2, 0.45 * len(moved))]})
+    try:
+        for j in moved:
+            ang = np.degrees(angle_between(identity((len(t),)), trajectory.local_orientation(j)))
+            ax_a.plot(t, ang, color=colours[j], label=j, lw=1.8)
+        ax_a.set_ylabel("joint angle from rest (deg)")
+        ax_a.legend(loc="upper left", fontsize=8, ncol=2)
+        styles = {}
+        for k, j in enumerate(height_joints(trajectory.body)):
+            side = "-" if "right" in j.lower() else "--"
+            styles[j] = side
+            ax_h.plot(t, trajectory.position(j)[:, 1], side, lw=1.5, label=j, color=plt.cm.Dark2(k % 8))
+        ax_h.set_ylabel("height y (m)")
+        ax_h.legend(loc="upper left", fontsize=8, ncol=2)
+        for s in steps:
+            for ax in (ax_a, ax_h):
+                ax.axvspan(s.start, s.end, color=colours[s.joint], alpha=0.07, lw=0)
+        rows = {j: k for k, j in enumerate(moved)}
+        for s in steps:
+            y = rows[s.joint]
+            ax_s.broken_barh([(s.start, s.end - s.start)], (y - 0.38, 0.76), facecolors=colours[s.joint], alpha=0.8,
+                             edgecolor="white")
+            deg = np.degrees(s.movement.angle)
+            if s.end - s.start > 0.04 * max(trajectory.end, 1e-9):
+                ax_s.text((s.start + s.end) / 2, y, f"{deg:.0f}°", ha="center", va="center", fontsize=7, color="white")
+        ax_s.set_yticks(range(len(moved)), moved, fontsize=8)
+        ax_s.set_ylim(-0.6, len(moved) - 0.4)
+        ax_s.invert_yaxis()
+        ax_s.set_xlabel("time (s)")
+        ax_s.set_title("simple movements", fontsize=9, loc="left")
+        for ax in (ax_a, ax_h, ax_s):
+            ax.grid(True, alpha=0.3)
+        ax_s.set_xlim(float(t[0]), float(t[-1]) if len(t) > 1 else float(t[0]) + 1.0)
+        fig.suptitle(title or getattr(mv, "name", "") or "movement")
+        fig.tight_layout()
+        fig.savefig(out, dpi=dpi)
+    finally:
+        plt.close(fig)
+    return out
