@@ -1,0 +1,53 @@
+#!/usr/bin/env python3
+"""The main job, end to end, on the embedded SQLite default.
+
+1. Sample the reference's salute and flagging wave and print where the right
+   hand goes.
+
+Run with ``make demo`` (or ``.venv/bin/python scripts/demo.py``).
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+from motive import default_body, sample
+from motive.examples import flagging_wave, salute
+
+
+def heading(text: str) -> None:
+    print(f"\n== {text} " + "=" * max(0, 70 - len(text)))
+
+
+def hand_table(movement, times) -> None:
+    body = default_body()
+    tr = sample(movement, body, times=times)
+    head = tr.position("head")[:, 1]
+    print(f"{movement.name}: {movement.step_count} simple movements on {', '.join(movement.joints)}; ends at {movement.end:g} s")
+    print("right wrist position in metres (+x the body's left, +y up, +z ahead); head top at y = %.2f" % head[0])
+    print(f"{'t (s)':>7} {'x':>7} {'y':>7} {'z':>7}   where")
+    for t, p, h, e in zip(tr.times, tr.position("right_wrist"), head, tr.position("right_elbow")):
+        where = []
+        if p[1] > h:
+            where.append("above the head")
+        elif p[1] > e[1]:
+            where.append("above the elbow")
+        if p[2] > 0.05:
+            where.append("in front")
+        if p[0] > -0.05:
+            where.append("across the midline")
+        print(f"{t:7.2f} {p[0]:7.3f} {p[1]:7.3f} {p[2]:7.3f}   {', '.join(where)}")
+
+
+def main() -> int:
+    heading("1. Sampling the reference's movements on the default body")
+    hand_table(salute(), np.arange(0.0, 7.01, 1.0))
+    print()
+    hand_table(flagging_wave(), np.arange(0.0, 8.61, 0.6))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
