@@ -385,11 +385,12 @@ class Library:
                     mains.append(m)
                     steps += st
                     exemplars += ex
-                s.execute(insert(row), mains)
+                conn = s.connection()  # Core executemany: the bulk path, inside the session's transaction
+                conn.execute(insert(row.__table__), mains)
                 if steps:
-                    s.execute(insert(StepRow), steps)
+                    conn.execute(insert(StepRow.__table__), steps)
                 if exemplars:
-                    s.execute(insert(ExemplarRow), exemplars)
+                    conn.execute(insert(ExemplarRow.__table__), exemplars)
                 if on_progress:
                     on_progress(len(chunk))
         return report
@@ -564,9 +565,9 @@ class Library:
 
         Same kind (simple/super), same joints and step count, and for every
         step of ``movement`` a stored step on the same joint and index whose
-        angle range holds the angle (or its negative, with the axis
-        reversed), whose fixed axis (if any) matches, and whose duration and
-        delay ranges hold the step's. Bounds are widened by a tolerance
+        angle range holds the angle (or its negative: ``-a`` about ``-n`` is
+        the same rotation) and whose duration and delay ranges hold the
+        step's. Axis and interpolation are left to the exact check. Bounds are widened by a tolerance
         larger than the core's, so nothing admitted is filtered out. Values
         go in as bound parameters.
         """
@@ -583,19 +584,13 @@ class Library:
         for joint, idx, delay, m in steps:
             a, d, e = float(m.angle), float(m.duration), float(delay)
             ta, td, te = (10 * _TOL * max(1.0, abs(x)) for x in (a, d, e))
-            branches = []
-            for sign in (1.0, -1.0):
-                ax = [sign * c for c in m.axis]
-                tol = 1e-8
-                branches.append(and_(
-                    S.angle_lo <= sign * a + ta, S.angle_hi >= sign * a - ta,
-                    or_(S.axis_x.is_(None), and_(S.axis_x.between(ax[0] - tol, ax[0] + tol), S.axis_y.between(ax[1] - tol, ax[1] + tol),
-                                                 S.axis_z.between(ax[2] - tol, ax[2] + tol)))))
             conds.append(and_(S.joint == joint, S.idx == idx, S.duration_lo <= d + td, S.duration_hi >= d - td,
-                              S.delay_lo <= e + te, S.delay_hi >= e - te, or_(*branches)))
+                              S.delay_lo <= e + te, S.delay_hi >= e - te,
+                              or_(and_(S.angle_lo <= a + ta, S.angle_hi >= a - ta), and_(S.angle_lo <= -a + ta, S.angle_hi >= -a - ta))))
+        shape = select(MovementRow.id).where(MovementRow.simple == simple, MovementRow.joints_key == joints_key,
+                                             MovementRow.step_count == len(steps))
         return (select(S.movement_id)
-                .join(MovementRow, MovementRow.id == S.movement_id)
-                .where(MovementRow.simple == simple, MovementRow.joints_key == joints_key, MovementRow.step_count == len(steps), or_(*conds))
+                .where(S.movement_id.in_(shape.scalar_subquery()), or_(*conds))
                 .group_by(S.movement_id)
                 .having(func.count() == len(steps)))
 

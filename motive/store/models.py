@@ -89,7 +89,7 @@ class StepRow(Base):
     __tablename__ = "movement_steps"
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
-    movement_id: Mapped[int] = mapped_column(ForeignKey("movements.id", ondelete="CASCADE"), index=True)
+    movement_id: Mapped[int] = mapped_column(ForeignKey("movements.id", ondelete="CASCADE"))
     joint: Mapped[str] = mapped_column(String(200))
     idx: Mapped[int] = mapped_column(Integer)
     angle_lo: Mapped[float] = mapped_column(Float)
@@ -105,8 +105,8 @@ class StepRow(Base):
     movement: Mapped[MovementRow] = relationship(back_populates="steps")
 
     __table_args__ = (
-        Index("ix_steps_joint_angle", "joint", "idx", "angle_lo", "angle_hi"),
-        Index("ix_steps_joint_duration", "joint", "idx", "duration_lo", "duration_hi"),
+        # every bound in the index: the admits pre-filter reads candidate steps from it alone
+        Index("ix_steps_bounds", "movement_id", "joint", "idx", "angle_lo", "angle_hi", "duration_lo", "duration_hi", "delay_lo", "delay_hi"),
     )
 
 
