@@ -227,9 +227,8 @@ class Library:
 
     def _check_schema(self, create: bool) -> None:
         tables = set(inspect(self.engine).get_table_names())
-        ours = set(Base.metadata.tables)
         if MetaRow.__tablename__ not in tables:
-            if tables & ours or (tables and not create):
+            if tables:
                 raise SchemaError(f"{self.location} is not a motive library (it has tables {', '.join(sorted(tables))} but no motive_meta); use another --db")
             if not create:
                 raise NotInitialisedError(f"no motive library at {self.location}; create it with `motive db init`")

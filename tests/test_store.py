@@ -1,0 +1,269 @@
+"""The SQLAlchemy store: add/replace, queries, admits, transactions, schema versions, kill and concurrency.
+
+Every test uses a real SQLite file in tmp_path.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+import motive
+from motive import examples
+from motive.movement import FREE, Range, SimpleMovement
+from motive.notation import MovementClass, MovementEntry, NotationError, read_paths
+from motive.store import Library, LibraryError, NotInitialisedError, SchemaError
+
+LIBRARY = Path(__file__).resolve().parents[1] / "library"
+
+
+def snapshot(db: Path) -> dict:
+    """Every row of every table (to compare a database before and after)."""
+    con = sqlite3.connect(db)
+    try:
+        tables = [r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type='table' ORDER BY name")]
+        return {t: sorted(con.execute(f'SELECT * FROM "{t}"').fetchall(), key=repr) for t in tables}
+    finally:
+        con.close()
+
+
+@pytest.fixture
+def db(tmp_path) -> Path:
+    return tmp_path / "lib.db"
+
+
+@pytest.fixture
+def lib(db):
+    with Library(f"sqlite:///{db}", create=True) as lib:
+        lib.load([LIBRARY])
+        yield lib
+
+
+def test_missing_db_not_created(db):
+    with pytest.raises(NotInitialisedError, match="motive db init"):
+        Library(str(db))
+    assert not db.exists()
+
+
+def test_wal_mode(lib, db):
+    con = sqlite3.connect(db)
+    assert con.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
+    con.close()
+
+
+def test_load_counts_and_idempotent(lib, db):
+    counts = lib.counts()
+    assert counts["movement"] >= 20 and counts["class"] >= 8 and counts["pose"] >= 3 and counts["body"] == 1
+    before = snapshot(db)
+    report = lib.load([LIBRARY])
+    assert not report.changed and len(report.unchanged) == sum(counts.values())
+    assert snapshot(db) == before
+
+
+def test_get_equals_text(lib):
+    doc = read_paths([LIBRARY])
+    for e in doc.entries:
+        assert lib.get(e.name, e.kind) == e
+    assert lib.movement("salute").movement.admits(examples.salute())
+    with pytest.raises(LibraryError, match="similar: .*salute"):
+        lib.get("salut")
+
+
+def test_replace_by_name(lib):
+    new = MovementEntry("salute", examples.listing_3_2(), "replaced")
+    r = lib.add(new)
+    assert r.replaced == [("movement", "salute")]
+    assert lib.movement("salute").description == "replaced"
+    assert lib.movement("salute").movement.joints == ("right_shoulder",)
+
+
+def test_queries(lib):
+    names = lambda rows: {r.name for r in rows}  # noqa: E731
+    assert "wave_right_hand_hello" in names(lib.query("hello"))
+    assert names(lib.query(joint="neck")) == {"nod", "nod_yes"}
+    closed = names(lib.query(is_open=False))
+    opened = names(lib.query(is_open=True))
+    assert "salute" in closed and "salute_any" in opened and not closed & opened
+    assert names(lib.query("wave", joint=["right_elbow", "left_elbow"], is_open=False)) == {"wave_both_hands_cheer", "flagging_wave"}
+    assert names(lib.query("100%")) == set()  # LIKE wildcards are escaped
+    classes = dict((c.name, ms) for c, ms in lib.classes_with_exemplars())
+    assert [m.name for m in classes["salute"]] == ["salute"]
+    assert lib.classes_of("raise_right_hand_slow") == ["raise_right_hand", "raise_right_hand_slowly"]
+    kinds = {s.kind for s in lib.list()}
+    assert kinds == {"movement", "class", "pose", "body"}
+
+
+def test_admitting_matches_scan(lib):
+    everything = [e for e in lib.entries("movement")]
+    for e in everything:
+        if e.is_open:
+            continue
+        got = {x.name for x in lib.admitting(e.movement)}
+        want = {x.name for x in everything if type(x.movement) is type(e.movement) and x.movement.admits(e.movement)}
+        assert got == want and e.name in got, e.name
+    m = lib.movement("raise_right_hand_slow").movement
+    assert {c.name for c in lib.classes_admitting(m)} == {"raise_right_hand", "raise_right_hand_slowly"}
+
+
+def test_admits_sign_and_tolerance(lib):
+    # -a about -n is the same rotation; the pre-filter must not drop it
+    m = motive.super_movement({"right_shoulder": [SimpleMovement(-2.0, (1.0, 0.0, 0.0), motive.linear(), 1.0)]})
+    assert "raise_right_hand_forward" in {x.name for x in lib.admitting(m)}
+    edge = motive.super_movement({"right_shoulder": [SimpleMovement(3.141592653589793, (-1.0, 0.0, 0.0), motive.linear(), 1.0)]})
+    assert "raise_right_hand_forward" in {x.name for x in lib.admitting(edge)}
+    with pytest.raises(LibraryError, match="closed"):
+        lib.admitting(lib.movement("salute_any").movement)
+
+
+def test_simple_movements(lib):
+    got = {x.name for x in lib.admitting(examples.close_movement_axis((0.0, 1.0, 0.0)))}
+    assert got == {"listing_3_4"}
+
+
+def test_criteria_round_trip(lib, tmp_path):
+    crit = ({"joint": "right_shoulder", "orientation": {"axis": [1, 0, 0], "angle": [0.785, 3.14159]}, "weight": 2},)
+    c = MovementClass("raise_hand_criteria", "x", (), ("salute",), ("salute",), None, "RAISE", crit)
+    lib.add(c)
+    assert lib.movement_class("raise_hand_criteria").criteria == crit
+    out = tmp_path / "exp"
+    lib.export(out)
+    doc = read_paths([out])
+    assert doc.get("class", "raise_hand_criteria").criteria == crit
+
+
+def test_export_reload_changes_nothing(lib, db, tmp_path):
+    before = snapshot(db)
+    files = lib.export(tmp_path / "exp")
+    assert {p.name for p in files} == {p.name for p in LIBRARY.glob("*.toml")}
+    assert not lib.load([tmp_path / "exp"]).changed
+    assert snapshot(db) == before
+
+
+def test_bad_load_changes_nothing(lib, db, tmp_path):
+    before = snapshot(db)
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "a.toml").write_text('[movement.salute]\nneck = [{angle = 1, duration = 1}]\n')  # would replace
+    (bad / "b.toml").write_text('[movement.x]\nneck = [{duration = -6}]\n[class.c]\nexemplars = ["nowhere"]\n')
+    with pytest.raises(NotationError) as ei:
+        lib.load([bad])
+    msgs = str(ei.value)
+    assert "b.toml:2: movement 'x': neck[0].duration: must be > 0, got -6" in msgs and "'nowhere'" in msgs
+    assert snapshot(db) == before
+
+
+def test_references_to_store_allowed(lib, tmp_path):
+    f = tmp_path / "more.toml"
+    f.write_text('[class.greeting]\nexemplars = ["wave_right_hand_hello"]\nrefines = ["wave_right_hand"]\n')
+    assert lib.load([f]).added == [("class", "greeting")]
+    with pytest.raises(LibraryError, match="used by class 'greeting'"):
+        lib.delete("wave_right_hand", "class")
+    assert lib.delete("greeting", "class") and not lib.delete("greeting", "class")
+
+
+def test_schema_version_mismatch(lib, db):
+    lib.close()
+    before = snapshot(db)
+    con = sqlite3.connect(db)
+    con.execute("UPDATE motive_meta SET value = '99' WHERE key = 'schema_version'")
+    con.commit()
+    con.close()
+    changed = snapshot(db)
+    with pytest.raises(SchemaError, match="version 99.*upgrade motive"):
+        Library(str(db), create=True)
+    assert snapshot(db) == changed != before
+    con = sqlite3.connect(db)
+    con.execute("UPDATE motive_meta SET value = '0' WHERE key = 'schema_version'")
+    con.commit()
+    con.close()
+    with pytest.raises(SchemaError, match="export.*motive db init"):
+        Library(str(db))
+
+
+def test_foreign_database_refused(tmp_path):
+    p = tmp_path / "other.db"
+    con = sqlite3.connect(p)
+    con.execute("CREATE TABLE stuff (x)")
+    con.commit()
+    con.close()
+    with pytest.raises(SchemaError, match="not a motive library"):
+        Library(str(p), create=True)
+
+
+CHILD = textwrap.dedent("""
+    import sys, time
+    from motive.movement import SimpleMovement
+    from motive.notation import MovementEntry
+    from motive.store import Library
+    import motive
+
+    def gen():
+        for i in range(100000):
+            if i == 6000:
+                print("MIDWAY", flush=True)
+                time.sleep(60)
+            yield MovementEntry(f"bulk_{i}", motive.super_movement({"neck": [SimpleMovement(0.1, (1.0, 0.0, 0.0), motive.linear(), 1.0)]}))
+
+    lib = Library(sys.argv[1])
+    entries = gen()
+    # write in chunks inside one transaction: the generator is consumed as rows go in
+    with lib._write() as s, s.begin():
+        batch = []
+        for e in entries:
+            batch.append(e)
+            if len(batch) == 1000:
+                lib._add(s, batch, {}, None)
+                s.flush()
+                batch = []
+""")
+
+
+def test_sigkill_midway_leaves_db_as_before(lib, db, tmp_path):
+    lib.close()
+    before = snapshot(db)
+    script = tmp_path / "child.py"
+    script.write_text(CHILD)
+    proc = subprocess.Popen([sys.executable, str(script), str(db)], stdout=subprocess.PIPE, text=True)
+    try:
+        line = proc.stdout.readline()
+        assert line.strip() == "MIDWAY"
+        wal = Path(str(db) + "-wal")
+        assert wal.exists() and wal.stat().st_size > 0  # rows were written, uncommitted
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    assert snapshot(db) == before
+    with Library(str(db)) as again:  # the next command works
+        assert again.counts()["movement"] == len(before["movements"])
+        assert again.add(MovementEntry("after_kill", examples.salute())).added
+
+
+def test_two_processes_at_once(lib, db, tmp_path):
+    lib.close()
+    for k in range(2):
+        d = tmp_path / f"set{k}"
+        d.mkdir()
+        lines = [f'[movement.p{k}_{i}]\nneck = [{{angle = {0.1 + i * 1e-3}, axis = "x", interp = "linear", duration = 1}}]' for i in range(800)]
+        (d / "m.toml").write_text("\n".join(lines) + "\n")
+    env = {**os.environ, "MOTIVE_DB": str(db)}
+    cmd = [sys.executable, "-m", "motive.cli"]
+    procs = [subprocess.Popen(cmd + ["db", "load", str(tmp_path / f"set{k}")], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for k in range(2)]
+    procs += [subprocess.Popen(cmd + ["query", "--admits", "nod_yes", "--json"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+              for _ in range(2)]
+    outs = [p.communicate(timeout=120) for p in procs]
+    for p, (out, err) in zip(procs, outs):
+        assert p.returncode == 0, err
+    assert json.loads(outs[2][0])["admitted_by"] == ["nod", "nod_yes"]
+    with Library(str(db)) as again:
+        assert len(again.query("p0_")) == 800 and len(again.query("p1_")) == 800
