@@ -43,7 +43,7 @@ BACKGROUND = (0.93, 0.95, 0.98)
 
 def default_camera(scene: Scene, width: int, height: int) -> Camera:
     """A camera that frames every pose of the scene's clips, and the floor under them."""
-    return frame_points(scene.points(), width, height, floor_y=scene.floor_height())
+    return frame_points(scene.framing_points(), width, height, floor_y=scene.floor_height())
 
 
 def apply_camera(vis: Any, camera: Camera) -> None:
@@ -195,22 +195,40 @@ def save_strip(images: Sequence[Image], path: str | os.PathLike[str], gap: int =
 
 
 def save_gif(images: Sequence[Image], path: str | os.PathLike[str], fps: float) -> Path:
-    """Write an animated, looping GIF (Pillow) at ``fps`` frames per second.
+    """Write an animated, looping GIF (Pillow) at ``fps`` frames per second, one GIF frame per image.
 
-    Frames share one adaptive palette so the file stays small.
+    Frames share one adaptive palette so the file stays small. Pillow merges a
+    frame identical to the one before into it (a longer duration); to keep
+    exactly ``len(images)`` frames, such a frame gets its top left pixel
+    from a spare palette entry of the same colour (no visible change).
     """
     if not images:
         raise ValueError("save_gif: no images")
     PILImage = _pil()
     p = _parent(path)
-    # one palette for every frame, taken from a mosaic of a few frames
+    # one palette for every frame, taken from a mosaic of a few frames; keep entry 255 spare
     pick = images[:: max(1, len(images) // 6)]
     mosaic = PILImage.fromarray(np.vstack(pick))
-    palette = mosaic.quantize(colors=64, method=PILImage.Quantize.MEDIANCUT)
-    frames = [PILImage.fromarray(im).quantize(palette=palette, dither=PILImage.Dither.NONE) for im in images]
+    pal_img = mosaic.quantize(colors=63, method=PILImage.Quantize.MEDIANCUT)
+    palette = (pal_img.getpalette() or [])[: 63 * 3]
+    palette += [0] * (63 * 3 - len(palette))
+    indexed = [np.asarray(PILImage.fromarray(im).quantize(palette=pal_img, dither=PILImage.Dither.NONE)) for im in images]
+    corner = int(indexed[0][0, 0])
+    spare = 63
+    palette = palette + palette[3 * corner: 3 * corner + 3]
+    out = []
+    prev: np.ndarray | None = None
+    for a in indexed:
+        a = a.copy()
+        if prev is not None and np.array_equal(a, prev) and a[0, 0] in (corner, spare):
+            a[0, 0] = spare if prev[0, 0] == corner else corner
+        prev = a
+        f = PILImage.fromarray(a, mode="P")
+        f.putpalette(palette)
+        out.append(f)
     duration = max(20, int(round(1000.0 / fps)))
-    frames[0].save(p, format="GIF", save_all=True, append_images=frames[1:], duration=duration, loop=0,
-                   optimize=False, disposal=1)
+    out[0].save(p, format="GIF", save_all=True, append_images=out[1:], duration=duration, loop=0,
+                optimize=False, disposal=1)
     return p
 
 

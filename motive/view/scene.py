@@ -452,9 +452,9 @@ def label_geometry(text: str, centre: ArrayLike, height: float = 0.12, colour: A
         return m
     lo, hi = v.min(0), v.max(0)
     scale = height / max(hi[1] - lo[1], 1e-9)
-    v = (v - (lo + hi) / 2) * scale
-    # text is drawn in the x-y plane: stand it up facing +z, tilted back 60 degrees so it reads on the floor
-    tilt = np.radians(-60.0)
+    v = (v - (lo + hi) / 2) * scale  # the font mesh is upright in the x-y plane, facing +z
+    # text is drawn in the x-y plane: stand it up facing +z, tilted back 45 degrees so it reads from a front camera
+    tilt = np.radians(-45.0)
     c, s = np.cos(tilt), np.sin(tilt)
     rot = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
     v = v @ rot.T + np.asarray(centre, dtype=np.float64)
@@ -533,6 +533,34 @@ class Scene:
                 heads.append(c.positions[:, h] + b.offset + [0.0, 0.06 * c.body.height, 0.0])
         return np.vstack(pts + heads)
 
+    def label_places(self) -> list[tuple[Array, float]]:
+        """Centre (metres) and width of each label on the floor, in clip order."""
+        if not self.labels:
+            return []
+        pts = self.points()
+        y = self.floor_height()
+        h = max(c.body.height for c in self.clips)
+        zfront = float(pts[:, 2].max()) + 0.1 * h
+        out = []
+        for c, b, text in zip(self.clips, self.bodies, self.labels):
+            x = float(np.mean(c.positions[0, :, 0]) + b.offset[0])
+            out.append((np.array([x, y + 0.01, zfront]), 0.6 * self.label_height * max(len(text), 1)))
+        return out
+
+    @property
+    def label_height(self) -> float:
+        """Letter height of the labels, metres: small enough that neighbours do not run together."""
+        h = max(c.body.height for c in self.clips)
+        longest = max((len(t) for t in self.labels or [""]), default=1) or 1
+        return float(min(0.075 * h, 0.85 * self.spacing / (0.6 * longest)))
+
+    def framing_points(self) -> Array:
+        """What a camera must keep in view: :meth:`points` and the labels' ends, ``(N, 3)``."""
+        extra = []
+        for centre, width in self.label_places():
+            extra += [centre - [width / 2, 0, 0], centre + [width / 2, 0, 0], centre + [0, 0, 0.5 * self.label_height]]
+        return np.vstack([self.points()] + ([np.asarray(extra)] if extra else []))
+
     def set_time(self, t: float) -> None:
         """Pose every body at time ``t`` seconds (clips hold their last pose)."""
         self.time = float(t)
@@ -551,16 +579,14 @@ class Scene:
             y = self.floor_height()
             h = max(c.body.height for c in self.clips)
             if self.floor:
-                lo, hi = pts.min(0), pts.max(0)
+                fp = self.framing_points()
+                lo, hi = fp.min(0), fp.max(0)
                 # a patch under the bodies: the software rasteriser pays per lit pixel,
                 # and a floor to the horizon would halve the frame rate
                 pad = 0.4 * h
                 out.append(floor_geometry((lo[0] - pad, hi[0] + pad), (lo[2] - pad, hi[2] + pad), y, tile=0.2 * h))
-            if self.labels:
-                zfront = float(pts[:, 2].max()) + 0.12 * h
-                for c, b, text in zip(self.clips, self.bodies, self.labels):
-                    x = float(np.mean(c.positions[0, :, 0]) + b.offset[0])
-                    out.append(label_geometry(text, (x, y + 0.01, zfront), height=0.07 * h))
+            for (centre, _), text in zip(self.label_places(), self.labels or []):
+                out.append(label_geometry(text, centre, height=self.label_height))
             self._static = out
         return self._static
 
