@@ -22,7 +22,7 @@ from typing import Any, Callable
 from ..body import Body, Pose, default_body
 from ..cli import CommandError
 
-__all__ = ["Resolved", "resolve_movement", "EXAMPLES"]
+__all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "EXAMPLES"]
 
 #: Reference movements known by name without a library.
 EXAMPLES: tuple[str, ...] = ("salute", "flagging_wave", "listing_3_2")
@@ -66,25 +66,50 @@ def _examples() -> dict[str, Callable[[], Any]]:
     return {n: getattr(examples, n) for n in EXAMPLES}
 
 
+@dataclass(frozen=True, eq=False)
+class CapturedTrajectory:
+    """Captured motion on a body: what the viewer needs of a trajectory, without a movement.
+
+    Attributes
+    ----------
+    body : Body
+    times : ndarray, shape ``(T,)``, seconds
+    orientations : ndarray, shape ``(T, J, 4)``, body frame
+    positions : ndarray, shape ``(T, J, 3)``, metres
+    movement : None
+    """
+
+    body: Body
+    times: Any
+    orientations: Any
+    positions: Any
+    movement: Any = None
+
+
 def _from_bvh(path: Path, args: argparse.Namespace) -> Resolved:
+    """A .bvh file retargeted onto the default body by :mod:`motive.mocap`, played in place.
+
+    The base stays at the body's rest position (root travel is dropped): the
+    legacy renderer's lights follow the scene's bounding box, and a body that
+    walks metres towards the camera goes dark and leaves the frame.
+    """
     try:
-        from .. import mocap  # noqa: PLC0415
-    except ImportError:  # pragma: no cover
-        mocap = None  # type: ignore[assignment]
-    loader = None
-    for fname in ("load_capture", "capture_trajectory", "bvh_trajectory", "load_trajectory"):
-        loader = getattr(mocap, fname, None) if mocap is not None else None
-        if loader is not None:
-            break
-    if loader is None:
+        from ..mocap import read_bvh  # noqa: PLC0415
+        from ..mocap.retarget import retarget_bvh  # noqa: PLC0415
+    except ImportError:
         raise CommandError(
-            f"{path}: BVH playback needs motive.mocap to turn a .bvh file into a body and a trajectory, "
-            "which it does not offer yet"
-        )
+            f"{path}: BVH playback needs motive.mocap to turn a .bvh file into a body and a trajectory "
+            "(motive.mocap.retarget.retarget_bvh), which this installation lacks"
+        ) from None
     if not path.exists():
         raise CommandError(f"{path}: no such file")
-    body, traj = loader(path)
-    return Resolved(path.stem, body, None, "bvh", None, lambda rate: traj)
+    try:
+        ret = retarget_bvh(read_bvh(path), getattr(args, "skeleton", None))
+    except ValueError as exc:  # BVHError and mapping errors are ValueErrors with a located message
+        raise CommandError(f"{path}: {str(exc).splitlines()[0]}") from None
+    orientations, positions = ret.positions(in_place=True)
+    traj = CapturedTrajectory(ret.body, ret.times, orientations, positions)
+    return Resolved(path.stem, ret.body, None, "bvh", None, lambda rate: traj)
 
 
 def _from_library(name: str, args: argparse.Namespace) -> Resolved | None:
