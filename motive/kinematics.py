@@ -35,7 +35,7 @@ from . import rotation as R
 from .body import Body, BodyError, Pose, default_body
 from .movement import MovementError, SimpleMovement, SuperMovement
 
-__all__ = ["Trajectory", "sample", "local_orientations", "forward_kinematics", "end_pose", "schedule", "StepTiming"]
+__all__ = ["Trajectory", "sample", "local_orientations", "forward_kinematics", "end_pose", "schedule", "StepTiming", "segment_direction"]
 
 Array = NDArray[np.float64]
 
@@ -191,6 +191,7 @@ class _StepTable:
     piece_offset: Array | None  # (S,) first row of the step's function in ``pieces``
     piece_count: Array | None  # (S,) number of uniform pieces of the step's function
     pieces: Array | None  # (4, P) cubic coefficients of every function, or None if one has no uniform pieces
+    path_steps: tuple = ()  # (table row, column, path, interp, segment direction) of every step with a curved path
 
 
 def _step_table(movement: SuperMovement, body: Body, q0: Array) -> _StepTable:
@@ -202,11 +203,13 @@ def _step_table(movement: SuperMovement, body: Body, q0: Array) -> _StepTable:
     fn_ids: list[int] = []
     fns: dict = {}
     columns, bases, joint_starts = [], [], []
+    path_steps = []
     cos, sin = math.cos, math.sin
     for joint, seq in movement.tracks:
         if not seq:
             continue
         j = body.index(joint)
+        column = len(columns)
         columns.append(j)
         bases.append(len(starts))
         acc = tuple(float(x) for x in q0[j])
@@ -223,14 +226,22 @@ def _step_table(movement: SuperMovement, body: Body, q0: Array) -> _StepTable:
             m = s.movement
             start = clock + s.delay
             clock = start + m.duration
-            n = m.axis
             starts.append(start)
             js.append(start)
             inv_durations.append(1.0 / m.duration)
-            half_angles.append(0.5 * m.angle)
-            table_b.append(acc)
-            table_p.append(_qmul_py(acc, (0.0, n[0], n[1], n[2])))
             fn_ids.append(fns.setdefault(m.interp, len(fns)))
+            table_b.append(acc)
+            if m.path is not None:
+                # blended as a zero rotation, then replaced by the path (see _local_chunk)
+                r = segment_direction(body, joint)
+                path_steps.append((len(starts) - 1, column, m.path, m.interp, r))
+                half_angles.append(0.0)
+                table_p.append((0.0, 0.0, 0.0, 0.0))
+                acc = _qmul_py(acc, tuple(float(x) for x in m.path.end_rotation(r)))
+                continue
+            n = m.axis
+            half_angles.append(0.5 * m.angle)
+            table_p.append(_qmul_py(acc, (0.0, n[0], n[1], n[2])))
             h = 0.5 * m.angle
             sh = sin(h)
             acc = _qmul_py(acc, (cos(h), sh * n[0], sh * n[1], sh * n[2]))
@@ -249,7 +260,23 @@ def _step_table(movement: SuperMovement, body: Body, q0: Array) -> _StepTable:
         np.asarray(columns, dtype=np.int64), tuple(joint_starts), np.asarray(bases, dtype=np.int64),
         np.asarray(starts), np.asarray(inv_durations), np.asarray(half_angles), fid,
         fn_list, np.asarray(table_b).T.copy(), np.asarray(table_p).T.copy(), piece_offset, piece_count, pieces,
+        tuple(path_steps),
     )
+
+
+def segment_direction(body: Body, joint: str) -> Array:
+    """Unit rest direction ``(3,)`` of the segment leaving ``joint`` (its first child with length).
+
+    This is the direction a cone path circles. ``BodyError`` when the joint
+    has no segment leaving it.
+    """
+    i = body.index(joint)
+    for k in np.nonzero(body.parents == i)[0]:
+        off = body.offsets[k]
+        n = float(np.linalg.norm(off))
+        if n > 1e-12:
+            return off / n
+    raise BodyError(f"joint {joint!r} has no segment leaving it, so a path on it has nothing to move")
 
 
 _CHUNK = 8192  # samples evaluated together: keeps the temporaries in cache
@@ -318,6 +345,14 @@ def _local_chunk(tab: _StepTable, t: Array, idc: NDArray[np.int64], out: Array) 
         p *= sh
         b += p
         out[k, tab.columns] = b
+    # curved paths: a loop over the path steps (never over samples)
+    for row, column, path, fn, r in tab.path_steps:
+        hit = np.flatnonzero(idc[column] == row)
+        if hit.size == 0:
+            continue
+        progress = fn((t[hit] - tab.starts[row]) * tab.inv_durations[row])
+        q = R.qmul(tab.before[:, row], path.rotations(progress, r))
+        out[:, tab.columns[column], hit] = q.T
 
 
 def _chunks(T: int) -> list[tuple[int, int]]:
@@ -559,5 +594,7 @@ def end_pose(movement: SuperMovement | SimpleMovement, body: Body | None = None,
     for j, seq in sm.tracks:
         i = body.index(j)
         for s in seq:
-            q[i] = R.qmul(q[i], R.exp_map(s.movement.rotvec))
+            m = s.movement
+            rot = m.end_rotation(segment_direction(body, j)) if m.path is not None else R.exp_map(m.rotvec)
+            q[i] = R.qmul(q[i], rot)
     return q

@@ -228,38 +228,77 @@ class SimpleMovement:
         Pace along the rotation.
     duration : float, Range, Choice or FREE
         Seconds, ``> 0``.
+    path : Path, optional
+        A curved route instead of the fixed-axis rotation (:mod:`motive.paths`:
+        a cone, or waypoints). With a path, ``angle`` and ``axis`` do not
+        apply and are ``None``.
     """
 
     angle: Any = FREE
     axis: Any = FREE
     interp: Any = FREE
     duration: Any = FREE
+    path: Any = None
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "angle", _number(self.angle, "angle", signed=True))
-        object.__setattr__(self, "axis", _axis(self.axis, "axis"))
+        if self.path is not None:
+            from .paths import Path
+
+            if not isinstance(self.path, Path):
+                raise MovementError(f"path: expected a Cone or Waypoints path, got {self.path!r}")
+            for k in ("angle", "axis"):
+                v = getattr(self, k)
+                if v is not None and not isinstance(v, Free):
+                    raise MovementError(f"{k}: a movement with a {self.path.kind} path has no {k} (got {_show(v)})")
+                object.__setattr__(self, k, None)
+        else:
+            object.__setattr__(self, "angle", _number(self.angle, "angle", signed=True))
+            object.__setattr__(self, "axis", _axis(self.axis, "axis"))
         object.__setattr__(self, "interp", _interp(self.interp, "interp"))
         object.__setattr__(self, "duration", _number(self.duration, "duration", positive=True))
 
     # -- state ----------------------------------------------------------------
     @cached_property
     def is_open(self) -> bool:
-        return any(_is_open_value(v) for v in (self.angle, self.axis, self.interp, self.duration))
+        return bool(self.open_attributes())
 
     def open_attributes(self) -> list[str]:
-        """Names of the attributes that are not single values."""
-        return [k for k in ("angle", "axis", "interp", "duration") if _is_open_value(getattr(self, k))]
+        """Names of the attributes that are not single values (``path.<name>`` for a path's)."""
+        out = [k for k in ("angle", "axis", "interp", "duration") if _is_open_value(getattr(self, k))]
+        if self.path is not None:
+            out.extend(self.path.open_attributes())
+        return out
 
     @property
     def rotation(self) -> Array:
-        """The rotation quaternion ``(4,)``; ``MovementError`` while angle or axis is open."""
+        """The rotation quaternion ``(4,)``; ``MovementError`` while angle or axis is open.
+
+        For a path, the rotation the whole path amounts to when it does not
+        depend on the body (waypoints); a cone's depends on the segment, see
+        :meth:`end_rotation`.
+        """
+        if self.path is not None:
+            if self.path.kind == "cone":
+                raise MovementError("a cone's end rotation depends on the segment it moves; use end_rotation(segment)")
+            return self.path.end_rotation(None)
         if _is_open_value(self.angle) or _is_open_value(self.axis):
-            raise MovementError(f"the rotation of an open movement is not one quaternion (angle {self.angle!r}, axis {self.axis!r})")
+            raise MovementError(f"the rotation of an open movement is not one quaternion (angle {_show(self.angle)}, axis {_show(self.axis)})")
         return R.quat(self.angle, self.axis)
+
+    def end_rotation(self, segment: ArrayLike = (0.0, -1.0, 0.0)) -> Array:
+        """The rotation ``(4,)`` done by the whole movement, for a segment direction (joint frame).
+
+        Keeps full turns: a fixed-axis rotation by ``2 pi`` gives ``-1``.
+        """
+        if self.path is not None:
+            return self.path.end_rotation(segment)
+        return R.exp_map(self.rotvec)
 
     @property
     def rotvec(self) -> Array:
-        """``angle * axis`` ``(3,)``, keeping angles beyond pi."""
+        """``angle * axis`` ``(3,)``, keeping angles beyond pi (fixed-axis movements)."""
+        if self.path is not None:
+            raise MovementError(f"a movement with a {self.path.kind} path has no single rotation vector")
         self.rotation  # validates closedness of angle and axis
         return self.angle * np.asarray(self.axis)
 
@@ -269,17 +308,39 @@ class SimpleMovement:
 
     # -- closing and membership ----------------------------------------------
     def close(self, **values: Any) -> "SimpleMovement":
-        """Bind attributes (``angle=``, ``axis=``, ``interp=``, ``duration=``).
+        """Bind attributes (``angle=``, ``axis=``, ``interp=``, ``duration=``, ``path=``).
 
         A bound value must be admitted by the open attribute it replaces;
         otherwise ``MovementError`` names the attribute, value and range. An
-        attribute already closed may only be bound to its own value.
+        attribute already closed may only be bound to its own value. A path's
+        attributes are bound by name too: ``close(half_angle=0.4)``.
         """
-        unknown = set(values) - {"angle", "axis", "interp", "duration"}
+        path_keys = {"half_angle", "tilt", "turns"}
+        unknown = set(values) - {"angle", "axis", "interp", "duration", "path"} - path_keys
         if unknown:
-            raise MovementError(f"close: unknown attribute(s) {sorted(unknown)}; expected angle, axis, interp, duration")
-        new = {}
+            raise MovementError(f"close: unknown attribute(s) {sorted(unknown)}; expected angle, axis, interp, duration, path")
+        new: dict[str, Any] = {}
+        path_values = {k: values.pop(k) for k in list(values) if k in path_keys}
+        if path_values:
+            if self.path is None or self.path.kind != "cone":
+                raise MovementError(f"close: {', '.join(sorted(path_values))} belong to a cone path, and this movement has none")
+            pnew = {}
+            for k, v in path_values.items():
+                checked = _axis(v, f"path.{k}") if k == "tilt" else _number(v, f"path.{k}", positive=True)
+                kind = "axis" if k == "tilt" else k
+                if _is_open_value(checked):
+                    pnew[k] = _narrow(getattr(self.path, k), checked, kind)
+                elif not _attr_admits(getattr(self.path, k), checked, kind):
+                    raise MovementError(f"close: path.{k}={_show(checked)} is outside {_show(getattr(self.path, k))}")
+                else:
+                    pnew[k] = checked
+            new["path"] = replace(self.path, **pnew)
         for k, v in values.items():
+            if k == "path":
+                if not _path_admits(self.path, v):
+                    raise MovementError(f"close: path {v!r} is not admitted by {self.path!r}")
+                new[k] = v
+                continue
             checked = {"angle": lambda x: _number(x, "angle", signed=True), "axis": lambda x: _axis(x, "axis"),
                        "interp": lambda x: _interp(x, "interp"), "duration": lambda x: _number(x, "duration", positive=True)}[k](v)
             if _is_open_value(checked):
@@ -294,7 +355,8 @@ class SimpleMovement:
         """Whether the closed movement ``other`` is one of the movements this one stands for.
 
         A rotation by ``a`` about ``n`` is also read as ``-a`` about ``-n``.
-        Numbers compare with a relative tolerance of 1e-9.
+        Numbers compare with a relative tolerance of 1e-9. Paths must be of
+        the same kind with every attribute admitted.
         """
         if not isinstance(other, SimpleMovement):
             return False
@@ -304,6 +366,8 @@ class SimpleMovement:
         ok_dur = _attr_admits(self.duration, other.duration, "duration")
         if not (ok_interp and ok_dur):
             return False
+        if self.path is not None or other.path is not None:
+            return _path_admits(self.path, other.path)
         for a, n in ((other.angle, other.axis), (-other.angle, tuple(-x for x in other.axis))):
             if _attr_admits(self.angle, a, "angle") and _attr_admits(self.axis, n, "axis"):
                 return True
@@ -311,6 +375,12 @@ class SimpleMovement:
 
     def sample_member(self, rng: np.random.Generator) -> "SimpleMovement":
         """One closed member drawn with ``rng`` (see :meth:`SuperMovement.members`)."""
+        if self.path is not None:
+            path = self.path
+            if path.kind == "cone" and path.is_open:
+                path = replace(path, half_angle=_draw(path.half_angle, rng, "half_angle"),
+                               tilt=_draw(path.tilt, rng, "axis"), turns=_draw(path.turns, rng, "turns"))
+            return SimpleMovement(None, None, _draw(self.interp, rng, "interp"), _draw(self.duration, rng, "duration"), path)
         return SimpleMovement(
             _draw(self.angle, rng, "angle"),
             _draw(self.axis, rng, "axis"),
@@ -325,6 +395,8 @@ class SimpleMovement:
 
     # -- plain data -----------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
+        if self.path is not None:
+            return {"path": self.path.to_dict(), "interp": _interp_to_data(self.interp), "duration": _num_to_data(self.duration)}
         return {
             "angle": _num_to_data(self.angle),
             "axis": _axis_to_data(self.axis),
@@ -334,6 +406,11 @@ class SimpleMovement:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> "SimpleMovement":
+        if data.get("path") is not None:
+            from .paths import path_from_dict
+
+            return cls(None, None, _interp_from_data(data.get("interp", "free")), _num_from_data(data.get("duration", "free")),
+                       path_from_dict(data["path"]))
         return cls(
             _num_from_data(data.get("angle", "free")),
             _axis_from_data(data.get("axis", "free")),
@@ -342,18 +419,44 @@ class SimpleMovement:
         )
 
     def __repr__(self) -> str:
+        if self.path is not None:
+            return f"simple(path={self.path!r}, interp={_show(self.interp)}, duration={_show(self.duration)})"
         return f"simple(angle={_show(self.angle)}, axis={_show(self.axis)}, interp={_show(self.interp)}, duration={_show(self.duration)})"
 
 
-def simple(rotation: Any = FREE, interp: Any = FREE, duration: Any = FREE) -> SimpleMovement:
+def _path_admits(open_p: Any, p: Any) -> bool:
+    if open_p is None or p is None:
+        return open_p is None and p is None
+    if open_p.kind != p.kind:
+        return False
+    if open_p.kind == "cone":
+        return (
+            open_p.twist == p.twist
+            and _attr_admits(open_p.half_angle, p.half_angle, "half_angle")
+            and _attr_admits(open_p.tilt, p.tilt, "axis")
+            and _attr_admits(open_p.turns, p.turns, "turns")
+        )
+    a, b = np.asarray(open_p.orientations), np.asarray(p.orientations)
+    return a.shape == b.shape and bool(np.all(R.angle_between(a, b) < 1e-9))
+
+
+def simple(rotation: Any = FREE, interp: Any = FREE, duration: Any = FREE, *, path: Any = None) -> SimpleMovement:
     """A simple movement, as the reference writes it: ``simple(quat(a, axis), interp, duration)``.
 
     ``rotation`` is a quaternion ``(4,)`` (its angle is read back in
     ``[0, 2 pi)``), an ``(angle, axis)`` pair whose parts may be open
     (``(Range(0.5, 1.0), axis(-1, 0, 0))``, ``(0.5, FREE)``), or :data:`FREE`.
     Use the pair form for a full turn or more, which a quaternion cannot tell
-    from rest.
+    from rest. ``path=`` gives a curved route instead (:mod:`motive.paths`),
+    with no rotation.
     """
+    if path is not None:
+        if not isinstance(rotation, Free):
+            raise MovementError("simple: give a rotation or a path, not both")
+        try:
+            return SimpleMovement(None, None, interp, duration, path)
+        except MovementError as exc:
+            raise MovementError(f"simple: {exc}") from None
     angle, ax = _split_rotation(rotation, "simple")
     try:
         return SimpleMovement(angle, ax, interp, duration)
@@ -600,12 +703,13 @@ def is_open(movement: SimpleMovement | SuperMovement) -> bool:
 
 def _parse_path(path: str) -> tuple[str, int, str]:
     try:
-        head, attr = path.rsplit(".", 1)
-        joint, rest = head.split("[", 1)
-        idx = int(rest.rstrip("]"))
+        joint, rest = path.split("[", 1)
+        idx_text, attr = rest.split("].", 1)
+        idx = int(idx_text)
     except ValueError:
         raise MovementError(f"bad attribute path {path!r}; expected joint[index].attribute, e.g. right_elbow[0].duration") from None
-    if attr not in ("angle", "axis", "interp", "duration", "delay"):
+    attr = attr.removeprefix("path.") if attr.startswith("path.") else attr
+    if attr not in ("angle", "axis", "interp", "duration", "delay", "path", "half_angle", "tilt", "turns"):
         raise MovementError(f"bad attribute path {path!r}: unknown attribute {attr!r}")
     return joint, idx, attr
 
@@ -668,6 +772,10 @@ def _draw(v: Any, rng: np.random.Generator, kind: str) -> Any:
             return _FREE_INTERPS[int(rng.integers(len(_FREE_INTERPS)))]
         if kind == "duration":
             return float(rng.uniform(0.5, 4.0))
+        if kind == "half_angle":
+            return float(rng.uniform(0.1, 1.2))
+        if kind == "turns":
+            return float(rng.integers(1, 4))
         return float(rng.uniform(0.0, 1.0))
     return v
 
