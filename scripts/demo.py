@@ -3,6 +3,11 @@
 
 1. Sample the reference's salute and flagging wave and print where the right
    hand goes.
+2. Initialise the movement library (an SQLite file in the user's data
+   directory, or ``$MOTIVE_DB``), load ``library/`` and query it.
+3. Render the salute to an image without a display.
+
+Each later stage runs the ``motive`` command as a user would (in-process).
 
 Run with ``make demo`` (or ``.venv/bin/python scripts/demo.py``).
 """
@@ -10,8 +15,11 @@ Run with ``make demo`` (or ``.venv/bin/python scripts/demo.py``).
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 import numpy as np
+
+from motive.cli import main as motive
 
 from motive import default_body, sample
 from motive.examples import flagging_wave, salute
@@ -41,11 +49,38 @@ def hand_table(movement, times) -> None:
         print(f"{t:7.2f} {p[0]:7.3f} {p[1]:7.3f} {p[2]:7.3f}   {', '.join(where)}")
 
 
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run(*argv: str) -> None:
+    print(f"$ motive {' '.join(argv)}")
+    rc = motive(list(argv))
+    if rc != 0:
+        raise SystemExit(f"demo: 'motive {' '.join(argv)}' failed with exit status {rc}")
+
+
 def main() -> int:
     heading("1. Sampling the reference's movements on the default body")
     hand_table(salute(), np.arange(0.0, 7.01, 1.0))
     print()
     hand_table(flagging_wave(), np.arange(0.0, 8.61, 0.6))
+
+    heading("2. The movement library")
+    run("db", "init")
+    run("db", "load", str(ROOT / "library"))
+    run("list", "--kind", "class")
+    run("query", "--admits", "raise_right_hand_high")
+
+    heading("3. Rendering without a display")
+    out = ROOT / "out" / "salute.png"
+    out.parent.mkdir(exist_ok=True)
+    try:
+        import motive.view  # noqa: F401  (checks that open3d can be imported)
+    except Exception as exc:  # the viewer is optional; say why it is skipped
+        print(f"skipped: {exc}")
+        return 0
+    run("render", "salute", "-o", str(out), "--at", "7")
+    print(f"the salute at its end: {out}")
     return 0
 
 
