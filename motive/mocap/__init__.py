@@ -1,7 +1,12 @@
-"""Captured motion: BVH reading, writing and forward kinematics.
+"""Captured motion: BVH reading, writing and forward kinematics; retargeting
+captures onto motive bodies, fitting them with simple movements, and writing
+sampled movements as BVH.
 
-See :mod:`motive.mocap.bvh` for conventions (degrees in files, quaternions
-``(w, x, y, z)`` in results, lengths in the file's unit unless scaled).
+See :mod:`motive.mocap.bvh` for the file conventions (degrees in files,
+quaternions ``(w, x, y, z)`` in results, lengths in the file's unit unless
+scaled), :mod:`~motive.mocap.retarget` for the rest-pose alignment,
+:mod:`~motive.mocap.fit` for the fitting and :func:`load_capture` for all of
+it in one call.
 """
 
 from .bvh import (
@@ -20,6 +25,11 @@ from .bvh import (
     read_bvh,
     write_bvh,
 )
+from .capture import Capture, capture_from_bvh, load_capture
+from .export import euler_zxy, export_bvh, movement_to_bvh, trajectory_to_bvh
+from .fit import Fit, FitReport, fit_error, fit_tracks
+from .presets import PRESETS, SkeletonMapping, detect_skeleton, load_mapping, mapping_from_dict, preset, resolve_mapping
+from .retarget import Retargeted, retarget_bvh
 
 __all__ = [
     "BVH",
@@ -36,4 +46,24 @@ __all__ = [
     "local_positions",
     "forward_kinematics",
     "end_site_positions",
+    "Capture",
+    "load_capture",
+    "capture_from_bvh",
+    "Retargeted",
+    "retarget_bvh",
+    "SkeletonMapping",
+    "PRESETS",
+    "preset",
+    "detect_skeleton",
+    "load_mapping",
+    "mapping_from_dict",
+    "resolve_mapping",
+    "Fit",
+    "FitReport",
+    "fit_tracks",
+    "fit_error",
+    "trajectory_to_bvh",
+    "movement_to_bvh",
+    "export_bvh",
+    "euler_zxy",
 ]

@@ -1,0 +1,113 @@
+"""One call from a BVH file to motive values: :func:`load_capture`.
+
+``load_capture`` reads the file, retargets it onto a body
+(:func:`~motive.mocap.retarget.retarget_bvh`), fits the tracks with simple
+movements (:func:`~motive.mocap.fit.fit_tracks`) and returns everything a
+viewer or a classifier needs as a :class:`Capture`.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterator, Mapping
+
+from ..body import Body, Pose
+from ..kinematics import Trajectory, forward_kinematics
+from ..movement import SuperMovement
+from .bvh_parse import read_bvh
+from .bvh_types import BVH
+from .fit import FitReport, fit_tracks
+from .presets import SkeletonMapping
+from .retarget import Retargeted, retarget_bvh
+
+__all__ = ["Capture", "load_capture", "capture_from_bvh"]
+
+
+@dataclass(frozen=True, eq=False)
+class Capture:
+    """A captured movement carried onto a motive body and fitted.
+
+    Attributes
+    ----------
+    body : Body
+    movement : SuperMovement
+        The fitted movement (in place: motive movements do not translate the base).
+    initial : Pose
+        The first frame's local orientations; the movement starts from it.
+    report : FitReport
+        Per-joint error of the fitted movement against the retargeted capture.
+    trajectory : Trajectory
+        The retargeted capture itself on the body, at the capture's frames,
+        with the base following the capture's root (metres).
+    retargeted : Retargeted
+        Details of the retargeting (mapping used, facing, capture positions).
+    name : str
+        The file's stem.
+
+    Notes
+    -----
+    ``body, trajectory = capture`` unpacks the two values a player needs.
+    """
+
+    body: Body
+    movement: SuperMovement
+    initial: Pose
+    report: FitReport
+    trajectory: Trajectory
+    retargeted: Retargeted
+    name: str = ""
+
+    def __iter__(self) -> Iterator:
+        return iter((self.body, self.trajectory))
+
+    def to_dict(self) -> dict:
+        """Summary as plain data: name, skeleton, mapping, frames and the fit report."""
+        r = self.retargeted
+        return {"name": self.name, "skeleton": r.skeleton, "frames": len(r.times), "frame_time": r.frame_time,
+                "duration": float(r.times[-1]) if len(r.times) else 0.0, "facing_deg": r.facing_deg,
+                "mapping": r.mapping, "fit": self.report.to_dict()}
+
+
+def capture_from_bvh(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
+                     body: Body | None = None, tolerance_deg: float = 5.0, *, name: str = "",
+                     face_forward: bool = True, max_steps: int | None = None, min_duration: float = 0.0) -> Capture:
+    """:func:`load_capture` for a BVH already read."""
+    r = retarget_bvh(bvh, skeleton, body, face_forward=face_forward)
+    ft = bvh.frame_time if bvh.frame_time > 0 else 1.0 / 30.0
+    fit = fit_tracks(r.local, r.fitted_joints, ft, r.body, tolerance_deg=tolerance_deg, max_steps=max_steps,
+                     min_duration=min_duration, name=name)
+    g, p = forward_kinematics(r.body, r.local, r.root_positions)
+    tr = Trajectory(r.times, r.body.joints, r.local, g, p, r.body, fit.movement)
+    return Capture(r.body, fit.movement, fit.initial, fit.report, tr, r, name)
+
+
+def load_capture(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
+                 body: Body | None = None, tolerance_deg: float = 5.0, **options) -> Capture:
+    """Read a BVH file, retarget it onto ``body`` and fit it with simple movements.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        A ``.bvh`` file (read leniently: a file with fewer frames than it
+        declares gives a warning and the frames it holds).
+    skeleton : str, path, mapping or SkeletonMapping, optional
+        Preset name (``bandai``, ``cmu``, ``mixamo``), mapping file or dict;
+        default: detected from the joint names.
+    body : Body, optional
+        Default :func:`motive.body.default_body`.
+    tolerance_deg : float
+        RMS error per joint the fit aims at (degrees).
+    **options
+        ``face_forward``, ``max_steps``, ``min_duration`` (see
+        :func:`~motive.mocap.retarget.retarget_bvh` and
+        :func:`~motive.mocap.fit.fit_tracks`).
+
+    Returns
+    -------
+    Capture
+    """
+    p = Path(path)
+    bvh = read_bvh(p, strict=False)
+    return capture_from_bvh(bvh, skeleton, body, tolerance_deg, name=p.stem, **options)

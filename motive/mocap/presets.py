@@ -1,0 +1,226 @@
+"""Joint-name mappings from captured skeletons onto motive bodies.
+
+A *mapping* says which capture joint stands at the place of each motive joint:
+``{"right_elbow": "LowerArm_R", ...}`` (motive joint -> capture joint name).
+The capture joint's **position** marks the motive joint; the direction from a
+mapped joint to a mapped child is the segment direction the retargeting
+reproduces (see :mod:`motive.mocap.retarget`). Motive joints left out are
+carried rigidly by their parent.
+
+Presets
+-------
+``bandai``
+    Bandai Namco Research Motion (21 joints, ``Hips``, ``UpperArm_R``,
+    ``LowerLeg_L``...; centimetres; rest offsets along each joint's local X).
+``cmu``
+    The CMU Graphics Lab skeleton as converted to BVH (``Hips``,
+    ``LeftUpLeg``, ``RightForeArm``, ``LowerBack``...; units of
+    ``2.54 / 0.45`` cm).
+``mixamo``
+    Adobe Mixamo (``mixamorig:Hips``, ``mixamorig:LeftForeArm``...;
+    centimetres; any ``namespace:`` prefix is ignored when matching).
+
+A user mapping is a dict or a TOML/JSON file, either flat
+(``right_elbow = "LowerArm_R"``) or under a ``[joints]`` table, optionally
+with ``name``, ``scale`` (metres per file unit) and ``up`` (``"y"`` or
+``"z"``, the capture's up axis).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
+
+from .bvh_types import BVH
+
+__all__ = ["SkeletonMapping", "PRESETS", "preset", "detect_skeleton", "load_mapping", "mapping_from_dict", "resolve_mapping"]
+
+
+@dataclass(frozen=True)
+class SkeletonMapping:
+    """Which capture joint marks each motive joint.
+
+    Parameters
+    ----------
+    name : str
+        A label (``"bandai"``, ``"cmu"``, ``"mixamo"``, or the user's).
+    joints : mapping of str to tuple of str
+        Motive joint -> candidate capture joint names, first present wins.
+        Matching ignores a ``namespace:`` prefix on the capture's names.
+    scale : float
+        Metres per capture length unit (``0.01`` for centimetres).
+    up : {"y", "z"}
+        The capture's up axis.
+    """
+
+    name: str
+    joints: Mapping[str, tuple[str, ...]]
+    scale: float = 0.01
+    up: str = "y"
+
+    def __post_init__(self) -> None:
+        joints = {str(k): (v,) if isinstance(v, str) else tuple(str(x) for x in v) for k, v in dict(self.joints).items()}
+        if not joints:
+            raise ValueError(f"skeleton mapping {self.name!r}: maps no joint")
+        for k, v in joints.items():
+            if not v:
+                raise ValueError(f"skeleton mapping {self.name!r}: motive joint {k!r} has no capture joint name")
+        if self.up not in ("y", "z"):
+            raise ValueError(f"skeleton mapping {self.name!r}: up must be 'y' or 'z', got {self.up!r}")
+        if not (float(self.scale) > 0):
+            raise ValueError(f"skeleton mapping {self.name!r}: scale must be > 0, got {self.scale!r}")
+        object.__setattr__(self, "joints", joints)
+        object.__setattr__(self, "scale", float(self.scale))
+
+    def resolve(self, bvh: BVH) -> dict[str, int]:
+        """Motive joint -> capture joint index, for the joints ``bvh`` has.
+
+        Exact names win over names matched without a ``namespace:`` prefix.
+        """
+        exact = {n: i for i, n in enumerate(bvh.names)}
+        bare: dict[str, int] = {}
+        for i, n in enumerate(bvh.names):
+            bare.setdefault(_bare(n), i)
+        out: dict[str, int] = {}
+        for motive, candidates in self.joints.items():
+            for c in candidates:
+                i = exact.get(c, bare.get(_bare(c)))
+                if i is not None:
+                    out[motive] = i
+                    break
+        return out
+
+    def to_dict(self) -> dict:
+        """Plain data (the file format of :func:`load_mapping`)."""
+        return {"name": self.name, "scale": self.scale, "up": self.up,
+                "joints": {k: (v[0] if len(v) == 1 else list(v)) for k, v in self.joints.items()}}
+
+
+def _bare(name: str) -> str:
+    return name.rsplit(":", 1)[-1].strip().lower()
+
+
+def _sided(pattern: dict[str, tuple[str, ...]]) -> dict[str, tuple[str, ...]]:
+    """Expand ``{side}`` / ``{S}`` / ``{s}`` placeholders for both sides."""
+    out: dict[str, tuple[str, ...]] = {}
+    for k, v in pattern.items():
+        if "{side}" in k:
+            for side, S, s in (("right", "R", "Right"), ("left", "L", "Left")):
+                out[k.format(side=side)] = tuple(x.format(S=S, s=s, c=s[0]) for x in v)
+        else:
+            out[k] = v
+    return out
+
+
+BANDAI = SkeletonMapping("bandai", _sided({
+    "hip": ("Hips",), "spine": ("Spine",), "neck": ("Neck",), "head": ("Head",),
+    "{side}_shoulder": ("UpperArm_{S}",), "{side}_elbow": ("LowerArm_{S}",), "{side}_wrist": ("Hand_{S}",),
+    "{side}_hip": ("UpperLeg_{S}",), "{side}_knee": ("LowerLeg_{S}",), "{side}_ankle": ("Foot_{S}",),
+    "{side}_toe": ("Toes_{S}",),
+}), scale=0.01)
+
+CMU = SkeletonMapping("cmu", _sided({
+    "hip": ("Hips", "hip"), "spine": ("Spine",), "neck": ("Neck", "Neck1"), "head": ("Head",),
+    "{side}_shoulder": ("{s}Arm",), "{side}_elbow": ("{s}ForeArm",), "{side}_wrist": ("{s}Hand",),
+    "{side}_hand": ("{c}Fingers", "{s}HandIndex1"),
+    "{side}_hip": ("{s}UpLeg",), "{side}_knee": ("{s}Leg",), "{side}_ankle": ("{s}Foot",),
+    "{side}_toe": ("{s}ToeBase",),
+}), scale=0.0254 / 0.45)
+
+MIXAMO = SkeletonMapping("mixamo", _sided({
+    "hip": ("mixamorig:Hips",), "spine": ("mixamorig:Spine1", "mixamorig:Spine"), "neck": ("mixamorig:Neck",),
+    "head": ("mixamorig:HeadTop_End", "mixamorig:Head"),
+    "{side}_shoulder": ("mixamorig:{s}Arm",), "{side}_elbow": ("mixamorig:{s}ForeArm",),
+    "{side}_wrist": ("mixamorig:{s}Hand",), "{side}_hand": ("mixamorig:{s}HandMiddle1", "mixamorig:{s}HandIndex1"),
+    "{side}_hip": ("mixamorig:{s}UpLeg",), "{side}_knee": ("mixamorig:{s}Leg",), "{side}_ankle": ("mixamorig:{s}Foot",),
+    "{side}_toe": ("mixamorig:{s}ToeBase",),
+}), scale=0.01)
+
+#: The presets by name.
+PRESETS: dict[str, SkeletonMapping] = {m.name: m for m in (BANDAI, CMU, MIXAMO)}
+
+
+def preset(name: str) -> SkeletonMapping:
+    """The preset called ``name`` (``bandai``, ``cmu``, ``mixamo``); ``KeyError`` naming them otherwise."""
+    try:
+        return PRESETS[name.lower()]
+    except KeyError:
+        raise KeyError(f"no skeleton preset {name!r}; presets: {', '.join(PRESETS)}") from None
+
+
+def detect_skeleton(bvh: BVH) -> SkeletonMapping:
+    """The preset that maps the most joints of ``bvh`` (Mixamo when names carry ``mixamorig``).
+
+    Raises
+    ------
+    ValueError
+        When no preset maps the hip and at least five other joints.
+    """
+    if any("mixamorig" in n.lower() for n in bvh.names):
+        return MIXAMO
+    scores = {name: len(m.resolve(bvh)) for name, m in PRESETS.items()}
+    best = max(scores, key=lambda k: scores[k])
+    if scores[best] < 6 or "hip" not in PRESETS[best].resolve(bvh):
+        raise ValueError(
+            f"cannot tell the skeleton of {len(bvh.names)} joints ({', '.join(bvh.names[:6])}, ...): "
+            f"give a preset ({', '.join(PRESETS)}) or a mapping of motive joint -> capture joint"
+        )
+    return PRESETS[best]
+
+
+def load_mapping(path: str | os.PathLike[str]) -> SkeletonMapping:
+    """Read a user mapping from a ``.toml`` or ``.json`` file (see the module docs)."""
+    p = Path(path)
+    text = p.read_text(encoding="utf-8")
+    try:
+        data = json.loads(text) if p.suffix.lower() == ".json" else tomllib.loads(text)
+    except (ValueError, tomllib.TOMLDecodeError) as exc:
+        raise ValueError(f"{p}: not a valid {'JSON' if p.suffix.lower() == '.json' else 'TOML'} mapping: {exc}") from None
+    return mapping_from_dict(data, default_name=p.stem)
+
+
+def mapping_from_dict(data: Mapping, default_name: str = "user") -> SkeletonMapping:
+    """A :class:`SkeletonMapping` from plain data: flat ``{motive: capture}`` or ``{"joints": {...}, ...}``."""
+    if not isinstance(data, Mapping):
+        raise ValueError(f"a skeleton mapping must be a table of motive joint -> capture joint, got {type(data).__name__}")
+    if "joints" in data and isinstance(data["joints"], Mapping):
+        joints = data["joints"]
+        meta = {k: data[k] for k in ("scale", "up") if k in data}
+        name = str(data.get("name", default_name))
+    else:
+        joints = {k: v for k, v in data.items() if k not in ("name", "scale", "up")}
+        meta = {k: data[k] for k in ("scale", "up") if k in data}
+        name = str(data.get("name", default_name))
+    for k, v in joints.items():
+        if not isinstance(v, (str, list, tuple)):
+            raise ValueError(f"mapping {name!r}: joint {k!r} must map to a capture joint name, got {v!r}")
+    return SkeletonMapping(name, dict(joints), **meta)
+
+
+def resolve_mapping(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None) -> SkeletonMapping:
+    """The mapping to use for ``bvh``.
+
+    Parameters
+    ----------
+    skeleton : None, str, path, mapping or SkeletonMapping
+        ``None``: detect the preset; a preset name; a ``.toml``/``.json``
+        file; a dict (see :func:`mapping_from_dict`); or a ready mapping.
+    """
+    if skeleton is None:
+        return detect_skeleton(bvh)
+    if isinstance(skeleton, SkeletonMapping):
+        return skeleton
+    if isinstance(skeleton, Mapping):
+        return mapping_from_dict(skeleton)
+    text = os.fspath(skeleton)
+    if text.lower() in PRESETS:
+        return PRESETS[text.lower()]
+    if Path(text).suffix.lower() in (".toml", ".json"):
+        if not Path(text).exists():
+            raise ValueError(f"{text}: no such mapping file")
+        return load_mapping(text)
+    raise ValueError(f"unknown skeleton {text!r}: give a preset ({', '.join(PRESETS)}) or a .toml/.json mapping file")
