@@ -1,0 +1,145 @@
+"""``motive import`` (BVH captures into movements) and ``motive export-bvh`` (movements to BVH)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..cli import CommandError, emit
+from ._dbopts import db_options, open_library
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = sub.add_parser(
+        "import", parents=[common, db_options()], help="retarget BVH captures onto the body and fit them with simple movements",
+        description="Read BVH files, carry them onto the default body (rest-pose alignment, facing +z, metres) and "
+                    "fit every joint's track with simple movements within --tolerance degrees RMS. Prints the "
+                    "error per joint; --store adds each fitted movement and its initial pose to the library.")
+    p.add_argument("files", nargs="+", metavar="FILE.bvh")
+    p.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None,
+                   help="bandai, cmu, mixamo, or a .toml/.json file mapping motive joints to capture joints (default: detect)")
+    p.add_argument("--tolerance", type=float, default=5.0, metavar="DEG", help="RMS error per joint to fit within (default 5)")
+    p.add_argument("--max-steps", type=int, default=None, metavar="N", help="at most N simple movements per joint")
+    p.add_argument("--min-duration", type=float, default=0.0, metavar="S", help="shortest simple movement, seconds")
+    p.add_argument("--keep-facing", action="store_true", help="do not turn the capture to face +z")
+    p.add_argument("--name", default=None, help="movement name (with several files: a prefix); default the file's stem")
+    p.add_argument("--store", action="store_true", help="add the movements and their initial poses to the library")
+    p.add_argument("--summary", action="store_true", help="one line per file instead of the per-joint table")
+    p.set_defaults(func=run_import)
+
+    e = sub.add_parser(
+        "export-bvh", parents=[common, db_options()], help="write a movement sampled on its body as a BVH file",
+        description="Sample a movement (library name, reference example, or a .bvh capture) on its body and write "
+                    "it as BVH (ZXY rotation channels, OFFSETs from the body).")
+    e.add_argument("name", metavar="NAME")
+    e.add_argument("-o", "--output", required=True, metavar="FILE.bvh")
+    e.add_argument("--rate", type=float, default=30.0, metavar="HZ", help="frames per second (default 30)")
+    e.add_argument("--scale", type=float, default=1.0, help="file units per metre (100 for centimetres; default 1)")
+    e.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None, help="for a .bvh NAME: its skeleton (default: detect)")
+    e.set_defaults(func=run_export)
+
+
+def _names(files: list[Path], name: str | None) -> list[str]:
+    if name is None:
+        return [f.stem for f in files]
+    if len(files) == 1:
+        return [name]
+    return [f"{name}_{f.stem}" for f in files]
+
+
+def run_import(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from ..mocap import BVHError, load_capture
+
+    if not args.tolerance > 0:
+        raise CommandError(f"--tolerance must be > 0, got {args.tolerance}")
+    files = [Path(f) for f in args.files]
+    for f in files:
+        if not f.is_file():
+            raise CommandError(f"{f}: no such file")
+    names = _names(files, args.name)
+    captures = []
+    bar = tqdm(list(zip(files, names)), desc="import", unit="file", file=sys.stderr,
+               disable=len(files) < 2 or not sys.stderr.isatty())
+    for f, n in bar:
+        try:
+            c = load_capture(f, args.skeleton, tolerance_deg=args.tolerance, face_forward=not args.keep_facing,
+                             max_steps=args.max_steps, min_duration=args.min_duration)
+        except (BVHError, ValueError, KeyError) as exc:
+            raise CommandError(f"{f}: {str(exc).splitlines()[0]}") from exc
+        captures.append((f, n, c))
+    stored: list[str] = []
+    if args.store:
+        stored = _store(args, captures)
+    data = []
+    lines = []
+    for f, n, c in captures:
+        d = c.to_dict()
+        d["file"] = str(f)
+        d["name"] = n
+        data.append(d)
+        r = c.report
+        head = (f"{f}: {n}, skeleton {c.retargeted.skeleton}, {r.frames} frames ({d['duration']:.2f} s), "
+                f"{r.step_count} simple movements, worst RMS {r.worst_rms_deg:.2f} deg "
+                f"(tolerance {r.tolerance_deg:g}: {'met' if r.ok else 'NOT met'})")
+        lines.append(head if args.summary else head + "\n" + str(r) + "\n")
+    if stored:
+        lines.append(f"stored {len(stored) // 2} movement(s) and their initial poses: {', '.join(stored[1::2])}")
+    emit(args, {"captures": data, "stored": stored}, "\n".join(lines).rstrip())
+    return 0
+
+
+def _store(args: argparse.Namespace, captures: list) -> list[str]:
+    from ..notation import MovementEntry, PoseEntry
+
+    entries = []
+    names: list[str] = []
+    for f, n, c in captures:
+        pose_name = f"{n}.start"
+        r = c.report
+        try:
+            entries.append(PoseEntry(pose_name, c.initial, f"first frame of {f.name}"))
+            entries.append(MovementEntry(
+                n, c.movement,
+                f"fitted from {f.name} (skeleton {c.retargeted.skeleton}; worst RMS {r.worst_rms_deg:.2f} deg, "
+                f"tolerance {r.tolerance_deg:g})", pose=pose_name))
+        except ValueError as exc:
+            raise CommandError(f"{f}: cannot store as {n!r}: {exc}") from exc
+        names += [pose_name, n]
+    with open_library(args, create=True) as lib:
+        lib.add_all(entries)
+    return names
+
+
+def run_export(args: argparse.Namespace) -> int:
+    from ..mocap import movement_to_bvh, read_bvh, retarget_bvh, trajectory_to_bvh, write_bvh
+    from ._resolve import resolve_movement
+
+    if not args.rate > 0:
+        raise CommandError(f"--rate must be > 0, got {args.rate}")
+    if not args.scale > 0:
+        raise CommandError(f"--scale must be > 0, got {args.scale}")
+    if Path(args.name).suffix.lower() == ".bvh":  # a capture: retargeted onto the body, frames as captured
+        src = Path(args.name)
+        if not src.is_file():
+            raise CommandError(f"{src}: no such file")
+        try:
+            r = retarget_bvh(read_bvh(src, strict=False), args.skeleton)
+        except ValueError as exc:
+            raise CommandError(f"{src}: {str(exc).splitlines()[0]}") from exc
+        bvh = trajectory_to_bvh(r.body, r.local, r.frame_time or 1.0 / args.rate, r.root_positions, scale=args.scale)
+        label = f"{src.stem} (capture, skeleton {r.skeleton})"
+    else:
+        res = resolve_movement(args.name, args)
+        bvh = movement_to_bvh(res.movement, res.body, res.initial, rate=args.rate, scale=args.scale)
+        label = f"{res.name} ({res.source})"
+    out = Path(args.output)
+    if out.parent and not out.parent.exists():
+        raise CommandError(f"{out.parent}: no such folder")
+    write_bvh(bvh, out, precision=9)
+    emit(args, {"name": args.name, "file": str(out), "frames": bvh.n_frames, "frame_time": bvh.frame_time,
+                "joints": bvh.n_joints},
+         f"wrote {out}: {label}, {bvh.n_frames} frames at {1.0 / bvh.frame_time:g} Hz, {bvh.n_joints} joints")
+    return 0
