@@ -19,6 +19,7 @@ Lengths are metres.
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -38,6 +39,10 @@ __all__ = [
     "Pose",
     "default_body",
     "mirror_name",
+    "JointLimits",
+    "default_limits",
+    "DEFAULT_LIMITS_SOURCE",
+    "ANATOMICAL_AXES",
 ]
 
 Array = NDArray[np.float64]
@@ -222,7 +227,13 @@ class Body:
         Rest vector from the parent joint, metres (zero for the base).
     """
 
-    def __init__(self, limbs: Sequence[Limb], root_position: ArrayLike = (0.0, 0.0, 0.0), name: str = "body"):
+    def __init__(
+        self,
+        limbs: Sequence[Limb],
+        root_position: ArrayLike = (0.0, 0.0, 0.0),
+        name: str = "body",
+        limits: Mapping[str, "JointLimits"] | None = None,
+    ):
         limbs = tuple(limbs)
         if not limbs:
             raise BodyError(f"body {name!r}: needs at least one limb")
@@ -274,6 +285,14 @@ class Body:
         rp.setflags(write=False)
         self._root_position = rp
         self.name = name
+        lims = dict(limits or {})
+        unknown = sorted(j for j in lims if j not in index)
+        if unknown:
+            raise BodyError(f"body {name!r}: limits for joint(s) {unknown} it does not have")
+        for j, l in lims.items():
+            if not isinstance(l, JointLimits):
+                raise BodyError(f"body {name!r}: limits of {j!r} must be JointLimits, got {l!r}")
+        self._limits = lims
 
     # -- construction helpers -------------------------------------------------
     @classmethod
@@ -352,6 +371,15 @@ class Body:
     def root_position(self) -> Array:
         return self._root_position
 
+    @property
+    def limits(self) -> dict[str, "JointLimits"]:
+        """Anatomical ranges of motion by joint (empty: unconstrained); see :mod:`motive.limits`."""
+        return dict(self._limits)
+
+    def with_limits(self, limits: Mapping[str, "JointLimits"] | None, name: str | None = None) -> "Body":
+        """The same body with other ranges of motion (``None``: none)."""
+        return Body(self._limbs, self._root_position, name or self.name, limits)
+
     def __len__(self) -> int:
         return len(self._joints)
 
@@ -404,7 +432,7 @@ class Body:
         if not np.isfinite(factor) or factor <= 0:
             raise BodyError(f"scale factor must be > 0, got {factor!r}")
         limbs = [Limb(tuple(Segment(s.heavy, s.light, s.length * factor, s.direction) for s in l.segments), l.name) for l in self._limbs]
-        return Body(limbs, self._root_position * factor, name or f"{self.name}*{factor:g}")
+        return Body(limbs, self._root_position * factor, name or f"{self.name}*{factor:g}", self._limits)
 
     def check_joints(self, names: Iterable[str], what: str = "movement") -> None:
         """Raise :class:`BodyError` naming every joint in ``names`` the body lacks."""
@@ -416,8 +444,9 @@ class Body:
             )
 
     def to_dict(self) -> dict:
-        """Plain data: limbs of segments (heavy, light, length, direction) and the base position."""
+        """Plain data: limbs of segments (heavy, light, length, direction), the base position, limits (degrees)."""
         return {
+            "limits": {j: l.to_dict() for j, l in self._limits.items()},
             "name": self.name,
             "root_position": [float(x) for x in self._root_position],
             "limbs": [
@@ -441,7 +470,8 @@ class Body:
             )
             for l in data["limbs"]
         ]
-        return cls(limbs, data.get("root_position", (0.0, 0.0, 0.0)), data.get("name", "body"))
+        limits = {j: JointLimits.from_dict(l) for j, l in (data.get("limits") or {}).items()}
+        return cls(limbs, data.get("root_position", (0.0, 0.0, 0.0)), data.get("name", "body"), limits)
 
     def __eq__(self, other: object) -> bool:
         return (
@@ -450,6 +480,7 @@ class Body:
             and np.array_equal(self._parents, other._parents)
             and np.allclose(self._offsets, other._offsets, atol=1e-12)
             and np.allclose(self._root_position, other._root_position, atol=1e-12)
+            and self._limits == other._limits
         )
 
     def __hash__(self) -> int:
@@ -457,6 +488,107 @@ class Body:
 
     def __repr__(self) -> str:
         return f"Body({self.name!r}, {len(self)} joints, height {self.height:.2f} m)"
+
+
+# ---------------------------------------------------------------------------
+# Ranges of motion (checked by motive.limits)
+
+ANATOMICAL_AXES = ("flexion", "abduction", "rotation")
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """Range of motion of one joint, radians, as ``(lowest, highest)`` per anatomical axis.
+
+    ``flexion=(-extension, flexion)``, ``abduction=(-adduction, abduction)``,
+    ``rotation=(-external, internal)``; ``None`` leaves an axis unlimited
+    (for ``flexion`` and ``abduction``: elevation up to 180 degrees in those
+    directions). ``backward=True`` names a joint whose flexion bends the
+    segment backwards (the knee): its ``flexion`` range then reads backwards.
+    """
+
+    flexion: tuple[float, float] | None = None
+    abduction: tuple[float, float] | None = None
+    rotation: tuple[float, float] | None = None
+    backward: bool = False
+
+    def __post_init__(self) -> None:
+        for k in ANATOMICAL_AXES:
+            v = getattr(self, k)
+            if v is None:
+                continue
+            lo, hi = (float(x) for x in v)
+            if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
+                raise ValueError(f"joint limits: {k} range must be finite with low <= high, got {v!r}")
+            if k != "rotation" and (lo > 0 or hi < 0 or hi > math.pi or lo < -math.pi):
+                raise ValueError(f"joint limits: {k} range must contain 0 and lie within +-180 degrees, got {v!r}")
+            object.__setattr__(self, k, (lo, hi))
+
+    @classmethod
+    def degrees(cls, backward: bool = False, **ranges: tuple[float, float] | None) -> "JointLimits":
+        """Limits from degree ranges: ``JointLimits.degrees(flexion=(-60, 180))``."""
+        return cls(**{k: None if v is None else (math.radians(v[0]), math.radians(v[1])) for k, v in ranges.items()}, backward=backward)
+
+    def reach(self, plane: Array) -> Array:
+        """Largest elevation (radians) allowed in each plane of elevation ``phi`` (radians)."""
+        full = math.pi
+        flex = self.flexion or (-full, full)
+        abd = self.abduction or (-full, full)
+        forward, backward = (flex[1], -flex[0]) if not self.backward else (-flex[0], flex[1])
+        # the forward sector up to 60 degrees across the midline reaches as far
+        # as flexion does (an arm raised forward and across still goes
+        # overhead); adduction proper (through the trunk's plane) is short
+        knots = np.radians([-180.0, -90.0, -60.0, 0.0, 90.0, 180.0])
+        values = [backward, -abd[0], forward, forward, abd[1], backward]
+        return np.interp(np.asarray(plane), knots, values)
+
+    def to_dict(self) -> dict:
+        """Degrees, for the text format."""
+        # 12 significant digits: degrees written by hand come back exactly
+        out: dict = {k: [float(f"{math.degrees(v[0]):.12g}"), float(f"{math.degrees(v[1]):.12g}")]
+                     for k in ANATOMICAL_AXES if (v := getattr(self, k)) is not None}
+        if self.backward:
+            out["backward"] = True
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Mapping) -> "JointLimits":
+        unknown = set(data) - set(ANATOMICAL_AXES) - {"backward"}
+        if unknown:
+            raise ValueError(f"joint limits: unknown axis {sorted(unknown)}; expected {', '.join(ANATOMICAL_AXES)}")
+        return cls.degrees(bool(data.get("backward", False)), **{k: tuple(v) for k, v in data.items() if k != "backward"})
+
+
+DEFAULT_LIMITS_SOURCE = (
+    "American Academy of Orthopaedic Surgeons, Joint Motion: Method of Measuring and Recording (1965), "
+    "average adult active ranges as tabulated in Norkin & White, Measurement of Joint Motion, 5th ed. (2016); "
+    "shoulder internal rotation with the arm at the side from Kapandji, The Physiology of the Joints, vol. 1 (2007)"
+)
+
+
+def default_limits() -> dict[str, JointLimits]:
+    """Typical adult active ranges of motion (degrees in the comments), from :data:`DEFAULT_LIMITS_SOURCE`.
+
+    shoulder: flexion 180, extension 60, abduction 180, adduction 45
+    (across the body), external rotation 90, internal rotation 95 (the AAOS
+    table lists 70, measured with the arm abducted; with the arm at the side,
+    hand across the trunk, Kapandji gives 95);
+    elbow: flexion 150, hyperextension 10; wrist:
+    flexion 80, extension 70, radial/ulnar deviation 20/30; hip: flexion 120,
+    extension 30, abduction 45, adduction 30, internal/external rotation 45;
+    knee: flexion 135 (backwards), no hyperextension; neck: flexion 45,
+    extension 45, lateral 45, rotation 80. Hinge joints (elbow, knee) carry
+    no sideways limit: their range is given in their plane of flexion.
+    """
+    out: dict[str, JointLimits] = {}
+    for side in ("right", "left"):
+        out[f"{side}_shoulder"] = JointLimits.degrees(flexion=(-60, 180), abduction=(-45, 180), rotation=(-90, 95))
+        out[f"{side}_elbow"] = JointLimits.degrees(flexion=(-10, 150))
+        out[f"{side}_wrist"] = JointLimits.degrees(flexion=(-70, 80), abduction=(-20, 30))
+        out[f"{side}_hip"] = JointLimits.degrees(flexion=(-30, 120), abduction=(-30, 45), rotation=(-45, 45))
+        out[f"{side}_knee"] = JointLimits.degrees(flexion=(-135, 0), backward=True)
+    out["neck"] = JointLimits.degrees(flexion=(-45, 45), abduction=(-45, 45), rotation=(-80, 80))
+    return out
 
 
 # ---------------------------------------------------------------------------
@@ -587,9 +719,12 @@ def default_body() -> Body:
     Joints: ``hip`` (base), ``spine``, ``neck``, ``head`` (top of the head),
     ``{right,left}_{shoulder,elbow,wrist,hand}`` (``hand`` is the fingertip end)
     and ``{right,left}_{hip,knee,ankle,toe}``. At rest every orientation is the
-    identity and the arms hang along ``-y``.
+    identity and the arms hang along ``-y``. It carries typical adult ranges
+    of motion (:func:`default_limits`), which :mod:`motive.limits` checks on
+    request; sampling never clamps.
     """
     return _DEFAULT
 
 
-_DEFAULT = Body([Limb.chain(j, o, name) for name, j, o in _DEFAULT_CHAINS], root_position=(0.0, 0.98, 0.0), name="default")
+_DEFAULT = Body([Limb.chain(j, o, name) for name, j, o in _DEFAULT_CHAINS], root_position=(0.0, 0.98, 0.0), name="default",
+                limits=default_limits())

@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import rotation as R
-from .body import Body, BodyError
+from .body import ANATOMICAL_AXES, DEFAULT_LIMITS_SOURCE, Body, BodyError, JointLimits, default_limits
 
 __all__ = [
     "ANATOMICAL_AXES",
@@ -56,70 +56,8 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
-ANATOMICAL_AXES = ("flexion", "abduction", "rotation")
 _NAMES = {("flexion", 1): "flexion", ("flexion", -1): "extension", ("abduction", 1): "abduction",
           ("abduction", -1): "adduction", ("rotation", 1): "internal rotation", ("rotation", -1): "external rotation"}
-
-
-@dataclass(frozen=True)
-class JointLimits:
-    """Range of motion of one joint, radians, as ``(lowest, highest)`` per anatomical axis.
-
-    ``flexion=(-extension, flexion)``, ``abduction=(-adduction, abduction)``,
-    ``rotation=(-external, internal)``; ``None`` leaves an axis unlimited
-    (for ``flexion`` and ``abduction``: elevation up to 180 degrees in those
-    directions). ``backward=True`` names a joint whose flexion bends the
-    segment backwards (the knee): its ``flexion`` range then reads backwards.
-    """
-
-    flexion: tuple[float, float] | None = None
-    abduction: tuple[float, float] | None = None
-    rotation: tuple[float, float] | None = None
-    backward: bool = False
-
-    def __post_init__(self) -> None:
-        for k in ANATOMICAL_AXES:
-            v = getattr(self, k)
-            if v is None:
-                continue
-            lo, hi = (float(x) for x in v)
-            if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
-                raise ValueError(f"joint limits: {k} range must be finite with low <= high, got {v!r}")
-            if k != "rotation" and (lo > 0 or hi < 0 or hi > math.pi or lo < -math.pi):
-                raise ValueError(f"joint limits: {k} range must contain 0 and lie within +-180 degrees, got {v!r}")
-            object.__setattr__(self, k, (lo, hi))
-
-    @classmethod
-    def degrees(cls, backward: bool = False, **ranges: tuple[float, float] | None) -> "JointLimits":
-        """Limits from degree ranges: ``JointLimits.degrees(flexion=(-60, 180))``."""
-        return cls(**{k: None if v is None else (math.radians(v[0]), math.radians(v[1])) for k, v in ranges.items()}, backward=backward)
-
-    def reach(self, plane: Array) -> Array:
-        """Largest elevation (radians) allowed in each plane of elevation ``phi`` (radians)."""
-        full = math.pi
-        flex = self.flexion or (-full, full)
-        abd = self.abduction or (-full, full)
-        forward, backward = (flex[1], -flex[0]) if not self.backward else (-flex[0], flex[1])
-        # the forward sector up to 60 degrees across the midline reaches as far
-        # as flexion does (an arm raised forward and across still goes
-        # overhead); adduction proper (through the trunk's plane) is short
-        knots = np.radians([-180.0, -90.0, -60.0, 0.0, 90.0, 180.0])
-        values = [backward, -abd[0], forward, forward, abd[1], backward]
-        return np.interp(np.asarray(plane), knots, values)
-
-    def to_dict(self) -> dict:
-        """Degrees, for the text format."""
-        out: dict = {k: [math.degrees(v[0]), math.degrees(v[1])] for k in ANATOMICAL_AXES if (v := getattr(self, k)) is not None}
-        if self.backward:
-            out["backward"] = True
-        return out
-
-    @classmethod
-    def from_dict(cls, data: Mapping) -> "JointLimits":
-        unknown = set(data) - set(ANATOMICAL_AXES) - {"backward"}
-        if unknown:
-            raise ValueError(f"joint limits: unknown axis {sorted(unknown)}; expected {', '.join(ANATOMICAL_AXES)}")
-        return cls.degrees(bool(data.get("backward", False)), **{k: tuple(v) for k, v in data.items() if k != "backward"})
 
 
 @dataclass(frozen=True)
@@ -185,11 +123,12 @@ def _direction_name(plane: Array, backward: bool) -> Array:
 _ROTATION_ELEVATION = math.radians(90.0)
 
 
-def check_trajectory(trajectory, limits: Mapping[str, JointLimits] | None = None, *, tolerance: float = 1e-6) -> list[Violation]:
+def check_trajectory(trajectory, limits: Mapping[str, JointLimits] | None = None, *, tolerance: float = 1e-4) -> list[Violation]:
     """Every excursion past a limit: one :class:`Violation` per joint, kind and excursion.
 
     The reported time and amount are where the joint went furthest past the
-    limit during that excursion. ``limits`` defaults to
+    limit during that excursion; excursions of at most ``tolerance`` radians
+    (0.006 degrees by default) are rounding, not violations. ``limits`` defaults to
     ``trajectory.body.limits`` when the body has them, else
     :func:`default_limits` for the joints it has.
     """
@@ -244,33 +183,3 @@ def _limits_for(body: Body, limits: Mapping[str, JointLimits] | None) -> Mapping
     return {j: l for j, l in default_limits().items() if j in body}
 
 
-DEFAULT_LIMITS_SOURCE = (
-    "American Academy of Orthopaedic Surgeons, Joint Motion: Method of Measuring and Recording (1965), "
-    "average adult active ranges as tabulated in Norkin & White, Measurement of Joint Motion, 5th ed. (2016); "
-    "shoulder internal rotation with the arm at the side from Kapandji, The Physiology of the Joints, vol. 1 (2007)"
-)
-
-
-def default_limits() -> dict[str, JointLimits]:
-    """Typical adult active ranges of motion (degrees in the comments), from :data:`DEFAULT_LIMITS_SOURCE`.
-
-    shoulder: flexion 180, extension 60, abduction 180, adduction 45
-    (across the body), external rotation 90, internal rotation 95 (the AAOS
-    table lists 70, measured with the arm abducted; with the arm at the side,
-    hand across the trunk, Kapandji gives 95);
-    elbow: flexion 150, hyperextension 10; wrist:
-    flexion 80, extension 70, radial/ulnar deviation 20/30; hip: flexion 120,
-    extension 30, abduction 45, adduction 30, internal/external rotation 45;
-    knee: flexion 135 (backwards), no hyperextension; neck: flexion 45,
-    extension 45, lateral 45, rotation 80. Hinge joints (elbow, knee) carry
-    no sideways limit: their range is given in their plane of flexion.
-    """
-    out: dict[str, JointLimits] = {}
-    for side in ("right", "left"):
-        out[f"{side}_shoulder"] = JointLimits.degrees(flexion=(-60, 180), abduction=(-45, 180), rotation=(-90, 95))
-        out[f"{side}_elbow"] = JointLimits.degrees(flexion=(-10, 150))
-        out[f"{side}_wrist"] = JointLimits.degrees(flexion=(-70, 80), abduction=(-20, 30))
-        out[f"{side}_hip"] = JointLimits.degrees(flexion=(-30, 120), abduction=(-30, 45), rotation=(-45, 45))
-        out[f"{side}_knee"] = JointLimits.degrees(flexion=(-135, 0), backward=True)
-    out["neck"] = JointLimits.degrees(flexion=(-45, 45), abduction=(-45, 45), rotation=(-80, 80))
-    return out

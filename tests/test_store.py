@@ -62,7 +62,7 @@ def test_wal_mode(lib, db):
 
 def test_load_counts_and_idempotent(lib, db):
     counts = lib.counts()
-    assert counts["movement"] >= 20 and counts["class"] >= 8 and counts["pose"] >= 3 and counts["body"] == 1
+    assert counts["movement"] >= 20 and counts["class"] >= 8 and counts["pose"] >= 3 and counts["body"] == 2
     before = snapshot(db)
     report = lib.load([LIBRARY])
     assert not report.changed and len(report.unchanged) == sum(counts.values())

@@ -24,6 +24,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--limit", type=int, metavar="N", help="at most N results")
     p.add_argument("--classes", nargs="?", const="", metavar="CLASS", help="list classes (or CLASS) with their exemplars")
     p.add_argument("--admits", metavar="NAME|FILE", help="stored movements and classes that admit this closed movement")
+    p.add_argument("--feasible-for", metavar="BODY", help="which stored movements BODY (a stored body, with its joint limits) "
+                   "can still perform, and which classes it can still reach")
     p.set_defaults(func=run)
 
 
@@ -46,6 +48,19 @@ def run(args: argparse.Namespace) -> int:
     if args.limit is not None and args.limit <= 0:
         raise CommandError(f"--limit must be > 0, got {args.limit}")
     with open_library(args) as lib:
+        if args.feasible_for:
+            from ..store.feasibility import feasibility
+
+            body = lib.body(args.feasible_for).body
+            rep = feasibility(lib, body)
+            lines = [f"body {body.name!r}: {len(rep.feasible)} movement(s) feasible, {len(rep.infeasible)} not"
+                     + (f", {len(rep.skipped)} skipped" if rep.skipped else "")]
+            for name, vs in rep.infeasible.items():
+                lines.append(f"  cannot: {name:<32} {vs[0]}" + (f" (+{len(vs) - 1} more)" if len(vs) > 1 else ""))
+            lines.append("classes it can still reach: " + (", ".join(rep.reachable) or "(none)"))
+            lines.append("classes out of reach: " + (", ".join(rep.unreachable) or "(none)"))
+            emit(args, rep.to_dict(), "\n".join(lines))
+            return 0
         if args.admits:
             entry = _movement_arg(lib, args.admits)
             if entry.is_open:

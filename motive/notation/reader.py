@@ -18,12 +18,12 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
 from .. import rotation as R
-from ..body import Body, BodyError, Joint, Limb, Pose
+from ..body import Body, BodyError, Joint, JointLimits, Limb, Pose
 from ..movement import FREE, MovementError, SimpleMovement, Step, super_movement
 from .entries import KINDS, NAME_RE, BodyEntry, Document, MovementClass, MovementEntry, PoseEntry, check_criteria
 from .errors import NotationError, Problem
 from .locate import Key, Locator
-from .values import parse_angle, parse_axis, parse_interp, parse_open, parse_seconds, unit_fixed_point
+from .values import parse_angle, parse_axis, parse_interp, parse_open, parse_path, parse_seconds, unit_fixed_point
 
 __all__ = ["read_text", "read_file", "read_paths", "collect_paths", "library_files", "check_references", "FORMAT_VERSION"]
 
@@ -31,11 +31,11 @@ __all__ = ["read_text", "read_file", "read_paths", "collect_paths", "library_fil
 FORMAT_VERSION = 1
 
 MOVEMENT_META = ("description", "kind", "pose", "body")
-STEP_KEYS = ("delay", "angle", "axis", "interp", "duration")
-SIMPLE_KEYS = ("angle", "axis", "interp", "duration")
+STEP_KEYS = ("delay", "angle", "axis", "interp", "duration", "path")
+SIMPLE_KEYS = ("angle", "axis", "interp", "duration", "path")
 POSE_META = ("description", "body")
 CLASS_KEYS = ("description", "definitions", "exemplars", "refines", "adverb", "symbol", "criteria")
-BODY_KEYS = ("description", "root_position", "limbs")
+BODY_KEYS = ("description", "root_position", "limbs", "limits")
 
 
 class _Ctx:
@@ -75,6 +75,7 @@ _LEAVES: dict[str, tuple[Callable[[Any], Any], bool]] = {
     "delay": (parse_seconds, True),
     "axis": (parse_axis, False),
     "interp": (parse_interp, False),
+    "path": (parse_path, False),
 }
 
 
@@ -82,7 +83,7 @@ def _attr(ctx: _Ctx, path: tuple[Key, ...], attr: str, raw: Any) -> tuple[bool, 
     """Parse and check one attribute; returns (ok, value)."""
     leaf, numeric = _LEAVES[attr]
     try:
-        v = parse_open(raw, leaf, numeric=numeric)
+        v = leaf(raw) if attr == "path" else parse_open(raw, leaf, numeric=numeric)
         if attr == "delay":
             Step(v, SimpleMovement())
         else:
@@ -111,7 +112,9 @@ def _simple(ctx: _Ctx, path: tuple[Key, ...], table: Mapping[str, Any], allowed:
         return False, None, None
     delay = vals.pop("delay", 0.0)
     try:
-        return True, delay, SimpleMovement(**{k: vals.get(k, FREE) for k in SIMPLE_KEYS})
+        if "path" in vals:
+            return True, delay, SimpleMovement(**{k: vals.get(k, None if k in ("angle", "axis", "path") else FREE) for k in SIMPLE_KEYS})
+        return True, delay, SimpleMovement(**{k: vals.get(k, FREE) for k in SIMPLE_KEYS if k != "path"})
     except MovementError as exc:
         ctx.add(path, str(exc))
         return False, None, None
@@ -255,10 +258,24 @@ def _body(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> BodyEntry | None:
             ctx.add(p, str(exc))
             ok = False
     rp = t.get("root_position", [0.0, 0.0, 0.0])
+    limits = {}
+    raw_limits = t.get("limits", {})
+    if not isinstance(raw_limits, Mapping):
+        ctx.add(base + ("limits",), "expected a table of joints, each {flexion = [lo, hi], abduction = [lo, hi], rotation = [lo, hi]} in degrees")
+        ok = False
+    else:
+        for j, lt in raw_limits.items():
+            try:
+                if not isinstance(lt, Mapping):
+                    raise ValueError(f"expected {{flexion = [lo, hi], abduction = [lo, hi], rotation = [lo, hi]}} in degrees, got {lt!r}")
+                limits[j] = JointLimits.from_dict(lt)
+            except (ValueError, TypeError) as exc:
+                ctx.add(base + ("limits", j), str(exc))
+                ok = False
     if not ok:
         return None
     try:
-        return BodyEntry(name, Body(limbs, rp, name), desc or "")
+        return BodyEntry(name, Body(limbs, rp, name, limits), desc or "")
     except (ValueError, TypeError) as exc:
         ctx.add(base, str(exc))
         return None

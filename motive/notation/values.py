@@ -142,6 +142,50 @@ def _interp_table(v: Mapping) -> dict:
     return d
 
 
+def parse_orientation(v: Any) -> tuple[float, float, float, float]:
+    """A unit quaternion from ``{angle = ..., axis = ...}`` or ``{quat = [w, x, y, z]}``."""
+    from .. import rotation as R
+
+    if not isinstance(v, Mapping):
+        raise ValueError(f"expected {{angle = ..., axis = [x, y, z]}} or {{quat = [w, x, y, z]}}, got {v!r}")
+    keys = set(v)
+    if keys == {"quat"}:
+        q = R.normalize([_plain_number(x) for x in v["quat"]])
+    elif keys == {"angle", "axis"}:
+        q = R.quat(float(parse_angle(v["angle"])), parse_axis(v["axis"]))
+    else:
+        raise ValueError(f"expected keys angle and axis, or quat; got {', '.join(sorted(keys)) or 'none'}")
+    return tuple(float(x) for x in q)  # type: ignore[return-value]
+
+
+def parse_path(v: Any):
+    """A curved path: ``{kind = "cone", half_angle, tilt, turns, twist}`` or
+    ``{kind = "waypoints", orientations = [{angle, axis} | {quat}, ...]}``."""
+    from ..paths import Cone, Waypoints
+
+    if not isinstance(v, Mapping) or v.get("kind") not in ("cone", "waypoints"):
+        raise ValueError(f'expected a path table with kind = "cone" or "waypoints", got {v!r}')
+    if v["kind"] == "cone":
+        unknown = set(v) - {"kind", "half_angle", "tilt", "turns", "twist"}
+        if unknown:
+            raise ValueError(f"unknown key(s) {sorted(unknown)} in a cone path; it has half_angle, tilt, turns, twist")
+        if "half_angle" not in v:
+            raise ValueError("a cone path needs half_angle")
+        return Cone(
+            parse_open(v["half_angle"], parse_angle, numeric=True),
+            parse_open(v.get("tilt", "-x"), parse_axis, numeric=False),
+            parse_open(v.get("turns", 1), _plain_number, numeric=True),
+            bool(v.get("twist", False)),
+        )
+    unknown = set(v) - {"kind", "orientations"}
+    if unknown:
+        raise ValueError(f"unknown key(s) {sorted(unknown)} in a waypoints path; it has orientations")
+    ors = v.get("orientations")
+    if not isinstance(ors, list) or not ors:
+        raise ValueError("a waypoints path needs orientations = [{angle = ..., axis = ...}, ...]")
+    return Waypoints(tuple(parse_orientation(o) for o in ors))
+
+
 def parse_open(v: Any, leaf: Callable[[Any], Any], *, numeric: bool) -> Any:
     """``"free"``, ``{range = [lo, hi]}``, ``{choice = [...]}`` or a single value parsed by ``leaf``."""
     if isinstance(v, str) and v.strip().lower() == "free":
@@ -219,6 +263,18 @@ def format_open(v: Any, leaf: Callable[[Any], str]) -> str:
 
 
 _BARE = re.compile(r"^[A-Za-z0-9_-]+$")
+
+
+def format_path(p: Any) -> str:
+    """Inline table of a path (the inverse of :func:`parse_path`)."""
+    if p.kind == "cone":
+        parts = [f'kind = "cone"', f"half_angle = {format_open(p.half_angle, format_angle)}",
+                 f"tilt = {format_open(p.tilt, format_axis)}", f"turns = {format_open(p.turns, _float)}"]
+        if p.twist:
+            parts.append("twist = true")
+        return "{" + ", ".join(parts) + "}"
+    qs = ", ".join(f"{{quat = [{', '.join(_float(x) for x in q)}]}}" for q in p.orientations)
+    return f'{{kind = "waypoints", orientations = [{qs}]}}'
 
 
 def format_key(k: str) -> str:

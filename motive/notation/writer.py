@@ -15,7 +15,7 @@ from typing import Any, Iterable, Mapping
 from ..movement import Free, SimpleMovement, Step
 from .entries import KINDS, BodyEntry, Entry, MovementClass, MovementEntry, PoseEntry
 from .reader import FORMAT_VERSION
-from .values import format_angle, format_axis, format_interp, format_key, format_open, format_seconds, format_string, format_value
+from .values import format_angle, format_axis, format_interp, format_key, format_open, format_path, format_seconds, format_string, format_value
 
 __all__ = ["dumps", "write_file", "write_library"]
 
@@ -24,9 +24,11 @@ def _step_items(delay: Any, m: SimpleMovement, with_delay: bool) -> list[tuple[s
     items: list[tuple[str, str]] = []
     if with_delay and not (isinstance(delay, float) and delay == 0.0):
         items.append(("delay", format_open(delay, format_seconds)))
+    if m.path is not None:
+        items.append(("path", format_path(m.path)))
     for k, fmt in (("angle", format_angle), ("axis", format_axis), ("interp", format_interp), ("duration", format_seconds)):
         v = getattr(m, k)
-        if not isinstance(v, Free):
+        if v is not None and not isinstance(v, Free):
             items.append((k, format_open(v, fmt)))
     return items
 
@@ -79,6 +81,12 @@ def _body(e: BodyEntry) -> list[str]:
         offsets = [format_axis(seg[(a, c)].offset) for a, c in zip(joints[:-1], joints[1:])]
         out.append(f"  {{name = {format_string(limb.name)}, joints = {format_value(joints)}, offsets = [{', '.join(offsets)}]}},")
     out.append("]")
+    if b.limits:
+        out.append("")
+        out.append(f"[body.{format_key(e.name)}.limits]  # degrees")
+        for j, lim in b.limits.items():
+            parts = [f"{k} = {format_value(v)}" for k, v in lim.to_dict().items()]
+            out.append(f"{format_key(j)} = {{{', '.join(parts)}}}")
     return out
 
 

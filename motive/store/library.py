@@ -116,7 +116,9 @@ _TIME_FREE = (0.0, UNBOUNDED)
 
 
 def _step_row(mid: int, joint: str, idx: int, delay: Any, m: SimpleMovement) -> dict[str, Any]:
-    a = _bounds(m.angle, _ANGLE_FREE)
+    # a step with a curved path has no angle: its row admits any angle, and
+    # the exact check compares the paths
+    a = _ANGLE_FREE if m.path is not None else _bounds(m.angle, _ANGLE_FREE)
     d = _bounds(m.duration, _TIME_FREE)
     e = _bounds(delay, _TIME_FREE)
     ax = m.axis if isinstance(m.axis, tuple) else (None, None, None)
@@ -581,11 +583,13 @@ class Library:
         S = StepRow
         conds = []
         for joint, idx, delay, m in steps:
-            a, d, e = float(m.angle), float(m.duration), float(delay)
+            a = 0.0 if m.path is not None else float(m.angle)
+            d, e = float(m.duration), float(delay)
             ta, td, te = (10 * _TOL * max(1.0, abs(x)) for x in (a, d, e))
+            angle_ok = (and_(S.angle_lo <= -UNBOUNDED, S.angle_hi >= UNBOUNDED) if m.path is not None else
+                        or_(and_(S.angle_lo <= a + ta, S.angle_hi >= a - ta), and_(S.angle_lo <= -a + ta, S.angle_hi >= -a - ta)))
             conds.append(and_(S.joint == joint, S.idx == idx, S.duration_lo <= d + td, S.duration_hi >= d - td,
-                              S.delay_lo <= e + te, S.delay_hi >= e - te,
-                              or_(and_(S.angle_lo <= a + ta, S.angle_hi >= a - ta), and_(S.angle_lo <= -a + ta, S.angle_hi >= -a - ta))))
+                              S.delay_lo <= e + te, S.delay_hi >= e - te, angle_ok))
         shape = select(MovementRow.id).where(MovementRow.simple == simple, MovementRow.joints_key == joints_key,
                                              MovementRow.step_count == len(steps))
         return (select(S.movement_id)
