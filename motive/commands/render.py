@@ -49,6 +49,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--at", type=parse_times, default=None, metavar="SECONDS", help="time of the still, or times of a strip (comma separated)")
     p.add_argument("--frames", type=int, default=None, metavar="N", help="a .png strip of N frames spread over the movement")
     p.add_argument("--speed", type=float, default=1.0, help="animation speed, movement seconds per second (default 1)")
+    p.add_argument("--trace", action="append", default=[], metavar="JOINT",
+                   help="draw the whole path of JOINT as a line (repeat for several), e.g. --trace right_wrist")
     p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
     p.set_defaults(func=run)
 
@@ -90,7 +92,11 @@ def run(args: argparse.Namespace) -> int:
         times = clip.start + frame_times(0.0, clip.duration / args.speed, fps) * args.speed
         times = np.minimum(times, clip.end)
     try:
-        with Renderer(Scene([clip]), w, h) as r:
+        try:
+            scene = Scene([clip], traces=args.trace)
+        except ValueError as exc:
+            raise CommandError(str(exc)) from None
+        with Renderer(scene, w, h) as r:
             images = r.frames(times)
     except ViewUnavailable as exc:
         raise CommandError(str(exc)) from None

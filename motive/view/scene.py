@@ -439,6 +439,38 @@ def floor_geometry(x: tuple[float, float], z: tuple[float, float], y: float, til
     return m
 
 
+def trace_geometry(points: ArrayLike, colour: ArrayLike, radius: float = 0.006, max_segments: int = 240) -> Any:
+    """The path a joint takes, as a thin tube through ``points`` ``(N, 3)`` metres (static).
+
+    Consecutive duplicates (a joint at rest) are dropped and long paths are
+    thinned to ``max_segments`` pieces.
+    """
+    o3d = open3d()
+    pts = np.asarray(points, dtype=np.float64)
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(pts, axis=0), axis=1) > 1e-6])
+    pts = pts[keep]
+    if len(pts) > max_segments + 1:
+        pts = pts[np.linspace(0, len(pts) - 1, max_segments + 1).round().astype(int)]
+    m = o3d.geometry.TriangleMesh()
+    if len(pts) < 2:
+        return m
+    verts, normals, tris = [], [], []
+    base = 0
+    for a, b in zip(pts[:-1], pts[1:]):
+        v, n, t = _tube(a, b, radius, n=8)
+        verts.append(v)
+        normals.append(n)
+        tris.append(t + base)
+        base += len(v)
+    v, n, t = np.vstack(verts), np.vstack(normals), np.vstack(tris)
+    m.vertices = o3d.utility.Vector3dVector(v)
+    m.triangles = o3d.utility.Vector3iVector(t)
+    m.vertex_normals = o3d.utility.Vector3dVector(n)
+    m.triangle_normals = o3d.utility.Vector3dVector(_triangle_normals(v, t))
+    m.vertex_colors = o3d.utility.Vector3dVector(np.tile(np.asarray(colour, dtype=np.float64), (len(v), 1)))
+    return m
+
+
 def label_geometry(text: str, centre: ArrayLike, height: float = 0.12, colour: ArrayLike = (0.1, 0.1, 0.12)) -> Any:
     """Flat text lying on the floor, readable from the front, centred at ``centre``.
 
@@ -482,9 +514,13 @@ class Scene:
         clips' reaches do not overlap.
     floor : bool
         Draw the floor.
+    traces : sequence of str
+        Joints whose whole path over the clip is drawn as a thin line (in the
+        colour of their side, darker), e.g. ``["right_wrist"]``.
     """
 
-    def __init__(self, clips: Sequence[Clip], labels: Sequence[str] | None = None, spacing: float | None = None, floor: bool = True):
+    def __init__(self, clips: Sequence[Clip], labels: Sequence[str] | None = None, spacing: float | None = None, floor: bool = True,
+                 traces: Sequence[str] = ()):
         if not clips:
             raise ValueError("scene: needs at least one clip")
         if labels is not None and len(labels) != len(clips):
@@ -505,6 +541,11 @@ class Scene:
             off = np.array([(k - (n - 1) / 2) * self.spacing - centre_x, 0.0, 0.0]) if n > 1 else np.zeros(3)
             self.bodies.append(BodyMesh(c.body, offset=off))
         self.floor = floor
+        for c in self.clips:
+            missing = [j for j in traces if j not in c.body]
+            if missing:
+                raise ValueError(f"scene: cannot trace {', '.join(missing)}: body {c.body.name!r} has no such joint")
+        self.traces = tuple(traces)
         self._static: list[Any] | None = None
         self.time = 0.0
         self.set_time(min(c.start for c in self.clips))
@@ -587,6 +628,10 @@ class Scene:
                 out.append(floor_geometry((lo[0] - pad, hi[0] + pad), (lo[2] - pad, hi[2] + pad), y, tile=0.2 * h))
             for (centre, _), text in zip(self.label_places(), self.labels or []):
                 out.append(label_geometry(text, centre, height=self.label_height))
+            for c, b in zip(self.clips, self.bodies):
+                for j in self.traces:
+                    colour = 0.6 * _side_colour(side_of(j))
+                    out.append(trace_geometry(c.positions[:, c.body.index(j)] + b.offset, colour, radius=0.004 * c.body.height))
             self._static = out
         return self._static
 
