@@ -193,6 +193,14 @@ class _StepTable:
     pieces: Array | None  # (4, P) cubic coefficients of every function, or None if one has no uniform pieces
     path_steps: tuple = ()  # (table row, column, path, interp, segment direction) of every step with a curved path
 
+    @property
+    def column_slice(self) -> slice | None:
+        """The moving joints as a slice when they are consecutive (cheaper to write than a fancy index)."""
+        c = self.columns
+        if len(c) and np.all(np.diff(c) == 1):
+            return slice(int(c[0]), int(c[-1]) + 1)
+        return None
+
 
 def _step_table(movement: SuperMovement, body: Body, q0: Array) -> _StepTable:
     starts: list[float] = []
@@ -331,23 +339,53 @@ def _fractions(tab: _StepTable, u: Array, idc: NDArray[np.int64]) -> Array:
     return frac
 
 
-def _local_chunk(tab: _StepTable, t: Array, idc: NDArray[np.int64], out: Array) -> None:
-    """Fill ``out`` ``(4, J, n)`` (already holding q0) for the moving joints."""
+def _path_runs(tab: _StepTable, ids: NDArray[np.int64]) -> list[tuple[int, int, int]] | None:
+    """``(path index, first, end)`` sample runs of the path steps, when every row of ``ids`` ascends.
+
+    With ascending times a step's samples are consecutive, so each path step
+    costs two binary searches instead of a scan of every sample.
+    """
+    if not tab.path_steps:
+        return []
+    if ids.shape[1] > 1 and not bool(np.all(ids[:, 1:] >= ids[:, :-1])):
+        return None
+    out = []
+    for k, (row, column, *_rest) in enumerate(tab.path_steps):
+        a, b = np.searchsorted(ids[column], [row, row + 1])
+        if b > a:
+            out.append((k, int(a), int(b)))
+    return out
+
+
+def _local_chunk(tab: _StepTable, t: Array, idc: NDArray[np.int64], out: Array,
+                 runs: list[tuple[int, int, int]] | None = None, offset: int = 0) -> None:
+    """Fill ``out`` ``(4, J, n)`` (already holding q0) for the moving joints.
+
+    ``runs`` (from :func:`_path_runs`, in samples of the whole movement, this
+    chunk starting at ``offset``) locate the path steps' samples; without
+    them each path step scans the chunk.
+    """
     u = t - np.take(tab.starts, idc)
     u *= np.take(tab.inv_durations, idc)
     half = _fractions(tab, u, idc)
     half *= np.take(tab.half_angles, idc)
     ch, sh = np.cos(half), np.sin(half)
+    cols = tab.column_slice if tab.column_slice is not None else tab.columns
     for k in range(4):
         b = np.take(tab.before[k], idc)
         b *= ch
         p = np.take(tab.before_axis[k], idc)
         p *= sh
         b += p
-        out[k, tab.columns] = b
+        out[k, cols] = b
     # curved paths: a loop over the path steps (never over samples)
-    for row, column, path, fn, r in tab.path_steps:
-        hit = np.flatnonzero(idc[column] == row)
+    n = idc.shape[1]
+    if runs is None:
+        todo = [(k, np.flatnonzero(idc[tab.path_steps[k][1]] == tab.path_steps[k][0])) for k in range(len(tab.path_steps))]
+    else:
+        todo = [(k, np.arange(max(a - offset, 0), min(b - offset, n))) for k, a, b in runs if a < offset + n and b > offset]
+    for k, hit in todo:
+        row, column, path, fn, r = tab.path_steps[k]
         if hit.size == 0:
             continue
         progress = fn((t[hit] - tab.starts[row]) * tab.inv_durations[row])
@@ -400,7 +438,8 @@ def _local_soa(movement: SuperMovement, body: Body, t: Array, q0: Array, tab: _S
         return out
     tab = _step_table(movement, body, q0) if tab is None else tab
     ids = _step_ids(tab, t)
-    _run_chunks(lambda lo, hi: _local_chunk(tab, t[lo:hi], ids[:, lo:hi], out[:, :, lo:hi]), _chunks(T))
+    runs = _path_runs(tab, ids)
+    _run_chunks(lambda lo, hi: _local_chunk(tab, t[lo:hi], ids[:, lo:hi], out[:, :, lo:hi], runs, lo), _chunks(T))
     return out
 
 
@@ -449,12 +488,13 @@ def _sample_soa(movement: SuperMovement, body: Body, t: Array, q0: Array) -> tup
     moving = any(seq for _, seq in movement.tracks)
     tab = _step_table(movement, body, q0) if moving and T else None
     ids = _step_ids(tab, t) if tab is not None else None
+    runs = _path_runs(tab, ids) if tab is not None else None
     g[:, 0] = lq[:, 0]
     p[:, 0] = body.root_position[:, None]
 
     def work(lo: int, hi: int) -> None:
         if tab is not None:
-            _local_chunk(tab, t[lo:hi], ids[:, lo:hi], lq[:, :, lo:hi])
+            _local_chunk(tab, t[lo:hi], ids[:, lo:hi], lq[:, :, lo:hi], runs, lo)
             g[:, 0, lo:hi] = lq[:, 0, lo:hi]
         _fk_chunk(body, lq[:, :, lo:hi], g[:, :, lo:hi], p[:, :, lo:hi])
 

@@ -135,19 +135,31 @@ class Cone(Path):
         r = _unit(segment, "segment direction")
         t = np.asarray(self.tilt)
         t = t - np.dot(t, r) * r
-        if np.linalg.norm(t) < 1e-9:
+        n = math.sqrt(float(np.dot(t, t)))
+        if n < 1e-9:
             raise ValueError(f"cone: the tilt axis {self.tilt} is parallel to the segment {tuple(np.round(r, 6))}; choose one across it")
-        return R.rotate(R.quat(self.half_angle, t), r)
+        t = t / n
+        # tilt r by half_angle about t (Rodrigues; t is perpendicular to r)
+        return math.cos(self.half_angle) * r + math.sin(self.half_angle) * np.array(
+            [t[1] * r[2] - t[2] * r[1], t[2] * r[0] - t[0] * r[2], t[0] * r[1] - t[1] * r[0]])
 
     def rotations(self, s: ArrayLike, segment: ArrayLike) -> Array:
         s = np.asarray(s, dtype=np.float64)
         r = _unit(segment, "segment direction")
         c = self.cone_axis(r)
-        phi = (2.0 * math.pi * self.turns) * s
-        around = R.exp_map(phi[..., None] * c)
+        half = (math.pi * self.turns) * s  # phi / 2
+        ch, sh = np.cos(half), np.sin(half)
+        out = np.empty(s.shape + (4,))
         if self.twist:
-            return around
-        return R.qmul(around, R.exp_map(-phi[..., None] * r))
+            out[..., 0] = ch
+            out[..., 1:] = sh[..., None] * c
+            return out
+        # [ch, sh c] * [ch, -sh r] = [ch^2 + sh^2 c.r, ch sh (c - r) - sh^2 (c x r)]
+        cr = float(np.dot(c, r))
+        cxr = np.array([c[1] * r[2] - c[2] * r[1], c[2] * r[0] - c[0] * r[2], c[0] * r[1] - c[1] * r[0]])
+        out[..., 0] = ch * ch + sh * sh * cr
+        out[..., 1:] = (ch * sh)[..., None] * (c - r) - (sh * sh)[..., None] * cxr
+        return out
 
     def to_dict(self) -> dict[str, Any]:
         from .movement import _axis_to_data, _num_to_data

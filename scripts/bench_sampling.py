@@ -21,6 +21,7 @@ import numpy as np
 
 from motive import Body, SimpleMovement, Step, SuperMovement, ease, interp, linear, sample
 from motive import rotation as R
+from motive.paths import Cone
 
 
 def body31() -> Body:
@@ -46,7 +47,8 @@ def body31() -> Body:
     return Body.from_parents(names, parents, np.array(offsets, dtype=float), root_position=(0, 1.0, 0), name="body31")
 
 
-def long_movement(body: Body, minutes: float, seed: int = 1) -> SuperMovement:
+def long_movement(body: Body, minutes: float, seed: int = 1, paths: bool = False) -> SuperMovement:
+    """Every non-base joint busy for ``minutes``; with ``paths`` every fourth step is a cone (circumduction)."""
     rng = np.random.default_rng(seed)
     fns = [interp([10, 0, 0, -5, -5]), interp([1, 0, 0]), linear(), ease("in_out"), interp([5, 5, 5, 0, -15])]
     total = minutes * 60.0
@@ -57,7 +59,12 @@ def long_movement(body: Body, minutes: float, seed: int = 1) -> SuperMovement:
             d = float(rng.uniform(0.4, 3.0))
             delay = float(rng.choice([0.0, rng.uniform(0, 1.0)]))
             ax = rng.normal(size=3)
-            steps.append(Step(delay, SimpleMovement(float(rng.uniform(-1.2, 1.2)), tuple(ax / np.linalg.norm(ax)), fns[int(rng.integers(len(fns)))], d)))
+            fn = fns[int(rng.integers(len(fns)))]
+            if paths and len(steps) % 4 == 3 and body.children(j):
+                cone = Cone(float(rng.uniform(0.2, 0.8)), tuple(ax / np.linalg.norm(ax)), float(rng.integers(1, 3)))
+                steps.append(Step(delay, SimpleMovement(None, None, fn, d, cone)))
+            else:
+                steps.append(Step(delay, SimpleMovement(float(rng.uniform(-1.2, 1.2)), tuple(ax / np.linalg.norm(ax)), fn, d)))
             t += delay + d
         tracks.append((j, tuple(steps)))
     return SuperMovement(tuple(tracks), name="bench")
@@ -125,6 +132,14 @@ def main() -> None:
     jf = len(tr.times) * len(body)
     motive_rate = jf / best
 
+    curved = long_movement(body, a.minutes, paths=True)
+    best_c = np.inf
+    for _ in range(a.repeats):
+        t0 = time.perf_counter()
+        trc = sample(curved, body, rate=a.rate)
+        best_c = min(best_c, time.perf_counter() - t0)
+    curved_rate = len(trc.times) * len(body) / best_c
+
     rng = np.random.default_rng(0)
     sub = np.sort(rng.choice(tr.times, size=min(a.loop_frames, len(tr.times)), replace=False))
     t0 = time.perf_counter()
@@ -137,6 +152,7 @@ def main() -> None:
     print(f"{'method':<22}{'frames':>10}{'seconds':>10}{'joint-frames/s':>18}")
     print(f"{'motive.sample':<22}{len(tr.times):>10}{best:>10.3f}{motive_rate:>18,.0f}")
     print(f"{'per-frame loop':<22}{len(sub):>10}{loop_s:>10.3f}{loop_rate:>18,.0f}")
+    print(f"{'motive, 1/4 cones':<22}{len(trc.times):>10}{best_c:>10.3f}{curved_rate:>18,.0f}")
     print(f"ratio: {motive_rate / loop_rate:,.0f}x the loop; largest position difference {err:.2e} m")
     print(f"targets: >= 10,000,000 joint-frames/s ({'met' if motive_rate >= 1e7 else 'NOT met'}), >= 50x the loop ({'met' if motive_rate >= 50 * loop_rate else 'NOT met'})")
 
