@@ -369,23 +369,39 @@ def _segment(Q: Array, C: int, T: int, tol: float, min_frames: int, cap: int, ca
         pm[frames], err[frames] = p, e
 
 
-def _table(f: Array, knots: int) -> Table:
+def _table(f: Array, knots: int, tol: float = np.inf) -> Table:
     """A table through the progress ``f`` sampled on uniform frames (``f[0] = 0``, ``f[-1] = 1``).
 
     Knots: half evenly spaced in time, half where the progress crosses even
     levels (both frames around each crossing), so jumps and holds are kept.
+    The number of knots doubles until the straight lines between knots are
+    within ``tol`` of ``f`` at every frame (a cheap stand-in for the
+    monotone cubic, which stays as close on monotone data), all frames at most.
     """
     n = f.shape[0] - 1
-    if n + 1 <= knots:
-        idx = np.arange(n + 1)
-    else:
-        half = max(2, (knots + 1) // 2)
-        levels = np.linspace(0.0, 1.0, knots - half + 2)[1:-1]
-        cross = np.searchsorted(f, levels, side="left")
-        idx = np.unique(np.concatenate([np.round(np.linspace(0, n, half)).astype(np.int64), cross, cross - 1]).clip(0, n))
-    fk = np.maximum.accumulate(np.clip(f[idx], 0.0, 1.0))
+    g = np.maximum.accumulate(np.clip(f, 0.0, 1.0))
+    frames = np.arange(n + 1)
+    while True:
+        idx = _knot_frames(g, knots, n)
+        if idx.size >= n + 1 or not np.isfinite(tol) or np.max(np.abs(np.interp(frames, idx, g[idx]) - g)) <= tol:
+            break
+        knots *= 2
+    fk = g[idx].copy()
     fk[0], fk[-1] = 0.0, 1.0
     return Table(tuple((idx / n).tolist()), tuple(fk.tolist()))
+
+
+def _knot_frames(f: Array, knots: int, n: int) -> NDArray[np.int64]:
+    if n + 1 <= knots:
+        return np.arange(n + 1)
+    half = max(2, (knots + 1) // 2)
+    levels = np.arange(1, knots - half + 1) / (knots - half + 1)
+    cross = np.searchsorted(f, levels, side="left")
+    mask = np.zeros(n + 1, dtype=bool)
+    mask[(np.arange(half) * n) // (half - 1)] = True
+    mask[np.minimum(cross, n)] = True
+    mask[np.maximum(cross - 1, 0)] = True
+    return np.flatnonzero(mask)
 
 
 def _build_tracks(Q: Array, T: int, cols: list[int], body: Body, starts: Array, ends: Array, pm: Array,
@@ -397,7 +413,7 @@ def _build_tracks(Q: Array, T: int, cols: list[int], body: Body, starts: Array, 
     """
     S = starts.shape[0]
     ang, _ = _relative(Q, starts, ends)
-    emit = (ends > starts) & (ang >= rest)
+    emit = (ends > starts) & (starts % T != T - 1) & (ang >= rest)  # not the empty segment at a track's end
     # orientation reached before each segment: the end of the last emitted segment on the same track
     track = starts // T
     track_start = track * T
@@ -447,7 +463,7 @@ def _build_tracks(Q: Array, T: int, cols: list[int], body: Body, starts: Array, 
         if best[k] >= 0:
             fn = _EASES[best[k]][0]
         else:
-            fn = _table(f[seg_first[k] + int(i0[k]): seg_first[k] + int(i1[k]) + 1], knots)
+            fn = _table(f[seg_first[k] + int(i0[k]): seg_first[k] + int(i1[k]) + 1], knots, profile_tol / th[k])
         step = Step(float(delay[k]), SimpleMovement(th[k], tuple(axs[k]), fn, float(duration[k])))
         per_track.setdefault(int(tr[k]), []).append(step)
     return [(body.joints[cols[c]], tuple(per_track[c])) for c in sorted(per_track)]

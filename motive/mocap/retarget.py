@@ -87,7 +87,9 @@ class Retargeted:
         The capture's joint positions in motive's world frame, metres.
     capture_names : tuple of str
     facing_deg : float
-        Turn about ``+y`` applied to face ``+z`` (degrees).
+        The capture's heading at the reference frame, degrees about ``+y``
+        from ``+z``; the turn applied to face ``+z`` is its negative (none
+        without ``face_forward``).
     """
 
     body: Body
