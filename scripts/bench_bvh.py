@@ -7,7 +7,9 @@ Usage::
 Default file: ``cmu_01_01.bvh`` from the shared data folder
 (``$MOTIVE_SHARED_DATA`` or ``../shared/data`` beside the repository).
 Times the best of N runs of read, forward kinematics (all frames, all joints)
-and write, in frames per second. When ``pybvh`` and ``bvhio`` are importable
+and write, in frames per second, then motive's retargeting onto the default
+body and fitting into simple movements (segmentation and movement values,
+and separately the error report that re-samples the fit). When ``pybvh`` and ``bvhio`` are importable
 (``pip install motive[bench]``) the same work is timed with them in the same
 process and the ratios printed. bvhio's forward kinematics is a Python loop per
 frame, so it is timed on the first ``--bvhio-fk-frames`` frames and scaled.
@@ -27,6 +29,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from motive.mocap.bvh import forward_kinematics, read_bvh, write_bvh  # noqa: E402
+from motive.mocap.fit import fit_error, fit_tracks  # noqa: E402
+from motive.mocap.retarget import retarget_bvh  # noqa: E402
 
 
 def shared_data() -> Path:
@@ -50,6 +54,25 @@ def bench_motive(path: Path, out: Path, repeats: int) -> dict[str, float]:
         "fk": best(lambda: forward_kinematics(b), repeats),
         "write": best(lambda: write_bvh(b, out), repeats),
     }
+
+
+def bench_capture(path: Path, repeats: int, tolerance: float) -> tuple[dict[str, float], str]:
+    """Retargeting and fitting times (seconds) and a one-line summary of the fit."""
+    b = read_bvh(path)
+    r = retarget_bvh(b)
+    fit = fit_tracks(r.local, r.fitted_joints, b.frame_time, r.body, tolerance_deg=tolerance, report=False)
+    times = {
+        "retarget": best(lambda: retarget_bvh(b), repeats),
+        "fit": best(lambda: fit_tracks(r.local, r.fitted_joints, b.frame_time, r.body, tolerance_deg=tolerance,
+                                       report=False), repeats),
+        "report": best(lambda: fit_error(fit.movement, r.body, r.local, r.fitted_joints, b.frame_time, fit.initial,
+                                         tolerance), repeats),
+    }
+    rep = fit_error(fit.movement, r.body, r.local, r.fitted_joints, b.frame_time, fit.initial, tolerance)
+    summary = (f"fit of {len(r.fitted_joints)} joints at {tolerance:g} deg: {rep.step_count} simple movements, "
+               f"worst RMS {rep.worst_rms_deg:.2f} deg, worst frame {max(rep.max_deg):.1f} deg "
+               f"(skeleton {r.skeleton})")
+    return times, summary
 
 
 def bench_pybvh(path: Path, out: Path, repeats: int) -> dict[str, float] | None:
@@ -105,6 +128,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("file", nargs="?", type=Path, default=shared_data() / "bvh-samples" / "cmu_01_01.bvh")
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--bvhio-fk-frames", type=int, default=200)
+    ap.add_argument("--tolerance", type=float, default=5.0, help="fitting tolerance, degrees RMS (default 5)")
     args = ap.parse_args(argv)
     if not args.file.exists():
         print(f"no BVH file at {args.file} (set MOTIVE_SHARED_DATA)", file=sys.stderr)
@@ -138,6 +162,16 @@ def main(argv: list[str] | None = None) -> int:
         print("\n(pybvh / bvhio not installed: pip install 'motive[bench]' for comparisons)")
     if "bvhio" in results:
         print(f"bvhio fk timed on {min(args.bvhio_fk_frames, F)} frames and scaled to {F}.")
+    try:
+        cap, summary = bench_capture(args.file, args.repeats, args.tolerance)
+    except ValueError as exc:  # a skeleton no preset maps
+        print(f"\nretarget/fit skipped: {exc}")
+        return 0
+    cap["fit+report"] = cap["fit"] + cap["report"]
+    print(f"\n{'motive':<12} {'ms':>9} {'frames/s':>12}")
+    for k in ("retarget", "fit", "report", "fit+report"):
+        print(f"{k:<12} {cap[k] * 1e3:>9.2f} {F / cap[k]:>12,.0f}")
+    print(summary)
     return 0
 
 

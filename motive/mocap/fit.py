@@ -47,7 +47,7 @@ __all__ = ["FitReport", "Fit", "fit_tracks", "fit_error"]
 
 Array = NDArray[np.float64]
 
-_LOOSE = 2.0  # first split threshold, times the tolerance
+_LOOSE = 3.0  # first split threshold, times the tolerance
 _TARGET = 0.7  # aim the model's RMS per joint at this fraction of the tolerance (the tables add a little)
 _FLOOR = 0.1  # never split for less than this fraction of the tolerance
 _PROFILE = 0.25  # a preset interpolation may deviate by this fraction of the tolerance (angle), else a table
