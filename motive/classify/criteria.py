@@ -1,0 +1,911 @@
+"""Classification criteria: what must hold of a movement applied to a body.
+
+A criterion is a small immutable value that converts to and from plain data
+(:meth:`Criterion.to_dict`, :func:`criterion_from_dict`); the movement
+library stores a class's criteria as a JSON array of such tables.
+
+Evaluation has two layers.
+
+1. **Per sample.** :meth:`Criterion.evaluate` returns, for every sample time
+   of a :class:`~motive.classify.features.Features`, a *margin* (how far
+   inside the criterion the sample is, in the criterion's unit: radians or
+   body heights; positive or zero inside) and a boolean *state*. The state
+   has hysteresis: once inside, a sample stays inside until the margin drops
+   below ``-hysteresis``, so a value hovering on the boundary does not
+   flicker in and out.
+2. **Over time.** A criterion's ``when`` turns the states into one verdict:
+
+   ``"end"``      the last sample (the final pose) is inside;
+   ``"always"``   every sample is inside;
+   ``"some"``     some sample is inside;
+   ``"hold"``     inside for at least ``fraction`` of the movement's time;
+   ``"reach"``    (the default) the movement *moves the body into* the
+                  criterion: a run of inside samples that begins after the
+                  first sample and lasts at least ``seconds`` or continues to
+                  the end (the final pose is held after a movement ends, so a
+                  run that reaches the end lasts indefinitely). This is the
+                  reference's "movements are only members of this class when
+                  they move the limb into a state meeting the class criteria".
+
+   :class:`AllOf` combines its parts *per sample* (all inside at the same
+   time) before its own ``when`` applies; a part with its own ``when`` is
+   reduced to a constant first.
+
+Kinds (``kind`` in the plain data):
+
+``angle``      :class:`JointAngle` -- a joint's rotation about an axis within ``[lo, hi]``
+``near``       :class:`OrientationNear` -- a joint's orientation within ``tol`` of a target
+``direction``  :class:`SegmentDirection` -- a segment inside a cone around a direction
+``relation``   :class:`Relation` -- a body-size normalised offset between two joints
+``speed``      :class:`Speed` -- duration / peak angular speed (the adverbs "slowly", "quickly")
+``oscillation``:class:`Oscillation` -- side-to-side swings: reversals of a relative offset
+``all``, ``any``, ``not`` -- combinations.
+
+Units: radians, seconds; distances as fractions of the body's height.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Any, ClassVar, Mapping, Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import rotation as R
+from .features import Features, twist_angle
+
+__all__ = [
+    "Criterion", "Check", "Outcome", "JointAngle", "OrientationNear", "SegmentDirection", "Relation",
+    "Speed", "Oscillation", "AllOf", "AnyOf", "Not", "criterion_from_dict", "WHENS", "schmitt",
+]
+
+Array = NDArray[np.float64]
+WHENS = ("end", "always", "some", "hold", "reach")
+_AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0),
+         "-x": (-1.0, 0.0, 0.0), "-y": (0.0, -1.0, 0.0), "-z": (0.0, 0.0, -1.0)}
+
+
+def _vec(v: Any, what: str) -> tuple[float, float, float]:
+    if isinstance(v, str):
+        if v not in _AXES:
+            raise ValueError(f"{what}: unknown axis {v!r}; use x, y, z, -x, -y, -z or [x, y, z]")
+        return _AXES[v]
+    a = np.asarray(v, dtype=np.float64).ravel()
+    if a.shape != (3,) or not np.all(np.isfinite(a)) or np.linalg.norm(a) < 1e-12:
+        raise ValueError(f"{what}: expected a non-zero [x, y, z], got {v!r}")
+    a = a / np.linalg.norm(a)
+    return (float(a[0]), float(a[1]), float(a[2]))
+
+
+def schmitt(margin: Array, hysteresis: float) -> NDArray[np.bool_]:
+    """States with hysteresis: enter at ``margin >= 0``, leave at ``margin < -hysteresis``.
+
+    Vectorised: each sample takes the state of the last decisive sample
+    (entering or leaving) at or before it; samples between the thresholds
+    before any decisive one start outside. NaN margins are outside.
+    """
+    m = np.asarray(margin, dtype=np.float64)
+    on = m >= 0.0
+    if hysteresis <= 0.0 or m.size == 0:
+        return on
+    decisive = on | ~(m >= -hysteresis)
+    idx = np.where(decisive, np.arange(m.size), -1)
+    np.maximum.accumulate(idx, out=idx)
+    return np.where(idx >= 0, on[np.maximum(idx, 0)], False)
+
+
+def _key(c: Any) -> str:
+    """A stable key of a criterion's content: equal criteria in different classes share their results."""
+    k = c.__dict__.get("_ckey")
+    if k is None:
+        import json  # noqa: PLC0415
+
+        k = json.dumps(c.to_dict(), sort_keys=True)
+        object.__setattr__(c, "_ckey", k)
+    return k
+
+
+@dataclass(frozen=True)
+class Check:
+    """Per-sample result of a criterion: ``margin`` and ``state``, each ``(T,)``; ``unit`` of the margin."""
+
+    margin: Array
+    state: NDArray[np.bool_]
+    value: Array
+    unit: str = ""
+
+
+@dataclass
+class Outcome:
+    """The verdict of a criterion over a movement, with what it is based on.
+
+    Attributes
+    ----------
+    held : bool
+    criterion : Criterion
+    detail : str
+        One line: the measured value against the requirement.
+    score : float
+        How well it held: the margin (criterion units) at the decisive sample,
+        or for time quantifiers the time (s) or fraction inside.
+    at : float or None
+        The decisive sample time (seconds).
+    parts : list of Outcome
+        For combinations, the parts at the decisive sample.
+    """
+
+    held: bool
+    criterion: "Criterion"
+    _detail: Any
+    score: float = 0.0
+    at: float | None = None
+    _parts: Any = None
+
+    @property
+    def detail(self) -> str:
+        """One line (built on first use: classification without explanations never formats text)."""
+        if callable(self._detail):
+            self._detail = self._detail()
+        return self._detail
+
+    @detail.setter
+    def detail(self, v: str) -> None:
+        self._detail = v
+
+    @property
+    def parts(self) -> list["Outcome"]:
+        if callable(self._parts):
+            self._parts = self._parts()
+        return self._parts or []
+
+    @parts.setter
+    def parts(self, v: Any) -> None:
+        self._parts = v
+
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"held": self.held, "criterion": self.criterion.label(), "detail": self.detail,
+                             "score": round(float(self.score), 4)}
+        if self.at is not None:
+            d["at"] = round(float(self.at), 4)
+        if self.parts:
+            d["parts"] = [p.to_dict() for p in self.parts]
+        return d
+
+    def lines(self, indent: str = "") -> list[str]:
+        """Readable lines (``+`` held, ``-`` failed)."""
+        out = [f"{indent}{'+' if self.held else '-'} {self.detail}"]
+        for p in self.parts:
+            out.extend(p.lines(indent + "    "))
+        return out
+
+
+def _runs(state: NDArray[np.bool_]) -> list[tuple[int, int]]:
+    """``[(i, j), ...]`` half-open index runs where ``state`` is true."""
+    if state.size == 0:
+        return []
+    d = np.diff(np.concatenate([[0], state.astype(np.int8), [0]]))
+    starts = np.nonzero(d == 1)[0]
+    ends = np.nonzero(d == -1)[0]
+    return list(zip(starts.tolist(), ends.tolist()))
+
+
+class Criterion:
+    """Base class. Subclasses are frozen dataclasses with ``when``, ``seconds``,
+    ``fraction`` and ``hysteresis`` fields and implement :meth:`_evaluate`."""
+
+    kind: ClassVar[str] = ""
+    when: str | None
+    seconds: float
+    fraction: float
+    hysteresis: float
+
+    # -- plain data ---------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (JSON/TOML-able) that :func:`criterion_from_dict` reads back; defaults are left out."""
+        out: dict[str, Any] = {"kind": self.kind}
+        for f in fields(self):  # type: ignore[arg-type]
+            v = getattr(self, f.name)
+            if v == f.default or (v is None and f.default is None):
+                continue
+            if isinstance(v, Criterion):
+                v = v.to_dict()
+            elif isinstance(v, tuple) and v and isinstance(v[0], Criterion):
+                v = [c.to_dict() for c in v]
+            elif isinstance(v, tuple):
+                v = list(v)
+            out[f.name] = v
+        return out
+
+    def label(self) -> str:
+        """A short description of the requirement."""
+        return self.kind
+
+    def _check_common(self) -> None:
+        if self.when is not None and self.when not in WHENS:
+            raise ValueError(f"{self.kind}: when must be one of {', '.join(WHENS)}, got {self.when!r}")
+        for n in ("seconds", "fraction", "hysteresis"):
+            v = getattr(self, n)
+            if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+                raise ValueError(f"{self.kind}: {n} must be a number >= 0, got {v!r}")
+        if self.fraction > 1:
+            raise ValueError(f"{self.kind}: fraction must be in [0, 1], got {self.fraction!r}")
+
+    # -- evaluation -----------------------------------------------------------------
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:  # pragma: no cover - abstract
+        """``(margin (T,), value (T,), unit)``."""
+        raise NotImplementedError
+
+    def evaluate(self, f: Features) -> Check:
+        """Per-sample margins and states (with hysteresis); a criterion with its own ``when`` is constant."""
+        key = ("check", _key(self))
+        c = f.cache.get(key)
+        if c is not None:
+            return c
+        if self.when is not None and not isinstance(self, (Speed, Oscillation)):
+            o = self.outcome(f)
+            T = len(f)
+            c = Check(np.full(T, o.score if o.held else -abs(o.score) - 1e-9), np.full(T, o.held),
+                      np.full(T, o.score))
+        else:
+            c = self._raw_check(f)
+        f.cache[key] = c
+        return c
+
+    def describe_at(self, f: Features, i: int) -> str:
+        """The value at sample ``i`` against the requirement, one line."""
+        c = self._raw_check(f)
+        return f"{self.label()}: {_fmt(c.value[i], c.unit)}"
+
+    def outcome(self, f: Features, default_when: str = "reach") -> Outcome:
+        """The verdict over the whole movement under ``when`` (or ``default_when``)."""
+        key = ("outcome", _key(self), default_when)
+        o = f.cache.get(key)
+        if o is not None:
+            return o
+        when = self.when or default_when
+        chk = self._raw_check(f)
+        o = self._quantify(f, chk, when)
+        f.cache[key] = o
+        return o
+
+    def _raw_check(self, f: Features) -> Check:
+        """Per-sample check ignoring ``when`` (cached)."""
+        key = ("raw", _key(self))
+        c = f.cache.get(key)
+        if c is None:
+            margin, value, unit = self._evaluate(f)
+            T = len(f)
+            if np.ndim(margin) != 1 or len(margin) != T:
+                margin = np.broadcast_to(np.asarray(margin, dtype=np.float64), (T,))
+            if np.ndim(value) != 1 or len(value) != T:
+                value = np.broadcast_to(np.asarray(value, dtype=np.float64), (T,))
+            c = f.cache[key] = Check(margin, schmitt(margin, self.hysteresis), value, unit)
+        return c
+
+    def _quantify(self, f: Features, chk: Check, when: str) -> Outcome:
+        st, t = chk.state, f.times
+        T = st.size
+        if T == 0:
+            return Outcome(False, self, lambda: f"{self.label()}: no samples")
+        best = int(np.argmax(np.nan_to_num(chk.margin, nan=-np.inf)))
+        if when == "end":
+            i = T - 1
+            return Outcome(bool(st[i]), self, lambda: f"{self.describe_at(f, i)} at the end", float(chk.margin[i]), float(t[i]))
+        if when == "always":
+            bad = np.nonzero(~st)[0]
+            i = int(bad[0]) if bad.size else best
+            ok = bad.size == 0
+            return Outcome(ok, self, lambda: f"{self.describe_at(f, i)} {'throughout' if ok else f'at {t[i]:.2f} s (needed throughout)'}",
+                           float(chk.margin[i]), float(t[i]))
+        if when == "some":
+            ok = bool(st.any())
+            i = int(np.argmax(st)) if ok else best
+            return Outcome(ok, self, lambda: f"{self.describe_at(f, i)} at {t[i]:.2f} s{'' if ok else ' (best; needed at some time)'}",
+                           float(chk.margin[i]), float(t[i]))
+        if when == "hold":
+            share = float(np.sum(f.weights[st]) / max(np.sum(f.weights), 1e-12)) if T > 1 else float(st[0])
+            ok = share >= self.fraction - 1e-12 and bool(st.any())
+            i = int(np.argmax(st)) if st.any() else best
+            return Outcome(ok, self, lambda: f"{self.describe_at(f, i)}; inside {share:.0%} of the time (need {self.fraction:.0%})",
+                           share, float(t[i]))
+        # reach: a run entered after the first sample, long enough or lasting to the end
+        runs = _runs(st)
+        best_run, best_len = None, -1.0
+        for a, b in runs:
+            if a == 0:
+                continue
+            lo = 0.5 * (t[a - 1] + t[a])
+            hi = math.inf if b == T else 0.5 * (t[b - 1] + t[b])
+            length = hi - lo
+            if length > best_len:
+                best_run, best_len = (a, b), length
+        if best_run is None:
+            started = bool(runs and runs[0][0] == 0)
+            why = "already inside at the start and never re-entered" if started else "never inside"
+            return Outcome(False, self, lambda: f"{self.describe_at(f, best)} at {t[best]:.2f} s (best); {why}",
+                           float(chk.margin[best]), float(t[best]))
+        a, b = best_run
+        ok = best_len >= self.seconds - 1e-9
+        i = b - 1
+        span = "to the end" if math.isinf(best_len) else f"for {best_len:.2f} s"
+        need = "" if ok else f" (need {self.seconds:.2f} s)"
+        return Outcome(ok, self, lambda: f"{self.describe_at(f, i)}; reached at {t[a]:.2f} s and held {span}{need}",
+                       best_len if math.isfinite(best_len) else 1e9, float(t[i]))
+
+
+def _along_vec(c: Any) -> Array:
+    v = c.__dict__.get("_along")
+    if v is None:
+        v = np.asarray(_vec(c.along, "along"))
+        object.__setattr__(c, "_along", v)
+    return v
+
+
+def _fmt(v: float, unit: str) -> str:
+    if not np.isfinite(v):
+        return "undefined"
+    if unit == "rad":
+        return f"{v:.3f} rad ({math.degrees(v):.0f} deg)"
+    if unit == "h":
+        return f"{v:+.3f} h"
+    if unit:
+        return f"{v:.3g} {unit}"
+    return f"{v:.3g}"
+
+
+def _common_kw(d: Mapping[str, Any]) -> dict[str, Any]:
+    return {k: d[k] for k in ("when", "seconds", "fraction", "hysteresis") if k in d}
+
+
+# ---------------------------------------------------------------------------
+# joint orientation
+
+
+@dataclass(frozen=True)
+class JointAngle(Criterion):
+    """A joint's orientation *about an axis* within ``[lo, hi]`` radians.
+
+    ``measure="twist"`` (default): the angle of the twist component of the
+    joint's orientation about ``axis`` (swing-twist decomposition, see
+    :func:`~motive.classify.features.twist_angle`), signed by the right-hand
+    rule about ``axis``, in ``(-pi, pi]``. With ``axis = -x`` on a shoulder this
+    is its flexion: 0 hanging, pi/2 ahead, pi straight up.
+
+    ``measure="swing"``: the angle by which the segment leaving the joint has
+    turned about ``axis`` from its rest direction, measured in the plane
+    perpendicular to ``axis`` (both directions projected onto that plane);
+    undefined (the criterion fails) when the segment lies within 15 degrees
+    of the axis.
+
+    ``frame``: ``"parent"`` (default, the joint's local orientation) or
+    ``"body"`` (its orientation in the body frame).
+    """
+
+    joint: str
+    axis: tuple[float, float, float]
+    lo: float
+    hi: float
+    frame: str = "parent"
+    measure: str = "twist"
+    when: str | None = None
+    seconds: float = 0.0
+    fraction: float = 0.0
+    hysteresis: float = 0.0
+    kind: ClassVar[str] = "angle"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "axis", _vec(self.axis, "angle.axis"))
+        if not (math.isfinite(self.lo) and math.isfinite(self.hi)) or self.lo > self.hi:
+            raise ValueError(f"angle: need finite lo <= hi, got [{self.lo!r}, {self.hi!r}]")
+        if self.frame not in ("parent", "body"):
+            raise ValueError(f"angle: frame must be 'parent' or 'body', got {self.frame!r}")
+        if self.measure not in ("twist", "swing"):
+            raise ValueError(f"angle: measure must be 'twist' or 'swing', got {self.measure!r}")
+        self._check_common()
+
+    def label(self) -> str:
+        return (f"{self.joint} {self.measure} about {_axis_text(self.axis)} ({self.frame} frame) in "
+                f"[{self.lo:.3f}, {self.hi:.3f}] rad")
+
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
+        a = np.asarray(self.axis)
+        if self.measure == "twist":
+            v = twist_angle(f.frame_orientation(self.joint, self.frame), a)
+        else:
+            d = f.direction(self.joint)
+            if self.frame == "parent":
+                p = f.body.parent(self.joint)
+                if p is not None:
+                    po = f.orientation(p)
+                    d = R.rotate(R.conjugate(po), d)
+            r = f.rest_direction(self.joint)
+            dp = d - (d @ a)[:, None] * a
+            rp = r - (r @ a) * a
+            ok = np.linalg.norm(dp, axis=-1) > math.sin(math.radians(15))
+            v = np.arctan2(np.cross(rp, dp) @ a, dp @ rp)
+            v = np.where(ok, v, np.nan)
+        return np.minimum(v - self.lo, self.hi - v), v, "rad"
+
+
+def _axis_text(a: Sequence[float]) -> str:
+    for k, v in _AXES.items():
+        if np.allclose(a, v):
+            return k
+    return "(" + ", ".join(f"{x:.2f}" for x in a) + ")"
+
+
+@dataclass(frozen=True)
+class OrientationNear(Criterion):
+    """A joint's orientation about x, y and z within ``tol`` radians of ``target``.
+
+    ``target`` is a rotation vector ``(rx, ry, rz)`` (radians about the
+    frame's x, y, z axes; for a single non-zero component, the rotation by that
+    angle about that axis -- the reference's "within a small threshold of
+    pi, 0 and 0" is ``target = [pi, 0, 0]``). The distance is the geodesic
+    angle between the two orientations (:func:`motive.rotation.angle_between`),
+    or with ``ignore_twist`` the angle between the directions into which they
+    turn the segment leaving the joint (its roll about itself ignored).
+    ``frame`` is ``"body"`` (default) or ``"parent"``.
+    """
+
+    joint: str
+    target: tuple[float, float, float]
+    tol: float
+    frame: str = "body"
+    ignore_twist: bool = False
+    when: str | None = None
+    seconds: float = 0.0
+    fraction: float = 0.0
+    hysteresis: float = 0.0
+    kind: ClassVar[str] = "near"
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.target, dtype=np.float64).ravel()
+        if t.shape != (3,) or not np.all(np.isfinite(t)):
+            raise ValueError(f"near: target must be [rx, ry, rz] radians, got {self.target!r}")
+        object.__setattr__(self, "target", tuple(float(x) for x in t))
+        if not math.isfinite(self.tol) or self.tol <= 0:
+            raise ValueError(f"near: tol must be > 0, got {self.tol!r}")
+        if self.frame not in ("parent", "body"):
+            raise ValueError(f"near: frame must be 'parent' or 'body', got {self.frame!r}")
+        self._check_common()
+
+    def label(self) -> str:
+        return (f"{self.joint} orientation ({self.frame} frame) within {self.tol:.3f} rad of "
+                f"[{', '.join(f'{x:.3f}' for x in self.target)}]{' ignoring twist' if self.ignore_twist else ''}")
+
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
+        tq = R.exp_map(np.asarray(self.target))
+        q = f.frame_orientation(self.joint, self.frame)
+        if self.ignore_twist:
+            r = f.rest_direction(self.joint)
+            if self.frame == "parent":
+                d = R.rotate(q, r)
+            else:
+                d = f.direction(self.joint)
+            want = R.rotate(tq, r)
+            dist = np.arccos(np.clip(d @ want, -1.0, 1.0))
+        else:
+            dist = R.angle_between(q, tq)
+        return self.tol - dist, dist, "rad"
+
+
+@dataclass(frozen=True)
+class SegmentDirection(Criterion):
+    """The segment from ``joint`` to ``child`` (default its first child) points
+    within ``cone`` radians of ``direction`` (a body-frame vector or axis name)."""
+
+    joint: str
+    direction: tuple[float, float, float]
+    cone: float
+    child: str | None = None
+    when: str | None = None
+    seconds: float = 0.0
+    fraction: float = 0.0
+    hysteresis: float = 0.0
+    kind: ClassVar[str] = "direction"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "direction", _vec(self.direction, "direction.direction"))
+        if not math.isfinite(self.cone) or not 0 < self.cone <= math.pi:
+            raise ValueError(f"direction: cone must be in (0, pi], got {self.cone!r}")
+        self._check_common()
+
+    def label(self) -> str:
+        seg = f"{self.joint}->{self.child}" if self.child else self.joint
+        return f"segment {seg} within {math.degrees(self.cone):.0f} deg of {_axis_text(self.direction)}"
+
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
+        d = f.direction(self.joint, self.child)
+        ang = np.arccos(np.clip(d @ np.asarray(self.direction), -1.0, 1.0))
+        return self.cone - ang, ang, "rad"
+
+
+@dataclass(frozen=True)
+class Relation(Criterion):
+    """An offset between two body points, normalised by the body's height.
+
+    ``value = (position(a) - position(b)) . along / height`` (``along`` a
+    body-frame axis name or vector), or with ``along="distance"`` the distance
+    ``|a - b| / height``. Inside when ``min <= value <= max`` (either may be
+    omitted). "The right wrist above the head" is ``a = right_wrist``,
+    ``b = head``, ``along = y``, ``min = 0``; "hands apart" is
+    ``along = distance``, ``min = 0.3``.
+    With ``frame = "root"`` the offset is first expressed in the base joint's
+    frame (which turns with the whole body, e.g. a captured walker's heading).
+    """
+
+    a: str
+    b: str
+    along: Any = "y"
+    min: float | None = None
+    max: float | None = None
+    frame: str = "body"
+    when: str | None = None
+    seconds: float = 0.0
+    fraction: float = 0.0
+    hysteresis: float = 0.0
+    kind: ClassVar[str] = "relation"
+
+    def __post_init__(self) -> None:
+        if self.along != "distance":
+            v = _vec(self.along, "relation.along")
+            named = [k for k, x in _AXES.items() if x == v]
+            object.__setattr__(self, "along", named[0] if named else v)
+        if self.min is None and self.max is None:
+            raise ValueError("relation: give min, max or both (fractions of the body height)")
+        if self.frame not in ("body", "root"):
+            raise ValueError(f"relation: frame must be 'body' or 'root', got {self.frame!r}")
+        self._check_common()
+
+    def label(self) -> str:
+        what = "distance" if self.along == "distance" else f"offset along {_axis_text(_vec(self.along, 'along'))}"
+        bounds = " and ".join(x for x in (f">= {self.min:g}" if self.min is not None else "",
+                                           f"<= {self.max:g}" if self.max is not None else "") if x)
+        return f"{self.a} - {self.b} {what} {bounds} h"
+
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
+        d = f.positions_t(self.a) - f.positions_t(self.b)
+        if self.frame == "root":
+            d = R.rotate(R.conjugate(f.orientation(f.body.root)), d)
+        if self.along == "distance":
+            v = np.linalg.norm(d, axis=-1) / f.height
+        else:
+            v = (d @ _along_vec(self)) / f.height
+        if self.min is not None and self.max is not None:
+            m = np.minimum(v - self.min, self.max - v)
+        elif self.min is not None:
+            m = v - self.min
+        else:
+            m = self.max - v
+        return m, v, "h"
+
+
+@dataclass(frozen=True)
+class Speed(Criterion):
+    """Speed qualifier over the whole movement (not per sample).
+
+    ``duration`` is the active span: from the start of the first to the end of
+    the last step of the ``joints`` (all joints when empty) that turns by at
+    least 0.05 rad -- or, for captured motion, the span where the angular speed
+    exceeds 10% of its peak. ``peak`` is the largest angular speed (rad/s) of
+    any of those joints. Bounds left at ``None`` are not checked. With
+    ``mode="any"`` one satisfied group (duration bounds, or peak bounds) is
+    enough; with ``"all"`` (default) every given bound must hold.
+    """
+
+    min_duration: float | None = None
+    max_duration: float | None = None
+    min_peak: float | None = None
+    max_peak: float | None = None
+    joints: tuple[str, ...] = ()
+    mode: str = "all"
+    when: str | None = None
+    seconds: float = 0.0
+    fraction: float = 0.0
+    hysteresis: float = 0.0
+    kind: ClassVar[str] = "speed"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "joints", tuple(self.joints))
+        if all(getattr(self, k) is None for k in ("min_duration", "max_duration", "min_peak", "max_peak")):
+            raise ValueError("speed: give at least one of min_duration, max_duration, min_peak, max_peak")
+        if self.mode not in ("all", "any"):
+            raise ValueError(f"speed: mode must be 'all' or 'any', got {self.mode!r}")
+        self._check_common()
+
+    def label(self) -> str:
+        parts = []
+        if self.min_duration is not None:
+            parts.append(f"duration >= {self.min_duration:g} s")
+        if self.max_duration is not None:
+            parts.append(f"duration <= {self.max_duration:g} s")
+        if self.min_peak is not None:
+            parts.append(f"peak speed >= {self.min_peak:g} rad/s")
+        if self.max_peak is not None:
+            parts.append(f"peak speed <= {self.max_peak:g} rad/s")
+        return (" or " if self.mode == "any" else " and ").join(parts)
+
+    def measure(self, f: Features) -> tuple[float, float, float]:
+        """``(margin, duration s, peak rad/s)``."""
+        peak, lo, hi = f.angular_speed(list(self.joints) or None)
+        dur = hi - lo
+        dm, pm = [], []
+        if self.min_duration is not None:
+            dm.append(dur - self.min_duration)
+        if self.max_duration is not None:
+            dm.append(self.max_duration - dur)
+        if self.min_peak is not None:
+            pm.append(peak - self.min_peak)
+        if self.max_peak is not None:
+            pm.append(self.max_peak - peak)
+        groups = [min(g) for g in (dm, pm) if g]
+        if dur <= 0 and peak <= 0:  # nothing moves: neither slow nor quick
+            return -1.0, dur, peak
+        margin = max(groups) if self.mode == "any" else min(groups)
+        return margin, dur, peak
+
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
+        margin, dur, _ = self.measure(f)
+        return np.full(len(f), margin), np.full(len(f), dur), "s"
+
+    def describe_at(self, f: Features, i: int) -> str:
+        _, dur, peak = self.measure(f)
+        return f"{self.label()}: active {dur:.2f} s, peak {peak:.2f} rad/s"
+
+    def outcome(self, f: Features, default_when: str = "reach") -> Outcome:
+        margin, _, _ = self.measure(f)
+        return Outcome(margin >= 0, self, lambda: self.describe_at(f, 0), margin)
+
+
+@dataclass(frozen=True)
+class Oscillation(Criterion):
+    """Side-to-side swings: the offset of ``joint`` from ``relative_to`` along
+    ``along`` reverses direction at least ``min_reversals`` times, each swing
+    at least ``amplitude`` body heights, counted only over the samples where
+    ``during`` (a criterion, e.g. "the wrist above the shoulder") holds.
+
+    A reversal is a turning point of a zig-zag with hysteresis ``amplitude``:
+    the offset must move back by ``amplitude`` from its last extreme.
+    """
+
+    joint: str
+    relative_to: str
+    along: Any = "x"
+    min_reversals: int = 2
+    amplitude: float = 0.03
+    during: Criterion | None = None
+    when: str | None = None
+    seconds: float = 0.0
+    fraction: float = 0.0
+    hysteresis: float = 0.0
+    kind: ClassVar[str] = "oscillation"
+
+    def __post_init__(self) -> None:
+        v = _vec(self.along, "oscillation.along")
+        named = [k for k, x in _AXES.items() if x == v]
+        object.__setattr__(self, "along", named[0] if named else v)
+        if isinstance(self.during, Mapping):
+            object.__setattr__(self, "during", criterion_from_dict(self.during))
+        if int(self.min_reversals) != self.min_reversals or self.min_reversals < 1:
+            raise ValueError(f"oscillation: min_reversals must be an integer >= 1, got {self.min_reversals!r}")
+        if not math.isfinite(self.amplitude) or self.amplitude <= 0:
+            raise ValueError(f"oscillation: amplitude must be > 0, got {self.amplitude!r}")
+        self._check_common()
+
+    def label(self) -> str:
+        gate = f" while {self.during.label()}" if self.during is not None else ""
+        return (f"{self.joint} swings along {_axis_text(_vec(self.along, 'along'))} relative to {self.relative_to}: "
+                f">= {self.min_reversals} reversals of >= {self.amplitude:g} h{gate}")
+
+    def count(self, f: Features) -> tuple[int, float]:
+        """``(reversals, largest swing in body heights)`` over the gated samples."""
+        key = ("osc", _key(self))
+        c = f.cache.get(key)
+        if c is not None:
+            return c
+        d = f.positions_t(self.joint) - f.positions_t(self.relative_to)
+        x = (d @ _along_vec(self)) / f.height
+        if self.during is not None:
+            x = x[self.during.evaluate(f).state]
+        c = _reversals(x, self.amplitude)
+        f.cache[key] = c
+        return c
+
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
+        n, _ = self.count(f)
+        return np.full(len(f), float(n - self.min_reversals)), np.full(len(f), float(n)), ""
+
+    def describe_at(self, f: Features, i: int) -> str:
+        n, swing = self.count(f)
+        return f"{self.label()}: {n} reversals, largest swing {swing:.3f} h"
+
+    def outcome(self, f: Features, default_when: str = "reach") -> Outcome:
+        n, _ = self.count(f)
+        return Outcome(n >= self.min_reversals, self, lambda: self.describe_at(f, 0), float(n - self.min_reversals))
+
+
+def _reversals(x: Array, amp: float) -> tuple[int, float]:
+    """Turning points of a zig-zag with hysteresis ``amp`` and the largest swing."""
+    if x.size < 3:
+        return 0, 0.0
+    xs = x.tolist()
+    direction = 0
+    ext = xs[0]
+    lo = hi = xs[0]
+    count = 0
+    swing = 0.0
+    for v in xs[1:]:
+        if direction >= 0 and v > ext:
+            ext = v
+        elif direction <= 0 and v < ext:
+            ext = v
+        if direction == 0:
+            lo, hi = min(lo, v), max(hi, v)
+            if hi - lo >= amp:
+                direction = 1 if v >= hi else -1
+                ext = v
+                swing = hi - lo
+            continue
+        if direction > 0 and ext - v >= amp:
+            swing = max(swing, ext - v)
+            direction, ext, count = -1, v, count + 1
+        elif direction < 0 and v - ext >= amp:
+            swing = max(swing, v - ext)
+            direction, ext, count = 1, v, count + 1
+    return count, swing
+
+
+# ---------------------------------------------------------------------------
+# combinations
+
+
+@dataclass(frozen=True)
+class AllOf(Criterion):
+    """All parts inside at the same sample (per sample), then ``when`` over time."""
+
+    of: tuple[Criterion, ...]
+    when: str | None = None
+    seconds: float = 0.0
+    fraction: float = 0.0
+    hysteresis: float = 0.0
+    kind: ClassVar[str] = "all"
+
+    def __post_init__(self) -> None:
+        parts = tuple(criterion_from_dict(c) if isinstance(c, Mapping) else c for c in self.of)
+        if not parts or not all(isinstance(c, Criterion) for c in parts):
+            raise ValueError("all: 'of' must be a non-empty list of criteria")
+        object.__setattr__(self, "of", parts)
+        self._check_common()
+
+    def label(self) -> str:
+        return "all of: " + "; ".join(c.label() for c in self.of)
+
+    def _raw_check(self, f: Features) -> Check:
+        key = ("raw", _key(self))
+        hit = f.cache.get(key)
+        if hit is not None:
+            return hit
+        checks = [c.evaluate(f) for c in self.of]
+        state = np.logical_and.reduce([c.state for c in checks])
+        count = np.sum([c.state for c in checks], axis=0).astype(np.float64)
+        margin = np.where(state, 0.0, count - len(checks))
+        c = f.cache[key] = Check(margin, state, count, "")
+        return c
+
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
+        c = self._raw_check(f)
+        return c.margin, c.value, ""
+
+    def evaluate(self, f: Features) -> Check:
+        if self.when is not None:
+            return super().evaluate(f)
+        return self._raw_check(f)
+
+    def _quantify(self, f: Features, chk: Check, when: str) -> Outcome:
+        o = super()._quantify(f, chk, when)
+        i = int(np.argmin(np.abs(f.times - o.at))) if o.at is not None else len(f) - 1
+        if not o.held:
+            # the sample where most parts hold, for the explanation
+            i = int(np.argmax(chk.value + 1e-6 * np.arange(len(f))))
+        o.parts = lambda: [Outcome(bool(c.evaluate(f).state[i]), c, c.describe_at(f, i), float(c.evaluate(f).margin[i]),
+                                   float(f.times[i])) for c in self.of]
+        return o
+
+    def describe_at(self, f: Features, i: int) -> str:
+        c = self._raw_check(f)
+        return f"all parts: {int(c.value[i])}/{len(self.of)} inside"
+
+
+@dataclass(frozen=True)
+class AnyOf(Criterion):
+    """At least one part inside (per sample), then ``when`` over time."""
+
+    of: tuple[Criterion, ...]
+    when: str | None = None
+    seconds: float = 0.0
+    fraction: float = 0.0
+    hysteresis: float = 0.0
+    kind: ClassVar[str] = "any"
+
+    def __post_init__(self) -> None:
+        parts = tuple(criterion_from_dict(c) if isinstance(c, Mapping) else c for c in self.of)
+        if not parts or not all(isinstance(c, Criterion) for c in parts):
+            raise ValueError("any: 'of' must be a non-empty list of criteria")
+        object.__setattr__(self, "of", parts)
+        self._check_common()
+
+    def label(self) -> str:
+        return "any of: " + "; ".join(c.label() for c in self.of)
+
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
+        checks = [c.evaluate(f) for c in self.of]
+        m = np.max([np.where(c.state, np.maximum(c.margin, 0.0), np.minimum(c.margin, -1e-12)) for c in checks], axis=0)
+        return m, np.sum([c.state for c in checks], axis=0).astype(float), ""
+
+
+@dataclass(frozen=True)
+class Not(Criterion):
+    """The part is not inside (per sample), then ``when`` over time."""
+
+    of: Criterion
+    when: str | None = None
+    seconds: float = 0.0
+    fraction: float = 0.0
+    hysteresis: float = 0.0
+    kind: ClassVar[str] = "not"
+
+    def __post_init__(self) -> None:
+        c = criterion_from_dict(self.of) if isinstance(self.of, Mapping) else self.of
+        if not isinstance(c, Criterion):
+            raise ValueError("not: 'of' must be a criterion")
+        object.__setattr__(self, "of", c)
+        self._check_common()
+
+    def label(self) -> str:
+        return f"not ({self.of.label()})"
+
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
+        c = self.of.evaluate(f)
+        return np.where(c.state, -np.maximum(c.margin, 1e-12), np.maximum(-c.margin, 0.0)), c.value, c.unit
+
+
+_KINDS: dict[str, type] = {c.kind: c for c in (JointAngle, OrientationNear, SegmentDirection, Relation, Speed,
+                                                Oscillation, AllOf, AnyOf, Not)}
+
+
+def criterion_from_dict(data: Mapping[str, Any]) -> Criterion:
+    """Rebuild a criterion from :meth:`Criterion.to_dict` output (plain data).
+
+    Raises ``ValueError`` naming the kind and the offending key.
+    """
+    if isinstance(data, Criterion):
+        return data
+    if not isinstance(data, Mapping):
+        raise ValueError(f"a criterion must be a table, got {data!r}")
+    kind = data.get("kind")
+    cls = _KINDS.get(kind)  # type: ignore[arg-type]
+    if cls is None:
+        raise ValueError(f"unknown criterion kind {kind!r}; expected one of {', '.join(_KINDS)}")
+    names = {f.name for f in fields(cls)}
+    extra = sorted(set(data) - names - {"kind"})
+    if extra:
+        raise ValueError(f"{kind}: unknown key(s) {', '.join(extra)}; it takes {', '.join(sorted(names))}")
+    kw = {k: v for k, v in data.items() if k != "kind"}
+    if kind in ("all", "any"):
+        kw["of"] = tuple(criterion_from_dict(c) for c in kw.get("of", ()))
+    elif kind == "not":
+        kw["of"] = criterion_from_dict(kw["of"])
+    elif kind == "oscillation" and kw.get("during") is not None:
+        kw["during"] = criterion_from_dict(kw["during"])
+    for k in ("axis", "direction", "target"):
+        if k in kw and isinstance(kw[k], list):
+            kw[k] = tuple(kw[k])
+    if "joints" in kw:
+        kw["joints"] = tuple(kw["joints"])
+    try:
+        return cls(**kw)
+    except TypeError as exc:
+        raise ValueError(f"{kind}: {exc}") from None

@@ -1,0 +1,422 @@
+"""What a movement does to a body, as the classifier looks at it.
+
+A :class:`Features` object answers the questions criteria ask -- where is a
+joint, how is it oriented (in the body frame or relative to its parent),
+which way does a segment point -- at a set of sample times, and remembers
+every answer, so that many criteria on the same movement share the work.
+
+Two sources:
+
+* :func:`sample_features` applies a closed movement to a body itself, at a few
+  sample times (by default 24 evenly spaced plus every step's start and end, so
+  the turning points of a movement are always seen). It evaluates joints
+  lazily: a joint's body-frame orientation and position are computed only when
+  a criterion asks for them, from the chain above it, with constant (not
+  moving) joints kept as single quaternions. The equations are those of
+  :mod:`motive.kinematics` (Eq. 2.2-2.5 of the reference); the tests check
+  both agree.
+* :meth:`Features.from_trajectory` wraps an already sampled
+  :class:`motive.kinematics.Trajectory` (e.g. captured motion).
+
+Conventions: seconds, metres, quaternions ``(w, x, y, z)``; body frame ``+y``
+up, ``+x`` the body's left, ``+z`` ahead. Distances that criteria compare are
+divided by :attr:`Features.height` (the body's rest height), so the same
+criterion holds for a child and an adult.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Callable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import rotation as R
+from ..body import Body, Pose, default_body
+from ..kinematics import Trajectory
+from ..movement import SuperMovement
+
+__all__ = ["Features", "sample_features", "sample_times", "twist_angle", "qmul_t", "rotate_t"]
+
+Array = NDArray[np.float64]
+
+#: Evenly spaced samples per movement used by :func:`sample_features` (plus the step boundaries).
+DEFAULT_SAMPLES = 24
+
+
+def qmul_t(a: Array, b: Array) -> Array:
+    """Hamilton product of ``(4,)`` or ``(T, 4)`` quaternions (broadcasting), ``(T, 4)`` or ``(4,)``."""
+    aw, ax, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    bw, bx, by, bz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = aw * bw - ax * bx - ay * by - az * bz
+    out[..., 1] = aw * bx + ax * bw + ay * bz - az * by
+    out[..., 2] = aw * by - ax * bz + ay * bw + az * bx
+    out[..., 3] = aw * bz + ax * by - ay * bx + az * bw
+    return out
+
+
+def rotate_t(q: Array, v: Array) -> Array:
+    """Rotate vectors ``v`` ``(..., 3)`` by unit quaternions ``q`` ``(..., 4)`` (broadcasting).
+
+    ``v' = v + 2 w (u x v) + 2 u x (u x v)`` written out per component
+    (cheaper than ``np.cross`` on short arrays).
+    """
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
+    tx = 2.0 * (y * vz - z * vy)
+    ty = 2.0 * (z * vx - x * vz)
+    tz = 2.0 * (x * vy - y * vx)
+    out = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,))
+    out[..., 0] = vx + w * tx + (y * tz - z * ty)
+    out[..., 1] = vy + w * ty + (z * tx - x * tz)
+    out[..., 2] = vz + w * tz + (x * ty - y * tx)
+    return out
+
+
+def twist_angle(q: ArrayLike, axis: ArrayLike) -> Array:
+    """Signed angle in ``(-pi, pi]`` of the twist of ``q`` about the unit ``axis`` (radians).
+
+    Swing-twist decomposition ``q = swing * twist`` with ``twist`` a rotation
+    about ``axis``: ``twist = normalise(w, (v . a) a)``, so the angle is
+    ``2 atan2(v . a, w)`` on the ``w >= 0`` representative. A pure rotation by
+    ``theta`` about ``axis`` gives ``theta`` (for ``|theta| <= pi``), about
+    ``-axis`` gives ``-theta``; a rotation about a perpendicular axis gives 0.
+
+    Parameters
+    ----------
+    q : array, shape ``(..., 4)``
+    axis : array, shape ``(3,)``
+    """
+    q = np.asarray(q, dtype=np.float64)
+    a = np.asarray(axis, dtype=np.float64)
+    a = a / np.linalg.norm(a)
+    s = q[..., 1:] @ a
+    w = q[..., 0]
+    sign = np.where(w < 0.0, -1.0, 1.0)
+    return 2.0 * np.arctan2(s * sign, w * sign)
+
+
+def sample_times(movement: SuperMovement, samples: int = DEFAULT_SAMPLES) -> Array:
+    """Sample times ``(T,)`` seconds: ``samples`` evenly over ``[0, end]`` and every step's start and end.
+
+    A closed movement only; an empty or instantaneous movement gives ``[0]``.
+    """
+    end = movement.end
+    pts = [np.linspace(0.0, end, max(2, samples))] if end > 0 else [np.zeros(1)]
+    bounds: list[float] = []
+    for _, seq in movement.tracks:
+        clock = 0.0
+        for s in seq:
+            start = clock + s.delay
+            clock = start + s.movement.duration
+            bounds.append(start)
+            bounds.append(clock)
+    if bounds:
+        pts.append(np.asarray(bounds))
+    t = np.unique(np.concatenate(pts))
+    # merge samples closer than a microsecond (round-off of the boundaries)
+    if t.size > 1:
+        keep = np.concatenate([[True], np.diff(t) > 1e-6])
+        t = t[keep]
+    return t
+
+
+class Features:
+    """Joint orientations and positions of one movement on one body at sample times.
+
+    Build with :func:`sample_features` or :meth:`from_trajectory`. All
+    accessors return arrays over the sample times and cache them.
+
+    Attributes
+    ----------
+    times : ndarray, shape ``(T,)``
+        Seconds, ascending.
+    body : Body
+    movement : SuperMovement or None
+        The (closed) movement, when known; speed criteria and the lexer use it.
+    height : float
+        The body's rest height in metres (:attr:`motive.body.Body.height`).
+    weights : ndarray, shape ``(T,)``
+        The time each sample stands for (seconds, summing to the duration).
+    """
+
+    def __init__(self, times: Array, body: Body, movement: SuperMovement | None,
+                 local_fn: Callable[[int], Array], *, global_fn: Callable[[int], Array] | None = None,
+                 position_fn: Callable[[int], Array] | None = None, captured: bool = False):
+        self.times = np.asarray(times, dtype=np.float64)
+        self.body = body
+        self.movement = movement
+        self.height = float(body.height)
+        self.captured = captured
+        self._local_fn = local_fn
+        self._global_fn = global_fn
+        self._position_fn = position_fn
+        self._local: dict[int, Array] = {}
+        self._global: dict[int, Array] = {}
+        self._pos: dict[int, Array] = {}
+        self.cache: dict[Any, Any] = {}
+        t = self.times
+        if t.size > 1:
+            mid = (t[1:] + t[:-1]) / 2.0
+            edges = np.concatenate([[t[0]], mid, [t[-1]]])
+            self.weights = np.diff(edges)
+        else:
+            self.weights = np.ones(1)
+        self.duration = float(t[-1] - t[0]) if t.size else 0.0
+
+    def __len__(self) -> int:
+        return int(self.times.size)
+
+    # -- trajectories -----------------------------------------------------------
+    @classmethod
+    def from_trajectory(cls, traj: Trajectory, movement: SuperMovement | None = None, *, captured: bool = True) -> "Features":
+        """Features of an already sampled trajectory (every sample is used).
+
+        ``movement`` defaults to ``traj.movement``; pass the fitted movement of
+        a capture so that speed criteria and the lexer can use it.
+        """
+        body = traj.body
+        mv = traj.movement if movement is None else movement
+        loc, glo, pos = traj.local, traj.orientations, traj.positions
+        return cls(traj.times, body, mv, lambda i: loc[:, i], global_fn=lambda i: glo[:, i],
+                   position_fn=lambda i: pos[:, i], captured=captured)
+
+    # -- accessors ----------------------------------------------------------------
+    def index(self, joint: str) -> int:
+        return self.body.index(joint)
+
+    def local(self, joint: str | int) -> Array:
+        """Orientation relative to the parent, ``(T, 4)`` or ``(4,)`` when constant."""
+        i = joint if isinstance(joint, int) else self.body.index(joint)
+        q = self._local.get(i)
+        if q is None:
+            q = self._local[i] = self._local_fn(i)
+        return q
+
+    def orientation(self, joint: str | int) -> Array:
+        """Body-frame orientation (Eq. 2.5), ``(T, 4)`` or ``(4,)`` when constant."""
+        i = joint if isinstance(joint, int) else self.body.index(joint)
+        q = self._global.get(i)
+        if q is not None:
+            return q
+        if self._global_fn is not None:
+            q = self._global_fn(i)
+        else:
+            p = int(self.body.parents[i])
+            lq = self.local(i)
+            q = lq if p < 0 else qmul_t(self.orientation(p), lq)
+        self._global[i] = q
+        return q
+
+    def position(self, joint: str | int) -> Array:
+        """Body-frame position (Eq. 2.4), metres, ``(T, 3)`` or ``(3,)`` when constant."""
+        i = joint if isinstance(joint, int) else self.body.index(joint)
+        v = self._pos.get(i)
+        if v is not None:
+            return v
+        if self._position_fn is not None:
+            v = self._position_fn(i)
+        else:
+            p = int(self.body.parents[i])
+            if p < 0:
+                v = self.body.root_position
+            else:
+                off = self.body.offsets[i]
+                v = self.position(p) + (rotate_t(self.orientation(p), off) if np.any(off) else 0.0)
+        self._pos[i] = v
+        return v
+
+    def positions_t(self, joint: str | int) -> Array:
+        """Like :meth:`position` but always ``(T, 3)``."""
+        v = self.position(joint)
+        return np.broadcast_to(v, (len(self), 3)) if v.ndim == 1 else v
+
+    def direction(self, joint: str, child: str | None = None) -> Array:
+        """Unit body-frame direction of the segment from ``joint`` to ``child`` (default its first child), ``(T, 3)``."""
+        key = ("dir", joint, child)
+        d = self.cache.get(key)
+        if d is None:
+            if child is None:
+                kids = self.body.children(joint)
+                if not kids:
+                    raise ValueError(f"joint {joint!r} has no segment leaving it; name a child joint")
+                child = kids[0]
+            d = self.positions_t(child) - self.positions_t(joint)
+            n = np.linalg.norm(d, axis=-1, keepdims=True)
+            d = d / np.where(n < 1e-12, 1.0, n)
+            self.cache[key] = d
+        return d
+
+    def rest_direction(self, joint: str, child: str | None = None) -> Array:
+        """Unit rest direction of the segment leaving ``joint`` (body frame = parent frame at rest), ``(3,)``."""
+        if child is None:
+            kids = self.body.children(joint)
+            if not kids:
+                raise ValueError(f"joint {joint!r} has no segment leaving it; name a child joint")
+            child = kids[0]
+        off = self.body.rest_positions[self.body.index(child)] - self.body.rest_positions[self.body.index(joint)]
+        n = np.linalg.norm(off)
+        return off / (n if n > 1e-12 else 1.0)
+
+    def frame_orientation(self, joint: str, frame: str) -> Array:
+        """``joint``'s orientation in ``frame``: ``"body"`` or ``"parent"``, always ``(T, 4)``."""
+        if frame == "body":
+            q = self.orientation(joint)
+        elif frame == "parent":
+            q = self.local(joint)
+        else:
+            raise ValueError(f"frame must be 'body' or 'parent', got {frame!r}")
+        return np.broadcast_to(q, (len(self), 4)) if q.ndim == 1 else q
+
+    def angular_speed(self, joints: list[str] | None = None) -> tuple[float, float, float]:
+        """``(peak angular speed rad/s, active start s, active end s)`` of the moving joints.
+
+        From the movement's steps when it is known and not captured:
+        ``angle * max f' / duration`` per step, the active span from the first
+        start to the last end of a step turning by at least 0.05 rad. Otherwise
+        from finite differences of the local orientations over the samples,
+        the active span where the speed exceeds 10% of its peak.
+        """
+        key = ("speed", tuple(joints) if joints else None)
+        out = self.cache.get(key)
+        if out is not None:
+            return out
+        if self.movement is not None and not self.captured:
+            out = _speed_from_movement(self.movement, joints)
+        else:
+            out = self._speed_from_samples(joints)
+        self.cache[key] = out
+        return out
+
+    def _speed_from_samples(self, joints: list[str] | None) -> tuple[float, float, float]:
+        t = self.times
+        if t.size < 2:
+            return 0.0, 0.0, 0.0
+        names = joints or [j for j in self.body.joints if self.body.parent(j) is not None]
+        dt = np.diff(t)
+        dt = np.where(dt <= 0, 1e-9, dt)
+        speed = np.zeros(t.size - 1)
+        for j in names:
+            q = self.local(j)
+            if q.ndim == 1:
+                continue
+            speed = np.maximum(speed, R.angle_between(q[1:], q[:-1]) / dt)
+        peak = float(speed.max()) if speed.size else 0.0
+        if peak <= 1e-9:
+            return 0.0, 0.0, 0.0
+        active = np.nonzero(speed >= 0.1 * peak)[0]
+        return peak, float(t[active[0]]), float(t[active[-1] + 1])
+
+
+_PEAK_RATE: dict[Any, float] = {}
+
+
+def _peak_rate(f: Any) -> float:
+    try:
+        v = _PEAK_RATE.get(f)
+    except TypeError:  # an unhashable interpolation function
+        return float(f.peak_rate())
+    if v is None:
+        v = _PEAK_RATE[f] = float(f.peak_rate())
+    return v
+
+
+def _step_angle(m: Any) -> float:
+    if getattr(m, "path", None) is None:
+        return float(m.angle)
+    return float(R.as_angle_axis(R.canonical(m.end_rotation()))[0])
+
+
+def _speed_from_movement(movement: SuperMovement, joints: list[str] | None) -> tuple[float, float, float]:
+    peak, lo, hi = 0.0, math.inf, -math.inf
+    for joint, seq in movement.tracks:
+        if joints and joint not in joints:
+            continue
+        clock = 0.0
+        for s in seq:
+            m = s.movement
+            start = clock + s.delay
+            clock = start + m.duration
+            angle = _step_angle(m)
+            if abs(angle) < 0.05:
+                continue
+            lo, hi = min(lo, start), max(hi, clock)
+            peak = max(peak, abs(angle) * _peak_rate(m.interp) / m.duration)
+    if hi < lo:
+        return 0.0, 0.0, 0.0
+    return peak, lo, hi
+
+
+def _local_track(seq, q0: Array, t: Array) -> Array:
+    """Local orientations ``(T, 4)`` of one joint's step sequence from ``q0`` (Eq. 2.2/2.3)."""
+    T = t.size
+    out = np.empty((T, 4))
+    out[:] = q0
+    before = np.asarray(q0, dtype=np.float64)
+    clock = 0.0
+    for s in seq:
+        m = s.movement
+        start = clock + s.delay
+        clock = start + m.duration
+        n = np.asarray(m.axis, dtype=np.float64)
+        after = qmul_t(before, np.concatenate([[math.cos(m.angle / 2)], math.sin(m.angle / 2) * n]))
+        i0 = int(np.searchsorted(t, start, side="right"))
+        i1 = int(np.searchsorted(t, clock, side="left"))
+        if i1 > i0:
+            u = (t[i0:i1] - start) / m.duration
+            h = 0.5 * m.angle * m.interp(u)
+            # B * [cos h, sin h n] = cos h B + sin h (B * [0, n])
+            bn = qmul_t(before, np.concatenate([[0.0], n]))
+            out[i0:i1] = np.cos(h)[:, None] * before + np.sin(h)[:, None] * bn
+        out[max(i1, i0):] = after
+        # samples exactly at the end of the step
+        before = after
+    return out
+
+
+def sample_features(movement: SuperMovement, body: Body | None = None, initial: Pose | ArrayLike | None = None,
+                    *, samples: int = DEFAULT_SAMPLES, times: ArrayLike | None = None) -> Features:
+    """Apply a closed movement to ``body`` from ``initial`` and return lazy :class:`Features`.
+
+    Parameters
+    ----------
+    movement : SuperMovement
+        Closed.
+    body : Body, optional
+        Default :func:`motive.body.default_body`.
+    initial : Pose or ndarray ``(J, 4)``, optional
+        Initial local orientations; default the rest pose.
+    samples : int
+        Evenly spaced samples over ``[0, end]``, to which every step's start
+        and end are added (see :func:`sample_times`).
+    times : array ``(T,)``, optional
+        Explicit ascending sample times (seconds) instead.
+    """
+    body = default_body() if body is None else body
+    movement._require_closed("classification")
+    body.check_joints(movement.joints)
+    if initial is None:
+        q0 = None
+    elif isinstance(initial, Pose):
+        q0 = initial.local_array(body)
+    else:
+        q0 = R.check_quaternion(initial, name="initial")
+    t = sample_times(movement, samples) if times is None else np.sort(np.asarray(times, dtype=np.float64).ravel())
+    if any(getattr(s.movement, "path", None) is not None for _, _, s in movement.steps()):
+        # curved paths (cones, waypoints): the core sampler knows them
+        from ..kinematics import sample  # noqa: PLC0415
+
+        return Features.from_trajectory(sample(movement, body, times=t, initial=initial), movement, captured=False)
+    tracks = {body.index(j): seq for j, seq in movement.tracks if seq}
+    ident = R.identity()
+
+    def local_fn(i: int) -> Array:
+        start = ident if q0 is None else q0[i]
+        seq = tracks.get(i)
+        if seq is None:
+            return start
+        return _local_track(seq, start, t)
+
+    return Features(t, body, movement, local_fn)

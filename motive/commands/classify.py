@@ -1,0 +1,212 @@
+"""``motive classify``: name the classes of movements, with explanations.
+
+``motive classify NAME|FILE... [--initial POSE] [--explain] [--near-misses] [--json | --jsonl]``
+
+Each input is a movement of the library (the database given by ``--db`` or the
+default one when it exists, else the shipped ``library/`` files, else a
+reference example), a library text file (``.toml``: every movement in it) or
+a captured ``.bvh`` file (read, retargeted and fitted by
+:func:`motive.mocap.load_capture`, classified from its first frame). Open
+movements are reported as always / sometimes / never per class. ``--jsonl``
+prints one JSON object per input as soon as it is classified, so many inputs
+run in one process.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any, Iterator
+
+from ..cli import CommandError, emit
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = sub.add_parser("classify", parents=[common], help="classify movements (library names, .toml or .bvh files)",
+                       description=__doc__.split("\n\n")[1] if __doc__ else None)
+    p.add_argument("inputs", nargs="+", metavar="NAME|FILE")
+    p.add_argument("--initial", metavar="POSE", help="initial pose (a library pose name) for symbolic movements")
+    p.add_argument("--explain", action="store_true", help="show which criteria held, by how much, and parse trees")
+    p.add_argument("--near-misses", action="store_true", help="also show classes that narrowly failed, and why")
+    p.add_argument("--jsonl", action="store_true", help="one JSON object per input, one per line")
+    p.add_argument("--db", metavar="URL", default=None, help="library database (default: $MOTIVE_DB or the default database, else the shipped files)")
+    p.add_argument("--classes", metavar="PATH", action="append", help="library files or folders to read classes from instead")
+    p.add_argument("--members", type=int, default=24, help="random members per open movement (default 24)")
+    p.add_argument("--seed", type=int, default=0, help="seed for the members of open movements")
+    p.set_defaults(func=run)
+
+
+class _Source:
+    """Movements, poses and bodies by name: the store when there is one, else the shipped files."""
+
+    def __init__(self, db: str | None):
+        self.lib = None
+        self.doc = None
+        if db is not None or _default_db_exists():
+            try:
+                from ..store import Library  # noqa: PLC0415
+
+                self.lib = Library(db)
+            except Exception as exc:  # noqa: BLE001
+                if db is not None:
+                    raise CommandError(f"cannot open the library {db}: {str(exc).splitlines()[0]}") from None
+                self.lib = None
+        if self.lib is None:
+            from ..classify.classes import LIBRARY_DIR  # noqa: PLC0415
+            from ..notation import read_paths  # noqa: PLC0415
+
+            self.doc = read_paths([LIBRARY_DIR])
+
+    def movement(self, name: str) -> tuple[Any, Any, Any] | None:
+        from ..body import default_body  # noqa: PLC0415
+
+        if self.lib is not None:
+            found = self.lib.find(name, ["movement"])
+            if found:
+                e = found[0]
+                body = self.lib.body(e.body).body if e.body else default_body()
+                pose = self.lib.pose(e.pose).pose if e.pose else None
+                return e.movement, pose, body
+        elif self.doc is not None:
+            for e in self.doc.movements:
+                if e.name == name:
+                    return e.movement, self.pose(e.pose) if e.pose else None, default_body()
+        return None
+
+    def pose(self, name: str) -> Any:
+        if self.lib is not None:
+            found = self.lib.find(name, ["pose"])
+            if found:
+                return found[0].pose
+        if self.doc is not None:
+            for p in self.doc.poses:
+                if p.name == name:
+                    return p.pose
+        if name == "rest":
+            return None
+        raise CommandError(f"no pose named {name!r}")
+
+
+def _default_db_exists() -> bool:
+    try:
+        from ..store.engine import resolve_url  # noqa: PLC0415
+    except Exception:  # noqa: BLE001
+        return False
+    url = resolve_url(None)
+    return not url.startswith("sqlite:///") or Path(url[len("sqlite:///"):]).exists()
+
+
+def _inputs(args: argparse.Namespace, src: _Source) -> Iterator[tuple[str, str, Any]]:
+    """``(name, kind, payload)``: kind ``movement`` (movement, pose, body) or ``capture``."""
+    from ..movement import SimpleMovement  # noqa: PLC0415
+
+    initial = src.pose(args.initial) if args.initial else None
+    for text in args.inputs:
+        path = Path(text)
+        if path.suffix.lower() == ".bvh":
+            yield text, "capture", path
+            continue
+        if path.suffix.lower() == ".toml":
+            if not path.exists():
+                raise CommandError(f"{path}: no such file")
+            from ..body import default_body  # noqa: PLC0415
+            from ..notation import read_paths  # noqa: PLC0415
+
+            doc = read_paths([path], check_refs=False)
+            for e in doc.movements:
+                if isinstance(e.movement, SimpleMovement):
+                    continue
+                yield e.name, "movement", (e.movement, initial, default_body())
+            continue
+        found = src.movement(text)
+        if found is None:
+            from .. import examples  # noqa: PLC0415
+
+            if text in ("salute", "flagging_wave", "listing_3_2"):
+                found = (getattr(examples, text)(), None, None)
+            else:
+                raise CommandError(f"no movement named {text!r} (give a library movement, a .toml or a .bvh file)")
+        mv, pose, body = found
+        if isinstance(mv, SimpleMovement):
+            raise CommandError(f"{text!r} is a simple movement (no joint): classify a super movement that applies it")
+        yield text, "movement", (mv, initial if initial is not None else pose, body)
+
+
+def _classify_one(clf: Any, name: str, kind: str, payload: Any, args: argparse.Namespace) -> dict:
+    explain = args.explain or args.near_misses
+    if kind == "capture":
+        try:
+            from ..mocap import load_capture  # noqa: PLC0415
+        except ImportError:
+            raise CommandError("classifying .bvh files needs motive.mocap.load_capture") from None
+        if not payload.exists():
+            raise CommandError(f"{payload}: no such file")
+        cap = load_capture(payload)
+        r = clf.classify_trajectory(cap.trajectory, cap.movement, explain=explain, near_misses=args.near_misses)
+        out = {"input": name, "source": "bvh", **r.to_dict(explain)}
+        return out
+    mv, pose, body = payload
+    if mv.is_open:
+        verdicts = clf.classify_open(mv, pose, body, members=args.members, seed=args.seed)
+        return {"input": name, "open": True, "classes": [v.to_dict() for v in verdicts if v.verdict != "never"]}
+    r = clf.classify(mv, pose, body, explain=explain, near_misses=args.near_misses)
+    return {"input": name, **r.to_dict(explain), "_result": r}
+
+
+def _text(obj: dict, args: argparse.Namespace) -> str:
+    r = obj.get("_result")
+    if obj.get("open"):
+        parts = [f"{c['class']} ({c['verdict']}, {c['members_in']}/{c['members']} members)" for c in obj["classes"]]
+        return f"{obj['input']} (open): " + (", ".join(parts) or "no class")
+    names = [m["class"] for m in obj["matches"]]
+    lines = [f"{obj['input']}: " + (", ".join(names) if names else "no class")]
+    if r is not None and (args.explain or args.near_misses):
+        if r.tokens:
+            lines.append("  tokens: " + " ".join(t.text for t in r.tokens))
+        for m in r.matches if args.explain else []:
+            lines.append(f"  {m.name}")
+            lines.extend(m.lines())
+        for m in r.near_misses:
+            lines.append(f"  near miss {m.name}: " + "; ".join(m.reasons()))
+    elif args.explain or args.near_misses:
+        for m in obj["matches"]:
+            lines.append(f"  {m['class']}")
+            lines.extend("    " + ("+ " if c["held"] else "- ") + c["detail"] for c in m.get("criteria", []))
+        for m in obj.get("near_misses", []):
+            lines.append(f"  near miss {m['class']}: " + "; ".join(m.get("reasons", [])))
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..classify import Classifier  # noqa: PLC0415
+
+    src = _Source(args.db)
+    try:
+        if args.classes:
+            classes: Any = [Path(p) for p in args.classes]
+        elif src.lib is not None and any(c.criteria or c.symbol for c in src.lib.entries("class")):
+            classes = src.lib
+        else:
+            from ..classify.classes import LIBRARY_DIR  # noqa: PLC0415
+
+            classes = LIBRARY_DIR
+        clf = Classifier(classes)
+        results = []
+        for name, kind, payload in _inputs(args, src):
+            obj = _classify_one(clf, name, kind, payload, args)
+            if args.jsonl:
+                obj.pop("_result", None)
+                sys.stdout.write(json.dumps(obj) + "\n")
+                sys.stdout.flush()
+            else:
+                results.append(obj)
+    finally:
+        if src.lib is not None:
+            src.lib.close()
+    if args.jsonl:
+        return 0
+    data = [{k: v for k, v in o.items() if k != "_result"} for o in results]
+    emit(args, data if len(data) != 1 else data[0], "\n".join(_text(o, args) for o in results))
+    return 0

@@ -1,0 +1,69 @@
+"""Benchmark: classify many closed movements against every class of the shipped library.
+
+Movements are seeded random members of the library's open definitions (raise,
+wave, point, nod, ...) and its closed exemplars, each applied from the rest
+pose or one of the library's poses. Prints movements per second and the share
+of time spent sampling, checking criteria and parsing.
+
+    .venv/bin/python scripts/bench_classify.py            # 10,000 movements
+    .venv/bin/python scripts/bench_classify.py -n 2000
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from motive.classify import Classifier  # noqa: E402
+from motive.classify.classes import LIBRARY_DIR  # noqa: E402
+from motive.notation import read_paths  # noqa: E402
+
+
+def movements(n: int, seed: int = 0) -> list:
+    doc = read_paths([LIBRARY_DIR])
+    pool = []
+    for e in doc.movements:
+        mv = e.movement
+        if not hasattr(mv, "tracks"):
+            continue
+        pool.append(mv)
+    poses = [None] + [p.pose for p in doc.poses]
+    out = []
+    per = max(1, n // len(pool) + 1)
+    for k, mv in enumerate(pool):
+        members = mv.members(per, seed + k) if mv.is_open else [mv] * per
+        for i, m in enumerate(members):
+            out.append((m, poses[(i + k) % len(poses)]))
+    return out[:n]
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("-n", type=int, default=10_000, help="movements to classify (default 10000)")
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    work = movements(args.n, args.seed)
+    clf = Classifier(LIBRARY_DIR)
+    clf.classify(work[0][0], work[0][1], explain=False)  # warm the grammar
+    clf.timings.reset()
+    hits = 0
+    t0 = time.perf_counter()
+    for mv, pose in work:
+        r = clf.classify(mv, pose, explain=False)
+        hits += bool(r.matches)
+    wall = time.perf_counter() - t0
+    tm = clf.timings
+    other = max(0.0, wall - tm.sampling - tm.criteria - tm.parsing)
+    print(f"{len(work)} movements x {len(clf.classes)} classes in {wall:.2f} s: {len(work) / wall:,.0f} movements/s "
+          f"({hits} with at least one class)")
+    for name, v in (("sampling", tm.sampling), ("criteria", tm.criteria), ("parsing", tm.parsing), ("other", other)):
+        print(f"  {name:9s} {v:7.3f} s  {100 * v / wall:5.1f}%")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

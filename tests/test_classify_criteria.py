@@ -1,0 +1,114 @@
+"""Criteria: plain-data round trips, measures and time quantifiers."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from motive import Pose, default_body, quat, sample, simple, super_movement
+from motive.classify.classes import LIBRARY_DIR, load_classes
+from motive.classify.criteria import (AllOf, AnyOf, JointAngle, Not, Oscillation, OrientationNear, Relation,
+                                      SegmentDirection, Speed, criterion_from_dict, schmitt)
+from motive.classify.features import sample_features, twist_angle
+from motive.rotation import axis
+from motive.timing import ease, linear
+
+EXAMPLES = [
+    JointAngle("right_shoulder", "-x", math.pi / 4, math.pi),
+    JointAngle("left_shoulder", (0, 0, 1), 0.5, 2.0, frame="body", measure="swing", when="end"),
+    OrientationNear("right_elbow", (math.pi, 0, 0), 0.35),
+    OrientationNear("right_elbow", (0, 0, 1.0), 0.2, frame="parent", ignore_twist=True, when="some"),
+    SegmentDirection("right_elbow", "y", 0.6, hysteresis=0.05),
+    Relation("right_wrist", "head", "y", min=0.0, hysteresis=0.02, when="hold", fraction=0.3),
+    Relation("right_hand", "left_hand", "distance", min=0.3, frame="root"),
+    Speed(max_peak=1.0, joints=("right_shoulder",)),
+    Speed(max_duration=0.6, min_peak=4.5, mode="any"),
+    Oscillation("right_wrist", "right_shoulder", "x", 3, 0.04, during=Relation("right_wrist", "right_shoulder", min=0.0)),
+    AllOf((Relation("right_wrist", "right_shoulder", min=0.04), SegmentDirection("right_elbow", "y", 0.6)),
+          when="reach", seconds=0.3),
+    AnyOf((JointAngle("neck", "x", 0.1, 1.0), Not(Relation("left_wrist", "neck", max=0.0)))),
+]
+
+
+@pytest.mark.parametrize("c", EXAMPLES, ids=lambda c: c.kind)
+def test_round_trip(c):
+    d = json.loads(json.dumps(c.to_dict()))
+    assert criterion_from_dict(d) == c
+    assert criterion_from_dict(d).to_dict() == d
+
+
+def test_library_criteria_round_trip():
+    for cl in load_classes(LIBRARY_DIR):
+        for c in cl.criteria:
+            assert criterion_from_dict(json.loads(json.dumps(c.to_dict()))) == c
+
+
+@pytest.mark.parametrize("bad", [
+    {"kind": "nope"}, {"kind": "angle", "joint": "x", "axis": "q", "lo": 0, "hi": 1},
+    {"kind": "angle", "joint": "x", "axis": "x", "lo": 2, "hi": 1}, {"kind": "relation", "a": "a", "b": "b"},
+    {"kind": "relation", "a": "a", "b": "b", "min": 0, "when": "sometimes"}, {"kind": "speed"},
+    {"kind": "relation", "a": "a", "b": "b", "min": 0, "colour": "red"}, "relation",
+])
+def test_bad_criteria_name_the_problem(bad):
+    with pytest.raises(ValueError):
+        criterion_from_dict(bad)
+
+
+def test_twist_angle():
+    assert twist_angle(quat(1.2, axis(-1, 0, 0)), (-1, 0, 0)) == pytest.approx(1.2)
+    assert twist_angle(quat(1.2, axis(-1, 0, 0)), (1, 0, 0)) == pytest.approx(-1.2)
+    assert twist_angle(quat(1.2, axis(0, 0, 1)), (1, 0, 0)) == pytest.approx(0.0)
+    assert abs(twist_angle(quat(math.pi, axis(-1, 0, 0)), (-1, 0, 0))) == pytest.approx(math.pi)
+
+
+def test_schmitt_hysteresis():
+    m = np.array([-1, 0.1, -0.05, -0.05, 0.2, -0.2, -0.05, 0.0])
+    assert schmitt(m, 0.0).tolist() == [False, True, False, False, True, False, False, True]
+    assert schmitt(m, 0.1).tolist() == [False, True, True, True, True, False, False, True]
+    assert schmitt(np.array([np.nan, 0.0]), 0.1).tolist() == [False, True]
+
+
+def _raise(angle=2.8, duration=1.5):
+    return super_movement({"right_shoulder": [(0, simple(quat(angle, axis(-1, 0, 0)), ease(), duration))]})
+
+
+def test_sampler_agrees_with_kinematics():
+    m = super_movement({"right_shoulder": [(0.2, simple(quat(1.0, axis(-1, 0.3, 0)), ease(), 1.0)),
+                                           (0.1, simple(quat(0.5, axis(0, 0, 1)), linear(), 0.4))],
+                        "right_elbow": [(0, simple(quat(1.3, axis(-1, 0, 0)), ease("in"), 0.7))]})
+    pose = Pose({"spine": (0.2, axis(1, 0, 0)), "right_elbow": (0.3, axis(-1, 0, 0))})
+    b = default_body()
+    f = sample_features(m, b, pose)
+    tr = sample(m, b, times=f.times, initial=pose)
+    for j in b.joints:
+        np.testing.assert_allclose(f.positions_t(j), tr.position(j), atol=1e-12)
+
+
+def test_quantifiers():
+    f = sample_features(_raise(), default_body())
+    up = Relation("right_wrist", "right_shoulder", min=0.04)
+    assert up.outcome(f).held                       # reach (default): entered and held to the end
+    assert up.outcome(f, "end").held and up.outcome(f, "some").held
+    assert not up.outcome(f, "always").held
+    assert not Relation("right_wrist", "right_shoulder", min=0.04, when="hold", fraction=0.9).outcome(f).held
+    down = super_movement({"right_shoulder": [(0, simple(quat(2.8, axis(1, 0, 0)), ease(), 1.5))]})
+    start_up = Pose({"right_shoulder": (2.8, axis(-1, 0, 0))})
+    g = sample_features(down, default_body(), start_up)
+    o = up.outcome(g)
+    assert not o.held and "start" in o.detail       # already up at the start is not reaching it
+
+
+def test_speed_and_oscillation():
+    slow = sample_features(_raise(duration=5.0), default_body())
+    quick = sample_features(_raise(duration=0.4), default_body())
+    assert Speed(max_peak=1.0).outcome(slow).held and not Speed(max_peak=1.0).outcome(quick).held
+    assert Speed(max_duration=0.6, min_peak=4.5, mode="any").outcome(quick).held
+    swing = [simple(quat(0.6, axis(0, 0, s)), ease(), 0.4) for s in (1, -1, 1, -1)]
+    wave = super_movement({"right_shoulder": [simple(quat(2.5, axis(0, 0, -1)), ease(), 1.0), *swing]})
+    f = sample_features(wave, default_body())
+    osc = Oscillation("right_wrist", "right_shoulder", "x", 2, 0.03, during=Relation("right_wrist", "right_shoulder", min=0.0))
+    assert osc.outcome(f).held and osc.count(f)[0] >= 3
+    assert not osc.outcome(sample_features(_raise(), default_body())).held
