@@ -226,6 +226,7 @@ class Classifier:
         self._qualified: set[tuple[str, str]] = {(r, c.adverb) for c in self.classes for r in c.refines if c.adverb}
         self._joints: dict[str, list[str]] = {}
         self._adverbs: dict[tuple[str, str], Any] = {}
+        self._motion_info: dict[str, tuple[bool, frozenset]] = {}
         for c in self.classes:
             self._depth_of(c.name)
         unknown = sorted({c.symbol for c in self.classes if c.symbol and c.symbol not in self.grammar.symbols})
@@ -261,6 +262,27 @@ class Classifier:
                     x = body.parent(x)
             j = self._joints[key] = sorted(out)
         return j
+
+    def _still(self, c: ClassDef, moving: set[str] | None, body: Body) -> bool:
+        """Whether class ``c`` cannot hold because none of the joints its criteria depend on moves.
+
+        Only for classes whose every criterion needs motion (``when`` "reach",
+        the default, or a speed / oscillation criterion): a constant state is
+        never *entered* during the movement.
+        """
+        if moving is None or not c.criteria:
+            return False
+        info = self._motion_info.get(c.name)
+        if info is None:
+            needs = all((getattr(cr, "when", None) in (None, "reach")) or cr.kind in ("speed", "oscillation")
+                        for cr in c.criteria)
+            deps: set[str] = set()
+            for j in c.joints():
+                if j in body:
+                    deps.update(body.chain_to(j))
+            info = self._motion_info[c.name] = (needs, frozenset(deps))
+        needs, deps = info
+        return needs and not (deps & moving)
 
     # -- classification --------------------------------------------------------------
     def classify(self, movement: SuperMovement | SimpleMovement, initial: Pose | None = None, body: Body | None = None,
@@ -310,12 +332,20 @@ class Classifier:
             return analysis
 
         memo: dict[str, Match] = {}
+        moving = _moving_joints(movement, f) if movement is not None else None
 
         def check(name: str) -> Match:
             m = memo.get(name)
             if m is not None:
                 return m
             c = self.classes[name]
+            failed = [r for r in c.refines if not check(r).held]
+            if not near_misses and (failed or self._still(c, moving, f.body)):
+                # cannot hold: a refined class fails, or nothing the criteria look at moves
+                # (every criterion needs the body to move into its state); not explained
+                m = memo[name] = Match(name, False, name, c.adverb, [], None, failed, self._depth_of(name),
+                                       len(c.criteria) + (1 if c.symbol else 0))
+                return m
             outcomes = [cr.outcome(f) for cr in c.criteria]
             held = all(o.held for o in outcomes)
             sym = None
@@ -326,7 +356,6 @@ class Classifier:
                 if a.timed_out:
                     sym["timed_out"] = True
                 held = held and found
-            failed = [r for r in c.refines if not check(r).held]
             held = held and not failed
             m = Match(name, held, name, c.adverb, outcomes, sym, failed, self._depth_of(name),
                       len(c.criteria) + (1 if c.symbol else 0))
@@ -403,6 +432,20 @@ class Classifier:
         order = {"always": 0, "sometimes": 1, "never": 2}
         out.sort(key=lambda v: (order[v.verdict], -v.members_in, v.name))
         return out
+
+
+def _moving_joints(movement: SuperMovement, f: Features) -> set[str] | None:
+    """Joints that turn during the movement (``None`` for captured motion: everything may move)."""
+    if f.captured:
+        return None
+    out = set()
+    for j, seq in movement.tracks:
+        for s in seq:
+            m = s.movement
+            if getattr(m, "path", None) is not None or abs(float(m.angle)) > 1e-9:
+                out.add(j)
+                break
+    return out
 
 
 def _attr(step: Step, attr: str) -> Any:

@@ -273,17 +273,18 @@ class Features:
     def angular_speed(self, joints: list[str] | None = None) -> tuple[float, float, float]:
         """``(peak angular speed rad/s, active start s, active end s)`` of the moving joints.
 
-        From the movement's steps when it is known and not captured:
-        ``angle * max f' / duration`` per step, the active span from the first
-        start to the last end of a step turning by at least 0.05 rad. Otherwise
-        from finite differences of the local orientations over the samples,
-        the active span where the speed exceeds 10% of its peak.
+        From the movement's steps when it is known (for captured motion, the
+        fitted movement, smoother than the frames): ``angle * max f' /
+        duration`` per step, the active span from the first start to the last
+        end of a step turning by at least 0.05 rad. Otherwise from finite
+        differences of the local orientations over the samples, the active
+        span where the speed exceeds 10% of its peak.
         """
         key = ("speed", tuple(joints) if joints else None)
         out = self.cache.get(key)
         if out is not None:
             return out
-        if self.movement is not None and not self.captured:
+        if self.movement is not None and (not self.captured or self.movement.step_count):
             out = _speed_from_movement(self.movement, joints)
         else:
             out = self._speed_from_samples(joints)
