@@ -188,9 +188,11 @@ class _StepTable:
     fns: tuple  # distinct interpolation functions, by id
     before: Array  # (4, S) orientation before each step, B
     before_axis: Array  # (4, S) B * [0, n]
-    piece_offset: Array | None  # (S,) first row of the step's function in ``pieces``
-    piece_count: Array | None  # (S,) number of uniform pieces of the step's function
-    pieces: Array | None  # (4, P) cubic coefficients of every function, or None if one has no uniform pieces
+    piece_key: Array | None  # (S,) 2 * the step's function id: offsets its breakpoints in ``breaks``
+    piece_lo: NDArray[np.int64] | None  # (S,) first breakpoint of the step's function in ``breaks``
+    piece_hi: NDArray[np.int64] | None  # (S,) last piece start of the step's function in ``breaks``
+    breaks: Array | None  # (P + F,) breakpoints of every function, function k's shifted by 2k
+    pieces: Array | None  # (4, P) cubic coefficients of every function, or None if one is not piecewise cubic
     path_steps: tuple = ()  # (table row, column, path, interp, segment direction) of every step with a curved path
 
     @property
@@ -256,18 +258,23 @@ def _step_table(movement: SuperMovement, body: Body, q0: Array) -> _StepTable:
         joint_starts.append(np.asarray(js))
     fn_list = tuple(fns)
     fid = np.asarray(fn_ids, dtype=np.int64)
-    tables = [f.uniform_pieces() for f in fn_list]
+    tables = [f.pieces() for f in fn_list]
     if all(c is not None for c in tables):
-        counts = np.array([c.shape[1] for c in tables], dtype=np.float64)
-        offsets = np.concatenate([[0.0], np.cumsum(counts)[:-1]])
-        pieces = np.concatenate(tables, axis=1)
-        piece_offset, piece_count = offsets[fid], counts[fid]
+        # every function's pieces in one table: function k's breakpoints are
+        # shifted by 2k, so one searchsorted finds any sample's piece
+        counts = np.array([p.c.shape[1] for p in tables], dtype=np.int64)
+        first_break = np.concatenate([[0], np.cumsum(counts + 1)[:-1]])
+        breaks = np.concatenate([p.x + 2.0 * k for k, p in enumerate(tables)])
+        pieces = np.concatenate([p.c for p in tables], axis=1)
+        piece_key = 2.0 * fid
+        piece_lo = first_break[fid]
+        piece_hi = piece_lo + counts[fid] - 1
     else:
-        pieces = piece_offset = piece_count = None
+        pieces = breaks = piece_key = piece_lo = piece_hi = None
     return _StepTable(
         np.asarray(columns, dtype=np.int64), tuple(joint_starts), np.asarray(bases, dtype=np.int64),
         np.asarray(starts), np.asarray(inv_durations), np.asarray(half_angles), fid,
-        fn_list, np.asarray(table_b).T.copy(), np.asarray(table_p).T.copy(), piece_offset, piece_count, pieces,
+        fn_list, np.asarray(table_b).T.copy(), np.asarray(table_p).T.copy(), piece_key, piece_lo, piece_hi, breaks, pieces,
         tuple(path_steps),
     )
 
@@ -311,20 +318,23 @@ def _step_ids(tab: _StepTable, t: Array) -> NDArray[np.int64]:
 def _fractions(tab: _StepTable, u: Array, idc: NDArray[np.int64]) -> Array:
     """Interpolation function values ``f_k(u)`` for samples in steps ``idc``."""
     if tab.pieces is not None:
-        # one evaluation for every function: uniform cubic pieces in one table
-        n = np.take(tab.piece_count, idc)
+        # one evaluation for every function, from the table of all their pieces
         uc = np.clip(u, 0.0, 1.0)
-        k = np.minimum(np.floor(uc * n), n - 1.0)
-        x = uc - k / n
-        row = (k + np.take(tab.piece_offset, idc)).astype(np.intp)
+        key = np.take(tab.piece_key, idc)
+        pos = np.searchsorted(tab.breaks, key + uc, side="right")
+        pos -= 1
+        np.clip(pos, np.take(tab.piece_lo, idc), np.take(tab.piece_hi, idc), out=pos)
+        d = uc + key
+        d -= np.take(tab.breaks, pos)
+        col = pos - (key * 0.5).astype(np.intp)  # each function has one more breakpoint than pieces
         c = tab.pieces
-        v = np.take(c[0], row)
-        v *= x
-        v += np.take(c[1], row)
-        v *= x
-        v += np.take(c[2], row)
-        v *= x
-        v += np.take(c[3], row)
+        v = np.take(c[0], col)
+        v *= d
+        v += np.take(c[1], col)
+        v *= d
+        v += np.take(c[2], col)
+        v *= d
+        v += np.take(c[3], col)
         np.clip(v, 0.0, 1.0, out=v)
         v[uc >= 1.0] = 1.0
         return v

@@ -21,9 +21,10 @@ from typing import Any, ClassVar, Mapping, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import PchipInterpolator
 
 __all__ = [
+    "Pieces",
+    "pchip",
     "InterpFn",
     "Linear",
     "Profile",
@@ -39,6 +40,79 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
+
+
+class Pieces:
+    """A piecewise cubic on breakpoints ``x`` ``(n + 1,)`` with coefficients ``c`` ``(4, n)``.
+
+    On ``[x[k], x[k+1]]`` the value is ``c[0,k] d^3 + c[1,k] d^2 + c[2,k] d + c[3,k]``
+    with ``d = u - x[k]`` (scipy's ``PPoly`` layout). Evaluation is vectorised.
+    """
+
+    __slots__ = ("x", "c")
+
+    def __init__(self, x: Array, c: Array):
+        self.x = np.asarray(x, dtype=np.float64)
+        self.c = np.asarray(c, dtype=np.float64)
+
+    def __call__(self, u: Array, nu: int = 0) -> Array:
+        k = np.clip(np.searchsorted(self.x, u, side="right") - 1, 0, self.c.shape[1] - 1)
+        d = u - self.x[k]
+        c3, c2, c1, c0 = self.c[0, k], self.c[1, k], self.c[2, k], self.c[3, k]
+        if nu == 1:
+            return (3.0 * c3 * d + 2.0 * c2) * d + c1
+        return ((c3 * d + c2) * d + c1) * d + c0
+
+
+def pchip(x: ArrayLike, y: ArrayLike) -> Pieces:
+    """Monotone piecewise cubic Hermite interpolant (PCHIP) through ``(x, y)``.
+
+    The algorithm of scipy's ``PchipInterpolator`` (Fritsch and Butland's
+    weighted harmonic mean of the secants inside, the shape-preserving
+    three-point formula at the ends), written out over the knots so that
+    building one costs microseconds: motive builds one per fitted profile,
+    and a captured clip has hundreds. The loop runs over knots, never over
+    samples. ``x`` must increase strictly.
+    """
+    xs = [float(v) for v in np.asarray(x, dtype=np.float64).ravel()]
+    ys = [float(v) for v in np.asarray(y, dtype=np.float64).ravel()]
+    n = len(xs) - 1
+    h = [xs[k + 1] - xs[k] for k in range(n)]
+    m = [(ys[k + 1] - ys[k]) / h[k] for k in range(n)]
+    if n == 1:
+        d = [m[0], m[0]]
+    else:
+        d = [0.0] * (n + 1)
+        for k in range(1, n):
+            m0, m1 = m[k - 1], m[k]
+            if m0 == 0.0 or m1 == 0.0 or (m0 > 0.0) != (m1 > 0.0):
+                continue
+            w1 = 2.0 * h[k] + h[k - 1]
+            w2 = h[k] + 2.0 * h[k - 1]
+            d[k] = (w1 + w2) / (w1 / m0 + w2 / m1)
+        d[0] = _pchip_end(h[0], h[1], m[0], m[1])
+        d[n] = _pchip_end(h[n - 1], h[n - 2], m[n - 1], m[n - 2])
+    c = np.empty((4, n))
+    for k in range(n):
+        t = (d[k] + d[k + 1] - 2.0 * m[k]) / h[k]
+        c[0, k] = t / h[k]
+        c[1, k] = (m[k] - d[k]) / h[k] - t
+        c[2, k] = d[k]
+        c[3, k] = ys[k]
+    return Pieces(np.asarray(xs), c)
+
+
+def _sign(v: float) -> int:
+    return (v > 0.0) - (v < 0.0)
+
+
+def _pchip_end(h0: float, h1: float, m0: float, m1: float) -> float:
+    d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+    if _sign(d) != _sign(m0):
+        return 0.0
+    if _sign(m0) != _sign(m1) and abs(d) > 3.0 * abs(m0):
+        return 3.0 * m0
+    return d
 
 
 class InterpFn:
@@ -68,13 +142,10 @@ class InterpFn:
         """Largest ``df/du`` on ``[0, 1]`` (1 for a linear function), from 513 samples."""
         return float(np.max(self.derivative(np.linspace(0.0, 1.0, 513))))
 
-    def uniform_pieces(self) -> Array | None:
-        """Cubic pieces on a uniform grid, or ``None`` when the function has none.
+    def pieces(self) -> Pieces | None:
+        """The function as cubic pieces on ``[0, 1]``, or ``None`` when it is not piecewise cubic.
 
-        Returns ``c`` of shape ``(4, n)``: on ``[k/n, (k+1)/n]`` the function is
-        ``c[0,k] x^3 + c[1,k] x^2 + c[2,k] x + c[3,k]`` with ``x = u - k/n``
-        (scipy's ``PPoly`` layout). The sampler evaluates many functions at
-        once from these tables.
+        The sampler evaluates many functions at once from these.
         """
         return None
 
@@ -100,8 +171,8 @@ class Linear(InterpFn):
     def _deriv(self, u: Array) -> Array:
         return np.ones_like(u)
 
-    def uniform_pieces(self) -> Array:
-        return np.array([[0.0], [0.0], [1.0], [0.0]])
+    def pieces(self) -> Pieces:
+        return Pieces(np.array([0.0, 1.0]), np.array([[0.0], [0.0], [1.0], [0.0]]))
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "linear"}
@@ -139,8 +210,8 @@ class Ease(InterpFn):
     def _deriv(self, u: Array) -> Array:
         return _EASES[self.shape][1](u)
 
-    def uniform_pieces(self) -> Array:
-        return np.array(_EASE_PIECES[self.shape], dtype=np.float64).reshape(4, 1)
+    def pieces(self) -> Pieces:
+        return Pieces(np.array([0.0, 1.0]), np.array(_EASE_PIECES[self.shape], dtype=np.float64).reshape(4, 1))
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "ease", "shape": self.shape}
@@ -150,10 +221,13 @@ class Ease(InterpFn):
 
 
 def _finite_tuple(values: Sequence[float] | ArrayLike, what: str) -> tuple[float, ...]:
-    arr = np.asarray(values, dtype=np.float64).ravel()
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{what}: every value must be finite, got {arr.tolist()}")
-    return tuple(float(x) for x in arr)
+    if isinstance(values, tuple) and all(type(v) is float for v in values):
+        out = values  # the common case (values rebuilt from stored data): no numpy round trip
+    else:
+        out = tuple(float(x) for x in np.asarray(values, dtype=np.float64).ravel())
+    if not all(math.isfinite(v) for v in out):
+        raise ValueError(f"{what}: every value must be finite, got {list(out)}")
+    return out
 
 
 @dataclass(frozen=True)
@@ -202,12 +276,12 @@ class Profile(InterpFn):
         return np.concatenate([[0.0], np.cumsum(v)])
 
     @cached_property
-    def _spline(self) -> PchipInterpolator:
+    def _spline(self) -> Pieces:
         d = self.distances
         d = d / d[-1]
         d[-1] = 1.0
         u = np.linspace(0.0, 1.0, len(d))
-        return PchipInterpolator(u, d, extrapolate=False)
+        return pchip(u, d)
 
     def _eval(self, u: Array) -> Array:
         return self._spline(u)
@@ -215,8 +289,8 @@ class Profile(InterpFn):
     def _deriv(self, u: Array) -> Array:
         return self._spline(u, 1)
 
-    def uniform_pieces(self) -> Array:
-        return np.asarray(self._spline.c)
+    def pieces(self) -> Pieces:
+        return self._spline
 
     def to_dict(self) -> dict[str, Any]:
         return {"kind": "profile", "accelerations": list(self.accelerations)}
@@ -244,15 +318,17 @@ class Table(InterpFn):
         object.__setattr__(self, "f", f)
         if len(u) != len(f) or len(u) < 2:
             raise ValueError(f"table: u and f need the same length >= 2, got {len(u)} and {len(f)}")
-        uu, ff = np.asarray(u), np.asarray(f)
-        if uu[0] != 0.0 or uu[-1] != 1.0 or np.any(np.diff(uu) <= 0):
+        if u[0] != 0.0 or u[-1] != 1.0 or any(b <= a for a, b in zip(u, u[1:])):
             raise ValueError("table: u must increase strictly from 0 to 1")
-        if ff[0] != 0.0 or ff[-1] != 1.0 or np.any(np.diff(ff) < 0):
+        if f[0] != 0.0 or f[-1] != 1.0 or any(b < a for a, b in zip(f, f[1:])):
             raise ValueError("table: f must rise monotonically from 0 to 1")
 
     @cached_property
-    def _spline(self) -> PchipInterpolator:
-        return PchipInterpolator(np.asarray(self.u), np.asarray(self.f), extrapolate=False)
+    def _spline(self) -> Pieces:
+        return pchip(self.u, self.f)
+
+    def pieces(self) -> Pieces:
+        return self._spline
 
     def _eval(self, u: Array) -> Array:
         return self._spline(u)

@@ -148,3 +148,36 @@ def test_custom_body_with_y_aligned_segments():
     m = super_movement({"a": [(0, simple(quat(math.pi / 2, axis(0, 0, 1)), linear(), 1))]})
     tr = sample(m, b, times=[1.0])
     np.testing.assert_allclose(tr.position("b")[0], [-0.5, 1.0, 0], atol=1e-12)
+
+
+fn_strategy = st.sampled_from([
+    interp([1, 0, 0]), interp([10, 0, 0, -5, -5]), interp([50000, -1000, -50000]), linear(),
+    __import__("motive").ease("in"), __import__("motive").ease("in_out"),
+    __import__("motive").Table((0.0, 0.1, 0.7, 1.0), (0.0, 0.5, 0.6, 1.0)),
+    __import__("motive").combine_interp(interp([5, 5, 5, 0, -15]), linear(), 0.3),
+])
+
+
+@given(st.lists(st.tuples(st.floats(0, 1), st.floats(-3, 3), fn_strategy, st.floats(0.1, 2)), min_size=1, max_size=6),
+       st.lists(st.floats(-1, 12), min_size=1, max_size=40))
+@settings(max_examples=60, deadline=None)
+def test_sampled_orientation_follows_each_interpolation_function(steps, times):
+    """Whatever mix of functions, a sample is q_before * exp(f(u) angle axis / 2) of its step."""
+    ax = (0.0, 0.6, 0.8)
+    m = super_movement({"right_elbow": [(d, SimpleMovement(a, ax, f, dur)) for d, a, f, dur in steps]})
+    tr = sample(m, times=times)
+    got = tr.local_orientation("right_elbow")
+    for t, q in zip(times, got):
+        acc, clock = R.identity(), 0.0
+        for d, a, f, dur in steps:
+            start = clock + d
+            if t < start:
+                break
+            u = min(1.0, (t - start) / dur)
+            want = R.qmul(acc, R.exp_map(float(f(u)) * a * np.asarray(ax)))
+            acc = R.qmul(acc, R.exp_map(a * np.asarray(ax)))
+            clock = start + dur
+            if u < 1.0:
+                acc = want
+                break
+        assert R.angle_between(q, acc) < 1e-9

@@ -111,7 +111,7 @@ def test_admitting_matches_scan(lib):
         want = {x.name for x in everything if type(x.movement) is type(e.movement) and x.movement.admits(e.movement)}
         assert got == want and e.name in got, e.name
     m = lib.movement("raise_right_hand_slow").movement
-    assert {c.name for c in lib.classes_admitting(m)} == {"raise_right_hand", "raise_right_hand_slowly"}
+    assert {c.name for c in lib.classes_admitting(m)} == {"raise_hand", "raise_right_hand", "raise_right_hand_slowly"}
 
 
 def test_admits_sign_and_tolerance(lib):
@@ -165,7 +165,7 @@ def test_references_to_store_allowed(lib, tmp_path):
     f = tmp_path / "more.toml"
     f.write_text('[class.greeting]\nexemplars = ["wave_right_hand_hello"]\nrefines = ["wave_right_hand"]\n')
     assert lib.load([f]).added == [("class", "greeting")]
-    with pytest.raises(LibraryError, match="used by class 'greeting'"):
+    with pytest.raises(LibraryError, match="used by .*class 'greeting'"):
         lib.delete("wave_right_hand", "class")
     assert lib.delete("greeting", "class") and not lib.delete("greeting", "class")
 

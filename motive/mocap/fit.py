@@ -483,16 +483,10 @@ def fit_error(movement: SuperMovement, body: Body, local: Array, joints: tuple[s
     T = local.shape[0]
     times = np.arange(T) * frame_time
     cols = [body.index(j) for j in joints]
-    got = np.empty((T, len(cols), 4))
     q0 = local[0] if initial is None else initial.local_array(body)
-    # one joint at a time: the sampler evaluates each distinct interpolation
-    # function over all samples of the movement, so small movements are faster
-    for k, (j, c) in enumerate(zip(joints, cols)):
-        if j in movement.joints:
-            one = SuperMovement(((j, movement[j]),))
-            got[:, k] = local_orientations(one, body, times, q0)[:, c]
-        else:
-            got[:, k] = q0[c]
+    # one sampling of the whole movement: the sampler evaluates every fitted
+    # table at once from their cubic pieces
+    got = local_orientations(movement, body, times, q0)[:, cols]
     e = np.degrees(R.angle_between(got, local[:, cols])) if cols else np.zeros((T, 0))
     rms = np.sqrt(np.mean(e * e, axis=0)) if T else np.zeros(len(cols))
     mx = e.max(axis=0) if T else np.zeros(len(cols))
