@@ -171,6 +171,15 @@ def _number(value: object, path: str, *, positive: bool = False, minimum: float 
 def _axis(value: object, path: str):
     if isinstance(value, Free):
         return value
+    if isinstance(value, tuple) and len(value) == 3 and all(type(x) is float for x in value):
+        # the common case (an axis already normalised, or rebuilt from data): plain floats
+        x, y, z = value
+        n = math.sqrt(x * x + y * y + z * z)
+        if not math.isfinite(n):
+            raise MovementError(f"{path}: must be finite, got {value!r}")
+        if n < 1e-12:
+            raise MovementError(f"{path}: a rotation axis cannot have zero length")
+        return value if n == 1.0 else (x / n, y / n, z / n)
     if isinstance(value, Choice):
         return Choice(tuple(_axis(v, path) for v in value.values))
     try:

@@ -132,15 +132,12 @@ def qmul(a: ArrayLike, b: ArrayLike) -> Array:
     b = np.asarray(b, dtype=np.float64)
     aw, ax_, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
     bw, bx, by, bz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    return np.stack(
-        [
-            aw * bw - ax_ * bx - ay * by - az * bz,
-            aw * bx + ax_ * bw + ay * bz - az * by,
-            aw * by - ax_ * bz + ay * bw + az * bx,
-            aw * bz + ax_ * by - ay * bx + az * bw,
-        ],
-        axis=-1,
-    )
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = aw * bw - ax_ * bx - ay * by - az * bz
+    out[..., 1] = aw * bx + ax_ * bw + ay * bz - az * by
+    out[..., 2] = aw * by - ax_ * bz + ay * bw + az * bx
+    out[..., 3] = aw * bz + ax_ * by - ay * bx + az * bw
+    return out
 
 
 def conjugate(q: ArrayLike) -> Array:
@@ -195,10 +192,17 @@ def rotate(q: ArrayLike, v: ArrayLike) -> Array:
     """
     q = np.asarray(q, dtype=np.float64)
     v = np.asarray(v, dtype=np.float64)
-    w = q[..., :1]
-    u = q[..., 1:]
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
+    w, ux, uy, uz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
+    # t = 2 u x v; v' = v + w t + u x t (written out: np.cross costs more than the arithmetic)
+    tx = 2.0 * (uy * vz - uz * vy)
+    ty = 2.0 * (uz * vx - ux * vz)
+    tz = 2.0 * (ux * vy - uy * vx)
+    out = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,))
+    out[..., 0] = vx + w * tx + (uy * tz - uz * ty)
+    out[..., 1] = vy + w * ty + (uz * tx - ux * tz)
+    out[..., 2] = vz + w * tz + (ux * ty - uy * tx)
+    return out
 
 
 def canonical(q: ArrayLike) -> Array:

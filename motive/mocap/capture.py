@@ -72,12 +72,13 @@ class Capture:
 
 def capture_from_bvh(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
                      body: Body | None = None, tolerance_deg: float = 5.0, *, name: str = "",
-                     face_forward: bool = True, max_steps: int | None = None, min_duration: float = 0.0) -> Capture:
+                     face_forward: bool = True, max_steps: int | None = None, min_duration: float = 0.0,
+                     report: bool = True) -> Capture:
     """:func:`load_capture` for a BVH already read."""
     r = retarget_bvh(bvh, skeleton, body, face_forward=face_forward)
     ft = bvh.frame_time if bvh.frame_time > 0 else 1.0 / 30.0
     fit = fit_tracks(r.local, r.fitted_joints, ft, r.body, tolerance_deg=tolerance_deg, max_steps=max_steps,
-                     min_duration=min_duration, name=name)
+                     min_duration=min_duration, name=name, report=report)
     g, p = forward_kinematics(r.body, r.local, r.root_positions)
     tr = Trajectory(r.times, r.body.joints, r.local, g, p, r.body, fit.movement)
     return Capture(r.body, fit.movement, fit.initial, fit.report, tr, r, name)
@@ -100,9 +101,10 @@ def load_capture(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str]
     tolerance_deg : float
         RMS error per joint the fit aims at (degrees).
     **options
-        ``face_forward``, ``max_steps``, ``min_duration`` (see
-        :func:`~motive.mocap.retarget.retarget_bvh` and
-        :func:`~motive.mocap.fit.fit_tracks`).
+        ``face_forward``, ``max_steps``, ``min_duration``, ``report``
+        (``False`` skips measuring the fit's error by re-sampling, when only
+        the movement is wanted; see :func:`~motive.mocap.retarget.retarget_bvh`
+        and :func:`~motive.mocap.fit.fit_tracks`).
 
     Returns
     -------

@@ -17,6 +17,8 @@ other tools show it upright.
 
 from __future__ import annotations
 
+import warnings
+
 import os
 from pathlib import Path
 
@@ -47,7 +49,11 @@ def euler_zxy(q: ArrayLike) -> Array:
     flat = q.reshape(-1, 4)
     if flat.shape[0] == 0:
         return np.zeros(shape + (3,))
-    return R.to_scipy(flat).as_euler("ZXY", degrees=True).reshape(shape + (3,))
+    with warnings.catch_warnings():
+        # at gimbal lock scipy sets the third angle to zero and says so; the
+        # angles still give the same rotation, which is all a BVH needs
+        warnings.simplefilter("ignore", UserWarning)
+        return R.to_scipy(flat).as_euler("ZXY", degrees=True).reshape(shape + (3,))
 
 
 def trajectory_to_bvh(body: Body, local: ArrayLike, frame_time: float, root_positions: ArrayLike | None = None,

@@ -110,7 +110,7 @@ def _sided(pattern: dict[str, tuple[str, ...]]) -> dict[str, tuple[str, ...]]:
     for k, v in pattern.items():
         if "{side}" in k:
             for side, S, s in (("right", "R", "Right"), ("left", "L", "Left")):
-                out[k.format(side=side)] = tuple(x.format(S=S, s=s, c=s[0]) for x in v)
+                out[k.format(side=side)] = tuple(x.format(side=side, S=S, s=s, c=s[0]) for x in v)
         else:
             out[k] = v
     return out
@@ -140,12 +140,20 @@ MIXAMO = SkeletonMapping("mixamo", _sided({
     "{side}_toe": ("mixamorig:{s}ToeBase",),
 }), scale=0.01)
 
+#: motive's own skeleton, as ``motive export-bvh`` writes it (metres, motive's joint names).
+MOTIVE = SkeletonMapping("motive", _sided({
+    "hip": ("hip",), "spine": ("spine",), "neck": ("neck",), "head": ("head",),
+    "{side}_shoulder": ("{side}_shoulder",), "{side}_elbow": ("{side}_elbow",), "{side}_wrist": ("{side}_wrist",),
+    "{side}_hand": ("{side}_hand",), "{side}_hip": ("{side}_hip",), "{side}_knee": ("{side}_knee",),
+    "{side}_ankle": ("{side}_ankle",), "{side}_toe": ("{side}_toe",),
+}), scale=1.0)
+
 #: The presets by name.
-PRESETS: dict[str, SkeletonMapping] = {m.name: m for m in (BANDAI, CMU, MIXAMO)}
+PRESETS: dict[str, SkeletonMapping] = {m.name: m for m in (BANDAI, CMU, MIXAMO, MOTIVE)}
 
 
 def preset(name: str) -> SkeletonMapping:
-    """The preset called ``name`` (``bandai``, ``cmu``, ``mixamo``); ``KeyError`` naming them otherwise."""
+    """The preset called ``name`` (``bandai``, ``cmu``, ``mixamo``, ``motive``); ``KeyError`` naming them otherwise."""
     try:
         return PRESETS[name.lower()]
     except KeyError:

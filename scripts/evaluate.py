@@ -1,0 +1,191 @@
+#!/usr/bin/env python3
+"""Evaluate motive's classes on labelled captured clips.
+
+Reads ``DIR/labels.csv`` (columns ``file, label``; more columns are kept for
+the report, e.g. ``style``), and for every clip: reads the BVH, retargets it
+onto the default body, fits it into simple movements, and classifies it from
+its first frame (the initial pose) with the classes of the shipped library.
+The prediction is the top-ranked of the six gesture classes
+(``raise_right_hand``, ``raise_left_hand``, ``raise_both_hands``,
+``wave_right_hand``, ``wave_left_hand``, ``wave_both_hands``), or ``none``
+when none of them matched. Nothing is trained on the labels: the classes are
+the library's general definitions.
+
+Prints a confusion matrix, per-class precision and recall, the overall
+accuracy, accuracy by style, the misclassified clips, and clips per second
+(wall clock, reading + fitting + classifying, on all cores).
+
+    .venv/bin/python scripts/evaluate.py ../shared/data/bandai-dev [--jsonl out.jsonl] [--workers N] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import sys
+import time
+from collections import Counter, defaultdict
+from multiprocessing import get_context
+from pathlib import Path
+
+GESTURES = ("raise_right_hand", "raise_left_hand", "raise_both_hands", "wave_right_hand", "wave_left_hand", "wave_both_hands")
+LABELS = GESTURES + ("none",)
+
+_CLASSIFIER = None
+
+
+def _init_worker() -> None:
+    global _CLASSIFIER
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    from motive.classify import default_classifier
+
+    _CLASSIFIER = default_classifier()
+
+
+def classify_clip(path: str) -> dict:
+    """Read, fit and classify one clip; never raises (errors are reported per clip)."""
+    from motive.mocap import load_capture
+
+    t0 = time.perf_counter()
+    try:
+        cap = load_capture(path, report=False)  # the fit's error is measured by the tests, not needed here
+        t1 = time.perf_counter()
+        result = _CLASSIFIER.classify_trajectory(cap.trajectory, cap.movement, explain=False)
+        ranked = result.names
+        top = next((n.split(" ")[0] for n in ranked if n.split(" ")[0] in GESTURES), "none")
+        return {"file": Path(path).name, "predicted": top, "ranked": ranked, "steps": cap.movement.step_count,
+                "seconds_fit": t1 - t0, "seconds_classify": time.perf_counter() - t1, "error": None}
+    except Exception as exc:  # a broken clip is a result, not a crash of the whole run
+        return {"file": Path(path).name, "predicted": "none", "ranked": [], "steps": None,
+                "seconds_fit": time.perf_counter() - t0, "seconds_classify": 0.0, "error": f"{type(exc).__name__}: {exc}"}
+
+
+def read_labels(folder: Path) -> list[dict]:
+    path = folder / "labels.csv"
+    if not path.is_file():
+        raise SystemExit(f"evaluate: {path} does not exist (a CSV with columns file, label)")
+    rows = []
+    with path.open(newline="") as fh:
+        reader = csv.DictReader(fh)
+        missing = {"file", "label"} - set(reader.fieldnames or [])
+        if missing:
+            raise SystemExit(f"evaluate: {path}:1: missing column(s) {', '.join(sorted(missing))}; found {reader.fieldnames}")
+        for line, row in enumerate(reader, start=2):
+            if row["label"] not in LABELS:
+                raise SystemExit(f"evaluate: {path}:{line}: unknown label {row['label']!r}; expected one of {', '.join(LABELS)}")
+            clip = folder / row["file"]
+            if not clip.is_file():
+                raise SystemExit(f"evaluate: {path}:{line}: no such clip {clip}")
+            rows.append({**row, "path": str(clip)})
+    if not rows:
+        raise SystemExit(f"evaluate: {path} lists no clips")
+    return rows
+
+
+def confusion(rows: list[dict]) -> dict[str, Counter]:
+    m: dict[str, Counter] = {t: Counter() for t in LABELS}
+    for r in rows:
+        m[r["label"]][r["predicted"]] += 1
+    return m
+
+
+def report(rows: list[dict], wall: float, workers: int) -> dict:
+    m = confusion(rows)
+    correct = sum(r["label"] == r["predicted"] for r in rows)
+    per_class = {}
+    for c in LABELS:
+        tp = m[c][c]
+        predicted = sum(m[t][c] for t in LABELS)
+        actual = sum(m[c].values())
+        per_class[c] = {"precision": tp / predicted if predicted else None, "recall": tp / actual if actual else None,
+                        "support": actual}
+    styles: dict[str, list[bool]] = defaultdict(list)
+    for r in rows:
+        styles[r.get("style") or "-"].append(r["label"] == r["predicted"])
+    return {
+        "clips": len(rows),
+        "accuracy": correct / len(rows),
+        "confusion": {t: dict(m[t]) for t in LABELS},
+        "per_class": per_class,
+        "accuracy_by_style": {s: sum(v) / len(v) for s, v in sorted(styles.items())},
+        "misclassified": [{k: r.get(k) for k in ("file", "label", "predicted", "style", "ranked", "error")}
+                          for r in rows if r["label"] != r["predicted"]],
+        "errors": sum(r["error"] is not None for r in rows),
+        "wall_seconds": wall,
+        "clips_per_second": len(rows) / wall if wall > 0 else None,
+        "workers": workers,
+        "seconds_fit": sum(r["seconds_fit"] for r in rows),
+        "seconds_classify": sum(r["seconds_classify"] for r in rows),
+    }
+
+
+def print_report(rep: dict) -> None:
+    short = {c: c.replace("_hands", "s").replace("_hand", "").replace("raise_", "raise ").replace("wave_", "wave ") for c in LABELS}
+    w = max(len(s) for s in short.values()) + 1
+    print("confusion matrix (rows: label, columns: predicted)")
+    print(" " * w + "".join(f"{short[c]:>{w}}" for c in LABELS))
+    for t in LABELS:
+        print(f"{short[t]:<{w}}" + "".join(f"{rep['confusion'][t].get(c, 0):>{w}}" for c in LABELS))
+    print()
+    print(f"{'class':<18}{'precision':>10}{'recall':>8}{'clips':>7}")
+    for c, v in rep["per_class"].items():
+        p = "-" if v["precision"] is None else f"{v['precision']:.3f}"
+        r = "-" if v["recall"] is None else f"{v['recall']:.3f}"
+        print(f"{c:<18}{p:>10}{r:>8}{v['support']:>7}")
+    print()
+    print("accuracy by style: " + ", ".join(f"{s} {a:.3f}" for s, a in rep["accuracy_by_style"].items()))
+    if rep["misclassified"]:
+        print(f"misclassified ({len(rep['misclassified'])}):")
+        for r in rep["misclassified"]:
+            extra = f"  [{r['error']}]" if r["error"] else f"  ranked: {', '.join(r['ranked'][:4]) or '(nothing)'}"
+            print(f"  {r['file']:<48} {r['label']:>17} -> {r['predicted']:<17}{extra}")
+    print()
+    print(f"accuracy: {rep['accuracy']:.3f} ({round(rep['accuracy'] * rep['clips'])}/{rep['clips']})")
+    print(f"speed: {rep['clips_per_second']:.1f} clips/s ({rep['clips']} clips in {rep['wall_seconds']:.1f} s on {rep['workers']} "
+          f"worker(s); read+fit {rep['seconds_fit']:.1f} s, classify {rep['seconds_classify']:.1f} s of worker time)")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description="Classify labelled BVH clips and report accuracy and speed.")
+    ap.add_argument("folder", type=Path, help="folder with labels.csv and the clips")
+    ap.add_argument("--jsonl", type=Path, metavar="FILE", help="write each clip's ranked matches, one JSON object per line")
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
+    ap.add_argument("--limit", type=int, help="only the first N clips")
+    ap.add_argument("--json", action="store_true", help="print the report as JSON")
+    a = ap.parse_args(argv)
+    if a.workers < 1:
+        raise SystemExit("evaluate: --workers must be >= 1")
+    rows = read_labels(a.folder)[: a.limit]
+    from tqdm import tqdm
+
+    t0 = time.perf_counter()
+    by_file = {}
+    ctx = get_context("fork") if sys.platform.startswith("linux") else get_context()
+    with ctx.Pool(a.workers, initializer=_init_worker) as pool:
+        it = pool.imap_unordered(classify_clip, [r["path"] for r in rows], chunksize=4)
+        for res in tqdm(it, total=len(rows), desc="clips", unit="clip", disable=None, file=sys.stderr):
+            by_file[res["file"]] = res
+    wall = time.perf_counter() - t0
+    for r in rows:
+        r.update(by_file[Path(r["path"]).name])
+    rep = report(rows, wall, a.workers)
+    if a.jsonl:
+        tmp = a.jsonl.with_name(a.jsonl.name + ".tmp")
+        with tmp.open("w") as fh:
+            for r in rows:
+                fh.write(json.dumps({k: r.get(k) for k in ("file", "label", "style", "predicted", "ranked", "steps", "error")}) + "\n")
+        os.replace(tmp, a.jsonl)
+    if a.json:
+        json.dump(rep, sys.stdout, indent=2)
+        print()
+    else:
+        print_report(rep)
+        if a.jsonl:
+            print(f"per-clip matches: {a.jsonl}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
