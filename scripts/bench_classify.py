@@ -2,11 +2,14 @@
 
 Movements are seeded random members of the library's open definitions (raise,
 wave, point, nod, ...) and its closed exemplars, each applied from the rest
-pose or one of the library's poses. Prints movements per second and the share
-of time spent sampling, checking criteria and parsing.
+pose or one of the library's poses, and classified in batches
+(``Classifier.classify_many``; ``--single`` for one at a time). Prints
+movements per second and the share of time spent sampling, checking criteria
+and parsing. Measure on one core: ``OPENBLAS_NUM_THREADS=1``.
 
     .venv/bin/python scripts/bench_classify.py            # 10,000 movements
     .venv/bin/python scripts/bench_classify.py -n 2000
+    .venv/bin/python scripts/bench_classify.py --single
 """
 
 from __future__ import annotations
@@ -45,6 +48,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("-n", type=int, default=10_000, help="movements to classify (default 10000)")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--single", action="store_true",
+                    help="classify one movement at a time (Classifier.classify) instead of in batches (classify_many)")
     args = ap.parse_args(argv)
     work = movements(args.n, args.seed)
     clf = Classifier(LIBRARY_DIR)
@@ -52,9 +57,13 @@ def main(argv: list[str] | None = None) -> int:
     clf.timings.reset()
     hits = 0
     t0 = time.perf_counter()
-    for mv, pose in work:
-        r = clf.classify(mv, pose, explain=False)
-        hits += bool(r.matches)
+    if args.single:
+        for mv, pose in work:
+            r = clf.classify(mv, pose, explain=False)
+            hits += bool(r.matches)
+    else:
+        for r in clf.classify_many([w[0] for w in work], [w[1] for w in work], explain=False):
+            hits += bool(r.matches)
     wall = time.perf_counter() - t0
     tm = clf.timings
     other = max(0.0, wall - tm.sampling - tm.criteria - tm.parsing)

@@ -42,8 +42,9 @@ from ..body import Body, Pose, default_body
 from ..kinematics import Trajectory
 from ..movement import Choice, Free, Range, SimpleMovement, Step, SuperMovement
 from .classes import ADVERBS, ClassDef, ClassSet, load_classes
-from .criteria import Outcome
-from .features import DEFAULT_SAMPLES, Features, sample_features
+from .. import rotation as R
+from .criteria import AllOf, Outcome, Speed
+from .features import DEFAULT_SAMPLES, Features, sample_features, sample_times
 from .grammar import Analysis, MovementGrammar, default_grammar
 from .lexer import Token, lex
 
@@ -299,6 +300,87 @@ class Classifier:
         self.timings.sampling += time.perf_counter() - t0
         return self._run(f, movement, explain=explain, near_misses=near_misses, only=classes)
 
+    def classify_many(self, movements: Sequence[SuperMovement], initial: Any = None, body: Body | None = None, *,
+                      explain: bool = False, near_misses: bool = False, classes: Iterable[str] | None = None,
+                      batch: int = 1024) -> list[Result]:
+        """Classify many closed movements at once; the same results as :meth:`classify` on each.
+
+        ``initial`` is one initial pose for every movement (a :class:`Pose`,
+        ``(J, 4)`` local orientations, or ``None`` for the rest pose) or a
+        list / tuple with one such entry per movement. Movements are sampled
+        as :meth:`classify` samples them, grouped by their number of sample
+        times, and each criterion is evaluated once per group of up to
+        ``batch`` movements on stacked arrays (:mod:`.batch`). Verdicts,
+        scores and decisive times equal those of :meth:`classify`; the
+        one-line details of an outcome are computed on first use. Movements
+        with curved paths take the one-movement path.
+
+        Returns
+        -------
+        list of Result
+            One per movement, in order.
+        """
+        from .batch import Group, RowView  # noqa: PLC0415
+
+        mvs = list(movements)
+        N = len(mvs)
+        body = body or self.body
+        if isinstance(initial, (list, tuple)) and len(initial) == N and N > 0 and all(
+                p is None or isinstance(p, (Pose, np.ndarray)) for p in initial):
+            inits = list(initial)
+        else:
+            inits = [initial] * N
+        out: list[Result | None] = [None] * N
+        t0 = time.perf_counter()
+        J = len(body)
+        q0_cache: dict[int, Any] = {}
+        rows_by_T: dict[int, list[int]] = {}
+        times: list[Any] = [None] * N
+        q0s: list[Any] = [None] * N
+        single: list[int] = []
+        for k, mv in enumerate(mvs):
+            if isinstance(mv, SimpleMovement):
+                raise ValueError("classify: a simple movement has no joint; apply it to a joint in a super movement")
+            if mv.is_open:
+                raise ValueError("classify: the movement is open (" + ", ".join(mv.open_attributes()[:4])
+                                 + "); use classify_open for always/sometimes/never")
+            if any(getattr(s.movement, "path", None) is not None for _, _, s in mv.steps()):
+                single.append(k)
+                continue
+            body.check_joints(mv.joints)
+            p = inits[k]
+            if p is not None:
+                q = q0_cache.get(id(p))
+                if q is None:
+                    q = q0_cache[id(p)] = (p.local_array(body) if isinstance(p, Pose)
+                                           else R.check_quaternion(p, name="initial"), p)
+                q0s[k] = q[0]
+            t = sample_times(mv, self.samples)
+            times[k] = t
+            rows_by_T.setdefault(t.size, []).append(k)
+        self.timings.sampling += time.perf_counter() - t0
+        for k in single:
+            out[k] = self.classify(mvs[k], inits[k], body, explain=explain, near_misses=near_misses, classes=classes)
+        ident = None
+        for T, rows in rows_by_T.items():
+            for lo in range(0, len(rows), batch):
+                part = rows[lo:lo + batch]
+                s0 = time.perf_counter()
+                if all(q0s[k] is None for k in part):
+                    q0 = None
+                else:
+                    if ident is None:
+                        ident = R.identity((J,))
+                    q0 = np.stack([ident if q0s[k] is None else q0s[k] for k in part])
+                g = Group(np.stack([times[k] for k in part]), body, [mvs[k] for k in part], q0)
+                g.sample_all()
+                self.timings.sampling += time.perf_counter() - s0
+                for r, k in enumerate(part):
+                    view = RowView(body, mvs[k])
+                    out[k] = self._run(view, mvs[k], explain=explain, near_misses=near_misses, only=classes,  # type: ignore[arg-type]
+                                       outcome_of=_BatchOutcomes(g, r, view, mvs[k], inits[k], body, self.samples))
+        return out  # type: ignore[return-value]
+
     def classify_trajectory(self, traj: Trajectory, movement: SuperMovement | None = None, *, explain: bool = True,
                             near_misses: bool = False, classes: Iterable[str] | None = None,
                             captured: bool = True) -> Result:
@@ -314,7 +396,11 @@ class Classifier:
         return self._run(f, mv, explain=explain, near_misses=near_misses, only=classes)
 
     def _run(self, f: Features, movement: SuperMovement | None, *, explain: bool, near_misses: bool,
-             only: Iterable[str] | None) -> Result:
+             only: Iterable[str] | None, outcome_of: Any = None) -> Result:
+        """Check every class on ``f``; ``outcome_of(criterion)`` (default ``criterion.outcome(f)``)
+        gives a criterion's verdict (the batched path passes precomputed ones)."""
+        if outcome_of is None:
+            outcome_of = lambda cr: cr.outcome(f)  # noqa: E731
         t0 = time.perf_counter()
         tokens = lex(movement) if movement is not None and not movement.is_open else []
         terms, unknown = self.grammar.terminals(tokens)
@@ -346,7 +432,7 @@ class Classifier:
                 m = memo[name] = Match(name, False, name, c.adverb, [], None, failed, self._depth_of(name),
                                        len(c.criteria) + (1 if c.symbol else 0))
                 return m
-            outcomes = [cr.outcome(f) for cr in c.criteria]
+            outcomes = [outcome_of(cr) for cr in c.criteria]
             held = all(o.held for o in outcomes)
             sym = None
             if c.symbol:
@@ -378,7 +464,7 @@ class Classifier:
                 c2 = self._adverbs.get((n, adv))
                 if c2 is None:
                     c2 = self._adverbs[(n, adv)] = replace(crit, joints=tuple(joints))
-                o = c2.outcome(f)
+                o = outcome_of(c2)
                 if o.held:
                     extra.append(Match(f"{n} {adv}", True, n, adv, [*m.outcomes, o], m.symbol, [], m.depth + 1,
                                        m.n_criteria + 1))
@@ -432,6 +518,35 @@ class Classifier:
         order = {"always": 0, "sometimes": 1, "never": 2}
         out.sort(key=lambda v: (order[v.verdict], -v.members_in, v.name))
         return out
+
+
+class _BatchOutcomes:
+    """``outcome_of`` for one movement of a batch: verdicts from the group's arrays, details on first use."""
+
+    __slots__ = ("g", "r", "view", "movement", "initial", "body", "samples", "_f")
+
+    def __init__(self, g: Any, r: int, view: Any, movement: SuperMovement, initial: Any, body: Body, samples: int):
+        self.g, self.r, self.view, self.movement = g, r, view, movement
+        self.initial, self.body, self.samples = initial, body, samples
+        self._f: Features | None = None
+
+    def features(self) -> Features:
+        """The one-movement features (built on first use, for explanations)."""
+        if self._f is None:
+            self._f = sample_features(self.movement, self.body, self.initial, samples=self.samples)
+        return self._f
+
+    def __call__(self, cr: Any) -> Outcome:
+        if isinstance(cr, Speed):
+            return cr.outcome(self.view)
+        held, score, at, _ = self.g.outcome(cr)
+        r = self.r
+        a = float(at[r])
+        o = Outcome(bool(held[r]), cr, lambda: cr.outcome(self.features()).detail, float(score[r]),
+                    None if math.isnan(a) else a)
+        if isinstance(cr, AllOf):
+            o.parts = lambda: cr.outcome(self.features()).parts
+        return o
 
 
 def _moving_joints(movement: SuperMovement, f: Features) -> set[str] | None:

@@ -1,0 +1,92 @@
+"""Batched classification (Classifier.classify_many) gives the same results as one movement at a time."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from motive import Pose, simple, super_movement, quat
+from motive.classify import Classifier
+from motive.classify.batch import schmitt_rows
+from motive.classify.classes import LIBRARY_DIR
+from motive.classify.criteria import schmitt
+from motive.notation import read_paths
+from motive.rotation import axis
+from motive.timing import ease
+
+
+@pytest.fixture(scope="module")
+def clf() -> Classifier:
+    return Classifier(LIBRARY_DIR)
+
+
+def _random_movements(count: int, seed: int) -> list:
+    """Seeded members of the library's movement definitions, from the rest pose or a library pose."""
+    doc = read_paths([LIBRARY_DIR])
+    pool = [e.movement for e in doc.movements if hasattr(e.movement, "tracks")]
+    poses = [None] + [p.pose for p in doc.poses]
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(count):
+        mv = pool[int(rng.integers(len(pool)))]
+        m = mv.members(1, int(rng.integers(1 << 30)))[0] if mv.is_open else mv
+        out.append((m, poses[int(rng.integers(len(poses)))]))
+    return out
+
+
+def _numbers(r) -> list:
+    return [m.to_dict(explain=True) for m in r.matches]
+
+
+def test_batch_equals_single_on_random_movements(clf):
+    work = _random_movements(300, seed=7)
+    batch = clf.classify_many([m for m, _ in work], [p for _, p in work], explain=True)
+    assert len(batch) == len(work)
+    for (m, p), b in zip(work, batch):
+        s = clf.classify(m, p, explain=True)
+        assert b.names == s.names
+        assert _numbers(b) == _numbers(s)
+        assert b.terminals == s.terminals and [t.text for t in b.tokens] == [t.text for t in s.tokens]
+
+
+def test_batch_equals_single_without_explanations(clf):
+    work = _random_movements(300, seed=11)
+    batch = clf.classify_many([m for m, _ in work], [p for _, p in work], explain=False, batch=37)
+    for (m, p), b in zip(work, batch):
+        s = clf.classify(m, p, explain=False)
+        assert [(x.name, [(o.held, o.score, o.at) for o in x.outcomes]) for x in b.matches] == \
+            [(x.name, [(o.held, o.score, o.at) for o in x.outcomes]) for x in s.matches]
+
+
+def test_batch_near_misses_and_one_initial(clf):
+    pose = Pose({"right_shoulder": (0.4, axis(-1, 0, 0))})
+    mvs = [super_movement({"right_shoulder": [(0, simple(quat(a, axis(-1, 0, 0)), ease(), d))]})
+           for a, d in ((math.pi / 2, 1.5), (3.0, 1.5), (2.8, 5.0), (2.8, 0.4))]
+    batch = clf.classify_many(mvs, pose, explain=True, near_misses=True)
+    for m, b in zip(mvs, batch):
+        s = clf.classify(m, pose, explain=True, near_misses=True)
+        assert b.to_dict() == s.to_dict()
+
+
+def test_batch_classifies_every_exemplar(clf):
+    work, names = [], []
+    for c in clf.classes:
+        for ex in c.exemplars:
+            m, pose, body = clf.classes.exemplars[ex]
+            if body is None or body is clf.body:
+                work.append((m, pose))
+                names.append(c.name)
+    assert work
+    for name, r in zip(names, clf.classify_many([m for m, _ in work], [p for _, p in work])):
+        assert name in r.names, name
+
+
+def test_schmitt_rows_matches_schmitt():
+    rng = np.random.default_rng(3)
+    m = rng.normal(0, 0.05, size=(50, 31))
+    m[3, 5] = np.nan
+    for h in (0.0, 0.02, 0.1):
+        rows = schmitt_rows(m, h)
+        assert all(np.array_equal(rows[i], schmitt(m[i], h)) for i in range(len(m)))
