@@ -49,6 +49,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--at", type=parse_times, default=None, metavar="SECONDS", help="time of the still, or times of a strip (comma separated)")
     p.add_argument("--frames", type=int, default=None, metavar="N", help="a .png strip of N frames spread over the movement")
     p.add_argument("--speed", type=float, default=1.0, help="animation speed, movement seconds per second (default 1)")
+    p.add_argument("--matches", action="store_true",
+                   help="render the movement beside an exemplar of each class it matches (labelled, in step)")
     p.add_argument("--trace", action="append", default=[], metavar="JOINT",
                    help="draw the whole path of JOINT as a line (repeat for several), e.g. --trace right_wrist")
     p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
@@ -77,23 +79,32 @@ def run(args: argparse.Namespace) -> int:
     from ..view.offscreen import Renderer, frame_times, save  # noqa: PLC0415
     from ..view.scene import Clip, Scene  # noqa: PLC0415
 
-    traj = resolved.trajectory(60.0)
-    clip = Clip.from_trajectory(traj, resolved.name)
+    if args.matches:
+        from ._matches import matches_for  # noqa: PLC0415
+
+        trajs, labels = matches_for(resolved, args.movement, args)
+    else:
+        trajs, labels = [resolved.trajectory(60.0)], None
+    clips = [Clip.from_trajectory(t, name) for t, name in zip(trajs, labels or [resolved.name])]
+    clip = clips[0]
     default_size = {".png": (480, 640), ".gif": (240, 320), ".mp4": (640, 480)}[ext]
+    if len(clips) > 1:
+        default_size = (default_size[0] * len(clips) * 3 // 4, default_size[1] * 3 // 4 + 60)
     w, h = args.size or default_size
+    start, end = min(c.start for c in clips), max(c.end for c in clips)
     fps = args.fps or (12.0 if ext == ".gif" else 30.0)
     if ext == ".png":
         if args.frames:
-            times = np.linspace(clip.start, clip.end, args.frames)
+            times = np.linspace(start, end, args.frames)
         else:
-            times = np.asarray(args.at if args.at is not None else [clip.end], dtype=float)
+            times = np.asarray(args.at if args.at is not None else [end], dtype=float)
     else:
         # wall-clock frames: at speed s, frame k shows movement time start + k * s / fps
-        times = clip.start + frame_times(0.0, clip.duration / args.speed, fps) * args.speed
-        times = np.minimum(times, clip.end)
+        times = start + frame_times(0.0, (end - start) / args.speed, fps) * args.speed
+        times = np.minimum(times, end)
     try:
         try:
-            scene = Scene([clip], traces=args.trace)
+            scene = Scene(clips, labels, traces=args.trace)
         except ValueError as exc:
             raise CommandError(str(exc)) from None
         with Renderer(scene, w, h) as r:

@@ -41,11 +41,17 @@ def run(args: argparse.Namespace) -> int:
     problem = display_problem()
     if problem:
         raise CommandError(f"{problem}: render to a file instead, e.g. motive render {args.movement} -o {resolved.name}.gif")
-    if args.matches:
-        raise CommandError("--matches needs the classifier (motive.classify), which is not built yet")
     try:
-        result = play(resolved.trajectory(60.0), speed=args.speed, loop=not args.once, exit_at_end=args.once,
-                      time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name}")
+        if args.matches:
+            from ..view.window import view_side_by_side  # noqa: PLC0415
+            from ._matches import matches_for  # noqa: PLC0415
+
+            trajs, labels = matches_for(resolved, args.movement, args)
+            result = view_side_by_side(trajs, labels, speed=args.speed, loop=not args.once, exit_at_end=args.once,
+                                       time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name} and its classes")
+        else:
+            result = play(resolved.trajectory(60.0), speed=args.speed, loop=not args.once, exit_at_end=args.once,
+                          time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name}")
     except NoDisplay as exc:
         raise CommandError(f"{exc}, e.g. motive render {args.movement} -o {resolved.name}.gif") from None
     except ViewUnavailable as exc:
