@@ -5,7 +5,9 @@
    hand goes.
 2. Initialise the movement library (an SQLite file in the user's data
    directory, or ``$MOTIVE_DB``), load ``library/`` and query it.
-3. Render the salute to an image without a display.
+3. Classify library movements from two initial poses (rest, arms forward),
+   ranked, one of them with its explanation.
+4. Render the salute to an image without a display.
 
 Each later stage runs the ``motive`` command as a user would (in-process).
 
@@ -71,7 +73,13 @@ def main() -> int:
     run("list", "--kind", "class")
     run("query", "--admits", "raise_right_hand_high")
 
-    heading("3. Rendering without a display")
+    heading("3. Classifying, from two initial poses")
+    names = ["raise_right_hand_high", "wave_left_hand_hello", "salute", "flagging_wave", "point_right_ahead"]
+    run("classify", *names)
+    run("classify", *names, "--initial", "arms_forward")
+    run("classify", "wave_left_hand_hello", "--explain")
+
+    heading("4. Rendering without a display")
     out = ROOT / "out" / "salute.png"
     out.parent.mkdir(exist_ok=True)
     try:
