@@ -196,3 +196,34 @@ def test_retarget_to_other_names_and_rest_pose_points_segments_alike():
 def test_retarget_refuses_what_cannot_be_carried():
     with pytest.raises(MovementError, match="right_elbow.*no counterpart"):
         retarget(salute(), default_body(), _t_pose_body(), {"right_shoulder": "r_arm"})
+
+
+# -- classification of paths and of retargeted movements ---------------------------
+
+def _library():
+    from pathlib import Path
+
+    from motive.classify import Classifier, load_classes
+    from motive.notation import read_paths
+
+    lib = Path(__file__).resolve().parents[1] / "library"
+    return read_paths([lib]), Classifier(load_classes(lib))
+
+
+def test_classifier_tells_the_fig_4_1_paths_and_a_circle_apart():
+    doc, clf = _library()
+    names = lambda n: clf.classify(doc.get("movement", n).movement).names  # noqa: E731
+    assert "reach_forward_through_the_side" in names("arm_forward_via_side")
+    assert "reach_forward_through_the_side" not in names("arm_forward_direct")
+    assert names("arm_circle")[0] == "circle_right_arm"
+    for other in ("wave_right_hand_hello", "flagging_wave", "raise_right_hand_side", "arm_forward_direct"):
+        assert "circle_right_arm" not in names(other), other
+
+
+def test_retargeted_to_a_smaller_body_keeps_its_class():
+    doc, clf = _library()
+    small = default_body().scaled(1.5 / 1.75, name="small")
+    for n in ("raise_right_hand_high", "wave_left_hand_hello", "salute", "raise_both_hands_side", "point_right_ahead"):
+        m = doc.get("movement", n).movement
+        moved, init = retarget(m, default_body(), small)
+        assert clf.classify(moved, init, small).names == clf.classify(m).names, n
