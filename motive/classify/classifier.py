@@ -313,14 +313,15 @@ class Classifier:
         ``batch`` movements on stacked arrays (:mod:`.batch`). Verdicts,
         scores and decisive times equal those of :meth:`classify`; the
         one-line details of an outcome are computed on first use. Movements
-        with curved paths take the one-movement path.
+        with curved paths are sampled by :mod:`motive.kinematics` (as the
+        one-movement path samples them) and checked in groups too.
 
         Returns
         -------
         list of Result
             One per movement, in order.
         """
-        from .batch import Group, RowView  # noqa: PLC0415
+        from .batch import Group, RowView, path_local, trajectory_group  # noqa: PLC0415
 
         mvs = list(movements)
         N = len(mvs)
@@ -337,17 +338,20 @@ class Classifier:
         rows_by_T: dict[int, list[int]] = {}
         times: list[Any] = [None] * N
         q0s: list[Any] = [None] * N
-        single: list[int] = []
+        paths_by_T: dict[int, list[int]] = {}
+        splines: dict[Any, Any] = {}
         for k, mv in enumerate(mvs):
             if isinstance(mv, SimpleMovement):
                 raise ValueError("classify: a simple movement has no joint; apply it to a joint in a super movement")
             if mv.is_open:
                 raise ValueError("classify: the movement is open (" + ", ".join(mv.open_attributes()[:4])
                                  + "); use classify_open for always/sometimes/never")
-            if any(getattr(s.movement, "path", None) is not None for _, _, s in mv.steps()):
-                single.append(k)
-                continue
             body.check_joints(mv.joints)
+            if any(getattr(s.movement, "path", None) is not None for _, _, s in mv.steps()):
+                t = sample_times(mv, self.samples)
+                times[k] = t
+                paths_by_T.setdefault(t.size, []).append(k)
+                continue
             p = inits[k]
             if p is not None:
                 q = q0_cache.get(id(p))
@@ -359,21 +363,26 @@ class Classifier:
             times[k] = t
             rows_by_T.setdefault(t.size, []).append(k)
         self.timings.sampling += time.perf_counter() - t0
-        for k in single:
-            out[k] = self.classify(mvs[k], inits[k], body, explain=explain, near_misses=near_misses, classes=classes)
         ident = None
-        for T, rows in rows_by_T.items():
+        work = [(False, rows) for rows in rows_by_T.values()] + [(True, rows) for rows in paths_by_T.values()]
+        for curved, rows in work:
             for lo in range(0, len(rows), batch):
                 part = rows[lo:lo + batch]
                 s0 = time.perf_counter()
-                if all(q0s[k] is None for k in part):
-                    q0 = None
+                tt = np.stack([times[k] for k in part])
+                if curved:
+                    # curved paths: sampled as motive.kinematics samples them (the one-movement path does too)
+                    g = trajectory_group(tt, body, [mvs[k] for k in part],
+                                         [path_local(mvs[k], body, times[k], inits[k], splines) for k in part])
                 else:
-                    if ident is None:
-                        ident = R.identity((J,))
-                    q0 = np.stack([ident if q0s[k] is None else q0s[k] for k in part])
-                g = Group(np.stack([times[k] for k in part]), body, [mvs[k] for k in part], q0)
-                g.sample_all()
+                    if all(q0s[k] is None for k in part):
+                        q0 = None
+                    else:
+                        if ident is None:
+                            ident = R.identity((J,))
+                        q0 = np.stack([ident if q0s[k] is None else q0s[k] for k in part])
+                    g = Group(tt, body, [mvs[k] for k in part], q0)
+                    g.sample_all()
                 self.timings.sampling += time.perf_counter() - s0
                 for r, k in enumerate(part):
                     view = RowView(body, mvs[k])
