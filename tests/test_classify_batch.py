@@ -90,3 +90,26 @@ def test_schmitt_rows_matches_schmitt():
     for h in (0.0, 0.02, 0.1):
         rows = schmitt_rows(m, h)
         assert all(np.array_equal(rows[i], schmitt(m[i], h)) for i in range(len(m)))
+
+
+def test_recogniser_finds_what_the_chart_parser_finds():
+    import random
+
+    from nltk.grammar import Nonterminal
+
+    from motive.classify.grammar import default_grammar
+
+    g = default_grammar()
+    assert g._recogniser is not None
+    terms = sorted(g._sub_terms)
+    rnd = random.Random(5)
+    seqs = [tuple(rnd.choice(terms) for _ in range(rnd.randint(1, 12))) for _ in range(150)]
+    # a raise then many swings: the long sequences the classifier meets
+    up = ("right_shoulder.flexion",)
+    swing = tuple(t for t in terms if "right_elbow" in t)[:2]
+    seqs += [up + swing * k for k in range(1, 9)]
+    for seq in seqs:
+        chart = g._sub_parser.chart_parse(list(seq))
+        want = {(str(e.lhs()), e.span()) for e in chart.select(is_complete=True) if isinstance(e.lhs(), Nonterminal)}
+        got = {(s, sp) for s, spans in g._recogniser(seq).items() for sp in spans}
+        assert got == want, seq

@@ -80,6 +80,82 @@ class Analysis:
         return max(s, key=lambda ab: (ab[1] - ab[0], -ab[0]))
 
 
+class _Recogniser:
+    """Every complete constituent ``(symbol, span)`` of a CFG without empty productions over a sequence.
+
+    The same constituents a bottom-up chart parse finds (every nonterminal
+    ``A`` and span ``[i, j)`` with ``A =>+ w[i:j]``; an exhaustive bottom-up
+    parser such as :class:`nltk.parse.BottomUpLeftCornerChartParser` finds
+    exactly these), without building nltk edges: a CYK over dotted rules.
+    Spans end by end, each end's starts right to left; within a span the
+    unary rules are closed over. ``None`` when the time budget runs out.
+    """
+
+    def __init__(self, productions: Sequence) -> None:
+        self.rhs: list[tuple] = []
+        self.lhs: list[object] = []
+        self.by_first: dict[object, list[int]] = {}
+        for k, p in enumerate(productions):
+            self.rhs.append(tuple(p.rhs()))
+            self.lhs.append(p.lhs())
+            self.by_first.setdefault(p.rhs()[0], []).append(k)
+
+    def __call__(self, w: Sequence[str], max_time: float = math.inf) -> dict[str, list[tuple[int, int]]] | None:
+        import time  # noqa: PLC0415
+
+        deadline = time.perf_counter() + max_time
+        n = len(w)
+        rhs, lhs, by_first = self.rhs, self.lhs, self.by_first
+        # complete[i][j]: symbols over [i, j); active[i][j]: (production, matched) with more to match
+        complete: list[dict[int, set]] = [dict() for _ in range(n + 1)]
+        active: list[dict[int, list]] = [dict() for _ in range(n + 1)]
+        found: dict[str, list[tuple[int, int]]] = {}
+        for j in range(1, n + 1):
+            if time.perf_counter() > deadline:
+                return None
+            for i in range(j - 1, -1, -1):
+                C: set = set()
+                act: list = []
+                agenda: list = []
+                if j == i + 1:
+                    C.add(w[i])
+                    agenda.append(w[i])
+                for m in range(i + 1, j):
+                    items = active[i].get(m)
+                    if not items:
+                        continue
+                    right = complete[m].get(j)
+                    if not right:
+                        continue
+                    for p, d in items:
+                        if rhs[p][d] in right:
+                            if d + 1 == len(rhs[p]):
+                                a = lhs[p]
+                                if a not in C:
+                                    C.add(a)
+                                    agenda.append(a)
+                            else:
+                                act.append((p, d + 1))
+                while agenda:
+                    x = agenda.pop()
+                    for p in by_first.get(x, ()):
+                        if len(rhs[p]) == 1:
+                            a = lhs[p]
+                            if a not in C:
+                                C.add(a)
+                                agenda.append(a)
+                        else:
+                            act.append((p, 1))
+                if C:
+                    complete[i][j] = C
+                    for a in C:
+                        if isinstance(a, Nonterminal):
+                            found.setdefault(str(a), []).append((i, j))
+                if act:
+                    active[i][j] = list(dict.fromkeys(act))
+        return found
+
+
 class MovementGrammar:
     """A CFG over movement terminals with optional rule probabilities.
 
@@ -111,9 +187,11 @@ class MovementGrammar:
             self._sub = nltk.CFG(Nonterminal(analysis_root), sub)
             self._sub_parser = BottomUpLeftCornerChartParser(self._sub, max_time=self.max_time)
             self._sub_terms = {t for p in sub for t in p.rhs() if isinstance(t, str)}
+            self._recogniser = _Recogniser(sub) if all(p.rhs() for p in sub) else None
         else:
             self._sub = self._sub_parser = None
             self._sub_terms = set()
+            self._recogniser = None
         self._seg_cache: dict[tuple[str, ...], dict] = {}
         self._cache: OrderedDict[tuple[str, ...], Analysis] = OrderedDict()
         self._cache_size = cache_size
@@ -234,14 +312,21 @@ class MovementGrammar:
         if hit is not None:
             return hit
         out: dict[str, list[tuple[int, int]]] = {}
-        try:
-            chart = self._sub_parser.chart_parse(list(seg))
-        except TimeoutError:
-            return None
-        for edge in chart.select(is_complete=True):
-            lhs = edge.lhs()
-            if isinstance(lhs, Nonterminal):
-                out.setdefault(str(lhs), []).append(edge.span())
+        if self._recogniser is not None:
+            found = self._recogniser(seg, self.max_time)
+            if found is None:
+                return None
+            for sym, spans in found.items():
+                out[sym] = spans
+        else:
+            try:
+                chart = self._sub_parser.chart_parse(list(seg))
+            except TimeoutError:
+                return None
+            for edge in chart.select(is_complete=True):
+                lhs = edge.lhs()
+                if isinstance(lhs, Nonterminal):
+                    out.setdefault(str(lhs), []).append(edge.span())
         if len(self._seg_cache) > self._cache_size:
             self._seg_cache.clear()
         self._seg_cache[seg] = out
