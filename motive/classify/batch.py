@@ -34,7 +34,7 @@ from .. import rotation as R
 from ..body import Body
 from .criteria import (AllOf, AnyOf, Criterion, JointAngle, Not, Oscillation, OrientationNear, Relation,
                        SegmentDirection, Speed, _along_vec, _key, _reversals)
-from .features import Features, qmul_t, rotate_t, twist_angle
+from .features import Features, _peak_rate, _step_angle, qmul_t, rotate_t, twist_angle
 
 __all__ = ["Group", "schmitt_rows", "RowView"]
 
@@ -55,16 +55,57 @@ def schmitt_rows(margin: Array, hysteresis: float) -> NDArray[np.bool_]:
 
 
 class RowView:
-    """What a speed criterion reads of one movement (its steps), without sampling it."""
+    """What a speed criterion reads of one movement (its steps), without sampling it.
+
+    :meth:`angular_speed` equals :meth:`Features.angular_speed` of the
+    movement's features: the peak, first start and last end of the steps
+    turning by at least 0.05 rad, tabled per joint once and folded (``max`` /
+    ``min``, exact in any order) over the joints asked for.
+    """
 
     captured = False
+    __slots__ = ("body", "movement", "cache", "_per_joint")
 
     def __init__(self, body: Body, movement: Any):
         self.body = body
         self.movement = movement
         self.cache: dict[Any, Any] = {}
+        self._per_joint: dict[str, tuple[float, float, float]] | None = None
 
-    angular_speed = Features.angular_speed
+    def angular_speed(self, joints: list[str] | None = None) -> tuple[float, float, float]:
+        key = tuple(joints) if joints else None
+        out = self.cache.get(key)
+        if out is not None:
+            return out
+        per = self._per_joint
+        if per is None:
+            per = self._per_joint = {}
+            for joint, seq in self.movement.tracks:
+                per[joint] = _speed_from_movement_joint(seq)
+        peak, lo, hi = 0.0, math.inf, -math.inf
+        for joint, (p, a, b) in per.items():
+            if joints and joint not in joints:
+                continue
+            peak, lo, hi = max(peak, p), min(lo, a), max(hi, b)
+        out = (0.0, 0.0, 0.0) if hi < lo else (peak, lo, hi)
+        self.cache[key] = out
+        return out
+
+
+def _speed_from_movement_joint(seq: Any) -> tuple[float, float, float]:
+    """:func:`~motive.classify.features._speed_from_movement` of one joint's steps, before its final check."""
+    peak, lo, hi = 0.0, math.inf, -math.inf
+    clock = 0.0
+    for s in seq:
+        m = s.movement
+        start = clock + s.delay
+        clock = start + m.duration
+        angle = _step_angle(m)
+        if abs(angle) < 0.05:
+            continue
+        lo, hi = min(lo, start), max(hi, clock)
+        peak = max(peak, abs(angle) * _peak_rate(m.interp) / m.duration)
+    return peak, lo, hi
 
 
 class _Steps:
@@ -101,6 +142,8 @@ class Group:
         self._pos: dict[int, Array] = {}
         self.cache: dict[Any, Any] = {}
         self._weights: Array | None = None
+        #: per criterion (by id, the criterion kept alive beside): outcome columns as Python lists
+        self.rows: dict[int, tuple] = {}
         self._build_steps()
 
     def __len__(self) -> int:

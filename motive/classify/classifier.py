@@ -548,11 +548,15 @@ class _BatchOutcomes:
     def __call__(self, cr: Any) -> Outcome:
         if isinstance(cr, Speed):
             return cr.outcome(self.view)
-        held, score, at, _ = self.g.outcome(cr)
+        g = self.g
+        lists = g.rows.get(id(cr))
+        if lists is None:
+            held, score, at, _ = g.outcome(cr)
+            lists = g.rows[id(cr)] = (cr, held.tolist(), score.tolist(), at.tolist())
         r = self.r
-        a = float(at[r])
-        o = Outcome(bool(held[r]), cr, lambda: cr.outcome(self.features()).detail, float(score[r]),
-                    None if math.isnan(a) else a)
+        a = lists[3][r]
+        o = Outcome(lists[1][r], cr, lambda: cr.outcome(self.features()).detail, lists[2][r],
+                    None if a != a else a)
         if isinstance(cr, AllOf):
             o.parts = lambda: cr.outcome(self.features()).parts
         return o

@@ -59,6 +59,9 @@ def _kind(joint: str) -> tuple[str, str]:
     return "", joint
 
 
+_NAMES: dict[tuple, str] = {}
+
+
 def anatomical_name(joint: str, axis: Iterable[float], angle: float = 1.0) -> str:
     """The anatomical movement of rotating ``joint`` by ``angle`` about ``axis`` (its own frame).
 
@@ -67,7 +70,18 @@ def anatomical_name(joint: str, axis: Iterable[float], angle: float = 1.0) -> st
     >>> anatomical_name("left_shoulder", (0, 0, 1))
     'abduction'
     """
-    a = np.asarray(tuple(axis), dtype=np.float64)
+    ax = tuple(axis)
+    key = (joint, ax, angle < 0)
+    name = _NAMES.get(key)
+    if name is None:
+        name = _anatomical_name(joint, ax, angle)
+        if len(_NAMES) < 65536:
+            _NAMES[key] = name
+    return name
+
+
+def _anatomical_name(joint: str, axis: tuple, angle: float) -> str:
+    a = np.asarray(axis, dtype=np.float64)
     if angle < 0:
         a = -a
     ax = np.abs(a)
