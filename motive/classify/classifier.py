@@ -386,8 +386,9 @@ class Classifier:
                 self.timings.sampling += time.perf_counter() - s0
                 for r, k in enumerate(part):
                     view = RowView(body, mvs[k])
+                    oc = _BatchOutcomes(g, r, view, mvs[k], inits[k], body, self.samples)
                     out[k] = self._run(view, mvs[k], explain=explain, near_misses=near_misses, only=classes,  # type: ignore[arg-type]
-                                       outcome_of=_BatchOutcomes(g, r, view, mvs[k], inits[k], body, self.samples))
+                                       outcome_of=oc, held_of=oc.held)
         return out  # type: ignore[return-value]
 
     def classify_trajectory(self, traj: Trajectory, movement: SuperMovement | None = None, *, explain: bool = True,
@@ -405,9 +406,10 @@ class Classifier:
         return self._run(f, mv, explain=explain, near_misses=near_misses, only=classes)
 
     def _run(self, f: Features, movement: SuperMovement | None, *, explain: bool, near_misses: bool,
-             only: Iterable[str] | None, outcome_of: Any = None) -> Result:
+             only: Iterable[str] | None, outcome_of: Any = None, held_of: Any = None) -> Result:
         """Check every class on ``f``; ``outcome_of(criterion)`` (default ``criterion.outcome(f)``)
-        gives a criterion's verdict (the batched path passes precomputed ones)."""
+        gives a criterion's verdict (the batched path passes precomputed ones) and ``held_of(criterion)``,
+        when given, whether it holds (cheaper, for classes that turn out not to hold)."""
         if outcome_of is None:
             outcome_of = lambda cr: cr.outcome(f)  # noqa: E731
         t0 = time.perf_counter()
@@ -441,8 +443,13 @@ class Classifier:
                 m = memo[name] = Match(name, False, name, c.adverb, [], None, failed, self._depth_of(name),
                                        len(c.criteria) + (1 if c.symbol else 0))
                 return m
-            outcomes = [outcome_of(cr) for cr in c.criteria]
-            held = all(o.held for o in outcomes)
+            if held_of is not None and not near_misses and not all(held_of(cr) for cr in c.criteria):
+                # a class that fails is not shown without near misses: its verdict is all that is needed
+                outcomes: list[Outcome] = []
+                held = False
+            else:
+                outcomes = [outcome_of(cr) for cr in c.criteria]
+                held = all(o.held for o in outcomes)
             sym = None
             if c.symbol:
                 a = get_analysis()
@@ -532,7 +539,7 @@ class Classifier:
 class _BatchOutcomes:
     """``outcome_of`` for one movement of a batch: verdicts from the group's arrays, details on first use."""
 
-    __slots__ = ("g", "r", "view", "movement", "initial", "body", "samples", "_f")
+    __slots__ = ("g", "r", "view", "movement", "initial", "body", "samples", "_f", "__weakref__")
 
     def __init__(self, g: Any, r: int, view: Any, movement: SuperMovement, initial: Any, body: Body, samples: int):
         self.g, self.r, self.view, self.movement = g, r, view, movement
@@ -545,14 +552,24 @@ class _BatchOutcomes:
             self._f = sample_features(self.movement, self.body, self.initial, samples=self.samples)
         return self._f
 
-    def __call__(self, cr: Any) -> Outcome:
-        if isinstance(cr, Speed):
-            return cr.outcome(self.view)
+    def _lists(self, cr: Any) -> tuple:
         g = self.g
         lists = g.rows.get(id(cr))
         if lists is None:
             held, score, at, _ = g.outcome(cr)
             lists = g.rows[id(cr)] = (cr, held.tolist(), score.tolist(), at.tolist())
+        return lists
+
+    def held(self, cr: Any) -> bool:
+        """Whether ``cr`` holds (no :class:`Outcome` built)."""
+        if isinstance(cr, Speed):
+            return cr.measure(self.view)[0] >= 0
+        return self._lists(cr)[1][self.r]
+
+    def __call__(self, cr: Any) -> Outcome:
+        if isinstance(cr, Speed):
+            return cr.outcome(self.view)
+        lists = self._lists(cr)
         r = self.r
         a = lists[3][r]
         o = Outcome(lists[1][r], cr, lambda: cr.outcome(self.features()).detail, lists[2][r],
