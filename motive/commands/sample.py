@@ -1,4 +1,4 @@
-"""``motive sample``: where the joints of a reference movement go over time."""
+"""``motive sample``: where a joint goes over time, as a table."""
 
 from __future__ import annotations
 
@@ -7,47 +7,38 @@ import argparse
 import numpy as np
 
 from ..cli import CommandError, emit
+from ._resolve import resolve_movement
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser(
         "sample",
         parents=[common],
-        help="sample a built-in reference movement and print joint positions",
-        description="Sample one of the reference's movements (salute, flagging_wave, listing_3_2) on the default body.",
+        help="sample a movement and print a joint's position over time",
+        description="Sample a movement (salute, flagging_wave, listing_3_2, a library movement or a .bvh file) "
+                    "on its body and print where a joint goes, in metres (+x the body's left, +y up, +z ahead).",
     )
-    p.add_argument("movement", choices=sorted(_MOVEMENTS), help="which reference movement")
+    p.add_argument("movement", metavar="NAME|FILE", help="a movement name or a .bvh file")
     p.add_argument("--joint", default="right_wrist", help="joint to report (default right_wrist)")
     p.add_argument("--every", type=float, default=1.0, metavar="SECONDS", help="time between rows (default 1 s)")
+    p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
     p.set_defaults(func=run)
 
 
-def _movements():
-    from .. import examples
-
-    return {"salute": examples.salute, "flagging_wave": examples.flagging_wave, "listing_3_2": examples.listing_3_2}
-
-
-_MOVEMENTS = ("salute", "flagging_wave", "listing_3_2")
-
-
 def run(args: argparse.Namespace) -> int:
-    from ..body import default_body
-    from ..kinematics import sample
-
     if not args.every > 0:
         raise CommandError(f"--every must be > 0, got {args.every}")
-    movement = _movements()[args.movement]()
-    body = default_body()
+    resolved = resolve_movement(args.movement, args)
+    body = resolved.body
     if args.joint not in body:
-        raise CommandError(f"the default body has no joint {args.joint!r}; its joints are {', '.join(body.joints)}")
-    end = movement.end
-    times = np.append(np.arange(0.0, end, args.every), end)
-    tr = sample(movement, body, times=times)
-    pos = tr.position(args.joint)
-    rows = [{"t": float(t), "x": float(p[0]), "y": float(p[1]), "z": float(p[2])} for t, p in zip(times, pos)]
-    lines = [f"{movement.name}: {args.joint} position (metres; +x body's left, +y up, +z ahead)",
+        raise CommandError(f"body {body.name!r} has no joint {args.joint!r}; its joints are {', '.join(body.joints)}")
+    traj = resolved.trajectory(120.0)
+    times = np.append(np.arange(traj.times[0], traj.times[-1], args.every), traj.times[-1])
+    k = np.clip(np.searchsorted(traj.times, times), 0, len(traj.times) - 1)
+    pos = traj.positions[k, body.index(args.joint)]
+    rows = [{"t": float(traj.times[i]), "x": float(p[0]), "y": float(p[1]), "z": float(p[2])} for i, p in zip(k, pos)]
+    lines = [f"{resolved.name}: {args.joint} position (metres; +x body's left, +y up, +z ahead)",
              f"{'t (s)':>7} {'x':>7} {'y':>7} {'z':>7}"]
     lines += [f"{r['t']:7.2f} {r['x']:7.3f} {r['y']:7.3f} {r['z']:7.3f}" for r in rows]
-    emit(args, {"movement": movement.name, "joint": args.joint, "rows": rows}, "\n".join(lines))
+    emit(args, {"movement": resolved.name, "joint": args.joint, "rows": rows}, "\n".join(lines))
     return 0
