@@ -113,3 +113,15 @@ def test_recogniser_finds_what_the_chart_parser_finds():
         want = {(str(e.lhs()), e.span()) for e in chart.select(is_complete=True) if isinstance(e.lhs(), Nonterminal)}
         got = {(s, sp) for s, spans in g._recogniser(seq).items() for sp in spans}
         assert got == want, seq
+
+
+def test_open_verdicts_equal_member_by_member(clf):
+    from motive.classify.classifier import open_members
+    from motive.movement import Range
+
+    mv = super_movement({"right_shoulder": [(0, simple((Range(0.5, 3.0), axis(-1, 0, 0)), ease(), Range(0.4, 5.0)))]})
+    verdicts = {v.name: (v.verdict, v.members_in) for v in clf.classify_open(mv, members=20, seed=3)}
+    mems = open_members(mv, 20, 3)
+    names = [set(clf.classify(m, explain=False).names) for m in mems]
+    for name, (verdict, k) in verdicts.items():
+        assert k == sum(name in n for n in names), name

@@ -517,8 +517,8 @@ class Classifier:
         """
         mems = open_members(movement, members, seed)
         counts: dict[str, list[int]] = {}
-        for i, m in enumerate(mems):
-            r = self.classify(m, initial, body, explain=False)
+        # the members in one batch: the same verdicts as classify on each
+        for i, r in enumerate(self.classify_many(mems, [initial] * len(mems), body, explain=False)):
             held = set(r.names)
             for n in list(self.classes.classes) + [x for x in held if x not in self.classes.classes]:
                 counts.setdefault(n, [])
