@@ -36,8 +36,21 @@ def _random_movements(count: int, seed: int) -> list:
     return out
 
 
+def _plain(x):
+    """``x`` with NaN as a string (NaN != NaN) and numpy scalars as Python ones, for comparisons."""
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and math.isnan(x):
+        return "nan"
+    return x
+
+
 def _numbers(r) -> list:
-    return [m.to_dict(explain=True) for m in r.matches]
+    return _plain([m.to_dict(explain=True) for m in r.matches])
 
 
 def test_batch_equals_single_on_random_movements(clf):
@@ -67,7 +80,7 @@ def test_batch_near_misses_and_one_initial(clf):
     batch = clf.classify_many(mvs, pose, explain=True, near_misses=True)
     for m, b in zip(mvs, batch):
         s = clf.classify(m, pose, explain=True, near_misses=True)
-        assert b.to_dict() == s.to_dict()
+        assert _plain(b.to_dict()) == _plain(s.to_dict())
 
 
 def test_batch_classifies_every_exemplar(clf):
@@ -125,3 +138,41 @@ def test_open_verdicts_equal_member_by_member(clf):
     names = [set(clf.classify(m, explain=False).names) for m in mems]
     for name, (verdict, k) in verdicts.items():
         assert k == sum(name in n for n in names), name
+
+
+def test_batch_equals_single_for_every_criterion_kind():
+    """Classes over every kind and quantifier (not only the library's): verdicts, scores and details agree."""
+    from motive.classify.classes import ClassDef
+    from motive.classify.criteria import (AllOf, AnyOf, JointAngle, Not, Oscillation, Relation, SegmentDirection,
+                                          Speed)
+
+    from test_classify_criteria import EXAMPLES
+
+    extra = [
+        AllOf((Speed(max_peak=2.0), Relation("right_wrist", "neck", min=-0.2)), when="always"),
+        Oscillation("right_wrist", "right_shoulder", "x", 2, 0.03),
+        Not(JointAngle("spine", "x", -0.05, 0.05), when="some"),
+        AnyOf((SegmentDirection("left_elbow", "y", 0.8, when="end"), Relation("left_hand", "head", "y", min=0.0)),
+              when="hold", fraction=0.2),
+        JointAngle("right_elbow", "-x", 0.5, 2.5, measure="swing", hysteresis=0.05),
+        JointAngle("right_shoulder", "-x", 0.2, 1.4, frame="body", when="always"),
+    ]
+    classes = [ClassDef.from_dict({"name": f"c{k}_{c.kind}", "criteria": [c.to_dict()]})
+               for k, c in enumerate(list(EXAMPLES) + extra)]
+    clf = Classifier(classes)
+    work = _random_movements(120, seed=23)
+    batch = clf.classify_many([m for m, _ in work], [p for _, p in work], explain=True, near_misses=True, batch=50)
+    seen = set()
+    for (m, p), b in zip(work, batch):
+        s = clf.classify(m, p, explain=True, near_misses=True)
+        assert _plain(b.to_dict()) == _plain(s.to_dict())
+        seen.update(b.names)
+    assert len(seen) >= 5  # the movements do fall into several of these classes
+
+
+def test_explanations_are_plain_json(clf):
+    import json
+
+    for m, p in _random_movements(40, seed=2):
+        for r in (clf.classify(m, p, explain=True), clf.classify_many([m], [p], explain=True)[0]):
+            json.dumps(r.to_dict(True))

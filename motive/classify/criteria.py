@@ -143,6 +143,10 @@ class Outcome:
     at: float | None = None
     _parts: Any = None
 
+    def __post_init__(self) -> None:
+        # a plain bool (comparisons of numpy scalars give numpy bools, which json cannot write)
+        self.held = bool(self.held)
+
     @property
     def detail(self) -> str:
         """One line (built on first use: classification without explanations never formats text)."""
