@@ -193,6 +193,7 @@ class MovementGrammar:
             self._sub_terms = set()
             self._recogniser = None
         self._seg_cache: dict[tuple[str, ...], dict] = {}
+        self._terms_cache: dict[tuple, tuple] = {}
         self._cache: OrderedDict[tuple[str, ...], Analysis] = OrderedDict()
         self._cache_size = cache_size
         self._known: dict[str, bool] = {}
@@ -244,6 +245,18 @@ class MovementGrammar:
 
     def terminals(self, tokens: Iterable[Token]) -> tuple[tuple[str, ...], list[str]]:
         """``(terminals, unknown)``: the grammar's input for ``tokens`` and the parts it did not know."""
+        tokens = tuple(tokens)
+        key = tuple((t.text, t.parts) for t in tokens)
+        hit = self._terms_cache.get(key)
+        if hit is not None:
+            return hit[0], list(hit[1])
+        terms, unknown = self._terminals(tokens)
+        if len(self._terms_cache) > self._cache_size:
+            self._terms_cache.clear()
+        self._terms_cache[key] = (terms, tuple(unknown))
+        return terms, unknown
+
+    def _terminals(self, tokens: Sequence[Token]) -> tuple[tuple[str, ...], list[str]]:
         out: list[str] = []
         unknown: list[str] = []
         for tok in tokens:
