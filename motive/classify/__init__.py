@@ -6,7 +6,9 @@
 * :mod:`.lexer` -- a movement as grammar terminals (anatomical names);
 * :mod:`.grammar` -- production rules (``grammars/*.cfg``/``*.pcfg``, nltk);
 * :mod:`.classes` -- class definitions and where they load from;
-* :mod:`.classifier` -- :func:`classify`, :func:`classify_trajectory`, :func:`classify_open`.
+* :mod:`.classifier` -- :func:`classify`, :func:`classify_trajectory`, :func:`classify_open`;
+  :meth:`Classifier.classify_many` for many movements at once;
+* :mod:`.batch` -- the criteria evaluated over groups of movements on stacked arrays.
 """
 
 from .classes import ADVERBS, ClassDef, ClassSet, load_classes

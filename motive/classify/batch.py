@@ -108,10 +108,6 @@ def _speed_from_movement_joint(seq: Any) -> tuple[float, float, float]:
     return peak, lo, hi
 
 
-class _Steps:
-    """Every step of one joint over the group's movements, padded to ``(N, S)``."""
-
-
 class Group:
     """``N`` closed movements with the same number ``T`` of sample times, on one body.
 

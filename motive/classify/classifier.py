@@ -14,6 +14,11 @@ Speed qualifiers (:data:`~motive.classify.classes.ADVERBS`) then refine each
 matching class that has no explicit refinement with that adverb
 ("raise_left_hand slowly"), measured on the joints the class's criteria name.
 
+Many movements: :meth:`Classifier.classify_many` gives the same results as
+:meth:`Classifier.classify` on each, evaluating every criterion once per group
+of movements on stacked arrays (:mod:`.batch`); use it when classifying more
+than a handful (it is several times faster).
+
 Ranking, most specific first: deeper in the ``refines`` hierarchy first (a
 class that refines another comes before it: both hands before one hand, wave
 before raise, "raise_right_hand slowly" before "raise_right_hand"), then
