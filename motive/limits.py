@@ -121,6 +121,49 @@ def _direction_name(plane: Array, backward: bool) -> Array:
 
 
 _ROTATION_ELEVATION = math.radians(90.0)
+_BOUNDARY_PLANES = np.linspace(-math.pi, math.pi, 181)
+_NEAR_POLE = math.radians(160.0)
+
+
+def _globe(plane: Array, elevation: Array) -> Array:
+    """Unit directions ``(..., 3)`` (canonical frame, ``x`` outwards) of globe coordinates."""
+    s = np.sin(elevation)
+    return np.stack([s * np.sin(plane), -np.cos(elevation), s * np.cos(plane)], axis=-1)
+
+
+def _outside_reach(lim: JointLimits, plane: Array, elev: Array) -> tuple[Array, Array, Array, Array]:
+    """How far each sample's segment direction lies outside the reach cone (radians, <= 0 inside).
+
+    Inside or out, and by how much, is measured in the sample's own plane of
+    elevation. Near straight up (elevation above 160 degrees) the plane of
+    elevation says little -- a segment a few degrees past vertical is in the
+    plane "behind" -- so there the amount is the angle to the nearest point
+    of the cone's boundary when that is smaller, and the movement named is
+    the one towards that point (flexion, abduction, extension or adduction);
+    ``value`` is the elevation it amounts to and ``limit`` the boundary's.
+    """
+    reach = lim.reach(plane)
+    past = elev - reach
+    value, limit = elev.copy(), reach.copy()
+    names = _direction_name(plane, lim.backward)
+    out = np.flatnonzero((past > 0) & (elev > _NEAR_POLE))
+    if out.size:
+        b_reach = lim.reach(_BOUNDARY_PLANES)
+        boundary = _globe(_BOUNDARY_PLANES, b_reach)  # (P, 3)
+        d = _globe(plane[out], elev[out])  # (n, 3)
+        ang = np.arccos(np.clip(d @ boundary.T, -1.0, 1.0))  # (n, P)
+        # the pole is reached from many planes: among equally near boundary
+        # points prefer the plane opposite the sample's (the way it came over)
+        opposite = np.abs(np.angle(np.exp(1j * (_BOUNDARY_PLANES[None, :] - plane[out, None] - math.pi))))
+        k = np.argmin(np.round(ang, 9) + 1e-12 * opposite, axis=1)
+        nearest = ang[np.arange(out.size), k]
+        closer = nearest < past[out]
+        out, k, nearest = out[closer], k[closer], nearest[closer]
+        past[out] = nearest
+        limit[out] = b_reach[k]
+        value[out] = limit[out] + nearest
+        names[out] = _direction_name(_BOUNDARY_PLANES[k], lim.backward)
+    return past, value, limit, names
 
 
 def check_trajectory(trajectory, limits: Mapping[str, JointLimits] | None = None, *, tolerance: float = 1e-4) -> list[Violation]:
@@ -141,8 +184,8 @@ def check_trajectory(trajectory, limits: Mapping[str, JointLimits] | None = None
             continue
         ang = anatomical_angles(body, joint, trajectory.local_orientation(joint))
         plane, elev, rot = ang[..., 0], ang[..., 1], ang[..., 2]
-        reach = lim.reach(plane)
-        checks = [(elev - reach, elev, reach, _direction_name(plane, lim.backward))]
+        past, value, limit, names = _outside_reach(lim, plane, elev)
+        checks = [(past, value, limit, names)]
         if lim.rotation is not None:
             # axial rotation is checked up to 90 degrees of elevation only:
             # above it the twist depends on the route taken (Codman's paradox)

@@ -75,8 +75,12 @@ def test_feasible_for_cli(tmp_path, capsys):
     v = rep["infeasible"]["raise_right_hand_high"][0]
     assert v["joint"] == "right_shoulder" and v["movement"] == "flexion" and v["limit_deg"] == pytest.approx(90)
     assert "raise_left_hand_high" in rep["feasible"]
+    # the sideways route to the front needs the shoulder out to 90 degrees and beyond
+    assert "reach_forward_through_the_side" in rep["unreachable_classes"]
+    # a hand can still be raised by bending the elbow, with the upper arm below 90 degrees
+    assert "raise_right_hand" in rep["reachable_classes"] and "raise_left_hand" in rep["reachable_classes"]
     assert main(["query", "--feasible-for", "default", "--db", db, "--json"]) == 0
     rep = json.loads(capsys.readouterr().out)
-    assert rep["infeasible"] == {}
+    assert rep["infeasible"] == {} and rep["unreachable_classes"] == []
     assert main(["query", "--admits", "arm_circle", "--db", db, "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["admitted_by"] == ["arm_circle", "arm_circles_any"]

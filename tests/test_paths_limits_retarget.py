@@ -227,3 +227,27 @@ def test_retargeted_to_a_smaller_body_keeps_its_class():
         m = doc.get("movement", n).movement
         moved, init = retarget(m, default_body(), small)
         assert clf.classify(moved, init, small).names == clf.classify(m).names, n
+
+
+def test_just_past_vertical_counts_a_few_degrees_not_the_way_round():
+    # 185 degrees of flexion: the arm 5 degrees past straight up, so "behind"
+    m = super_movement({"right_shoulder": [(0, simple(quat(math.radians(185), axis(-1, 0, 0)), linear(), 1))]})
+    v = check_trajectory(sample(m, rate=100))
+    assert len(v) == 1 and v[0].amount == pytest.approx(math.radians(5), abs=1e-3) and v[0].movement == "flexion"
+
+
+def test_classify_excludes_what_the_body_cannot_do(capsys):
+    import json as _json
+    from pathlib import Path
+
+    from motive.cli import main
+
+    lib = Path(__file__).resolve().parents[1] / "library"
+    assert main(["db", "init"]) == 0 and main(["db", "load", str(lib)]) == 0
+    capsys.readouterr()
+    assert main(["classify", "raise_right_hand_high", "raise_left_hand_high", "--feasible", "--body", "stiff_right_shoulder", "--json"]) == 0
+    right, left = _json.loads(capsys.readouterr().out)
+    assert right["feasible"] is False and right["matches"] == [] and right["violations"][0]["joint"] == "right_shoulder"
+    assert "raise_left_hand" in [m["class"] for m in left["matches"]]
+    assert main(["classify", "raise_right_hand_high", "--initial", "arms_forward", "--feasible"]) == 0
+    assert "cannot be performed by body 'default': right_shoulder: extension" in capsys.readouterr().out

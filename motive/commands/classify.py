@@ -33,6 +33,10 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--jsonl", action="store_true", help="one JSON object per input, one per line")
     p.add_argument("--db", metavar="URL", default=None, help="library database (default: $MOTIVE_DB or the default database, else the shipped files)")
     p.add_argument("--classes", metavar="PATH", action="append", help="library files or folders to read classes from instead")
+    p.add_argument("--body", metavar="BODY", help="a library body to apply the movements to (its joint limits count with --feasible)")
+    p.add_argument("--feasible", action="store_true",
+                   help="exclude movements the body cannot perform: one that leaves a joint's range of motion gets no class, "
+                        "and the violations are reported")
     p.add_argument("--members", type=int, default=24, help="random members per open movement (default 24)")
     p.add_argument("--seed", type=int, default=0, help="seed for the members of open movements")
     p.set_defaults(func=run)
@@ -87,6 +91,17 @@ class _Source:
         if name == "rest":
             return None
         raise CommandError(f"no pose named {name!r}")
+
+    def body(self, name: str) -> Any:
+        if self.lib is not None:
+            found = self.lib.find(name, ["body"])
+            if found:
+                return found[0].body
+        if self.doc is not None:
+            for b in self.doc.bodies:
+                if b.name == name:
+                    return b.body
+        raise CommandError(f"no body named {name!r}")
 
 
 def _default_db_exists() -> bool:
@@ -148,6 +163,16 @@ def _classify_one(clf: Any, name: str, kind: str, payload: Any, args: argparse.N
         out = {"input": name, "source": "bvh", **r.to_dict(explain)}
         return out
     mv, pose, body = payload
+    if getattr(args, "body_override", None) is not None:
+        body = args.body_override
+    if args.feasible and not mv.is_open:
+        from ..kinematics import sample  # noqa: PLC0415
+        from ..limits import check_trajectory  # noqa: PLC0415
+
+        violations = check_trajectory(sample(mv, body, rate=30.0, initial=pose), body.limits)
+        if violations:
+            return {"input": name, "feasible": False, "body": body.name, "violations": [v.to_dict() for v in violations],
+                    "matches": [], "_violations": violations}
     if mv.is_open:
         verdicts = clf.classify_open(mv, pose, body, members=args.members, seed=args.seed)
         return {"input": name, "open": True, "classes": [v.to_dict() for v in verdicts if v.verdict != "never"]}
@@ -160,6 +185,10 @@ def _text(obj: dict, args: argparse.Namespace) -> str:
     if obj.get("open"):
         parts = [f"{c['class']} ({c['verdict']}, {c['members_in']}/{c['members']} members)" for c in obj["classes"]]
         return f"{obj['input']} (open): " + (", ".join(parts) or "no class")
+    if obj.get("feasible") is False:
+        vs = obj["_violations"]
+        more = f" (+{len(vs) - 1} more)" if len(vs) > 1 else ""
+        return f"{obj['input']}: cannot be performed by body {obj['body']!r}: {vs[0]}{more}"
     names = [m["class"] for m in obj["matches"]]
     lines = [f"{obj['input']}: " + (", ".join(names) if names else "no class")]
     if r is not None and (args.explain or args.near_misses):
@@ -183,6 +212,7 @@ def run(args: argparse.Namespace) -> int:
     from ..classify import Classifier  # noqa: PLC0415
 
     src = _Source(args.db)
+    args.body_override = src.body(args.body) if args.body else None
     try:
         if args.classes:
             classes: Any = [Path(p) for p in args.classes]
@@ -198,6 +228,7 @@ def run(args: argparse.Namespace) -> int:
             obj = _classify_one(clf, name, kind, payload, args)
             if args.jsonl:
                 obj.pop("_result", None)
+                obj.pop("_violations", None)
                 sys.stdout.write(json.dumps(obj) + "\n")
                 sys.stdout.flush()
             else:
@@ -207,6 +238,6 @@ def run(args: argparse.Namespace) -> int:
             src.lib.close()
     if args.jsonl:
         return 0
-    data = [{k: v for k, v in o.items() if k != "_result"} for o in results]
+    data = [{k: v for k, v in o.items() if not k.startswith("_")} for o in results]
     emit(args, data if len(data) != 1 else data[0], "\n".join(_text(o, args) for o in results))
     return 0

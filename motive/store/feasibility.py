@@ -3,8 +3,10 @@
 A closed movement is feasible on a body when sampling it from its pose stays
 within every joint limit of the body (:mod:`motive.limits`). An open
 definition is feasible when at least one of a seeded sample of its members
-is. A class is reachable when one of its exemplars or definitions is
-feasible.
+is. With ``classify`` given (a function ``(movement, initial, body) -> class
+names``, e.g. a classifier's), a class is reachable when some feasible stored
+movement, or feasible member of an open one, is classified in it; without,
+when one of its own exemplars or definitions is feasible.
 """
 
 from __future__ import annotations
@@ -45,7 +47,7 @@ def _violations(movement: SuperMovement, body: Body, initial: Pose | None, rate:
     return check_trajectory(sample(movement, body, rate=rate, initial=initial), body.limits)
 
 
-def feasibility(library, body: Body, *, members: int = 8, seed: int = 0, rate: float = 30.0) -> Feasibility:
+def feasibility(library, body: Body, *, members: int = 8, seed: int = 0, rate: float = 30.0, classify=None) -> Feasibility:
     """Check every stored movement on ``body`` (with its limits) and derive the reachable classes.
 
     Parameters
@@ -57,10 +59,16 @@ def feasibility(library, body: Body, *, members: int = 8, seed: int = 0, rate: f
         Members drawn (seeded) from each open definition.
     rate : float
         Samples per second of each trajectory (Hz).
+    classify : callable, optional
+        ``(movement, initial, body) -> iterable of class names``; when given,
+        a class is reachable only through a feasible movement it classifies
+        into that class (adverbs are stripped: "raise_right_hand slowly"
+        reaches ``raise_right_hand``).
     """
     out = Feasibility(body.name)
     poses = {e.name: e.pose for e in library.entries("pose")}
     ok: set[str] = set()
+    reached: dict[str, set[str]] = {}  # movement name -> classes its feasible members fall in
     for e in library.entries("movement"):
         m = e.movement
         if isinstance(m, SimpleMovement):
@@ -73,18 +81,26 @@ def feasibility(library, body: Body, *, members: int = 8, seed: int = 0, rate: f
         initial = poses.get(e.pose) if e.pose else None
         candidates = m.members(members, seed=seed) if m.is_open else [m]
         first: list[Violation] | None = None
+        any_ok = False
         for c in candidates:
             v = _violations(c, body, initial, rate)
-            if not v:
-                first = None
+            if v:
+                first = first or v
+                continue
+            any_ok = True
+            if classify is None:
                 break
-            first = first or v
-        if first is None:
+            reached.setdefault(e.name, set()).update(n.split(" ")[0] for n in classify(c, initial, body))
+        if any_ok:
             ok.add(e.name)
             out.feasible.append(e.name)
         else:
             out.infeasible[e.name] = first
     for c in library.entries("class"):
         names = list(c.exemplars) + list(c.definitions)
-        (out.reachable if any(n in ok for n in names) else out.unreachable).append(c.name)
+        if classify is None:
+            hit = any(n in ok for n in names)
+        else:
+            hit = any(c.name in got for got in reached.values())
+        (out.reachable if hit else out.unreachable).append(c.name)
     return out
