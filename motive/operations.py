@@ -2,20 +2,25 @@
 
 Any function that returns a movement is an operation; these are the ones
 motive ships. None of them changes its arguments.
+
+Curved paths (:mod:`motive.paths`): :func:`scale_time`, :func:`append`,
+:func:`merge` and :func:`repeat` keep a step's path as it is; :func:`mirror`
+reflects it (a cone's tilt axis and every waypoint are mirrored like an
+axis); :func:`combine_rotation` and :func:`combine` need fixed-axis
+rotations and refuse a path, since two routes do not multiply into one.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
-
-import numpy as np
-from numpy.typing import ArrayLike
 
 from . import rotation as R
 from .body import mirror_name
-from .movement import FREE, Choice, Free, MovementError, Range, SimpleMovement, Step, SuperMovement
-from .timing import InterpFn, combine_interp
+from .movement import Choice, Free, MovementError, Range, SimpleMovement, Step, SuperMovement
+from .paths import Cone, Waypoints
+from .timing import combine_interp
 
 __all__ = [
     "combine_rotation",
@@ -38,6 +43,9 @@ def combine_rotation(first: Any, second: Any) -> Any:
     whose interpolation and duration are those of ``first``.
     """
     if isinstance(first, SimpleMovement) and isinstance(second, SimpleMovement):
+        for m in (first, second):
+            if m.path is not None:
+                raise MovementError(f"combine_rotation: a movement with a {m.path.kind} path has no single rotation to combine")
         q = R.qmul(second.rotation, first.rotation)
         angle, ax = R.as_angle_axis(q)
         return SimpleMovement(float(angle), tuple(ax), first.interp, first.duration)
@@ -103,7 +111,8 @@ def _scale(v: Any, k: float) -> Any:
     if isinstance(v, Free):
         return v
     if isinstance(v, Range):
-        return Range(v.lo * k, v.hi * k)
+        a, b = v.lo * k, v.hi * k
+        return Range(min(a, b), max(a, b))
     if isinstance(v, Choice):
         return Choice(tuple(_scale(x, k) for x in v.values))
     return float(v) * k
@@ -114,7 +123,7 @@ def scale_time(movement: SuperMovement | SimpleMovement, factor: float) -> Any:
     if not math.isfinite(factor) or factor <= 0:
         raise MovementError(f"scale_time: factor must be > 0, got {factor!r}")
     if isinstance(movement, SimpleMovement):
-        return SimpleMovement(movement.angle, movement.axis, movement.interp, _scale(movement.duration, factor))
+        return replace(movement, duration=_scale(movement.duration, factor))
     return SuperMovement(
         tuple(
             (j, tuple(Step(_scale(s.delay, factor), scale_time(s.movement, factor)) for s in seq))
@@ -139,7 +148,14 @@ def mirror(movement: SuperMovement | SimpleMovement) -> Any:
     ``(x, y, z)`` becomes ``(x, -y, -z)`` with the same angle.
     """
     if isinstance(movement, SimpleMovement):
-        return SimpleMovement(movement.angle, _mirror_axis(movement.axis), movement.interp, movement.duration)
+        if movement.path is None:
+            return replace(movement, axis=_mirror_axis(movement.axis))
+        if isinstance(movement.path, Cone):
+            # the cone's axis is a direction (mirrored as a vector), so the
+            # reflected sweep goes round it the other way: the turns change sign
+            return replace(movement, path=replace(movement.path, tilt=_mirror_axis(movement.path.tilt),
+                                                  turns=_scale(movement.path.turns, -1.0)))
+        return replace(movement, path=Waypoints(tuple((w, x, -y, -z) for w, x, y, z in movement.path.orientations)))
     return SuperMovement(
         tuple((mirror_name(j), tuple(Step(s.delay, mirror(s.movement)) for s in seq)) for j, seq in movement.tracks),
         movement.name,

@@ -93,7 +93,9 @@ class Cone(Path):
         so the movement begins without a jump: with ``tilt = (-1, 0, 0)`` a
         hanging arm circles around an axis tilted forward from it.
     turns : float, Range, Choice or FREE
-        Number of revolutions, ``> 0`` (fractions allowed).
+        Number of revolutions (fractions allowed), not 0; positive turns go
+        round the cone's axis the right-handed way, negative ones the other
+        way (a mirrored cone turns the other way).
     twist : bool
         ``False`` (default): the segment does not roll about its own axis, so
         after whole turns the joint is back at its start orientation. ``True``:
@@ -112,7 +114,7 @@ class Cone(Path):
     kind = "cone"
 
     def __post_init__(self) -> None:
-        from .movement import _axis, _number, MovementError
+        from .movement import MovementError, _axis, _number
 
         ha = _number(self.half_angle, "path.half_angle", positive=True)
         for lo, hi in [_bounds_of(ha)]:
@@ -120,7 +122,10 @@ class Cone(Path):
                 raise MovementError(f"path.half_angle: must be below pi, got {self.half_angle!r}")
         object.__setattr__(self, "half_angle", ha)
         object.__setattr__(self, "tilt", _axis(self.tilt, "path.tilt"))
-        object.__setattr__(self, "turns", _number(self.turns, "path.turns", positive=True))
+        turns = _number(self.turns, "path.turns", signed=True)
+        if isinstance(turns, float) and turns == 0.0:
+            raise MovementError("path.turns: must not be 0 (negative turns go the other way round)")
+        object.__setattr__(self, "turns", turns)
         object.__setattr__(self, "twist", bool(self.twist))
 
     def open_attributes(self) -> list[str]:

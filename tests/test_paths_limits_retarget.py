@@ -251,3 +251,20 @@ def test_classify_excludes_what_the_body_cannot_do(capsys):
     assert "raise_left_hand" in [m["class"] for m in left["matches"]]
     assert main(["classify", "raise_right_hand_high", "--initial", "arms_forward", "--feasible"]) == 0
     assert "cannot be performed by body 'default': right_shoulder: extension" in capsys.readouterr().out
+
+
+def test_operations_on_movements_with_paths():
+    from motive import combine_rotation, mirror, scale_time
+
+    cone = simple(path=Cone(0.5, (-1, 0, 0.3), 2), interp=linear(), duration=2)
+    wp = simple(path=Waypoints((tuple(quat(1.0, axis(0, 0, -1))),)), interp=linear(), duration=1)
+    assert scale_time(cone, 2).path == cone.path and scale_time(cone, 2).duration == 4
+    m = super_movement({"right_shoulder": [(0, cone), (0, wp)]})
+    mm = mirror(m)
+    assert mm.joints == ("left_shoulder",)
+    # the mirrored movement on the left is the reflection of the right one
+    a, b = sample(m, rate=10), sample(mm, rate=10)
+    pa, pb = a.position("right_wrist"), b.position("left_wrist")
+    np.testing.assert_allclose(pb, pa * [-1, 1, 1], atol=1e-9)
+    with pytest.raises(MovementError, match="cone path has no single rotation"):
+        combine_rotation(cone, simple(quat(1.0, axis(1, 0, 0)), linear(), 1))
