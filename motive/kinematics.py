@@ -176,24 +176,28 @@ _BEFORE_ALL = -1e300  # start time of the virtual step that holds the initial po
 
 @dataclass(frozen=True, eq=False)
 class _StepTable:
-    """Every step of a closed movement on a body, as flat arrays (see :func:`_local_soa`)."""
+    """Every step of a closed movement on a body, cut into cubic pieces of time (see :func:`_local_soa`).
+
+    Row ``k`` is a stretch of time from ``starts[k]`` on one joint during which
+    the local orientation is ``B * [cos h, sin h n] = cos h * B + sin h * P``
+    with ``h = f * half_angles[k]`` and ``f`` the cubic ``coef[:, k]`` in
+    ``x = (t - starts[k]) * inv_durations[k]``: one row per piece of a step's
+    interpolation function, one that holds the orientation after each step
+    (``f = 1``, no rotation left), and a first one per joint that holds the
+    initial orientation.
+    """
 
     columns: NDArray[np.int64]  # (C,) body index of each moving joint
-    joint_starts: tuple  # C arrays: start times of the joint's steps, virtual step first
-    bases: NDArray[np.int64]  # (C,) index of each joint's virtual step in the table
-    starts: Array  # (S,)
-    inv_durations: Array  # (S,)
-    half_angles: Array  # (S,)
-    fn_ids: NDArray[np.int64]  # (S,)
-    fns: tuple  # distinct interpolation functions, by id
-    before: Array  # (4, S) orientation before each step, B
-    before_axis: Array  # (4, S) B * [0, n]
-    piece_key: Array | None  # (S,) 2 * the step's function id: offsets its breakpoints in ``breaks``
-    piece_lo: NDArray[np.int64] | None  # (S,) first breakpoint of the step's function in ``breaks``
-    piece_hi: NDArray[np.int64] | None  # (S,) last piece start of the step's function in ``breaks``
-    breaks: Array | None  # (P + F,) breakpoints of every function, function k's shifted by 2k
-    pieces: Array | None  # (4, P) cubic coefficients of every function, or None if one is not piecewise cubic
-    path_steps: tuple = ()  # (table row, column, path, interp, segment direction) of every step with a curved path
+    joint_starts: tuple  # C arrays: start times of the joint's rows, the initial hold first
+    bases: NDArray[np.int64]  # (C,) first row of each joint
+    starts: Array  # (S,) seconds
+    inv_durations: Array  # (S,) 1 / duration of the row's step
+    coef: Array  # (4, S) cubic of the interpolation function on the row (scipy PPoly order)
+    half_angles: Array  # (S,) half the step's angle (radians)
+    before: Array  # (4, S) B: the orientation before the step
+    before_axis: Array  # (4, S) P = B * [0, n]
+    path_steps: tuple = ()  # (row, column, path, interp, segment direction) of every step with a curved path
+    fn_steps: tuple = ()  # (row, column, interp, half angle, axis) of steps whose function has no cubic pieces
 
     @property
     def column_slice(self) -> slice | None:
@@ -204,78 +208,104 @@ class _StepTable:
         return None
 
 
+_ZERO4 = (0.0, 0.0, 0.0, 0.0)
+_ONE = (0.0, 0.0, 0.0, 1.0)  # the cubic f = 1
+
+
 def _step_table(movement: SuperMovement, body: Body, q0: Array) -> _StepTable:
-    starts: list[float] = []
-    inv_durations: list[float] = []
-    half_angles: list[float] = []
-    table_b: list[tuple] = []
-    table_p: list[tuple] = []
-    fn_ids: list[int] = []
-    fns: dict = {}
-    columns, bases, joint_starts = [], [], []
-    path_steps = []
+    """Build the table of pieces: a Python pass over the steps, then numpy expands them into rows."""
     cos, sin = math.cos, math.sin
+    fn_index: dict[int, int] = {}  # id(function) -> index into fn_pieces (-1: no cubic pieces)
+    fn_pieces: list = []
+    # one entry per step, plus a leading pseudo-step per joint that holds q0
+    st_start, st_end, st_inv, st_half, st_fn = [], [], [], [], []
+    st_b, st_p, st_after = [], [], []
+    columns, step_of_joint = [], []
+    path_steps, fn_steps = [], []  # filled with step indices, turned into rows below
+
     for joint, seq in movement.tracks:
         if not seq:
             continue
         j = body.index(joint)
         column = len(columns)
         columns.append(j)
-        bases.append(len(starts))
+        step_of_joint.append(len(st_start))
         acc = tuple(float(x) for x in q0[j])
-        # virtual step: angle 0 holds q0 whatever f returns
-        starts.append(_BEFORE_ALL)
-        inv_durations.append(1.0)
-        half_angles.append(0.0)
-        table_b.append(acc)
-        table_p.append((0.0, 0.0, 0.0, 0.0))
-        fn_ids.append(fns.setdefault(seq[0].movement.interp, len(fns)))
+        st_start.append(_BEFORE_ALL); st_end.append(_BEFORE_ALL); st_inv.append(1.0); st_half.append(0.0)
+        st_fn.append(-2); st_b.append(acc); st_p.append(_ZERO4); st_after.append(acc)
         clock = 0.0
-        js = [_BEFORE_ALL]
         for s in seq:
             m = s.movement
             start = clock + s.delay
             clock = start + m.duration
-            starts.append(start)
-            js.append(start)
-            inv_durations.append(1.0 / m.duration)
-            fn_ids.append(fns.setdefault(m.interp, len(fns)))
-            table_b.append(acc)
+            st_start.append(start); st_end.append(clock); st_inv.append(1.0 / m.duration); st_b.append(acc)
             if m.path is not None:
-                # blended as a zero rotation, then replaced by the path (see _local_chunk)
                 r = segment_direction(body, joint)
-                path_steps.append((len(starts) - 1, column, m.path, m.interp, r))
-                half_angles.append(0.0)
-                table_p.append((0.0, 0.0, 0.0, 0.0))
+                path_steps.append((len(st_start) - 1, column, m.path, m.interp, r))
+                st_half.append(0.0); st_fn.append(-1); st_p.append(_ZERO4)
                 acc = _qmul_py(acc, tuple(float(x) for x in m.path.end_rotation(r)))
-                continue
-            n = m.axis
-            half_angles.append(0.5 * m.angle)
-            table_p.append(_qmul_py(acc, (0.0, n[0], n[1], n[2])))
-            h = 0.5 * m.angle
-            sh = sin(h)
-            acc = _qmul_py(acc, (cos(h), sh * n[0], sh * n[1], sh * n[2]))
-        joint_starts.append(np.asarray(js))
-    fn_list = tuple(fns)
-    fid = np.asarray(fn_ids, dtype=np.int64)
-    tables = [f.pieces() for f in fn_list]
-    if all(c is not None for c in tables):
-        # every function's pieces in one table: function k's breakpoints are
-        # shifted by 2k, so one searchsorted finds any sample's piece
-        counts = np.array([p.c.shape[1] for p in tables], dtype=np.int64)
-        first_break = np.concatenate([[0], np.cumsum(counts + 1)[:-1]])
-        breaks = np.concatenate([p.x + 2.0 * k for k, p in enumerate(tables)])
-        pieces = np.concatenate([p.c for p in tables], axis=1)
-        piece_key = 2.0 * fid
-        piece_lo = first_break[fid]
-        piece_hi = piece_lo + counts[fid] - 1
+            else:
+                f = m.interp
+                k = fn_index.get(id(f))
+                if k is None:
+                    pc = f.pieces()
+                    k = fn_index[id(f)] = -1 if pc is None else len(fn_pieces)
+                    if pc is not None:
+                        fn_pieces.append(pc)
+                n = m.axis
+                half = 0.5 * m.angle
+                if k < 0:
+                    fn_steps.append((len(st_start) - 1, column, f, half, n))
+                    st_half.append(0.0); st_p.append(_ZERO4)
+                else:
+                    st_half.append(half); st_p.append(_qmul_py(acc, (0.0, n[0], n[1], n[2])))
+                st_fn.append(k)
+                sh = sin(half)
+                acc = _qmul_py(acc, (cos(half), sh * n[0], sh * n[1], sh * n[2]))
+            st_after.append(acc)
+
+    fn_arr = np.asarray(st_fn, dtype=np.int64)
+    if fn_pieces:
+        counts_fn = np.array([p.c.shape[1] for p in fn_pieces], dtype=np.int64)
+        first_fn = np.concatenate([[0], np.cumsum(counts_fn)[:-1]])
+        x_all = np.concatenate([p.x[:-1] for p in fn_pieces])
+        c_all = np.concatenate([p.c for p in fn_pieces], axis=1)
     else:
-        pieces = breaks = piece_key = piece_lo = piece_hi = None
+        counts_fn = first_fn = np.zeros(0, dtype=np.int64)
+        x_all, c_all = np.zeros(0), np.zeros((4, 0))
+    # rows of a step: its pieces (one for a path or a function without pieces), then a hold;
+    # the leading pseudo-step of a joint is a hold only
+    n_pieces = np.where(fn_arr >= 0, counts_fn[np.maximum(fn_arr, 0)] if len(counts_fn) else 0, 1)
+    n_pieces[fn_arr == -2] = 0
+    counts = n_pieces + 1
+    step = np.repeat(np.arange(len(fn_arr)), counts)
+    within = np.arange(len(step)) - np.repeat(np.cumsum(counts) - counts, counts)
+    hold = within == n_pieces[step]
+    cubic = ~hold & (fn_arr[step] >= 0)
+    gp = np.where(cubic, first_fn[np.maximum(fn_arr[step], 0)] + within if len(first_fn) else 0, 0)
+    x0 = np.where(cubic, x_all[gp] if len(x_all) else 0.0, 0.0)
+    start_s, end_s, inv_s = np.asarray(st_start), np.asarray(st_end), np.asarray(st_inv)
+    starts = np.where(hold, end_s[step], start_s[step] + x0 / inv_s[step])
+    inv_d = np.where(hold, 1.0, inv_s[step])
+    coef = np.zeros((4, len(step)))
+    coef[3, hold] = 1.0
+    if len(x_all):
+        coef[:, cubic] = c_all[:, gp[cubic]]
+    halves = np.where(hold, 0.0, np.asarray(st_half)[step])
+    b_s, p_s, after_s = np.asarray(st_b).T, np.asarray(st_p).T, np.asarray(st_after).T
+    before = np.where(hold, after_s[:, step], b_s[:, step])
+    before_axis = np.where(hold, 0.0, p_s[:, step])
+    # each step's first row, for the steps handled on their own
+    first_row = np.cumsum(counts) - counts
+    path_steps = [(int(first_row[i]), c, path, fn, r) for i, c, path, fn, r in path_steps]
+    fn_steps = [(int(first_row[i]), c, fn, h, ax) for i, c, fn, h, ax in fn_steps]
+    bases = first_row[np.asarray(step_of_joint, dtype=np.int64)] if step_of_joint else np.zeros(0, dtype=np.int64)
+    ends = list(bases[1:]) + [len(step)]
+    joint_starts = tuple(starts[a:b] for a, b in zip(bases, ends))
     return _StepTable(
-        np.asarray(columns, dtype=np.int64), tuple(joint_starts), np.asarray(bases, dtype=np.int64),
-        np.asarray(starts), np.asarray(inv_durations), np.asarray(half_angles), fid,
-        fn_list, np.asarray(table_b).T.copy(), np.asarray(table_p).T.copy(), piece_key, piece_lo, piece_hi, breaks, pieces,
-        tuple(path_steps),
+        np.asarray(columns, dtype=np.int64), joint_starts, np.asarray(bases, dtype=np.int64),
+        starts, inv_d, np.ascontiguousarray(coef), halves, np.ascontiguousarray(before), np.ascontiguousarray(before_axis),
+        tuple(path_steps), tuple(fn_steps),
     )
 
 
@@ -294,7 +324,7 @@ def segment_direction(body: Body, joint: str) -> Array:
     raise BodyError(f"joint {joint!r} has no segment leaving it, so a path on it has nothing to move")
 
 
-_CHUNK = 8192  # samples evaluated together: keeps the temporaries in cache
+_CHUNK = 6144  # samples evaluated together: keeps the temporaries in cache
 
 
 def _step_ids(tab: _StepTable, t: Array) -> NDArray[np.int64]:
@@ -313,40 +343,6 @@ def _step_ids(tab: _StepTable, t: Array) -> NDArray[np.int64]:
             ids[c] = np.searchsorted(js, t, side="right")
             ids[c] += tab.bases[c] - 1
     return ids
-
-
-def _fractions(tab: _StepTable, u: Array, idc: NDArray[np.int64]) -> Array:
-    """Interpolation function values ``f_k(u)`` for samples in steps ``idc``."""
-    if tab.pieces is not None:
-        # one evaluation for every function, from the table of all their pieces
-        uc = np.clip(u, 0.0, 1.0)
-        key = np.take(tab.piece_key, idc)
-        pos = np.searchsorted(tab.breaks, key + uc, side="right")
-        pos -= 1
-        np.clip(pos, np.take(tab.piece_lo, idc), np.take(tab.piece_hi, idc), out=pos)
-        d = uc + key
-        d -= np.take(tab.breaks, pos)
-        col = pos - (key * 0.5).astype(np.intp)  # each function has one more breakpoint than pieces
-        c = tab.pieces
-        v = np.take(c[0], col)
-        v *= d
-        v += np.take(c[1], col)
-        v *= d
-        v += np.take(c[2], col)
-        v *= d
-        v += np.take(c[3], col)
-        np.clip(v, 0.0, 1.0, out=v)
-        v[uc >= 1.0] = 1.0
-        return v
-    if len(tab.fns) == 1:
-        return tab.fns[0](u)
-    frac = np.empty_like(u)
-    fid = np.take(tab.fn_ids, idc)
-    for k, f in enumerate(tab.fns):
-        where = fid == k
-        if where.any():
-            frac[where] = f(u[where])
-    return frac
 
 
 def _path_runs(tab: _StepTable, ids: NDArray[np.int64]) -> list[tuple[int, int, int]] | None:
@@ -375,9 +371,16 @@ def _local_chunk(tab: _StepTable, t: Array, idc: NDArray[np.int64], out: Array,
     chunk starting at ``offset``) locate the path steps' samples; without
     them each path step scans the chunk.
     """
-    u = t - np.take(tab.starts, idc)
-    u *= np.take(tab.inv_durations, idc)
-    half = _fractions(tab, u, idc)
+    x = t - np.take(tab.starts, idc)
+    x *= np.take(tab.inv_durations, idc)
+    c = tab.coef
+    half = np.take(c[0], idc)
+    half *= x
+    half += np.take(c[1], idc)
+    half *= x
+    half += np.take(c[2], idc)
+    half *= x
+    half += np.take(c[3], idc)
     half *= np.take(tab.half_angles, idc)
     ch, sh = np.cos(half), np.sin(half)
     cols = tab.column_slice if tab.column_slice is not None else tab.columns
@@ -388,8 +391,15 @@ def _local_chunk(tab: _StepTable, t: Array, idc: NDArray[np.int64], out: Array,
         p *= sh
         b += p
         out[k, cols] = b
-    # curved paths: a loop over the path steps (never over samples)
     n = idc.shape[1]
+    # steps whose function is not piecewise cubic: evaluated step by step (never sample by sample)
+    for row, column, fn, h, ax in tab.fn_steps:
+        hit = np.flatnonzero(idc[column] == row)
+        if hit.size:
+            hh = fn((t[hit] - tab.starts[row]) * tab.inv_durations[row]) * h
+            delta = np.concatenate([np.cos(hh)[:, None], np.sin(hh)[:, None] * np.asarray(ax)], axis=1)
+            out[:, tab.columns[column], hit] = R.qmul(tab.before[:, row], delta).T
+    # curved paths: a loop over the path steps
     if runs is None:
         todo = [(k, np.flatnonzero(idc[tab.path_steps[k][1]] == tab.path_steps[k][0])) for k in range(len(tab.path_steps))]
     else:
