@@ -34,6 +34,11 @@ GESTURES = ("raise_right_hand", "raise_left_hand", "raise_both_hands", "wave_rig
 LABELS = GESTURES + ("none",)
 
 _CLASSIFIER = None
+# Degrees RMS per joint of the fit (--tolerance). The class criteria read the
+# captured trajectory itself; the fitted movement only supplies the grammar's
+# tokens and the speed qualifiers, for which 10 degrees is enough: on the
+# development clips 5 and 10 give the same predictions, 10 about 15% faster.
+_TOLERANCE = 10.0
 
 
 def _init_worker() -> None:
@@ -50,7 +55,7 @@ def classify_clip(path: str) -> dict:
 
     t0 = time.perf_counter()
     try:
-        cap = load_capture(path, report=False)  # the fit's error is measured by the tests, not needed here
+        cap = load_capture(path, tolerance_deg=_TOLERANCE, report=False)  # the fit error is measured by the tests
         t1 = time.perf_counter()
         result = _CLASSIFIER.classify_trajectory(cap.trajectory, cap.movement, explain=False)
         ranked = result.names
@@ -154,16 +159,27 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     ap.add_argument("--limit", type=int, help="only the first N clips")
     ap.add_argument("--json", action="store_true", help="print the report as JSON")
+    ap.add_argument("--tolerance", type=float, default=_TOLERANCE, metavar="DEG",
+                    help="fit each captured joint track within DEG degrees RMS (default 10; the criteria read the "
+                         "captured trajectory, the fit gives the grammar tokens and speeds)")
     a = ap.parse_args(argv)
     if a.workers < 1:
         raise SystemExit("evaluate: --workers must be >= 1")
+    if not a.tolerance > 0:
+        raise SystemExit("evaluate: --tolerance must be > 0")
+    global _TOLERANCE
+    _TOLERANCE = a.tolerance
     rows = read_labels(a.folder)[: a.limit]
     from tqdm import tqdm
 
-    t0 = time.perf_counter()
     by_file = {}
-    ctx = get_context("fork") if sys.platform.startswith("linux") else get_context()
-    with ctx.Pool(a.workers, initializer=_init_worker) as pool:
+    t0 = time.perf_counter()
+    fork = sys.platform.startswith("linux")
+    ctx = get_context("fork") if fork else get_context()
+    if fork:
+        # build the classifier (and import everything) once; the forked workers inherit it
+        _init_worker()
+    with ctx.Pool(a.workers, initializer=None if fork else _init_worker) as pool:
         it = pool.imap_unordered(classify_clip, [r["path"] for r in rows], chunksize=4)
         for res in tqdm(it, total=len(rows), desc="clips", unit="clip", disable=None, file=sys.stderr):
             by_file[res["file"]] = res

@@ -456,7 +456,11 @@ class Classifier:
                 outcomes = [outcome_of(cr) for cr in c.criteria]
                 held = all(o.held for o in outcomes)
             sym = None
-            if c.symbol:
+            if c.symbol and not (held or explain or near_misses):
+                # the criteria already fail and nothing is explained: no need to parse
+                # (a captured clip's long token sequence makes the parse the costly part)
+                sym = {"symbol": c.symbol, "found": None, "span": None}
+            elif c.symbol:
                 a = get_analysis()
                 found = a.has(c.symbol)
                 sym = {"symbol": c.symbol, "found": found, "span": a.widest(c.symbol)}
