@@ -159,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     ap.add_argument("--limit", type=int, help="only the first N clips")
     ap.add_argument("--json", action="store_true", help="print the report as JSON")
-    ap.add_argument("--tolerance", type=float, default=_TOLERANCE, metavar="DEG",
+    ap.add_argument("--tolerance", type=float, default=10.0, metavar="DEG",
                     help="fit each captured joint track within DEG degrees RMS (default 10; the criteria read the "
                          "captured trajectory, the fit gives the grammar tokens and speeds)")
     a = ap.parse_args(argv)
