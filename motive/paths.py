@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import Any, Mapping
 
 import numpy as np
@@ -215,7 +216,11 @@ class Waypoints(Path):
             raise MovementError("path.orientations: needs at least one orientation")
         object.__setattr__(self, "orientations", tuple(qs))
 
-    def _knots(self) -> tuple[Array, Array]:
+    @cached_property
+    def _curve(self) -> tuple[Array, Array, Any]:
+        """Knots ``(K,)``, the hemisphere-continuous quaternions ``(K, 4)``, and the spline (built once)."""
+        from scipy.spatial.transform import Rotation, RotationSpline
+
         qs = [np.array([1.0, 0.0, 0.0, 0.0])]
         for q in self.orientations:
             q = np.asarray(q)
@@ -224,16 +229,19 @@ class Waypoints(Path):
         step = R.angle_between(qs_arr[:-1], qs_arr[1:])
         step = np.maximum(step, 1e-9)
         knots = np.concatenate([[0.0], np.cumsum(step)])
-        return knots / knots[-1], qs_arr
+        knots = knots / knots[-1]
+        spline = None if len(knots) == 2 else RotationSpline(knots, Rotation.from_quat(qs_arr, scalar_first=True))
+        return knots, qs_arr, spline
+
+    def _knots(self) -> tuple[Array, Array]:
+        knots, qs, _ = self._curve
+        return knots, qs
 
     def rotations(self, s: ArrayLike, segment: ArrayLike | None = None) -> Array:
-        from scipy.spatial.transform import Rotation, RotationSpline
-
         s = np.clip(np.asarray(s, dtype=np.float64), 0.0, 1.0)
-        knots, qs = self._knots()
-        if len(knots) == 2:
+        knots, qs, spline = self._curve
+        if spline is None:
             return R.slerp(qs[0], qs[1], s)
-        spline = RotationSpline(knots, Rotation.from_quat(qs, scalar_first=True))
         out = spline(s.ravel()).as_quat(scalar_first=True).reshape(s.shape + (4,))
         # exact at the ends
         out = np.where((s == 0.0)[..., None], qs[0], out)

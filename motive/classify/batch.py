@@ -535,50 +535,11 @@ def _qmul(a: tuple, b: tuple) -> tuple:
 # movements with curved paths: sampled with motive.kinematics, as the one-movement path does
 
 
-class _PathSpline:
-    """A path whose rotations :mod:`motive.kinematics` asks for, with a waypoint spline built once.
-
-    :meth:`motive.paths.Waypoints.rotations` builds scipy's ``RotationSpline``
-    on every call; this wrapper evaluates the same spline, built on the first
-    call (the same values: evaluation is per sample).
-    """
-
-    __slots__ = ("path", "_knots", "_spline")
-
-    def __init__(self, path: Any):
-        self.path = path
-        self._knots: Any = None
-        self._spline: Any = None
-
-    def rotations(self, s: Any, segment: Any = None) -> Array:
-        from ..paths import Waypoints  # noqa: PLC0415
-
-        p = self.path
-        if not isinstance(p, Waypoints) or type(p).rotations is not Waypoints.rotations:
-            return p.rotations(s, segment)
-        from scipy.spatial.transform import Rotation, RotationSpline  # noqa: PLC0415
-
-        s = np.clip(np.asarray(s, dtype=np.float64), 0.0, 1.0)
-        if self._knots is None:
-            self._knots = p._knots()
-        knots, qs = self._knots
-        if len(knots) == 2:
-            return R.slerp(qs[0], qs[1], s)
-        if self._spline is None:
-            self._spline = RotationSpline(knots, Rotation.from_quat(qs, scalar_first=True))
-        out = self._spline(s.ravel()).as_quat(scalar_first=True).reshape(s.shape + (4,))
-        out = np.where((s == 0.0)[..., None], qs[0], out)
-        out = np.where((s == 1.0)[..., None], qs[-1], out)
-        return out
-
-
-def path_local(movement: Any, body: Body, t: Array, initial: Any, splines: dict) -> Array:
+def path_local(movement: Any, body: Body, t: Array, initial: Any) -> Array:
     """Local orientations ``(4, J, T)`` of a movement with curved paths, as :func:`motive.kinematics.sample` computes them.
 
-    ``splines`` caches :class:`_PathSpline` wrappers by path across movements.
+    (A waypoint path builds its spline once by itself: :class:`motive.paths.Waypoints`.)
     """
-    from dataclasses import replace  # noqa: PLC0415
-
     from .. import kinematics as K  # noqa: PLC0415
 
     q0 = K._initial_local(body, initial)
@@ -588,17 +549,6 @@ def path_local(movement: Any, body: Body, t: Array, initial: Any, splines: dict)
     if not T or not any(seq for _, seq in movement.tracks):
         return lq
     tab = K._step_table(movement, body, q0)
-    if tab.path_steps:
-        steps = []
-        for row, col, path, fn, r in tab.path_steps:
-            try:
-                w = splines.get(path)
-                if w is None:
-                    w = splines[path] = _PathSpline(path)
-            except TypeError:  # an unhashable path
-                w = _PathSpline(path)
-            steps.append((row, col, w, fn, r))
-        tab = replace(tab, path_steps=tuple(steps))
     ids = K._step_ids(tab, t)
     runs = K._path_runs(tab, ids)
     for lo, hi in K._chunks(T):

@@ -344,7 +344,6 @@ class Classifier:
         times: list[Any] = [None] * N
         q0s: list[Any] = [None] * N
         paths_by_T: dict[int, list[int]] = {}
-        splines: dict[Any, Any] = {}
         for k, mv in enumerate(mvs):
             if isinstance(mv, SimpleMovement):
                 raise ValueError("classify: a simple movement has no joint; apply it to a joint in a super movement")
@@ -378,7 +377,7 @@ class Classifier:
                 if curved:
                     # curved paths: sampled as motive.kinematics samples them (the one-movement path does too)
                     g = trajectory_group(tt, body, [mvs[k] for k in part],
-                                         [path_local(mvs[k], body, times[k], inits[k], splines) for k in part])
+                                         [path_local(mvs[k], body, times[k], inits[k]) for k in part])
                 else:
                     if all(q0s[k] is None for k in part):
                         q0 = None
