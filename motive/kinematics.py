@@ -160,17 +160,6 @@ def _initial_local(body: Body, initial: Pose | ArrayLike | None) -> Array:
     return q
 
 
-def _qmul_py(a: tuple, b: tuple) -> tuple:
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (
-        aw * bw - ax * bx - ay * by - az * bz,
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-    )
-
-
 _BEFORE_ALL = -1e300  # start time of the virtual step that holds the initial pose
 
 
@@ -243,7 +232,7 @@ def _step_table(movement: SuperMovement, body: Body, q0: Array) -> _StepTable:
                 r = segment_direction(body, joint)
                 path_steps.append((len(st_start) - 1, column, m.path, m.interp, r))
                 st_half.append(0.0); st_fn.append(-1); st_p.append(_ZERO4)
-                acc = _qmul_py(acc, tuple(float(x) for x in m.path.end_rotation(r)))
+                acc = R.qmul_parts(acc, tuple(float(x) for x in m.path.end_rotation(r)))
             else:
                 f = m.interp
                 k = fn_index.get(id(f))
@@ -258,10 +247,10 @@ def _step_table(movement: SuperMovement, body: Body, q0: Array) -> _StepTable:
                     fn_steps.append((len(st_start) - 1, column, f, half, n))
                     st_half.append(0.0); st_p.append(_ZERO4)
                 else:
-                    st_half.append(half); st_p.append(_qmul_py(acc, (0.0, n[0], n[1], n[2])))
+                    st_half.append(half); st_p.append(R.qmul_parts(acc, (0.0, n[0], n[1], n[2])))
                 st_fn.append(k)
                 sh = sin(half)
-                acc = _qmul_py(acc, (cos(half), sh * n[0], sh * n[1], sh * n[2]))
+                acc = R.qmul_parts(acc, (cos(half), sh * n[0], sh * n[1], sh * n[2]))
             st_after.append(acc)
 
     fn_arr = np.asarray(st_fn, dtype=np.int64)

@@ -30,6 +30,7 @@ __all__ = [
     "quat",
     "identity",
     "qmul",
+    "qmul_parts",
     "conjugate",
     "inverse",
     "normalize",
@@ -138,6 +139,24 @@ def qmul(a: ArrayLike, b: ArrayLike) -> Array:
     out[..., 2] = aw * by - ax_ * bz + ay * bw + az * bx
     out[..., 3] = aw * bz + ax_ * by - ay * bx + az * bw
     return out
+
+
+def qmul_parts(a: tuple, b: tuple) -> tuple:
+    """Hamilton product on quaternion components ``(w, x, y, z)``: Python floats or arrays.
+
+    For the places that hold quaternions as separate components (one
+    quaternion as four floats in a loop over steps, or four arrays of
+    samples) and would lose more to building ``(..., 4)`` arrays than the
+    arithmetic costs.
+    """
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
 
 
 def conjugate(q: ArrayLike) -> Array:

@@ -170,8 +170,8 @@ class Group:
                     n0, n1, n2 = float(n[0]), float(n[1]), float(n[2])
                     ha = m.angle / 2
                     c, sn = cos(ha), sin(ha)
-                    after = _qmul(before, (c, sn * n0, sn * n1, sn * n2))
-                    bn = _qmul(before, (0.0, n0, n1, n2))
+                    after = R.qmul_parts(before, (c, sn * n0, sn * n1, sn * n2))
+                    bn = R.qmul_parts(before, (0.0, n0, n1, n2))
                     rows.append((r, k, start, clock, m.duration, 0.5 * m.angle, fns.setdefault(m.interp, len(fns)),
                                  before, bn, after))
                     before = after
@@ -519,20 +519,6 @@ class Group:
             i = np.where(some, bb - 1, best)
             score = np.where(some, np.where(np.isfinite(best_len), best_len, 1e9), score)
         return held, score, t[rows, i], i
-
-
-def _qmul(a: tuple, b: tuple) -> tuple:
-    """Hamilton product on tuples, the same arithmetic as :func:`~motive.classify.features.qmul_t`."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw)
-
-
-# ---------------------------------------------------------------------------
-# movements with curved paths: sampled with motive.kinematics, as the one-movement path does
 
 
 def path_local(movement: Any, body: Body, t: Array, initial: Any) -> Array:

@@ -45,34 +45,10 @@ Array = NDArray[np.float64]
 DEFAULT_SAMPLES = 24
 
 
-def qmul_t(a: Array, b: Array) -> Array:
-    """Hamilton product of ``(4,)`` or ``(T, 4)`` quaternions (broadcasting), ``(T, 4)`` or ``(4,)``."""
-    aw, ax, ay, az = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    bw, bx, by, bz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[..., 0] = aw * bw - ax * bx - ay * by - az * bz
-    out[..., 1] = aw * bx + ax * bw + ay * bz - az * by
-    out[..., 2] = aw * by - ax * bz + ay * bw + az * bx
-    out[..., 3] = aw * bz + ax * by - ay * bx + az * bw
-    return out
-
-
-def rotate_t(q: Array, v: Array) -> Array:
-    """Rotate vectors ``v`` ``(..., 3)`` by unit quaternions ``q`` ``(..., 4)`` (broadcasting).
-
-    ``v' = v + 2 w (u x v) + 2 u x (u x v)`` written out per component
-    (cheaper than ``np.cross`` on short arrays).
-    """
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
-    tx = 2.0 * (y * vz - z * vy)
-    ty = 2.0 * (z * vx - x * vz)
-    tz = 2.0 * (x * vy - y * vx)
-    out = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,))
-    out[..., 0] = vx + w * tx + (y * tz - z * ty)
-    out[..., 1] = vy + w * ty + (z * tx - x * tz)
-    out[..., 2] = vz + w * tz + (x * ty - y * tx)
-    return out
+#: Hamilton product and vector rotation, broadcasting over leading axes: the
+#: core's (:mod:`motive.rotation`), under the names this module has used.
+qmul_t = R.qmul
+rotate_t = R.rotate
 
 
 def twist_angle(q: ArrayLike, axis: ArrayLike) -> Array:

@@ -159,20 +159,10 @@ def _ranges(starts: NDArray[np.int64], lengths: NDArray[np.int64]) -> tuple[NDAr
     return np.repeat(starts, lengths) + off, seg, off
 
 
-def _qmul4(a: tuple, b: tuple) -> tuple:
-    """Hamilton product on component arrays ``(w, x, y, z)``."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw)
-
-
 def _relative(Q: Array, frm: NDArray[np.int64], to: NDArray[np.int64]) -> tuple[Array, Array]:
     """Angle ``(S,)`` in ``[0, 2 pi)`` and axis ``(3, S)`` of ``Q[frm]^-1 Q[to]`` (component arrays)."""
     qa = Q[:, frm]
-    rel = _qmul4((qa[0], -qa[1], -qa[2], -qa[3]), tuple(Q[:, to]))
+    rel = R.qmul_parts((qa[0], -qa[1], -qa[2], -qa[3]), tuple(Q[:, to]))
     vn = np.sqrt(rel[1] ** 2 + rel[2] ** 2 + rel[3] ** 2)
     ang = 2.0 * np.arctan2(vn, rel[0])
     small = vn < 1e-15
