@@ -38,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
     elif args.db:
         cs = load_classes(args.db if "://" in args.db else f"sqlite:///{args.db}")
     else:
-        cs = load_classes(None) if False else load_classes(LIBRARY_DIR)
+        cs = load_classes(LIBRARY_DIR)
     g = MovementGrammar.from_files(cfg)
     samples = []
     for c in cs:
