@@ -123,7 +123,8 @@ class Trajectory:
 
     @property
     def end(self) -> float:
-        return float(self.times[-1]) if len(self.times) else 0.0
+        """The latest sample time, seconds (times may be given in any order)."""
+        return float(np.max(self.times)) if len(self.times) else 0.0
 
     def __len__(self) -> int:
         return len(self.times)
@@ -455,7 +456,10 @@ def _local_soa(movement: SuperMovement, body: Body, t: Array, q0: Array, tab: _S
 def _prepare(movement: SuperMovement, body: Body, times: ArrayLike, initial) -> tuple[Array, Array]:
     movement._require_closed("sampling")
     body.check_joints(movement.joints)
-    t = np.asarray(times, dtype=np.float64).ravel()
+    t = np.asarray(times, dtype=np.float64)
+    if t.ndim > 1:
+        raise ValueError(f"sample: times must be one-dimensional (T,), got shape {t.shape}")
+    t = t.ravel()
     if not np.all(np.isfinite(t)):
         raise ValueError("sample: times must be finite")
     return t, _initial_local(body, initial)
@@ -622,7 +626,10 @@ def sample(
     else:
         if rate is not None:
             raise ValueError("sample: give times or rate, not both")
-        t = np.asarray(times, dtype=np.float64).ravel()
+        t = np.asarray(times, dtype=np.float64)
+        if t.ndim > 1:
+            raise ValueError(f"sample: times must be one-dimensional (T,), got shape {t.shape}")
+        t = t.ravel()
     t, q0 = _prepare(sm, body, t, initial)
     lq, g, p = _sample_soa(sm, body, t, q0)
     # (T, J, 4) and (T, J, 3) views of the component arrays; no copy

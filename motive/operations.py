@@ -16,6 +16,8 @@ import math
 from dataclasses import replace
 from typing import Any
 
+import numpy as np
+
 from . import rotation as R
 from .body import mirror_name
 from .movement import Choice, Free, MovementError, Range, SimpleMovement, Step, SuperMovement
@@ -165,13 +167,16 @@ def mirror(movement: SuperMovement | SimpleMovement) -> Any:
 def repeat(movement: SuperMovement, count: int, pause: float = 0.0) -> SuperMovement:
     """The whole movement ``count`` times, each repetition starting ``pause``
     seconds after the previous one ends on every joint (closed movements)."""
-    if count < 1:
-        raise MovementError(f"repeat: count must be >= 1, got {count}")
-    if pause < 0:
-        raise MovementError(f"repeat: pause must be >= 0, got {pause}")
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+        raise MovementError(f"repeat: count must be a whole number >= 1, got {count!r}")
+    if not math.isfinite(pause) or pause < 0:
+        raise MovementError(f"repeat: pause must be >= 0, got {pause!r}")
     end = movement.end
     tracks = []
     for j, seq in movement.tracks:
+        if not seq:  # a joint named without steps stays without steps
+            tracks.append((j, seq))
+            continue
         joint_end = sum(s.delay + s.movement.duration for s in seq)
         out = list(seq)
         for _ in range(count - 1):

@@ -181,3 +181,9 @@ def test_sampled_orientation_follows_each_interpolation_function(steps, times):
                 acc = want
                 break
         assert R.angle_between(q, acc) < 1e-9
+
+
+def test_times_must_be_one_dimensional_and_end_is_the_latest():
+    with pytest.raises(ValueError, match=r"one-dimensional \(T,\), got shape \(2, 2\)"):
+        sample(salute(), times=[[0, 1], [2, 3]])
+    assert sample(salute(), times=[9.0, 0.0, 1e-12]).end == 9.0

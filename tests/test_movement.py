@@ -162,3 +162,11 @@ def test_mirror_swaps_sides():
     r = mw["left_shoulder"][1].movement
     np.testing.assert_allclose(r.axis, (0, 0, -1))
     assert mirror(mirror(salute())) == salute()
+
+
+def test_repeat_checks_its_count_and_keeps_empty_tracks():
+    m = super_movement({"right_elbow": [], "right_shoulder": salute()["right_shoulder"]})
+    assert repeat(m, 2)["right_elbow"] == () and len(repeat(m, 2)["right_shoulder"]) == 2
+    for bad in (0, 2.5, True):
+        with pytest.raises(MovementError, match="count must be a whole number"):
+            repeat(m, bad)

@@ -10,6 +10,12 @@ from ..cli import CommandError, emit
 from ._dbopts import db_options, open_library
 
 
+def _located(path, exc: Exception) -> str:
+    """``path: message``, without naming the file twice when the message already starts with it."""
+    msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    return msg if msg.startswith(str(path)) else f"{path}: {msg}"
+
+
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser(
         "import", parents=[common, db_options()], help="retarget BVH captures onto the body and fit them with simple movements",
@@ -68,7 +74,7 @@ def run_import(args: argparse.Namespace) -> int:
             c = load_capture(f, args.skeleton, tolerance_deg=args.tolerance, face_forward=not args.keep_facing,
                              max_steps=args.max_steps, min_duration=args.min_duration)
         except (BVHError, ValueError, KeyError) as exc:
-            raise CommandError(f"{f}: {str(exc).splitlines()[0]}") from exc
+            raise CommandError(_located(f, exc)) from exc
         captures.append((f, n, c))
     stored: list[str] = []
     if args.store:
@@ -128,7 +134,7 @@ def run_export(args: argparse.Namespace) -> int:
         try:
             r = retarget_bvh(read_bvh(src, strict=False), args.skeleton)
         except ValueError as exc:
-            raise CommandError(f"{src}: {str(exc).splitlines()[0]}") from exc
+            raise CommandError(_located(src, exc)) from exc
         bvh = trajectory_to_bvh(r.body, r.local, r.frame_time or 1.0 / args.rate, r.root_positions, scale=args.scale)
         label = f"{src.stem} (capture, skeleton {r.skeleton})"
     else:

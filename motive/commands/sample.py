@@ -29,6 +29,10 @@ def run(args: argparse.Namespace) -> int:
     if not args.every > 0:
         raise CommandError(f"--every must be > 0, got {args.every}")
     resolved = resolve_movement(args.movement, args)
+    span = resolved.movement.end if resolved.movement is not None else None
+    if span is not None and span / args.every > 100_000:
+        raise CommandError(f"--every {args.every:g} s gives {span / args.every:,.0f} rows for a {span:g} s movement; "
+                           "give a larger --every (at most 100,000 rows)")
     body = resolved.body
     if args.joint not in body:
         raise CommandError(f"body {body.name!r} has no joint {args.joint!r}; its joints are {', '.join(body.joints)}")
