@@ -427,19 +427,19 @@ _THREADS = min(2, os.cpu_count() or 1)
 def _local_soa(movement: SuperMovement, body: Body, t: Array, q0: Array, tab: _StepTable | None = None) -> Array:
     """Local orientations as components ``(4, J, T)`` (contiguous per joint).
 
-    All steps of all joints go into one table, with a virtual step per joint
-    that holds the initial orientation before its first movement. Each sample
-    finds its step (``searchsorted``, or runs of sorted times); during step
-    ``k`` (start ``s``, duration ``d``, angle ``a``, axis ``n``, orientation
-    before it ``B``)
+    All steps of all joints go into one table of rows (:class:`_StepTable`):
+    a row per cubic piece of each step's interpolation function, a row that
+    holds the orientation after each step, and a first row per joint that
+    holds the initial orientation. Each sample finds its row (``searchsorted``,
+    or runs of sorted times); during step ``k`` (start ``s``, duration ``d``,
+    angle ``a``, axis ``n``, orientation before it ``B``)
 
         ``q(t) = B * [cos h, sin h n] = cos h * B + sin h * (B * [0, n])``
 
-    with ``h = f((t - s) / d) a / 2``, so the table keeps ``B`` and
-    ``P = B * [0, n]`` and a sample costs a few gathers and a blend. In a
-    delay or after the end ``f`` is 1 and the orientation after the step
-    holds. The interpolation functions are evaluated together from a table of
-    their cubic pieces. No loop runs over samples.
+    with ``h = f((t - s) / d) a / 2`` and ``f`` the row's cubic, so a sample
+    costs a few gathers, a Horner step and a blend. Steps with curved paths,
+    or whose function is not piecewise cubic, are evaluated step by step. No
+    loop runs over samples.
     """
     J, T = len(body), t.shape[0]
     out = np.empty((4, J, T))
