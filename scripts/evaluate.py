@@ -188,11 +188,11 @@ def main(argv: list[str] | None = None) -> int:
         r.update(by_file[Path(r["path"]).name])
     rep = report(rows, wall, a.workers)
     if a.jsonl:
-        tmp = a.jsonl.with_name(a.jsonl.name + ".tmp")
-        with tmp.open("w") as fh:
-            for r in rows:
-                fh.write(json.dumps({k: r.get(k) for k in ("file", "label", "style", "predicted", "ranked", "steps", "error")}) + "\n")
-        os.replace(tmp, a.jsonl)
+        from motive._files import write_text_atomic
+
+        write_text_atomic(a.jsonl, "".join(
+            json.dumps({k: r.get(k) for k in ("file", "label", "style", "predicted", "ranked", "steps", "error")}) + "\n"
+            for r in rows))
     if a.json:
         json.dump(rep, sys.stdout, indent=2)
         print()

@@ -34,7 +34,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from collections import Counter, OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -44,6 +43,7 @@ import nltk
 from nltk.grammar import PCFG, Nonterminal, ProbabilisticProduction
 from nltk.parse import BottomUpLeftCornerChartParser, ViterbiParser
 
+from .._files import write_text_atomic
 from .lexer import Token
 
 __all__ = ["MovementGrammar", "GRAMMAR_DIR", "default_grammar", "learn", "write_pcfg", "Analysis"]
@@ -493,20 +493,7 @@ def write_pcfg(grammar: MovementGrammar, path: str | os.PathLike, header: str = 
     """Write the grammar's PCFG text to ``path`` atomically (temporary file, then rename)."""
     path = Path(path)
     text = (header if header.endswith("\n") or not header else header + "\n") + grammar.to_pcfg_text()
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=str(path.parent))
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return path
+    return write_text_atomic(path, text)
 
 
 _DEFAULT: MovementGrammar | None = None

@@ -9,12 +9,12 @@ instead (``'%.{n}g'``), which then is the precision preserved.
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
+from .._files import write_text_atomic
 from .bvh_types import BVH
 
 __all__ = ["format_bvh", "write_bvh"]
@@ -102,17 +102,4 @@ def write_bvh(bvh: BVH, path: str | os.PathLike[str], *, precision: int | None =
     """
     p = Path(path)
     text = format_bvh(bvh, precision=precision)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent if str(p.parent) else ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, p)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return p
+    return write_text_atomic(p, text)

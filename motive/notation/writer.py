@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
+from .._files import write_text_atomic
 from ..movement import Free, SimpleMovement, Step
 from .entries import KINDS, BodyEntry, Entry, MovementClass, MovementEntry, PoseEntry
 from .reader import FORMAT_VERSION
@@ -132,10 +133,7 @@ def write_file(path: str | os.PathLike, entries: Iterable[Entry], header: str | 
     """Write ``entries`` to one file (created or replaced) and return its path."""
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
-    tmp = p.with_name(p.name + ".tmp")
-    tmp.write_text(dumps(entries, header), encoding="utf-8")
-    os.replace(tmp, p)
-    return p
+    return write_text_atomic(p, dumps(entries, header))
 
 
 def write_library(folder: str | os.PathLike, files: Mapping[str, Iterable[Entry]]) -> list[Path]:
