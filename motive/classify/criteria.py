@@ -767,25 +767,31 @@ def _reversals(x: Array, amp: float) -> tuple[int, float]:
 
 
 @dataclass(frozen=True)
-class AllOf(Criterion):
-    """All parts inside at the same sample (per sample), then ``when`` over time."""
+class _Combination(Criterion):
+    """Parts combined sample by sample (:class:`AllOf`, :class:`AnyOf`), then ``when`` over time."""
 
     of: tuple[Criterion, ...]
     when: str | None = None
     seconds: float = 0.0
     fraction: float = 0.0
     hysteresis: float = 0.0
-    kind: ClassVar[str] = "all"
 
     def __post_init__(self) -> None:
         parts = tuple(criterion_from_dict(c) if isinstance(c, Mapping) else c for c in self.of)
         if not parts or not all(isinstance(c, Criterion) for c in parts):
-            raise ValueError("all: 'of' must be a non-empty list of criteria")
+            raise ValueError(f"{self.kind}: 'of' must be a non-empty list of criteria")
         object.__setattr__(self, "of", parts)
         self._check_common()
 
     def label(self) -> str:
-        return "all of: " + "; ".join(c.label() for c in self.of)
+        return f"{self.kind} of: " + "; ".join(c.label() for c in self.of)
+
+
+@dataclass(frozen=True)
+class AllOf(_Combination):
+    """All parts inside at the same sample (per sample), then ``when`` over time."""
+
+    kind: ClassVar[str] = "all"
 
     def _raw_check(self, f: Features) -> Check:
         key = ("raw", _key(self))
@@ -824,25 +830,10 @@ class AllOf(Criterion):
 
 
 @dataclass(frozen=True)
-class AnyOf(Criterion):
+class AnyOf(_Combination):
     """At least one part inside (per sample), then ``when`` over time."""
 
-    of: tuple[Criterion, ...]
-    when: str | None = None
-    seconds: float = 0.0
-    fraction: float = 0.0
-    hysteresis: float = 0.0
     kind: ClassVar[str] = "any"
-
-    def __post_init__(self) -> None:
-        parts = tuple(criterion_from_dict(c) if isinstance(c, Mapping) else c for c in self.of)
-        if not parts or not all(isinstance(c, Criterion) for c in parts):
-            raise ValueError("any: 'of' must be a non-empty list of criteria")
-        object.__setattr__(self, "of", parts)
-        self._check_common()
-
-    def label(self) -> str:
-        return "any of: " + "; ".join(c.label() for c in self.of)
 
     def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
         checks = [c.evaluate(f) for c in self.of]
