@@ -26,14 +26,13 @@ import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import rotation as R
 from .body import Body, BodyError, Pose, default_body
-from .movement import MovementError, SimpleMovement, SuperMovement
+from .movement import MovementError, SimpleMovement, Step, SuperMovement
 
 __all__ = ["Trajectory", "sample", "local_orientations", "forward_kinematics", "end_pose", "schedule", "StepTiming", "segment_direction"]
 
@@ -138,16 +137,10 @@ def _as_super(movement: SuperMovement | SimpleMovement, joint: str | None) -> Su
     if isinstance(movement, SimpleMovement):
         if joint is None:
             raise MovementError("sample: a simple movement needs joint=... to say which joint it moves")
-        return SuperMovement(((joint, ((_step0(movement)),)),))
+        return SuperMovement(((joint, (Step(0.0, movement),)),))
     if not isinstance(movement, SuperMovement):
         raise MovementError(f"sample: expected a SuperMovement or SimpleMovement, got {type(movement).__name__}")
     return movement
-
-
-def _step0(m: SimpleMovement):
-    from .movement import Step
-
-    return Step(0.0, m)
 
 
 def _initial_local(body: Body, initial: Pose | ArrayLike | None) -> Array:

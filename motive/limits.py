@@ -34,14 +34,14 @@ Limits are given in degrees in the text format and stored in radians.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import Iterable, Mapping
+from dataclasses import dataclass
+from typing import Mapping
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import rotation as R
-from .body import ANATOMICAL_AXES, DEFAULT_LIMITS_SOURCE, Body, BodyError, JointLimits, default_limits
+from .body import ANATOMICAL_AXES, DEFAULT_LIMITS_SOURCE, Body, JointLimits, default_limits
 
 __all__ = [
     "ANATOMICAL_AXES",

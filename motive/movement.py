@@ -32,7 +32,7 @@ All values are immutable and hashable; every operation returns a new value.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Any, Iterable, Iterator, Mapping, Sequence, Union
 

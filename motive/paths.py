@@ -26,7 +26,7 @@ half-angle :class:`~motive.movement.Range`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cached_property
 from typing import Any, Mapping
 
@@ -118,9 +118,8 @@ class Cone(Path):
         from .movement import MovementError, _axis, _number
 
         ha = _number(self.half_angle, "path.half_angle", positive=True)
-        for lo, hi in [_bounds_of(ha)]:
-            if hi >= math.pi:
-                raise MovementError(f"path.half_angle: must be below pi, got {self.half_angle!r}")
+        if _bounds_of(ha)[1] >= math.pi:
+            raise MovementError(f"path.half_angle: must be below pi, got {self.half_angle!r}")
         object.__setattr__(self, "half_angle", ha)
         object.__setattr__(self, "tilt", _axis(self.tilt, "path.tilt"))
         turns = _number(self.turns, "path.turns", signed=True)

@@ -15,7 +15,7 @@ library stores them. Evaluation is vectorised: ``f(u)`` takes any array.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from typing import Any, ClassVar, Mapping, Sequence
 

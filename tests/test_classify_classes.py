@@ -5,10 +5,9 @@ from __future__ import annotations
 import json
 import math
 
-import numpy as np
 import pytest
 
-from motive import Pose, default_body, interp, quat, sample, simple, super_movement
+from motive import Pose, default_body, quat, sample, simple, super_movement
 from motive.classify import Classifier, classify_open
 from motive.classify.classes import LIBRARY_DIR, ClassDef, load_classes
 from motive.movement import Range

@@ -12,14 +12,13 @@ import sqlite3
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import pytest
 
 import motive
 from motive import examples
-from motive.movement import FREE, Range, SimpleMovement
+from motive.movement import SimpleMovement
 from motive.notation import MovementClass, MovementEntry, NotationError, read_paths
 from motive.store import Library, LibraryError, NotInitialisedError, SchemaError
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from motive.timing import Ease, LINEAR, Combined, Profile, Table, combine_interp, ease, interp, interp_from_dict, linear
+from motive.timing import Ease, LINEAR, Table, combine_interp, ease, interp, interp_from_dict, linear
 
 REFERENCE_PROFILES = [
     [10, 0, 0, -5, -5],

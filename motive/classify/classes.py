@@ -22,10 +22,10 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any, Mapping
 
 from ..body import Body, Pose, default_body
-from ..movement import SimpleMovement, SuperMovement
+from ..movement import SuperMovement
 from .criteria import Criterion, Speed, criterion_from_dict
 
 __all__ = ["ClassDef", "ClassSet", "ADVERBS", "LIBRARY_DIR", "load_classes", "classes_from_document"]

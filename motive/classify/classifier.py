@@ -36,7 +36,6 @@ the members, stated with their count.
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field, replace
 from typing import Any, Iterable, Sequence
@@ -45,8 +44,8 @@ import numpy as np
 
 from ..body import Body, Pose, default_body
 from ..kinematics import Trajectory
-from ..movement import Choice, Free, Range, SimpleMovement, Step, SuperMovement
-from .classes import ADVERBS, ClassDef, ClassSet, load_classes
+from ..movement import Choice, Range, SimpleMovement, Step, SuperMovement
+from .classes import ADVERBS, ClassDef, load_classes
 from .. import rotation as R
 from .criteria import AllOf, Outcome, Speed
 from .features import DEFAULT_SAMPLES, Features, sample_features, sample_times

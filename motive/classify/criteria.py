@@ -47,7 +47,7 @@ Units: radians, seconds; distances as fractions of the body's height.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, fields
 from typing import Any, ClassVar, Mapping, Sequence
 
 import numpy as np

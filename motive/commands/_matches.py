@@ -29,7 +29,7 @@ def _exemplars(args: argparse.Namespace) -> tuple[dict[str, tuple[str, ...]], An
     from ..notation import read_paths  # noqa: PLC0415
 
     try:
-        from ..store import Library, LibraryError  # noqa: PLC0415
+        from ..store import Library  # noqa: PLC0415
 
         lib = Library(getattr(args, "db", None))
     except Exception:  # no library database: the shipped text files

@@ -86,7 +86,6 @@ def run(args: argparse.Namespace) -> int:
     else:
         trajs, labels = [resolved.trajectory(60.0)], None
     clips = [Clip.from_trajectory(t, name) for t, name in zip(trajs, labels or [resolved.name])]
-    clip = clips[0]
     default_size = {".png": (480, 640), ".gif": (240, 320), ".mp4": (640, 480)}[ext]
     if len(clips) > 1:
         default_size = (default_size[0] * len(clips) * 3 // 4, default_size[1] * 3 // 4 + 60)

@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 from .. import rotation as R
 from ..body import Body, Pose
 from ..movement import SimpleMovement, Step, SuperMovement
-from ..timing import LINEAR, Ease, InterpFn, Table
+from ..timing import LINEAR, Ease, Table
 
 __all__ = ["FitReport", "Fit", "fit_tracks", "fit_error"]
 
@@ -401,7 +401,6 @@ def _build_tracks(Q: Array, T: int, cols: list[int], body: Body, starts: Array, 
     Everything per frame or per segment is computed with numpy; the loop over
     emitted segments only builds the movement values.
     """
-    S = starts.shape[0]
     ang, _ = _relative(Q, starts, ends)
     emit = (ends > starts) & (starts % T != T - 1) & (ang >= rest)  # not the empty segment at a track's end
     # orientation reached before each segment: the end of the last emitted segment on the same track

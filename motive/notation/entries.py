@@ -20,8 +20,8 @@ from __future__ import annotations
 import json
 import math
 import re
-from dataclasses import dataclass, field, replace
-from typing import Any, Iterator, Mapping, Sequence, Union
+from dataclasses import dataclass, field
+from typing import Any, Iterator, Mapping, Union
 
 from ..body import Body, Pose
 from ..movement import SimpleMovement, SuperMovement

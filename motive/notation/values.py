@@ -30,7 +30,7 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from ..movement import FREE, Choice, Free, Range
-from ..timing import LINEAR, Ease, InterpFn, Linear, interp, interp_from_dict
+from ..timing import LINEAR, Ease, InterpFn, interp, interp_from_dict
 
 __all__ = [
     "parse_angle",

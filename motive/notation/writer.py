@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any, Iterable, Mapping
 
 from .._files import write_text_atomic
-from ..movement import Free, SimpleMovement, Step
+from ..movement import Free, SimpleMovement
 from .entries import KINDS, BodyEntry, Entry, MovementClass, MovementEntry, PoseEntry
 from .reader import FORMAT_VERSION
 from .values import format_angle, format_axis, format_interp, format_key, format_open, format_path, format_seconds, format_string, format_value

@@ -14,7 +14,6 @@ processes writing at once queue behind the busy timeout.
 from __future__ import annotations
 
 import json
-import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,7 +25,7 @@ from sqlalchemy.orm import Session
 
 from ..movement import Choice, Free, Range, SimpleMovement, SuperMovement
 from ..notation.entries import KINDS, BodyEntry, Entry, MovementClass, MovementEntry, PoseEntry, entry_from_dict
-from ..notation.errors import NotationError, Problem
+from ..notation.errors import NotationError
 from ..notation.reader import check_references, collect_paths, library_files
 from ..notation.writer import write_library
 from .engine import make_engine, resolve_url

@@ -616,7 +616,6 @@ class Scene:
         """Floor and labels (open3d geometries built once)."""
         if self._static is None:
             out = []
-            pts = self.points()
             y = self.floor_height()
             h = max(c.body.height for c in self.clips)
             if self.floor:
