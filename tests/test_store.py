@@ -1,6 +1,8 @@
 """The SQLAlchemy store: add/replace, queries, admits, transactions, schema versions, kill and concurrency.
 
-Every test uses a real SQLite file in tmp_path.
+Every test runs twice: on a real SQLite file in tmp_path and on a fresh
+schema of a PostgreSQL server (skipped with the reason when none answers;
+see ``_store_backends``).
 """
 
 from __future__ import annotations
@@ -8,7 +10,6 @@ from __future__ import annotations
 import json
 import os
 import signal
-import sqlite3
 import subprocess
 import sys
 import textwrap
@@ -22,39 +23,47 @@ from motive.movement import SimpleMovement
 from motive.notation import MovementClass, MovementEntry, NotationError, read_paths
 from motive.store import Library, LibraryError, NotInitialisedError, SchemaError
 
+from _store_backends import BACKENDS, execute, make_url_for, snapshot
+
 LIBRARY = Path(__file__).resolve().parents[1] / "library"
 
 
-def snapshot(db: Path) -> dict:
-    """Every row of every table (to compare a database before and after)."""
-    con = sqlite3.connect(db)
-    try:
-        tables = [r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type='table' ORDER BY name")]
-        return {t: sorted(con.execute(f'SELECT * FROM "{t}"').fetchall(), key=repr) for t in tables}
-    finally:
-        con.close()
-
-
-@pytest.fixture
-def db(tmp_path) -> Path:
-    return tmp_path / "lib.db"
+@pytest.fixture(params=BACKENDS)
+def db(request, tmp_path) -> str:
+    """The URL of an empty database (SQLite file or PostgreSQL schema)."""
+    return make_url_for(request.param, tmp_path, request)
 
 
 @pytest.fixture
 def lib(db):
-    with Library(f"sqlite:///{db}", create=True) as lib:
+    with Library(db, create=True) as lib:
         lib.load([LIBRARY])
         yield lib
 
 
+def is_sqlite(url: str) -> bool:
+    return url.startswith("sqlite")
+
+
+def sqlite_file(url: str) -> Path:
+    return Path(url.split("///", 1)[1])
+
+
 def test_missing_db_not_created(db):
     with pytest.raises(NotInitialisedError, match="motive db init"):
-        Library(str(db))
-    assert not db.exists()
+        Library(db)
+    if is_sqlite(db):
+        assert not sqlite_file(db).exists()
+    else:
+        assert snapshot(db) == {}
 
 
 def test_wal_mode(lib, db):
-    con = sqlite3.connect(db)
+    if not is_sqlite(db):
+        pytest.skip("WAL is SQLite's")
+    import sqlite3
+
+    con = sqlite3.connect(sqlite_file(db))
     assert con.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
     con.close()
 
@@ -172,30 +181,21 @@ def test_references_to_store_allowed(lib, tmp_path):
 def test_schema_version_mismatch(lib, db):
     lib.close()
     before = snapshot(db)
-    con = sqlite3.connect(db)
-    con.execute("UPDATE motive_meta SET value = '99' WHERE key = 'schema_version'")
-    con.commit()
-    con.close()
+    execute(db, "UPDATE motive_meta SET value = '99' WHERE key = 'schema_version'")
     changed = snapshot(db)
-    with pytest.raises(SchemaError, match="version 99.*upgrade motive"):
-        Library(str(db), create=True)
+    with pytest.raises(SchemaError, match="newer motive .*version 99.*upgrade motive"):
+        Library(db, create=True)
     assert snapshot(db) == changed != before
-    con = sqlite3.connect(db)
-    con.execute("UPDATE motive_meta SET value = '0' WHERE key = 'schema_version'")
-    con.commit()
-    con.close()
-    with pytest.raises(SchemaError, match="export.*motive db init"):
-        Library(str(db))
+    execute(db, "UPDATE motive_meta SET value = '0' WHERE key = 'schema_version'")
+    with pytest.raises(SchemaError, match="version 0, which no migration.*export.*motive db init"):
+        Library(db)
 
 
-def test_foreign_database_refused(tmp_path):
-    p = tmp_path / "other.db"
-    con = sqlite3.connect(p)
-    con.execute("CREATE TABLE stuff (x)")
-    con.commit()
-    con.close()
+def test_foreign_database_refused(db):
+    execute(db, "CREATE TABLE stuff (x INTEGER)")
     with pytest.raises(SchemaError, match="not a motive library"):
-        Library(str(p), create=True)
+        Library(db, create=True)
+    assert snapshot(db) == {"stuff": []}
 
 
 CHILD = textwrap.dedent("""
@@ -235,14 +235,17 @@ def test_sigkill_midway_leaves_db_as_before(lib, db, tmp_path):
     try:
         line = proc.stdout.readline()
         assert line.strip() == "MIDWAY"
-        wal = Path(str(db) + "-wal")
-        assert wal.exists() and wal.stat().st_size > 0  # rows were written, uncommitted
+        if is_sqlite(db):
+            wal = Path(str(sqlite_file(db)) + "-wal")
+            assert wal.exists() and wal.stat().st_size > 0  # rows were written, uncommitted
+        else:
+            assert snapshot(db) == before  # 6000 rows written, none visible before commit
     finally:
         proc.send_signal(signal.SIGKILL)
         proc.wait()
     assert proc.returncode == -signal.SIGKILL
     assert snapshot(db) == before
-    with Library(str(db)) as again:  # the next command works
+    with Library(db) as again:  # the next command works
         assert again.counts()["movement"] == len(before["movements"])
         assert again.add(MovementEntry("after_kill", examples.salute())).added
 
@@ -254,7 +257,7 @@ def test_two_processes_at_once(lib, db, tmp_path):
         d.mkdir()
         lines = [f'[movement.p{k}_{i}]\nneck = [{{angle = {0.1 + i * 1e-3}, axis = "x", interp = "linear", duration = 1}}]' for i in range(800)]
         (d / "m.toml").write_text("\n".join(lines) + "\n")
-    env = {**os.environ, "MOTIVE_DB": str(db)}
+    env = {**os.environ, "MOTIVE_DB": db}
     cmd = [sys.executable, "-m", "motive.cli"]
     procs = [subprocess.Popen(cmd + ["db", "load", str(tmp_path / f"set{k}")], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
              for k in range(2)]
@@ -264,5 +267,5 @@ def test_two_processes_at_once(lib, db, tmp_path):
     for p, (out, err) in zip(procs, outs):
         assert p.returncode == 0, err
     assert json.loads(outs[2][0])["admitted_by"] == ["nod", "nod_yes"]
-    with Library(str(db)) as again:
+    with Library(db) as again:
         assert len(again.query("p0_")) == 800 and len(again.query("p1_")) == 800

@@ -2,12 +2,14 @@
 
 Default database: an SQLite file ``$XDG_DATA_HOME/motive/library.db``
 (``~/.local/share/motive/library.db``); ``$MOTIVE_DB`` or an explicit URL
-selects any SQLAlchemy database.
+selects any SQLAlchemy database (PostgreSQL: ``postgresql+psycopg://...``
+with ``pip install 'motive[postgres]'``). :mod:`.schema` versions the layout
+(Alembic revisions in ``migrations/``).
 """
 
-from .engine import default_url, make_engine, resolve_url
+from .engine import MissingDriverError, default_url, make_engine, resolve_url
 from .library import Library, LibraryError, LoadReport, NotInitialisedError, SchemaError, Summary
 from .models import SCHEMA_VERSION, UNBOUNDED
 
 __all__ = ["Library", "LibraryError", "LoadReport", "NotInitialisedError", "SchemaError", "Summary",
-           "SCHEMA_VERSION", "UNBOUNDED", "default_url", "make_engine", "resolve_url"]
+           "SCHEMA_VERSION", "UNBOUNDED", "MissingDriverError", "default_url", "make_engine", "resolve_url"]

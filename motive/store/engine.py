@@ -1,4 +1,14 @@
-"""Database URLs and engines: the default SQLite file, WAL, busy timeout, eager write locks."""
+"""Database URLs and engines: the default SQLite file, WAL, busy timeout, eager write locks; PostgreSQL.
+
+Writers never run at the same time on one library: on SQLite a writing
+transaction starts with ``BEGIN IMMEDIATE``; on PostgreSQL it starts by
+taking a transaction-scoped advisory lock (:data:`WRITE_LOCK_KEY` and the schema), which the
+server releases at commit, rollback, or when the connection dies (a killed
+process, a terminated backend). Readers on PostgreSQL run at ``REPEATABLE
+READ``, so every read sees one snapshot: the library entirely before or
+entirely after a concurrent load. Writers run at ``READ COMMITTED``, so
+after waiting for the lock they see what the previous writer committed.
+"""
 
 from __future__ import annotations
 
@@ -8,10 +18,21 @@ from pathlib import Path
 from sqlalchemy import Engine, create_engine, event
 from sqlalchemy.engine import make_url
 
-__all__ = ["default_url", "resolve_url", "make_engine", "BUSY_TIMEOUT_MS"]
+__all__ = ["default_url", "resolve_url", "make_engine", "BUSY_TIMEOUT_MS", "WRITE_LOCK_KEY", "MissingDriverError", "is_postgres"]
 
 #: How long (ms) an SQLite connection waits for another process's lock.
 BUSY_TIMEOUT_MS = 30_000
+
+#: First key of the PostgreSQL advisory lock (``pg_advisory_xact_lock(key, hashtext(current_schema()))``)
+#: that serialises the writers of one library (one schema of one database).
+WRITE_LOCK_KEY = 0x6D6F7469  # "moti"
+
+#: Extra to install for each database driver SQLAlchemy may ask for.
+_EXTRAS = {"psycopg": "postgres", "psycopg2": "postgres"}
+
+
+class MissingDriverError(ImportError):
+    """The database driver of a URL is not installed; the message names the extra that brings it."""
 
 
 def default_url() -> str:
@@ -23,29 +44,61 @@ def default_url() -> str:
 def resolve_url(url: str | None = None) -> str:
     """The URL to use: ``url``, else ``$MOTIVE_DB``, else :func:`default_url`.
 
-    A bare path (no ``://``) is taken as an SQLite file.
+    A bare path (no ``://``) is taken as an SQLite file. ``postgresql://``
+    without a driver means psycopg 3 (``postgresql+psycopg://``), the driver
+    of the ``motive[postgres]`` extra.
     """
     url = url or os.environ.get("MOTIVE_DB") or default_url()
     if "://" not in url:
         url = f"sqlite:///{Path(url).expanduser()}"
+    elif url.startswith(("postgresql://", "postgres://")):
+        url = "postgresql+psycopg://" + url.split("://", 1)[1]
     return url
 
 
-def make_engine(url: str) -> Engine:
-    """An engine for ``url``; for SQLite files: WAL, busy timeout, foreign keys, real transactions.
+def is_postgres(engine_or_url: Engine | str) -> bool:
+    """Whether an engine or URL is a PostgreSQL database."""
+    u = engine_or_url.url if isinstance(engine_or_url, Engine) else make_url(engine_or_url)
+    return u.get_backend_name() == "postgresql"
 
+
+def make_engine(url: str) -> Engine:
+    """An engine for ``url``.
+
+    SQLite files: WAL, busy timeout, foreign keys, real transactions.
     pysqlite's own transaction handling is switched off (the SQLAlchemy
     recipe) so that SQLAlchemy's ``BEGIN`` starts every transaction; an
     engine derived with ``execution_options(motive_write=True)`` starts with
     ``BEGIN IMMEDIATE`` and so takes the write lock before reading, which is
     what lets two writers queue behind the busy timeout instead of failing.
+
+    PostgreSQL: reads at ``REPEATABLE READ``; a ``motive_write`` transaction
+    runs at ``READ COMMITTED`` and first waits for the advisory write lock.
+
+    Raises
+    ------
+    MissingDriverError
+        The URL's driver is not installed (``pip install 'motive[postgres]'``).
     """
     u = make_url(url)
-    is_sqlite = u.get_backend_name() == "sqlite"
+    backend = u.get_backend_name()
+    is_sqlite = backend == "sqlite"
     if is_sqlite and u.database and u.database != ":memory:":
         Path(u.database).expanduser().parent.mkdir(parents=True, exist_ok=True)
-    kwargs = {"connect_args": {"timeout": BUSY_TIMEOUT_MS / 1000}} if is_sqlite else {}
-    engine = create_engine(url, **kwargs)
+    kwargs: dict = {}
+    if is_sqlite:
+        kwargs["connect_args"] = {"timeout": BUSY_TIMEOUT_MS / 1000}
+    elif backend == "postgresql":
+        kwargs["isolation_level"] = "REPEATABLE READ"
+        kwargs["pool_pre_ping"] = True
+    try:
+        engine = create_engine(url, **kwargs)
+    except ImportError as exc:
+        driver = (exc.name or str(exc)).split(".")[0]
+        extra = _EXTRAS.get(driver) or _EXTRAS.get(u.get_driver_name())
+        hint = f"install it with: pip install 'motive[{extra}]'" if extra else "install that driver"
+        raise MissingDriverError(f"the {backend} driver {u.get_driver_name()!r} of {u.render_as_string(hide_password=True)} "
+                                 f"is not installed ({exc}); {hint}") from exc
     if is_sqlite:
 
         @event.listens_for(engine, "connect")
@@ -63,4 +116,19 @@ def make_engine(url: str) -> Engine:
             immediate = conn.get_execution_options().get("motive_write", False)
             conn.exec_driver_sql("BEGIN IMMEDIATE" if immediate else "BEGIN")
 
+    elif backend == "postgresql":
+
+        @event.listens_for(engine, "begin")
+        def _on_begin_pg(conn) -> None:
+            if conn.get_execution_options().get("motive_write", False):
+                conn.exec_driver_sql(f"SELECT pg_advisory_xact_lock({WRITE_LOCK_KEY}, hashtext(current_schema()))")
+
     return engine
+
+
+def writer(engine: Engine) -> Engine:
+    """The engine whose transactions take the write lock first (see the module docstring)."""
+    opts: dict = {"motive_write": True}
+    if is_postgres(engine):
+        opts["isolation_level"] = "READ COMMITTED"
+    return engine.execution_options(**opts)

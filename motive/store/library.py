@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator, Mapping, Sequence
 
-from sqlalchemy import Select, and_, delete, exists, func, insert, inspect, or_, select
+from sqlalchemy import Select, and_, delete, exists, func, insert, or_, select
 from sqlalchemy.engine import make_url
 from sqlalchemy.orm import Session
 
@@ -28,8 +28,10 @@ from ..notation.entries import KINDS, BodyEntry, Entry, MovementClass, MovementE
 from ..notation.errors import NotationError
 from ..notation.reader import check_references, collect_paths, library_files
 from ..notation.writer import write_library
-from .engine import make_engine, resolve_url
-from .models import SCHEMA_VERSION, UNBOUNDED, Base, BodyRow, ClassRow, ExemplarRow, MetaRow, MovementRow, PoseRow, StepRow
+from .engine import make_engine, resolve_url, writer
+from .models import UNBOUNDED, BodyRow, ClassRow, ExemplarRow, MovementRow, PoseRow, StepRow
+from .schema import SchemaError, check_state, read_state
+from .schema import create as create_schema
 
 __all__ = ["Library", "LibraryError", "SchemaError", "NotInitialisedError", "Summary", "LoadReport"]
 
@@ -41,10 +43,6 @@ _TOL = 1e-9  # the core's relative tolerance; the SQL pre-filter widens bounds b
 
 class LibraryError(ValueError):
     """A request the library refuses (unknown name, duplicate, reference to nothing)."""
-
-
-class SchemaError(RuntimeError):
-    """The database has another schema version (or is not a motive library)."""
 
 
 class NotInitialisedError(LibraryError):
@@ -193,7 +191,7 @@ class Library:
             if not create and not self._sqlite_file.exists():
                 raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with `motive db init` (or `motive db load PATH`)")
         self.engine = make_engine(self.url)
-        self._writer = self.engine.execution_options(motive_write=True)
+        self._writer = writer(self.engine)
         try:
             self._check_schema(create)
         except BaseException:
@@ -227,32 +225,18 @@ class Library:
         return str(self._sqlite_file) if self._sqlite_file else make_url(self.url).render_as_string(hide_password=True)
 
     def _check_schema(self, create: bool) -> None:
-        tables = set(inspect(self.engine).get_table_names())
-        if MetaRow.__tablename__ not in tables:
-            if tables:
-                raise SchemaError(f"{self.location} is not a motive library (it has tables {', '.join(sorted(tables))} but no motive_meta); use another --db")
+        with self.engine.connect() as conn:
+            state = read_state(conn)
+        if state.empty:
             if not create:
                 raise NotInitialisedError(f"no motive library at {self.location}; create it with `motive db init`")
-            with self._writer.begin() as conn:  # one transaction; a second creator waits and finds the tables
-                Base.metadata.create_all(conn, checkfirst=True)
-                have = conn.execute(select(MetaRow.value).where(MetaRow.key == "schema_version")).scalar()
-                if have is None:
-                    conn.execute(insert(MetaRow), [{"key": "schema_version", "value": str(SCHEMA_VERSION)}])
-        with self.engine.connect() as conn:
-            have = conn.execute(select(MetaRow.value).where(MetaRow.key == "schema_version")).scalar()
-        try:
-            version = int(have)  # type: ignore[arg-type]
-        except (TypeError, ValueError):
-            raise SchemaError(f"{self.location}: motive_meta has no valid schema_version ({have!r}); it is not a library this motive can read") from None
-        if version != SCHEMA_VERSION:
-            if version > SCHEMA_VERSION:
-                how = "upgrade motive (pip install -U motive) to read it"
-            else:
-                how = ("to upgrade it, export it with the motive version that wrote it (`motive export DIR`), move the file aside, "
-                       "then `motive db init` and `motive db load DIR` with this version")
-            raise SchemaError(f"{self.location} has library schema version {version}, this motive uses version {SCHEMA_VERSION}; "
-                              f"it was left unchanged. {how}")
-        self.schema_version = version
+            with self._writer.begin() as conn:  # one transaction under the write lock; a second creator waits and finds the tables
+                state = read_state(conn)
+                if state.empty:
+                    create_schema(conn)
+            with self.engine.connect() as conn:
+                state = read_state(conn)
+        self.schema_version = check_state(state, self.location)
 
     # -- writing --------------------------------------------------------------
     def add(self, entry: Entry, source: str = "") -> LoadReport:

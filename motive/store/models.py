@@ -12,6 +12,13 @@ Tables
                        A free bound is stored as +-:data:`UNBOUNDED`.
 ``classes``            movement classes; criteria and the rest as JSON text.
 ``class_exemplars``    one row per (class, exemplar movement name, position).
+``clips``              batch work done on captured clips (schema version 2): one row per
+                       (content hash, task), with the file, ok/failed, the result as JSON
+                       or the error; what makes ``motive batch`` resumable.
+
+The layout is versioned twice over: ``motive_meta.schema_version`` (what this
+code checks) and Alembic's ``alembic_version`` (which migration made it; see
+:mod:`motive.store.schema`).
 
 Definitions are plain JSON (the entries' ``to_dict()``), never pickles.
 """
@@ -20,13 +27,14 @@ from __future__ import annotations
 
 from typing import Optional
 
-from sqlalchemy import Boolean, Float, ForeignKey, Index, Integer, String, Text
+from sqlalchemy import Boolean, Float, ForeignKey, Index, Integer, String, Text, UniqueConstraint
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
 
-__all__ = ["SCHEMA_VERSION", "UNBOUNDED", "Base", "MetaRow", "BodyRow", "PoseRow", "MovementRow", "StepRow", "ClassRow", "ExemplarRow"]
+__all__ = ["SCHEMA_VERSION", "UNBOUNDED", "Base", "MetaRow", "BodyRow", "PoseRow", "MovementRow", "StepRow", "ClassRow", "ExemplarRow", "ClipRow"]
 
-#: The table layout this code reads and writes. Bump it with any change.
-SCHEMA_VERSION = 1
+#: The table layout this code reads and writes. Bump it with any change, and add
+#: the Alembic revision that makes it (``motive/store/migrations/versions``).
+SCHEMA_VERSION = 2
 
 #: Stands for an unbounded end of a range (a free attribute) in bound columns.
 UNBOUNDED = 1.0e300
@@ -133,3 +141,20 @@ class ExemplarRow(Base):
     position: Mapped[int] = mapped_column(Integer)
 
     movement_class: Mapped[ClassRow] = relationship(back_populates="exemplars")
+
+
+class ClipRow(Base):
+    """One piece of batch work on one captured clip (``motive batch``), keyed by content and task."""
+
+    __tablename__ = "clips"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    sha256: Mapped[str] = mapped_column(String(64))
+    task: Mapped[str] = mapped_column(String(32))
+    path: Mapped[str] = mapped_column(Text)
+    ok: Mapped[bool] = mapped_column(Boolean)
+    result: Mapped[Optional[str]] = mapped_column(Text)
+    error: Mapped[Optional[str]] = mapped_column(Text)
+    seconds: Mapped[float] = mapped_column(Float, default=0.0)
+
+    __table_args__ = (UniqueConstraint("sha256", "task", name="uq_clips_sha256_task"),)

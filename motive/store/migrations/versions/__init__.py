@@ -1,0 +1,1 @@
+"""Revisions of the library schema (one module per schema version)."""
