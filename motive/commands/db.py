@@ -1,4 +1,4 @@
-"""``motive db``: create the library database, load library files into it, show its state."""
+"""``motive db``: create the library database, load library files into it, show its state, upgrade its schema."""
 
 from __future__ import annotations
 
@@ -25,6 +25,11 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     pl.set_defaults(func=run_load)
     pf = dsub.add_parser("info", parents=[common, dbo], help="where the database is, its schema version and entry counts")
     pf.set_defaults(func=run_info)
+    pu = dsub.add_parser("upgrade", parents=[common, dbo], help="bring a library of an older motive up to this schema version",
+                         description="Migrate the library's tables (Alembic revisions shipped with motive) to this motive's "
+                                     "schema version, in one transaction: on any error nothing changes. A library of a newer "
+                                     "motive is refused. Every user of a shared library then needs this motive or newer.")
+    pu.set_defaults(func=run_upgrade)
     p.set_defaults(func=lambda a: (p.print_help(), 0)[1])
 
 
@@ -71,4 +76,37 @@ def run_info(args: argparse.Namespace) -> int:
         counts = lib.counts()
         emit(args, {"db": lib.location, "schema_version": lib.schema_version, "counts": counts},
              f"{lib.location}\nschema version {lib.schema_version}\n" + "\n".join(f"{k:>9}: {n}" for k, n in counts.items()))
+    return 0
+
+
+def run_upgrade(args: argparse.Namespace) -> int:
+    from sqlalchemy.exc import SQLAlchemyError
+
+    from ..store import NotInitialisedError, SchemaError, resolve_url
+    from ..store.engine import MissingDriverError
+    from ..store.schema import upgrade
+
+    url = resolve_url(args.db)
+    location = url
+    if url.startswith("sqlite:///"):
+        from pathlib import Path
+
+        f = Path(url.split("///", 1)[1])
+        location = str(f)
+        if not f.exists():
+            raise CommandError(f"no motive library at {f}; create it with `motive db init`")
+    else:
+        from sqlalchemy.engine import make_url
+
+        location = make_url(url).render_as_string(hide_password=True)
+    try:
+        before, after = upgrade(url, location)
+    except (SchemaError, NotInitialisedError, MissingDriverError) as exc:
+        raise CommandError(str(exc)) from exc
+    except SQLAlchemyError as exc:
+        orig = getattr(exc, "orig", None)
+        raise CommandError(f"database error, nothing changed: {orig or exc.__class__.__name__}".splitlines()[0]) from exc
+    text = (f"{location}: schema version {after}, already up to date" if before == after
+            else f"{location}: upgraded from schema version {before} to {after}")
+    emit(args, {"db": location, "from": before, "to": after, "changed": before != after}, text)
     return 0
