@@ -580,6 +580,25 @@ class Library:
                 .group_by(S.movement_id)
                 .having(func.count() == len(steps)))
 
+    def explain_admits(self, movement: SimpleMovement | SuperMovement) -> tuple[list[str], bool]:
+        """The database's plan of the admits pre-filter for ``movement``, and whether it reads an index.
+
+        SQLite: ``EXPLAIN QUERY PLAN``; PostgreSQL: ``EXPLAIN``. The values go
+        in as bound parameters, as :meth:`admitting` sends them.
+        """
+        stmt = self.admits_statement(movement)
+        compiled = stmt.compile(dialect=self.engine.dialect)
+        params = compiled.params
+        if self.engine.dialect.name == "sqlite":
+            with self.engine.connect() as conn:
+                rows = conn.exec_driver_sql("EXPLAIN QUERY PLAN " + str(compiled), tuple(compiled.positiontup and [params[k] for k in compiled.positiontup] or ())).all()
+            lines = [str(r[-1]) for r in rows]
+            return lines, any("USING INDEX" in x or "USING COVERING INDEX" in x for x in lines)
+        with self.engine.connect() as conn:
+            rows = conn.exec_driver_sql("EXPLAIN " + str(compiled), params).all()
+        lines = [str(r[0]) for r in rows]
+        return lines, any(" using ix_" in x.lower() or "index only scan" in x.lower() or "bitmap index scan on ix_" in x.lower() for x in lines)
+
     def admitting(self, movement: SimpleMovement | SuperMovement) -> list[MovementEntry]:
         """Stored movements that admit the closed ``movement``, by name.
 
