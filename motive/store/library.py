@@ -29,7 +29,7 @@ from ..notation.errors import NotationError
 from ..notation.reader import check_references, collect_paths, library_files
 from ..notation.writer import write_library
 from .engine import make_engine, resolve_url, writer
-from .models import UNBOUNDED, BodyRow, ClassRow, ExemplarRow, MovementRow, PoseRow, StepRow
+from .models import UNBOUNDED, BodyRow, ClassRow, ClipRow, ExemplarRow, MovementRow, PoseRow, StepRow
 from .schema import SchemaError, check_state, read_state
 from .schema import create as create_schema
 
@@ -378,6 +378,43 @@ class Library:
                 if on_progress:
                     on_progress(len(chunk))
         return report
+
+    def record_clip(self, task: str, sha256: str, path: str, *, ok: bool, result: Any = None, error: str | None = None,
+                    seconds: float = 0.0, entries: Sequence[Entry] = (), source: str = "") -> LoadReport:
+        """Record one clip's batch result (and add its ``entries`` when ``ok``) in one transaction.
+
+        The clip is keyed by ``(sha256, task)``: a later record replaces an
+        earlier one (a retried failure). Entries are added or replaced by
+        name, as :meth:`add_all` does, with ``source`` remembered for
+        :meth:`export`; a reference to an unknown name raises
+        :class:`LibraryError` and nothing is written.
+        """
+        with self._write() as s, s.begin():
+            report = LoadReport()
+            if ok and entries:
+                missing = self._missing_references(s, list(entries))
+                if missing:
+                    raise LibraryError("; ".join(f"{e.kind} {e.name!r} refers to {k} {n!r}, which is not defined" for e, k, n in missing))
+                report = self._add(s, list(entries), {(e.kind, e.name): source for e in entries}, None)
+            s.execute(delete(ClipRow).where(ClipRow.sha256 == sha256, ClipRow.task == task))
+            s.execute(insert(ClipRow), [{"sha256": sha256, "task": task, "path": str(path), "ok": bool(ok),
+                                         "result": None if result is None else json.dumps(result, separators=(",", ":")),
+                                         "error": error, "seconds": float(seconds)}])
+            return report
+
+    def clips_done(self, task: str) -> set[str]:
+        """Content hashes of the clips recorded as done (``ok``) for ``task``."""
+        with self._read() as s:
+            return set(s.execute(select(ClipRow.sha256).where(ClipRow.task == task, ClipRow.ok.is_(True))).scalars())
+
+    def clips(self, task: str | None = None) -> list[dict[str, Any]]:
+        """Every recorded clip (of ``task``): ``sha256, task, path, ok, result, error, seconds``, by path."""
+        stmt = select(ClipRow).order_by(ClipRow.path, ClipRow.task)
+        if task is not None:
+            stmt = stmt.where(ClipRow.task == task)
+        with self._read() as s:
+            return [{"sha256": r.sha256, "task": r.task, "path": r.path, "ok": r.ok, "result": None if r.result is None else json.loads(r.result),
+                     "error": r.error, "seconds": r.seconds} for r in s.execute(stmt).scalars()]
 
     def delete(self, name: str, kind: str = "movement", *, force: bool = False) -> bool:
         """Delete an entry; ``False`` if there was none.

@@ -1,0 +1,443 @@
+"""Corpus-scale work on captured clips: import or classify every BVH file under some folders, in parallel.
+
+One *job* is one file and one task (``"import"``: read, retarget and fit it
+into a movement and its initial pose; ``"classify"``: the same, then name its
+classes). Jobs are plain data (a path, the file's SHA-256, the options) and
+:func:`run_job` never raises: a clip that cannot be read is a failed result,
+not a crash of the run. The client (:func:`run_batch`) hashes the files,
+skips those already done (by content hash, in the JSONL output and/or the
+database's ``clips`` table), hands the rest to a local process pool or to a
+Dask cluster (``scheduler=``), and writes every result as it arrives: one
+JSON line (flushed), and with a store one transaction (the clip's entries
+and its ``clips`` row together). A worker that dies takes only its jobs with
+it: they are resubmitted up to ``retries`` times, then reported as failed.
+Failed clips are retried by the next run.
+
+Workers need motive installed, the clip files at the same paths, and for
+classification the classes: ``classes=`` (a database URL the workers reach,
+or library files they can read), else the worker's own default library
+(``$MOTIVE_DB`` there, else the shipped files). Nothing else is sent to
+them; results come back as JSON-able dicts.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable, Iterator, Mapping
+
+__all__ = ["TASKS", "Job", "BatchReport", "BatchError", "find_clips", "file_sha256", "run_job", "run_batch",
+           "classify_capture", "read_jsonl_done"]
+
+TASKS = ("import", "classify")
+#: Default fit tolerance (degrees RMS per joint) per task: import keeps the movement, classify reads the trajectory.
+DEFAULT_TOLERANCE = {"import": 5.0, "classify": 10.0}
+#: ``source`` recorded for entries imported by a batch (``Library.export`` writes them to this file).
+IMPORT_SOURCE = "captures.toml"
+
+
+class BatchError(RuntimeError):
+    """A batch cannot start or go on (no such folder, unusable output, missing Dask, database failure)."""
+
+
+@dataclass(frozen=True)
+class Job:
+    """One file and one task: what a worker is sent (plain, picklable data)."""
+
+    task: str
+    path: str
+    sha256: str
+    options: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class BatchReport:
+    """What a run did: files found, skipped as done before, succeeded, failed (``(file, error)``), wall time."""
+
+    task: str
+    files: int = 0
+    skipped: int = 0
+    ok: int = 0
+    failed: list[tuple[str, str]] = field(default_factory=list)
+    seconds: float = 0.0
+    workers: str = ""
+
+    @property
+    def processed(self) -> int:
+        return self.ok + len(self.failed)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"task": self.task, "files": self.files, "skipped": self.skipped, "ok": self.ok, "failed": len(self.failed),
+                "failures": [{"file": f, "error": e} for f, e in self.failed], "seconds": self.seconds,
+                "clips_per_second": self.processed / self.seconds if self.seconds > 0 else None, "workers": self.workers}
+
+    def __str__(self) -> str:
+        rate = f", {self.processed / self.seconds:.1f} clips/s" if self.seconds > 0 and self.processed else ""
+        return (f"{self.task}: {self.files} file(s): {self.ok} done, {len(self.failed)} failed, {self.skipped} skipped "
+                f"(done before) in {self.seconds:.1f} s on {self.workers}{rate}")
+
+
+# -- files -------------------------------------------------------------------
+def find_clips(inputs: Iterable[str | os.PathLike]) -> list[Path]:
+    """Every ``.bvh`` file (any case) under the folders, and the files named, sorted and without repeats.
+
+    Raises
+    ------
+    BatchError
+        An input that does not exist.
+    """
+    out: dict[Path, None] = {}
+    for x in inputs:
+        p = Path(x)
+        if p.is_dir():
+            found = sorted(f for f in p.rglob("*") if f.suffix.lower() == ".bvh" and f.is_file())
+        elif p.is_file():
+            found = [p]
+        else:
+            raise BatchError(f"{p}: no such file or folder")
+        for f in found:
+            out.setdefault(f.resolve(), None)
+    return list(out)
+
+
+def file_sha256(path: str | os.PathLike) -> str:
+    """The SHA-256 of a file's bytes (hex), read in 1 MiB blocks."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+# -- the worker side ----------------------------------------------------------
+_CLASSIFIERS: dict[Any, Any] = {}
+
+
+def classify_capture(capture: Any, classes: Any = None) -> list[str]:
+    """The ranked class names of a captured clip: the one place batch work calls the recogniser.
+
+    Uses ``motive.classify(trajectory)`` when motive exports it as a function
+    (the recogniser API), else today's ``Classifier.classify_trajectory``;
+    ``classes`` is any source :func:`motive.classify.load_classes` accepts
+    (default: the worker's default library).
+    """
+    import motive  # noqa: PLC0415
+
+    recognise = getattr(motive, "classify", None)
+    if callable(recognise) and classes is None:  # the recogniser API: motive.classify(Trajectory)
+        return list(recognise(capture.trajectory).names)
+    from motive.classify import Classifier, default_classifier  # noqa: PLC0415
+
+    if classes not in _CLASSIFIERS:
+        _CLASSIFIERS[classes] = default_classifier() if classes is None else Classifier(classes)
+    return list(_CLASSIFIERS[classes].classify_trajectory(capture.trajectory, capture.movement, explain=False).names)
+
+
+def _entry_name(path: Path) -> str:
+    return path.stem
+
+
+def _import(job: Job, cap: Any) -> dict[str, Any]:
+    from .notation import MovementEntry, PoseEntry  # noqa: PLC0415
+
+    p = Path(job.path)
+    name = job.options.get("prefix", "") + _entry_name(p)
+    r = cap.report
+    pose = PoseEntry(f"{name}.start", cap.initial, f"first frame of {p.name}")
+    mov = MovementEntry(name, cap.movement, f"fitted from {p.name} (skeleton {cap.retargeted.skeleton}; worst RMS "
+                        f"{r.worst_rms_deg:.2f} deg, tolerance {r.tolerance_deg:g})", pose=pose.name)
+    return {"name": name, "steps": cap.movement.step_count, "worst_rms_deg": r.worst_rms_deg,
+            "entries": [pose.to_dict(), mov.to_dict()]}
+
+
+def run_job(job: Job) -> dict[str, Any]:
+    """Do one job; never raises. The result is JSON-able: ``file, sha256, task, ok, error, result, seconds``.
+
+    ``error`` (when not ``ok``) is one line starting with the file's path.
+    """
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    t0 = time.perf_counter()
+    try:
+        from .mocap import load_capture  # noqa: PLC0415
+
+        o = job.options
+        tol = float(o.get("tolerance") or DEFAULT_TOLERANCE[job.task])
+        cap = load_capture(job.path, o.get("skeleton"), tolerance_deg=tol, report=job.task == "import")
+        if job.task == "classify":
+            result: dict[str, Any] = {"classes": classify_capture(cap, o.get("classes")), "steps": cap.movement.step_count,
+                                      "frames": int(len(cap.trajectory.times))}
+        elif job.task == "import":
+            result = _import(job, cap)
+        else:
+            raise ValueError(f"unknown task {job.task!r}; expected one of {', '.join(TASKS)}")
+        ok, error = True, None
+    except Exception as exc:  # noqa: BLE001 - a broken clip is a result, not a crash of the run
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        # the error names the file once, first (a BVH error already starts with ``path:line:``)
+        result, ok, error = None, False, msg if msg.startswith(job.path) else f"{job.path}: {type(exc).__name__}: {msg}"
+    return {"file": job.path, "sha256": job.sha256, "task": job.task, "ok": ok, "error": error, "result": result,
+            "seconds": time.perf_counter() - t0}
+
+
+def _preload(task: str, classes: Any) -> None:
+    """Import (and for classify build the classifier) before forking, so forked workers start ready."""
+    from . import mocap  # noqa: F401, PLC0415
+
+    if task == "classify":
+        import motive  # noqa: PLC0415
+
+        if not (callable(getattr(motive, "classify", None)) and classes is None):
+            from motive.classify import Classifier, default_classifier  # noqa: PLC0415
+
+            _CLASSIFIERS.setdefault(classes, default_classifier() if classes is None else Classifier(classes))
+
+
+# -- outputs -------------------------------------------------------------------
+def read_jsonl_done(path: str | os.PathLike, task: str) -> set[str]:
+    """Content hashes a JSONL output records as done (``ok``) for ``task``; a later line wins, broken lines are skipped."""
+    state: dict[str, bool] = {}
+    p = Path(path)
+    if not p.exists():
+        return set()
+    with p.open(encoding="utf-8", errors="replace") as fh:
+        for line in fh:
+            try:
+                rec = json.loads(line)
+            except ValueError:
+                continue
+            if isinstance(rec, dict) and rec.get("task") == task and isinstance(rec.get("sha256"), str):
+                state[rec["sha256"]] = bool(rec.get("ok"))
+    return {h for h, ok in state.items() if ok}
+
+
+class _JsonlOut:
+    """Append results to a JSONL file, one flushed line each; a half-written last line (a crash) is cut first."""
+
+    def __init__(self, path: Path):
+        self.path = path
+        if path.exists() and path.is_dir():
+            raise BatchError(f"{path}: is a folder; --jsonl names a file")
+        if not path.parent.is_dir():
+            raise BatchError(f"{path.parent}: no such folder")
+        if path.exists():
+            with path.open("rb+") as fh:
+                data = fh.read()
+                if data and not data.endswith(b"\n"):
+                    fh.truncate(data.rfind(b"\n") + 1)
+        self.fh = path.open("a", encoding="utf-8")
+
+    def write(self, rec: Mapping[str, Any]) -> None:
+        self.fh.write(json.dumps(rec, separators=(",", ":"), ensure_ascii=False) + "\n")
+        self.fh.flush()
+
+    def close(self) -> None:
+        self.fh.flush()
+        os.fsync(self.fh.fileno())
+        self.fh.close()
+
+
+# -- executors -----------------------------------------------------------------
+_DIED = "worker died while processing it"
+
+
+def _local(jobs: list[Job], workers: int, retries: int) -> Iterator[dict[str, Any]]:
+    """Results of ``jobs`` from a local process pool, as they complete; jobs of a dead worker are resubmitted."""
+    import multiprocessing as mp  # noqa: PLC0415
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait  # noqa: PLC0415
+    from concurrent.futures.process import BrokenProcessPool  # noqa: PLC0415
+
+    ctx = mp.get_context("fork") if sys.platform.startswith("linux") else mp.get_context("spawn")
+    tries = {j.sha256: 0 for j in jobs}
+    pending_jobs = list(jobs)
+    while pending_jobs:
+        broken: list[Job] = []
+        with ProcessPoolExecutor(max_workers=max(1, min(workers, len(pending_jobs))), mp_context=ctx) as pool:
+            futures = {pool.submit(run_job, j): j for j in pending_jobs}
+            pending_jobs = []
+            todo = set(futures)
+            while todo:
+                done, todo = wait(todo, return_when=FIRST_COMPLETED)
+                for f in done:
+                    j = futures[f]
+                    try:
+                        yield f.result()
+                    except BrokenProcessPool:
+                        broken.append(j)
+        for j in broken:
+            tries[j.sha256] += 1
+            if tries[j.sha256] > retries:
+                yield {"file": j.path, "sha256": j.sha256, "task": j.task, "ok": False, "error": f"{j.path}: {_DIED}", "result": None, "seconds": 0.0}
+            else:
+                pending_jobs.append(j)
+
+
+def _dask(jobs: list[Job], scheduler: str, retries: int) -> Iterator[dict[str, Any]]:
+    """Results of ``jobs`` from the Dask cluster at ``scheduler``, as they complete; lost jobs are resubmitted."""
+    try:
+        from distributed import Client, as_completed  # noqa: PLC0415
+    except ImportError as exc:
+        raise BatchError(f"--scheduler needs Dask distributed ({exc}); install it with: pip install 'motive[dask]'") from exc
+    try:
+        client = Client(scheduler, timeout=30, set_as_default=False)
+    except (OSError, TimeoutError) as exc:
+        raise BatchError(f"cannot reach the Dask scheduler at {scheduler}: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}") from exc
+    try:
+        futures = client.map(run_job, jobs, pure=False)
+        owner = {f.key: j for f, j in zip(futures, jobs)}
+        tries = {j.sha256: 0 for j in jobs}
+        ac = as_completed(futures)
+        for f in ac:
+            j = owner[f.key]
+            try:
+                yield f.result()
+            except Exception as exc:  # noqa: BLE001 - a lost worker (KilledWorker) or a job that could not run there
+                tries[j.sha256] += 1
+                if tries[j.sha256] > retries:
+                    msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+                    yield {"file": j.path, "sha256": j.sha256, "task": j.task, "ok": False, "error": f"{j.path}: {type(exc).__name__} on the cluster: {msg}",
+                           "result": None, "seconds": 0.0}
+                else:
+                    g = client.submit(run_job, j, pure=False)
+                    owner[g.key] = j
+                    ac.add(g)
+    finally:
+        client.close()
+
+
+# -- the client ----------------------------------------------------------------
+def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os.PathLike | None = None,
+              store: str | None = None, workers: int | None = None, scheduler: str | None = None,
+              options: Mapping[str, Any] | None = None, retries: int = 1, progress: bool | None = None,
+              on_result: Callable[[dict[str, Any]], None] | None = None) -> BatchReport:
+    """Run ``task`` on every BVH file under ``inputs``; write results as they come; skip what is done.
+
+    Parameters
+    ----------
+    task : {"import", "classify"}
+    inputs : folders (searched recursively for ``*.bvh``) or files
+    jsonl : path, optional
+        Append one JSON object per clip (``file, sha256, task, ok, error, result, seconds``).
+    store : str, optional
+        A library URL: imported entries (and every clip's record) go there, one transaction per clip.
+    workers : int, optional
+        Local processes (default: the cores). Ignored with ``scheduler``.
+    scheduler : str, optional
+        Address of a Dask distributed scheduler (``tcp://host:8786``): run the jobs there.
+    options : mapping, optional
+        ``tolerance`` (degrees RMS), ``skeleton``, ``classes`` (classify), ``prefix`` (import names).
+    retries : int
+        Resubmissions of a job whose worker died.
+    progress : bool, optional
+        A tqdm bar on stderr (default: when stderr is a terminal).
+    on_result : callable, optional
+        Called with every result, in the order they arrive.
+
+    Returns
+    -------
+    BatchReport
+
+    Raises
+    ------
+    BatchError
+        Bad inputs or outputs, Dask missing or unreachable, the store failing.
+    """
+    if task not in TASKS:
+        raise BatchError(f"unknown task {task!r}; expected one of {', '.join(TASKS)}")
+    if jsonl is None and store is None:
+        raise BatchError("nothing would keep the results: give a JSONL file, a store, or both")
+    options = dict(options or {})
+    files = find_clips(inputs)
+    report = BatchReport(task, files=len(files))
+    out = _JsonlOut(Path(jsonl)) if jsonl is not None else None
+    lib = None
+    try:
+        done: set[str] | None = None
+        if out is not None:
+            done = read_jsonl_done(out.path, task)
+        if store is not None:
+            from .store import Library  # noqa: PLC0415
+
+            lib = Library(store, create=True)
+            in_db = lib.clips_done(task)
+            done = in_db if done is None else done & in_db
+        from tqdm import tqdm  # noqa: PLC0415
+
+        jobs: list[Job] = []
+        seen: set[str] = set()
+        for f in tqdm(files, desc="hashing", unit="file", file=sys.stderr, disable=not progress if progress is not None else None, leave=False):
+            h = file_sha256(f)
+            if h in done or h in seen:  # type: ignore[operator]
+                report.skipped += 1
+                continue
+            seen.add(h)
+            jobs.append(Job(task, str(f), h, options))
+        t0 = time.perf_counter()
+        if scheduler:
+            report.workers = f"Dask cluster {scheduler}"
+            results = _dask(jobs, scheduler, retries)
+        else:
+            n = workers or os.cpu_count() or 1
+            if n < 1:
+                raise BatchError(f"--workers must be >= 1, got {n}")
+            report.workers = f"{n} local worker{'s' if n != 1 else ''}"
+            if jobs:
+                _preload(task, options.get("classes"))
+            results = _local(jobs, n, retries)
+        bar = tqdm(total=len(jobs), desc=task, unit="clip", file=sys.stderr, disable=not progress if progress is not None else None)
+        try:
+            for res in results:
+                if lib is not None:
+                    res = _store(lib, res)
+                if out is not None:
+                    out.write(_public(res))
+                if res["ok"]:
+                    report.ok += 1
+                else:
+                    report.failed.append((res["file"], res["error"]))
+                if on_result is not None:
+                    on_result(res)
+                bar.update(1)
+        finally:
+            bar.close()
+        report.seconds = time.perf_counter() - t0
+        return report
+    finally:
+        if out is not None:
+            out.close()
+        if lib is not None:
+            lib.close()
+
+
+def _public(res: Mapping[str, Any]) -> dict[str, Any]:
+    """The JSONL record: the result without the imported entries' full definitions (those go to the store)."""
+    r = dict(res)
+    if r.get("result") and "entries" in r["result"]:
+        r["result"] = {k: v for k, v in r["result"].items() if k != "entries"}
+    return r
+
+
+def _store(lib: Any, res: dict[str, Any]) -> dict[str, Any]:
+    """Record ``res`` in the library; a result the library refuses becomes a failed one (and is recorded so)."""
+    from sqlalchemy.exc import SQLAlchemyError  # noqa: PLC0415
+
+    from .notation import entry_from_dict  # noqa: PLC0415
+    from .store import LibraryError  # noqa: PLC0415
+
+    try:
+        try:
+            entries = [entry_from_dict(d) for d in (res.get("result") or {}).get("entries", [])] if res["ok"] else []
+            lib.record_clip(res["task"], res["sha256"], res["file"], ok=res["ok"], result=_public(res).get("result"),
+                            error=res["error"], seconds=res["seconds"], entries=entries, source=IMPORT_SOURCE)
+        except (LibraryError, ValueError) as exc:
+            res = {**res, "ok": False, "result": None, "error": f"{res['file']}: the library refused it: {str(exc).splitlines()[0]}"}
+            lib.record_clip(res["task"], res["sha256"], res["file"], ok=False, error=res["error"], seconds=res["seconds"])
+        return res
+    except SQLAlchemyError as exc:
+        orig = getattr(exc, "orig", None)
+        raise BatchError(f"{res['file']}: could not store the result, stopped (results so far are kept): "
+                         f"{str(orig or exc).splitlines()[0]}") from exc

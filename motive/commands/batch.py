@@ -1,0 +1,87 @@
+"""``motive batch``: import or classify every BVH file under folders, in parallel, resumable.
+
+``motive batch import DIR... --store [--db URL] [--jsonl OUT]`` and
+``motive batch classify DIR... --jsonl OUT [--store]``: a progress bar, a
+local process pool (``--workers N``, default the cores) or a Dask cluster
+(``--scheduler ADDRESS``), results written as they come, files already done
+(by content hash) skipped, failed ones retried, each failure on one line
+naming its file. The exit status is 1 when any file failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..cli import CommandError, emit
+from ._dbopts import db_options
+
+
+def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
+    p = sub.add_parser("batch", parents=[common], help="import or classify every BVH file under folders, in parallel",
+                       description=__doc__.split("\n\n")[1] if __doc__ else None)
+    bsub = p.add_subparsers(dest="batch_command", metavar="TASK")
+    run = argparse.ArgumentParser(add_help=False)
+    run.add_argument("inputs", nargs="+", metavar="DIR", help="folder searched recursively for *.bvh (or a .bvh file)")
+    run.add_argument("--jsonl", metavar="OUT", default=None, help="append one JSON object per clip to OUT (resumes from it)")
+    run.add_argument("--store", action="store_true", help="write results to the library database (--db; resumes from it)")
+    run.add_argument("--workers", type=int, default=None, metavar="N", help="local worker processes (default: the cores)")
+    run.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                     help="run on the Dask distributed scheduler at ADDRESS (tcp://host:8786) instead of local processes")
+    run.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None, help="bandai, cmu, mixamo or a mapping file (default: detect)")
+    run.add_argument("--tolerance", type=float, default=None, metavar="DEG",
+                     help="fit each joint within DEG degrees RMS (default 5 for import, 10 for classify)")
+    run.add_argument("--retries", type=int, default=1, metavar="N", help="resubmissions of a clip whose worker died (default 1)")
+    pi = bsub.add_parser("import", parents=[common, db_options(), run], help="fit every clip into a movement and store it",
+                         description="Read, retarget and fit every BVH file into a movement and its initial pose; with --store "
+                                     "add both to the library (one transaction per clip, entries named after the files).")
+    pi.add_argument("--prefix", default="", help="prefix of the stored names (default none: the file's stem)")
+    pi.set_defaults(func=run_batch_command, task="import")
+    pc = bsub.add_parser("classify", parents=[common, db_options(), run], help="name the classes of every clip",
+                         description="Read, retarget and fit every BVH file and classify it from its first frame; one JSON "
+                                     "object per clip (classes ranked) to --jsonl, and with --store to the library's clips table.")
+    pc.add_argument("--classes", metavar="URL|PATH", default=None,
+                    help="classes to use: a database URL or library files every worker reaches (default: each worker's "
+                         "default library, $MOTIVE_DB there, else the shipped files)")
+    pc.set_defaults(func=run_batch_command, task="classify")
+    p.set_defaults(func=lambda a: (p.print_help(), 0)[1])
+
+
+def run_batch_command(args: argparse.Namespace) -> int:
+    from ..batch import BatchError, run_batch
+    from ..store import resolve_url
+
+    if args.workers is not None and args.workers < 1:
+        raise CommandError(f"--workers must be >= 1, got {args.workers}")
+    if args.tolerance is not None and not args.tolerance > 0:
+        raise CommandError(f"--tolerance must be > 0, got {args.tolerance}")
+    if args.retries < 0:
+        raise CommandError(f"--retries must be >= 0, got {args.retries}")
+    if not args.store and args.jsonl is None:
+        raise CommandError(f"batch {args.task}: nothing would keep the results; give --store, --jsonl OUT, or both")
+    options = {"tolerance": args.tolerance, "skeleton": args.skeleton}
+    if args.task == "classify":
+        options["classes"] = args.classes
+    else:
+        options["prefix"] = args.prefix
+    from tqdm import tqdm
+
+    def on_result(res: dict) -> None:
+        if not res["ok"]:
+            tqdm.write(f"motive: {res['error']}", file=sys.stderr)
+
+    try:
+        report = run_batch(args.task, args.inputs, jsonl=args.jsonl, store=resolve_url(args.db) if args.store else None,
+                           workers=args.workers, scheduler=args.scheduler, options=options, retries=args.retries,
+                           on_result=on_result)
+    except BatchError as exc:
+        raise CommandError(str(exc)) from exc
+    except Exception as exc:  # the store refusing to open (schema, driver) is one line too
+        from ..store import LibraryError, SchemaError
+        from ..store.engine import MissingDriverError
+
+        if isinstance(exc, (LibraryError, SchemaError, MissingDriverError)):
+            raise CommandError(str(exc)) from exc
+        raise
+    emit(args, report.to_dict(), str(report))
+    return 1 if report.failed else 0
