@@ -290,7 +290,7 @@ def _dask(jobs: list[Job], scheduler: str, retries: int) -> Iterator[dict[str, A
         futures = client.map(run_job, jobs, pure=False)
         owner = {f.key: j for f, j in zip(futures, jobs)}
         tries = {j.sha256: 0 for j in jobs}
-        ac = as_completed(futures)
+        ac = as_completed(futures, loop=client.loop)
         for f in ac:
             j = owner[f.key]
             try:
