@@ -287,6 +287,13 @@ def _dask(jobs: list[Job], scheduler: str, retries: int) -> Iterator[dict[str, A
     except (OSError, TimeoutError) as exc:
         raise BatchError(f"cannot reach the Dask scheduler at {scheduler}: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}") from exc
     try:
+        if jobs:
+            try:  # every worker imports motive and builds the classifier once, and says so now if it cannot
+                client.run(_preload, jobs[0].task, jobs[0].options.get("classes"))
+            except Exception as exc:  # noqa: BLE001 - whatever a worker raised, named
+                raise BatchError(f"a Dask worker at {scheduler} cannot run motive's jobs: {type(exc).__name__}: "
+                                 f"{str(exc).splitlines()[0] if str(exc) else ''} (each worker needs motive installed and "
+                                 "the --classes source reachable)") from exc
         futures = client.map(run_job, jobs, pure=False)
         owner = {f.key: j for f, j in zip(futures, jobs)}
         tries = {j.sha256: 0 for j in jobs}
