@@ -8,16 +8,19 @@ not a crash of the run. The client (:func:`run_batch`) hashes the files,
 skips those already done (by content hash, in the JSONL output and/or the
 database's ``clips`` table), hands the rest to a local process pool or to a
 Dask cluster (``scheduler=``), and writes every result as it arrives: one
-JSON line (flushed), and with a store one transaction (the clip's entries
-and its ``clips`` row together). A worker that dies takes only its jobs with
-it: they are resubmitted up to ``retries`` times, then reported as failed.
-Failed clips are retried by the next run.
+JSON line (flushed) on the client, and with a store one transaction per
+clip (its entries and its ``clips`` row together) written by the worker that
+did it, through the database URL, so the client never becomes the
+bottleneck of serialising fitted movements. A worker that dies takes only
+its jobs with it: they are resubmitted up to ``retries`` times, then
+reported (and recorded by the client) as failed. Failed clips are retried
+by the next run.
 
-Workers need motive installed, the clip files at the same paths, and for
-classification the classes: ``classes=`` (a database URL the workers reach,
-or library files they can read), else the worker's own default library
-(``$MOTIVE_DB`` there, else the shipped files). Nothing else is sent to
-them; results come back as JSON-able dicts.
+Workers need motive installed, the clip files at the same paths, the store's
+URL reachable (with ``store=``), and for classification the classes:
+``classes=`` (a database URL the workers reach, or library files they can
+read), else the worker's own default library (``$MOTIVE_DB`` there, else the
+shipped files). Results come back as small JSON-able dicts.
 """
 
 from __future__ import annotations
@@ -142,7 +145,8 @@ def _entry_name(path: Path) -> str:
     return path.stem
 
 
-def _import(job: Job, cap: Any) -> dict[str, Any]:
+def _import(job: Job, cap: Any) -> tuple[dict[str, Any], list[Any]]:
+    """The JSON summary of an imported clip, and its entries (initial pose, fitted movement)."""
     from .notation import MovementEntry, PoseEntry  # noqa: PLC0415
 
     p = Path(job.path)
@@ -151,17 +155,51 @@ def _import(job: Job, cap: Any) -> dict[str, Any]:
     pose = PoseEntry(f"{name}.start", cap.initial, f"first frame of {p.name}")
     mov = MovementEntry(name, cap.movement, f"fitted from {p.name} (skeleton {cap.retargeted.skeleton}; worst RMS "
                         f"{r.worst_rms_deg:.2f} deg, tolerance {r.tolerance_deg:g})", pose=pose.name)
-    return {"name": name, "steps": cap.movement.step_count, "worst_rms_deg": r.worst_rms_deg,
-            "entries": [pose.to_dict(), mov.to_dict()]}
+    return {"name": name, "pose": pose.name, "steps": cap.movement.step_count, "worst_rms_deg": r.worst_rms_deg}, [pose, mov]
+
+
+_LIBRARIES: dict[str, Any] = {}
+
+
+def _library(url: str) -> Any:
+    """This worker process's connection to the library at ``url`` (opened once)."""
+    if url not in _LIBRARIES:
+        from .store import Library  # noqa: PLC0415
+
+        _LIBRARIES[url] = Library(url)
+    return _LIBRARIES[url]
+
+
+def _record(job: Job, res: dict[str, Any], entries: list[Any]) -> dict[str, Any]:
+    """Write ``res`` (and, when ok, ``entries``) to the job's store in one transaction; a refusal makes it a failure."""
+    from sqlalchemy.exc import SQLAlchemyError  # noqa: PLC0415
+
+    from .store import LibraryError  # noqa: PLC0415
+
+    lib = _library(job.options["store"])
+    try:
+        try:
+            lib.record_clip(job.task, job.sha256, job.path, ok=res["ok"], result=res["result"], error=res["error"],
+                            seconds=res["seconds"], entries=entries if res["ok"] else (), source=IMPORT_SOURCE)
+        except (LibraryError, ValueError) as exc:
+            res = {**res, "ok": False, "result": None, "error": f"{job.path}: the library refused it: {str(exc).splitlines()[0]}"}
+            lib.record_clip(job.task, job.sha256, job.path, ok=False, error=res["error"], seconds=res["seconds"])
+    except SQLAlchemyError as exc:
+        orig = getattr(exc, "orig", None)
+        return {**res, "ok": False, "result": None, "stored": False,
+                "error": f"{job.path}: could not store the result: database error: {str(orig or exc).splitlines()[0]}"}
+    return {**res, "stored": True}
 
 
 def run_job(job: Job) -> dict[str, Any]:
     """Do one job; never raises. The result is JSON-able: ``file, sha256, task, ok, error, result, seconds``.
 
     ``error`` (when not ``ok``) is one line starting with the file's path.
+    With ``options["store"]`` (a library URL) the worker itself records the
+    clip there, with the imported entries, in one transaction (``stored``).
     """
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     t0 = time.perf_counter()
+    entries: list[Any] = []
     try:
         from .mocap import load_capture  # noqa: PLC0415
 
@@ -172,7 +210,7 @@ def run_job(job: Job) -> dict[str, Any]:
             result: dict[str, Any] = {"classes": classify_capture(cap, o.get("classes")), "steps": cap.movement.step_count,
                                       "frames": int(len(cap.trajectory.times))}
         elif job.task == "import":
-            result = _import(job, cap)
+            result, entries = _import(job, cap)
         else:
             raise ValueError(f"unknown task {job.task!r}; expected one of {', '.join(TASKS)}")
         ok, error = True, None
@@ -180,8 +218,11 @@ def run_job(job: Job) -> dict[str, Any]:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         # the error names the file once, first (a BVH error already starts with ``path:line:``)
         result, ok, error = None, False, msg if msg.startswith(job.path) else f"{job.path}: {type(exc).__name__}: {msg}"
-    return {"file": job.path, "sha256": job.sha256, "task": job.task, "ok": ok, "error": error, "result": result,
-            "seconds": time.perf_counter() - t0}
+    res = {"file": job.path, "sha256": job.sha256, "task": job.task, "ok": ok, "error": error, "result": result,
+           "seconds": time.perf_counter() - t0}
+    if job.options.get("store"):
+        res = _record(job, res, entries)
+    return res
 
 
 def _preload(task: str, classes: Any) -> None:
@@ -369,7 +410,8 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
         if store is not None:
             from .store import Library  # noqa: PLC0415
 
-            lib = Library(store, create=True)
+            lib = Library(store, create=True)  # created here, once; the workers write to it through the URL
+            options["store"] = lib.url
             in_db = lib.clips_done(task)
             done = in_db if done is None else done & in_db
         from tqdm import tqdm  # noqa: PLC0415
@@ -398,10 +440,10 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
         bar = tqdm(total=len(jobs), desc=task, unit="clip", file=sys.stderr, disable=not progress if progress is not None else None)
         try:
             for res in results:
-                if lib is not None:
-                    res = _store(lib, res)
+                if lib is not None and not res.get("stored"):
+                    _store_failure(lib, res)
                 if out is not None:
-                    out.write(_public(res))
+                    out.write(res)
                 if res["ok"]:
                     report.ok += 1
                 else:
@@ -420,31 +462,13 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
             lib.close()
 
 
-def _public(res: Mapping[str, Any]) -> dict[str, Any]:
-    """The JSONL record: the result without the imported entries' full definitions (those go to the store)."""
-    r = dict(res)
-    if r.get("result") and "entries" in r["result"]:
-        r["result"] = {k: v for k, v in r["result"].items() if k != "entries"}
-    return r
-
-
-def _store(lib: Any, res: dict[str, Any]) -> dict[str, Any]:
-    """Record ``res`` in the library; a result the library refuses becomes a failed one (and is recorded so)."""
+def _store_failure(lib: Any, res: Mapping[str, Any]) -> None:
+    """Record a failure no worker could record (it died, or its database write failed) from the client."""
     from sqlalchemy.exc import SQLAlchemyError  # noqa: PLC0415
 
-    from .notation import entry_from_dict  # noqa: PLC0415
-    from .store import LibraryError  # noqa: PLC0415
-
     try:
-        try:
-            entries = [entry_from_dict(d) for d in (res.get("result") or {}).get("entries", [])] if res["ok"] else []
-            lib.record_clip(res["task"], res["sha256"], res["file"], ok=res["ok"], result=_public(res).get("result"),
-                            error=res["error"], seconds=res["seconds"], entries=entries, source=IMPORT_SOURCE)
-        except (LibraryError, ValueError) as exc:
-            res = {**res, "ok": False, "result": None, "error": f"{res['file']}: the library refused it: {str(exc).splitlines()[0]}"}
-            lib.record_clip(res["task"], res["sha256"], res["file"], ok=False, error=res["error"], seconds=res["seconds"])
-        return res
+        lib.record_clip(res["task"], res["sha256"], res["file"], ok=False, error=res["error"], seconds=res["seconds"])
     except SQLAlchemyError as exc:
         orig = getattr(exc, "orig", None)
-        raise BatchError(f"{res['file']}: could not store the result, stopped (results so far are kept): "
+        raise BatchError(f"{res['file']}: could not record its failure, stopped (results so far are kept): "
                          f"{str(orig or exc).splitlines()[0]}") from exc

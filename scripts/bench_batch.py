@@ -31,11 +31,33 @@ REPO = Path(__file__).resolve().parents[1]
 DEFAULT_DIR = REPO.parent / "shared" / "data" / "bandai-dev"
 
 
+def cpu_seconds() -> tuple[float, float] | None:
+    """(busy CPU seconds of the whole machine, CPU seconds of this process and its reaped children); Linux only."""
+    try:
+        with open("/proc/stat") as fh:
+            v = [int(x) for x in fh.readline().split()[1:9]]
+    except OSError:
+        return None
+    import resource
+
+    tck = os.sysconf("SC_CLK_TCK")
+    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (sum(v) - v[3] - v[4]) / tck, me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
 def timed(label: str, fn) -> tuple[float, object]:
+    """Run ``fn`` (a batch), print clips/s, and how many cores other processes took meanwhile (the load)."""
+    c0 = cpu_seconds()
     t0 = time.perf_counter()
     rep = fn()
     dt = time.perf_counter() - t0
-    print(f"  {label:<34} {rep.processed:>4} clips in {dt:6.1f} s = {rep.processed / dt:6.2f} clips/s  ({rep.ok} ok, {len(rep.failed)} failed)")
+    c1 = cpu_seconds()
+    load = ""
+    if c0 and c1:
+        others = max(0.0, (c1[0] - c0[0]) - (c1[1] - c0[1])) / dt
+        load = f"; other processes used {others:.1f} of {os.cpu_count()} cores"
+    print(f"  {label:<34} {rep.processed:>4} clips in {dt:6.1f} s = {rep.processed / dt:6.2f} clips/s  "
+          f"({rep.ok} ok, {len(rep.failed)} failed{load})")
     return dt, rep
 
 
@@ -49,6 +71,28 @@ def pg_bytes(admin: str, schema: str) -> int:
                                       "FROM pg_tables WHERE schemaname = :s"), {"s": schema}).scalar())
     finally:
         eng.dispose()
+
+
+def write_lock_ms(clips, url: str) -> float:
+    """Median ms one clip's store transaction takes once its JSON is made (the part serialised by the write lock)."""
+    import statistics
+
+    from motive.batch import Job, _import
+    from motive.mocap import load_capture
+    from motive.store import Library
+    from motive.store.library import _dumps
+
+    held = []
+    with Library(url, create=True) as lib:
+        for i, f in enumerate(clips):
+            _, entries = _import(Job("import", str(f), f"h{i}", {}), load_capture(f, report=True))
+            t0 = time.perf_counter()
+            dumps = [_dumps(e) for e in entries]
+            t1 = time.perf_counter()
+            lib.record_clip("import", f"h{i}", str(f), ok=True, entries=entries)
+            held.append(time.perf_counter() - t1 - (t1 - t0))  # record_clip makes the JSON again before the lock
+        del dumps
+    return statistics.median(held) * 1e3
 
 
 def main() -> int:
@@ -85,29 +129,19 @@ def main() -> int:
         else:
             t0 = time.perf_counter()
             with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                          silence_logs=40) as cluster:
+                                          silence_logs=50) as cluster:
                 run_batch("classify", clips[:4], jsonl=d / "warm.jsonl", scheduler=cluster.scheduler_address, options=opts, progress=False)
                 start = time.perf_counter() - t0  # a standing cluster has imported motive and built the classifier
                 td, rd = timed("Dask LocalCluster, 2 processes", lambda: run_batch(
                     "classify", clips, jsonl=d / "dask.jsonl", scheduler=cluster.scheduler_address, options=opts, progress=False))
             print(f"  Dask / 1 worker: {t1 / td:.2f}x (cluster start and a 4-clip warm-up {start:.1f} s, not counted)")
-    print("batch import --store (1 local worker):")
-    tx: list[float] = []
-    from motive.store import Library
-
-    orig_record = Library.record_clip
-
-    def record(self, *args, **kw):  # time the client's transaction per clip
-        t0 = time.perf_counter()
-        try:
-            return orig_record(self, *args, **kw)
-        finally:
-            tx.append(time.perf_counter() - t0)
-
-    Library.record_clip = record
-    ti, ri = timed("SQLite", lambda: run_batch("import", clips, store=f"sqlite:///{d / 'lib.db'}", workers=1, progress=False))
-    per_import_tx = sum(tx) / max(len(tx), 1)
-    print(f"  client transaction per clip (entries + clips row): {per_import_tx * 1e3:.1f} ms")
+    print("batch import (1 local worker; the worker writes each clip's entries in one transaction):")
+    tj, rj = timed("JSONL only (no store)", lambda: run_batch("import", clips, jsonl=d / "imp.jsonl", workers=1, progress=False))
+    ti, ri = timed("--store SQLite", lambda: run_batch("import", clips, store=f"sqlite:///{d / 'lib.db'}", workers=1, progress=False))
+    per_import_tx = max(ti - tj, 0.0) / max(ri.processed, 1)
+    print(f"  storing, per clip: {per_import_tx * 1e3:.1f} ms (the difference)")
+    lock_ms = write_lock_ms(clips[:10], f"sqlite:///{d / 'lock.db'}")
+    print(f"  write lock held per clip (SQLite): {lock_ms:.1f} ms -> at most {1e3 / lock_ms:.0f} clips/s into one library, whatever the workers")
     sqlite_bytes = (d / "lib.db").stat().st_size + sum(p.stat().st_size for p in d.glob("lib.db-*"))
     print(f"  SQLite file: {sqlite_bytes / 1e6:.1f} MB = {sqlite_bytes / max(ri.ok, 1) / 1e3:.0f} kB per clip")
     pg_per_clip = None
@@ -123,9 +157,8 @@ def main() -> int:
     else:
         try:
             url = f"{a.postgres}{'&' if '?' in a.postgres else '?'}options={quote(f'-csearch_path={schema}')}"
-            tx.clear()
-            tp, rp = timed("PostgreSQL", lambda: run_batch("import", clips, store=url, workers=1, progress=False))
-            print(f"  client transaction per clip: {sum(tx) / max(len(tx), 1) * 1e3:.1f} ms")
+            tp, rp = timed("--store PostgreSQL", lambda: run_batch("import", clips, store=url, workers=1, progress=False))
+            print(f"  storing, per clip: {max(tp - tj, 0.0) / max(rp.processed, 1) * 1e3:.1f} ms (the difference)")
             size = pg_bytes(a.postgres, schema)
             pg_per_clip = size / max(rp.ok, 1)
             print(f"  PostgreSQL schema: {size / 1e6:.1f} MB = {pg_per_clip / 1e3:.0f} kB per clip (tables and indexes)")
@@ -135,15 +168,15 @@ def main() -> int:
             eng.dispose()
     n = a.corpus
     per_clip = t1 / max(r1.processed, 1)
-    per_import = ti / max(ri.processed, 1)
+    per_import = tj / max(rj.processed, 1)
     print(f"\non paper, {n:,} clips like these (measured above, this machine, this load):")
     print(f"  classify: {per_clip * 1e3:.0f} ms per clip per worker -> {n * per_clip / 3600:.1f} worker-hours; "
           f"an hour's run needs {n * per_clip / 3600 / 0.9:.0f} workers at 90% efficiency")
-    print(f"  import --store: {per_import * 1e3:.0f} ms per clip per worker -> {n * per_import / 3600:.1f} worker-hours; "
+    print(f"  import: {per_import * 1e3:.0f} ms per clip per worker (+ {per_import_tx * 1e3:.0f} ms to store) -> {n * per_import / 3600:.1f} worker-hours; "
           f"database {n * sqlite_bytes / max(ri.ok, 1) / 1e9:.1f} GB on SQLite"
           + (f", {n * pg_per_clip / 1e9:.1f} GB on PostgreSQL" if pg_per_clip else ""))
-    print(f"  client: {n / 3600:.0f} results/s to hash, receive and write for an hour's run "
-          f"(store: {n / 3600 * per_import_tx * 1e3:.0f} ms of transactions per second of run); "
+    print(f"  an hour's run: {n / 3600:.0f} results/s for the client to hash and write, and "
+          f"{n / 3600 * per_import_tx:.2f} s of store transactions per second, serialised by the write lock; "
           f"BVH input {n * mb / max(len(clips), 1) / 1e3:.1f} GB for the workers to read")
     tmp.cleanup()
     return 0

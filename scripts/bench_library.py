@@ -4,13 +4,16 @@ Generates N movements (default 100,000; a mix of open and closed, on one to
 three arm/head joints with one to three steps each), loads them into a fresh
 SQLite file in one transaction, then times ``Library.admitting`` for a closed
 movement against a full scan in Python (``stored.admits(m)`` over every
-movement) and prints the SQLite query plan of the pre-filter.
+movement) and prints the SQLite query plan of the pre-filter. Then the same
+on a PostgreSQL server when one answers (``--postgres URL``, default the
+local one; a fresh schema, dropped afterwards): load rate, ``EXPLAIN`` of
+the pre-filter (which must read the server's indexes) and the query time.
 
 Targets: load >= 5,000 movements/s; admits >= 20x faster than the scan.
 
 Usage::
 
-    .venv/bin/python scripts/bench_library.py [--count 100000] [--db PATH] [--seed 0]
+    .venv/bin/python scripts/bench_library.py [--count 100000] [--db PATH] [--seed 0] [--postgres URL | --no-postgres]
 """
 
 from __future__ import annotations
@@ -71,6 +74,9 @@ def main() -> None:
     ap.add_argument("--db", help="SQLite file to create (default: a temporary one)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--repeat", type=int, default=20, help="admits queries to time")
+    ap.add_argument("--postgres", default="postgresql+psycopg://postgres@127.0.0.1:5432/test",
+                    help="PostgreSQL server for the second half (default the local one)")
+    ap.add_argument("--no-postgres", action="store_true", help="SQLite only")
     args = ap.parse_args()
 
     tmp = tempfile.TemporaryDirectory()
@@ -138,6 +144,53 @@ def main() -> None:
     print(f"database file: {path.stat().st_size / 1e6:.1f} MB")
     lib.close()
     tmp.cleanup()
+    if not args.no_postgres:
+        postgres(args.postgres, entries, probe, sorted(e.name for e in found), args.repeat, t_scan_mem)
+
+
+def postgres(admin: str, entries: list[MovementEntry], probe: SuperMovement, want: list[str], repeat: int, t_scan: float) -> None:
+    """The load and the admits query on a fresh schema of a PostgreSQL server, with the server's plan."""
+    import uuid
+    from urllib.parse import quote
+
+    from sqlalchemy import create_engine
+
+    schema = f"motive_bench_{uuid.uuid4().hex[:8]}"
+    try:
+        eng = create_engine(admin, connect_args={"connect_timeout": 3})
+        with eng.begin() as c:
+            c.execute(text(f'CREATE SCHEMA "{schema}"'))
+    except Exception as exc:  # noqa: BLE001 - no server is a reason to skip this half
+        print(f"\nPostgreSQL: no server at {admin} ({str(exc).splitlines()[0]}); skipped")
+        return
+    try:
+        url = f"{admin}{'&' if '?' in admin else '?'}options={quote(f'-csearch_path={schema}')}"
+        print(f"\nPostgreSQL ({admin}, schema {schema}):")
+        with Library(url, create=True) as lib:
+            t0 = time.perf_counter()
+            lib.add_all(entries)
+            t_load = time.perf_counter() - t0
+            print(f"load: {len(entries):,} movements in {t_load:.2f} s = {len(entries) / t_load:,.0f} movements/s (one transaction)")
+            with lib.engine.begin() as c:
+                c.exec_driver_sql("ANALYZE")
+            plan, uses_index = lib.explain_admits(probe)
+            print("query plan of the admits pre-filter (EXPLAIN; long filters cut):")
+            for line in plan:
+                print(f"  {line[:150]}{'...' if len(line) > 150 else ''}")
+            print(f"  index used: {'yes' if uses_index else 'NO'}")
+            times = []
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                found = lib.admitting(probe)
+                times.append(time.perf_counter() - t0)
+            t_query = statistics.median(times)
+            assert sorted(e.name for e in found) == want, "PostgreSQL and SQLite disagree"
+            print(f"admits query: {len(found)} found, median {t_query * 1e3:.2f} ms over {repeat} runs; "
+                  f"{t_scan / t_query:,.0f}x the in-memory scan")
+    finally:
+        with eng.begin() as c:
+            c.execute(text(f'DROP SCHEMA "{schema}" CASCADE'))
+        eng.dispose()
 
 
 if __name__ == "__main__":

@@ -5,7 +5,9 @@
 psycopg is missing, the PostgreSQL half skips with the reason. Each test gets
 its own schema (``CREATE SCHEMA``), selected by the URL itself
 (``options=-csearch_path=...``), so child processes given the URL see the
-same library; the schema is dropped afterwards.
+same library; the schema is dropped afterwards. With
+``$MOTIVE_REQUIRE_POSTGRES`` set (``.ci/run`` sets it when the server
+answers) an unreachable server fails the tests instead of skipping them.
 """
 
 from __future__ import annotations
@@ -26,15 +28,21 @@ def postgres_admin_url() -> str:
     return os.environ.get("MOTIVE_TEST_POSTGRES") or DEFAULT_POSTGRES
 
 
+def _skip(reason: str):
+    if os.environ.get("MOTIVE_REQUIRE_POSTGRES"):
+        pytest.fail(f"{reason} (and $MOTIVE_REQUIRE_POSTGRES is set)")
+    pytest.skip(reason)
+
+
 def _admin_engine():
     url = postgres_admin_url()
     if url in _unreachable:
-        pytest.skip(_unreachable[url])
+        _skip(_unreachable[url])
     try:
         import psycopg  # noqa: F401
     except ImportError:
         _unreachable[url] = "psycopg is not installed (pip install 'motive[postgres]')"
-        pytest.skip(_unreachable[url])
+        _skip(_unreachable[url])
     eng = create_engine(url, connect_args={"connect_timeout": 3})
     try:
         with eng.connect() as c:
@@ -42,7 +50,7 @@ def _admin_engine():
     except Exception as exc:  # noqa: BLE001 - any failure to reach the server is a reason to skip
         eng.dispose()
         _unreachable[url] = f"no PostgreSQL server answers at {url} ($MOTIVE_TEST_POSTGRES): {str(exc).splitlines()[0]}"
-        pytest.skip(_unreachable[url])
+        _skip(_unreachable[url])
     return eng
 
 

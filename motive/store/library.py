@@ -317,7 +317,8 @@ class Library:
         return [(e, k, n) for e in entries for k, n in _references(e) if (k, n) not in batch and n not in known.get(k, set())]
 
     def _add(self, s: Session, entries: Sequence[Entry], sources: Mapping[tuple[str, str], str],
-             on_progress: Callable[[int], None] | None) -> LoadReport:
+             on_progress: Callable[[int], None] | None, dumped: Mapping[tuple[str, str], str] | None = None) -> LoadReport:
+        """Add or replace ``entries`` inside the transaction of ``s``; ``dumped``: their JSON, made before the write lock."""
         report = LoadReport()
         seen: set[tuple[str, str]] = set()
         for e in entries:
@@ -340,7 +341,7 @@ class Library:
             new: list[tuple[Entry, str, str]] = []
             old_ids: list[int] = []
             for e in batch:
-                data = _dumps(e)
+                data = dumped[(kind, e.name)] if dumped and (kind, e.name) in dumped else _dumps(e)
                 src = sources.get((kind, e.name), "")
                 if e.name in existing:
                     oid, odata, osrc = existing[e.name]
@@ -389,13 +390,15 @@ class Library:
         :meth:`export`; a reference to an unknown name raises
         :class:`LibraryError` and nothing is written.
         """
+        entries = list(entries) if ok else []
+        dumped = {(e.kind, e.name): _dumps(e) for e in entries}  # the slow part, before taking the write lock
         with self._write() as s, s.begin():
             report = LoadReport()
-            if ok and entries:
-                missing = self._missing_references(s, list(entries))
+            if entries:
+                missing = self._missing_references(s, entries)
                 if missing:
                     raise LibraryError("; ".join(f"{e.kind} {e.name!r} refers to {k} {n!r}, which is not defined" for e, k, n in missing))
-                report = self._add(s, list(entries), {(e.kind, e.name): source for e in entries}, None)
+                report = self._add(s, entries, {(e.kind, e.name): source for e in entries}, None, dumped)
             s.execute(delete(ClipRow).where(ClipRow.sha256 == sha256, ClipRow.task == task))
             s.execute(insert(ClipRow), [{"sha256": sha256, "task": task, "path": str(path), "ok": bool(ok),
                                          "result": None if result is None else json.dumps(result, separators=(",", ":")),
