@@ -120,7 +120,8 @@ def main() -> int:
     print("batch classify:")
     t1, r1 = timed("1 local worker (baseline)", lambda: run_batch("classify", clips, jsonl=d / "w1.jsonl", workers=1, options=opts, progress=False))
     t2, r2 = timed("2 local workers", lambda: run_batch("classify", clips, jsonl=d / "w2.jsonl", workers=2, options=opts, progress=False))
-    print(f"  2 workers / 1 worker: {t1 / t2:.2f}x (target >= 1.8x: {'OK' if t1 / t2 >= 1.8 else 'MISSED'})")
+    print(f"  2 workers / 1 worker: {t1 / t2:.2f}x (target >= 1.8x: {'OK' if t1 / t2 >= 1.8 else 'MISSED'}; "
+          "it needs 2 idle cores: see what other processes used)")
     if not a.no_dask:
         try:
             import distributed
@@ -175,8 +176,8 @@ def main() -> int:
     print(f"  import: {per_import * 1e3:.0f} ms per clip per worker (+ {per_import_tx * 1e3:.0f} ms to store) -> {n * per_import / 3600:.1f} worker-hours; "
           f"database {n * sqlite_bytes / max(ri.ok, 1) / 1e9:.1f} GB on SQLite"
           + (f", {n * pg_per_clip / 1e9:.1f} GB on PostgreSQL" if pg_per_clip else ""))
-    print(f"  an hour's run: {n / 3600:.0f} results/s for the client to hash and write, and "
-          f"{n / 3600 * per_import_tx:.2f} s of store transactions per second, serialised by the write lock; "
+    print(f"  an hour's run: {n / 3600:.0f} results/s for the client to hash and write; the write lock held "
+          f"{n / 3600 * lock_ms / 1e3:.2f} s per second ({lock_ms:.1f} ms a clip, SQLite); "
           f"BVH input {n * mb / max(len(clips), 1) / 1e3:.1f} GB for the workers to read")
     tmp.cleanup()
     return 0
