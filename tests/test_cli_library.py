@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from motive.cli import main
+from motive.store import SCHEMA_VERSION
 
 LIBRARY = Path(__file__).resolve().parents[1] / "library"
 
@@ -53,7 +54,7 @@ def test_init_load_list_show_query_export(db, capsys, tmp_path):
     rc, out, _ = run(capsys, "export", str(tmp_path / "out"))
     assert rc == 0 and (tmp_path / "out" / "wave.toml").exists()
     rc, out, _ = run(capsys, "db", "info", "--json")
-    assert json.loads(out)["schema_version"] == 1
+    assert json.loads(out)["schema_version"] == SCHEMA_VERSION
 
 
 def test_errors_are_one_line(db, capsys, tmp_path):

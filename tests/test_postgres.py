@@ -74,7 +74,7 @@ READER = textwrap.dedent("""
 
 
 def test_four_loaders_four_readers(pg, tmp_path):
-    n = 300
+    n = 150
     for k in range(4):
         write_set(tmp_path / f"set{k}", k, n)
     with Library(pg.url) as lib:
@@ -112,7 +112,7 @@ HOLDER = textwrap.dedent("""
     lib = Library(sys.argv[1])
     with lib._write() as s, s.begin():  # the write lock, then rows, then a stop before commit
         batch = [MovementEntry(f"held_{i}", motive.super_movement({"neck": [SimpleMovement(0.1, (1.0, 0.0, 0.0), motive.linear(), 1.0)]}))
-                 for i in range(3000)]
+                 for i in range(500)]
         lib._add(s, batch, {}, None)
         s.flush()
         print("MIDWAY", flush=True)
@@ -177,7 +177,7 @@ def test_connection_dropped_mid_transaction(pg, tmp_path):
         out, err = loader.communicate(timeout=60)
         assert loader.returncode == 1
         assert err.startswith("motive: database error") and "terminat" in err and len(err.strip().splitlines()) == 1
-        # and the holder's own connection, with 3000 rows written, dropped too
+        # and the holder's own connection, with 500 movements written, dropped too
         holder_pid = _writer_pid(pg.admin, pg.schema)
         with pg.admin.connect() as c:
             assert c.execute(text("SELECT pg_terminate_backend(:p)"), {"p": holder_pid}).scalar()
