@@ -121,24 +121,38 @@ def file_sha256(path: str | os.PathLike) -> str:
 _CLASSIFIERS: dict[Any, Any] = {}
 
 
+def _classifier(classes: Any) -> Any:
+    """This process's classifier over ``classes`` (built once per source)."""
+    if classes not in _CLASSIFIERS:
+        try:  # the recogniser's new home first, then today's
+            from motive.recognition import Classifier, default_classifier  # type: ignore[import-not-found]  # noqa: PLC0415
+        except ImportError:
+            from motive.classify import Classifier, default_classifier  # noqa: PLC0415
+        _CLASSIFIERS[classes] = default_classifier() if classes is None else Classifier(classes)
+    return _CLASSIFIERS[classes]
+
+
+def _new_api() -> Any:
+    """``motive.classify`` when motive exports it as a function (the recogniser API), else ``None``."""
+    import motive  # noqa: PLC0415
+
+    f = getattr(motive, "classify", None)
+    return f if callable(f) else None
+
+
 def classify_capture(capture: Any, classes: Any = None) -> list[str]:
     """The ranked class names of a captured clip: the one place batch work calls the recogniser.
 
     Uses ``motive.classify(trajectory)`` when motive exports it as a function
-    (the recogniser API), else today's ``Classifier.classify_trajectory``;
-    ``classes`` is any source :func:`motive.classify.load_classes` accepts
-    (default: the worker's default library).
+    (the recogniser API) and no ``classes`` are given, else a
+    ``Classifier(classes).classify_trajectory``; ``classes`` is any source
+    ``load_classes`` accepts (default: the worker's default library).
     """
-    import motive  # noqa: PLC0415
-
-    recognise = getattr(motive, "classify", None)
-    if callable(recognise) and classes is None:  # the recogniser API: motive.classify(Trajectory)
-        return list(recognise(capture.trajectory).names)
-    from motive.classify import Classifier, default_classifier  # noqa: PLC0415
-
-    if classes not in _CLASSIFIERS:
-        _CLASSIFIERS[classes] = default_classifier() if classes is None else Classifier(classes)
-    return list(_CLASSIFIERS[classes].classify_trajectory(capture.trajectory, capture.movement, explain=False).names)
+    recognise = _new_api()
+    if recognise is not None and classes is None:
+        r = recognise(capture.trajectory)
+        return list(r.names) if hasattr(r, "names") else [getattr(m, "name", m) for m in r]
+    return list(_classifier(classes).classify_trajectory(capture.trajectory, capture.movement, explain=False).names)
 
 
 def _entry_name(path: Path) -> str:
@@ -229,13 +243,8 @@ def _preload(task: str, classes: Any) -> None:
     """Import (and for classify build the classifier) before forking, so forked workers start ready."""
     from . import mocap  # noqa: F401, PLC0415
 
-    if task == "classify":
-        import motive  # noqa: PLC0415
-
-        if not (callable(getattr(motive, "classify", None)) and classes is None):
-            from motive.classify import Classifier, default_classifier  # noqa: PLC0415
-
-            _CLASSIFIERS.setdefault(classes, default_classifier() if classes is None else Classifier(classes))
+    if task == "classify" and not (_new_api() is not None and classes is None):
+        _classifier(classes)
 
 
 # -- outputs -------------------------------------------------------------------

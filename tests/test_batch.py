@@ -195,3 +195,23 @@ def test_errors(clips, tmp_path, monkeypatch, capsys):
     assert "give --store, --jsonl OUT, or both" in capsys.readouterr().err
     assert main(["batch", "classify", str(clips), "--jsonl", str(tmp_path / "x.jsonl"), "--workers", "0"]) == 1
     assert "--workers must be >= 1" in capsys.readouterr().err
+
+
+def test_adapter_prefers_the_recogniser_api(clips, monkeypatch):
+    import motive
+    from motive.mocap import load_capture
+
+    cap = load_capture(clips / "nod_yes.bvh", tolerance_deg=10.0, report=False)
+    today = batch.classify_capture(cap, OPTS["classes"])
+    got = []
+
+    class Found:
+        names = ["nod"]
+
+    def recognise(traj):  # what `from motive import classify` will be: a function of a Trajectory
+        got.append(traj)
+        return Found()
+
+    monkeypatch.setattr(motive, "classify", recognise, raising=False)
+    assert batch.classify_capture(cap) == ["nod"] and got == [cap.trajectory]
+    assert batch.classify_capture(cap, OPTS["classes"]) == today  # explicit classes: the Classifier path
