@@ -333,7 +333,7 @@ def _dask(jobs: list[Job], scheduler: str, retries: int) -> Iterator[dict[str, A
     except ImportError as exc:
         raise BatchError(f"--scheduler needs Dask distributed ({exc}); install it with: pip install 'motive[dask]'") from exc
     try:
-        client = Client(scheduler, timeout=30, set_as_default=False)
+        client = Client(scheduler, timeout=10, set_as_default=False)
     except (OSError, TimeoutError) as exc:
         raise BatchError(f"cannot reach the Dask scheduler at {scheduler}: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}") from exc
     try:
