@@ -425,6 +425,7 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
             done = in_db if done is None else done & in_db
         from tqdm import tqdm  # noqa: PLC0415
 
+        tqdm.monitor_interval = 0  # no monitor thread: the local pool forks, and forking a threaded process is unsafe
         jobs: list[Job] = []
         seen: set[str] = set()
         for f in tqdm(files, desc="hashing", unit="file", file=sys.stderr, disable=not progress if progress is not None else None, leave=False):
