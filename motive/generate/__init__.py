@@ -14,7 +14,10 @@ operations, kinematics); it knows nothing of the classifier or the store.
 from .bodies import BODY_NAMES, bodies, body_named
 from .gestures import (GESTURES, HARD_NEGATIVES, HEIGHT_BANDS, HEIGHTS, LABELS, WAVE_JOINTS, Generated, draw_params,
                        generate)
+from .recordings import Recording, TrueSpan, recording, recordings
+from .suite import Spec, build_spec, style_suite, suite_specs
 from .timeline import Timeline
 
 __all__ = ["BODY_NAMES", "bodies", "body_named", "GESTURES", "HARD_NEGATIVES", "HEIGHT_BANDS", "HEIGHTS", "LABELS",
-           "WAVE_JOINTS", "Generated", "draw_params", "generate", "Timeline"]
+           "WAVE_JOINTS", "Generated", "draw_params", "generate", "Timeline", "Recording", "TrueSpan", "recording",
+           "recordings", "Spec", "build_spec", "style_suite", "suite_specs"]

@@ -359,7 +359,7 @@ def _wave_plan(c: _Ctx, side: str, style: str, height: str, scale: float, sign: 
         if height == "chest":
             elev, plane, heading = c.u(20, 40), c.u(20, 60), c.u(-10, 20)
         elif height == "shoulder":
-            elev, plane, heading = c.u(50, 85), c.u(40, 85), c.u(40, 80)
+            elev, plane, heading = c.u(25, 55), c.u(40, 80), c.u(0, 40)
         else:
             elev, plane, heading = c.u(110, 145), c.u(40, 85), c.u(20, 60)
         u = direction(elev * _DEG, plane * _DEG)
@@ -442,10 +442,13 @@ def _wave(c: _Ctx, t0: float, sides: tuple[str, ...]) -> float:
 def _guide(c: _Ctx, t0: float, side: str) -> float:
     """"This way, please": the hand carried out to the side at about chest height, palm up, held."""
     tl = c.tl
-    elev, plane, heading = c.u(30, 60), c.u(55, 90), c.u(50, 90)
-    h = c.wrist_height(c.p["height"], float(np.clip(0.2 + 0.6 * c.frac, 0, 1)))
-    _, f = arm_for_height(c.body, side, h, elev * _DEG, plane * _DEG, heading * _DEG)
+    # the upper arm out and a little forward, the forearm carried on outwards about level
+    lift = 35 + 25 * c.frac
+    elev = c.u(lift - 5, lift + 5) + (20 if c.p["height"] == "shoulder" else 0)
+    plane, heading = c.u(50, 85), c.u(50, 90)
     u = direction(elev * _DEG, plane * _DEG)
+    v = c.u(-0.15, 0.15) + (0.15 if c.p["height"] == "shoulder" else 0.0)
+    f = math.sqrt(1 - v * v) * np.array([math.sin(heading * _DEG), 0.0, math.cos(heading * _DEG)]) + v * _UP
     held = _pose(c, side, u, f, palm=_UP, wrist_flex=-c.u(5, 20) * _DEG)
     t = tl.pose(t0, held, c.d(0.6, 1.1))
     t = tl.hold(list(held), t, c.d(0.8, 2.0))
@@ -455,7 +458,7 @@ def _guide(c: _Ctx, t0: float, side: str) -> float:
 
 def _point(c: _Ctx, t0: float, side: str) -> float:
     tl = c.tl
-    elev = {"chest": c.u(55, 75), "shoulder": c.u(80, 100), "overhead": c.u(115, 140)}[c.p["height"]]
+    elev = {"chest": c.u(55, 75), "shoulder": c.u(80, 100), "overhead": c.u(100, 115)}[c.p["height"]]
     plane = c.u(-20, 50)
     u = direction(elev * _DEG, plane * _DEG)
     flex = (25 - 20 * c.frac + c.u(-3, 3)) * _DEG
