@@ -65,7 +65,7 @@ LABELS: tuple[str, ...] = GESTURES + HARD_NEGATIVES + ("rest",)
 HEIGHTS: tuple[str, ...] = ("chest", "shoulder", "overhead")
 #: Wrist height minus shoulder height at the held or swinging pose, in body heights.
 HEIGHT_BANDS: dict[str, tuple[float, float]] = {"chest": (-0.19, -0.07), "shoulder": (-0.03, 0.08),
-                                                "overhead": (0.18, 0.29)}
+                                                "overhead": (0.18, 0.33)}
 WAVE_JOINTS: tuple[str, ...] = ("elbow", "wrist", "shoulder", "tired")
 
 _DEG = math.pi / 180.0
@@ -205,6 +205,7 @@ class _Ctx:
     def wrist_height(self, height: str | None = None, frac: float | None = None) -> float:
         """Metres above the shoulder for a height band (``frac`` 0 bottom, 1 top; default the amplitude's)."""
         lo, hi = HEIGHT_BANDS[height or self.p["height"]]
+        hi = min(hi, 0.29) if (height or self.p["height"]) == "overhead" else hi  # within every body's reach
         f = self.frac if frac is None else frac
         return (lo + (0.15 + 0.7 * f) * (hi - lo)) * self.body.height
 
@@ -283,7 +284,7 @@ def _fidgets(c: _Ctx, t_lo: float, t_hi: float, free_sides: tuple[str, ...], tru
 
 
 def _pose(c: _Ctx, side: str, upper: Array, forearm: Array, palm: Array = _FWD, wrist_flex: float = 0.0) -> dict[str, Array]:
-    flex = math.acos(float(np.clip(np.dot(upper, forearm), -1, 1)))
+    flex = min(math.acos(float(np.clip(np.dot(upper, forearm), -1, 1))), 148 * _DEG)  # the elbow's reach
     pr = palm_twist(side, upper, forearm, flex, palm)
     return arm_pose(side, upper, forearm, flex, pr, wrist_flex)
 
@@ -386,23 +387,22 @@ def _wave_plan(c: _Ctx, side: str, style: str, height: str, scale: float, sign: 
                 "a": _pose(c, side, u, _rot(f0, ax, -sign * wob), palm, (centre + sign * swing / 2) * _DEG),
                 "b": _pose(c, side, u, _rot(f0, ax, sign * wob), palm, (centre - sign * swing / 2) * _DEG)}
         return plan, swing, "hand"
-    # the whole arm at the shoulder, elbow nearly straight
+    # the whole arm at the shoulder, elbow nearly straight: overhead it swings side to side in
+    # the frontal plane (about the forward axis), at shoulder height it sweeps about the vertical
     swing = float(np.clip(50.0 * a * scale, 5.0, 75.0)) if scale < 1 else float(np.clip(50.0 * a, 12.0, 75.0))
     if height == "shoulder":
-        elev = c.u(75, 100)
+        elev, plane, axis = c.u(80, 100), c.u(30, 70), _UP
     else:
-        elev = min(c.u(140, 160), 178 - swing / 2)
-    plane = c.u(45, 90)
+        elev, plane, axis = min(c.u(140, 160), 178 - swing / 2), c.u(45, 90), _FWD
     flex = c.u(5, 25) * _DEG
     u0 = direction(elev * _DEG, plane * _DEG)
     bend0 = natural_bend(direction(80 * _DEG, plane * _DEG)) if elev > 100 else natural_bend(u0)
-    plan = {}
+    plan, dirs = {}, {}
     for key, ang in (("center", 0.0), ("a", sign * swing / 2), ("b", -sign * swing / 2)):
-        uu = _rot(u0, _FWD, ang * _DEG)
-        bb = _rot(bend0, _FWD, ang * _DEG)
-        ww = bb - np.dot(bb, uu) * uu
-        ff = math.cos(flex) * uu + math.sin(flex) * ww / np.linalg.norm(ww)
-        plan[key] = _pose(c, side, uu, ff)
+        uu = _rot(u0, axis, ang * _DEG)
+        plan[key] = _pose(c, side, uu, _bent(uu, flex, _rot(bend0, axis, ang * _DEG)))
+        dirs[key] = uu
+    swing = math.degrees(math.acos(float(np.clip(np.dot(dirs["a"], dirs["b"]), -1, 1))))
     return plan, swing, "upper_arm"
 
 
