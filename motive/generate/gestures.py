@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 from .. import rotation as R
 from ..body import Body, Pose
 from ..movement import SuperMovement
-from .arms import (arm_for_height, arm_pose, arm_to_point, direction, leg_pose, midline_out, palm_twist,
+from .arms import (arm_for_height, arm_lengths, arm_pose, arm_to_point, direction, leg_pose, midline_out, palm_twist,
                    shoulder_height)
 from .bodies import BODY_NAMES, body_named
 from .timeline import Timeline
@@ -321,7 +321,9 @@ def _raise_pose(c: _Ctx, side: str, height: str, frac: float) -> dict[str, Array
         elev, plane, heading = c.u(140, 170), c.u(0, 60), c.u(0, 40)
     pose, f = arm_for_height(c.body, side, h, elev * _DEG, plane * _DEG, heading * _DEG)
     u = direction(elev * _DEG, plane * _DEG)
-    return _pose(c, side, u, f, palm=np.array([-0.2, 0.0, 1.0]))
+    # a hand held up in front of the chest is bent up at the wrist, palm forward
+    wf = -c.u(20, 45) * _DEG if height == "chest" else -c.u(0, 15) * _DEG
+    return _pose(c, side, u, f, palm=np.array([-0.2, 0.0, 1.0]), wrist_flex=wf)
 
 
 def _raise(c: _Ctx, t0: float, sides: tuple[str, ...]) -> float:
@@ -357,21 +359,25 @@ def _wave_plan(c: _Ctx, side: str, style: str, height: str, scale: float, sign: 
     if style == "tired" and height == "overhead":
         height = "shoulder"
     if style in ("elbow", "tired"):
-        if height == "chest":
-            elev, plane, heading = c.u(20, 40), c.u(20, 60), c.u(-10, 20)
+        up_hand = 0.0
+        if height == "chest":  # the elbow low, the forearm up in front, the hand bent up at the wrist
+            elev, plane, heading = c.u(10, 30), c.u(20, 60), c.u(-10, 20)
+            up_hand = -c.u(20, 40) * _DEG
         elif height == "shoulder":
             elev, plane, heading = c.u(25, 55), c.u(40, 80), c.u(0, 40)
         else:
             elev, plane, heading = c.u(110, 145), c.u(40, 85), c.u(20, 60)
         u = direction(elev * _DEG, plane * _DEG)
-        _, f0 = arm_for_height(body, side, c.wrist_height(height, 0.5), elev * _DEG, plane * _DEG, heading * _DEG)
+        _, f0 = arm_for_height(body, side, c.wrist_height(height, 0.85 if height == "chest" else 0.5), elev * _DEG,
+                               plane * _DEG, heading * _DEG)
         swing = (40.0 * a if style == "elbow" else c.u(5, 10)) * scale
         out = _OUT - np.dot(_OUT, f0) * f0
         ax = np.cross(f0, out / np.linalg.norm(out))
         fa, fb = _rot(f0, ax, sign * swing / 2 * _DEG), _rot(f0, ax, -sign * swing / 2 * _DEG)
         wf = c.u(5, 10) * scale / 2 * _DEG if style == "tired" else 0.0
-        plan = {"center": _pose(c, side, u, f0), "a": _pose(c, side, u, fa, wrist_flex=sign * wf),
-                "b": _pose(c, side, u, fb, wrist_flex=-sign * wf)}
+        plan = {"center": _pose(c, side, u, f0, wrist_flex=up_hand),
+                "a": _pose(c, side, u, fa, wrist_flex=up_hand + sign * wf),
+                "b": _pose(c, side, u, fb, wrist_flex=up_hand - sign * wf)}
         return plan, swing, "forearm"
     if style == "wrist":
         elev, plane, heading = c.u(15, 35), c.u(10, 50), c.u(-20, 20)
@@ -445,7 +451,7 @@ def _guide(c: _Ctx, t0: float, side: str) -> float:
     # the upper arm out and a little forward, the forearm carried on outwards about level
     lift = 35 + 25 * c.frac
     elev = c.u(lift - 5, lift + 5) + (20 if c.p["height"] == "shoulder" else 0)
-    plane, heading = c.u(50, 85), c.u(50, 90)
+    plane, heading = c.u(50, 85), c.u(30, 70)
     u = direction(elev * _DEG, plane * _DEG)
     v = c.u(-0.15, 0.15) + (0.15 if c.p["height"] == "shoulder" else 0.0)
     f = math.sqrt(1 - v * v) * np.array([math.sin(heading * _DEG), 0.0, math.cos(heading * _DEG)]) + v * _UP
@@ -524,25 +530,31 @@ def _gait(c: _Ctx, t0: float, run: bool, backwards: bool) -> float:
     twist = c.u(2, 6) * _DEG
     keys: list[tuple[float, dict[str, Array]]] = []
     n = 2 * int(c.p["cycles"])
-    for k in range(n):
-        s = 1.0 if k % 2 == 0 else -1.0  # +1: right leg forward, left arm forward
-        tk = (k + 1) * half
-        arms = {}
+    def extreme(s: float) -> dict[str, Array]:
+        arms: dict[str, Array] = {}
         for side, sgn in (("right", -s), ("left", s)):
             e = sgn * swing * _DEG
             u = direction(abs(e), 0.0 if e >= 0 else math.pi)
             fl = (elbow + (10 if sgn > 0 else 0)) * _DEG
-            arms.update(arm_pose(side, u, np.array([0.0, 0.0, 1.0]) if abs(e) < 80 * _DEG else _UP, fl,
-                                 math.radians(60)))
-        legs = {}
+            arms.update(arm_pose(side, u, _FWD if abs(e) < 80 * _DEG else _UP, fl, math.radians(60)))
         for side, sgn in (("right", s), ("left", -s)):
-            legs.update(leg_pose(side, sgn * hip * _DEG, (5 if sgn > 0 else 15) * _DEG))
-        keys.append((tk, {**arms, **legs, "spine": R.quat(s * twist, _UP)}))
+            arms.update(leg_pose(side, sgn * hip * _DEG, (5 if sgn > 0 else 15) * _DEG))
+        arms["spine"] = R.quat(s * twist, _UP)
+        return arms
+
+    def passing(s: float) -> dict[str, Array]:
+        out: dict[str, Array] = {}
+        for side, sgn in (("right", s), ("left", -s)):
+            out.update(leg_pose(side, 0.0, (knee_swing if sgn < 0 else 10) * _DEG))
+        return out
+
+    poses = {s: (extreme(s), passing(s)) for s in (1.0, -1.0)}  # the cycle repeats two steps
+    for k in range(n):
+        s = 1.0 if k % 2 == 0 else -1.0  # +1: right leg forward, left arm forward
+        tk = (k + 1) * half
+        keys.append((tk, poses[s][0]))
         # passing: the swing leg bent under the body, halfway to the next step
-        pas = {}
-        for side, sgn in (("right", s), ("left", -s)):
-            pas.update(leg_pose(side, 0.0, (knee_swing if sgn < 0 else 10) * _DEG))
-        keys.append((tk + half / 2, pas))
+        keys.append((tk + half / 2, poses[s][1]))
     if backwards:
         end = n * half + half / 2
         keys = [(end + half - tk, q) for tk, q in reversed(keys)]
@@ -628,11 +640,12 @@ def _head_point(c: _Ctx, where: str) -> Array:
     """Where the wrist goes, metres from the shoulder (side coordinates)."""
     b, m = c.body, midline_out(c.body)
     head_top = float(b.rest_positions[b.index("head"), 1]) - shoulder_height(b)
+    reach = sum(arm_lengths(b)[:2]) / 0.56  # forward distances in proportion to the arm (0.56 m: the default body's)
     if where == "scratch":
         return np.array([-m + c.u(0.04, 0.1), head_top - c.u(0.02, 0.08), c.u(-0.04, 0.05)])
     if where == "drink":
-        return np.array([-m + c.u(0.03, 0.07), head_top * c.u(0.2, 0.35), c.u(0.12, 0.17)])
-    return np.array([-m + c.u(0.05, 0.1), head_top * c.u(0.2, 0.4), c.u(0.06, 0.1)])  # face
+        return np.array([-m + c.u(0.04, 0.08), head_top * c.u(0.0, 0.15), reach * c.u(0.19, 0.23)])
+    return np.array([-m + c.u(0.05, 0.1), head_top * c.u(0.1, 0.3), reach * c.u(0.17, 0.21)])  # face
 
 
 def _scratch_head(c: _Ctx, t0: float) -> float:

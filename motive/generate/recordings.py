@@ -38,8 +38,9 @@ _DEG = math.pi / 180
 
 @dataclass(frozen=True)
 class TrueSpan:
-    """One labelled item of a recording: ``label`` from ``start`` to ``end`` seconds; ``kind`` is
-    ``"gesture"``, ``"distractor"`` or ``"everyday"``."""
+    """One item of a recording: ``label`` from ``start`` to ``end`` seconds; ``kind`` is
+    ``"gesture"``, ``"distractor"`` (a hard negative, labelled with its class) or ``"everyday"``
+    (``weight_shift``, ``fidget``, ``hand_to_face`` or ``walk_arm_swing``)."""
 
     label: str
     start: float
@@ -64,7 +65,8 @@ class Recording:
     duration : float
         Seconds.
     items : list of TrueSpan
-        Everything placed, in time order (gestures, distractors, everyday movements).
+        Everything placed, in time order (gestures, distractors, everyday movements);
+        the rest of the time is rest, the hands trembling by the jitter.
     params : list of dict
         The parameters of each gesture and distractor, in time order.
     """
@@ -183,9 +185,10 @@ def recording(seed: int, minutes: float = 2.0, gestures: int | tuple[int, int] =
             if need > g1 - g0 - 0.2:
                 break
             end, label = _everyday(kind, tl, g0, np.random.default_rng([seed, 13, i, int(g0 * 1000)]), g1 - g0)
-            if label:
-                items.append(TrueSpan(label, g0, end, "everyday"))
+            items.append(TrueSpan(label or kind, g0, end, "everyday"))
             g0 = end + MIN_GAP / 2
+        if g1 - g0 > 1.0:  # the rest of the rest: hands that tremble a little
+            tl.hold(["right_wrist", "left_wrist"], g0, g1 - g0)
         t += gap
         if i == len(order):
             break

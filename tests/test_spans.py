@@ -1,0 +1,72 @@
+"""scripts/evaluate_spans.py: matching found spans to true ones, the report, and spotting through the adapter."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts"))
+
+
+def _load(name: str):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+recognise = _load("_recognise")
+evaluate_spans = _load("evaluate_spans")
+
+
+def _t(label, a, b):
+    return {"label": label, "start": a, "end": b, "kind": "gesture"}
+
+
+def _f(name, a, b, p=0.9):
+    return {"name": name, "start": a, "end": b, "probability": p}
+
+
+def test_a_found_span_matches_a_true_one_of_its_class_within_the_tolerance():
+    true = [_t("wave_right_hand", 10.0, 14.0), _t("raise_left_hand", 20.0, 23.0)]
+    found = [_f("wave_right_hand", 10.25, 13.8), _f("raise_left_hand", 20.0, 23.35), _f("raise_right_hand", 20.0, 23.0)]
+    pairs = evaluate_spans.match(true, found, 0.3)
+    assert [(t["label"], f["name"]) for t, f in pairs] == [("wave_right_hand", "wave_right_hand")]
+
+
+def test_each_true_span_is_matched_once_by_the_most_probable_finding():
+    true = [_t("wave_both_hands", 5.0, 9.0)]
+    found = [_f("wave_both_hands", 5.1, 9.1, 0.4), _f("wave_both_hands", 5.2, 8.8, 0.8)]
+    pairs = evaluate_spans.match(true, found, 0.3)
+    assert len(pairs) == 1 and pairs[0][1]["probability"] == 0.8
+
+
+def test_the_report_gives_precision_recall_and_errors_per_class():
+    rows = [{"seed": 0, "true": [_t("wave_right_hand", 10.0, 14.0), _t("raise_left_hand", 20.0, 23.0)],
+             "found": [_f("wave_right_hand", 10.2, 14.1), _f("raise_right_hand", 30.0, 31.0)],
+             "seconds_find": 0.5, "duration": 120.0, "error": None}]
+    rep = evaluate_spans.report(rows, 0.3, 1.0, 1)
+    assert rep["precision"] == 0.5 and rep["recall"] == 0.5
+    assert rep["start_error_s"]["mean"] == pytest.approx(0.2) and rep["end_error_s"]["max"] == pytest.approx(0.1)
+    assert rep["per_class"]["raise_left_hand"]["recall"] == 0.0
+    assert rep["per_class"]["raise_right_hand"]["precision"] == 0.0
+
+
+def test_without_find_the_script_says_so(capsys):
+    if recognise.has_find():
+        pytest.skip("the recogniser has find(); this checks the message of the fallback")
+    assert evaluate_spans.main(["--recordings", "1"]) == 2
+    assert "no find()" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(not recognise.has_find(), reason="issue 11: the recogniser's find() has not landed")
+def test_gestures_are_spotted_in_a_recording():
+    row = evaluate_spans.run_one(0)
+    assert row["error"] is None
+    rep = evaluate_spans.report([row], 0.3, 1.0, 1)
+    assert rep["precision"] >= 0.95 and rep["recall"] >= 0.95, row["found"]

@@ -1,0 +1,72 @@
+"""The generated style suite through the recogniser: an accuracy floor (issue 11's acceptance, on a slice).
+
+The floor is the issue's 0.97. Today's classifier (before issue 11's
+recogniser, ``from motive import classify``) has no classes for the hard
+negatives and misses most generated waves (0.17 on the whole suite), so the
+test is expected to fail until the recogniser lands; it is an expected
+failure only while ``motive.classify`` is still today's classifier package.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _load(name: str):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+sys.path.insert(0, str(ROOT / "scripts"))
+recognise = _load("_recognise")
+evaluate_styles = _load("evaluate_styles")
+
+from motive.generate import GESTURES, LABELS, suite_specs  # noqa: E402
+
+NEW_RECOGNISER = recognise.api() == "motive.classify/find"
+
+
+def test_predictions_take_the_top_ranked_label_of_the_suite():
+    assert recognise.predicted(["salute", "wave_right_hand slowly", "raise_right_hand"], LABELS) == "wave_right_hand"
+    assert recognise.predicted(["salute", "nod"], LABELS) == "none"
+
+
+def test_the_report_counts_what_it_is_given():
+    rows = [{"label": "raise_right_hand", "predicted": "raise_right_hand", "correct": True, "gesture_correct": True,
+             "params": {"body": "default", "speed": 1.0}, "error": None, "seconds_build": 0.1, "seconds_classify": 0.1,
+             "index": 0},
+            {"label": "rest", "predicted": "none", "correct": True, "gesture_correct": True,
+             "params": {"body": "tall", "speed": 0.4}, "error": None, "seconds_build": 0.1, "seconds_classify": 0.1,
+             "index": 1},
+            {"label": "guide_left_hand", "predicted": "raise_left_hand", "correct": False, "gesture_correct": False,
+             "params": {"body": "tall", "speed": 2.0}, "error": None, "seconds_build": 0.1, "seconds_classify": 0.1,
+             "index": 2}]
+    rep = evaluate_styles.report(rows, 1.0, 1)
+    assert rep["accuracy"] == pytest.approx(2 / 3) and rep["gesture_accuracy"] == pytest.approx(2 / 3)
+    assert rep["confusion"]["guide_left_hand"] == {"raise_left_hand": 1}
+    assert rep["per_class"]["raise_left_hand"]["precision"] == 0.0
+    assert rep["per_class"]["rest"]["recall"] == 1.0
+    assert rep["accuracy_by"]["body=tall"] == 0.5
+
+
+@pytest.mark.xfail(not NEW_RECOGNISER, strict=False,
+                   reason="issue 11: today's classifier has no hard-negative classes and misses most generated "
+                          "waves; passes once the recogniser (from motive import classify) lands")
+def test_a_slice_of_the_style_suite_is_recognised_at_the_floor():
+    specs = suite_specs(len(LABELS), seed=11)  # one of every label, a different seed from the scripts'
+    rows = [evaluate_styles.run_one(s) for s in specs]
+    assert not [r["error"] for r in rows if r["error"]]
+    acc = sum(r["correct"] for r in rows) / len(rows)
+    wrong = [(r["label"], r["predicted"]) for r in rows if not r["correct"]]
+    assert acc >= 0.97, wrong
+    gestures = [r for r in rows if r["label"] in GESTURES]
+    assert all(r["correct"] for r in gestures), wrong
