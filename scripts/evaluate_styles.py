@@ -56,6 +56,10 @@ def run_one(spec) -> dict:
             "seconds_build": t1 - t0, "seconds_classify": t2 - t1}
 
 
+def _share(flags: list[bool]) -> float | None:
+    return sum(flags) / len(flags) if flags else None
+
+
 def report(rows: list[dict], wall: float, workers: int) -> dict:
     m = {t: Counter() for t in LABELS}
     for r in rows:
@@ -80,6 +84,8 @@ def report(rows: list[dict], wall: float, workers: int) -> dict:
         "recogniser": api(), "movements": len(rows),
         "accuracy": sum(r["correct"] for r in rows) / len(rows),
         "gesture_accuracy": sum(r["gesture_correct"] for r in rows) / len(rows),
+        "gesture_recall": _share([r["correct"] for r in rows if r["label"] in GESTURES]),
+        "negatives_rejected": _share([r["predicted"] not in GESTURES for r in rows if r["label"] not in GESTURES]),
         "confusion": {t: dict(m[t]) for t in LABELS}, "per_class": per,
         "accuracy_by": {k: sum(v) / len(v) for k, v in sorted(by.items())},
         "errors": [{"index": r["index"], "label": r["label"], "error": r["error"]} for r in rows if r["error"]],
@@ -119,6 +125,9 @@ def print_report(rep: dict) -> None:
     print(f"recogniser: {rep['recogniser']}")
     print(f"accuracy: {rep['accuracy']:.3f} ({round(rep['accuracy'] * rep['movements'])}/{rep['movements']}); "
           f"gesture accuracy (hard negatives and rest folded into 'other'): {rep['gesture_accuracy']:.3f}")
+    gr, nr = rep["gesture_recall"], rep["negatives_rejected"]
+    print(f"gestures recognised: {'-' if gr is None else f'{gr:.3f}'}; hard negatives and rest not taken for a gesture: "
+          f"{'-' if nr is None else f'{nr:.3f}'}")
     print(f"speed: {rep['movements_per_second']:.1f} movements/s end to end ({rep['movements']} in {rep['wall_seconds']:.1f} s on "
           f"{rep['workers']} worker(s)); classification alone {rep['classify_movements_per_second']:.1f} movements/s "
           f"of worker time (generation {rep['seconds_build']:.1f} s)")
@@ -165,7 +174,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.jsonl:
         from motive._files import write_text_atomic
 
-        write_text_atomic(a.jsonl, "".join(json.dumps({k: r[k] for k in ("index", "label", "predicted", "correct", "ranked",
+        write_text_atomic(a.jsonl, "".join(json.dumps({k: r[k] for k in ("index", "label", "predicted", "correct", "gesture_correct", "ranked",
                                                                            "params", "error")}) + "\n" for r in rows))
     if a.json:
         json.dump(rep, sys.stdout, indent=2)
