@@ -18,9 +18,20 @@ __all__ = ["api", "has_find", "classify_names", "find_spans", "predicted"]
 
 
 def _new(name: str) -> Callable | None:
+    """``motive.<name>`` when it is the recogniser's function (not today's ``motive.classify`` package),
+    else ``motive.recognition.<name>`` (where the recogniser lives) when that exists."""
+    import importlib
+
     import motive
 
     f = getattr(motive, name, None)
+    if callable(f) and not isinstance(f, types.ModuleType):
+        return f
+    try:
+        mod = importlib.import_module("motive.recognition")
+    except ImportError:
+        return None
+    f = getattr(mod, name, None)
     return f if callable(f) and not isinstance(f, types.ModuleType) else None
 
 

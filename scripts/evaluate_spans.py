@@ -8,7 +8,9 @@ classes; a found span matches a true one of the same class when its start
 and its end are both within ``--tolerance`` seconds (0.3) of the true
 span's, each true span matched at most once (found spans taken by
 probability). Precision is matched / found, recall matched / true, per class
-and overall; start and end errors are over the matched spans. The
+and overall; start and end errors are over the matched spans; *near misses*
+are true spans overlapped by a found span of their class that misses the
+tolerance, with the signed offsets (found minus true) of the nearest. The
 recogniser is called through ``scripts/_recognise.py`` only; without
 ``find`` the script says so and exits with status 2.
 
@@ -75,6 +77,8 @@ def _stats(xs: list[float]) -> dict:
 
 def report(rows: list[dict], tolerance: float, wall: float, workers: int) -> dict:
     per: dict[str, dict] = {c: {"true": 0, "found": 0, "matched": 0, "start": [], "end": []} for c in GESTURES}
+    near_start: list[float] = []
+    near_end: list[float] = []
     for r in rows:
         for t in r["true"]:
             per[t["label"]]["true"] += 1
@@ -88,6 +92,16 @@ def report(rows: list[dict], tolerance: float, wall: float, workers: int) -> dic
             p["start"].append(abs(f["start"] - t["start"]))
             p["end"].append(abs(f["end"] - t["end"]))
             r["matched"].append({"label": t["label"], "true": [t["start"], t["end"]], "found": [f["start"], f["end"]]})
+        # near misses: an unmatched true span overlapped by a found span of its class
+        hit = {(t["label"], t["start"]) for t, _ in match(r["true"], found, tolerance)}
+        for t in r["true"]:
+            if (t["label"], t["start"]) in hit:
+                continue
+            over = [f for f in found if f["name"] == t["label"] and f["start"] < t["end"] and f["end"] > t["start"]]
+            if over:
+                f = min(over, key=lambda f: abs(f["start"] - t["start"]) + abs(f["end"] - t["end"]))
+                near_start.append(f["start"] - t["start"])
+                near_end.append(f["end"] - t["end"])
     tot = {k: sum(p[k] for p in per.values()) for k in ("true", "found", "matched")}
     starts = [x for p in per.values() for x in p["start"]]
     ends = [x for p in per.values() for x in p["end"]]
@@ -99,6 +113,7 @@ def report(rows: list[dict], tolerance: float, wall: float, workers: int) -> dic
         "recall": tot["matched"] / tot["true"] if tot["true"] else None,
         **{k: v for k, v in tot.items()},
         "start_error_s": _stats(starts), "end_error_s": _stats(ends),
+        "near_misses": {"count": len(near_start), "start_offset_s": _stats(near_start), "end_offset_s": _stats(near_end)},
         "per_class": {c: {"precision": p["matched"] / p["found"] if p["found"] else None,
                           "recall": p["matched"] / p["true"] if p["true"] else None,
                           "true": p["true"], "found": p["found"], "matched": p["matched"],
@@ -126,6 +141,11 @@ def print_report(rep: dict) -> None:
           f"{rep['found']} found; start and end within {rep['tolerance_s']} s)")
     print(f"start error mean {_f(rep['start_error_s']['mean'])} s (max {_f(rep['start_error_s']['max'])}), end error mean "
           f"{_f(rep['end_error_s']['mean'])} s (max {_f(rep['end_error_s']['max'])})")
+    nm = rep["near_misses"]
+    if nm["count"]:
+        print(f"near misses: {nm['count']} more true spans overlap a found span of their class outside the tolerance "
+              f"(found minus true: start median {_f(nm['start_offset_s']['median'], '+.2f')} s, end median "
+              f"{_f(nm['end_offset_s']['median'], '+.2f')} s)")
     sp = rep["recorded_seconds_per_find_second"]
     print(f"speed: {rep['minutes']:.1f} recorded minutes in {rep['seconds_find']:.1f} s of find "
           f"({_f(sp, '.0f')} recorded s per s), wall {rep['wall_seconds']:.1f} s on {rep['workers']} worker(s)")
