@@ -156,7 +156,6 @@ def main(argv: list[str] | None = None) -> int:
     from tqdm import tqdm
 
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    classify_names  # the classifier is built on first use in each worker
     t0 = time.perf_counter()
     rows: list[dict] = []
     if a.workers == 1:

@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping
+from typing import Any, Callable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -333,7 +333,6 @@ def _raise(c: _Ctx, t0: float, sides: tuple[str, ...]) -> float:
         poses.update(_raise_pose(c, s, p["height"], float(np.clip(c.frac + c.u(-0.1, 0.1), 0, 1))))
     rise = c.d(0.5, 1.0)
     lag = c.d(0.0, 0.25) if len(sides) == 2 else 0.0
-    t = t0
     for i, s in enumerate(sides):
         tl.pose(t0 + i * lag, {k: v for k, v in poses.items() if k.startswith(s)}, rise)
     t = t0 + rise + lag
@@ -419,7 +418,6 @@ def _wave(c: _Ctx, t0: float, sides: tuple[str, ...]) -> float:
         style = p["joint"] if i == 0 else p.get("joint2", p["joint"])
         scale = 1.0
         if len(sides) == 2:
-            small = "left" if p.get("small_side", None) == "left" else "right"
             p.setdefault("small_side", str(c.rng.choice(("right", "left"))))
             small = p["small_side"]
             scale = p["second"] if s == small else 1.0
