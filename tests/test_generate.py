@@ -196,3 +196,66 @@ def test_walking_backwards_is_walking_forwards_reversed():
 
 def test_gestures_are_a_subset_of_the_labels():
     assert set(GESTURES) < set(LABELS) and len(LABELS) == len(set(LABELS)) == 21
+
+
+# -- what each label looks like -----------------------------------------------------
+
+
+def _wrist_travel(tr, side):
+    w = tr.position(f"{side}_wrist")
+    return float(np.linalg.norm(w - w[0], axis=1).max())
+
+
+@pytest.mark.parametrize("label", ["raise_right_hand", "raise_left_hand", "wave_right_hand", "wave_left_hand",
+                                   "guide_right_hand", "guide_left_hand", "point_right", "point_left"])
+def test_one_handed_labels_move_the_hand_they_name(label):
+    side = "left" if "left" in label else "right"
+    other = "right" if side == "left" else "left"
+    for seed in range(4):
+        tr = generate(label, np.random.default_rng(seed)).trajectory(30)
+        assert _wrist_travel(tr, side) > 0.15 * tr.body.height
+        assert _wrist_travel(tr, other) < 0.5 * _wrist_travel(tr, side)
+
+
+def test_a_guide_holds_the_hand_out_to_the_side_about_chest_height():
+    for seed, body in zip(range(6), BODY_NAMES * 2):
+        g = generate("guide_right_hand", np.random.default_rng(seed), body=body)
+        tr = g.trajectory(30)
+        k = len(tr.times) // 2  # held
+        rel = tr.position("right_wrist")[k] - tr.position("right_shoulder")[k]
+        h = g.body.height
+        assert rel[0] < -0.12 * h  # out beyond the shoulder, on the right (-x)
+        assert -0.22 * h < rel[1] < 0.1 * h  # between the waist and a little above the shoulder
+
+
+def test_a_point_is_a_nearly_straight_arm_held_out_in_front():
+    for seed in range(6):
+        g = generate("point_left", np.random.default_rng(seed))
+        tr = g.trajectory(30)
+        k = len(tr.times) // 2
+        up = tr.position("left_elbow")[k] - tr.position("left_shoulder")[k]
+        fore = tr.position("left_wrist")[k] - tr.position("left_elbow")[k]
+        bend = math.degrees(math.acos(np.dot(up, fore) / np.linalg.norm(up) / np.linalg.norm(fore)))
+        assert bend < 30 + 2 * g.params["jitter_deg"]
+        d = tr.position("left_wrist")[k] - tr.position("left_shoulder")[k]
+        assert d[2] > 0.2 * g.body.height * 0.5 and d[1] > -0.2 * g.body.height  # forward, not hanging
+
+
+@pytest.mark.parametrize("label", ["clap", "boxing_guard", "punch", "run_arm_swing", "walk_arm_swing"])
+def test_two_armed_labels_move_both_arms(label):
+    for seed in range(3):
+        tr = generate(label, np.random.default_rng(seed)).trajectory(30)
+        r, l = _wrist_travel(tr, "right"), _wrist_travel(tr, "left")
+        assert min(r, l) > 0.04 * tr.body.height, (r, l)
+
+
+def test_hands_go_to_the_head_to_scratch_and_to_the_mouth_to_drink():
+    for seed in range(4):
+        for label, low, high in (("scratch_head", 0.08, 0.22), ("drink", -0.06, 0.1)):
+            g = generate(label, np.random.default_rng(seed))
+            tr = g.trajectory(30)
+            side = g.params["side"]
+            k = len(tr.times) // 2
+            rel = (tr.position(f"{side}_wrist")[k, 1] - tr.position(f"{side}_shoulder")[k, 1]) / g.body.height
+            assert low < rel < high, (label, rel)
+            assert abs(tr.position(f"{side}_wrist")[k, 0]) < 0.12 * g.body.height  # near the midline
