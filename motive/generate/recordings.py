@@ -6,8 +6,9 @@ fidgets of an arm, a hand brought to the face, a few steps of walking on the
 spot) and, between them, 10-20 labelled gestures drawn from
 :data:`~.gestures.GESTURES` plus a few hard negatives
 (:data:`~.gestures.HARD_NEGATIVES`) as distractors. Every item starts and
-ends at rest and is separated from the next by at least :data:`MIN_GAP`
-seconds, so spans never overlap. A span runs from the gesture's first
+ends at rest; gestures and distractors are at least :data:`MIN_GAP` seconds
+apart and everyday movements keep ``MIN_GAP / 2`` from them, so spans never
+overlap. A span runs from the gesture's first
 movement to the end of its return to rest, seconds.
 """
 
