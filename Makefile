@@ -20,11 +20,11 @@ system-deps:
 	@sh scripts/system_deps.sh
 
 $(STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[view]'
+	$(PY) -m pip install --quiet -e '.[view,plot]'
 	touch $@
 
 $(TEST_STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[view,test]'
+	$(PY) -m pip install --quiet -e '.[view,plot,test]'
 	touch $@ $(STAMP)
 
 demo: system-deps $(STAMP)

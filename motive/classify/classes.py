@@ -30,8 +30,8 @@ from .criteria import Criterion, Speed, criterion_from_dict
 
 __all__ = ["ClassDef", "ClassSet", "ADVERBS", "LIBRARY_DIR", "load_classes", "classes_from_document"]
 
-#: The shipped library (``<repo>/library``).
-LIBRARY_DIR = Path(__file__).resolve().parent.parent.parent / "library"
+#: The shipped library (located by :mod:`motive.resources`: the checkout's or the wheel's).
+from ..resources import LIBRARY_DIR  # noqa: E402
 
 #: Speed qualifiers (adverbs), measured on the joints of the class's limbs.
 #: "slowly": no joint turns faster than 1 rad/s (a raise of 120 degrees in

@@ -48,8 +48,8 @@ from .lexer import Token
 
 __all__ = ["MovementGrammar", "GRAMMAR_DIR", "default_grammar", "learn", "write_pcfg", "Analysis"]
 
-#: The shipped grammars (``<repo>/grammars``).
-GRAMMAR_DIR = Path(__file__).resolve().parent.parent.parent / "grammars"
+#: The shipped grammars (located by :mod:`motive.resources`: the checkout's or the wheel's).
+from ..resources import GRAMMAR_DIR  # noqa: E402
 NOISE = "noise"
 
 

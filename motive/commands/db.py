@@ -21,9 +21,13 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                          description="Load library files (folders are searched for *.toml) in one transaction: entries are "
                                      "added or replaced by name, unchanged ones left alone; if any file has a problem every "
                                      "problem is listed and nothing changes.")
-    pl.add_argument("paths", nargs="+", metavar="PATH", help="library file or folder")
+    pl.add_argument("paths", nargs="*", metavar="PATH", help="library file or folder")
+    pl.add_argument("--shipped", action="store_true",
+                    help="also load the library that comes with motive (its movements, poses, bodies and classes)")
     pl.set_defaults(func=run_load)
-    pf = dsub.add_parser("info", parents=[common, dbo], help="where the database is, its schema version and entry counts")
+    pf = dsub.add_parser("info", parents=[common, dbo], help="where the database is, its schema version and entry counts",
+                         description="Say where the library database is, its schema version and how many movements, "
+                                     "classes, poses and bodies it holds.")
     pf.set_defaults(func=run_info)
     p.set_defaults(func=lambda a: (p.print_help(), 0)[1])
 
@@ -40,6 +44,12 @@ def run_init(args: argparse.Namespace) -> int:
 def run_load(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    if args.shipped:
+        from ..resources import LIBRARY_DIR  # noqa: PLC0415
+
+        args.paths = [*args.paths, str(LIBRARY_DIR)]
+    if not args.paths:
+        raise CommandError("name library files or folders to load, or --shipped for the library that comes with motive")
     missing = [p for p in args.paths if not Path(p).exists()]
     if missing:
         raise CommandError(f"no such file or folder: {', '.join(missing)}")

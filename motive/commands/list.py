@@ -29,6 +29,6 @@ def describe(s) -> str:
 def run(args: argparse.Namespace) -> int:
     with open_library(args) as lib:
         rows = lib.list(args.kind)
-    text = "\n".join(describe(s) for s in rows) if rows else "(the library is empty; load it with `motive db load library/`)"
+    text = "\n".join(describe(s) for s in rows) if rows else "(the library is empty; load the shipped library with `motive db load --shipped`)"
     emit(args, [s.to_dict() for s in rows], text)
     return 0

@@ -42,7 +42,7 @@ def open3d() -> ModuleType:
                 "apt-get install -y --no-install-recommends libusb-1.0-0"
             ) from None
         if getattr(exc, "name", None) == "open3d" or "No module named 'open3d'" in msg:
-            raise ViewUnavailable("open3d is not installed: pip install -e '.[view]' (installs open3d-cpu)") from None
+            raise ViewUnavailable("open3d is not installed: pip install 'motive[view]' (motive's view extra, with open3d-cpu)") from None
         raise ViewUnavailable(f"open3d cannot be imported: {msg.splitlines()[0] if msg else type(exc).__name__}") from None
     try:  # keep the console quiet: open3d logs every EGL fallback at Info
         o3d.utility.set_verbosity_level(o3d.utility.VerbosityLevel.Error)

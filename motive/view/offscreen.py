@@ -163,7 +163,7 @@ def _pil():
     try:
         from PIL import Image as PILImage  # noqa: PLC0415
     except ImportError:  # pragma: no cover
-        raise RuntimeError("writing images needs Pillow: pip install -e '.[view]'") from None
+        raise RuntimeError("writing images needs Pillow: pip install 'motive[view]' (or pip install pillow)") from None
     return PILImage
 
 
@@ -239,7 +239,7 @@ def save_mp4(images: Sequence[Image], path: str | os.PathLike[str], fps: float) 
     try:
         import imageio.v2 as imageio  # noqa: PLC0415
     except ImportError:  # pragma: no cover
-        raise RuntimeError("writing MP4 needs imageio and imageio-ffmpeg: pip install -e '.[view]'") from None
+        raise RuntimeError("writing MP4 needs imageio and imageio-ffmpeg: pip install 'motive[view]' (or pip install imageio imageio-ffmpeg)") from None
     p = _parent(path)
     h, w = images[0].shape[:2]
     ph, pw = h + h % 2, w + w % 2
