@@ -7,7 +7,8 @@ the chosen one and turns errors into a one-line message (a traceback only with
 ``--debug``).
 
 Every subcommand accepts ``--json`` (machine-readable output on stdout) and
-``--debug``.
+``--debug``, before or after the subcommand's name. Help texts are printed as
+plain text (reStructuredText markup in descriptions is removed).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import argparse
 import importlib
 import json
 import pkgutil
+import re
 import sys
 from typing import Any, Sequence
 
@@ -30,12 +32,46 @@ class CommandError(Exception):
         self.code = code
 
 
-def common_options() -> argparse.ArgumentParser:
-    """Options every subcommand takes (``--json``, ``--debug``)."""
+def common_options(*, suppress: bool = True) -> argparse.ArgumentParser:
+    """Options every command takes (``--json``, ``--debug``), before or after the subcommand.
+
+    The subcommands' copies default to *absent* (``argparse.SUPPRESS``), so
+    ``motive --json db info`` keeps the value the top-level parser set
+    instead of a subcommand resetting it to ``False``.
+    """
+    default = argparse.SUPPRESS if suppress else False
     p = argparse.ArgumentParser(add_help=False)
-    p.add_argument("--json", action="store_true", help="print machine-readable JSON on stdout")
-    p.add_argument("--debug", action="store_true", help="show a traceback on error")
+    p.add_argument("--json", action="store_true", default=default, help="print machine-readable JSON on stdout")
+    p.add_argument("--debug", action="store_true", default=default, help="show a traceback on error")
     return p
+
+
+_ROLE = re.compile(r":(?:[a-z]+:)?[a-z]+:`~?([^`<]+?)(?:\s*<[^>]*>)?`")
+_LITERAL = re.compile(r"``([^`]+)``")
+_TICKED = re.compile(r"(?<![`\w])`([^`]+)`(?![`\w])")
+
+
+def plain(text: str) -> str:
+    """Help text without reStructuredText markup: ``:func:`x``` and ````x```` become ``x``, ```x``` becomes ``'x'``."""
+    return _TICKED.sub(r"'\1'", _LITERAL.sub(r"\1", _ROLE.sub(r"\1", text)))
+
+
+class _PlainFormatter(argparse.HelpFormatter):
+    """Formats descriptions and option help as plain text (docstrings may be reST)."""
+
+    def _format_text(self, text: str) -> str:
+        return super()._format_text(plain(text))
+
+    def _expand_help(self, action: argparse.Action) -> str:
+        return plain(super()._expand_help(action))
+
+
+class _Parser(argparse.ArgumentParser):
+    """``ArgumentParser`` with plain help; subcommand parsers inherit it through ``add_subparsers``."""
+
+    def __init__(self, *args: Any, **kwargs: Any):
+        kwargs.setdefault("formatter_class", _PlainFormatter)
+        super().__init__(*args, **kwargs)
 
 
 def emit(args: argparse.Namespace, data: Any, text: str | None = None) -> None:
@@ -63,10 +99,12 @@ def _json_default(o: Any) -> Any:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    """The ``motive`` parser with every subcommand of :mod:`motive.commands`."""
+    parser = _Parser(
         prog="motive",
-        description="Represent, store, classify and view articulated human movement.",
-        parents=[common_options()],
+        description="Represent, store, classify and view articulated human movement. "
+                    "'motive COMMAND --help' describes each command; --json and --debug go before or after it.",
+        parents=[common_options(suppress=False)],
     )
     from . import __version__
 
@@ -86,8 +124,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
-        parser.print_help()
-        return 0 if args.command is None else 2
+        parser.print_usage(sys.stderr)
+        print("motive: name a command; 'motive --help' lists them", file=sys.stderr)
+        return 2
     try:
         rc = args.func(args)
         return int(rc or 0)

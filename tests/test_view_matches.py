@@ -22,8 +22,10 @@ except ViewUnavailable as exc:  # pragma: no cover - depends on the machine
 def test_render_matches_side_by_side(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))  # no library database: the shipped files
     out = tmp_path / "m.png"
-    assert main(["render", "wave_right_hand_hello", "--matches", "-o", str(out), "--json"]) == 1  # not an example name
-    capsys.readouterr()
+    assert main(["render", "wave_right_hand_hello", "--matches", "-o", str(out), "--json"]) == 0  # from the shipped files
+    assert json.loads(capsys.readouterr().out)["movement"] == "wave_right_hand_hello"
+    assert main(["render", "no_such_movement", "-o", str(out)]) == 1
+    assert "no movement named 'no_such_movement'" in capsys.readouterr().err
     assert main(["db", "init"]) == 0
     assert main(["db", "load", str(Path(__file__).resolve().parents[1] / "library")]) == 0
     capsys.readouterr()

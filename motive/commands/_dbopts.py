@@ -8,17 +8,21 @@ from typing import Iterator
 
 from ..cli import CommandError
 
-__all__ = ["db_options", "open_library", "PROGRESS_THRESHOLD"]
+__all__ = ["db_options", "open_library", "PROGRESS_THRESHOLD", "DB_HELP"]
 
 #: Loads of more entries than this show a progress bar (on a terminal).
 PROGRESS_THRESHOLD = 300
 
 
+#: The help of ``--db URL``, the same in every command.
+DB_HELP = ("SQLAlchemy URL or SQLite file of the library (default: $MOTIVE_DB, else library.db in the user data folder, "
+           "$XDG_DATA_HOME/motive on Linux)")
+
+
 def db_options() -> argparse.ArgumentParser:
     """A parent parser adding ``--db URL``."""
     p = argparse.ArgumentParser(add_help=False)
-    p.add_argument("--db", metavar="URL", default=None,
-                   help="SQLAlchemy URL or SQLite file of the library (default: $MOTIVE_DB, else $XDG_DATA_HOME/motive/library.db)")
+    p.add_argument("--db", metavar="URL", default=None, help=DB_HELP)
     return p
 
 

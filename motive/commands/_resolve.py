@@ -6,23 +6,29 @@ place. Order:
 
 1. a path ending in ``.bvh``: captured motion, through :mod:`motive.mocap`
    (when it offers a function returning a body and a trajectory);
-2. a movement in the movement library (:class:`motive.store.Library`, the
+2. a path ending in ``.toml``: the one movement that library file defines;
+3. a movement in the movement library (:class:`motive.store.Library`, the
    default database or ``--db``), when the library exists and has it;
-3. a reference movement from :mod:`motive.examples` (``salute``,
+4. without ``--db``, a movement of the shipped library files
+   (:data:`motive.resources.LIBRARY_DIR`);
+5. a reference movement from :mod:`motive.examples` (``salute``,
    ``flagging_wave``, ``listing_3_2``).
+
+``--initial POSE`` (a pose name or a ``.toml`` file with one pose) replaces
+the movement's own initial pose.
 """
 
 from __future__ import annotations
 
 import argparse
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable
 
 from ..body import Body, Pose, default_body
 from ..cli import CommandError
 
-__all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "EXAMPLES"]
+__all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "resolve_pose", "EXAMPLES"]
 
 #: Reference movements known by name without a library.
 EXAMPLES: tuple[str, ...] = ("salute", "flagging_wave", "listing_3_2")
@@ -39,7 +45,7 @@ class Resolved:
     movement : SuperMovement or None
         ``None`` for captured motion (a trajectory without a symbolic movement).
     source : str
-        ``"example"``, ``"library"`` or ``"bvh"``.
+        ``"example"``, ``"library"``, ``"file"`` or ``"bvh"``.
     initial : Pose or None
         The pose the movement starts from.
     """
@@ -112,37 +118,132 @@ def _from_bvh(path: Path, args: argparse.Namespace) -> Resolved:
     return Resolved(path.stem, ret.body, None, "bvh", None, lambda rate: traj)
 
 
-def _from_library(name: str, args: argparse.Namespace) -> Resolved | None:
-    """The movement ``name`` from the library, or ``None`` when there is no library or no such movement."""
-    try:
-        from ..store import Library, LibraryError, SchemaError  # noqa: PLC0415
-    except ImportError:
-        return None
-    try:
-        lib = Library(getattr(args, "db", None))
-    except LibraryError:  # no library yet (NotInitialisedError is one)
-        return None
-    except SchemaError as exc:  # a library this motive cannot read: say so unless an example is meant
-        if name in EXAMPLES:
+class _Lookup:
+    """Movements, poses and bodies by name: the library database when it exists, then the shipped files.
+
+    The shipped files (:data:`motive.resources.LIBRARY_DIR`) are read once,
+    only when the database does not have the name, so every command knows the
+    shipped library's names from any folder, with or without ``motive db init``.
+    """
+
+    def __init__(self, args: argparse.Namespace, example: bool = False):
+        self.db = getattr(args, "db", None)
+        self.example = example  # a reference example is meant when nothing else has the name
+        self._doc = None
+
+    def _library(self, name: str, kind: str) -> Any | None:
+        try:
+            from ..store import Library, LibraryError, SchemaError  # noqa: PLC0415
+        except ImportError:
             return None
-        raise CommandError(str(exc)) from None
-    with lib:
-        found = lib.find(name, ["movement"])
-        if not found:
+        try:
+            lib = Library(self.db)
+        except LibraryError:  # no library yet (NotInitialisedError is one)
             return None
-        entry = found[0]
-        body = default_body()
-        if entry.body:
-            body = lib.body(entry.body).body
-        initial = lib.pose(entry.pose).pose if entry.pose else None
+        except SchemaError as exc:  # a library this motive cannot read: say so unless an example is meant
+            if self.example:
+                return None
+            raise CommandError(str(exc)) from None
+        with lib:
+            found = lib.find(name, [kind])
+        return found[0] if found else None
+
+    def _shipped(self, name: str, kind: str) -> Any | None:
+        if self.db is not None:  # a library was named: only that one
+            return None
+        if self._doc is None:
+            from ..notation import read_paths  # noqa: PLC0415
+            from ..resources import LIBRARY_DIR  # noqa: PLC0415
+
+            self._doc = read_paths([LIBRARY_DIR])
+        try:
+            return self._doc.get(kind, name)
+        except KeyError:
+            return None
+
+    def entry(self, name: str, kind: str) -> Any | None:
+        """The entry of ``kind`` called ``name``, or ``None``."""
+        found = self._library(name, kind)
+        return found if found is not None else self._shipped(name, kind)
+
+
+def _closed_super(name: str, mv: Any) -> Any:
     from ..movement import SimpleMovement, SuperMovement, is_open  # noqa: PLC0415
 
-    mv = entry.movement
     if isinstance(mv, SimpleMovement) or not isinstance(mv, SuperMovement):
-        raise CommandError(f"{name!r} is a simple movement (one rotation, no joint): show a super movement that applies it to a joint")
+        raise CommandError(f"{name!r} is a simple movement (one rotation, no joint): give a super movement that applies it to a joint")
     if is_open(mv):
-        raise CommandError(f"{name!r} is an open movement (some attribute is a range or free): close it before showing it")
-    return Resolved(name, body, mv, "library", initial)
+        attrs = mv.open_attributes()
+        more = f" and {len(attrs) - 3} more" if len(attrs) > 3 else ""
+        raise CommandError(f"{name!r} is an open movement ({', '.join(attrs[:3])}{more} not single values): it stands for "
+                           "many movements and this command needs one; give each of those attributes one value "
+                           f"(motive classify {name} classifies it as it is)")
+    return mv
+
+
+def _entry_parts(entry: Any, lookup: _Lookup, doc: Any = None) -> tuple[Body, Pose | None]:
+    """The body and initial pose a movement entry names, from ``doc`` first, then the library."""
+
+    def get(kind: str, name: str) -> Any:
+        if doc is not None:
+            try:
+                return doc.get(kind, name)
+            except KeyError:
+                pass
+        found = lookup.entry(name, kind)
+        if found is None:
+            raise CommandError(f"movement {entry.name!r} names {kind} {name!r}, which is not defined")
+        return found
+
+    body = get("body", entry.body).body if entry.body else default_body()
+    initial = get("pose", entry.pose).pose if entry.pose else None
+    return body, initial
+
+
+def _from_toml(path: Path, args: argparse.Namespace) -> Resolved:
+    """The one movement defined in a library file (its pose and body from the file or the library)."""
+    from ..notation import NotationError, read_paths  # noqa: PLC0415
+
+    if not path.is_file():
+        raise CommandError(f"{path}: no such file")
+    try:
+        doc = read_paths([path], check_refs=False)
+    except NotationError as exc:
+        raise CommandError(str(exc)) from None
+    movements = [e for e in doc.movements if not e.is_simple]  # simple movements are parts, not something to show
+    if len(movements) != 1:
+        names = ", ".join(e.name for e in movements)
+        raise CommandError(f"{path}: defines {len(movements)} super movements{' (' + names + ')' if names else ''}; "
+                           "give a file with one, or load it (motive db load) and name the movement")
+    entry = movements[0]
+    body, initial = _entry_parts(entry, _Lookup(args), doc)
+    return Resolved(entry.name, body, _closed_super(entry.name, entry.movement), "file", initial)
+
+
+def resolve_pose(spec: str, args: argparse.Namespace) -> Pose | None:
+    """An initial pose from a name (the library, then the shipped files) or a ``.toml`` file defining one pose.
+
+    ``"rest"`` is the rest pose (``None``: every joint at identity).
+    """
+    if spec == "rest":
+        return None
+    path = Path(spec)
+    if path.suffix.lower() == ".toml":
+        from ..notation import NotationError, read_paths  # noqa: PLC0415
+
+        if not path.is_file():
+            raise CommandError(f"{path}: no such file")
+        try:
+            poses = read_paths([path], check_refs=False).poses
+        except NotationError as exc:
+            raise CommandError(str(exc)) from None
+        if len(poses) != 1:
+            raise CommandError(f"{path}: defines {len(poses)} poses; --initial needs a file with one")
+        return poses[0].pose
+    found = _Lookup(args).entry(spec, "pose")
+    if found is None:
+        raise CommandError(f"--initial {spec}: no pose of that name (motive list --kind pose lists them; 'rest' is the rest pose)")
+    return found.pose
 
 
 def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
@@ -151,9 +252,10 @@ def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
     Parameters
     ----------
     name_or_path : str
-        A movement name or a ``.bvh`` file.
+        A movement name, a ``.toml`` library file defining one movement, or a ``.bvh`` file.
     args : argparse.Namespace
-        The command's options (``--db`` is used when present).
+        The command's options: ``--db`` is used when present, and
+        ``--initial POSE`` replaces the movement's own initial pose.
 
     Raises
     ------
@@ -162,15 +264,38 @@ def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
     """
     text = str(name_or_path)
     path = Path(text)
+    initial = getattr(args, "initial", None)
     if path.suffix.lower() == ".bvh":
+        if initial is not None:
+            raise CommandError(f"{path}: captured motion starts from its own first frame; --initial is for defined movements")
         return _from_bvh(path, args)
-    if path.suffix and path.exists():
-        raise CommandError(f"{path}: cannot show a {path.suffix} file; give a movement name or a .bvh file")
-    lib = _from_library(text, args)
-    if lib is not None:
-        return lib
-    examples = _examples()
-    if text in examples:
-        mv = examples[text]()
-        return Resolved(text, default_body(), mv, "example")
-    raise CommandError(f"no movement named {text!r}: try one of {', '.join(EXAMPLES)}, a library movement, or a .bvh file")
+    if path.suffix.lower() == ".toml":
+        resolved = _from_toml(path, args)
+    elif path.suffix and path.exists():
+        raise CommandError(f"{path}: cannot show a {path.suffix} file; give a movement name, a .toml or a .bvh file")
+    else:
+        lookup = _Lookup(args, example=text in EXAMPLES)
+        entry = lookup.entry(text, "movement")
+        if entry is not None:
+            body, pose = _entry_parts(entry, lookup)
+            resolved = Resolved(text, body, _closed_super(text, entry.movement), "library", pose)
+        elif text in EXAMPLES:
+            resolved = Resolved(text, default_body(), _examples()[text](), "example")
+        else:
+            raise CommandError(f"no movement named {text!r}: try one of {', '.join(EXAMPLES)}, a library movement "
+                               "(motive list), a .toml or a .bvh file")
+    if initial is not None:
+        resolved = replace(resolved, initial=resolve_pose(initial, args))
+    return resolved
+
+
+def add_movement_arguments(p: argparse.ArgumentParser) -> None:
+    """The ``NAME|FILE`` argument, ``--initial POSE`` and ``--db URL`` that every viewing command takes."""
+    from ._dbopts import DB_HELP  # noqa: PLC0415
+
+    p.add_argument("movement", metavar="NAME|FILE",
+                   help="a movement name (salute, flagging_wave, a library movement), a .toml file defining one movement, "
+                        "or a .bvh capture")
+    p.add_argument("--initial", metavar="POSE", default=None,
+                   help="start from this pose (a library pose, a .toml file with one pose, or rest) instead of the movement's own")
+    p.add_argument("--db", metavar="URL", default=None, help=DB_HELP)

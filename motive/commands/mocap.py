@@ -39,7 +39,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         description="Sample a movement (library name, reference example, or a .bvh capture) on its body and write "
                     "it as BVH (ZXY rotation channels, OFFSETs from the body).")
     e.add_argument("name", metavar="NAME")
-    e.add_argument("-o", "--output", required=True, metavar="FILE.bvh")
+    e.add_argument("-o", "--output", required=True, metavar="FILE", help="the .bvh file to write")
     e.add_argument("--rate", type=float, default=30.0, metavar="HZ", help="frames per second (default 30)")
     e.add_argument("--scale", type=float, default=1.0, help="file units per metre (100 for centimetres; default 1)")
     e.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None, help="for a .bvh NAME: its skeleton (default: detect)")

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from ..cli import CommandError, emit
-from ._resolve import resolve_movement
+from ._resolve import add_movement_arguments, resolve_movement
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -14,12 +14,14 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         "plot",
         parents=[common],
         help="plot joint angles and wrist/hand heights of a movement over time",
-        description="Plot a movement: joint angles from rest, wrist and hand heights, and its simple movements as spans (matplotlib).",
+        description="Plot a movement: joint angles from rest, wrist and hand heights, and its simple movements as spans "
+                    "(matplotlib, the plot extra). A .bvh capture is fitted with simple movements first, as motive import does.",
     )
-    p.add_argument("movement", metavar="NAME", help="a movement name (salute, flagging_wave, listing_3_2, a library movement)")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="image file (.png, .svg or .pdf)")
-    p.add_argument("--rate", type=float, default=60.0, help="samples per second (default 60)")
-    p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
+    add_movement_arguments(p)
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="image file (.png, .svg or .pdf)")
+    p.add_argument("--rate", type=float, default=60.0, metavar="HZ", help="samples per second (default 60)")
+    p.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None,
+                   help="for a .bvh capture: its skeleton (bandai, cmu, mixamo or a mapping file; default: detect)")
     p.set_defaults(func=run)
 
 
@@ -31,13 +33,21 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"{out}: directory {out.parent} does not exist")
     if not args.rate > 0:
         raise CommandError(f"--rate must be > 0, got {args.rate}")
+    from ..view.plot import plot_movement  # noqa: PLC0415
+
     resolved = resolve_movement(args.movement, args)
-    if resolved.movement is None:
-        raise CommandError(f"{args.movement}: captured motion has no simple movements to plot; plot a movement by name")
+    if resolved.source == "bvh":  # the capture as captured, its fitted simple movements as the schedule
+        from ..mocap import BVHError, load_capture  # noqa: PLC0415
+
+        try:
+            trajectory = load_capture(args.movement, args.skeleton, report=False).trajectory
+        except (BVHError, ValueError, KeyError) as exc:
+            raise CommandError(f"{args.movement}: {str(exc).splitlines()[0]}") from None
+    else:
+        trajectory = resolved.trajectory(args.rate)
     try:
-        from ..view.plot import plot_movement  # noqa: PLC0415
-    except ImportError as exc:  # pragma: no cover
-        raise CommandError(f"plotting needs matplotlib: pip install -e '.[view]' ({exc})") from None
-    path = plot_movement(resolved.trajectory(args.rate), out)
+        path = plot_movement(trajectory, out, title=resolved.name)
+    except ImportError as exc:  # matplotlib missing: the message says which extra to install
+        raise CommandError(str(exc)) from None
     emit(args, {"path": str(path), "movement": resolved.name}, f"{path}: {resolved.name} plot")
     return 0

@@ -13,7 +13,7 @@ from .list import describe
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser(
         "query", parents=[common, db_options()], help="find movements by text, joint, open/closed; classes; what admits a movement",
-        description="Find movements in the library. Conditions combine: `motive query wave --joint right_elbow --closed`. "
+        description="Find movements in the library. Conditions combine: 'motive query wave --joint right_elbow --closed'. "
                     "--classes lists classes with their exemplars; --admits lists the stored movements (and classes) that "
                     "admit a closed movement, given by library name or as a TOML file defining one movement.")
     p.add_argument("text", nargs="?", help="text in the name or description")
@@ -82,7 +82,9 @@ def run(args: argparse.Namespace) -> int:
             data = [{**c.to_dict(), "exemplar_movements": [m.to_dict() for m in ms]} for c, ms in rows]
             lines = []
             for c, ms in rows:
-                extra = f" (refines {', '.join(c.refines)}; {c.adverb})" if c.refines else ""
+                said = [f"refines {', '.join(c.refines)}"] if c.refines else []
+                said += [c.adverb] if c.adverb else []
+                extra = f" ({'; '.join(said)})" if said else ""
                 lines.append(f"{c.name}{extra}: {c.description}")
                 lines.append(f"  defined by: {', '.join(c.definitions) or '-'}")
                 lines += [f"  exemplar {m.name:<30} {m.description}" for m in ms]

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from ..cli import CommandError, emit
-from ._resolve import resolve_movement
+from ._resolve import add_movement_arguments, resolve_movement
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -42,8 +42,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
             "animations at --fps frames per second."
         ),
     )
-    p.add_argument("movement", metavar="NAME|FILE", help="a movement name (salute, flagging_wave, a library movement) or a .bvh file")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file: .png, .gif or .mp4")
+    add_movement_arguments(p)
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file: .png, .gif or .mp4")
     p.add_argument("--size", type=parse_size, default=None, metavar="WxH", help="image size in pixels (default 480x640 stills, 240x320 GIF, 640x480 MP4)")
     p.add_argument("--fps", type=float, default=None, metavar="N", help="animation frame rate (default 12 for GIF, 30 for MP4)")
     p.add_argument("--at", type=parse_times, default=None, metavar="SECONDS", help="time of the still, or times of a strip (comma separated)")
@@ -53,7 +53,6 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                    help="render the movement beside an exemplar of each class it matches (labelled, in step)")
     p.add_argument("--trace", action="append", default=[], metavar="JOINT",
                    help="draw the whole path of JOINT as a line (repeat for several), e.g. --trace right_wrist")
-    p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
     p.set_defaults(func=run)
 
 
@@ -91,6 +90,10 @@ def run(args: argparse.Namespace) -> int:
         default_size = (default_size[0] * len(clips) * 3 // 4, default_size[1] * 3 // 4 + 60)
     w, h = args.size or default_size
     start, end = min(c.start for c in clips), max(c.end for c in clips)
+    outside = [t for t in (args.at or []) if not start - 1e-9 <= t <= end + 1e-9]
+    if outside:
+        raise CommandError(f"--at {', '.join(f'{t:g}' for t in outside)}: outside {resolved.name}, which runs from "
+                           f"{start:g} to {end:g} s")
     fps = args.fps or (12.0 if ext == ".gif" else 30.0)
     if ext == ".png":
         if args.frames:

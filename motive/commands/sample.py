@@ -7,7 +7,7 @@ import argparse
 import numpy as np
 
 from ..cli import CommandError, emit
-from ._resolve import resolve_movement
+from ._resolve import add_movement_arguments, resolve_movement
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -15,13 +15,12 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         "sample",
         parents=[common],
         help="sample a movement and print a joint's position over time",
-        description="Sample a movement (salute, flagging_wave, listing_3_2, a library movement or a .bvh file) "
+        description="Sample a movement (salute, flagging_wave, listing_3_2, a library movement, a .toml or a .bvh file) "
                     "on its body and print where a joint goes, in metres (+x the body's left, +y up, +z ahead).",
     )
-    p.add_argument("movement", metavar="NAME|FILE", help="a movement name or a .bvh file")
-    p.add_argument("--joint", default="right_wrist", help="joint to report (default right_wrist)")
+    add_movement_arguments(p)
+    p.add_argument("--joint", default="right_wrist", metavar="JOINT", help="joint to report (default right_wrist)")
     p.add_argument("--every", type=float, default=1.0, metavar="SECONDS", help="time between rows (default 1 s)")
-    p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
     p.set_defaults(func=run)
 
 

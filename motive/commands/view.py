@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..cli import CommandError, emit
-from ._resolve import resolve_movement
+from ._resolve import add_movement_arguments, resolve_movement
 from .render import parse_size
 
 
@@ -19,13 +19,12 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
             "right/left arrow or . , step, R restart, +/- speed, Q or Esc quit. The mouse turns the view."
         ),
     )
-    p.add_argument("movement", metavar="NAME|FILE", help="a movement name (salute, flagging_wave, a library movement) or a .bvh file")
+    add_movement_arguments(p)
     p.add_argument("--speed", type=float, default=1.0, help="movement seconds per second (default 1)")
     p.add_argument("--once", action="store_true", help="play once and close at the end instead of looping")
     p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS", help="close after this many seconds")
     p.add_argument("--size", type=parse_size, default=(800, 600), metavar="WxH", help="window size (default 800x600)")
     p.add_argument("--matches", action="store_true", help="show the movement beside an exemplar of each class it matches")
-    p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
     p.set_defaults(func=run)
 
 

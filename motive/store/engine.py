@@ -15,9 +15,16 @@ BUSY_TIMEOUT_MS = 30_000
 
 
 def default_url() -> str:
-    """``sqlite:///`` + ``$XDG_DATA_HOME/motive/library.db`` (default ``~/.local/share``)."""
-    base = os.environ.get("XDG_DATA_HOME") or str(Path.home() / ".local" / "share")
-    return f"sqlite:///{Path(base) / 'motive' / 'library.db'}"
+    """``sqlite:///`` + ``library.db`` in the user's data folder for motive.
+
+    The folder is :func:`platformdirs.user_data_dir`: on Linux
+    ``$XDG_DATA_HOME/motive`` (default ``~/.local/share/motive``), on macOS
+    ``~/Library/Application Support/motive``, on Windows
+    ``%LOCALAPPDATA%\\motive``.
+    """
+    from platformdirs import user_data_dir  # noqa: PLC0415
+
+    return f"sqlite:///{Path(user_data_dir('motive', appauthor=False)) / 'library.db'}"
 
 
 def resolve_url(url: str | None = None) -> str:

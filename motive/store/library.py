@@ -454,6 +454,25 @@ class Library:
                     out.append(entry_from_dict(json.loads(data)))
         return out
 
+    def __getitem__(self, key: str | tuple[str, str]) -> Entry:
+        """``library["salute"]`` (movement, class, pose, body in that order) or ``library["salute", "class"]``.
+
+        Raises ``KeyError`` naming the close matches when there is no such entry.
+        """
+        name, kind = key if isinstance(key, tuple) else (key, None)
+        try:
+            return self.get(name, kind)
+        except LibraryError as exc:
+            raise KeyError(str(exc)) from None
+
+    def __contains__(self, name: object) -> bool:
+        """``"salute" in library``: an entry of any kind has this name."""
+        return isinstance(name, str) and bool(self.find(name))
+
+    def __iter__(self) -> Iterator[Entry]:
+        """Every entry, by kind then name (as :meth:`entries`)."""
+        return iter(self.entries())
+
     def movement(self, name: str) -> MovementEntry:
         return self.get(name, "movement")  # type: ignore[return-value]
 

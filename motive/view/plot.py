@@ -10,7 +10,7 @@
    :func:`motive.kinematics.schedule`.
 
 The simple movements are also shaded as spans in the first two panels, in
-their joint's colour.
+their joint's colour (up to :data:`MAX_SHADED` of them).
 """
 
 from __future__ import annotations
@@ -24,7 +24,11 @@ import numpy as np
 from ..kinematics import Trajectory, schedule
 from ..rotation import angle_between, identity
 
-__all__ = ["plot_movement", "height_joints"]
+__all__ = ["plot_movement", "height_joints", "MAX_SHADED"]
+
+#: Above this many simple movements (a fitted capture) the angle and height
+#: panels are not shaded; the schedule panel still shows every one.
+MAX_SHADED = 60
 
 
 def height_joints(body: Any) -> list[str]:
@@ -56,8 +60,11 @@ def plot_movement(trajectory: Trajectory, path: str | os.PathLike[str], *, size:
     -------
     Path
     """
-    import matplotlib  # noqa: PLC0415
-
+    try:
+        import matplotlib  # noqa: PLC0415
+    except ImportError:
+        raise ImportError("plotting needs matplotlib, motive's plot extra: pip install 'motive[plot]' "
+                          "(or pip install matplotlib)") from None
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt  # noqa: PLC0415
 
@@ -82,7 +89,7 @@ def plot_movement(trajectory: Trajectory, path: str | os.PathLike[str], *, size:
             ax_h.plot(t, trajectory.position(j)[:, 1], side, lw=1.5, label=j, color=plt.cm.Dark2(k % 8))
         ax_h.set_ylabel("height y (m)")
         ax_h.legend(loc="upper left", fontsize=8, ncol=2)
-        for s in steps:
+        for s in steps if len(steps) <= MAX_SHADED else []:  # a capture's hundreds of spans would grey the panels
             for ax in (ax_a, ax_h):
                 ax.axvspan(s.start, s.end, color=colours[s.joint], alpha=0.07, lw=0)
         rows = {j: k for k, j in enumerate(moved)}
