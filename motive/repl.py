@@ -188,7 +188,7 @@ def namespace() -> dict[str, Any]:
     from . import examples  # noqa: PLC0415
 
     ns: dict[str, Any] = {"__name__": "__console__", "__doc__": None, "motive": motive, "np": np}
-    for n in motive.__all__:
+    for n in motive.VOCABULARY:
         ns[n] = getattr(motive, n)
     ns["salute"] = examples.salute()
     ns["flagging_wave"] = examples.flagging_wave()

@@ -1,0 +1,45 @@
+"""The top-level Python API as the README presents it."""
+
+from __future__ import annotations
+
+import pydoc
+import subprocess
+import sys
+
+import motive
+
+
+def test_help_shows_the_guide_not_every_class():
+    text = pydoc.render_doc(motive, renderer=pydoc.plaintext)
+    assert len(text.splitlines()) < 200
+    assert "The vocabulary, all importable from ``motive``" in text
+    assert "class Body(" not in text and "class SuperMovement(" not in text
+
+
+def test_the_vocabulary_is_importable_and_named_in_the_guide():
+    for name in motive.VOCABULARY:
+        assert hasattr(motive, name), name
+        assert name in motive.__doc__, f"the guide does not name {name}"
+
+
+def test_star_import_keeps_the_vocabulary():
+    code = "from motive import *; import motive; missing = [n for n in motive.VOCABULARY if n not in globals()]; print(missing)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == "[]"
+
+
+def test_repl_namespace_has_the_vocabulary_and_the_library(tmp_path, monkeypatch):
+    from motive.repl import namespace
+    from motive.resources import LIBRARY_DIR
+    from motive.store import Library
+
+    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "lib.db"))
+    with Library(create=True) as lib:
+        lib.load([LIBRARY_DIR])
+    ns = namespace()
+    try:
+        assert all(ns[n] is getattr(motive, n) for n in motive.VOCABULARY)
+        assert ns["library"]["salute"].movement.joints == ("right_elbow", "right_shoulder")
+        assert "wave_right_hand" in ns["library"]
+    finally:
+        ns["library"].close()
