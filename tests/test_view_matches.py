@@ -29,7 +29,7 @@ def test_render_matches_side_by_side(tmp_path, capsys, monkeypatch):
     assert main(["db", "init"]) == 0
     assert main(["db", "load", str(Path(__file__).resolve().parents[1] / "library")]) == 0
     capsys.readouterr()
-    assert main(["render", "wave_right_hand_hello", "--matches", "-o", str(out), "--json"]) == 0
+    assert main(["render", "flagging_wave", "--matches", "-o", str(out), "--json"]) == 0
     info = json.loads(capsys.readouterr().out)
     assert out.is_file() and info["frames"] == 1
     from PIL import Image
@@ -42,3 +42,35 @@ def test_render_matches_side_by_side(tmp_path, capsys, monkeypatch):
     # red pixels in at least three separate bands: the movement and two exemplars
     bands = 1 + int(np.sum(np.diff(cols) > w // 12))
     assert bands >= 3, bands
+
+
+def _labels(name: str) -> list[str]:
+    import argparse
+
+    from motive.commands._matches import matches_for
+    from motive.commands._resolve import resolve_movement
+
+    args = argparse.Namespace(db=None, initial=None)
+    return matches_for(resolve_movement(name, args), name, args)[1]
+
+
+def test_matches_never_show_the_input_beside_itself(tmp_path, monkeypatch):
+    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))  # the shipped files
+    labels = _labels("wave_right_hand_hello")
+    # wave_right_hand's only exemplar is the input: said on its own label, not drawn twice
+    assert labels[0] == "wave_right_hand_hello: exemplar of wave_right_hand"
+    assert all(not lab.endswith(": wave_right_hand_hello") for lab in labels[1:])
+    assert _labels("salute") == ["salute: exemplar of salute"]
+
+
+def test_matches_pick_the_exemplar_most_like_the_input(tmp_path, monkeypatch):
+    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))
+    labels = _labels("raise_right_hand_high")
+    shown = {lab.split(": ")[0]: lab.split(": ")[1] for lab in labels[1:]}
+    # raise_hand's exemplars are the right, left and both-hands raises: with the right one the input itself,
+    # the figure raises both hands (the right among them), never the left hand alone
+    assert shown["raise_hand"] == "raise_both_hands_high"
+    assert shown["raise_right_hand"].startswith("raise_right_hand_")
+    assert "raise_right_hand_high" not in shown.values()
+    left = _labels("raise_left_hand_high")
+    assert dict(lab.split(": ") for lab in left[1:])["raise_hand"] == "raise_both_hands_high"

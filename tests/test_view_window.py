@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -49,6 +50,18 @@ def test_view_plays_for_a_second_and_closes(display):
 
     info = json.loads(p.stdout)
     assert info["frames"] >= 10 and 0.9 <= info["seconds"] < 3
+
+
+CMU = Path(__file__).resolve().parents[2] / "shared" / "data" / "bvh-samples" / "cmu_01_01.bvh"
+
+
+@pytest.mark.skipif(not CMU.is_file(), reason=f"{CMU} is not here")
+def test_view_of_a_capture_is_announced_by_its_name(display):
+    p = subprocess.run([sys.executable, "-m", "motive.cli", "view", str(CMU), "--time-limit", "1"],
+                       capture_output=True, text=True, env=env_for(display), timeout=90)
+    assert p.returncode == 0, p.stderr
+    assert "motive: playing cmu_01_01 (" in p.stderr
+    assert "playing movement" not in p.stderr
 
 
 def test_view_exits_cleanly_on_sigterm(display):

@@ -23,10 +23,10 @@ def _classify(resolved: Resolved, path: str, args: argparse.Namespace):
     return clf.classify(resolved.movement, resolved.initial, resolved.body, explain=False)
 
 
-def _exemplars(args: argparse.Namespace) -> tuple[dict[str, tuple[str, ...]], Any]:
-    """Class name -> exemplar names, and a function giving (movement, initial pose) by name."""
-    from ..classify.classes import LIBRARY_DIR  # noqa: PLC0415
+def _exemplars(args: argparse.Namespace) -> tuple[dict[str, tuple[tuple[str, ...], tuple[str, ...]]], Any]:
+    """Class name -> (exemplar names, classes it refines), and a function giving (movement, initial pose) by name."""
     from ..notation import read_paths  # noqa: PLC0415
+    from ..resources import LIBRARY_DIR  # noqa: PLC0415
 
     try:
         from ..store import Library  # noqa: PLC0415
@@ -36,14 +36,15 @@ def _exemplars(args: argparse.Namespace) -> tuple[dict[str, tuple[str, ...]], An
         lib = None
     if lib is not None:
         with lib:
-            classes = {c.name: tuple(c.exemplars) for c in lib.entries("class")}
+            class_entries = lib.entries("class")
             movements = {e.name: e for e in lib.entries("movement")}
             poses = {e.name: e.pose for e in lib.entries("pose")}
     else:
         doc = read_paths([LIBRARY_DIR])
-        classes = {c.name: tuple(c.exemplars) for c in doc.classes}
+        class_entries = doc.classes
         movements = {e.name: e for e in doc.movements}
         poses = {e.name: e.pose for e in doc.poses}
+    classes = {c.name: (tuple(c.exemplars), tuple(c.refines)) for c in class_entries}
 
     def get(name: str):
         e = movements[name]
@@ -52,29 +53,62 @@ def _exemplars(args: argparse.Namespace) -> tuple[dict[str, tuple[str, ...]], An
     return classes, get
 
 
+def _pick(base: str, matched: list[str], classes: dict, joints: frozenset[str], get: Any, shown: set[str]) -> str | None:
+    """The exemplar to show for class ``base``: not the input, not shown already, most like the input.
+
+    Candidates are the class's own exemplars and those of the matched classes
+    that refine it (a right-hand raise for "raise_hand" when the input also
+    matched "raise_right_hand"); the one moving the most of the same joints
+    (Jaccard index of the moved joints) wins, the class's own first on a tie.
+    """
+    own = classes[base][0]
+    refining = [x for m in matched if m != base and base in classes.get(m, ((), ()))[1] for x in classes[m][0]]
+    candidates = [x for x in dict.fromkeys([*own, *refining]) if x not in shown]
+    if not candidates:
+        return None
+
+    def score(k_name: tuple[int, str]) -> tuple[float, int]:
+        k, name = k_name
+        moved = frozenset(get(name)[0].joints)
+        union = len(moved | joints) or 1
+        return (len(moved & joints) / union, -k)
+
+    return max(enumerate(candidates), key=score)[1]
+
+
 def matches_for(resolved: Resolved, path: str, args: argparse.Namespace, most: int = 3) -> tuple[list[Any], list[str]]:
     """The movement's trajectory and those of exemplars of its best ``most`` classes, with labels.
 
     Classes are taken in the classifier's ranking; an adverb-qualified match
-    ("raise_right_hand slowly") shows the plain class's exemplar once.
+    ("raise_right_hand slowly") shows the plain class's exemplar once. The
+    input itself is never shown as an exemplar beside itself (see :func:`_pick`).
     """
     from ..kinematics import sample  # noqa: PLC0415
 
     result = _classify(resolved, path, args)
     classes, get = _exemplars(args)
     trajs, labels = [resolved.trajectory(60.0)], [f"{resolved.name}"]
-    seen: set[str] = set()
-    for name in result.names:
-        base = name.split(" ")[0]
-        if base in seen or base not in classes or not classes[base]:
+    matched = list(dict.fromkeys(n.split(" ")[0] for n in result.names))
+    mv = resolved.movement if resolved.movement is not None else getattr(result, "movement", None)
+    joints = frozenset(getattr(mv, "joints", ()) or ())
+    shown: set[str] = {resolved.name}
+    itself: list[str] = []  # classes whose only exemplar is the input: said on the input's own label
+    for base in matched:
+        if base not in classes or not classes[base][0]:
             continue
-        seen.add(base)
-        ex = next((x for x in classes[base] if x != resolved.name), classes[base][0])
+        ex = _pick(base, matched, classes, joints, get, shown)
+        if ex is None:
+            if resolved.name in classes[base][0]:
+                itself.append(base)
+            continue
+        shown.add(ex)
         movement, initial = get(ex)
         trajs.append(sample(movement, resolved.body if resolved.source != "bvh" else None, rate=60.0, initial=initial))
-        labels.append(f"{name}: {ex}")
+        labels.append(f"{base}: {ex}")
         if len(trajs) > most:
             break
-    if len(trajs) == 1:
+    if itself:
+        labels[0] = f"{resolved.name}: exemplar of {', '.join(itself)}"
+    if len(trajs) == 1 and not itself:
         raise CommandError(f"{resolved.name} matches no class with an exemplar; motive classify {path} --near-misses says why")
     return trajs, labels

@@ -49,7 +49,10 @@ def run(args: argparse.Namespace) -> int:
             result = view_side_by_side(trajs, labels, speed=args.speed, loop=not args.once, exit_at_end=args.once,
                                        time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name} and its classes")
         else:
-            result = play(resolved.trajectory(60.0), speed=args.speed, loop=not args.once, exit_at_end=args.once,
+            from ..view.scene import Clip  # noqa: PLC0415
+
+            clip = Clip.from_trajectory(resolved.trajectory(60.0), resolved.name)  # a capture has no movement to name it
+            result = play(clip, speed=args.speed, loop=not args.once, exit_at_end=args.once,
                           time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name}")
     except NoDisplay as exc:
         raise CommandError(f"{exc}, e.g. motive render {args.movement} -o {resolved.name}.gif") from None

@@ -49,6 +49,7 @@ __all__ = [
     "joint_sides",
     "floor_geometry",
     "label_geometry",
+    "LABEL_COLOUR",
 ]
 
 Array = NDArray[np.float64]
@@ -471,10 +472,31 @@ def trace_geometry(points: ArrayLike, colour: ArrayLike, radius: float = 0.006, 
     return m
 
 
-def label_geometry(text: str, centre: ArrayLike, height: float = 0.12, colour: ArrayLike = (0.1, 0.1, 0.12)) -> Any:
-    """Flat text lying on the floor, readable from the front, centred at ``centre``.
+#: Label text colour: light, to read on the floor, which the renderer's lights leave dark grey.
+LABEL_COLOUR = (0.98, 0.97, 0.90)
+#: How far labels lean back from upright (degrees): they stand on the floor, tilted towards the sky.
+LABEL_TILT_DEG = 45.0
 
-    ``height`` is the letter height in metres. Uses open3d's text mesh
+
+def label_up() -> Array:
+    """The direction up a label's lines, ``(3,)``: up and away from a front camera, :data:`LABEL_TILT_DEG` from upright."""
+    t = np.radians(LABEL_TILT_DEG)
+    return np.array([0.0, np.cos(t), -np.sin(t)])
+
+
+#: open3d's text font: the height of a line (ascender to descender) in its mesh units, and the
+#: advance of one character as a fraction of that height (the font is monospaced).
+_FONT_LINE_UNITS = 13.0
+LABEL_CHAR_WIDTH = 0.7
+
+
+def label_geometry(text: str, centre: ArrayLike, height: float = 0.12, colour: ArrayLike = LABEL_COLOUR) -> Any:
+    """Text standing on the floor, leaning back :data:`LABEL_TILT_DEG`, readable from the front.
+
+    ``centre`` is the middle of the text's bottom edge; ``height`` is the
+    height of a line of text in metres (every label of that height has
+    letters of one size; a line is about ``LABEL_CHAR_WIDTH * height`` wide
+    per character). Uses open3d's text mesh
     (``open3d.t.geometry.TriangleMesh.create_text``).
     """
     o3d = open3d()
@@ -483,10 +505,11 @@ def label_geometry(text: str, centre: ArrayLike, height: float = 0.12, colour: A
     if len(v) == 0:
         return m
     lo, hi = v.min(0), v.max(0)
-    scale = height / max(hi[1] - lo[1], 1e-9)
-    v = (v - (lo + hi) / 2) * scale  # the font mesh is upright in the x-y plane, facing +z
-    # text is drawn in the x-y plane: stand it up facing +z, tilted back 45 degrees so it reads from a front camera
-    tilt = np.radians(-45.0)
+    scale = height / _FONT_LINE_UNITS
+    mid = (lo + hi) / 2
+    v = (v - [mid[0], lo[1], mid[2]]) * scale  # the font mesh is upright in the x-y plane, facing +z; bottom edge at 0
+    # stand it on the floor facing +z, leaning back so it reads from a front camera and stays above the floor
+    tilt = np.radians(-LABEL_TILT_DEG)
     c, s = np.cos(tilt), np.sin(tilt)
     rot = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
     v = v @ rot.T + np.asarray(centre, dtype=np.float64)
@@ -574,32 +597,50 @@ class Scene:
                 heads.append(c.positions[:, h] + b.offset + [0.0, 0.06 * c.body.height, 0.0])
         return np.vstack(pts + heads)
 
-    def label_places(self) -> list[tuple[Array, float]]:
-        """Centre (metres) and width of each label on the floor, in clip order."""
+    def label_lines(self) -> list[list[str]]:
+        """Each label as the lines it is written in: a label ``"class: exemplar"`` takes two lines."""
+        return [[part for part in text.split(": ")] for text in self.labels or []]
+
+    def label_places(self) -> list[list[tuple[Array, float, str]]]:
+        """Per clip, each line of its label: the middle of its bottom edge on the floor, its width (metres) and text.
+
+        The lines are stacked up the leaning label as on a sign, the first on
+        top; each is at most :meth:`label_width` wide.
+        """
         if not self.labels:
             return []
         pts = self.points()
         y = self.floor_height()
         h = max(c.body.height for c in self.clips)
+        lh = self.label_height
         zfront = float(pts[:, 2].max()) + 0.1 * h
         out = []
-        for c, b, text in zip(self.clips, self.bodies, self.labels):
+        for c, b, lines in zip(self.clips, self.bodies, self.label_lines()):
             x = float(np.mean(c.positions[0, :, 0]) + b.offset[0])
-            out.append((np.array([x, y + 0.01, zfront]), 0.6 * self.label_height * max(len(text), 1)))
+            base = np.array([x, y + 0.005, zfront])
+            out.append([(base + (len(lines) - 1 - k) * 1.2 * lh * label_up(), LABEL_CHAR_WIDTH * lh * max(len(t), 1), t)
+                        for k, t in enumerate(lines)])
         return out
 
     @property
+    def label_width(self) -> float:
+        """The widest a label line may be, metres: most of the space between neighbours."""
+        return float(0.9 * self.spacing) if len(self.clips) > 1 else float(1.2 * max(c.body.height for c in self.clips))
+
+    @property
     def label_height(self) -> float:
-        """Letter height of the labels, metres: small enough that neighbours do not run together."""
+        """Line height of the labels, metres: one size for all, small enough that neighbours do not run together."""
         h = max(c.body.height for c in self.clips)
-        longest = max((len(t) for t in self.labels or [""]), default=1) or 1
-        return float(min(0.075 * h, 0.85 * self.spacing / (0.6 * longest)))
+        longest = max((len(t) for lines in self.label_lines() for t in lines), default=1) or 1
+        return float(min(0.09 * h, self.label_width / (LABEL_CHAR_WIDTH * longest)))
 
     def framing_points(self) -> Array:
-        """What a camera must keep in view: :meth:`points` and the labels' ends, ``(N, 3)``."""
+        """What a camera must keep in view: :meth:`points` and the labels' corners, ``(N, 3)``."""
         extra = []
-        for centre, width in self.label_places():
-            extra += [centre - [width / 2, 0, 0], centre + [width / 2, 0, 0], centre + [0, 0, 0.5 * self.label_height]]
+        up = self.label_height * label_up()
+        for lines in self.label_places():
+            for centre, width, _ in lines:
+                extra += [centre - [width / 2, 0, 0], centre + [width / 2, 0, 0], centre + up]
         return np.vstack([self.points()] + ([np.asarray(extra)] if extra else []))
 
     def set_time(self, t: float) -> None:
@@ -625,8 +666,8 @@ class Scene:
                 # and a floor to the horizon would halve the frame rate
                 pad = 0.4 * h
                 out.append(floor_geometry((lo[0] - pad, hi[0] + pad), (lo[2] - pad, hi[2] + pad), y, tile=0.2 * h))
-            for (centre, _), text in zip(self.label_places(), self.labels or []):
-                out.append(label_geometry(text, centre, height=self.label_height))
+            for lines in self.label_places():
+                out += [label_geometry(text, centre, height=self.label_height) for centre, _, text in lines]
             for c, b in zip(self.clips, self.bodies):
                 for j in self.traces:
                     colour = 0.6 * _side_colour(side_of(j))
