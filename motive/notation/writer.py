@@ -4,6 +4,12 @@ The same entries always give the same bytes: kinds in the order body, pose,
 movement, class; entries in the order given (:func:`dumps`) or by name
 (:func:`write_library`); keys in a fixed order; floats with ``repr`` so that
 reading the text back gives exactly the same values.
+
+Writing into a library file that already exists updates it with tomlkit
+(:func:`merge_text`): its comments, layout and entry order are kept, entries
+whose values are unchanged are left exactly as written (``"45deg"`` stays
+``"45deg"``), changed entries are rewritten in place, new ones are added at
+the end of their kind and entries no longer wanted are removed.
 """
 
 from __future__ import annotations
@@ -18,7 +24,7 @@ from .entries import KINDS, BodyEntry, Entry, MovementClass, MovementEntry, Pose
 from .reader import FORMAT_VERSION
 from .values import format_angle, format_axis, format_interp, format_key, format_open, format_path, format_seconds, format_string, format_value
 
-__all__ = ["dumps", "write_file", "write_library"]
+__all__ = ["dumps", "merge_text", "write_file", "write_library"]
 
 
 def _step_items(delay: Any, m: SimpleMovement, with_delay: bool) -> list[tuple[str, str]]:
@@ -129,15 +135,154 @@ def dumps(entries: Iterable[Entry], header: str | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _same(a: Entry, b: Entry) -> bool:
+    return a.to_dict() == b.to_dict()
+
+
+def _blocks(lines: list[str], headers: list[tuple[int, tuple[str, str]]]) -> tuple[list[str], list[tuple[tuple[str, str], list[str], list[str]]]]:
+    """The file's preamble and, per entry in file order, (key, comment lines above its header, its table's lines).
+
+    ``headers`` are (0-based header line, (kind, name)); an entry's table runs
+    to the comments directly above the next entry's header.
+    """
+    starts = []
+    for line, key in sorted(headers):
+        top = line
+        while top > 0 and lines[top - 1].lstrip().startswith("#"):
+            top -= 1
+        starts.append((top, line, key))
+    preamble = lines[: starts[0][0]] if starts else list(lines)
+    out = []
+    for k, (top, line, key) in enumerate(starts):
+        stop = starts[k + 1][0] if k + 1 < len(starts) else len(lines)
+        out.append((key, lines[top:line], lines[line:stop]))
+    return preamble, out
+
+
+def _updated_table(table: str, e: Entry) -> str:
+    """``table`` (one entry's TOML) with the values of ``e``, edited with tomlkit.
+
+    A key whose old text means the same as the new value (``"20deg"`` for
+    0.349..., ``"-x"`` for ``[-1, 0, 0]``) keeps its text and comments; only
+    the keys whose meaning changed are rewritten.
+    """
+    import tomlkit  # noqa: PLC0415
+
+    from .reader import read_text  # noqa: PLC0415
+
+    fresh = dumps([e])
+    old = tomlkit.parse(table)
+    ot, nt = old[e.kind][e.name], tomlkit.parse(fresh)[e.kind][e.name]
+    keep = set()
+    for k in nt:
+        if k in ot:
+            trial = tomlkit.parse(fresh)
+            trial[e.kind][e.name][k] = tomlkit.parse(table)[e.kind][e.name][k]
+            back = read_text(tomlkit.dumps(trial), check_refs=False).entries
+            if len(back) == 1 and _same(back[0], e):
+                keep.add(k)
+    for k in [k for k in ot if k not in nt]:
+        del ot[k]
+    for k, v in nt.items():
+        if k not in keep:
+            ot[k] = v
+    return tomlkit.dumps(old)
+
+
+def merge_text(text: str, entries: Iterable[Entry], file: str = "<text>") -> str | None:
+    """``text`` (library TOML) changed to define exactly ``entries``, with its comments and order kept.
+
+    Every entry's table, with the comment lines directly above its header,
+    is one block: an unchanged entry keeps its block byte for byte; a changed
+    one keeps its comments and the text of its unchanged keys (updated with
+    tomlkit); a removed one goes with its comments; a new one is added after
+    the last entry of its kind. The result is read back and compared with
+    ``entries``.
+
+    Parameters
+    ----------
+    text : str
+        An existing library file.
+    entries : iterable of Entry
+        What the result must define.
+    file : str
+        Name used if ``text`` has to be read for messages.
+
+    Returns
+    -------
+    str or None
+        The updated text; ``None`` when ``text`` is not a library file this
+        version reads, or cannot be updated in place (then write it afresh
+        with :func:`dumps`).
+    """
+    from tomlkit.exceptions import TOMLKitError  # noqa: PLC0415
+
+    from .errors import NotationError  # noqa: PLC0415
+    from .reader import read_text  # noqa: PLC0415
+
+    entries = list(entries)
+    mine = {(e.kind, e.name): e for e in entries}
+    try:
+        doc = read_text(text, file, check_refs=False)
+        old = {(e.kind, e.name): e for e in doc.entries}
+        lines = text.splitlines(keepends=True)
+        if lines and not lines[-1].endswith("\n"):
+            lines[-1] += "\n"
+        preamble, blocks = _blocks(lines, [(doc.sources[key][1] - 1, key) for key in old])
+        pieces: list[list[str]] = [preamble]
+        kinds_last: dict[str, int] = {}
+        for key, comments, table in blocks:
+            if key not in mine:
+                continue  # removed, with the comments about it
+            if not _same(old[key], mine[key]):
+                table = _updated_table("".join(table), mine[key]).splitlines(keepends=True)
+                if table and table[-1].strip():
+                    table.append("\n")
+            pieces.append(comments + table)
+            kinds_last[key[0]] = len(pieces) - 1
+        for e in entries:
+            if (e.kind, e.name) in old:
+                continue
+            block = dumps([e]).split("\n", 1)[1].lstrip("\n").splitlines(keepends=True) + ["\n"]
+            at = kinds_last.get(e.kind, len(pieces) - 1)
+            if pieces[at] and pieces[at][-1].strip():
+                pieces[at].append("\n")
+            pieces.insert(at + 1, block)
+            kinds_last = {k: (i + 1 if i > at else i) for k, i in kinds_last.items()}
+            kinds_last[e.kind] = at + 1
+        out = "".join(line for piece in pieces for line in piece).rstrip("\n") + "\n"
+        back = read_text(out, file, check_refs=False).entries
+    except (NotationError, TOMLKitError, KeyError, TypeError, ValueError, IndexError):
+        return None
+    if sorted(mine) != sorted((e.kind, e.name) for e in back) or not all(_same(e, mine[(e.kind, e.name)]) for e in back):
+        return None  # never write a file that does not say what was asked
+    return out
+
+
 def write_file(path: str | os.PathLike, entries: Iterable[Entry], header: str | None = None) -> Path:
-    """Write ``entries`` to one file (created or replaced) and return its path."""
+    """Write ``entries`` to one file and return its path.
+
+    A new file gets :func:`dumps` (with ``header``); an existing library file
+    is updated with :func:`merge_text`, keeping its comments and order.
+    """
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
-    return write_text_atomic(p, dumps(entries, header))
+    entries = list(entries)
+    text = None
+    if p.is_file():
+        try:
+            text = merge_text(p.read_text(encoding="utf-8"), entries, str(p))
+        except (OSError, UnicodeDecodeError):
+            text = None
+    return write_text_atomic(p, text if text is not None else dumps(entries, header))
 
 
 def write_library(folder: str | os.PathLike, files: Mapping[str, Iterable[Entry]]) -> list[Path]:
-    """Write several files into ``folder``: ``{"arm.toml": entries, ...}``, entries sorted by name."""
+    """Write several files into ``folder``: ``{"arm.toml": entries, ...}``, entries sorted by name.
+
+    Files already in ``folder`` are updated in place (:func:`write_file`):
+    their comments and entry order survive, new entries follow, sorted.
+    """
     out = []
     for rel in sorted(files):
         ents = sorted(files[rel], key=lambda e: (KINDS.index(e.kind), e.name))
