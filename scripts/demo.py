@@ -69,7 +69,7 @@ def main() -> int:
 
     heading("2. The movement library")
     run("db", "init")
-    run("db", "load", str(ROOT / "library"))
+    run("db", "load", "--shipped")
     run("list", "--kind", "class")
     run("query", "--admits", "raise_right_hand_high")
 
