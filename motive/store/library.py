@@ -191,7 +191,7 @@ class Library:
         if u.get_backend_name() == "sqlite" and u.database and u.database != ":memory:":
             self._sqlite_file = Path(u.database).expanduser()
             if not create and not self._sqlite_file.exists():
-                raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with `motive db init` (or `motive db load PATH`)")
+                raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with `motive db init`, or fill it with the shipped library: `motive db load --shipped`")
         self.engine = make_engine(self.url)
         self._writer = self.engine.execution_options(motive_write=True)
         try:
