@@ -43,3 +43,15 @@ def test_repl_namespace_has_the_vocabulary_and_the_library(tmp_path, monkeypatch
         assert "wave_right_hand" in ns["library"]
     finally:
         ns["library"].close()
+
+
+def test_default_database_is_in_the_platform_data_folder(tmp_path, monkeypatch):
+    import platformdirs
+
+    from motive.store.engine import default_url, resolve_url
+
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path))
+    assert default_url() == f"sqlite:///{tmp_path / 'motive' / 'library.db'}"  # $XDG_DATA_HOME honoured on Linux
+    assert default_url() == f"sqlite:///{platformdirs.user_data_path('motive', appauthor=False) / 'library.db'}"
+    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "other.db"))
+    assert resolve_url() == f"sqlite:///{tmp_path / 'other.db'}"
