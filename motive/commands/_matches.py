@@ -19,8 +19,26 @@ def _classify(resolved: Resolved, path: str, args: argparse.Namespace):
         from ..mocap import load_capture  # noqa: PLC0415
 
         cap = load_capture(path, getattr(args, "skeleton", None), report=False)
-        return clf.classify_trajectory(cap.trajectory, cap.movement, explain=False)
-    return clf.classify(resolved.movement, resolved.initial, resolved.body, explain=False)
+        return clf.classify_trajectory(cap.trajectory, cap.movement, explain=False), cap.trajectory
+    result = clf.classify(resolved.movement, resolved.initial, resolved.body, explain=False)
+    return result, resolved.trajectory(30.0)
+
+
+#: A joint counts as moved when its local orientation turns this far (radians, 30 degrees) from its first one.
+MOVED_ANGLE = 0.5236
+
+
+def moved_joints(trajectory: Any) -> frozenset[str]:
+    """Joints of ``trajectory`` whose local orientation turns at least :data:`MOVED_ANGLE` from the first frame.
+
+    One measure for defined movements and fitted captures alike (a capture's
+    fit has simple movements on every joint, most of them small).
+    """
+    from ..rotation import angle_between  # noqa: PLC0415
+
+    local = trajectory.local  # (T, J, 4)
+    turned = angle_between(local[:1], local).max(axis=0)  # (J,)
+    return frozenset(j for j, a in zip(trajectory.body.joints, turned) if a >= MOVED_ANGLE)
 
 
 def _exemplars(args: argparse.Namespace) -> tuple[dict[str, tuple[tuple[str, ...], tuple[str, ...]]], Any]:
@@ -57,9 +75,9 @@ def _pick(base: str, matched: list[str], classes: dict, joints: frozenset[str], 
     """The exemplar to show for class ``base``: not the input, not shown already, most like the input.
 
     Candidates are the class's own exemplars and those of the matched classes
-    that refine it (a right-hand raise for "raise_hand" when the input also
-    matched "raise_right_hand"); the one moving the most of the same joints
-    (Jaccard index of the moved joints) wins, the class's own first on a tie.
+    that refine it; the one moving the most of the same joints (Jaccard
+    index against :func:`moved_joints` of the input) wins, the class's own
+    first on a tie.
     """
     own = classes[base][0]
     refining = [x for m in matched if m != base and base in classes.get(m, ((), ()))[1] for x in classes[m][0]]
@@ -69,7 +87,7 @@ def _pick(base: str, matched: list[str], classes: dict, joints: frozenset[str], 
 
     def score(k_name: tuple[int, str]) -> tuple[float, int]:
         k, name = k_name
-        moved = frozenset(get(name)[0].joints)
+        moved = frozenset(get(name)[0].joints)  # an exemplar moves every joint it names
         union = len(moved | joints) or 1
         return (len(moved & joints) / union, -k)
 
@@ -85,12 +103,11 @@ def matches_for(resolved: Resolved, path: str, args: argparse.Namespace, most: i
     """
     from ..kinematics import sample  # noqa: PLC0415
 
-    result = _classify(resolved, path, args)
+    result, traj = _classify(resolved, path, args)
     classes, get = _exemplars(args)
     trajs, labels = [resolved.trajectory(60.0)], [f"{resolved.name}"]
     matched = list(dict.fromkeys(n.split(" ")[0] for n in result.names))
-    mv = resolved.movement if resolved.movement is not None else getattr(result, "movement", None)
-    joints = frozenset(getattr(mv, "joints", ()) or ())
+    joints = moved_joints(traj)
     shown: set[str] = {resolved.name}
     itself: list[str] = []  # classes whose only exemplar is the input: said on the input's own label
     for base in matched:
