@@ -154,3 +154,14 @@ def test_library_lookup_by_name(tmp_path, monkeypatch):
         assert {e.kind for e in entries} == {"movement", "class", "pose", "body"}
         with pytest.raises(KeyError, match="similar: salute"):
             lib["salut"]
+
+
+def test_matches_still_shows_the_peak_of_a_raise_and_lower():
+    from motive import axis, interp, quat, sample, simple, super_movement
+    from motive.commands._matches import moved_joints, peak_time
+
+    up_down = super_movement({"right_shoulder": [(0, simple(quat(2.5, axis(-1, 0, 0)), interp([1, 0, -1]), 1.0)),
+                                                 (0.5, simple(quat(2.5, axis(1, 0, 0)), interp([1, 0, -1]), 1.0))]})
+    tr = sample(up_down, rate=60)
+    assert 1.0 <= peak_time(tr) <= 1.5  # held up between the two
+    assert moved_joints(tr) == {"right_shoulder"}

@@ -8,7 +8,7 @@ from typing import Any
 from ..cli import CommandError
 from ._resolve import Resolved
 
-__all__ = ["matches_for"]
+__all__ = ["matches_for", "moved_joints", "peak_time"]
 
 
 def _classify(resolved: Resolved, path: str, args: argparse.Namespace):
@@ -39,6 +39,36 @@ def moved_joints(trajectory: Any) -> frozenset[str]:
     local = trajectory.local  # (T, J, 4)
     turned = angle_between(local[:1], local).max(axis=0)  # (J,)
     return frozenset(j for j, a in zip(trajectory.body.joints, turned) if a >= MOVED_ANGLE)
+
+
+def peak_time(trajectory: Any) -> float:
+    """The time (seconds) at which the joints of ``trajectory`` are turned furthest from their first pose, in all.
+
+    When that pose is held, the middle of the first time it is held (within
+    2% of the largest turn).
+
+    The still ``render --matches`` shows by default: a capture that raises a
+    hand and lowers it again is shown with the hand up, not at its end.
+    """
+    from ..rotation import angle_between  # noqa: PLC0415
+
+    import numpy as np  # noqa: PLC0415
+
+    from ..rotation import conjugate, qmul  # noqa: PLC0415
+
+    q = getattr(trajectory, "local", None)
+    if q is None:  # a played-back capture keeps body-frame orientations: make them local to each parent
+        g = np.asarray(trajectory.orientations)
+        parents = np.asarray(trajectory.body.parents)
+        q = g.copy()
+        has = parents >= 0
+        q[:, has] = qmul(conjugate(g[:, parents[has]]), g[:, has])
+        q[:, ~has] = q[:1, ~has]  # the root's turning (where the capture faces) is not the gesture
+    turned = angle_between(q[:1], q).sum(axis=1)  # (T,)
+    near = turned >= turned.max() - 0.02 * max(float(turned.max()), 1e-9)
+    first = int(np.argmax(near))
+    last = first + (int(np.argmin(near[first:])) if not near[first:].all() else len(near) - first) - 1
+    return float(trajectory.times[(first + last) // 2])  # the middle of the first time it is held there
 
 
 def _exemplars(args: argparse.Namespace) -> tuple[dict[str, tuple[tuple[str, ...], tuple[str, ...]]], Any]:

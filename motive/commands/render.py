@@ -37,7 +37,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         parents=[common],
         help="render a movement to .png, .gif or .mp4 (no display needed)",
         description=(
-            "Render a movement on the body offscreen (CPU). A .png is a still at --at SECONDS (default: the end), "
+            "Render a movement on the body offscreen (CPU). A .png is a still at --at SECONDS (default: the end; with "
+            "--matches, when the movement is furthest from its first pose), "
             "or a strip of frames when --at lists several times or --frames N is given; .gif and .mp4 are "
             "animations at --fps frames per second."
         ),
@@ -78,13 +79,20 @@ def run(args: argparse.Namespace) -> int:
     from ..view.offscreen import Renderer, frame_times, save  # noqa: PLC0415
     from ..view.scene import Clip, Scene  # noqa: PLC0415
 
+    still_at = None
     if args.matches:
-        from ._matches import matches_for  # noqa: PLC0415
+        from ._matches import matches_for, peak_time  # noqa: PLC0415
 
         trajs, labels = matches_for(resolved, args.movement, args)
+        still_at = peak_time(trajs[0])
     else:
         trajs, labels = [resolved.trajectory(60.0)], None
     clips = [Clip.from_trajectory(t, name) for t, name in zip(trajs, labels or [resolved.name])]
+    if still_at is not None and ext == ".png" and args.at is None and not args.frames:
+        # one still of several movements: each exemplar at its own peak, moved in time onto the input's
+        from dataclasses import replace  # noqa: PLC0415
+
+        clips = [clips[0]] + [replace(c, times=c.times + (still_at - peak_time(t))) for c, t in zip(clips[1:], trajs[1:])]
     default_size = {".png": (480, 640), ".gif": (240, 320), ".mp4": (640, 480)}[ext]
     if len(clips) > 1:
         default_size = (default_size[0] * len(clips) * 3 // 4, default_size[1] * 3 // 4 + 60)
@@ -99,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
         if args.frames:
             times = np.linspace(start, end, args.frames)
         else:
-            times = np.asarray(args.at if args.at is not None else [end], dtype=float)
+            times = np.asarray(args.at if args.at is not None else [end if still_at is None else still_at], dtype=float)
     else:
         # wall-clock frames: at speed s, frame k shows movement time start + k * s / fps
         times = start + frame_times(0.0, (end - start) / args.speed, fps) * args.speed
