@@ -2,15 +2,16 @@
 
 ``test_wheel_installs_and_runs_anywhere`` builds the wheel from a copy of the
 sources, installs it into a new virtual environment under a temporary folder
-(its core dependencies resolved by pip from the package index or its cache, so
-the declared dependencies are what is tested), and runs the core job from
-another temporary folder with nothing of the checkout on the path. For
-``motive render`` the environment is then given this interpreter's
-site-packages (after its own) so that open3d, an optional extra too large to
-install per test run, is found when the test's own interpreter has it.
-When the package index cannot be reached the wheel is installed without its
-dependencies into an environment that sees this interpreter's site-packages,
-and the test says so in a warning.
+and runs the core job from another temporary folder with nothing of the
+checkout on the path. The wheel is installed without its dependencies into an
+environment that sees this interpreter's site-packages after its own (plain
+path lines in a ``.pth`` file: the editable install of the checkout there is
+not activated), which keeps the test well under a minute on a loaded machine;
+``test_every_import_is_declared`` checks instead that every third-party module
+motive imports is a declared dependency. With ``MOTIVE_WHEEL_FRESH=1`` the
+dependencies are installed from the package index into the new environment
+instead (and open3d, too large for that, is then still taken from this
+interpreter for ``motive render``).
 """
 
 from __future__ import annotations
@@ -48,6 +49,44 @@ def test_dependencies_declared():
     assert "matplotlib" not in deps
     assert any("matplotlib" in d for d in PYPROJECT["project"]["optional-dependencies"]["plot"])
     assert PYPROJECT["project"]["license"] == "MIT"  # an SPDX expression, not a table
+
+
+#: Import names whose distribution is named otherwise, for modules not installed here.
+_DISTRIBUTION = {"PIL": "pillow", "open3d": "open3d-cpu", "sqlalchemy": "SQLAlchemy", "imageio": "imageio"}
+
+
+def _declared(requirements) -> set[str]:
+    import re
+
+    return {re.split(r"[<>=!~;\[ ]", r, maxsplit=1)[0].strip().lower().replace("_", "-") for r in requirements}
+
+
+def _imports(path: Path) -> set[str]:
+    import ast
+
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            out |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            out.add(node.module.split(".")[0])
+    return out - set(sys.stdlib_module_names) - {"motive", "__future__"}
+
+
+def test_every_import_is_declared():
+    """Third-party imports outside motive/view/ are core dependencies; the viewer's may be extras."""
+    import importlib.metadata as md
+
+    by_module = md.packages_distributions()
+    core = _declared(PYPROJECT["project"]["dependencies"])
+    extras = _declared(r for reqs in PYPROJECT["project"]["optional-dependencies"].values() for r in reqs)
+    for f in sorted((REPO / "motive").rglob("*.py")):
+        viewer = (REPO / "motive" / "view") in f.parents
+        for module in _imports(f):
+            dists = {d.lower().replace("_", "-") for d in by_module.get(module, [_DISTRIBUTION.get(module, module)])}
+            allowed = core | extras if viewer else core
+            assert dists & allowed, f"{f.relative_to(REPO)} imports {module} ({', '.join(sorted(dists))}), " \
+                                    f"which pyproject.toml does not declare{'' if viewer else ' as a dependency'}"
 
 
 def test_resources_point_at_the_checkout_from_a_checkout():
@@ -96,12 +135,10 @@ def installed(tmp_path_factory):
     vpy = venv / "bin" / "python"
     site = Path(subprocess.run([str(vpy), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
                                capture_output=True, text=True, check=True).stdout.strip())
-    how = "fresh"
-    proc = subprocess.run([*pip, "--python", str(vpy), "install", "--quiet", "--prefer-binary", str(wheel)],
-                          cwd=tmp, env=env, capture_output=True, text=True, timeout=600)
-    if proc.returncode != 0:
-        warnings.warn("the package index could not be reached; the wheel was installed without its dependencies "
-                      f"into an environment that sees {sys.executable}'s site-packages:\n{proc.stderr[-500:]}")
+    if os.environ.get("MOTIVE_WHEEL_FRESH") == "1":
+        _run([*pip, "--python", str(vpy), "install", "--quiet", "--prefer-binary", str(wheel)], tmp, env, timeout=900)
+        how = "fresh"
+    else:
         _share_site_packages(site)
         _run([*pip, "--python", str(vpy), "install", "--quiet", "--no-deps", "--ignore-installed", str(wheel)], tmp, env)
         how = "shared"
@@ -148,7 +185,7 @@ def test_wheel_installs_and_runs_anywhere(installed, tmp_path):
         open3d()
     except Exception as exc:  # noqa: BLE001 - ViewUnavailable or a broken open3d
         pytest.skip(f"open3d cannot be imported here ({exc}): motive render was not tried")
-    if how == "fresh":
+    if how == "fresh":  # open3d from this interpreter, after the environment's own packages
         _share_site_packages(site)
     png = work / "x.png"
     _run([*motive, "render", "salute", "-o", "x.png"], work, env)
