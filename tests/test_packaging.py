@@ -127,9 +127,11 @@ def installed(tmp_path_factory):
     (wheel,) = (tmp / "dist").glob("motive-*.whl")
     with zipfile.ZipFile(wheel) as zf:
         names = set(zf.namelist())
-    for shipped in ("motive/_library/classes.toml", "motive/_library/reference.toml", "motive/_grammars/movement.cfg",
-                    "motive/_grammars/movement.pcfg", "motive/resources.py"):
-        assert shipped in names, f"{wheel.name} lacks {shipped}"
+    shipped = [f"motive/_{'grammars' if d == 'grammars' else 'library'}/{p.relative_to(REPO / d).as_posix()}"
+               for d in ("library", "grammars") for p in sorted((REPO / d).rglob("*"))
+               if p.is_file() and not p.name.startswith(".") and not p.name.endswith("~")]
+    for name in [*shipped, "motive/resources.py"]:
+        assert name in names, f"{wheel.name} lacks {name} (add its pattern to [tool.setuptools.package-data])"
     venv = tmp / "venv"
     _run([sys.executable, "-m", "venv", "--without-pip", str(venv)], tmp, env)
     vpy = venv / "bin" / "python"
