@@ -213,7 +213,8 @@ def namespace() -> dict[str, Any]:
 
 BANNER = """motive {version} interactive environment
 In scope: quat, axis, interp, simple, super_movement, sample, default_body, salute, flagging_wave,
-listing_3_2, library{classify}, and move(movement) to see it (move(m, to="out.gif") renders to a file).
+listing_3_2, library (library["salute"], "wave_right_hand" in library, for e in library){classify},
+and move(movement) to see it (move(m, to="out.gif") renders to a file).
 {display}Ctrl-D or exit() to leave."""
 
 
