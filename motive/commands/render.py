@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from ..cli import CommandError, emit
-from ._resolve import resolve_movement
+from ._resolve import add_movement_arguments, resolve_movement
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -37,13 +37,14 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         parents=[common],
         help="render a movement to .png, .gif or .mp4 (no display needed)",
         description=(
-            "Render a movement on the body offscreen (CPU). A .png is a still at --at SECONDS (default: the end), "
+            "Render a movement on the body offscreen (CPU). A .png is a still at --at SECONDS (default: the end; with "
+            "--matches, when the movement is furthest from its first pose), "
             "or a strip of frames when --at lists several times or --frames N is given; .gif and .mp4 are "
             "animations at --fps frames per second."
         ),
     )
-    p.add_argument("movement", metavar="NAME|FILE", help="a movement name (salute, flagging_wave, a library movement) or a .bvh file")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file: .png, .gif or .mp4")
+    add_movement_arguments(p)
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file: .png, .gif or .mp4")
     p.add_argument("--size", type=parse_size, default=None, metavar="WxH", help="image size in pixels (default 480x640 stills, 240x320 GIF, 640x480 MP4)")
     p.add_argument("--fps", type=float, default=None, metavar="N", help="animation frame rate (default 12 for GIF, 30 for MP4)")
     p.add_argument("--at", type=parse_times, default=None, metavar="SECONDS", help="time of the still, or times of a strip (comma separated)")
@@ -53,7 +54,6 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                    help="render the movement beside an exemplar of each class it matches (labelled, in step)")
     p.add_argument("--trace", action="append", default=[], metavar="JOINT",
                    help="draw the whole path of JOINT as a line (repeat for several), e.g. --trace right_wrist")
-    p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
     p.set_defaults(func=run)
 
 
@@ -79,24 +79,35 @@ def run(args: argparse.Namespace) -> int:
     from ..view.offscreen import Renderer, frame_times, save  # noqa: PLC0415
     from ..view.scene import Clip, Scene  # noqa: PLC0415
 
+    still_at = None
     if args.matches:
-        from ._matches import matches_for  # noqa: PLC0415
+        from ._matches import matches_for, peak_time  # noqa: PLC0415
 
         trajs, labels = matches_for(resolved, args.movement, args)
+        still_at = peak_time(trajs[0])
     else:
         trajs, labels = [resolved.trajectory(60.0)], None
     clips = [Clip.from_trajectory(t, name) for t, name in zip(trajs, labels or [resolved.name])]
+    if still_at is not None and ext == ".png" and args.at is None and not args.frames:
+        # one still of several movements: each exemplar at its own peak, moved in time onto the input's
+        from dataclasses import replace  # noqa: PLC0415
+
+        clips = [clips[0]] + [replace(c, times=c.times + (still_at - peak_time(t))) for c, t in zip(clips[1:], trajs[1:])]
     default_size = {".png": (480, 640), ".gif": (240, 320), ".mp4": (640, 480)}[ext]
     if len(clips) > 1:
         default_size = (default_size[0] * len(clips) * 3 // 4, default_size[1] * 3 // 4 + 60)
     w, h = args.size or default_size
     start, end = min(c.start for c in clips), max(c.end for c in clips)
+    outside = [t for t in (args.at or []) if not start - 1e-9 <= t <= end + 1e-9]
+    if outside:
+        raise CommandError(f"--at {', '.join(f'{t:g}' for t in outside)}: outside {resolved.name}, which runs from "
+                           f"{start:g} to {end:g} s")
     fps = args.fps or (12.0 if ext == ".gif" else 30.0)
     if ext == ".png":
         if args.frames:
             times = np.linspace(start, end, args.frames)
         else:
-            times = np.asarray(args.at if args.at is not None else [end], dtype=float)
+            times = np.asarray(args.at if args.at is not None else [end if still_at is None else still_at], dtype=float)
     else:
         # wall-clock frames: at speed s, frame k shows movement time start + k * s / fps
         times = start + frame_times(0.0, (end - start) / args.speed, fps) * args.speed

@@ -189,7 +189,7 @@ class Library:
         if u.get_backend_name() == "sqlite" and u.database and u.database != ":memory:":
             self._sqlite_file = Path(u.database).expanduser()
             if not create and not self._sqlite_file.exists():
-                raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with `motive db init` (or `motive db load PATH`)")
+                raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with `motive db init`, or fill it with the shipped library: `motive db load --shipped`")
         self.engine = make_engine(self.url)
         self._writer = writer(self.engine)
         try:
@@ -477,6 +477,25 @@ class Library:
                 if data is not None:
                     out.append(entry_from_dict(json.loads(data)))
         return out
+
+    def __getitem__(self, key: str | tuple[str, str]) -> Entry:
+        """``library["salute"]`` (movement, class, pose, body in that order) or ``library["salute", "class"]``.
+
+        Raises ``KeyError`` naming the close matches when there is no such entry.
+        """
+        name, kind = key if isinstance(key, tuple) else (key, None)
+        try:
+            return self.get(name, kind)
+        except LibraryError as exc:
+            raise KeyError(str(exc)) from None
+
+    def __contains__(self, name: object) -> bool:
+        """``"salute" in library``: an entry of any kind has this name."""
+        return isinstance(name, str) and bool(self.find(name))
+
+    def __iter__(self) -> Iterator[Entry]:
+        """Every entry, by kind then name (as :meth:`entries`)."""
+        return iter(self.entries())
 
     def movement(self, name: str) -> MovementEntry:
         return self.get(name, "movement")  # type: ignore[return-value]
