@@ -61,11 +61,13 @@ def _declared(requirements) -> set[str]:
     return {re.split(r"[<>=!~;\[ ]", r, maxsplit=1)[0].strip().lower().replace("_", "-") for r in requirements}
 
 
-def _imports(path: Path) -> set[str]:
+def _imports(path: Path, module_level: bool) -> set[str]:
+    """Third-party top-level names imported by ``path``: at module level only, or anywhere (lazy imports too)."""
     import ast
 
+    tree = ast.parse(path.read_text(encoding="utf-8"))
     out = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in (tree.body if module_level else ast.walk(tree)):
         if isinstance(node, ast.Import):
             out |= {a.name.split(".")[0] for a in node.names}
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
@@ -74,19 +76,29 @@ def _imports(path: Path) -> set[str]:
 
 
 def test_every_import_is_declared():
-    """Third-party imports outside motive/view/ are core dependencies; the viewer's may be extras."""
+    """Every third-party import is declared; outside motive/view/, a module-level one is a core dependency.
+
+    An extra (the viewer, psycopg, Dask) may be imported lazily, inside the
+    function that needs it, so that ``import motive`` works without it.
+    """
     import importlib.metadata as md
 
     by_module = md.packages_distributions()
     core = _declared(PYPROJECT["project"]["dependencies"])
     extras = _declared(r for reqs in PYPROJECT["project"]["optional-dependencies"].values() for r in reqs)
+
+    def dists(module: str) -> set[str]:
+        return {d.lower().replace("_", "-") for d in by_module.get(module, [_DISTRIBUTION.get(module, module)])}
+
     for f in sorted((REPO / "motive").rglob("*.py")):
         viewer = (REPO / "motive" / "view") in f.parents
-        for module in _imports(f):
-            dists = {d.lower().replace("_", "-") for d in by_module.get(module, [_DISTRIBUTION.get(module, module)])}
-            allowed = core | extras if viewer else core
-            assert dists & allowed, f"{f.relative_to(REPO)} imports {module} ({', '.join(sorted(dists))}), " \
-                                    f"which pyproject.toml does not declare{'' if viewer else ' as a dependency'}"
+        for module in _imports(f, module_level=False):
+            assert dists(module) & (core | extras), \
+                f"{f.relative_to(REPO)} imports {module}, which pyproject.toml does not declare"
+        if not viewer:
+            for module in _imports(f, module_level=True):
+                assert dists(module) & core, \
+                    f"{f.relative_to(REPO)} imports {module} at module level, which is not a core dependency"
 
 
 def test_resources_point_at_the_checkout_from_a_checkout():
