@@ -52,7 +52,8 @@ def bvhs(draw: st.DrawFn, floats: st.SearchStrategy[float] = floats) -> BVH:
 
 
 def same_bits(a: BVH, b: BVH) -> bool:
-    return a == b and np.array_equal(np.signbit(a.motion), np.signbit(b.motion))
+    """Equal values and signs; a zero reads back as +0 (the writer never writes ``-0``)."""
+    return a == b and np.array_equal(np.signbit(a.motion) & (a.motion != 0), np.signbit(b.motion) & (b.motion != 0))
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -111,3 +112,41 @@ def test_bad_precision_and_bad_order() -> None:
     bad = BVH((BVHJoint("a", -1, [0, 0, 0]), BVHJoint("b", -1, [0, 0, 0]), BVHJoint("c", 0, [0, 0, 0])), 0.1)
     with pytest.raises(ValueError, match="depth-first"):
         format_bvh(bad)
+
+
+def test_exported_bvh_has_no_negative_zero(tmp_path: Path) -> None:
+    """Issue 12: exported BVH files held ``-0`` values."""
+    j = (BVHJoint("a", -1, [-0.0, 0.0, -0.0], ("Xposition", "Zrotation"), [-0.0, 1.0, 0.0]),)
+    motion = np.array([[-0.0, -0.0], [-1e-300 * 0.0, 2.5], [-0.0, -0.5]])
+    for precision in (None, 3, 9):
+        text = format_bvh(BVH(j, 0.1, motion), precision=precision)
+        assert not any(tok in ("-0", "-0.0") or tok.startswith("-0.0") and float(tok) == 0 for tok in text.split()), text
+        assert parse_bvh(text).motion[2, 1] == -0.5
+
+
+def test_motion_columns_short_and_exact() -> None:
+    """Columns of short decimals are written in the fewest fixed decimals, other columns exactly with repr."""
+    j = (BVHJoint("a", -1, [0, 0, 0], ("Xposition", "Yposition", "Zposition")),)
+    m = np.array([[9.3722, 0.0, 1 / 3], [-17.0, 0.0, 0.1 + 0.2], [1.5, 0.0, 1e12], [2.0, 0.0, 5e-324]])
+    text = format_bvh(BVH(j, 0.1, m))
+    rows = text.splitlines()[-4:]
+    assert rows[0].split()[:2] == ["9.3722", "0"] and rows[1].split()[0] == "-17.0000"
+    assert [r.split()[2] for r in rows] == [repr(1 / 3), repr(0.1 + 0.2), "1000000000000.0", "5e-324"]
+    assert parse_bvh(text).motion.tobytes() == m.tobytes()
+    m2 = np.array([[9.3722, 0.0, 2.5]])
+    assert format_bvh(BVH(j, 0.1, m2)).splitlines()[-1] == "9.3722 0 2.5"
+
+
+def test_written_file_mode_follows_umask(tmp_path: Path) -> None:
+    """Issue 12: exported BVH files were created 0600 whatever the umask; now as any new file, or as the one replaced."""
+    b = BVH((BVHJoint("a", -1, [0, 0, 0], ("Xrotation",)),), 0.1, [[1.0]])
+    old = os.umask(0o027)
+    try:
+        p = write_bvh(b, tmp_path / "new.bvh")
+        assert p.stat().st_mode & 0o777 == 0o640
+        os.umask(0o002)
+        assert write_bvh(b, tmp_path / "new2.bvh").stat().st_mode & 0o777 == 0o664
+        os.chmod(p, 0o604)
+        assert write_bvh(b, p).stat().st_mode & 0o777 == 0o604
+    finally:
+        os.umask(old)

@@ -1,9 +1,12 @@
 """BVH writer: exact round trip by default, atomic on disk.
 
-By default every float is written with Python's shortest round-trip ``repr``,
-so ``read_bvh(write_bvh(b))`` gives back bit-identical offsets, End Sites,
-motion values and frame time. ``precision=n`` writes ``n`` significant digits
-instead (``'%.{n}g'``), which then is the precision preserved.
+By default every float is written exactly, so ``read_bvh(write_bvh(b))``
+gives back bit-identical offsets, End Sites, motion values and frame time:
+hierarchy numbers with Python's shortest round-trip ``repr``, motion columns
+in the fewest fixed decimals (up to 6) that read back to the same float64, or
+with ``repr`` when no such form exists. ``precision=n`` writes ``n``
+significant digits instead (``'%.{n}g'``), which then is the precision
+preserved. Negative zero is written as ``0``, never ``-0``.
 """
 
 from __future__ import annotations
@@ -23,9 +26,43 @@ __all__ = ["format_bvh", "write_bvh"]
 def _formatter(precision: int | None) -> Callable[[float], str]:
     if precision is None:
         return float.__repr__
-    if not isinstance(precision, int) or not 1 <= precision <= 17:
+    if not isinstance(precision, int) or isinstance(precision, bool) or not 1 <= precision <= 17:
         raise ValueError(f"precision {precision!r}: expected an int from 1 to 17, or None for exact")
     return f"%.{precision}g".__mod__
+
+
+#: Decimals tried for the exact fixed-point form of a column (see :func:`_column_formats`).
+_MAX_DECIMALS = 6
+#: Columns with larger magnitudes are written with ``repr`` (fixed point is exact only below).
+_FIXED_LIMIT = 1e9
+
+
+def _column_formats(motion: np.ndarray, precision: int | None) -> list[str]:
+    """One ``%``-format per motion column that writes every value of it exactly.
+
+    For the exact mode (``precision=None``) a column whose values are all the
+    float64 nearest to a decimal with ``d <= 6`` places is written as
+    ``%.{d}f`` (the smallest such ``d``), which reads back bit-identical:
+    ``rint(x * 10**d) / 10**d == x`` means ``x`` is the correctly rounded value
+    of that decimal, and for ``|x| < 1e9`` printf's rounding gives that same
+    decimal. Other columns use ``%r`` (Python's shortest round-trip repr).
+    With a ``precision`` every column is ``%.{precision}g``.
+    """
+    C = motion.shape[1]
+    if precision is not None:
+        return [f"%.{precision}g"] * C
+    fmts = ["%r"] * C
+    todo = np.flatnonzero(np.abs(motion).max(axis=0, initial=0.0) < _FIXED_LIMIT)
+    for d in range(_MAX_DECIMALS + 1):
+        if todo.size == 0:
+            break
+        s = 10.0**d
+        sub = motion[:, todo]
+        exact = (np.rint(sub * s) / s == sub).all(axis=0)
+        for c in todo[exact]:
+            fmts[int(c)] = f"%.{d}f"
+        todo = todo[~exact]
+    return fmts
 
 
 def format_bvh(bvh: BVH, *, precision: int | None = None) -> str:
@@ -47,7 +84,7 @@ def format_bvh(bvh: BVH, *, precision: int | None = None) -> str:
     fmt = _formatter(precision)
 
     def vec(v: np.ndarray) -> str:
-        return " ".join(fmt(float(x)) for x in v)
+        return " ".join(fmt(float(x) + 0.0) for x in v)  # + 0.0: -0.0 is written as 0
 
     children: list[list[int]] = [[] for _ in bvh.joints]
     roots: list[int] = []
@@ -78,8 +115,10 @@ def format_bvh(bvh: BVH, *, precision: int | None = None) -> str:
     head = "\n".join(lines) + "\n"
     if bvh.n_frames == 0 or bvh.n_channels == 0:
         return head + ("\n" * bvh.n_frames if bvh.n_channels == 0 else "")
-    strs = np.array(list(map(fmt, bvh.motion.ravel().tolist())), dtype=object).reshape(bvh.motion.shape)
-    return head + "\n".join(map(" ".join, strs)) + "\n"
+    motion = bvh.motion + 0.0  # -0.0 + 0.0 is +0.0: no "-0" in the file
+    row = " ".join(_column_formats(motion, precision)) + "\n"
+    # one C-level % over all values: no Python loop per frame or per value
+    return head + (row * bvh.n_frames) % tuple(motion.ravel().tolist())
 
 
 def write_bvh(bvh: BVH, path: str | os.PathLike[str], *, precision: int | None = None) -> Path:
