@@ -36,6 +36,7 @@ __all__ = [
     "normalize",
     "check_quaternion",
     "rotate",
+    "rotate_parts",
     "slerp",
     "exp_map",
     "as_angle_axis",
@@ -207,21 +208,34 @@ def rotate(q: ArrayLike, v: ArrayLike) -> Array:
     """Rotate vectors ``v`` ``(..., 3)`` by unit quaternions ``q`` ``(..., 4)``.
 
     Uses ``v' = v + 2 w (u x v) + 2 u x (u x v)`` with ``q = [w, u]``, which
-    broadcasts and avoids building matrices.
+    broadcasts and avoids building matrices (see :func:`rotate_parts`).
     """
     q = np.asarray(q, dtype=np.float64)
     v = np.asarray(v, dtype=np.float64)
-    w, ux, uy, uz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
+    out = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,))
+    out[..., 0], out[..., 1], out[..., 2] = rotate_parts(
+        (q[..., 0], q[..., 1], q[..., 2], q[..., 3]), (v[..., 0], v[..., 1], v[..., 2])
+    )
+    return out
+
+
+def rotate_parts(q: tuple, v: tuple) -> tuple:
+    """:func:`rotate` on components: ``q = (w, x, y, z)``, ``v = (x, y, z)``, floats or arrays.
+
+    The companion of :func:`qmul_parts` for quaternions held as separate
+    component planes.
+    """
+    w, ux, uy, uz = q
+    vx, vy, vz = v
     # t = 2 u x v; v' = v + w t + u x t (written out: np.cross costs more than the arithmetic)
     tx = 2.0 * (uy * vz - uz * vy)
     ty = 2.0 * (uz * vx - ux * vz)
     tz = 2.0 * (ux * vy - uy * vx)
-    out = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,))
-    out[..., 0] = vx + w * tx + (uy * tz - uz * ty)
-    out[..., 1] = vy + w * ty + (uz * tx - ux * tz)
-    out[..., 2] = vz + w * tz + (ux * ty - uy * tx)
-    return out
+    return (
+        vx + w * tx + (uy * tz - uz * ty),
+        vy + w * ty + (uz * tx - ux * tz),
+        vz + w * tz + (ux * ty - uy * tx),
+    )
 
 
 def canonical(q: ArrayLike) -> Array:

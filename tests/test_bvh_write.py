@@ -11,12 +11,13 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from motive.mocap import bvh_write
+from motive.mocap.bvh_types import VALUE_LIMIT
 from motive.mocap.bvh import BVH, CHANNEL_NAMES, BVHJoint, format_bvh, parse_bvh, read_bvh, write_bvh
 
-floats = st.floats(allow_nan=False, allow_infinity=False, width=64)
-# rounding to a few digits may carry the largest floats over to inf: keep the
-# precision round trip below that
-small_floats = st.floats(min_value=-1e300, max_value=1e300, allow_nan=False)
+# every BVH number lies within VALUE_LIMIT (1e12); the full range inside it, subnormals included
+floats = st.floats(min_value=-VALUE_LIMIT, max_value=VALUE_LIMIT, allow_nan=False, width=64)
+# rounding to a few digits may carry the largest values over the limit: keep the precision round trip below it
+small_floats = st.floats(min_value=-1e11, max_value=1e11, allow_nan=False)
 name_chars = st.characters(codec="utf-8", exclude_characters="{}\r\n\x0b\x0c\x1c\x1d\x1e\x1f\x85\u2028\u2029",
                            exclude_categories=("Zs", "Cc", "Cs"))
 names = st.builds(
@@ -78,7 +79,7 @@ def test_write_read_file(tmp_path: Path) -> None:
     rng = np.random.default_rng(1)
     j = (
         BVHJoint("mixamorig:Hips", -1, [0.1, 0.2, 1 / 3], ("Xposition", "Yposition", "Zposition", "Zrotation", "Yrotation", "Xrotation")),
-        BVHJoint("Left Arm", 0, [1e-300, -0.0, 5e20], ("Xrotation",), [1, 2, 3]),
+        BVHJoint("Left Arm", 0, [1e-300, -0.0, 5e11], ("Xrotation",), [1, 2, 3]),
         BVHJoint("Prop", -1, [0, 0, 0], ()),
     )
     b = BVH(j, 1 / 120, rng.normal(size=(10, 7)) * 100)

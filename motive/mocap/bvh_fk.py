@@ -13,43 +13,83 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..rotation import identity, qmul, rotate
-from .bvh_types import BVH
+from ..rotation import qmul_parts, rotate, rotate_parts
+from .bvh_types import BVH, BVHError
 
-__all__ = ["local_rotations", "local_positions", "forward_kinematics", "end_site_positions"]
+__all__ = [
+    "local_rotations",
+    "local_positions",
+    "forward_kinematics",
+    "end_site_positions",
+    "MAX_JOINT_FRAMES",
+]
 
 Array = NDArray[np.float64]
 _AXIS = {"X": 0, "Y": 1, "Z": 2}
 
+#: Largest ``frames * joints`` the pose functions compute by default (about
+#: 60 bytes of result and 200 bytes of peak memory each: 2**23 is ~1.7 GB).
+#: A 1 MB file can declare a hierarchy and frames whose product is billions.
+MAX_JOINT_FRAMES = 2**23
 
-def _local_rotations_jf(bvh: BVH) -> Array:
-    """Local rotations in joint-major layout ``(J, F, 4)``."""
+
+def _check_size(bvh: BVH, limit: int | None) -> None:
+    if limit is not None and bvh.n_frames * bvh.n_joints > limit:
+        raise BVHError(
+            f"poses of {bvh.n_frames} frames x {bvh.n_joints} joints = {bvh.n_frames * bvh.n_joints:,} "
+            f"joint-frames exceed the limit of {limit:,} (max_joint_frames=None lifts it)"
+        )
+
+
+def _half_angle_cos_sin(bvh: BVH) -> tuple[Array, Array]:
+    """``cos`` and ``sin`` of half of every channel's angle, each ``(C, F)``.
+
+    Columns constant over the frames (common: unused fingers, fixed
+    channels) are evaluated once and broadcast.
+    """
+    m = bvh.motion
+    C, F = bvh.n_channels, bvh.n_frames
+    cos, sin = np.empty((C, F)), np.empty((C, F))
+    if F == 0:
+        return cos, sin
+    varies = ~(m == m[:1]).all(axis=0)
+    h = m[:, varies].T * (np.pi / 360.0)
+    cos[varies], sin[varies] = np.cos(h), np.sin(h)
+    h0 = m[0, ~varies] * (np.pi / 360.0)
+    cos[~varies], sin[~varies] = np.cos(h0)[:, None], np.sin(h0)[:, None]
+    return cos, sin
+
+
+def _local_rotation_parts(bvh: BVH) -> Array:
+    """Local rotations as component planes ``(4, J, F)``: ``w, x, y, z`` each ``(J, F)``.
+
+    Joints are grouped by their rotation-channel order (``"ZYX"``, ``"ZXY"``,
+    ``""``...): one vectorised product per group and channel, never a loop
+    over frames.
+    """
     F, J = bvh.n_frames, bvh.n_joints
-    # up to three rotation "slots" per joint, in listed order; column C is a zero angle
-    C = bvh.n_channels
-    cols = np.full((3, J), C, dtype=np.int64)
-    axes = np.zeros((3, J, 3))
+    out = np.zeros((4, J, F))
+    groups: dict[str, tuple[list[int], list[list[int]]]] = {}
     for ji, (start, j) in enumerate(zip(bvh.channel_starts, bvh.joints)):
-        k = 0
-        for ci, c in enumerate(j.channels):
-            if c.endswith("rotation"):
-                cols[k, ji] = start + ci
-                axes[k, ji, _AXIS[c[0]]] = 1.0
-                k += 1
-    half = np.zeros((C + 1, F))
-    half[:C] = bvh.motion.T
-    half *= np.pi / 360.0  # degrees -> half-angle radians
-    cos, sin = np.cos(half), np.sin(half)
-    out: Array | None = None
-    for k in range(3):
-        if (cols[k] == C).all():
-            break
-        q = np.empty((J, F, 4))
-        q[..., 0] = cos[cols[k]]
-        q[..., 1:] = sin[cols[k]][..., None] * axes[k][:, None, :]
-        out = q if out is None else qmul(out, q)
-    if out is None:
-        out = identity((J, F))
+        rot = [(c[0], start + ci) for ci, c in enumerate(j.channels) if c.endswith("rotation")]
+        order = "".join(a for a, _ in rot)
+        idx, cols = groups.setdefault(order, ([], []))
+        idx.append(ji)
+        cols.append([col for _, col in rot])
+    if "" in groups:
+        out[0, groups.pop("")[0]] = 1.0
+    if not groups:
+        return out
+    cos, sin = _half_angle_cos_sin(bvh)
+    for order, (idx, cols) in groups.items():
+        cidx = np.array(cols).T  # (len(order), n)
+        q = None
+        for k, a in enumerate(order):
+            c, s = cos[cidx[k]], sin[cidx[k]]
+            comps = (c, *(s if i == _AXIS[a] else 0.0 for i in range(3)))
+            q = comps if q is None else qmul_parts(q, comps)
+        for i in range(4):
+            out[i, idx] = q[i]
     return out
 
 
@@ -67,22 +107,23 @@ def local_rotations(bvh: BVH) -> Array:
         rotation channels. For channels ``Zrotation Xrotation Yrotation`` with
         angles ``(a, b, c)`` degrees the result is ``qz(a) * qx(b) * qy(c)``.
     """
-    return np.ascontiguousarray(_local_rotations_jf(bvh).transpose(1, 0, 2))
+    return np.ascontiguousarray(_local_rotation_parts(bvh).transpose(2, 1, 0))
 
 
-def _local_positions_jf(bvh: BVH) -> Array:
+def _local_position_parts(bvh: BVH) -> Array:
+    """Local translations as component planes ``(3, J, F)``."""
     F, J = bvh.n_frames, bvh.n_joints
-    out = np.empty((J, F, 3))
-    out[:] = bvh.offsets[:, None, :]
+    out = np.empty((3, J, F))
+    out[:] = bvh.offsets.T[:, :, None]
     add = bvh.position_mode == "add"
     for ji, (start, j) in enumerate(zip(bvh.channel_starts, bvh.joints)):
         for ci, c in enumerate(j.channels):
             if c.endswith("position"):
                 a = _AXIS[c[0]]
                 if add:
-                    out[ji, :, a] += bvh.motion[:, start + ci]
+                    out[a, ji] += bvh.motion[:, start + ci]
                 else:
-                    out[ji, :, a] = bvh.motion[:, start + ci]
+                    out[a, ji] = bvh.motion[:, start + ci]
     return out
 
 
@@ -102,25 +143,31 @@ def local_positions(bvh: BVH) -> Array:
     ndarray, shape ``(F, J, 3)``
         In the BVH's length unit.
     """
-    return np.ascontiguousarray(_local_positions_jf(bvh).transpose(1, 0, 2))
+    return np.ascontiguousarray(_local_position_parts(bvh).transpose(2, 1, 0))
 
 
-def _levels(parents: NDArray[np.int64]) -> list[NDArray[np.int64]]:
+def _depths(parents: NDArray[np.int64]) -> NDArray[np.int64]:
+    """Depth of every joint (0 for roots); parents precede their children."""
     depth = np.zeros(len(parents), dtype=np.int64)
-    for i, p in enumerate(parents):
+    for i, p in enumerate(parents.tolist()):
         depth[i] = 0 if p < 0 else depth[p] + 1
-    return [np.flatnonzero(depth == d) for d in range(int(depth.max()) + 1)] if len(parents) else []
+    return depth
 
 
-def forward_kinematics(bvh: BVH) -> tuple[Array, Array]:
+def forward_kinematics(bvh: BVH, *, max_joint_frames: int | None = MAX_JOINT_FRAMES) -> tuple[Array, Array]:
     """Global orientations and positions of all joints over all frames.
 
-    Joints of equal depth are computed together, so the Python loop runs once
-    per level of the hierarchy, never per frame.
+    Joints of equal depth are computed together, on component planes
+    ``(J, F)``, so the Python loop runs once per level of the hierarchy,
+    never per frame.
 
     Parameters
     ----------
     bvh : BVH
+    max_joint_frames : int or None
+        Refuse (:class:`~motive.mocap.bvh_types.BVHError`, with the numbers)
+        a BVH with more ``frames * joints`` than this; default
+        :data:`MAX_JOINT_FRAMES`. ``None`` for no limit.
 
     Returns
     -------
@@ -129,23 +176,35 @@ def forward_kinematics(bvh: BVH) -> tuple[Array, Array]:
     positions : ndarray, shape ``(F, J, 3)``
         World position of each joint, the BVH's length unit.
     """
-    lq = _local_rotations_jf(bvh)  # (J, F, 4): gathers by joint are contiguous
-    lp = _local_positions_jf(bvh)
+    _check_size(bvh, max_joint_frames)
     parents = bvh.parents
+    # joints sorted by depth: every level is a contiguous block, its parents are in earlier blocks
+    depth = _depths(parents)
+    order = np.argsort(depth, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    lq = _local_rotation_parts(bvh)[:, order]  # (4, J, F)
+    lp = _local_position_parts(bvh)[:, order]  # (3, J, F)
     gq = np.empty_like(lq)
     gp = np.empty_like(lp)
-    for level in _levels(parents):
-        par = parents[level]
-        if (par < 0).all():
-            gq[level] = lq[level]
-            gp[level] = lp[level]
+    bounds = np.searchsorted(depth[order], np.arange(int(depth.max(initial=0)) + 2))
+    for d, (lo, hi) in enumerate(zip(bounds[:-1], bounds[1:])):
+        if d == 0:
+            gq[:, lo:hi] = lq[:, lo:hi]
+            gp[:, lo:hi] = lp[:, lo:hi]
             continue
-        pq = gq[par]
-        gq[level] = qmul(pq, lq[level])
-        gp[level] = gp[par] + rotate(pq, lp[level])
+        par = rank[parents[order[lo:hi]]]
+        pq = tuple(gq[:, par])
+        q = qmul_parts(pq, tuple(lq[:, lo:hi]))
+        v = rotate_parts(pq, tuple(lp[:, lo:hi]))
+        for i in range(4):
+            gq[i, lo:hi] = q[i]
+        for i in range(3):
+            gp[i, lo:hi] = gp[i, par] + v[i]
+    # back to file order, frames first
     return (
-        np.ascontiguousarray(gq.transpose(1, 0, 2)),
-        np.ascontiguousarray(gp.transpose(1, 0, 2)),
+        np.ascontiguousarray(gq[:, rank].transpose(2, 1, 0)),
+        np.ascontiguousarray(gp[:, rank].transpose(2, 1, 0)),
     )
 
 

@@ -11,7 +11,10 @@ ROOTs; joint names running to the end of the line (``:`` and spaces kept), with
 ``{`` optionally on the name's line; LF, CRLF or lone CR line ends, tabs;
 numbers such as ``.0083333``, ``-.2E1``, ``3e+00``; ``Frames: 0``; leaf joints
 without an End Site. Rejected with a :class:`BVHError` naming file, line and
-column: anything else, including ``nan``/``inf`` and values that overflow.
+column: anything else, including ``nan``/``inf``, numbers beyond
+:data:`~motive.mocap.bvh_types.VALUE_LIMIT` (``1e12``) in magnitude, control
+characters (NUL, tabs...) in joint names, and a frame count the file's data
+does not back (with no channels, a frame is an empty row and must be there).
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .bvh_types import BVH, CHANNEL_NAMES, BVHError, BVHJoint, PositionMode
+from .bvh_types import BVH, CHANNEL_NAMES, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, check_name
 
 __all__ = ["read_bvh", "parse_bvh", "BVHWarning"]
 
@@ -105,6 +108,9 @@ class _Lexer:
         v = float(t.text)
         if not np.isfinite(v):
             raise BVHError(f"{what} {t.text!r} is not finite", source=self.source, line=t.line, column=t.col)
+        if abs(v) > VALUE_LIMIT:
+            raise BVHError(f"{what} {t.text[:40]!r} is out of range (magnitude at most {VALUE_LIMIT:g})",
+                           source=self.source, line=t.line, column=t.col)
         return v
 
     def integer(self, what: str) -> tuple[int, _Tok]:
@@ -131,6 +137,14 @@ class _Lexer:
                 source=self.source,
                 line=kw.line,
                 column=kw.col + len(kw.text) + 1,
+            )
+        bad = check_name(name)
+        if bad is not None:
+            raise BVHError(
+                f"joint name {name[:40]!r}: control character {name[bad]!r} is not allowed in a name",
+                source=self.source,
+                line=kw.line,
+                column=toks[0].col + bad,
             )
         return name, brace
 
@@ -273,7 +287,7 @@ def _fast_motion(body: str, n_frames: int, n_ch: int) -> np.ndarray | None:
             values = np.loadtxt(body.split("\n"), dtype=np.float64, comments=None, ndmin=2)
     except ValueError:
         return None
-    if values.shape != (n_frames, n_ch) or not np.isfinite(values).all():
+    if values.shape != (n_frames, n_ch) or not (np.abs(values) <= VALUE_LIMIT).all():  # also False for nan
         return None
     return values
 
@@ -314,16 +328,32 @@ def _parse_motion(
                 line, col = _locate(text, start + int(starts[k]))
                 raise BVHError(f"found {tk[:40]!r} in MOTION data; expected a number", source=source, line=line, column=col) from None
         raise  # pragma: no cover
-    if not np.all(np.isfinite(values)):
-        k = int(np.flatnonzero(~np.isfinite(values))[0])
+    bad = ~(np.abs(values) <= VALUE_LIMIT)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
         line, col = _locate(text, start + int(starts[k]))
-        raise BVHError(f"value {tokens[k][:40]!r} is not finite", source=source, line=line, column=col)
+        why = "is not finite" if not np.isfinite(values[k]) else f"is out of range (magnitude at most {VALUE_LIMIT:g})"
+        raise BVHError(f"value {tokens[k][:40]!r} {why}", source=source, line=line, column=col)
 
     def where(k: int) -> tuple[int, int]:
         return _locate(text, start + int(starts[k])) if k < n_tok else (text.count("\n") + 1, None)  # type: ignore[return-value]
 
     expected = n_frames * n_ch
     frames = n_frames
+    if n_ch == 0 and n_tok == 0:
+        # no channels: a frame is an empty row, and the rows must be there
+        # (the count is otherwise unbacked: 'Frames: 10**12' would cost FK terabytes)
+        # lines after the Frame Time line; a last line without a line break counts too
+        rows = max(body.count("\n") - 1 + (1 if body and not body.endswith("\n") else 0), 0)
+        rows = min(rows, n_frames)
+        if rows < n_frames:
+            msg = (f"'Frames: {n_frames}' declares {n_frames} frames but the hierarchy has no channels and "
+                   f"the file holds {rows} (empty) frame rows")
+            if strict:
+                raise BVHError(msg + " (strict=False reads the rows that are there)", source=source,
+                               line=frames_tok.line, column=frames_tok.col)
+            warnings.warn(f"{source}:{frames_tok.line}: {msg}; reading {rows} frames", BVHWarning, stacklevel=4)
+        return np.zeros((rows, 0))
     if n_tok != expected:
         if n_ch == 0:
             line, col = where(0)

@@ -16,10 +16,14 @@ Conventions
 * Position channels (on any joint) *replace* the matching OFFSET component
   (``position_mode="replace"``, as Blender reads them); ``"add"`` adds them to
   the OFFSET instead. Components without a channel keep the OFFSET value.
+* Every number (offsets, End Sites, channel values) lies within
+  :data:`VALUE_LIMIT` (``1e12``) in magnitude, so forward kinematics stays
+  finite on any hierarchy; joint names hold no control characters.
 """
 
 from __future__ import annotations
 
+import unicodedata
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -32,6 +36,8 @@ __all__ = [
     "BVH",
     "CHANNEL_NAMES",
     "PositionMode",
+    "VALUE_LIMIT",
+    "check_name",
 ]
 
 Array = NDArray[np.float64]
@@ -46,6 +52,11 @@ CHANNEL_NAMES: tuple[str, ...] = (
     "Yrotation",
     "Zrotation",
 )
+
+
+#: Largest magnitude of any BVH number (file units or degrees). Real captures
+#: stay below ``1e6``; the bound keeps sums and rotations down any hierarchy finite.
+VALUE_LIMIT = 1e12
 
 
 class BVHError(ValueError):
@@ -92,8 +103,22 @@ def _frozen_array(a: ArrayLike, shape: tuple[int | None, ...], what: str) -> Arr
         raise BVHError(f"{what}: expected shape {shape}, got {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise BVHError(f"{what}: values must be finite")
+    if arr.size and np.abs(arr).max() > VALUE_LIMIT:
+        raise BVHError(f"{what}: values must be within +-{VALUE_LIMIT:g}, got {float(np.abs(arr).max())!r}")
     arr.setflags(write=False)
     return arr
+
+
+def check_name(name: str) -> int | None:
+    """Index of the first character not allowed in a joint name, or None.
+
+    Control characters (``\\x00``-``\\x1f``, ``\\x7f``-``\\x9f``, tabs
+    included), line and paragraph separators and braces are refused.
+    """
+    for i, c in enumerate(name):
+        if c in "{}" or unicodedata.category(c) in ("Cc", "Zl", "Zp"):
+            return i
+    return None
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,7 +128,8 @@ class BVHJoint:
     Parameters
     ----------
     name : str
-        As in the file (may contain ``:`` or spaces; no line breaks or braces).
+        As in the file (may contain ``:`` or spaces; no braces, line breaks or
+        other control characters, see :func:`check_name`).
     parent : int
         Index of the parent joint in :attr:`BVH.joints`, ``-1`` for a ROOT.
     offset : array, shape ``(3,)``
@@ -123,8 +149,12 @@ class BVHJoint:
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name or self.name != self.name.strip():
             raise BVHError(f"joint name {self.name!r}: must be a non-empty string without surrounding spaces")
-        if any(c in self.name for c in "{}\n\r"):
-            raise BVHError(f"joint name {self.name!r}: must not contain braces or line breaks")
+        bad = check_name(self.name)
+        if bad is not None:
+            raise BVHError(
+                f"joint name {self.name!r}: character {self.name[bad]!r} at {bad + 1} is not allowed "
+                "(no braces, control characters or line breaks)"
+            )
         object.__setattr__(self, "offset", _frozen_array(self.offset, (3,), f"joint {self.name!r} offset"))
         if self.end_site is not None:
             object.__setattr__(
