@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -58,3 +59,56 @@ def test_errors(tmp_path: Path, capsys) -> None:
     assert "bad.bvh" in capsys.readouterr().err
     assert main(["import", str(bad), "--tolerance", "0"]) == 1
     assert main(["export-bvh", "no_such_movement", "-o", str(tmp_path / "x.bvh"), "--db", str(tmp_path / "none.db")]) == 1
+
+
+def _cmu_like(tmp_path: Path) -> Path:
+    """A capture whose names are CMU's: only hip, spine, neck and head match the bandai preset."""
+    from test_mocap_synth import capture_bvh as cap
+
+    tr, _ = example_motion()
+    root = np.tile(default_body().root_position, (len(tr.times), 1))
+    names = dict(BANDAI_NAMES)
+    for k, v in list(names.items()):
+        if k not in ("hip", "spine", "neck", "head"):
+            names[k] = "cmu_" + v
+    return write_bvh(cap(tr.orientations, root, names, seed=3), tmp_path / "cmu_like.bvh")
+
+
+def test_import_refuses_a_mapping_that_leaves_out_most_of_the_body(tmp_path: Path, capsys) -> None:
+    """Issue 12: ``import cmu_01_01.bvh --skeleton bandai`` mapped hip, spine, neck only and reported 'met'."""
+    f = _cmu_like(tmp_path)
+    assert main(["import", str(f), "--skeleton", "bandai"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "cmu_like.bvh" in err
+    assert "maps only 3 of the 15 joints" in err and "right_shoulder (UpperArm_R)" in err and "left_ankle" in err
+    assert "--partial" in err
+    assert main(["import", "--json", str(f), "--skeleton", "bandai", "--partial"]) == 0
+    data = json.loads(capsys.readouterr().out)["captures"][0]
+    assert "right_elbow" in data["unmapped"] and "hip" not in data["unmapped"]
+    assert main(["import", str(f), "--skeleton", "bandai", "--partial", "--summary"]) == 0
+    assert "partial mapping: 12 joints not mapped" in capsys.readouterr().out
+    assert main(["export-bvh", str(f), "--skeleton", "bandai", "-o", str(tmp_path / "x.bvh")]) == 1
+    assert "maps only 3" in capsys.readouterr().err
+
+
+def test_import_frame_count_mismatch_refused_unless_lenient(clips: list[Path], tmp_path: Path, capsys) -> None:
+    """Issue 13 item 7: a frame count that disagrees with the data was read with only a Python warning."""
+    text = clips[0].read_text()
+    frames = read_bvh(clips[0]).n_frames
+    short = tmp_path / "short.bvh"
+    short.write_text(text.replace(f"Frames: {frames}", f"Frames: {frames + 5}"))
+    assert main(["import", str(short)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"motive: {short}:") and "--lenient" in err
+    assert "strict=False" not in err and "Warning" not in err
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # nothing through Python's warnings
+        assert main(["import", "--summary", str(short), "--lenient"]) == 0
+    out, err = capsys.readouterr()
+    assert err.count("\n") == 1 and err.startswith(f"motive: warning: {short}:") and f"{frames} complete frames" in err
+    assert f"{frames} frames" in out
+    assert main(["import", "--json", str(short), "--lenient"]) == 0
+    assert "complete frames" in json.loads(capsys.readouterr().out)["captures"][0]["warnings"][0]
+    assert main(["export-bvh", str(short), "-o", str(tmp_path / "y.bvh")]) == 1
+    assert "--lenient" in capsys.readouterr().err
+    assert main(["export-bvh", str(short), "--lenient", "-o", str(tmp_path / "y.bvh")]) == 0

@@ -22,7 +22,7 @@ from motive.mocap import (
     retarget_bvh,
     write_bvh,
 )
-from motive.mocap.retarget import swing, wahba
+from motive.mocap.retarget import IncompleteMappingError, required_joints, swing, wahba
 
 MOVING = [j for j in default_body().joints if default_body().children(j)]
 
@@ -89,9 +89,13 @@ def test_user_mapping_dict_toml_json(motion, tmp_path: Path) -> None:
     assert retarget_bvh(b, toml).skeleton == "mine"
     cols = [ref.body.index(j) for j in MOVING]
     assert _angles(ref.local[:, cols], tr.local[:, cols]).max() < 1e-6
-    # a partial mapping: unmapped joints are carried by their parents
+    # a partial mapping is refused unless asked for; then unmapped joints are carried by their parents
     partial = {k: v for k, v in names.items() if "left" not in k}
-    r = retarget_bvh(b, partial)
+    with pytest.raises(IncompleteMappingError, match="left_shoulder, left_elbow, left_wrist, left_hip") as e:
+        retarget_bvh(b, partial)
+    assert e.value.limbs == ("left_arm", "left_leg") and "left_hand" not in e.value.missing
+    r = retarget_bvh(b, partial, partial=True)
+    assert r.unmapped == e.value.missing and retarget_bvh(b, names).unmapped == ()
     assert "left_elbow" not in r.fitted_joints
     assert np.allclose(np.abs(r.local[:, r.body.index("left_elbow"), 0]), 1.0)
     with pytest.raises(ValueError, match="base"):
@@ -163,7 +167,7 @@ def test_helpers() -> None:
 def test_errors(tmp_path: Path) -> None:
     b = parse_bvh("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\nFrames: 0\nFrame Time: 0.1\n")
     with pytest.raises(ValueError, match="no frames"):
-        retarget_bvh(b, {"hip": "Hips"})
+        retarget_bvh(b, {"hip": "Hips"}, partial=True)
     with pytest.raises(ValueError, match="unknown skeleton"):
         retarget_bvh(b, "nonsense")
     bad = tmp_path / "bad.bvh"
@@ -171,3 +175,22 @@ def test_errors(tmp_path: Path) -> None:
     with pytest.raises(BVHError):
         load_capture(bad)
     assert read_bvh  # imported for the public surface
+
+
+def test_required_joints_are_every_limb_but_its_tip() -> None:
+    """Issue 12: "most of the body" is every joint that turns a segment of a limb."""
+    from motive.body import default_body
+
+    req = required_joints(default_body())
+    assert len(req) == 15 and "hip" in req and "right_wrist" in req and "left_ankle" in req
+    assert not {"head", "right_hand", "left_hand", "right_toe", "left_toe"} & set(req)
+
+
+def test_mapping_with_only_the_trunk_is_refused(motion) -> None:
+    """Issue 12: a bandai mapping of a CMU-named capture matched hip, spine and neck and was accepted."""
+    tr, root = motion
+    names = {k: (v if k in ("hip", "spine", "neck", "head") else "x" + v) for k, v in BANDAI_NAMES.items()}
+    b = capture_bvh(tr.orientations, root, names, seed=2)
+    with pytest.raises(IncompleteMappingError, match=r"maps only 3 of the 15 joints.*right_shoulder \(UpperArm_R\)"):
+        retarget_bvh(b, "bandai")
+    assert len(retarget_bvh(b, "bandai", partial=True).unmapped) == 12

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from pathlib import Path
 
 from ..cli import CommandError, emit
@@ -14,6 +15,36 @@ def _located(path, exc: Exception) -> str:
     """``path: message``, without naming the file twice when the message already starts with it."""
     msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
     return msg if msg.startswith(str(path)) else f"{path}: {msg}"
+
+
+def _read(path: Path, lenient: bool) -> tuple:
+    """Read a BVH file for a command: ``(bvh, warnings)``, each warning one line.
+
+    Strict unless ``lenient``: a frame count that disagrees with the data is a
+    one-line error naming file and line, with ``--lenient`` as the way out. Lenient
+    reading's :class:`BVHWarning` s are returned (for one ``motive: warning:``
+    line each and the JSON output), never printed by Python's warnings machinery.
+    """
+    from ..mocap import BVHError, BVHWarning, read_bvh
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", BVHWarning)
+        try:
+            bvh = read_bvh(path, strict=not lenient)
+        except BVHError as exc:
+            raise CommandError(_located(path, exc).replace("strict=False", "--lenient")) from exc
+    notes = []
+    for w in caught:
+        if issubclass(w.category, BVHWarning):
+            notes.append(" ".join(str(w.message).split()))
+        else:  # not ours: pass it on unchanged
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return bvh, notes
+
+
+def _warn(notes: list[str]) -> None:
+    for n in notes:
+        print(f"motive: warning: {n}", file=sys.stderr)
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -29,6 +60,12 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--max-steps", type=int, default=None, metavar="N", help="at most N simple movements per joint")
     p.add_argument("--min-duration", type=float, default=0.0, metavar="S", help="shortest simple movement, seconds")
     p.add_argument("--keep-facing", action="store_true", help="do not turn the capture to face +z")
+    p.add_argument("--lenient", action="store_true",
+                   help="read a file whose frame count disagrees with its data: take the complete frames it holds, "
+                        "with a one-line warning (default: refuse it)")
+    p.add_argument("--partial", action="store_true",
+                   help="accept a skeleton mapping that leaves joints of the body's limbs out (they are carried "
+                        "rigidly; default: refuse it, naming them)")
     p.add_argument("--name", default=None, help="movement name (with several files: a prefix); default the file's stem")
     p.add_argument("--store", action="store_true", help="add the movements and their initial poses to the library")
     p.add_argument("--summary", action="store_true", help="one line per file instead of the per-joint table")
@@ -43,6 +80,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     e.add_argument("--rate", type=float, default=30.0, metavar="HZ", help="frames per second (default 30)")
     e.add_argument("--scale", type=float, default=1.0, help="file units per metre (100 for centimetres; default 1)")
     e.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None, help="for a .bvh NAME: its skeleton (default: detect)")
+    e.add_argument("--lenient", action="store_true", help="for a .bvh NAME: read it leniently (see motive import --help)")
+    e.add_argument("--partial", action="store_true", help="for a .bvh NAME: accept a partial skeleton mapping")
     e.set_defaults(func=run_export)
 
 
@@ -57,7 +96,7 @@ def _names(files: list[Path], name: str | None) -> list[str]:
 def run_import(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from ..mocap import BVHError, load_capture
+    from ..mocap import BVHError, capture_from_bvh
 
     if not args.tolerance > 0:
         raise CommandError(f"--tolerance must be > 0, got {args.tolerance}")
@@ -69,10 +108,14 @@ def run_import(args: argparse.Namespace) -> int:
     captures = []
     bar = tqdm(list(zip(files, names)), desc="import", unit="file", file=sys.stderr,
                disable=len(files) < 2 or not sys.stderr.isatty())
+    notes: dict[Path, list[str]] = {}
     for f, n in bar:
+        bvh, notes[f] = _read(f, args.lenient)
+        _warn(notes[f])
         try:
-            c = load_capture(f, args.skeleton, tolerance_deg=args.tolerance, face_forward=not args.keep_facing,
-                             max_steps=args.max_steps, min_duration=args.min_duration)
+            c = capture_from_bvh(bvh, args.skeleton, tolerance_deg=args.tolerance, name=f.stem,
+                                 face_forward=not args.keep_facing, max_steps=args.max_steps,
+                                 min_duration=args.min_duration, partial=args.partial)
         except (BVHError, ValueError, KeyError) as exc:
             raise CommandError(_located(f, exc)) from exc
         captures.append((f, n, c))
@@ -85,11 +128,14 @@ def run_import(args: argparse.Namespace) -> int:
         d = c.to_dict()
         d["file"] = str(f)
         d["name"] = n
+        d["warnings"] = notes[f]
         data.append(d)
         r = c.report
+        um = c.retargeted.unmapped
         head = (f"{f}: {n}, skeleton {c.retargeted.skeleton}, {r.frames} frames ({d['duration']:.2f} s), "
                 f"{r.step_count} simple movements, worst RMS {r.worst_rms_deg:.2f} deg "
-                f"(tolerance {r.tolerance_deg:g}: {'met' if r.ok else 'NOT met'})")
+                f"(tolerance {r.tolerance_deg:g}: {'met' if r.ok else 'NOT met'})"
+                + (f"; partial mapping: {len(um)} joints not mapped, carried rigidly ({', '.join(um)})" if um else ""))
         lines.append(head if args.summary else head + "\n" + str(r) + "\n")
     if stored:
         lines.append(f"stored {len(stored) // 2} movement(s) and their initial poses: {', '.join(stored[1::2])}")
@@ -120,7 +166,7 @@ def _store(args: argparse.Namespace, captures: list) -> list[str]:
 
 
 def run_export(args: argparse.Namespace) -> int:
-    from ..mocap import movement_to_bvh, read_bvh, retarget_bvh, trajectory_to_bvh, write_bvh
+    from ..mocap import movement_to_bvh, retarget_bvh, trajectory_to_bvh, write_bvh
     from ._resolve import resolve_movement
 
     if not args.rate > 0:
@@ -131,8 +177,10 @@ def run_export(args: argparse.Namespace) -> int:
         src = Path(args.name)
         if not src.is_file():
             raise CommandError(f"{src}: no such file")
+        cap, notes = _read(src, args.lenient)
+        _warn(notes)
         try:
-            r = retarget_bvh(read_bvh(src, strict=False), args.skeleton)
+            r = retarget_bvh(cap, args.skeleton, partial=args.partial)
         except ValueError as exc:
             raise CommandError(_located(src, exc)) from exc
         bvh = trajectory_to_bvh(r.body, r.local, r.frame_time or 1.0 / args.rate, r.root_positions, scale=args.scale)

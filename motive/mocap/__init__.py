@@ -29,7 +29,7 @@ from .capture import Capture, capture_from_bvh, load_capture
 from .export import euler_zxy, export_bvh, movement_to_bvh, trajectory_to_bvh
 from .fit import Fit, FitReport, fit_error, fit_tracks
 from .presets import PRESETS, SkeletonMapping, detect_skeleton, load_mapping, mapping_from_dict, preset, resolve_mapping
-from .retarget import Retargeted, retarget_bvh
+from .retarget import IncompleteMappingError, Retargeted, required_joints, retarget_bvh
 
 __all__ = [
     "BVH",
@@ -51,6 +51,8 @@ __all__ = [
     "capture_from_bvh",
     "Retargeted",
     "retarget_bvh",
+    "IncompleteMappingError",
+    "required_joints",
     "SkeletonMapping",
     "PRESETS",
     "preset",

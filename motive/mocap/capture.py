@@ -67,15 +67,15 @@ class Capture:
         r = self.retargeted
         return {"name": self.name, "skeleton": r.skeleton, "frames": len(r.times), "frame_time": r.frame_time,
                 "duration": float(r.times[-1]) if len(r.times) else 0.0, "facing_deg": r.facing_deg,
-                "mapping": r.mapping, "fit": self.report.to_dict()}
+                "mapping": r.mapping, "unmapped": list(r.unmapped), "fit": self.report.to_dict()}
 
 
 def capture_from_bvh(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
                      body: Body | None = None, tolerance_deg: float = 5.0, *, name: str = "",
                      face_forward: bool = True, max_steps: int | None = None, min_duration: float = 0.0,
-                     report: bool = True) -> Capture:
+                     report: bool = True, partial: bool = False) -> Capture:
     """:func:`load_capture` for a BVH already read."""
-    r = retarget_bvh(bvh, skeleton, body, face_forward=face_forward)
+    r = retarget_bvh(bvh, skeleton, body, face_forward=face_forward, partial=partial)
     ft = bvh.frame_time if bvh.frame_time > 0 else 1.0 / 30.0
     fit = fit_tracks(r.local, r.fitted_joints, ft, r.body, tolerance_deg=tolerance_deg, max_steps=max_steps,
                      min_duration=min_duration, name=name, report=report)
@@ -101,7 +101,7 @@ def load_capture(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str]
     tolerance_deg : float
         RMS error per joint the fit aims at (degrees).
     **options
-        ``face_forward``, ``max_steps``, ``min_duration``, ``report``
+        ``face_forward``, ``partial``, ``max_steps``, ``min_duration``, ``report``
         (``False`` skips measuring the fit's error by re-sampling, when only
         the movement is wanted; see :func:`~motive.mocap.retarget.retarget_bvh`
         and :func:`~motive.mocap.fit.fit_tracks`).

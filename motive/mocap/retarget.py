@@ -38,6 +38,12 @@ So the retargeted local orientations mean what motive's mean: identity is
 shoulder raises the arm forward, whatever the capture's conventions. Leaf
 joints of the body (``head``, ``*_hand``, ``*_toe``) move nothing and keep the
 identity. Unmapped joints are carried rigidly (identity local orientation).
+
+A mapping must cover the body: on every limb of the body, every joint but the
+limb's tip (the joints that turn its segments) must have a capture joint, or
+:func:`retarget_bvh` refuses it with :class:`IncompleteMappingError`, naming
+the joints and limbs left out (``partial=True`` accepts it, carrying those
+joints rigidly, and :attr:`Retargeted.unmapped` lists them).
 """
 
 from __future__ import annotations
@@ -53,9 +59,9 @@ from .. import rotation as R
 from ..body import Body, default_body
 from .bvh_fk import forward_kinematics as bvh_fk
 from .bvh_types import BVH
-from .presets import SkeletonMapping, resolve_mapping
+from .presets import PRESETS, SkeletonMapping, resolve_mapping
 
-__all__ = ["Retargeted", "retarget_bvh", "swing", "wahba"]
+__all__ = ["Retargeted", "IncompleteMappingError", "required_joints", "retarget_bvh", "swing", "wahba"]
 
 Array = NDArray[np.float64]
 
@@ -90,6 +96,9 @@ class Retargeted:
         The capture's heading at the reference frame, degrees about ``+y``
         from ``+z``; the turn applied to face ``+z`` is its negative (none
         without ``face_forward``).
+    unmapped : tuple of str
+        Joints of :func:`required_joints` the mapping left out (only with
+        ``partial=True``; empty otherwise). They are carried rigidly.
     """
 
     body: Body
@@ -102,6 +111,7 @@ class Retargeted:
     capture_positions: Array
     capture_names: tuple[str, ...]
     facing_deg: float
+    unmapped: tuple[str, ...] = ()
 
     @property
     def frame_time(self) -> float:
@@ -173,6 +183,57 @@ def _frame(d: Array, a: Array, u: Array, f: Array) -> Array:
     return R.from_matrix(obs @ rest.T)
 
 
+class IncompleteMappingError(ValueError):
+    """A skeleton mapping leaves joints of the body's limbs without a capture joint.
+
+    Attributes
+    ----------
+    missing : tuple of str
+        The body joints left out, in body order.
+    limbs : tuple of str
+        Names of the limbs they belong to.
+    """
+
+    def __init__(self, message: str, missing: tuple[str, ...], limbs: tuple[str, ...]) -> None:
+        super().__init__(message)
+        self.missing = missing
+        self.limbs = limbs
+
+
+def required_joints(body: Body) -> tuple[str, ...]:
+    """Joints a mapping must cover: on every limb, each joint but its tip (body order).
+
+    These are the joints that turn a segment; without them a limb cannot
+    follow the capture. Tips (``head``, ``*_hand``, ``*_toe`` on the default
+    body) move nothing and may stay unmapped.
+    """
+    need = {j for limb in body.limbs for j in limb.joints[:-1]}
+    return tuple(j for j in body.joints if j in need)
+
+
+def _check_coverage(bvh: BVH, mapping: SkeletonMapping, found: Mapping[str, int], body: Body,
+                    partial: bool) -> tuple[str, ...]:
+    missing = tuple(j for j in required_joints(body) if j not in found)
+    if not missing or partial:
+        return missing
+    limbs = tuple(limb.name or limb.root for limb in body.limbs if any(j in missing for j in limb.joints[:-1]))
+    req = len(required_joints(body))
+    wanted = ", ".join(f"{j} ({mapping.joints[j][0]})" if j in mapping.joints else j for j in missing)
+    hint = ""
+    others = {name: len(m.resolve(bvh)) for name, m in PRESETS.items() if name != mapping.name}
+    best = max(others, key=lambda k: others[k]) if others else None
+    if best is not None and others[best] > len(found):
+        hint = f"; the capture's joint names fit the {best!r} preset better (--skeleton {best})"
+    raise IncompleteMappingError(
+        f"skeleton {mapping.name!r} maps only {req - len(missing)} of the {req} joints the body's limbs need: "
+        f"no capture joint for {wanted} (limbs {', '.join(limbs)}){hint}; "
+        "give the capture's skeleton or a mapping, or accept a partial mapping (partial=True, --partial) "
+        "that carries those joints rigidly",
+        missing,
+        limbs,
+    )
+
+
 def _turn_y(angle: float) -> Array:
     return R.quat(angle, np.array([0.0, 1.0, 0.0]))
 
@@ -184,6 +245,7 @@ def retarget_bvh(
     *,
     face_forward: bool = True,
     reference_frame: int = 0,
+    partial: bool = False,
 ) -> Retargeted:
     """Carry a BVH capture onto a motive body (see the module docs for the method).
 
@@ -202,6 +264,9 @@ def retarget_bvh(
         reference frame (default). Otherwise only the up axis is converted.
     reference_frame : int
         Frame whose pose fixes the rest alignment and the facing (default 0).
+    partial : bool
+        Accept a mapping that leaves joints of :func:`required_joints` out
+        (they are carried rigidly and listed in :attr:`Retargeted.unmapped`).
 
     Returns
     -------
@@ -209,6 +274,8 @@ def retarget_bvh(
 
     Raises
     ------
+    IncompleteMappingError
+        The mapping leaves required joints out and ``partial`` is False.
     ValueError
         No frames, or the mapping does not reach the body's base joint.
     """
@@ -221,6 +288,7 @@ def retarget_bvh(
             f"skeleton {mapping.name!r}: the capture has no joint {want[0]!r} for the body's base {body.root!r} "
             f"(capture joints: {', '.join(bvh.names[:8])}{', ...' if bvh.n_joints > 8 else ''})"
         )
+    unmapped = _check_coverage(bvh, mapping, found, body, partial)
     F = bvh.n_frames
     if F == 0:
         raise ValueError("the capture has no frames to retarget")
@@ -306,6 +374,7 @@ def retarget_bvh(
         capture_positions=P * mapping.scale,
         capture_names=bvh.names,
         facing_deg=float(np.degrees(facing)),
+        unmapped=unmapped,
     )
 
 
