@@ -9,10 +9,13 @@ Default file: ``cmu_01_01.bvh`` from the shared data folder
 Times the best of N runs of read, forward kinematics (all frames, all joints)
 and write, in frames per second, then motive's retargeting onto the default
 body and fitting into simple movements (segmentation and movement values,
-and separately the error report that re-samples the fit). When ``pybvh`` and ``bvhio`` are importable
-(``pip install motive[bench]``) the same work is timed with them in the same
-process and the ratios printed. bvhio's forward kinematics is a Python loop per
-frame, so it is timed on the first ``--bvhio-fk-frames`` frames and scaled.
+and separately the error report that re-samples the fit), and last the time
+per clip of reading, retargeting and forward kinematics on the body over a
+folder of clips (``--clips``, default the Bandai clips). When ``pybvh`` and
+``bvhio`` are importable (``pip install motive[bench]``) the same work is
+timed with them in the same process, the libraries taking turns in every
+repeat, and the ratios printed. bvhio's forward kinematics is a Python loop
+per frame, so it is timed on the first ``--bvhio-fk-frames`` frames and scaled.
 """
 
 from __future__ import annotations
@@ -47,13 +50,27 @@ def best(fn: Callable[[], object], repeats: int) -> float:
     return t_best
 
 
-def bench_motive(path: Path, out: Path, repeats: int) -> dict[str, float]:
+def best_interleaved(jobs: dict[str, dict[str, Callable[[], object]]], repeats: int) -> dict[str, dict[str, float]]:
+    """Best time of every job, the libraries' runs of one operation taking turns in each repeat.
+
+    On a loaded machine a library timed in a quiet moment would otherwise win
+    by luck; taking turns exposes every library to the same load.
+    """
+    out = {lib: {op: float("inf") for op in ops} for lib, ops in jobs.items()}
+    ops = list(dict.fromkeys(op for o in jobs.values() for op in o))
+    for _ in range(repeats):
+        for op in ops:
+            for lib, o in jobs.items():
+                if op in o:
+                    t0 = time.perf_counter()
+                    o[op]()
+                    out[lib][op] = min(out[lib][op], time.perf_counter() - t0)
+    return out
+
+
+def jobs_motive(path: Path, out: Path) -> dict[str, Callable[[], object]]:
     b = read_bvh(path)
-    return {
-        "read": best(lambda: read_bvh(path), repeats),
-        "fk": best(lambda: forward_kinematics(b), repeats),
-        "write": best(lambda: write_bvh(b, out), repeats),
-    }
+    return {"read": lambda: read_bvh(path), "fk": lambda: forward_kinematics(b), "write": lambda: write_bvh(b, out)}
 
 
 def bench_capture(path: Path, repeats: int, tolerance: float) -> tuple[dict[str, float], str]:
@@ -75,7 +92,38 @@ def bench_capture(path: Path, repeats: int, tolerance: float) -> tuple[dict[str,
     return times, summary
 
 
-def bench_pybvh(path: Path, out: Path, repeats: int) -> dict[str, float] | None:
+def bench_clips(folder: Path, limit: int | None) -> str:
+    """Per-clip time of what a recogniser needs from a capture: read, retarget, forward kinematics on the body.
+
+    ``read_bvh(path, strict=False)``, ``retarget_bvh(bvh)`` and
+    ``Retargeted.positions()`` (body-frame orientations and positions), no
+    fitting; one pass over the folder's clips on one core.
+    """
+    files = sorted(folder.glob("*.bvh"))[:limit]
+    if not files:
+        return f"no .bvh clips in {folder}"
+    stages = {"read": 0.0, "retarget": 0.0, "fk": 0.0}
+    frames = 0
+    for f in files:
+        t0 = time.perf_counter()
+        b = read_bvh(f, strict=False)
+        t1 = time.perf_counter()
+        r = retarget_bvh(b)
+        t2 = time.perf_counter()
+        r.positions()
+        t3 = time.perf_counter()
+        stages["read"] += t1 - t0
+        stages["retarget"] += t2 - t1
+        stages["fk"] += t3 - t2
+        frames += b.n_frames
+    n = len(files)
+    total = sum(stages.values())
+    parts = ", ".join(f"{k} {v / n * 1e3:.2f} ms" for k, v in stages.items())
+    return (f"{n} clips of {folder.name} ({frames / n:.0f} frames each on average): {total / n * 1e3:.2f} ms per clip "
+            f"({parts}), {n / total:.0f} clips/s on one core")
+
+
+def jobs_pybvh(path: Path, out: Path) -> dict[str, Callable[[], object]] | None:
     try:
         import pybvh
     except ImportError:
@@ -92,14 +140,11 @@ def bench_pybvh(path: Path, out: Path, repeats: int) -> dict[str, float] | None:
         b._invalidate_motion_caches()  # pybvh caches FK; time the computation
         return b.joint_positions()
 
-    return {
-        "read": best(read, repeats),
-        "fk": best(fk, repeats),
-        "write": best(lambda: pybvh.write_bvh_file(b, out), repeats),
-    }
+    return {"read": read, "fk": fk, "write": lambda: pybvh.write_bvh_file(b, out)}
 
 
-def bench_bvhio(path: Path, out: Path, repeats: int, fk_frames: int, n_frames: int) -> dict[str, float] | None:
+def jobs_bvhio(path: Path, out: Path, fk_frames: int, n_frames: int) -> tuple[dict[str, Callable[[], object]], float] | None:
+    """bvhio's jobs and the factor its fk time is scaled by (its fk is timed on the first ``fk_frames`` frames)."""
     try:
         import bvhio
     except ImportError:
@@ -116,11 +161,8 @@ def bench_bvhio(path: Path, out: Path, repeats: int, fk_frames: int, n_frames: i
             pos.append([tuple(j.PositionWorld) for j in joints])
         return pos
 
-    return {
-        "read": best(lambda: bvhio.readAsBvh(str(path)), repeats),
-        "fk": best(fk, max(1, repeats // 2)) * n_frames / max(k, 1),
-        "write": best(lambda: bvhio.writeBvh(str(out), container), repeats),
-    }
+    return ({"read": lambda: bvhio.readAsBvh(str(path)), "fk": fk,
+             "write": lambda: bvhio.writeBvh(str(out), container)}, n_frames / max(k, 1))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -129,6 +171,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--bvhio-fk-frames", type=int, default=200)
     ap.add_argument("--tolerance", type=float, default=5.0, help="fitting tolerance, degrees RMS (default 5)")
+    ap.add_argument("--no-bvhio", action="store_true", help="leave bvhio out (it is slow)")
+    ap.add_argument("--clips", type=Path, default=shared_data() / "bandai-dev",
+                    help="folder of clips for the per-clip read + retarget + FK figure (default: bandai-dev)")
+    ap.add_argument("--clip-limit", type=int, default=None, metavar="N", help="time only the first N clips")
     args = ap.parse_args(argv)
     if not args.file.exists():
         print(f"no BVH file at {args.file} (set MOTIVE_SHARED_DATA)", file=sys.stderr)
@@ -136,16 +182,17 @@ def main(argv: list[str] | None = None) -> int:
     b = read_bvh(args.file)
     F = b.n_frames
     print(f"{args.file.name}: {F} frames, {b.n_joints} joints, {b.n_channels} channels; best of {args.repeats}")
-    results: dict[str, dict[str, float]] = {}
     with tempfile.TemporaryDirectory() as d:
-        out = Path(d) / "out.bvh"
-        results["motive"] = bench_motive(args.file, out, args.repeats)
-        r = bench_pybvh(args.file, out, args.repeats)
-        if r is not None:
-            results["pybvh"] = r
-        r = bench_bvhio(args.file, out, args.repeats, args.bvhio_fk_frames, F)
-        if r is not None:
-            results["bvhio"] = r
+        jobs = {"motive": jobs_motive(args.file, Path(d) / "motive.bvh")}
+        pj = jobs_pybvh(args.file, Path(d) / "pybvh.bvh")
+        if pj is not None:
+            jobs["pybvh"] = pj
+        bj = jobs_bvhio(args.file, Path(d) / "bvhio.bvh", args.bvhio_fk_frames, F)
+        if bj is not None and not args.no_bvhio:
+            jobs["bvhio"] = bj[0]
+        results = best_interleaved(jobs, args.repeats)
+        if "bvhio" in results:
+            results["bvhio"]["fk"] *= bj[1]  # type: ignore[index]
     for v in results.values():
         v["read+fk"] = v["read"] + v["fk"]
     cols = ["read", "fk", "read+fk", "write"]
@@ -172,6 +219,9 @@ def main(argv: list[str] | None = None) -> int:
     for k in ("retarget", "fit", "report", "fit+report"):
         print(f"{k:<12} {cap[k] * 1e3:>9.2f} {F / cap[k]:>12,.0f}")
     print(summary)
+    if args.clips.is_dir():
+        print("\nper clip, read + retarget + FK on the body (no fitting):")
+        print(bench_clips(args.clips, args.clip_limit))
     return 0
 
 

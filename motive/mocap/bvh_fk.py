@@ -178,34 +178,80 @@ def forward_kinematics(bvh: BVH, *, max_joint_frames: int | None = MAX_JOINT_FRA
     """
     _check_size(bvh, max_joint_frames)
     parents = bvh.parents
-    # joints sorted by depth: every level is a contiguous block, its parents are in earlier blocks
     depth = _depths(parents)
+    n_levels = int(depth.max(initial=-1)) + 1
+    if n_levels <= _LEVEL_LOOP_MAX:
+        gq, gp = _fk_by_levels(bvh, parents, depth)
+    else:
+        gq, gp = _fk_by_doubling(bvh, parents)
+    # frames first: (4, J, F) -> (F, J, 4), one component at a time (no second full copy)
+    F, J = bvh.n_frames, bvh.n_joints
+    orient, pos = np.empty((F, J, 4)), np.empty((F, J, 3))
+    for i in range(4):
+        orient[:, :, i] = gq[i].T
+    for i in range(3):
+        pos[:, :, i] = gp[i].T
+    return orient, pos
+
+
+#: Hierarchies up to this many levels are computed level by level; deeper ones
+#: (a 1 MB file can nest 40,000 joints) by pointer doubling in log2(depth) rounds.
+_LEVEL_LOOP_MAX = 48
+
+
+def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64]) -> tuple[Array, Array]:
+    """Global planes ``(4, J, F)``, ``(3, J, F)``: one vectorised step per level of the hierarchy."""
+    # joints sorted by depth: every level is a contiguous block, its parents are in earlier blocks
     order = np.argsort(depth, kind="stable")
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
-    lq = _local_rotation_parts(bvh)[:, order]  # (4, J, F)
-    lp = _local_position_parts(bvh)[:, order]  # (3, J, F)
+    lq = _local_rotation_parts(bvh)
+    lp = _local_position_parts(bvh)
     gq = np.empty_like(lq)
     gp = np.empty_like(lp)
     bounds = np.searchsorted(depth[order], np.arange(int(depth.max(initial=0)) + 2))
-    for d, (lo, hi) in enumerate(zip(bounds[:-1], bounds[1:])):
-        if d == 0:
-            gq[:, lo:hi] = lq[:, lo:hi]
-            gp[:, lo:hi] = lp[:, lo:hi]
+    for lo, hi in zip(bounds[:-1], bounds[1:]):
+        idx = order[lo:hi]
+        par = parents[idx]
+        if par[0] < 0:  # the roots' level
+            gq[:, idx] = lq[:, idx]
+            gp[:, idx] = lp[:, idx]
             continue
-        par = rank[parents[order[lo:hi]]]
         pq = tuple(gq[:, par])
-        q = qmul_parts(pq, tuple(lq[:, lo:hi]))
-        v = rotate_parts(pq, tuple(lp[:, lo:hi]))
+        q = qmul_parts(pq, tuple(lq[:, idx]))
+        v = rotate_parts(pq, tuple(lp[:, idx]))
         for i in range(4):
-            gq[i, lo:hi] = q[i]
+            gq[i, idx] = q[i]
         for i in range(3):
-            gp[i, lo:hi] = gp[i, par] + v[i]
-    # back to file order, frames first
-    return (
-        np.ascontiguousarray(gq[:, rank].transpose(2, 1, 0)),
-        np.ascontiguousarray(gp[:, rank].transpose(2, 1, 0)),
-    )
+            gp[i, idx] = gp[i, par] + v[i]
+    return gq, gp
+
+
+def _fk_by_doubling(bvh: BVH, parents: NDArray[np.int64]) -> tuple[Array, Array]:
+    """Global planes by pointer doubling: each round composes every joint with its current ancestor.
+
+    Joint ``i`` holds its transform relative to ancestor ``a[i]`` (first the
+    parent: the local transform); a round replaces it by ``T[a[i]] * T[i]``
+    and ``a[i]`` by ``a[a[i]]``, so after ``ceil(log2(depth + 1))`` rounds
+    every joint is relative to the world.
+    """
+    q = _local_rotation_parts(bvh)
+    p = _local_position_parts(bvh)
+    anc = parents.copy()
+    while True:
+        live = np.flatnonzero(anc >= 0)
+        if live.size == 0:
+            return q, p
+        a = anc[live]
+        aq = tuple(q[:, a])
+        nq = qmul_parts(aq, tuple(q[:, live]))
+        nv = rotate_parts(aq, tuple(p[:, live]))
+        pa = p[:, a]
+        for i in range(4):
+            q[i, live] = nq[i]
+        for i in range(3):
+            p[i, live] = pa[i] + nv[i]
+        anc[live] = anc[a]
 
 
 def end_site_positions(bvh: BVH, orientations: Array, positions: Array) -> tuple[NDArray[np.int64], Array]:

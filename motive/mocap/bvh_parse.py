@@ -19,6 +19,7 @@ does not back (with no channels, a frame is an empty row and must be there).
 
 from __future__ import annotations
 
+import io
 import os
 import re
 import warnings
@@ -284,7 +285,7 @@ def _fast_motion(body: str, n_frames: int, n_ch: int) -> np.ndarray | None:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            values = np.loadtxt(body.split("\n"), dtype=np.float64, comments=None, ndmin=2)
+            values = np.loadtxt(io.StringIO(body), dtype=np.float64, comments=None, ndmin=2)
     except ValueError:
         return None
     if values.shape != (n_frames, n_ch) or not (np.abs(values) <= VALUE_LIMIT).all():  # also False for nan

@@ -31,6 +31,9 @@ def _formatter(precision: int | None) -> Callable[[float], str]:
     return f"%.{precision}g".__mod__
 
 
+#: Deepest indentation written (tabs); joints deeper than this are indented as much.
+_MAX_INDENT = 32
+
 #: Decimals tried for the exact fixed-point form of a column (see :func:`_column_formats`).
 _MAX_DECIMALS = 6
 #: Columns with larger magnitudes are written with ``repr`` (fixed point is exact only below).
@@ -65,8 +68,30 @@ def _column_formats(motion: np.ndarray, precision: int | None) -> list[str]:
     return fmts
 
 
+def _motion_text(motion: np.ndarray, precision: int | None) -> str:
+    """The MOTION rows of ``motion`` ``(F, C)``, ``F >= 1``, ``C >= 1``.
+
+    One row format for all frames and a single C-level ``%`` over the values
+    (no Python loop per frame or value). A column that holds one value in
+    every frame (unused fingers, fixed channels) is formatted once and put
+    into the row format as text.
+    """
+    motion = motion + 0.0  # -0.0 + 0.0 is +0.0: no "-0" in the file
+    const = (motion == motion[:1]).all(axis=0)
+    varies = np.flatnonzero(~const)
+    fmts = [""] * motion.shape[1]
+    for c, f in zip(np.flatnonzero(const), _column_formats(motion[:1, const], precision)):
+        fmts[int(c)] = (f % float(motion[0, c])).replace("%", "%%")
+    for c, f in zip(varies, _column_formats(motion[:, varies], precision)):
+        fmts[int(c)] = f
+    row = " ".join(fmts) + "\n"
+    if varies.size == 0:
+        return row * motion.shape[0]
+    return (row * motion.shape[0]) % tuple(motion[:, varies].ravel().tolist())
+
+
 def format_bvh(bvh: BVH, *, precision: int | None = None) -> str:
-    """BVH text of ``bvh`` (LF line ends, tab indents).
+    """BVH text of ``bvh`` (LF line ends, one tab per level, at most 32).
 
     Parameters
     ----------
@@ -96,7 +121,7 @@ def format_bvh(bvh: BVH, *, precision: int | None = None) -> str:
     order: list[int] = []
     while todo:
         i, depth, close = todo.pop()
-        ind = "\t" * depth
+        ind = "\t" * min(depth, _MAX_INDENT)  # capped: a deep chain would make the text quadratic in its depth
         j = bvh.joints[i]
         if close:
             if j.end_site is not None:
@@ -115,10 +140,7 @@ def format_bvh(bvh: BVH, *, precision: int | None = None) -> str:
     head = "\n".join(lines) + "\n"
     if bvh.n_frames == 0 or bvh.n_channels == 0:
         return head + ("\n" * bvh.n_frames if bvh.n_channels == 0 else "")
-    motion = bvh.motion + 0.0  # -0.0 + 0.0 is +0.0: no "-0" in the file
-    row = " ".join(_column_formats(motion, precision)) + "\n"
-    # one C-level % over all values: no Python loop per frame or per value
-    return head + (row * bvh.n_frames) % tuple(motion.ravel().tolist())
+    return head + _motion_text(bvh.motion, precision)
 
 
 def write_bvh(bvh: BVH, path: str | os.PathLike[str], *, precision: int | None = None) -> Path:

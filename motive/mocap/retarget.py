@@ -130,8 +130,17 @@ class Retargeted:
 
 
 def _unit(v: Array) -> Array:
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    n = np.sqrt(np.einsum("...i,...i->...", v, v))[..., None]
     return v / np.where(n < 1e-12, 1.0, n)
+
+
+def _cross(a: Array, b: Array) -> Array:
+    """``a x b`` over the last axis, broadcasting (written out: np.cross costs more on small arrays)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
 
 
 def swing(a: Array, b: Array) -> Array:
@@ -141,15 +150,16 @@ def swing(a: Array, b: Array) -> Array:
     """
     a, b = np.broadcast_arrays(np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64))
     c = np.einsum("...i,...i->...", a, b)
-    ax = np.cross(a, b)
-    q = np.concatenate([(1.0 + c)[..., None], ax], axis=-1)
+    q = np.empty(a.shape[:-1] + (4,))
+    q[..., 0] = 1.0 + c
+    q[..., 1:] = _cross(a, b)
     opposite = 1.0 + c < 1e-9
     if np.any(opposite):
-        perp = np.cross(a, np.array([1.0, 0.0, 0.0]))
+        perp = _cross(a, np.array([1.0, 0.0, 0.0]))
         weak = np.linalg.norm(perp, axis=-1, keepdims=True) < 1e-6
-        perp = np.where(weak, np.cross(a, np.array([0.0, 1.0, 0.0])), perp)
+        perp = np.where(weak, _cross(a, np.array([0.0, 1.0, 0.0])), perp)
         q = np.where(opposite[..., None], np.concatenate([np.zeros_like(c)[..., None], _unit(perp)], -1), q)
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return q / np.sqrt(np.einsum("...i,...i->...", q, q))[..., None]
 
 
 def wahba(rest: Array, observed: Array) -> Array:
@@ -174,13 +184,17 @@ def wahba(rest: Array, observed: Array) -> Array:
 
 
 def _frame(d: Array, a: Array, u: Array, f: Array) -> Array:
-    """Rotation carrying the rest pair (``d``, axis ``a``) onto (``u``, ``u x f``)."""
-    a = _unit(a - np.dot(a, d) * d)
-    n = _unit(np.cross(u, f))
-    n = _unit(n - np.dot(n, u) * u)
-    rest = np.stack([d, a, np.cross(d, a)], axis=1)
-    obs = np.stack([u, n, np.cross(u, n)], axis=1)
-    return R.from_matrix(obs @ rest.T)
+    """Rotations carrying the rest pairs (``d``, axis ``a``) onto (``u``, ``u x f``); all ``(..., 3)`` -> ``(..., 4)``."""
+
+    def dot(x: Array, y: Array) -> Array:
+        return np.einsum("...i,...i->...", x, y)[..., None]
+
+    a = _unit(a - dot(a, d) * d)
+    n = _unit(_cross(u, f))
+    n = _unit(n - dot(n, u) * u)
+    rest = np.stack([d, a, _cross(d, a)], axis=-1)
+    obs = np.stack([u, n, _cross(u, n)], axis=-1)
+    return R.from_matrix(obs @ np.swapaxes(rest, -1, -2))
 
 
 class IncompleteMappingError(ValueError):
@@ -320,41 +334,63 @@ def retarget_bvh(
     cparents = bvh.parents
     fitted: list[str] = []
     eps = 1e-9 * max(1.0, float(np.abs(P[t0]).max()))
+    # Joint by joint, only the reference frame: all a joint takes from its parent is the
+    # parent's orientation there (O0[p]). The frames are then done in a few batched steps.
+    cues = _bend_cues(body, found, P, t0, rest_dirs, eps)
+    O0 = np.empty((J, 4))
+    rigid: list[int] = []  # carried by the parent
+    follow: list[tuple[int, int, Array]] = []  # (joint, capture joint, alignment): no mapped child
+    aim: list[tuple[int, int, int, int, Array, Array]] = []  # (joint, capture joint, its child, driver, alignment, rest direction)
     for ji, j in enumerate(body.joints):
         p = int(body.parents[ji])
-        Op = R.identity((F,)) if p < 0 else O[:, p]
+        Op0 = R.IDENTITY if p < 0 else O0[p]
         kids_all = body.children(j)
         if j not in found or not kids_all:
-            O[:, ji] = Op
+            O0[ji] = Op0
+            rigid.append(ji)
             continue
         cj = found[j]
-        kids = []
-        for k in kids_all:
-            if k in found and np.linalg.norm(body.offsets[body.index(k)]) > 0:
-                v = P[:, found[k]] - P[:, cj]
-                if np.linalg.norm(v[t0]) > eps:
-                    kids.append((k, _unit(v)))
+        kids = [k for k in kids_all if k in found and np.linalg.norm(body.offsets[body.index(k)]) > 0
+                and np.linalg.norm(P[t0, found[k]] - P[t0, cj]) > eps]
         fitted.append(j)
         if len(kids) >= 2:
-            rest = np.stack([rest_dirs[body.index(k)] for k, _ in kids])
+            rest = np.stack([rest_dirs[body.index(k)] for k in kids])
             if np.linalg.matrix_rank(rest, tol=1e-6) >= 2:
-                O[:, ji] = wahba(rest, np.stack([v for _, v in kids], axis=1))
+                O[:, ji] = wahba(rest, _unit(P[:, [found[k] for k in kids]] - P[:, cj, None]))
+                O0[ji] = O[t0, ji]
                 continue
             kids = kids[:1]
         if not kids:
-            C = G[:, cj]
-            A = R.qmul(R.conjugate(C[t0]), Op[t0])
-            O[:, ji] = R.qmul(C, A)
+            C0 = G[t0, cj]
+            A = R.qmul(R.conjugate(C0), Op0)
+            follow.append((ji, cj, A))
+            O0[ji] = R.qmul(C0, A)
             continue
-        k, V = kids[0]
+        k = kids[0]
         d = rest_dirs[body.index(k)]
         ck = found[k]
         driver = int(cparents[ck]) if cparents[ck] >= 0 else cj
-        C = G[:, driver]
-        O0 = _reference_orientation(body, found, P, t0, k, d, V[t0], Op[t0], eps)
-        A = R.qmul(R.conjugate(C[t0]), O0)
-        Oj = R.qmul(C, A)
-        O[:, ji] = R.qmul(swing(R.rotate(Oj, d), V), Oj)
+        u0 = _unit(P[t0, ck] - P[t0, cj])
+        ref = cues.get(k)
+        if ref is None:  # the shortest swing from the rest direction in the parent's frame
+            ref = R.qmul(Op0, swing(d, R.rotate(R.conjugate(Op0), u0)))
+        A = R.qmul(R.conjugate(G[t0, driver]), ref)
+        aim.append((ji, cj, ck, driver, A, d))
+        Oj0 = R.qmul(G[t0, driver], A)
+        O0[ji] = R.qmul(swing(R.rotate(Oj0, d), u0), Oj0)
+    if follow:
+        idx, cjs, As = zip(*follow)
+        O[:, list(idx)] = R.qmul(G[:, list(cjs)], np.stack(As))
+    if aim:
+        idx, cjs, cks, drivers, As, ds = zip(*aim)
+        # the capture joint's own orientation carried through the alignment, then the shortest
+        # swing that points the segment exactly along the captured direction
+        Oj = R.qmul(G[:, list(drivers)], np.stack(As))  # (F, n, 4)
+        V = _unit(P[:, list(cks)] - P[:, list(cjs)])
+        O[:, list(idx)] = R.qmul(swing(R.rotate(Oj, np.stack(ds)), V), Oj)
+    for ji in rigid:  # body order: a parent is done before its children
+        p = int(body.parents[ji])
+        O[:, ji] = R.IDENTITY if p < 0 else O[:, p]
     O /= np.linalg.norm(O, axis=-1, keepdims=True)
     local = np.empty_like(O)
     local[:, 0] = O[:, 0]
@@ -378,19 +414,41 @@ def retarget_bvh(
     )
 
 
-def _reference_orientation(body: Body, found: dict[str, int], P: Array, t0: int, k: str, d: Array,
-                           u: Array, Op0: Array, eps: float) -> Array:
-    """Anatomical body-frame orientation at the reference frame of a joint whose segment points along ``u``."""
-    flex = next((a for suffix, a in _FLEX_AXES.items() if k.endswith(suffix)), None)
-    if flex is not None and k in found:
+def _bend_cues(body: Body, found: Mapping[str, int], P: Array, t0: int, rest_dirs: Array,
+               eps: float) -> dict[str, Array]:
+    """Reference-frame orientations of shoulders and leg hips set by the bent elbow or knee below them.
+
+    For each mapped elbow or knee ``k`` (child of ``j``) bent by more than
+    15 degrees at the reference frame, the body-frame orientation of ``j``
+    that points ``j``'s segment along the captured ``u = P[k] - P[j]`` and
+    puts ``k``'s flexion axis on ``u x f`` (``f`` the captured direction below
+    ``k``). One batched conversion for all of them. Keyed by ``k``.
+    """
+    keys, ds, axes, us, fs = [], [], [], [], []
+    for ki, k in enumerate(body.joints):
+        flex = next((a for suffix, a in _FLEX_AXES.items() if k.endswith(suffix)), None)
+        p = int(body.parents[ki])
+        if flex is None or k not in found or p < 0 or body.joints[p] not in found:
+            continue
         grand = [g for g in body.children(k) if g in found]
-        if grand:
-            f = P[t0, found[grand[0]]] - P[t0, found[k]]
-            if np.linalg.norm(f) > eps:
-                f = f / np.linalg.norm(f)
-                if np.arccos(np.clip(np.dot(u, f), -1.0, 1.0)) > _CUE_MIN_BEND:
-                    return _frame(d, flex, u, f)
-    return R.qmul(Op0, swing(d, R.rotate(R.conjugate(Op0), u)))
+        if not grand:
+            continue
+        u = P[t0, found[k]] - P[t0, found[body.joints[p]]]
+        f = P[t0, found[grand[0]]] - P[t0, found[k]]
+        nu, nf = float(np.linalg.norm(u)), float(np.linalg.norm(f))
+        if nu <= eps or nf <= eps:
+            continue
+        u, f = u / nu, f / nf
+        if np.arccos(np.clip(np.dot(u, f), -1.0, 1.0)) > _CUE_MIN_BEND:
+            keys.append(k)
+            ds.append(rest_dirs[ki])
+            axes.append(flex)
+            us.append(u)
+            fs.append(f)
+    if not keys:
+        return {}
+    q = _frame(np.array(ds), np.array(axes), np.array(us), np.array(fs))
+    return dict(zip(keys, q))
 
 
 def _size_ratio(body: Body, found: dict[str, int], P0: Array) -> float:
