@@ -5,6 +5,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -113,3 +114,146 @@ def test_huge_declared_frame_count_is_cheap() -> None:
         parse_bvh(text)
     except BVHError as e:
         assert "declares" in str(e)
+
+
+# -- issue 13: mutation fuzzing of valid files through motive.mocap.fuzz_target ---------------
+
+import resource  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+import tracemalloc  # noqa: E402
+
+from motive.mocap import BVHJoint, fuzz_target  # noqa: E402
+
+SEEDS: list[bytes] = [
+    BASE.encode(),
+    # what motive's writer makes (exact columns, End Sites, several channel orders)
+    format_bvh(BVH(
+        (BVHJoint("Hips", -1, [0, 90, 0], ("Xposition", "Yposition", "Zposition", "Zrotation", "Yrotation", "Xrotation")),
+         BVHJoint("Spine", 0, [0, 10, 0], ("Zrotation", "Xrotation", "Yrotation")),
+         BVHJoint("Left Arm:1", 1, [12.5, 0, 0], ("Xrotation", "Yrotation", "Zrotation"), [0, -25, 0]),
+         BVHJoint("UpLeg_R", 0, [-9, 0, 0], ("Yrotation",), [0, -40, 0])),
+        1 / 120, np.round(np.random.default_rng(0).normal(size=(6, 13)) * 40, 4))).encode(),
+    # CRLF, tabs, 'End Site' on one line with its brace, wrapped rows
+    b"HIERARCHY\r\nROOT\thip\r\n{\r\n\tOFFSET 0 0 0\r\n\tCHANNELS 3 Zrotation Xrotation Yrotation\r\n"
+    b"\tEnd Site {\r\n\t\tOFFSET 0 1 0\r\n\t}\r\n}\r\nMOTION\r\nFrames: 2\r\nFrame Time: .0083333\r\n1 2\r\n3\r\n4 5 6\r\n",
+]
+
+NUMBERS = [b"1e308", b"-1e308", b"1e-320", b"nan", b"NaN", b"inf", b"-inf", b"1e999", b"9" * 400, b"0.0",
+           b"-0", b"1e12", b"1000000000001", b".", b"-", b"1e", b"0x10", b"\x00", b"\xff\xfe"]
+
+
+@st.composite
+def mutated(draw: st.DrawFn) -> bytes:
+    """A valid file with a few byte-, line- and number-level mutations, or a deep joint chain spliced in."""
+    data = draw(st.sampled_from(SEEDS))
+    for _ in range(draw(st.integers(1, 4))):
+        lines = data.split(b"\n")
+        op = draw(st.sampled_from(["flip", "truncate", "delete_line", "swap_lines", "duplicate_line",
+                                   "number", "nest", "control"]))
+        if op == "flip" and data:
+            i = draw(st.integers(0, len(data) - 1))
+            data = data[:i] + bytes([data[i] ^ (1 << draw(st.integers(0, 7)))]) + data[i + 1:]
+        elif op == "truncate":
+            data = data[: draw(st.integers(0, len(data)))]
+        elif op == "delete_line" and len(lines) > 1:
+            del lines[draw(st.integers(0, len(lines) - 1))]
+            data = b"\n".join(lines)
+        elif op == "swap_lines" and len(lines) > 1:
+            i, j = draw(st.integers(0, len(lines) - 1)), draw(st.integers(0, len(lines) - 1))
+            lines[i], lines[j] = lines[j], lines[i]
+            data = b"\n".join(lines)
+        elif op == "duplicate_line" and lines:
+            i = draw(st.integers(0, len(lines) - 1))
+            lines.insert(i, lines[i])
+            data = b"\n".join(lines)
+        elif op == "number":
+            toks = [k for k, t in enumerate(lines) if any(c in t for c in b"0123456789")]
+            if toks:
+                k = draw(st.sampled_from(toks))
+                words = lines[k].split(b" ")
+                w = draw(st.integers(0, len(words) - 1))
+                words[w] = draw(st.sampled_from(NUMBERS))
+                lines[k] = b" ".join(words)
+                data = b"\n".join(lines)
+        elif op == "nest":
+            depth = draw(st.integers(1, 3000))
+            chain = b"".join(b"JOINT n%d\n{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n" % i for i in range(depth)) + b"}\n" * depth
+            at = data.find(b"JOINT")
+            data = data if at < 0 else data[:at] + chain + data[at:]
+        elif op == "control":
+            i = draw(st.integers(0, len(data)))
+            data = data[:i] + draw(st.sampled_from([b"\x00", b"\x01", b"\t", b"\x7f", b"\x0b", b"\r"])) + data[i:]
+    return data
+
+
+def _max_rss() -> int:
+    """Peak resident memory of this process so far, bytes."""
+    kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return kb * 1024 if sys.platform != "darwin" else kb
+
+
+_RSS_AT_START = _max_rss()
+
+
+def run_case(data: bytes, *, trace_memory: bool = False) -> BVH | BVHError:
+    """fuzz_target on one input: a BVH or a BVHError naming the file, within 2 s and 1 GB.
+
+    Memory: the process's peak RSS must stay within 1 GB of what it was when
+    this module was imported (free); ``trace_memory`` also measures the
+    case's own peak with tracemalloc (slow for Python objects, so not timed).
+    """
+    t0 = time.perf_counter()
+    try:
+        out: BVH | BVHError = fuzz_target(data, "case.bvh")
+    except BVHError as e:
+        out = e
+    elapsed = time.perf_counter() - t0
+    assert elapsed < 2.0, f"{elapsed:.2f} s for {len(data)} bytes"
+    assert _max_rss() - _RSS_AT_START < 2**30, f"peak RSS grew by {(_max_rss() - _RSS_AT_START) / 2**20:.0f} MB"
+    if trace_memory:
+        tracemalloc.start()
+        try:
+            try:
+                fuzz_target(data, "case.bvh")
+            except BVHError:
+                pass
+            peak = tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+        assert peak < 2**30, f"{peak / 2**20:.0f} MB for {len(data)} bytes"
+    if isinstance(out, BVHError):
+        assert out.source == "case.bvh" and (out.line is not None or "joint-frames" in out.message), out
+    return out
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(mutated())
+def test_mutated_files_end_in_bvherror_or_a_correct_result(data: bytes) -> None:
+    """Issue 13: byte flips, truncation, deleted/swapped lines, huge/tiny/NaN numbers, deep nesting."""
+    run_case(data)
+
+
+def test_seeds_are_valid_and_fuzz_target_checks_them() -> None:
+    for seed in SEEDS:
+        assert isinstance(run_case(seed), BVH)
+
+
+@pytest.mark.parametrize("data", [
+    b"", b"\x00" * 1000, b"HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 0\n}\nMOTION\nFrames: 1000000000000\nFrame Time: 0.1\n",
+    BASE.replace("0 90 0", "0 1e308 0").encode(), BASE.replace("Spine", "Sp\x00ine").encode(),
+    BASE.replace("Frames: 3", "Frames: 99999999999999999999").encode(),
+])
+def test_known_bad_inputs_are_refused_with_file_and_line(data: bytes) -> None:
+    out = run_case(data, trace_memory=True)
+    assert isinstance(out, BVHError) or out.n_frames <= 3
+
+
+def test_deep_chain_within_limits() -> None:
+    """A 6,000-deep joint chain with two frames (~300 KB): pointer-doubling FK, capped indentation."""
+    n = 6_000
+    text = ("HIERARCHY\n" + "".join(f"{'ROOT' if i == 0 else 'JOINT'} j\n{{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n" for i in range(n))
+            + "}\n" * n + "MOTION\nFrames: 2\nFrame Time: 0.1\n" + " ".join(["0.5"] * n) + "\n" + " ".join(["1"] * n) + "\n")
+    assert len(text) < 2**20
+    out = run_case(text.encode())
+    assert isinstance(out, BVH) and out.n_joints == n

@@ -17,6 +17,7 @@ from .bvh import (
     BVHWarning,
     PositionMode,
     end_site_positions,
+    decode_bvh,
     format_bvh,
     forward_kinematics,
     local_positions,
@@ -27,6 +28,7 @@ from .bvh import (
 )
 from .capture import Capture, capture_from_bvh, load_capture
 from .export import euler_zxy, export_bvh, movement_to_bvh, trajectory_to_bvh
+from .fuzz import fuzz_target
 from .fit import Fit, FitReport, fit_error, fit_tracks
 from .presets import PRESETS, SkeletonMapping, detect_skeleton, load_mapping, mapping_from_dict, preset, resolve_mapping
 from .retarget import IncompleteMappingError, Retargeted, required_joints, retarget_bvh
@@ -68,4 +70,6 @@ __all__ = [
     "movement_to_bvh",
     "export_bvh",
     "euler_zxy",
+    "fuzz_target",
+    "decode_bvh",
 ]

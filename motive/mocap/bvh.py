@@ -14,7 +14,7 @@ Examples
 from __future__ import annotations
 
 from .bvh_fk import end_site_positions, forward_kinematics, local_positions, local_rotations
-from .bvh_parse import BVHWarning, parse_bvh, read_bvh
+from .bvh_parse import BVHWarning, decode_bvh, parse_bvh, read_bvh
 from .bvh_types import BVH, CHANNEL_NAMES, BVHError, BVHJoint, PositionMode
 from .bvh_write import format_bvh, write_bvh
 
@@ -27,6 +27,7 @@ __all__ = [
     "PositionMode",
     "read_bvh",
     "parse_bvh",
+    "decode_bvh",
     "write_bvh",
     "format_bvh",
     "local_rotations",

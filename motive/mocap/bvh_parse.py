@@ -20,6 +20,7 @@ does not back (with no channels, a frame is an empty row and must be there).
 from __future__ import annotations
 
 import io
+import math
 import os
 import re
 import warnings
@@ -30,7 +31,7 @@ import numpy as np
 
 from .bvh_types import BVH, CHANNEL_NAMES, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, check_name
 
-__all__ = ["read_bvh", "parse_bvh", "BVHWarning"]
+__all__ = ["read_bvh", "parse_bvh", "decode_bvh", "BVHWarning"]
 
 
 class BVHWarning(UserWarning):
@@ -50,10 +51,20 @@ _SPACE[np.frombuffer(b" \t\n\v\f", dtype=np.uint8)] = True
 
 
 class _Tok:
-    __slots__ = ("text", "start", "end", "line", "col")
+    """A header token; its 1-based line and column are worked out only when asked for (errors)."""
 
-    def __init__(self, text: str, start: int, end: int, line: int, col: int) -> None:
-        self.text, self.start, self.end, self.line, self.col = text, start, end, line, col
+    __slots__ = ("text", "start", "end", "_src")
+
+    def __init__(self, text: str, start: int, end: int, src: str) -> None:
+        self.text, self.start, self.end, self._src = text, start, end, src
+
+    @property
+    def line(self) -> int:
+        return self._src.count("\n", 0, self.start) + 1
+
+    @property
+    def col(self) -> int:
+        return self.start - (self._src.rfind("\n", 0, self.start) + 1) + 1
 
 
 class _Lexer:
@@ -64,22 +75,16 @@ class _Lexer:
         self.source = source
         self._it: Iterator[re.Match[str]] = _TOKEN.finditer(text)
         self._peeked: _Tok | None = None
-        self._line = 1
-        self._line_start = 0
-        self._scanned = 0
-        self.eof_line = text.count("\n") + 1
+
+    @property
+    def eof_line(self) -> int:
+        return self.text.count("\n") + 1
 
     def _advance(self) -> _Tok | None:
         m = next(self._it, None)
         if m is None:
             return None
-        s = m.start()
-        n = self.text.count("\n", self._scanned, s)
-        if n:
-            self._line += n
-            self._line_start = self.text.rindex("\n", self._scanned, s) + 1
-        self._scanned = s
-        return _Tok(m.group(), s, m.end(), self._line, s - self._line_start + 1)
+        return _Tok(m.group(), m.start(), m.end(), self.text)
 
     def peek(self) -> _Tok | None:
         if self._peeked is None:
@@ -87,10 +92,13 @@ class _Lexer:
         return self._peeked
 
     def next(self, expected: str) -> _Tok:
-        t = self.peek()
+        t = self._peeked
         if t is None:
-            raise BVHError(f"unexpected end of file; expected {expected}", source=self.source, line=self.eof_line)
-        self._peeked = None
+            t = self._advance()
+            if t is None:
+                raise BVHError(f"unexpected end of file; expected {expected}", source=self.source, line=self.eof_line)
+        else:
+            self._peeked = None
         return t
 
     def error(self, tok: _Tok, expected: str) -> BVHError:
@@ -107,7 +115,7 @@ class _Lexer:
         if not _NUMBER.match(t.text):
             raise self.error(t, what)
         v = float(t.text)
-        if not np.isfinite(v):
+        if not math.isfinite(v):
             raise BVHError(f"{what} {t.text!r} is not finite", source=self.source, line=t.line, column=t.col)
         if abs(v) > VALUE_LIMIT:
             raise BVHError(f"{what} {t.text[:40]!r} is out of range (magnitude at most {VALUE_LIMIT:g})",
@@ -123,8 +131,10 @@ class _Lexer:
     def name(self, kw: _Tok) -> tuple[str, bool]:
         """The rest of ``kw``'s line as a name; True if it ended with ``{``."""
         toks: list[_Tok] = []
-        while (t := self.peek()) is not None and t.line == kw.line:
+        end = kw.end
+        while (t := self.peek()) is not None and self.text.find("\n", end, t.start) < 0:  # same line
             toks.append(self.next("a name"))
+            end = t.end
         brace = False
         if toks and toks[-1].text == "{":
             toks.pop()
@@ -466,9 +476,13 @@ def read_bvh(
     numbers are ASCII). Lengths are in the file's unit times ``scale``.
     """
     p = Path(path)
-    data = p.read_bytes()
+    return parse_bvh(decode_bvh(p.read_bytes(), encoding), source=str(p), strict=strict,
+                     position_mode=position_mode, scale=scale)
+
+
+def decode_bvh(data: bytes, encoding: str = "utf-8") -> str:
+    """The text of a BVH file's bytes as :func:`read_bvh` reads them: ``encoding``, else Latin-1."""
     try:
-        text = data.decode(encoding)
+        return data.decode(encoding)
     except UnicodeDecodeError:
-        text = data.decode("latin-1")
-    return parse_bvh(text, source=str(p), strict=strict, position_mode=position_mode, scale=scale)
+        return data.decode("latin-1")

@@ -23,7 +23,8 @@ Conventions
 
 from __future__ import annotations
 
-import unicodedata
+import math
+import re
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -98,6 +99,15 @@ class BVHError(ValueError):
 
 
 def _frozen_array(a: ArrayLike, shape: tuple[int | None, ...], what: str) -> Array:
+    if shape == (3,) and type(a) is tuple and len(a) == 3 and all(type(x) is float for x in a):
+        # the reader's offsets: checked in Python (numpy calls cost more than the work on 3 floats)
+        if not all(math.isfinite(x) for x in a):
+            raise BVHError(f"{what}: values must be finite")
+        if max(abs(x) for x in a) > VALUE_LIMIT:
+            raise BVHError(f"{what}: values must be within +-{VALUE_LIMIT:g}, got {max(abs(x) for x in a)!r}")
+        arr = np.array(a)
+        arr.setflags(write=False)
+        return arr
     arr = np.array(a, dtype=np.float64, copy=True)
     if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
         raise BVHError(f"{what}: expected shape {shape}, got {arr.shape}")
@@ -115,10 +125,12 @@ def check_name(name: str) -> int | None:
     Control characters (``\\x00``-``\\x1f``, ``\\x7f``-``\\x9f``, tabs
     included), line and paragraph separators and braces are refused.
     """
-    for i, c in enumerate(name):
-        if c in "{}" or unicodedata.category(c) in ("Cc", "Zl", "Zp"):
-            return i
-    return None
+    m = _BAD_NAME_CHAR.search(name)
+    return None if m is None else m.start()
+
+
+#: Braces and the characters of Unicode categories Cc (C0, DEL, C1), Zl and Zp.
+_BAD_NAME_CHAR = re.compile("[{}\x00-\x1f\x7f-\x9f\u2028\u2029]")
 
 
 @dataclass(frozen=True, eq=False)
