@@ -41,23 +41,43 @@ def _check_size(bvh: BVH, limit: int | None) -> None:
         )
 
 
-def _half_angle_cos_sin(bvh: BVH) -> tuple[Array, Array]:
-    """``cos`` and ``sin`` of half of every channel's angle, each ``(C, F)``.
+def _half_angle_cos_sin(bvh: BVH, cols: NDArray[np.int64]) -> tuple[Array, Array, NDArray[np.int64]]:
+    """``cos`` and ``sin`` of half the angle of the channels ``cols``, and each channel's row in them.
 
-    Columns constant over the frames (common: unused fingers, fixed
-    channels) are evaluated once and broadcast.
+    Returns ``cos, sin`` of shape ``(R, F)`` and ``row`` of length ``C``: channel
+    ``c``'s values are ``cos[row[c]]``. Channels constant over the frames
+    (common: unused fingers, fixed channels) are evaluated once and
+    broadcast; the others are computed straight into their rows.
     """
     m = bvh.motion
-    C, F = bvh.n_channels, bvh.n_frames
-    cos, sin = np.empty((C, F)), np.empty((C, F))
-    if F == 0:
-        return cos, sin
-    varies = ~(m == m[:1]).all(axis=0)
-    h = m[:, varies].T * (np.pi / 360.0)
-    cos[varies], sin[varies] = np.cos(h), np.sin(h)
-    h0 = m[0, ~varies] * (np.pi / 360.0)
-    cos[~varies], sin[~varies] = np.cos(h0)[:, None], np.sin(h0)[:, None]
-    return cos, sin
+    F = bvh.n_frames
+    row = np.full(bvh.n_channels, -1, dtype=np.int64)
+    const = (m[:, cols] == m[:1, cols]).all(axis=0) if F else np.ones(len(cols), dtype=bool)
+    var_cols, const_cols = cols[~const], cols[const]
+    V = len(var_cols)
+    row[var_cols] = np.arange(V)
+    row[const_cols] = V + np.arange(len(const_cols))
+    cos, sin = np.empty((len(cols), F)), np.empty((len(cols), F))
+    if F:
+        h = m[:, var_cols].T * (np.pi / 360.0)
+        np.cos(h, out=cos[:V])
+        np.sin(h, out=sin[:V])
+        h0 = m[0, const_cols] * (np.pi / 360.0)
+        cos[V:] = np.cos(h0)[:, None]
+        sin[V:] = np.sin(h0)[:, None]
+    return cos, sin, row
+
+
+def _times_axis(q: tuple, axis: int, c: Array, s: Array) -> tuple:
+    """``q * (c, s e_axis)``: the Hamilton product (:func:`~motive.rotation.qmul_parts`) with a
+    rotation about one coordinate axis, its zero components dropped (12 array operations, not 28).
+    """
+    w, x, y, z = q
+    if axis == 0:
+        return (w * c - x * s, w * s + x * c, y * c + z * s, z * c - y * s)
+    if axis == 1:
+        return (w * c - y * s, x * c - z * s, w * s + y * c, z * c + x * s)
+    return (w * c - z * s, x * c + y * s, y * c - x * s, w * s + z * c)
 
 
 def _local_rotation_parts(bvh: BVH) -> Array:
@@ -80,14 +100,15 @@ def _local_rotation_parts(bvh: BVH) -> Array:
         out[0, groups.pop("")[0]] = 1.0
     if not groups:
         return out
-    cos, sin = _half_angle_cos_sin(bvh)
+    rot_cols = np.array(sorted(c for _, cols in groups.values() for cc in cols for c in cc), dtype=np.int64)
+    cos, sin, row = _half_angle_cos_sin(bvh, rot_cols)
     for order, (idx, cols) in groups.items():
-        cidx = np.array(cols).T  # (len(order), n)
-        q = None
-        for k, a in enumerate(order):
-            c, s = cos[cidx[k]], sin[cidx[k]]
-            comps = (c, *(s if i == _AXIS[a] else 0.0 for i in range(3)))
-            q = comps if q is None else qmul_parts(q, comps)
+        ridx = row[np.array(cols).T]  # (len(order), n)
+        a = _AXIS[order[0]]
+        c, s = cos[ridx[0]], sin[ridx[0]]
+        q: tuple = (c, *(s if i == a else 0.0 for i in range(3)))
+        for k in range(1, len(order)):
+            q = _times_axis(q, _AXIS[order[k]], cos[ridx[k]], sin[ridx[k]])
         for i in range(4):
             out[i, idx] = q[i]
     return out

@@ -300,6 +300,7 @@ def _fast_motion(body: str, n_frames: int, n_ch: int) -> np.ndarray | None:
         return None
     if values.shape != (n_frames, n_ch) or not (np.abs(values) <= VALUE_LIMIT).all():  # also False for nan
         return None
+    values.setflags(write=False)  # BVH keeps it as it is, without a copy
     return values
 
 

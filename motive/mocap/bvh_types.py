@@ -108,12 +108,16 @@ def _frozen_array(a: ArrayLike, shape: tuple[int | None, ...], what: str) -> Arr
         arr = np.array(a)
         arr.setflags(write=False)
         return arr
-    arr = np.array(a, dtype=np.float64, copy=True)
+    if (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.base is None and not a.flags.writeable
+            and a.flags.c_contiguous):
+        arr = a  # read-only and owning its data (the reader's arrays): nobody can change it, no copy
+    else:
+        arr = np.array(a, dtype=np.float64, copy=True)
     if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
         raise BVHError(f"{what}: expected shape {shape}, got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise BVHError(f"{what}: values must be finite")
-    if arr.size and np.abs(arr).max() > VALUE_LIMIT:
+    if not (np.abs(arr) <= VALUE_LIMIT).all():  # also false for nan and inf
+        if not np.all(np.isfinite(arr)):
+            raise BVHError(f"{what}: values must be finite")
         raise BVHError(f"{what}: values must be within +-{VALUE_LIMIT:g}, got {float(np.abs(arr).max())!r}")
     arr.setflags(write=False)
     return arr
