@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -267,7 +268,7 @@ class BVH:
         """Number of channels per frame ``C``."""
         return int(self.motion.shape[1])
 
-    @property
+    @cached_property
     def names(self) -> tuple[str, ...]:
         """Joint names in order."""
         return tuple(j.name for j in self.joints)
@@ -282,7 +283,7 @@ class BVH:
         """Rest offsets, shape ``(J, 3)``, file length unit."""
         return np.stack([j.offset for j in self.joints])
 
-    @property
+    @cached_property
     def channel_starts(self) -> tuple[int, ...]:
         """First motion column of each joint, length ``J``."""
         out, k = [], 0

@@ -28,6 +28,7 @@ with ``name``, ``scale`` (metres per file unit) and ``up`` (``"y"`` or
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import tomllib
@@ -80,10 +81,17 @@ class SkeletonMapping:
         """Motive joint -> capture joint index, for the joints ``bvh`` has.
 
         Exact names win over names matched without a ``namespace:`` prefix.
+        For the presets the answer is remembered per list of joint names (a
+        folder of clips from one skeleton resolves once).
         """
-        exact = {n: i for i, n in enumerate(bvh.names)}
+        if PRESETS.get(self.name) is self:
+            return dict(_resolve_preset(self.name, bvh.names))
+        return self._resolve(bvh.names)
+
+    def _resolve(self, names: tuple[str, ...]) -> dict[str, int]:
+        exact = {n: i for i, n in enumerate(names)}
         bare: dict[str, int] = {}
-        for i, n in enumerate(bvh.names):
+        for i, n in enumerate(names):
             bare.setdefault(_bare(n), i)
         out: dict[str, int] = {}
         for motive, candidates in self.joints.items():
@@ -98,6 +106,11 @@ class SkeletonMapping:
         """Plain data (the file format of :func:`load_mapping`)."""
         return {"name": self.name, "scale": self.scale, "up": self.up,
                 "joints": {k: (v[0] if len(v) == 1 else list(v)) for k, v in self.joints.items()}}
+
+
+@functools.lru_cache(maxsize=256)
+def _resolve_preset(preset: str, names: tuple[str, ...]) -> tuple[tuple[str, int], ...]:
+    return tuple(PRESETS[preset]._resolve(names).items())
 
 
 def _bare(name: str) -> str:
