@@ -22,7 +22,10 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
     p = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent if str(p.parent) else ".")
     try:
-        os.fchmod(fd, _new_file_mode(p))
+        if hasattr(os, "fchmod"):  # POSIX; elsewhere chmod by name (Windows keeps only read-only)
+            os.fchmod(fd, _new_file_mode(p))
+        else:  # pragma: no cover
+            os.chmod(tmp, _new_file_mode(p))
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
             fh.write(text)
             fh.flush()

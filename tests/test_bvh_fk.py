@@ -97,3 +97,41 @@ def test_end_sites_and_shapes() -> None:
     assert idx.tolist() == [1]
     np.testing.assert_allclose(sites[:, 0], [[2, 0, 0], [0, 2, 0]], atol=1e-12)
     assert b.forward_kinematics()[1].shape == (2, 2, 3)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_pointer_doubling_equals_the_level_loop(seed: int) -> None:
+    """Deep hierarchies take the doubling path; on any hierarchy both give the same poses."""
+    from motive.mocap import bvh_fk
+
+    rng = np.random.default_rng(seed)
+    b = random_bvh(rng, n_joints=80, n_frames=7)
+    depth = bvh_fk._depths(b.parents)
+    q1, p1 = bvh_fk._fk_by_levels(b, b.parents, depth)
+    q2, p2 = bvh_fk._fk_by_doubling(b, b.parents)
+    np.testing.assert_allclose(p2, p1, atol=1e-9)
+    np.testing.assert_allclose(np.abs(np.einsum("cjf,cjf->jf", q1, q2)), 1.0, atol=1e-12)
+    # a chain deeper than the level loop's limit goes through forward_kinematics by doubling
+    n = bvh_fk._LEVEL_LOOP_MAX + 30
+    chain = BVH(tuple(BVHJoint(f"c{i}", i - 1, [0, 1, 0], ("Zrotation",)) for i in range(n)), 0.1, np.full((2, n), 1.0))
+    _, p = forward_kinematics(chain)
+    # joint k's frame is turned by k + 1 degrees about z; joint i sits at its parent plus the
+    # parent-turned offset (0, 1, 0); the root at its offset
+    ang = np.radians(np.arange(1, n))
+    expected = np.array([0.0, 1.0]) + np.cumsum(np.stack([-np.sin(ang), np.cos(ang)], -1), axis=0)
+    np.testing.assert_allclose(p[0, 1:, :2], expected, atol=1e-9)
+
+
+def test_axis_product_matches_the_hamilton_product() -> None:
+    from motive import rotation as R
+    from motive.mocap.bvh_fk import _times_axis
+
+    rng = np.random.default_rng(4)
+    q = R.normalize(rng.normal(size=(50, 4)))
+    h = rng.uniform(-3, 3, size=50)
+    for axis in range(3):
+        e = np.zeros((50, 4))
+        e[:, 0] = np.cos(h)
+        e[:, 1 + axis] = np.sin(h)
+        got = np.stack(_times_axis(tuple(q.T), axis, np.cos(h), np.sin(h)), -1)
+        np.testing.assert_allclose(got, R.qmul(q, e), atol=1e-15)

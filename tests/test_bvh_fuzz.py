@@ -257,3 +257,4 @@ def test_deep_chain_within_limits() -> None:
     assert len(text) < 2**20
     out = run_case(text.encode())
     assert isinstance(out, BVH) and out.n_joints == n
+    assert len(format_bvh(out)) < 5 * len(text)  # indentation is capped: the text is not quadratic in the depth
