@@ -19,7 +19,6 @@ does not back (with no channels, a frame is an empty row and must be there).
 
 from __future__ import annotations
 
-import io
 import math
 import os
 import re
@@ -29,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .bvh_types import BVH, CHANNEL_NAMES, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, check_name
+from .bvh_types import BVH, CHANNEL_NAMES, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, _within_limit, check_name
 
 __all__ = ["read_bvh", "parse_bvh", "decode_bvh", "BVHWarning"]
 
@@ -295,10 +294,10 @@ def _fast_motion(body: str, n_frames: int, n_ch: int) -> np.ndarray | None:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            values = np.loadtxt(io.StringIO(body), dtype=np.float64, comments=None, ndmin=2)
+            values = np.loadtxt(body.split("\n"), dtype=np.float64, comments=None, ndmin=2)
     except ValueError:
         return None
-    if values.shape != (n_frames, n_ch) or not (np.abs(values) <= VALUE_LIMIT).all():  # also False for nan
+    if values.shape != (n_frames, n_ch) or not _within_limit(values):  # also False for nan
         return None
     values.setflags(write=False)  # BVH keeps it as it is, without a copy
     return values

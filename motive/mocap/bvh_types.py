@@ -116,12 +116,19 @@ def _frozen_array(a: ArrayLike, shape: tuple[int | None, ...], what: str) -> Arr
         arr = np.array(a, dtype=np.float64, copy=True)
     if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
         raise BVHError(f"{what}: expected shape {shape}, got {arr.shape}")
-    if not (np.abs(arr) <= VALUE_LIMIT).all():  # also false for nan and inf
+    if not _within_limit(arr):
         if not np.all(np.isfinite(arr)):
             raise BVHError(f"{what}: values must be finite")
         raise BVHError(f"{what}: values must be within +-{VALUE_LIMIT:g}, got {float(np.abs(arr).max())!r}")
     arr.setflags(write=False)
     return arr
+
+
+def _within_limit(arr: np.ndarray) -> bool:
+    """All values finite and within :data:`VALUE_LIMIT` (two reductions, no temporary array; nan fails)."""
+    if arr.size == 0:
+        return True
+    return bool(-VALUE_LIMIT <= arr.min() and arr.max() <= VALUE_LIMIT)
 
 
 def check_name(name: str) -> int | None:
