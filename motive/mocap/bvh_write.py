@@ -56,15 +56,27 @@ def _column_formats(motion: np.ndarray, precision: int | None) -> list[str]:
         return [f"%.{precision}g"] * C
     fmts = ["%r"] * C
     todo = np.flatnonzero(np.abs(motion).max(axis=0, initial=0.0) < _FIXED_LIMIT)
+    if todo.size == 0:
+        return fmts
+    # the smallest d on the first rows is a lower bound for the whole column: find it there,
+    # then confirm on all rows (one full pass for most columns), raising d where it fails
+    start = np.full(C, _MAX_DECIMALS + 1)
+    head = motion[:64, todo]
+    for d in range(_MAX_DECIMALS, -1, -1):
+        s = 10.0**d
+        start[todo[(np.rint(head * s) / s == head).all(axis=0)]] = d
     for d in range(_MAX_DECIMALS + 1):
+        cols = todo[start[todo] <= d]
+        if cols.size == 0:
+            continue
+        s = 10.0**d
+        sub = motion[:, cols]
+        exact = (np.rint(sub * s) / s == sub).all(axis=0)
+        for c in cols[exact]:
+            fmts[int(c)] = f"%.{d}f"
+        todo = np.setdiff1d(todo, cols[exact], assume_unique=True)
         if todo.size == 0:
             break
-        s = 10.0**d
-        sub = motion[:, todo]
-        exact = (np.rint(sub * s) / s == sub).all(axis=0)
-        for c in todo[exact]:
-            fmts[int(c)] = f"%.{d}f"
-        todo = todo[~exact]
     return fmts
 
 
