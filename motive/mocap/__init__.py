@@ -17,6 +17,7 @@ from .bvh import (
     BVHWarning,
     PositionMode,
     end_site_positions,
+    decode_bvh,
     format_bvh,
     forward_kinematics,
     local_positions,
@@ -27,9 +28,10 @@ from .bvh import (
 )
 from .capture import Capture, capture_from_bvh, load_capture
 from .export import euler_zxy, export_bvh, movement_to_bvh, trajectory_to_bvh
+from .fuzz import fuzz_target
 from .fit import Fit, FitReport, fit_error, fit_tracks
 from .presets import PRESETS, SkeletonMapping, detect_skeleton, load_mapping, mapping_from_dict, preset, resolve_mapping
-from .retarget import Retargeted, retarget_bvh
+from .retarget import IncompleteMappingError, Retargeted, required_joints, retarget_bvh
 
 __all__ = [
     "BVH",
@@ -51,6 +53,8 @@ __all__ = [
     "capture_from_bvh",
     "Retargeted",
     "retarget_bvh",
+    "IncompleteMappingError",
+    "required_joints",
     "SkeletonMapping",
     "PRESETS",
     "preset",
@@ -66,4 +70,6 @@ __all__ = [
     "movement_to_bvh",
     "export_bvh",
     "euler_zxy",
+    "fuzz_target",
+    "decode_bvh",
 ]

@@ -11,11 +11,15 @@ ROOTs; joint names running to the end of the line (``:`` and spaces kept), with
 ``{`` optionally on the name's line; LF, CRLF or lone CR line ends, tabs;
 numbers such as ``.0083333``, ``-.2E1``, ``3e+00``; ``Frames: 0``; leaf joints
 without an End Site. Rejected with a :class:`BVHError` naming file, line and
-column: anything else, including ``nan``/``inf`` and values that overflow.
+column: anything else, including ``nan``/``inf``, numbers beyond
+:data:`~motive.mocap.bvh_types.VALUE_LIMIT` (``1e12``) in magnitude, control
+characters (NUL, tabs...) in joint names, and a frame count the file's data
+does not back (with no channels, a frame is an empty row and must be there).
 """
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import warnings
@@ -24,9 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .bvh_types import BVH, CHANNEL_NAMES, BVHError, BVHJoint, PositionMode
+from .bvh_types import BVH, CHANNEL_NAMES, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, _within_limit, check_name
 
-__all__ = ["read_bvh", "parse_bvh", "BVHWarning"]
+__all__ = ["read_bvh", "parse_bvh", "decode_bvh", "BVHWarning"]
 
 
 class BVHWarning(UserWarning):
@@ -46,10 +50,20 @@ _SPACE[np.frombuffer(b" \t\n\v\f", dtype=np.uint8)] = True
 
 
 class _Tok:
-    __slots__ = ("text", "start", "end", "line", "col")
+    """A header token; its 1-based line and column are worked out only when asked for (errors)."""
 
-    def __init__(self, text: str, start: int, end: int, line: int, col: int) -> None:
-        self.text, self.start, self.end, self.line, self.col = text, start, end, line, col
+    __slots__ = ("text", "start", "end", "_src")
+
+    def __init__(self, text: str, start: int, end: int, src: str) -> None:
+        self.text, self.start, self.end, self._src = text, start, end, src
+
+    @property
+    def line(self) -> int:
+        return self._src.count("\n", 0, self.start) + 1
+
+    @property
+    def col(self) -> int:
+        return self.start - (self._src.rfind("\n", 0, self.start) + 1) + 1
 
 
 class _Lexer:
@@ -60,22 +74,16 @@ class _Lexer:
         self.source = source
         self._it: Iterator[re.Match[str]] = _TOKEN.finditer(text)
         self._peeked: _Tok | None = None
-        self._line = 1
-        self._line_start = 0
-        self._scanned = 0
-        self.eof_line = text.count("\n") + 1
+
+    @property
+    def eof_line(self) -> int:
+        return self.text.count("\n") + 1
 
     def _advance(self) -> _Tok | None:
         m = next(self._it, None)
         if m is None:
             return None
-        s = m.start()
-        n = self.text.count("\n", self._scanned, s)
-        if n:
-            self._line += n
-            self._line_start = self.text.rindex("\n", self._scanned, s) + 1
-        self._scanned = s
-        return _Tok(m.group(), s, m.end(), self._line, s - self._line_start + 1)
+        return _Tok(m.group(), m.start(), m.end(), self.text)
 
     def peek(self) -> _Tok | None:
         if self._peeked is None:
@@ -83,10 +91,13 @@ class _Lexer:
         return self._peeked
 
     def next(self, expected: str) -> _Tok:
-        t = self.peek()
+        t = self._peeked
         if t is None:
-            raise BVHError(f"unexpected end of file; expected {expected}", source=self.source, line=self.eof_line)
-        self._peeked = None
+            t = self._advance()
+            if t is None:
+                raise BVHError(f"unexpected end of file; expected {expected}", source=self.source, line=self.eof_line)
+        else:
+            self._peeked = None
         return t
 
     def error(self, tok: _Tok, expected: str) -> BVHError:
@@ -103,8 +114,11 @@ class _Lexer:
         if not _NUMBER.match(t.text):
             raise self.error(t, what)
         v = float(t.text)
-        if not np.isfinite(v):
+        if not math.isfinite(v):
             raise BVHError(f"{what} {t.text!r} is not finite", source=self.source, line=t.line, column=t.col)
+        if abs(v) > VALUE_LIMIT:
+            raise BVHError(f"{what} {t.text[:40]!r} is out of range (magnitude at most {VALUE_LIMIT:g})",
+                           source=self.source, line=t.line, column=t.col)
         return v
 
     def integer(self, what: str) -> tuple[int, _Tok]:
@@ -116,8 +130,10 @@ class _Lexer:
     def name(self, kw: _Tok) -> tuple[str, bool]:
         """The rest of ``kw``'s line as a name; True if it ended with ``{``."""
         toks: list[_Tok] = []
-        while (t := self.peek()) is not None and t.line == kw.line:
+        end = kw.end
+        while (t := self.peek()) is not None and self.text.find("\n", end, t.start) < 0:  # same line
             toks.append(self.next("a name"))
+            end = t.end
         brace = False
         if toks and toks[-1].text == "{":
             toks.pop()
@@ -131,6 +147,14 @@ class _Lexer:
                 source=self.source,
                 line=kw.line,
                 column=kw.col + len(kw.text) + 1,
+            )
+        bad = check_name(name)
+        if bad is not None:
+            raise BVHError(
+                f"joint name {name[:40]!r}: control character {name[bad]!r} is not allowed in a name",
+                source=self.source,
+                line=kw.line,
+                column=toks[0].col + bad,
             )
         return name, brace
 
@@ -273,8 +297,9 @@ def _fast_motion(body: str, n_frames: int, n_ch: int) -> np.ndarray | None:
             values = np.loadtxt(body.split("\n"), dtype=np.float64, comments=None, ndmin=2)
     except ValueError:
         return None
-    if values.shape != (n_frames, n_ch) or not np.isfinite(values).all():
+    if values.shape != (n_frames, n_ch) or not _within_limit(values):  # also False for nan
         return None
+    values.setflags(write=False)  # BVH keeps it as it is, without a copy
     return values
 
 
@@ -314,16 +339,32 @@ def _parse_motion(
                 line, col = _locate(text, start + int(starts[k]))
                 raise BVHError(f"found {tk[:40]!r} in MOTION data; expected a number", source=source, line=line, column=col) from None
         raise  # pragma: no cover
-    if not np.all(np.isfinite(values)):
-        k = int(np.flatnonzero(~np.isfinite(values))[0])
+    bad = ~(np.abs(values) <= VALUE_LIMIT)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
         line, col = _locate(text, start + int(starts[k]))
-        raise BVHError(f"value {tokens[k][:40]!r} is not finite", source=source, line=line, column=col)
+        why = "is not finite" if not np.isfinite(values[k]) else f"is out of range (magnitude at most {VALUE_LIMIT:g})"
+        raise BVHError(f"value {tokens[k][:40]!r} {why}", source=source, line=line, column=col)
 
     def where(k: int) -> tuple[int, int]:
         return _locate(text, start + int(starts[k])) if k < n_tok else (text.count("\n") + 1, None)  # type: ignore[return-value]
 
     expected = n_frames * n_ch
     frames = n_frames
+    if n_ch == 0 and n_tok == 0:
+        # no channels: a frame is an empty row, and the rows must be there
+        # (the count is otherwise unbacked: 'Frames: 10**12' would cost FK terabytes)
+        # lines after the Frame Time line; a last line without a line break counts too
+        rows = max(body.count("\n") - 1 + (1 if body and not body.endswith("\n") else 0), 0)
+        rows = min(rows, n_frames)
+        if rows < n_frames:
+            msg = (f"'Frames: {n_frames}' declares {n_frames} frames but the hierarchy has no channels and "
+                   f"the file holds {rows} (empty) frame rows")
+            if strict:
+                raise BVHError(msg + " (strict=False reads the rows that are there)", source=source,
+                               line=frames_tok.line, column=frames_tok.col)
+            warnings.warn(f"{source}:{frames_tok.line}: {msg}; reading {rows} frames", BVHWarning, stacklevel=4)
+        return np.zeros((rows, 0))
     if n_tok != expected:
         if n_ch == 0:
             line, col = where(0)
@@ -435,9 +476,13 @@ def read_bvh(
     numbers are ASCII). Lengths are in the file's unit times ``scale``.
     """
     p = Path(path)
-    data = p.read_bytes()
+    return parse_bvh(decode_bvh(p.read_bytes(), encoding), source=str(p), strict=strict,
+                     position_mode=position_mode, scale=scale)
+
+
+def decode_bvh(data: bytes, encoding: str = "utf-8") -> str:
+    """The text of a BVH file's bytes as :func:`read_bvh` reads them: ``encoding``, else Latin-1."""
     try:
-        text = data.decode(encoding)
+        return data.decode(encoding)
     except UnicodeDecodeError:
-        text = data.decode("latin-1")
-    return parse_bvh(text, source=str(p), strict=strict, position_mode=position_mode, scale=scale)
+        return data.decode("latin-1")

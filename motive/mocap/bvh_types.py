@@ -16,11 +16,17 @@ Conventions
 * Position channels (on any joint) *replace* the matching OFFSET component
   (``position_mode="replace"``, as Blender reads them); ``"add"`` adds them to
   the OFFSET instead. Components without a channel keep the OFFSET value.
+* Every number (offsets, End Sites, channel values) lies within
+  :data:`VALUE_LIMIT` (``1e12``) in magnitude, so forward kinematics stays
+  finite on any hierarchy; joint names hold no control characters.
 """
 
 from __future__ import annotations
 
+import math
+import re
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -32,6 +38,8 @@ __all__ = [
     "BVH",
     "CHANNEL_NAMES",
     "PositionMode",
+    "VALUE_LIMIT",
+    "check_name",
 ]
 
 Array = NDArray[np.float64]
@@ -46,6 +54,11 @@ CHANNEL_NAMES: tuple[str, ...] = (
     "Yrotation",
     "Zrotation",
 )
+
+
+#: Largest magnitude of any BVH number (file units or degrees). Real captures
+#: stay below ``1e6``; the bound keeps sums and rotations down any hierarchy finite.
+VALUE_LIMIT = 1e12
 
 
 class BVHError(ValueError):
@@ -87,13 +100,49 @@ class BVHError(ValueError):
 
 
 def _frozen_array(a: ArrayLike, shape: tuple[int | None, ...], what: str) -> Array:
-    arr = np.array(a, dtype=np.float64, copy=True)
+    if shape == (3,) and type(a) is tuple and len(a) == 3 and all(type(x) is float for x in a):
+        # the reader's offsets: checked in Python (numpy calls cost more than the work on 3 floats)
+        if not all(math.isfinite(x) for x in a):
+            raise BVHError(f"{what}: values must be finite")
+        if max(abs(x) for x in a) > VALUE_LIMIT:
+            raise BVHError(f"{what}: values must be within +-{VALUE_LIMIT:g}, got {max(abs(x) for x in a)!r}")
+        arr = np.array(a)
+        arr.setflags(write=False)
+        return arr
+    if (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.base is None and not a.flags.writeable
+            and a.flags.c_contiguous):
+        arr = a  # read-only and owning its data (the reader's arrays): nobody can change it, no copy
+    else:
+        arr = np.array(a, dtype=np.float64, copy=True)
     if arr.ndim != len(shape) or any(s is not None and s != n for s, n in zip(shape, arr.shape)):
         raise BVHError(f"{what}: expected shape {shape}, got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise BVHError(f"{what}: values must be finite")
+    if not _within_limit(arr):
+        if not np.all(np.isfinite(arr)):
+            raise BVHError(f"{what}: values must be finite")
+        raise BVHError(f"{what}: values must be within +-{VALUE_LIMIT:g}, got {float(np.abs(arr).max())!r}")
     arr.setflags(write=False)
     return arr
+
+
+def _within_limit(arr: np.ndarray) -> bool:
+    """All values finite and within :data:`VALUE_LIMIT` (two reductions, no temporary array; nan fails)."""
+    if arr.size == 0:
+        return True
+    return bool(-VALUE_LIMIT <= arr.min() and arr.max() <= VALUE_LIMIT)
+
+
+def check_name(name: str) -> int | None:
+    """Index of the first character not allowed in a joint name, or None.
+
+    Control characters (``\\x00``-``\\x1f``, ``\\x7f``-``\\x9f``, tabs
+    included), line and paragraph separators and braces are refused.
+    """
+    m = _BAD_NAME_CHAR.search(name)
+    return None if m is None else m.start()
+
+
+#: Braces and the characters of Unicode categories Cc (C0, DEL, C1), Zl and Zp.
+_BAD_NAME_CHAR = re.compile("[{}\x00-\x1f\x7f-\x9f\u2028\u2029]")
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,7 +152,8 @@ class BVHJoint:
     Parameters
     ----------
     name : str
-        As in the file (may contain ``:`` or spaces; no line breaks or braces).
+        As in the file (may contain ``:`` or spaces; no braces, line breaks or
+        other control characters, see :func:`check_name`).
     parent : int
         Index of the parent joint in :attr:`BVH.joints`, ``-1`` for a ROOT.
     offset : array, shape ``(3,)``
@@ -123,8 +173,12 @@ class BVHJoint:
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name or self.name != self.name.strip():
             raise BVHError(f"joint name {self.name!r}: must be a non-empty string without surrounding spaces")
-        if any(c in self.name for c in "{}\n\r"):
-            raise BVHError(f"joint name {self.name!r}: must not contain braces or line breaks")
+        bad = check_name(self.name)
+        if bad is not None:
+            raise BVHError(
+                f"joint name {self.name!r}: character {self.name[bad]!r} at {bad + 1} is not allowed "
+                "(no braces, control characters or line breaks)"
+            )
         object.__setattr__(self, "offset", _frozen_array(self.offset, (3,), f"joint {self.name!r} offset"))
         if self.end_site is not None:
             object.__setattr__(
@@ -221,7 +275,7 @@ class BVH:
         """Number of channels per frame ``C``."""
         return int(self.motion.shape[1])
 
-    @property
+    @cached_property
     def names(self) -> tuple[str, ...]:
         """Joint names in order."""
         return tuple(j.name for j in self.joints)
@@ -236,7 +290,7 @@ class BVH:
         """Rest offsets, shape ``(J, 3)``, file length unit."""
         return np.stack([j.offset for j in self.joints])
 
-    @property
+    @cached_property
     def channel_starts(self) -> tuple[int, ...]:
         """First motion column of each joint, length ``J``."""
         out, k = [], 0
