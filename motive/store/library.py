@@ -27,6 +27,7 @@ from ..movement import Choice, Free, Range, SimpleMovement, SuperMovement
 from ..notation.entries import KINDS, BodyEntry, Entry, MovementClass, MovementEntry, PoseEntry, entry_from_dict
 from ..notation.errors import NotationError
 from ..notation.reader import check_references, collect_paths, library_files
+from ..notation.sources import target_below, unsafe_source
 from ..notation.writer import write_library
 from .engine import make_engine, resolve_url
 from .models import SCHEMA_VERSION, UNBOUNDED, Base, BodyRow, ClassRow, ExemplarRow, MetaRow, MovementRow, PoseRow, StepRow
@@ -358,6 +359,8 @@ class Library:
             for e in batch:
                 data = _dumps(e)
                 src = sources.get((kind, e.name), "")
+                if src and unsafe_source(src):  # export writes DIR/source: it must stay below DIR
+                    raise LibraryError(f"{kind} {e.name!r}: source {src!r} {unsafe_source(src)}; nothing was changed")
                 if e.name in existing:
                     oid, odata, osrc = existing[e.name]
                     if odata == data and (osrc == src or not src):
@@ -641,6 +644,14 @@ class Library:
                 row = _ROW[k]
                 for d, src in s.execute(select(row.data, row.source).order_by(row.name)):
                     files.setdefault(src or fallback[k], []).append(entry_from_dict(json.loads(d)))
+        bad = []  # whatever the database holds, nothing is written outside folder
+        for rel, ents in files.items():
+            try:
+                target_below(folder, rel)
+            except ValueError as exc:
+                bad.append(f"{ents[0].kind} {ents[0].name!r}" + (f" and {len(ents) - 1} more" if len(ents) > 1 else "") + f": {exc}")
+        if bad:
+            raise LibraryError("export refused, nothing was written: " + "; ".join(bad))
         return write_library(folder, files)
 
 
