@@ -43,11 +43,16 @@ __all__ = [
     "default_limits",
     "DEFAULT_LIMITS_SOURCE",
     "ANATOMICAL_AXES",
+    "MAX_LENGTH",
 ]
 
 Array = NDArray[np.float64]
 
-_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_.:\- ]*$")
+#: Largest length or coordinate a body may have, metres (a thousand kilometres):
+#: larger ones are mistakes, and near 1e308 positions overflow to infinity.
+MAX_LENGTH = 1e6
+
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_.:\- ]*\Z")
 
 
 class BodyError(ValueError):
@@ -58,7 +63,8 @@ def _check_name(name: object) -> str:
     if isinstance(name, Joint):
         return name.name
     if not isinstance(name, str) or not name.strip() or not _NAME.match(name):
-        raise BodyError(f"joint name {name!r}: must be a non-empty name of letters, digits and _")
+        shown = repr(name) if len(repr(name)) <= 80 else repr(name)[:75] + " ...>"
+        raise BodyError(f"joint name {shown}: must be a name of letters, digits, _, ., :, - and spaces, starting with a letter or _")
     return name
 
 
@@ -111,9 +117,12 @@ class Segment:
         object.__setattr__(self, "light", light)
         if heavy == light:
             raise BodyError(f"segment {heavy}->{light}: a joint cannot be used twice in one segment")
-        length = float(self.length)
-        if not np.isfinite(length) or length < 0:
-            raise BodyError(f"segment {heavy}->{light}: length must be finite and >= 0, got {self.length!r}")
+        try:
+            length = float(self.length)
+        except (TypeError, ValueError, OverflowError):
+            raise BodyError(f"segment {heavy}->{light}: length must be a number of metres, got {self.length!r}"[:200]) from None
+        if not np.isfinite(length) or length < 0 or length > MAX_LENGTH:
+            raise BodyError(f"segment {heavy}->{light}: length must be finite, >= 0 and at most {MAX_LENGTH:g} m, got {self.length!r}")
         object.__setattr__(self, "length", length)
         d = np.asarray(self.direction, dtype=np.float64)
         if d.shape != (3,) or not np.all(np.isfinite(d)) or np.linalg.norm(d) < 1e-12:
@@ -129,7 +138,12 @@ class Segment:
     @classmethod
     def between(cls, heavy: str, light: str, offset: ArrayLike) -> "Segment":
         """Segment whose rest vector is ``offset`` (metres, body frame)."""
-        v = np.asarray(offset, dtype=np.float64)
+        try:
+            v = np.asarray(offset, dtype=np.float64)
+        except (TypeError, ValueError, OverflowError):
+            raise BodyError(f"segment {heavy}->{light}: offset must be 3 numbers (metres), got {offset!r}"[:200]) from None
+        if v.shape != (3,) or not np.all(np.isfinite(v)) or float(np.max(np.abs(v))) > MAX_LENGTH:
+            raise BodyError(f"segment {heavy}->{light}: offset must be 3 finite numbers of at most {MAX_LENGTH:g} m, got {offset!r}"[:200])
         n = float(np.linalg.norm(v))
         return cls(heavy, light, n, tuple(v / n) if n > 0 else (0.0, 1.0, 0.0))
 
@@ -279,9 +293,12 @@ class Body:
         off.setflags(write=False)
         self._parents = par
         self._offsets = off
-        rp = np.asarray(root_position, dtype=np.float64)
-        if rp.shape != (3,) or not np.all(np.isfinite(rp)):
-            raise BodyError(f"body {name!r}: root_position must be a finite 3-vector, got {root_position!r}")
+        try:
+            rp = np.array(root_position, dtype=np.float64)
+        except (TypeError, ValueError, OverflowError):
+            rp = np.full(1, np.nan)
+        if rp.shape != (3,) or not np.all(np.isfinite(rp)) or float(np.max(np.abs(rp))) > MAX_LENGTH:
+            raise BodyError(f"body {name!r}: root_position must be 3 finite numbers of at most {MAX_LENGTH:g} m, got {root_position!r}"[:240])
         rp.setflags(write=False)
         self._root_position = rp
         self.name = name

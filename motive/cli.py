@@ -17,6 +17,7 @@ import importlib
 import json
 import pkgutil
 import sys
+import warnings
 from typing import Any, Sequence
 
 __all__ = ["main", "build_parser", "CommandError", "emit"]
@@ -89,7 +90,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 0 if args.command is None else 2
     try:
-        rc = args.func(args)
+        with warnings.catch_warnings():
+            if not getattr(args, "debug", False):  # numpy's "overflow encountered in ..." would print above the one-line error
+                warnings.filterwarnings("ignore", message=r".*encountered in ", category=RuntimeWarning)
+            rc = args.func(args)
         return int(rc or 0)
     except KeyboardInterrupt:
         print("motive: interrupted", file=sys.stderr)

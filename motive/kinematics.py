@@ -34,11 +34,37 @@ from . import rotation as R
 from .body import Body, BodyError, Pose, default_body
 from .movement import MovementError, SimpleMovement, Step, SuperMovement
 
-__all__ = ["Trajectory", "sample", "local_orientations", "forward_kinematics", "end_pose", "schedule", "StepTiming", "segment_direction"]
+__all__ = ["MAX_SAMPLES", "SampleLimitError", "Trajectory", "sample", "local_orientations", "forward_kinematics", "end_pose", "schedule", "StepTiming", "segment_direction"]
 
 Array = NDArray[np.float64]
 
 DEFAULT_RATE = 60.0
+
+#: The most samples :func:`sample` takes unless told otherwise (``max_samples=``,
+#: ``--max-samples`` on the commands that sample): 250,000 samples, about 69
+#: minutes at 60 Hz, which on the default body of 20 joints needs about 450 MB
+#: and a second or two. A request for more is refused with its numbers before
+#: anything is allocated.
+MAX_SAMPLES = 250_000
+
+
+class SampleLimitError(MovementError):
+    """A request for more samples than the limit (:data:`MAX_SAMPLES` or ``max_samples=``)."""
+
+
+def check_sample_count(count: float, max_samples: int | None, what: str) -> None:
+    """Refuse (:class:`SampleLimitError`) a request for ``count`` samples above ``max_samples``.
+
+    ``what`` describes the request in the message (``"a 1e+09 s movement at
+    60 Hz"``). ``max_samples=None`` means no limit.
+    """
+    if max_samples is None:
+        return
+    if not (count <= max_samples):  # also refuses inf and nan
+        shown = f"{count:,.0f}" if math.isfinite(count) else "infinitely many"
+        raise SampleLimitError(f"sample: {what} is {shown} samples, more than the limit of {max_samples:,} "
+                               "(max_samples=, or --max-samples on the command line); sample at a lower rate, "
+                               "a shorter span, or raise the limit")
 
 
 @dataclass(frozen=True)
@@ -440,19 +466,35 @@ def _local_soa(movement: SuperMovement, body: Body, t: Array, q0: Array, tab: _S
     if T == 0 or not any(seq for _, seq in movement.tracks):
         return out
     tab = _step_table(movement, body, q0) if tab is None else tab
-    ids = _step_ids(tab, t)
-    runs = _path_runs(tab, ids)
-    _run_chunks(lambda lo, hi: _local_chunk(tab, t[lo:hi], ids[:, lo:hi], out[:, :, lo:hi], runs, lo), _chunks(T))
+    _run_chunks(lambda lo, hi: _chunk_local(tab, t[lo:hi], out[:, :, lo:hi]), _chunks(T))
     return out
+
+
+def _chunk_local(tab: _StepTable, t: Array, out: Array) -> None:
+    """:func:`_local_chunk` on one chunk, its row ids found for that chunk only (memory bounded by the chunk)."""
+    ids = _step_ids(tab, t)
+    _local_chunk(tab, t, ids, out, _path_runs(tab, ids), 0)
+
+
+def _times(times: ArrayLike) -> Array:
+    """Sample times as a float64 ``(T,)`` array; ``ValueError`` in motive's words for anything else."""
+    if isinstance(times, (str, bytes)):
+        raise ValueError(f"sample: times must be numbers (seconds), got {times[:40]!r}")
+    try:
+        t = np.asarray(times, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError):
+        shown = repr(times)
+        raise ValueError(f"sample: times must be a one-dimensional array of numbers (seconds), got {shown[:60]}"
+                         + ("..." if len(shown) > 60 else "")) from None
+    if t.ndim > 1:
+        raise ValueError(f"sample: times must be one-dimensional (T,), got shape {t.shape}")
+    return t.ravel()
 
 
 def _prepare(movement: SuperMovement, body: Body, times: ArrayLike, initial) -> tuple[Array, Array]:
     movement._require_closed("sampling")
     body.check_joints(movement.joints)
-    t = np.asarray(times, dtype=np.float64)
-    if t.ndim > 1:
-        raise ValueError(f"sample: times must be one-dimensional (T,), got shape {t.shape}")
-    t = t.ravel()
+    t = _times(times)
     if not np.all(np.isfinite(t)):
         raise ValueError("sample: times must be finite")
     return t, _initial_local(body, initial)
@@ -493,14 +535,12 @@ def _sample_soa(movement: SuperMovement, body: Body, t: Array, q0: Array) -> tup
     p = np.empty((3, J, T))
     moving = any(seq for _, seq in movement.tracks)
     tab = _step_table(movement, body, q0) if moving and T else None
-    ids = _step_ids(tab, t) if tab is not None else None
-    runs = _path_runs(tab, ids) if tab is not None else None
     g[:, 0] = lq[:, 0]
     p[:, 0] = body.root_position[:, None]
 
     def work(lo: int, hi: int) -> None:
         if tab is not None:
-            _local_chunk(tab, t[lo:hi], ids[:, lo:hi], lq[:, :, lo:hi], runs, lo)
+            _chunk_local(tab, t[lo:hi], lq[:, :, lo:hi])
             g[:, 0, lo:hi] = lq[:, 0, lo:hi]
         _fk_chunk(body, lq[:, :, lo:hi], g[:, :, lo:hi], p[:, :, lo:hi])
 
@@ -583,6 +623,7 @@ def sample(
     initial: Pose | ArrayLike | None = None,
     *,
     joint: str | None = None,
+    max_samples: int | None = MAX_SAMPLES,
 ) -> Trajectory:
     """Apply a closed movement to a body and sample it (Sec. 2.3).
 
@@ -600,6 +641,10 @@ def sample(
         end time is always included.
     initial : Pose or ndarray ``(J, 4)``, optional
         Initial local orientations; default the rest pose.
+    max_samples : int or None
+        Refuse (:class:`SampleLimitError`, a ``MovementError``) to take more
+        samples than this; default :data:`MAX_SAMPLES`, ``None`` for no limit.
+        The check comes before any allocation.
 
     Returns
     -------
@@ -607,22 +652,29 @@ def sample(
     """
     body = default_body() if body is None else body
     sm = _as_super(movement, joint)
+    if max_samples is not None and (isinstance(max_samples, bool) or not isinstance(max_samples, (int, np.integer)) or max_samples < 1):
+        raise ValueError(f"sample: max_samples must be a whole number >= 1 or None, got {max_samples!r}")
     if times is None:
-        hz = DEFAULT_RATE if rate is None else float(rate)
+        try:
+            hz = DEFAULT_RATE if rate is None else float(rate)  # type: ignore[arg-type]
+        except (TypeError, ValueError, OverflowError):
+            raise ValueError(f"sample: rate must be a number of samples per second, got {rate!r}") from None
         if not np.isfinite(hz) or hz <= 0:
-            raise ValueError(f"sample: rate must be > 0, got {rate!r}")
+            raise ValueError(f"sample: rate must be finite and > 0, got {rate!r}")
+        sm._require_closed("sampling")
         end = sm.end
-        n = int(np.floor(end * hz + 1e-9)) + 1
+        span = end * hz  # a Python float: overflows to inf, never raises
+        count = math.floor(span + 1e-9) + 1.0 if math.isfinite(span) else math.inf
+        check_sample_count(count, max_samples, f"a {end:g} s movement at {hz:g} Hz")
+        n = int(count)
         t = np.arange(n) / hz
         if t[-1] < end - 1e-12:
             t = np.append(t, end)
     else:
         if rate is not None:
             raise ValueError("sample: give times or rate, not both")
-        t = np.asarray(times, dtype=np.float64)
-        if t.ndim > 1:
-            raise ValueError(f"sample: times must be one-dimensional (T,), got shape {t.shape}")
-        t = t.ravel()
+        t = _times(times)
+        check_sample_count(len(t), max_samples, f"{len(t):,} given times")
     t, q0 = _prepare(sm, body, t, initial)
     lq, g, p = _sample_soa(sm, body, t, q0)
     # (T, J, 4) and (T, J, 3) views of the component arrays; no copy

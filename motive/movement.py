@@ -60,6 +60,14 @@ __all__ = [
 Array = NDArray[np.float64]
 _TOL = 1e-9
 
+#: Shortest duration of a simple movement, seconds (1 ms): shorter ones are
+#: refused, as they only come from mistakes and lose all precision in ``t / d``.
+MIN_DURATION = 1e-3
+
+#: Longest duration or delay, seconds (a million seconds, about 11.6 days):
+#: larger ones are refused so that every time a movement reaches is finite.
+MAX_SECONDS = 1e6
+
 
 class MovementError(ValueError):
     """A movement attribute is invalid; the message names the attribute path and value."""
@@ -97,7 +105,13 @@ class Range:
     hi: float
 
     def __post_init__(self) -> None:
-        lo, hi = float(self.lo), float(self.hi)
+        for b in (self.lo, self.hi):
+            if isinstance(b, (bool, np.bool_)) or not isinstance(b, (int, float, np.integer, np.floating)):
+                raise MovementError(f"Range({_brief(self.lo, 30)}, {_brief(self.hi, 30)}): bounds must be numbers, got {_brief(b, 30)}")
+        try:
+            lo, hi = float(self.lo), float(self.hi)
+        except OverflowError:
+            raise MovementError(f"Range: bounds must be finite, got an integer of about {max(_digits(self.lo), _digits(self.hi))} digits") from None
         if not (math.isfinite(lo) and math.isfinite(hi)):
             raise MovementError(f"Range({self.lo!r}, {self.hi!r}): bounds must be finite")
         if lo > hi:
@@ -143,29 +157,57 @@ def _is_open_value(v: object) -> bool:
 
 
 def _number(value: object, path: str, *, positive: bool = False, minimum: float = 0.0, signed: bool = False) -> Number:
-    """Validate a numeric attribute: a finite number, Range, Choice of numbers or FREE."""
+    """Validate a numeric attribute: a finite number, Range, Choice of numbers or FREE.
+
+    Times (``signed=False``) must lie in ``[minimum, MAX_SECONDS]``, and a
+    duration (``positive=True``) at least :data:`MIN_DURATION`.
+    """
     if isinstance(value, Free):
         return value
+    if positive:
+        minimum = max(minimum, MIN_DURATION)
     if isinstance(value, Range):
         if not signed:
-            if positive and value.lo <= 0:
-                raise MovementError(f"{path}: must be > 0, got range [{value.lo:g}, {value.hi:g}]")
-            if value.lo < minimum:
-                raise MovementError(f"{path}: must be >= {minimum:g}, got range [{value.lo:g}, {value.hi:g}]")
+            _time_bounds(value.lo, path, positive, minimum, f"range [{value.lo:g}, {value.hi:g}]")
+            _time_bounds(value.hi, path, positive, minimum, f"range [{value.lo:g}, {value.hi:g}]")
         return value
     if isinstance(value, Choice):
         return Choice(tuple(_number(v, path, positive=positive, minimum=minimum, signed=signed) for v in value.values))
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise MovementError(f"{path}: expected a number, Range, Choice or FREE, got {value!r}")
-    v = float(value)
+        raise MovementError(f"{path}: expected a number, Range, Choice or FREE, got {_brief(value)}")
+    try:
+        v = float(value)
+    except OverflowError:
+        raise MovementError(f"{path}: must be finite, got an integer of about {_digits(value)} digits") from None
     if not math.isfinite(v):
         raise MovementError(f"{path}: must be finite, got {value!r}")
     if not signed:
-        if positive and v <= 0:
-            raise MovementError(f"{path}: must be > 0, got {value!r}")
-        if v < minimum:
-            raise MovementError(f"{path}: must be >= {minimum:g}, got {value!r}")
+        _time_bounds(v, path, positive, minimum, repr(value))
     return v
+
+
+def _time_bounds(v: float, path: str, positive: bool, minimum: float, shown: str) -> None:
+    if positive and v <= 0:
+        raise MovementError(f"{path}: must be > 0, got {shown}")
+    if v < minimum:
+        unit = " (1 ms)" if minimum == MIN_DURATION else ""
+        raise MovementError(f"{path}: must be >= {minimum:g} s{unit}, got {shown}")
+    if v > MAX_SECONDS:
+        raise MovementError(f"{path}: must be at most {MAX_SECONDS:g} s (about 11.6 days), got {shown}")
+
+
+def _digits(value: object) -> int:
+    """Decimal digits of a (large) integer, without converting it to text."""
+    return int(int(value).bit_length() * 0.30103) + 1  # type: ignore[call-overload]
+
+
+def _brief(value: object, limit: int = 80) -> str:
+    """``repr(value)`` cut to ``limit`` characters (a message never echoes a whole large value)."""
+    try:
+        text = repr(value)
+    except (RecursionError, ValueError):  # a deeply nested value, or an int too long to print
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[: limit - 5] + " ...>"
 
 
 def _axis(value: object, path: str):
@@ -174,26 +216,29 @@ def _axis(value: object, path: str):
     if isinstance(value, tuple) and len(value) == 3 and all(type(x) is float for x in value):
         # the common case (an axis already normalised, or rebuilt from data): plain floats
         x, y, z = value
-        n = math.sqrt(x * x + y * y + z * z)
-        if not math.isfinite(n):
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
             raise MovementError(f"{path}: must be finite, got {value!r}")
+        n = math.sqrt(x * x + y * y + z * z)
         if n < 1e-12:
             raise MovementError(f"{path}: a rotation axis cannot have zero length")
-        return value if n == 1.0 else (x / n, y / n, z / n)
+        if math.isfinite(n):
+            return value if n == 1.0 else (x / n, y / n, z / n)
+        return tuple(float(c) for c in R._unit_rows(np.asarray(value))[0])  # components near 1e308
     if isinstance(value, Choice):
         return Choice(tuple(_axis(v, path) for v in value.values))
+    if isinstance(value, (str, bytes)) or (isinstance(value, (list, tuple)) and any(isinstance(x, (bool, np.bool_)) for x in value)):
+        raise MovementError(f"{path}: expected an axis of 3 numbers (x, y, z), Choice or FREE, got {_brief(value)}")
     try:
         arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise MovementError(f"{path}: expected an axis (x, y, z), Choice or FREE, got {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise MovementError(f"{path}: expected an axis of 3 finite numbers (x, y, z), Choice or FREE, got {_brief(value)}") from None
     if arr.shape != (3,):
-        raise MovementError(f"{path}: expected an axis of 3 numbers, got {value!r}")
+        raise MovementError(f"{path}: expected an axis of 3 numbers, got {_brief(value)}")
     if not np.all(np.isfinite(arr)):
-        raise MovementError(f"{path}: must be finite, got {value!r}")
-    n = float(np.linalg.norm(arr))
-    if n < 1e-12:
+        raise MovementError(f"{path}: must be finite, got {_brief(value)}")
+    if float(np.max(np.abs(arr))) < 1e-12:
         raise MovementError(f"{path}: a rotation axis cannot have zero length")
-    return tuple(float(x) for x in arr / n)
+    return tuple(float(x) for x in R._unit_rows(arr)[0])
 
 
 def _interp(value: object, path: str):

@@ -58,8 +58,36 @@ _EPS = 1e-12
 
 
 def _as_float(a: ArrayLike, name: str) -> Array:
-    arr = np.asarray(a, dtype=np.float64)
-    return arr
+    """``a`` as float64; ``ValueError`` naming ``name`` for text, ragged arrays or numbers beyond float range."""
+    if isinstance(a, (str, bytes)):
+        raise ValueError(f"{name}: expected numbers, got {_brief(a)}")
+    try:
+        return np.asarray(a, dtype=np.float64)
+    except OverflowError:
+        raise ValueError(f"{name}: must be finite, got a number beyond the float range") from None
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected numbers (an array of one shape), got {_brief(a)}") from None
+
+
+def _brief(value: object, limit: int = 60) -> str:
+    try:
+        text = repr(value)
+    except (RecursionError, ValueError):
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[: limit - 4] + " ..."
+
+
+def _unit_rows(v: Array) -> tuple[Array, Array]:
+    """``(v / |v|, |v| / max|v|)`` over the last axis, without overflow for components near 1e308.
+
+    The vectors are scaled by their largest component before the norm, so
+    ``(1e308, 1e308, 1e308)`` normalises to ``(1, 1, 1) / sqrt 3``; the second
+    result is 0 only for zero vectors.
+    """
+    m = np.max(np.abs(v), axis=-1, keepdims=True)
+    s = v / np.where(m > 0, m, 1.0)
+    n = np.linalg.norm(s, axis=-1, keepdims=True)
+    return s / np.where(n > 0, n, 1.0), n
 
 
 def axis(x: float, y: float, z: float) -> Array:
@@ -75,13 +103,18 @@ def axis(x: float, y: float, z: float) -> Array:
     >>> axis(-1, 0, 0)
     array([-1.,  0.,  0.])
     """
-    v = np.array([x, y, z], dtype=np.float64)
+    for c in (x, y, z):
+        if isinstance(c, (bool, np.bool_)):
+            raise ValueError(f"axis({x!r}, {y!r}, {z!r}): components must be numbers, not booleans")
+    v = _as_float([x, y, z], f"axis({_brief(x, 20)}, {_brief(y, 20)}, {_brief(z, 20)})")
+    if v.shape != (3,):
+        raise ValueError(f"axis({_brief(x, 20)}, {_brief(y, 20)}, {_brief(z, 20)}): expected three numbers")
     if not np.all(np.isfinite(v)):
         raise ValueError(f"axis({x}, {y}, {z}): every component must be finite")
-    n = float(np.linalg.norm(v))
-    if n < _EPS:
+    u, n = _unit_rows(v)
+    if float(np.max(np.abs(v))) < _EPS:
         raise ValueError(f"axis({x}, {y}, {z}): a rotation axis cannot have zero length")
-    return v / n
+    return u
 
 
 def _unit_axes(ax: ArrayLike) -> Array:
@@ -89,11 +122,10 @@ def _unit_axes(ax: ArrayLike) -> Array:
     if v.shape[-1:] != (3,):
         raise ValueError(f"an axis must have shape (..., 3), got {v.shape}")
     if not np.all(np.isfinite(v)):
-        raise ValueError("an axis must be finite")
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
-    if np.any(n < _EPS):
+        raise ValueError(f"an axis must be finite, got {_brief(v.tolist())}")
+    if np.any(np.max(np.abs(v), axis=-1) < _EPS):
         raise ValueError("a rotation axis cannot have zero length")
-    return v / n
+    return _unit_rows(v)[0]
 
 
 def quat(angle: ArrayLike, ax: ArrayLike) -> Array:
@@ -176,7 +208,7 @@ def inverse(q: ArrayLike) -> Array:
 
 def normalize(q: ArrayLike) -> Array:
     """Scale quaternions to unit norm; raises ``ValueError`` on zero or non-finite input."""
-    q = np.asarray(q, dtype=np.float64)
+    q = _as_float(q, "normalize")
     if not np.all(np.isfinite(q)):
         raise ValueError("normalize: quaternion components must be finite")
     n = np.linalg.norm(q, axis=-1, keepdims=True)
@@ -192,7 +224,7 @@ def check_quaternion(q: ArrayLike, *, name: str = "quaternion", tol: float = 1e-
     finite, or a norm differs from 1 by more than ``tol``. Quaternions within
     ``tol`` are renormalised.
     """
-    arr = np.asarray(q, dtype=np.float64)
+    arr = _as_float(q, name)
     if arr.shape[-1:] != (4,):
         raise ValueError(f"{name}: expected shape (..., 4) scalar first (w, x, y, z), got {arr.shape}")
     if not np.all(np.isfinite(arr)):

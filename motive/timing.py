@@ -224,7 +224,7 @@ def _finite_tuple(values: Sequence[float] | ArrayLike, what: str) -> tuple[float
     if isinstance(values, tuple) and all(type(v) is float for v in values):
         out = values  # the common case (values rebuilt from stored data): no numpy round trip
     else:
-        out = tuple(float(x) for x in np.asarray(values, dtype=np.float64).ravel())
+        out = tuple(float(x) for x in _numbers(values, what))
     if not all(math.isfinite(v) for v in out):
         raise ValueError(f"{what}: every value must be finite, got {list(out)}")
     return out
@@ -386,14 +386,36 @@ class Combined(InterpFn):
         return f"combine_interp({self.first!r}, {self.second!r}, {self.alpha!r})"
 
 
+def _numbers(values: Any, what: str) -> Array:
+    """``values`` as a flat float64 array; ``ValueError`` in motive's words for text, ragged or boolean input."""
+    shown = repr(values) if not isinstance(values, np.ndarray) else f"an array of shape {values.shape}"
+    shown = shown if len(shown) <= 60 else shown[:56] + " ..."
+    if isinstance(values, (str, bytes, Mapping)) or np.isscalar(values):
+        raise ValueError(f"{what}: expected a sequence of numbers, got {shown}")
+    if isinstance(values, (list, tuple)) and any(isinstance(v, (bool, np.bool_)) for v in values):
+        raise ValueError(f"{what}: expected numbers, not booleans, got {shown}")
+    try:
+        arr = np.asarray(values, dtype=np.float64)
+    except OverflowError:
+        raise ValueError(f"{what}: every value must be finite, got a number beyond the float range") from None
+    except (TypeError, ValueError):
+        raise ValueError(f"{what}: expected a flat sequence of numbers, got {shown}") from None
+    if arr.ndim != 1:
+        raise ValueError(f"{what}: expected a flat sequence of numbers, got shape {arr.shape}")
+    return arr
+
+
 def interp(accelerations: Sequence[float] | ArrayLike) -> Profile:
     """Interpolation function from notional accelerations, as in the reference.
+
+    Raises ``ValueError`` when ``accelerations`` is not a flat sequence of
+    finite numbers, or never moves.
 
     >>> f = interp([10, 0, 0, -5, -5])
     >>> float(f(0.0)), float(f(1.0))
     (0.0, 1.0)
     """
-    return Profile(tuple(np.asarray(accelerations, dtype=np.float64).ravel().tolist()))
+    return Profile(tuple(_numbers(accelerations, "interp").tolist()))
 
 
 def linear() -> Linear:

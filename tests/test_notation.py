@@ -148,14 +148,14 @@ def test_round_trip_odd_values():
                MovementClass("k", "d", ("odd.one",), ("odd.one",), (), "slowly", "RAISE",
                              ({"joint": "right_shoulder", "angle": [0.78, 3.14], "deep": {"x": [1, 2.0, True, "s"]}},))]
     text = dumps(entries)
-    back = read_text(text)
+    back = read_text(text, check_refs=False)  # "odd joint" is on no body: only the values are under test
     key = lambda e: (e.kind, e.name)  # noqa: E731
     got, want = sorted(back.entries, key=key), sorted(entries, key=key)
     assert [e.to_dict() for e in got] == [e.to_dict() for e in want] or close_dicts([e.to_dict() for e in got], [e.to_dict() for e in want], 1e-15)
     # values built in Python are normalised by the core, which may move the last bit once;
     # from text on, read -> write -> read is exact
     text2 = dumps(back.entries)
-    back2 = read_text(text2)
+    back2 = read_text(text2, check_refs=False)
     assert back2.entries == back.entries and dumps(back2.entries) == text2
     assert back.classes[0].criteria[0]["deep"]["x"] == [1, 2.0, True, "s"]
     assert isinstance(back.classes[0].criteria[0]["deep"]["x"][1], float)

@@ -7,6 +7,7 @@ import argparse
 import numpy as np
 
 from ..cli import CommandError, emit
+from ..kinematics import MAX_SAMPLES, sample
 from ._resolve import resolve_movement
 
 
@@ -22,23 +23,32 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--joint", default="right_wrist", help="joint to report (default right_wrist)")
     p.add_argument("--every", type=float, default=1.0, metavar="SECONDS", help="time between rows (default 1 s)")
     p.add_argument("--db", default=None, help="movement library (default $MOTIVE_DB or the default library)")
+    p.add_argument("--max-samples", type=int, default=MAX_SAMPLES, metavar="N",
+                   help=f"refuse to take more than N samples (rows); default {MAX_SAMPLES:,}")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    if not args.every > 0:
-        raise CommandError(f"--every must be > 0, got {args.every}")
+    if not (args.every > 0 and np.isfinite(args.every)):
+        raise CommandError(f"--every must be a finite number of seconds > 0, got {args.every}")
+    if args.max_samples < 1:
+        raise CommandError(f"--max-samples must be >= 1, got {args.max_samples}")
     resolved = resolve_movement(args.movement, args)
     span = resolved.movement.end if resolved.movement is not None else None
-    if span is not None and span / args.every > 100_000:
-        raise CommandError(f"--every {args.every:g} s gives {span / args.every:,.0f} rows for a {span:g} s movement; "
-                           "give a larger --every (at most 100,000 rows)")
+    if span is not None and span / args.every + 1 > args.max_samples:
+        raise CommandError(f"--every {args.every:g} s gives {span / args.every + 1:,.0f} rows for a {span:g} s movement, "
+                           f"more than --max-samples {args.max_samples:,}; give a larger --every or raise --max-samples")
     body = resolved.body
     if args.joint not in body:
         raise CommandError(f"body {body.name!r} has no joint {args.joint!r}; its joints are {', '.join(body.joints)}")
-    traj = resolved.trajectory(120.0)
-    times = np.append(np.arange(traj.times[0], traj.times[-1], args.every), traj.times[-1])
-    k = np.clip(np.searchsorted(traj.times, times), 0, len(traj.times) - 1)
+    if resolved.movement is not None:  # sampled at the rows' times only
+        times = np.append(np.arange(0.0, span, args.every), span) if span > 0 else np.zeros(1)
+        traj = sample(resolved.movement, body, times=times, initial=resolved.initial, max_samples=args.max_samples)
+        k = np.arange(len(times))
+    else:  # captured motion: the recorded frames
+        traj = resolved.trajectory(120.0)
+        times = np.append(np.arange(traj.times[0], traj.times[-1], args.every), traj.times[-1])
+        k = np.clip(np.searchsorted(traj.times, times), 0, len(traj.times) - 1)
     pos = traj.positions[k, body.index(args.joint)]
     rows = [{"t": float(traj.times[i]), "x": float(p[0]), "y": float(p[1]), "z": float(p[2])} for i, p in zip(k, pos)]
     lines = [f"{resolved.name}: {args.joint} position (metres; +x body's left, +y up, +z ahead)",

@@ -25,10 +25,12 @@ from typing import Any, Iterator, Mapping, Union
 
 from ..body import Body, Pose
 from ..movement import SimpleMovement, SuperMovement
+from .errors import brief
 
 __all__ = [
     "KINDS",
     "NAME_RE",
+    "NAME_RULE",
     "BodyEntry",
     "PoseEntry",
     "MovementEntry",
@@ -43,13 +45,16 @@ __all__ = [
 KINDS = ("body", "pose", "movement", "class")
 
 #: What an entry name looks like: a letter, then letters, digits, ``_``, ``-`` or ``.``.
-NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_.\-]*$")
+NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_.\-]*\Z")
+
+#: :data:`NAME_RE` in words, for messages.
+NAME_RULE = "letters, digits, _, - and ., starting with a letter"
 
 
 def check_name(name: object, kind: str) -> str:
     """Return ``name`` if it is a valid entry name, else raise ``ValueError``."""
     if not isinstance(name, str) or not NAME_RE.match(name):
-        raise ValueError(f"{kind} name {name!r}: use letters, digits and _ (start with a letter)")
+        raise ValueError(f"{kind} name {brief(name)}: use {NAME_RULE}")
     return name
 
 
@@ -59,18 +64,18 @@ def _check_plain(value: Any, path: str) -> Any:
         return value
     if isinstance(value, float):
         if not math.isfinite(value):
-            raise ValueError(f"{path}: numbers must be finite, got {value!r}")
+            raise ValueError(f"{path}: numbers must be finite, got {brief(value)}")
         return value
     if isinstance(value, Mapping):
         out = {}
         for k, v in value.items():
             if not isinstance(k, str):
-                raise ValueError(f"{path}: keys must be strings, got {k!r}")
+                raise ValueError(f"{path}: keys must be strings, got {brief(k)}")
             out[k] = _check_plain(v, f"{path}.{k}")
         return out
     if isinstance(value, (list, tuple)):
         return [_check_plain(v, f"{path}[{i}]") for i, v in enumerate(value)]
-    raise ValueError(f"{path}: expected a string, number, boolean, array or table, got {type(value).__name__} {value!r}")
+    raise ValueError(f"{path}: expected a string, number, boolean, array or table, got {type(value).__name__} {brief(value)}")
 
 
 def check_criteria(criteria: Any) -> tuple[dict, ...]:
@@ -86,7 +91,7 @@ def check_criteria(criteria: Any) -> tuple[dict, ...]:
     out = []
     for i, c in enumerate(criteria):
         if not isinstance(c, Mapping):
-            raise ValueError(f"criteria[{i}]: expected a table, got {type(c).__name__} {c!r}")
+            raise ValueError(f"criteria[{i}]: expected a table, got {type(c).__name__} {brief(c)}")
         out.append(_check_plain(c, f"criteria[{i}]"))
     return tuple(out)
 
@@ -95,11 +100,11 @@ def _names(value: Any, what: str) -> tuple[str, ...]:
     if isinstance(value, str):
         value = [value]
     if not isinstance(value, (list, tuple)):
-        raise ValueError(f"{what}: expected an array of names, got {value!r}")
+        raise ValueError(f"{what}: expected an array of names, got {brief(value)}")
     out = []
     for v in value:
         if not isinstance(v, str) or not NAME_RE.match(v):
-            raise ValueError(f"{what}: {v!r} is not a name")
+            raise ValueError(f"{what}: {brief(v)} is not a name ({NAME_RULE})")
         out.append(v)
     return tuple(out)
 
@@ -123,7 +128,7 @@ class BodyEntry:
     def __post_init__(self) -> None:
         check_name(self.name, "body")
         if not isinstance(self.body, Body):
-            raise ValueError(f"body {self.name!r}: expected a Body, got {self.body!r}")
+            raise ValueError(f"body {brief(self.name)}: expected a Body, got {brief(self.body)}")
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data (JSON): name, description and :meth:`Body.to_dict`."""
@@ -157,7 +162,7 @@ class PoseEntry:
     def __post_init__(self) -> None:
         check_name(self.name, "pose")
         if not isinstance(self.pose, Pose):
-            raise ValueError(f"pose {self.name!r}: expected a Pose, got {self.pose!r}")
+            raise ValueError(f"pose {brief(self.name)}: expected a Pose, got {brief(self.pose)}")
         if self.pose.name != self.name:
             object.__setattr__(self, "pose", Pose(self.pose.orientations, self.name))
         if self.body is not None:
@@ -203,7 +208,7 @@ class MovementEntry:
             if self.movement.name != self.name:
                 object.__setattr__(self, "movement", self.movement.renamed(self.name))
         elif not isinstance(self.movement, SimpleMovement):
-            raise ValueError(f"movement {self.name!r}: expected a SimpleMovement or SuperMovement, got {self.movement!r}")
+            raise ValueError(f"movement {brief(self.name)}: expected a SimpleMovement or SuperMovement, got {brief(self.movement)}")
         for k in ("pose", "body"):
             if getattr(self, k) is not None:
                 check_name(getattr(self, k), k)
@@ -276,7 +281,7 @@ class MovementClass:
         for k in ("adverb", "symbol", "description"):
             v = getattr(self, k)
             if v is not None and not isinstance(v, str):
-                raise ValueError(f"{k}: expected a string, got {v!r}")
+                raise ValueError(f"{k}: expected a string, got {brief(v)}")
         object.__setattr__(self, "criteria", check_criteria(self.criteria))
 
     def __hash__(self) -> int:
@@ -361,7 +366,7 @@ class Document:
         for e in self.entries:
             if e.kind == kind and e.name == name:
                 return e
-        raise KeyError(f"no {kind} named {name!r}")
+        raise KeyError(f"no {kind} named {brief(name)}")
 
     def __iter__(self) -> Iterator[Entry]:
         return iter(self.entries)

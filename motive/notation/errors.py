@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable
 
-__all__ = ["Problem", "NotationError"]
+__all__ = ["Problem", "NotationError", "brief"]
 
 
 @dataclass(frozen=True)
@@ -47,3 +47,12 @@ class NotationError(ValueError):
     def __init__(self, problems: Iterable[Problem]):
         self.problems: list[Problem] = list(problems)
         super().__init__("\n".join(str(p) for p in self.problems) or "invalid library text")
+
+
+def brief(value: object, limit: int = 80) -> str:
+    """``repr(value)`` cut to ``limit`` characters: a message never echoes a whole large or deeply nested value."""
+    try:
+        text = repr(value)
+    except (RecursionError, ValueError):  # nested too deep to print, or an integer too long to print
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= limit else text[: limit - 5] + " ...>"

@@ -29,7 +29,7 @@ class Locator:
         self._arrays: dict[tuple[Key, ...], int] = {}
         try:
             self._scan()
-        except (IndexError, ValueError):  # never let the locator hide the real problem
+        except (IndexError, ValueError, RecursionError):  # never let the locator hide the real problem
             pass
 
     # -- lookup -----------------------------------------------------------------

@@ -12,23 +12,34 @@ and converted by :mod:`motive.notation.values` and the core constructors.
 
 from __future__ import annotations
 
+import difflib
 import os
 import tomllib
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
 
 from .. import rotation as R
-from ..body import Body, BodyError, Joint, JointLimits, Limb, Pose
+from ..body import Body, BodyError, Joint, JointLimits, Limb, Pose, default_body
 from ..movement import FREE, MovementError, SimpleMovement, Step, super_movement
-from .entries import KINDS, NAME_RE, BodyEntry, Document, MovementClass, MovementEntry, PoseEntry, check_criteria
-from .errors import NotationError, Problem
+from .entries import KINDS, NAME_RE, NAME_RULE, BodyEntry, Document, MovementClass, MovementEntry, PoseEntry, check_criteria
+from .errors import NotationError, Problem, brief
 from .locate import Key, Locator
-from .values import parse_angle, parse_axis, parse_interp, parse_open, parse_path, parse_seconds, unit_fixed_point
+from .values import parse_angle, parse_axis, parse_interp, parse_open, parse_path, parse_seconds, parse_vector, unit_fixed_point
 
 __all__ = ["read_text", "read_file", "read_paths", "collect_paths", "library_files", "check_references", "FORMAT_VERSION"]
 
 #: The version of the text format this module reads and writes (``format = 1``).
 FORMAT_VERSION = 1
+
+#: How deeply arrays and tables may nest in a library file (the deepest the
+#: format needs, a combined interpolation inside a step, is about 8).
+MAX_NESTING = 32
+
+#: Longest message of one problem, in characters.
+MAX_MESSAGE = 400
+
+#: Most problems reported for one file (the rest are counted).
+MAX_PROBLEMS = 100
 
 MOVEMENT_META = ("description", "kind", "pose", "body")
 STEP_KEYS = ("delay", "angle", "axis", "interp", "duration", "path")
@@ -45,11 +56,23 @@ class _Ctx:
         self.file = file
         self.loc = locator
         self.problems: list[Problem] = []
+        self.hidden = 0  # problems past MAX_PROBLEMS, counted only
+
+    def finish(self) -> list[Problem]:
+        """The problems, the count of those not shown last."""
+        if self.hidden:
+            return self.problems + [Problem(self.file, 0, "", "", f"{self.hidden} more problems in this file not shown")]
+        return self.problems
 
     def add(self, path: Sequence[Key], message: str, where: str | None = None, key: str | None = None) -> None:
         path = tuple(path)
+        if len(self.problems) >= MAX_PROBLEMS:
+            self.hidden += 1
+            return
+        if len(message) > MAX_MESSAGE:  # a backstop: values in messages are already cut by brief()
+            message = message[: MAX_MESSAGE - 6] + " [...]"
         if where is None:
-            where = f"{path[0]} {path[1]!r}" if len(path) >= 2 else ""
+            where = f"{path[0]} {brief(path[1])}" if len(path) >= 2 else ""
         if key is None:
             key = _key_text(path[2:])
         self.problems.append(Problem(self.file, self.loc.line(path), where, key, message))
@@ -89,7 +112,7 @@ def _attr(ctx: _Ctx, path: tuple[Key, ...], attr: str, raw: Any) -> tuple[bool, 
         else:
             SimpleMovement(**{attr: v})
         return True, v
-    except (ValueError, TypeError) as exc:
+    except (ValueError, TypeError, OverflowError) as exc:
         ctx.add(path + (attr,), _strip_attr(str(exc), attr))
         return False, None
 
@@ -102,7 +125,7 @@ def _simple(ctx: _Ctx, path: tuple[Key, ...], table: Mapping[str, Any], allowed:
         if k in extra:
             continue
         if k not in allowed:
-            ctx.add(path + (k,), f"unknown key {k!r}; a step has {', '.join(allowed)}")
+            ctx.add(path + (k,), f"unknown key {brief(k)}; a step has {', '.join(allowed)}")
             ok = False
             continue
         good, v = _attr(ctx, path, k, raw)
@@ -122,10 +145,10 @@ def _simple(ctx: _Ctx, path: tuple[Key, ...], table: Mapping[str, Any], allowed:
 
 def _text(ctx: _Ctx, path: tuple[Key, ...], v: Any, *, name: bool = False) -> str | None:
     if not isinstance(v, str):
-        ctx.add(path, f"expected a string, got {v!r}")
+        ctx.add(path, f"expected a string, got {brief(v)}")
         return None
     if name and not NAME_RE.match(v):
-        ctx.add(path, f"{v!r} is not a name (letters, digits and _, starting with a letter)")
+        ctx.add(path, f"{brief(v)} is not a name ({NAME_RULE})")
         return None
     return v
 
@@ -141,7 +164,7 @@ def _movement(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> MovementEntry | Non
             meta[k] = v
     kind = meta.get("kind")
     if kind not in (None, "simple", "super"):
-        ctx.add(base + ("kind",), f'expected "simple" or "super", got {kind!r}')
+        ctx.add(base + ("kind",), f'expected "simple" or "super", got {brief(kind)}')
         return None
     is_simple = kind == "simple" or (kind is None and any(k in t for k in SIMPLE_KEYS))
     if is_simple:
@@ -157,7 +180,7 @@ def _movement(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> MovementEntry | Non
             if isinstance(seq, Mapping):
                 seq = [seq]
             if not isinstance(seq, list):
-                ctx.add(jpath, f"expected an array of steps {{delay, angle, axis, interp, duration}} for joint {joint!r}, got {seq!r}"
+                ctx.add(jpath, f"expected an array of steps {{delay, angle, axis, interp, duration}} for joint {brief(joint)}, got {brief(seq)}"
                         + (f" (a movement's own keys are {', '.join(MOVEMENT_META)})" if not isinstance(seq, (list, Mapping)) else ""))
                 ok = False
                 continue
@@ -170,7 +193,7 @@ def _movement(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> MovementEntry | Non
             steps = []
             for i, st in enumerate(seq):
                 if not isinstance(st, Mapping):
-                    ctx.add(jpath + (i,), f"expected a step table {{delay, angle, axis, interp, duration}}, got {st!r}")
+                    ctx.add(jpath + (i,), f"expected a step table {{delay, angle, axis, interp, duration}}, got {brief(st)}")
                     ok = False
                     continue
                 good, delay, sm = _simple(ctx, jpath + (i,), st, STEP_KEYS)
@@ -195,19 +218,17 @@ def _orientation(ctx: _Ctx, path: tuple[Key, ...], v: Any) -> tuple[float, ...] 
         if isinstance(v, list):
             v = {"quat": v}
         if not isinstance(v, Mapping):
-            raise ValueError(f"expected {{angle = ..., axis = [x, y, z]}} or {{quat = [w, x, y, z]}}, got {v!r}")
+            raise ValueError(f"expected {{angle = ..., axis = [x, y, z]}} or {{quat = [w, x, y, z]}}, got {brief(v)}")
         keys = set(v)
         if keys == {"quat"}:
             q = v["quat"]
-            if not isinstance(q, list) or len(q) != 4 or any(isinstance(x, bool) or not isinstance(x, (int, float)) for x in q):
-                raise ValueError(f"quat: expected 4 numbers [w, x, y, z] (scalar first), got {q!r}")
-            q = R.check_quaternion(q, name="quat")
+            q = R.check_quaternion(parse_vector(q, 4, "quat [w, x, y, z] (scalar first)"), name="quat")
         elif keys == {"angle", "axis"}:
             q = R.quat(float(parse_angle(v["angle"])), parse_axis(v["axis"]))
         else:
             raise ValueError(f"expected keys angle and axis, or quat; got {', '.join(sorted(keys)) or 'none'}")
         return unit_fixed_point(q)
-    except ValueError as exc:
+    except (ValueError, OverflowError) as exc:
         ctx.add(path, str(exc))
         return None
 
@@ -239,7 +260,7 @@ def _body(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> BodyEntry | None:
     ok = True
     for k in t:
         if k not in BODY_KEYS:
-            ctx.add(base + (k,), f"unknown key {k!r}; a body has {', '.join(BODY_KEYS)}")
+            ctx.add(base + (k,), f"unknown key {brief(k)}; a body has {', '.join(BODY_KEYS)}")
             ok = False
     desc = _text(ctx, base + ("description",), t.get("description", ""))
     ok &= desc is not None
@@ -252,12 +273,32 @@ def _body(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> BodyEntry | None:
         p = base + ("limbs", i)
         try:
             if not isinstance(lt, Mapping) or set(lt) - {"name", "joints", "offsets"}:
-                raise ValueError(f"expected a limb {{name, joints = [...], offsets = [[x, y, z], ...]}}, got {lt!r}")
-            limbs.append(Limb.chain(list(lt.get("joints", [])), [tuple(o) for o in lt.get("offsets", [])], str(lt.get("name", ""))))
-        except (ValueError, TypeError) as exc:
+                raise ValueError(f"expected a limb {{name, joints = [...], offsets = [[x, y, z], ...]}}, got {brief(lt)}")
+            joints, offsets, lname = lt.get("joints", []), lt.get("offsets", []), lt.get("name", "")
+            if not isinstance(joints, list) or not all(isinstance(j, str) for j in joints):
+                raise ValueError(f"joints: expected an array of joint names, got {brief(joints)}")
+            if not isinstance(offsets, list):
+                raise ValueError(f"offsets: expected an array of [x, y, z] in metres, got {brief(offsets)}")
+            if not isinstance(lname, str):
+                raise ValueError(f"name: expected a string, got {brief(lname)}")
+            vectors = []
+            for k, o in enumerate(offsets):
+                try:
+                    vectors.append(parse_vector(o, 3, "an offset [x, y, z] in metres"))
+                except ValueError as exc:
+                    ctx.add(p + ("offsets", k), str(exc))
+                    ok = False
+            if len(vectors) == len(offsets):
+                limbs.append(Limb.chain(joints, vectors, lname))
+        except (ValueError, TypeError, OverflowError) as exc:
             ctx.add(p, str(exc))
             ok = False
     rp = t.get("root_position", [0.0, 0.0, 0.0])
+    try:
+        rp = parse_vector(rp, 3, "a position [x, y, z] in metres")
+    except ValueError as exc:
+        ctx.add(base + ("root_position",), str(exc))
+        ok = False
     limits = {}
     raw_limits = t.get("limits", {})
     if not isinstance(raw_limits, Mapping):
@@ -267,16 +308,19 @@ def _body(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> BodyEntry | None:
         for j, lt in raw_limits.items():
             try:
                 if not isinstance(lt, Mapping):
-                    raise ValueError(f"expected {{flexion = [lo, hi], abduction = [lo, hi], rotation = [lo, hi]}} in degrees, got {lt!r}")
+                    raise ValueError(f"expected {{flexion = [lo, hi], abduction = [lo, hi], rotation = [lo, hi]}} in degrees, got {brief(lt)}")
+                lt = {k: (x if k == "backward" or x is None else parse_vector(x, 2, f"{k} [lo, hi] in degrees")) for k, x in lt.items()}
+                if not isinstance(lt.get("backward", False), bool):
+                    raise ValueError(f"backward: expected true or false, got {brief(lt['backward'])}")
                 limits[j] = JointLimits.from_dict(lt)
-            except (ValueError, TypeError) as exc:
+            except (ValueError, TypeError, OverflowError) as exc:
                 ctx.add(base + ("limits", j), str(exc))
                 ok = False
     if not ok:
         return None
     try:
         return BodyEntry(name, Body(limbs, rp, name, limits), desc or "")
-    except (ValueError, TypeError) as exc:
+    except (ValueError, TypeError, OverflowError) as exc:
         ctx.add(base, str(exc))
         return None
 
@@ -288,13 +332,13 @@ def _class(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> MovementClass | None:
     for k, v in t.items():
         p = base + (k,)
         if k not in CLASS_KEYS:
-            ctx.add(p, f"unknown key {k!r}; a class has {', '.join(CLASS_KEYS)}")
+            ctx.add(p, f"unknown key {brief(k)}; a class has {', '.join(CLASS_KEYS)}")
             ok = False
         elif k in ("definitions", "exemplars", "refines"):
             if isinstance(v, str):
                 v = [v]
             if not isinstance(v, list):
-                ctx.add(p, f"expected an array of names, got {v!r}")
+                ctx.add(p, f"expected an array of names, got {brief(v)}")
                 ok = False
                 continue
             for i, x in enumerate(v):
@@ -325,31 +369,82 @@ def _parse(ctx: _Ctx, data: Mapping[str, Any], doc: Document) -> None:
     for top, v in data.items():
         if top == "format":
             if v != FORMAT_VERSION:
-                ctx.add((top,), f"this motive reads format {FORMAT_VERSION}, the file says {v!r}", where="", key="format")
+                ctx.add((top,), f"this motive reads format {FORMAT_VERSION}, the file says {brief(v)}", where="", key="format")
             continue
         if top not in _PARSERS:
-            ctx.add((top,), f"unknown table {top!r}; a library file has body, pose, movement and class tables (and format = {FORMAT_VERSION})", where="", key=top)
+            ctx.add((top,), f"unknown table {brief(top)}; a library file has body, pose, movement and class tables (and format = {FORMAT_VERSION})", where="", key=top)
             continue
         if not isinstance(v, Mapping):
-            ctx.add((top,), f"expected tables [{top}.NAME], got {v!r}", where="", key=top)
+            ctx.add((top,), f"expected tables [{top}.NAME], got {brief(v)}", where="", key=top)
             continue
         for name, t in v.items():
             if not NAME_RE.match(name):
-                ctx.add((top, name), f"{top} name {name!r}: use letters, digits and _ (start with a letter)", key="")
+                ctx.add((top, name), f"{top} name {brief(name)}: use {NAME_RULE}", key="")
                 continue
             if not isinstance(t, Mapping):
-                ctx.add((top, name), f"expected a table [{top}.{name}], got {t!r}", key="")
+                ctx.add((top, name), f"expected a table [{top}.{name}], got {brief(t)}", key="")
                 continue
-            entry = _PARSERS[top](ctx, name, t)
+            try:
+                entry = _PARSERS[top](ctx, name, t)
+            except (ValueError, TypeError, OverflowError, ArithmeticError, LookupError, RecursionError) as exc:
+                # a safety net: every check above names its key; this names at least the entry
+                ctx.add((top, name), f"cannot read it: {brief(str(exc), 200)}", key="")
+                entry = None
             doc.sources[(top, name)] = (ctx.file, ctx.loc.line((top, name)))
             if entry is not None:
                 doc.entries.append(entry)
 
 
+def _too_deep(data: Any, limit: int = MAX_NESTING) -> tuple[Key, ...] | None:
+    """Key path of the first value nested more than ``limit`` arrays and tables deep, or ``None``."""
+    stack: list[tuple[Any, tuple[Key, ...]]] = [(data, ())]
+    while stack:
+        v, path = stack.pop()
+        if len(path) > limit:
+            return path
+        if isinstance(v, Mapping):
+            stack.extend((x, path + (k,)) for k, x in v.items())
+        elif isinstance(v, list):
+            stack.extend((x, path + (i,)) for i, x in enumerate(v))
+    return None
+
+
+def _nesting_line(text: str, limit: int = MAX_NESTING) -> int:
+    """Line where ``[`` and ``{`` first open more than ``limit`` deep (strings and comments skipped), 0 if never."""
+    depth, line, i, n = 0, 1, 0, len(text)
+    while i < n:
+        c = text[i]
+        if c == "\n":
+            line += 1
+        elif c == "#":
+            j = text.find("\n", i)
+            i = n if j < 0 else j
+            continue
+        elif c in "\"'":
+            q = text[i] * 3 if text.startswith(c * 3, i) else c
+            j = i + len(q)
+            while j < n and not text.startswith(q, j):
+                j += 2 if (c == '"' and text[j] == "\\") else 1
+            line += text.count("\n", i, j)
+            i = j + len(q)
+            continue
+        elif c in "[{":
+            depth += 1
+            if depth > limit:
+                return line
+        elif c in "]}":
+            depth -= 1
+        i += 1
+    return 0
+
+
 def _read(text: str, file: str) -> tuple[Document, list[Problem], Locator]:
     doc = Document()
+    deep = f"arrays and tables nested more than {MAX_NESTING} deep (a library file needs far fewer)"
     try:
         data = tomllib.loads(text)
+    except RecursionError:
+        return doc, [Problem(file, _nesting_line(text), "", "", deep)], Locator("")
     except tomllib.TOMLDecodeError as exc:
         msg = str(exc)
         line = 0
@@ -361,10 +456,13 @@ def _read(text: str, file: str) -> tuple[Document, list[Problem], Locator]:
             msg = msg.split(" (at line ", 1)[0]
         return doc, [Problem(file, line, "", "", f"not valid TOML: {msg}")], Locator("")
     loc = Locator(text)
+    path = _too_deep(data)
+    if path is not None:
+        return doc, [Problem(file, loc.line(path) or _nesting_line(text), "", _key_text(path[:3]) + " ...", deep)], loc
     ctx = _Ctx(file, loc)
     _parse(ctx, data, doc)
     doc.locators[file] = loc
-    return doc, ctx.problems, loc
+    return doc, ctx.finish(), loc
 
 
 def read_text(text: str, file: str = "<text>", *, check_refs: bool = True) -> Document:
@@ -403,7 +501,7 @@ def _read_many(items: Iterable[tuple[str, str]]) -> tuple[Document, list[Problem
         for key, where in sub.sources.items():
             if key in doc.sources:
                 f0, l0 = doc.sources[key]
-                problems.append(Problem(where[0], where[1], f"{key[0]} {key[1]!r}", "", f"defined twice (first at {f0}:{l0})"))
+                problems.append(Problem(where[0], where[1], f"{key[0]} {brief(key[1])}", "", f"defined twice (first at {f0}:{l0})"))
         for e in sub.entries:
             key = (e.kind, e.name)
             if key not in doc.sources:
@@ -472,13 +570,15 @@ def read_paths(paths: Iterable[str | os.PathLike], *, check_refs: bool = True, k
     return doc
 
 
-def check_references(doc: Document, known: Mapping[str, Iterable[str]] | None = None) -> list[Problem]:
+def check_references(doc: Document, known: Mapping[str, Iterable[str]] | None = None,
+                     bodies: Mapping[str, Body] | None = None) -> list[Problem]:
     """Problems with names the entries refer to but nobody defines.
 
     Checks a movement's ``pose`` and ``body``, a pose's ``body``, a class's
     ``definitions`` and ``exemplars`` (movements) and ``refines`` (classes),
-    and, when a movement or pose names a body defined here, that its joints
-    belong to that body.
+    and that the joints of a movement or pose belong to its body: the body it
+    names (defined here or given in ``bodies``, e.g. already stored), or the
+    default body (:func:`motive.body.default_body`) when it names none.
     """
     names: dict[str, set[str]] = {k: set() for k in KINDS}
     for e in doc.entries:
@@ -487,7 +587,7 @@ def check_references(doc: Document, known: Mapping[str, Iterable[str]] | None = 
         names.setdefault(kind, set()).add(name)
     for k, v in (known or {}).items():
         names.setdefault(k, set()).update(v)
-    bodies = {e.name: e.body for e in doc.bodies}
+    bodies = {**(bodies or {}), **{e.name: e.body for e in doc.bodies}}
     locs: dict[str, Locator] = doc.locators
     problems: list[Problem] = []
 
@@ -495,26 +595,31 @@ def check_references(doc: Document, known: Mapping[str, Iterable[str]] | None = 
         file, line = doc.sources.get((e.kind, e.name), ("<value>", 0))
         loc = locs.get(file)
         full = (e.kind, e.name) + path
-        problems.append(Problem(file, (loc.line(full) if loc else 0) or line, f"{e.kind} {e.name!r}", _key_text(path), msg))
+        problems.append(Problem(file, (loc.line(full) if loc else 0) or line, f"{e.kind} {brief(e.name)}", _key_text(path), msg))
 
     def ref(e: Any, path: tuple[Key, ...], kind: str, name: str | None) -> None:
         if name is not None and name not in names[kind]:
-            add(e, path, f"no {kind} named {name!r} is defined")
+            add(e, path, f"no {kind} named {brief(name)} is defined")
+
+    def joints(e: Any, names: Iterable[str]) -> None:
+        body = bodies.get(e.body) if e.body else default_body()
+        if body is None:  # a body named but not known: reported as a reference
+            return
+        label = f"body {brief(e.body)}" if e.body else 'the default body (name another with body = "...")'
+        for j in names:
+            if j not in body:
+                near = difflib.get_close_matches(j, body.joints, n=1)
+                add(e, (j,), f"{label} has no joint {brief(j)}" + (f"; did you mean {near[0]!r}?" if near else ""))
 
     for e in doc.entries:
         if isinstance(e, MovementEntry):
             ref(e, ("pose",), "pose", e.pose)
             ref(e, ("body",), "body", e.body)
-            if e.body in bodies and not e.is_simple:
-                missing = [j for j in e.movement.joints if j not in bodies[e.body]]
-                for j in missing:
-                    add(e, (j,), f"body {e.body!r} has no joint {j!r}")
+            if not e.is_simple:
+                joints(e, e.movement.joints)
         elif isinstance(e, PoseEntry):
             ref(e, ("body",), "body", e.body)
-            if e.body in bodies:
-                for j in e.pose.orientations:
-                    if j not in bodies[e.body]:
-                        add(e, (j,), f"body {e.body!r} has no joint {j!r}")
+            joints(e, e.pose.orientations)
         elif isinstance(e, MovementClass):
             for k, kind in (("definitions", "movement"), ("exemplars", "movement"), ("refines", "class")):
                 for i, n in enumerate(getattr(e, k)):

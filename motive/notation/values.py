@@ -31,6 +31,7 @@ import numpy as np
 
 from ..movement import FREE, Choice, Free, Range
 from ..timing import LINEAR, Ease, InterpFn, interp, interp_from_dict
+from .errors import brief
 
 __all__ = [
     "parse_angle",
@@ -52,18 +53,37 @@ _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
 def _plain_number(v: Any) -> float | int:
+    """A finite int or float (not a boolean); ``ValueError`` otherwise, an integer beyond float range included."""
     if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise ValueError(f"expected a number, got {v!r}")
-    if not math.isfinite(v):
-        raise ValueError(f"must be finite, got {v!r}")
+        raise ValueError(f"expected a number, got {brief(v)}")
+    try:
+        finite = math.isfinite(v)
+    except OverflowError:  # an integer of more than 308 digits
+        raise ValueError(f"must be finite, got an integer of about {int(v.bit_length() * 0.30103) + 1} digits "
+                         "(beyond the float range, about 1.8e308)") from None
+    if not finite:
+        raise ValueError(f"must be finite, got {brief(v)}")
     return v
+
+
+def parse_vector(v: Any, size: int, what: str) -> tuple[float, ...]:
+    """``size`` finite numbers (not booleans) as floats, e.g. a body offset ``[x, y, z]``."""
+    if not isinstance(v, (list, tuple)) or len(v) != size:
+        raise ValueError(f"expected {what} of {size} numbers, got {brief(v)}")
+    out = []
+    for i, x in enumerate(v):
+        try:
+            out.append(float(_plain_number(x)))
+        except ValueError as exc:
+            raise ValueError(f"{what}, component {i}: {exc}") from None
+    return tuple(out)
 
 
 def _with_unit(v: Any, units: dict[str, float], what: str) -> float | int:
     if isinstance(v, str):
         m = _UNIT.match(v)
         if not m or m.group(2).lower() not in units:
-            raise ValueError(f"expected {what}, got {v!r}")
+            raise ValueError(f"expected {what}, got {brief(v)}")
         x = float(m.group(1))
         factor = units[m.group(2).lower()]
         return x if factor == 1.0 else (math.radians(x) if factor == -1.0 else x * factor)
@@ -87,6 +107,9 @@ def unit_fixed_point(v: Any) -> tuple[float, ...]:
     fixed point makes read -> write -> read exact to the last bit.
     """
     a = np.asarray(v, dtype=np.float64)
+    m = float(np.max(np.abs(a))) if a.size else 0.0
+    if m > 0 and math.isfinite(m):
+        a = a / m  # components near 1e308 would overflow the norm
     for _ in range(8):
         b = a / np.linalg.norm(a)
         if np.array_equal(a, b):
@@ -102,10 +125,10 @@ def parse_axis(v: Any) -> tuple[float, float, float]:
         sign = -1.0 if s.startswith("-") else 1.0
         s = s.lstrip("+-")
         if s not in _AXES:
-            raise ValueError(f'expected an axis [x, y, z] or one of "x", "-x", "y", "-y", "z", "-z", got {v!r}')
+            raise ValueError(f'expected an axis [x, y, z] or one of "x", "-x", "y", "-y", "z", "-z", got {brief(v)}')
         return tuple(sign * c + 0.0 for c in _AXES[s])  # type: ignore[return-value]  # + 0.0: no -0.0
     if not isinstance(v, (list, tuple)) or len(v) != 3:
-        raise ValueError(f"expected an axis of 3 numbers [x, y, z], got {v!r}")
+        raise ValueError(f"expected an axis of 3 numbers [x, y, z], got {brief(v)}")
     vals = [_plain_number(x) for x in v]
     if math.hypot(*vals) < 1e-12:
         raise ValueError("a rotation axis cannot have zero length")
@@ -124,13 +147,13 @@ def parse_interp(v: Any) -> InterpFn:
     """An interpolation function from accelerations, a name or a ``{kind = ...}`` table."""
     if isinstance(v, str):
         if v not in _NAMED_INTERPS:
-            raise ValueError(f"unknown interpolation {v!r}; expected {', '.join(_NAMED_INTERPS)}, an array of accelerations or a table with kind")
+            raise ValueError(f"unknown interpolation {brief(v)}; expected {', '.join(_NAMED_INTERPS)}, an array of accelerations or a table with kind")
         return _NAMED_INTERPS[v]
     if isinstance(v, list):
         return interp([_plain_number(x) for x in v])
     if isinstance(v, Mapping) and "kind" in v:
         return interp_from_dict(_interp_table(v))
-    raise ValueError(f"expected an interpolation (accelerations [..], \"linear\", \"ease_in_out\", ... or a table with kind), got {v!r}")
+    raise ValueError(f"expected an interpolation (accelerations [..], \"linear\", \"ease_in_out\", ... or a table with kind), got {brief(v)}")
 
 
 def _interp_table(v: Mapping) -> dict:
@@ -147,10 +170,14 @@ def parse_orientation(v: Any) -> tuple[float, float, float, float]:
     from .. import rotation as R
 
     if not isinstance(v, Mapping):
-        raise ValueError(f"expected {{angle = ..., axis = [x, y, z]}} or {{quat = [w, x, y, z]}}, got {v!r}")
+        raise ValueError(f"expected {{angle = ..., axis = [x, y, z]}} or {{quat = [w, x, y, z]}}, got {brief(v)}")
     keys = set(v)
     if keys == {"quat"}:
-        q = R.normalize([_plain_number(x) for x in v["quat"]])
+        if not isinstance(v["quat"], list) or len(v["quat"]) != 4:
+            raise ValueError(f"quat: expected 4 numbers [w, x, y, z] (scalar first), got {brief(v['quat'])}")
+        raw = np.asarray([_plain_number(x) for x in v["quat"]], dtype=np.float64)
+        m = float(np.max(np.abs(raw)))
+        q = R.normalize(raw / m if m > 0 else raw)  # scaled first: components near 1e308 would overflow
     elif keys == {"angle", "axis"}:
         q = R.quat(float(parse_angle(v["angle"])), parse_axis(v["axis"]))
     else:
@@ -164,7 +191,7 @@ def parse_path(v: Any):
     from ..paths import Cone, Waypoints
 
     if not isinstance(v, Mapping) or v.get("kind") not in ("cone", "waypoints"):
-        raise ValueError(f'expected a path table with kind = "cone" or "waypoints", got {v!r}')
+        raise ValueError(f'expected a path table with kind = "cone" or "waypoints", got {brief(v)}')
     if v["kind"] == "cone":
         unknown = set(v) - {"kind", "half_angle", "tilt", "turns", "twist"}
         if unknown:
@@ -175,7 +202,7 @@ def parse_path(v: Any):
             parse_open(v["half_angle"], parse_angle, numeric=True),
             parse_open(v.get("tilt", "-x"), parse_axis, numeric=False),
             parse_open(v.get("turns", 1), _plain_number, numeric=True),
-            bool(v.get("twist", False)),
+            _flag(v.get("twist", False), "twist"),
         )
     unknown = set(v) - {"kind", "orientations"}
     if unknown:
@@ -184,6 +211,12 @@ def parse_path(v: Any):
     if not isinstance(ors, list) or not ors:
         raise ValueError("a waypoints path needs orientations = [{angle = ..., axis = ...}, ...]")
     return Waypoints(tuple(parse_orientation(o) for o in ors))
+
+
+def _flag(v: Any, what: str) -> bool:
+    if not isinstance(v, bool):
+        raise ValueError(f"{what}: expected true or false, got {brief(v)}")
+    return v
 
 
 def parse_open(v: Any, leaf: Callable[[Any], Any], *, numeric: bool) -> Any:
@@ -198,14 +231,14 @@ def parse_open(v: Any, leaf: Callable[[Any], Any], *, numeric: bool) -> Any:
                 raise ValueError("a range needs numbers; use {choice = [...]} here")
             r = v["range"]
             if not isinstance(r, list) or len(r) != 2:
-                raise ValueError(f"range: expected [lo, hi], got {r!r}")
+                raise ValueError(f"range: expected [lo, hi], got {brief(r)}")
             lo, hi = leaf(r[0]), leaf(r[1])
             if lo > hi:
-                raise ValueError(f"range: lo must not exceed hi, got [{r[0]!r}, {r[1]!r}]")
+                raise ValueError(f"range: lo must not exceed hi, got [{brief(r[0])}, {brief(r[1])}]")
             return Range(lo, hi)
         c = v["choice"]
         if not isinstance(c, list) or not c:
-            raise ValueError(f"choice: expected a non-empty array, got {c!r}")
+            raise ValueError(f"choice: expected a non-empty array, got {brief(c)}")
         return Choice(tuple(leaf(x) for x in c))
     return leaf(v)
 
@@ -309,7 +342,7 @@ def format_value(v: Any) -> str:
         return str(v)
     if isinstance(v, float):
         if not math.isfinite(v):
-            raise ValueError(f"cannot write a non-finite number {v!r}")
+            raise ValueError(f"cannot write a non-finite number {brief(v)}")
         return repr(v)
     if isinstance(v, str):
         return format_string(v)
@@ -319,4 +352,4 @@ def format_value(v: Any) -> str:
         if not v:
             return "{}"
         return "{" + ", ".join(f"{format_key(k)} = {format_value(x)}" for k, x in v.items()) + "}"
-    raise ValueError(f"cannot write {type(v).__name__} {v!r} as TOML (use strings, numbers, booleans, arrays and tables)")
+    raise ValueError(f"cannot write {type(v).__name__} {brief(v)} as TOML (use strings, numbers, booleans, arrays and tables)")

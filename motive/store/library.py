@@ -308,7 +308,9 @@ class Library:
                 for k, n in _references(e):
                     wanted.setdefault(k, set()).add(n)
             known = {k: self._existing(s, k, sorted(ns)) for k, ns in wanted.items()}
-            problems += check_references(doc, known)
+            stored = {n: entry_from_dict(json.loads(d)).body  # the joints of stored bodies the files name
+                      for n, d in s.execute(select(BodyRow.name, BodyRow.data).where(BodyRow.name.in_(sorted(known.get("body", ())))))}
+            problems += check_references(doc, known, stored)
             if problems:
                 raise NotationError(problems)
             sources = {key: rel.get(f, Path(f).name) for key, (f, _line) in doc.sources.items()}
