@@ -187,7 +187,9 @@ def classes_from_document(doc: Any, source: str = "") -> ClassSet:
     moves = {m.name: m for m in doc.of_kind("movement")}
     cs = ClassSet(source=source)
     for c in doc.of_kind("class"):
-        cs.classes[c.name] = ClassDef.from_dict(c.to_dict())
+        file, line = doc.sources.get(("class", c.name), (source, 0))
+        loc = doc.locators.get(file)
+        cs.classes[c.name] = _checked_class(c, file, (loc.line(("class", c.name, "criteria")) if loc else 0) or line)
         for ex in c.exemplars:
             m = moves.get(ex)
             if m is None or _as_super(m.movement) is None:
@@ -197,11 +199,22 @@ def classes_from_document(doc: Any, source: str = "") -> ClassSet:
     return cs
 
 
+def _checked_class(c: Any, file: str, line: int = 0) -> ClassDef:
+    """A library class for the classifier, its criteria checked now: a ``NotationError`` names the class, file and line."""
+    try:
+        return ClassDef.from_dict(c.to_dict())
+    except (ValueError, TypeError, KeyError, OverflowError) as exc:
+        from ..notation import NotationError, Problem  # noqa: PLC0415
+
+        raise NotationError([Problem(file or "<library>", line, f"class {c.name!r}", "criteria", str(exc)[:300])]) from None
+
+
 def _from_library(lib: Any) -> ClassSet:
     entries = lib.entries("class")
     cs = ClassSet(source=str(getattr(lib, "location", lambda: "")() if callable(getattr(lib, "location", None)) else getattr(lib, "location", "")))
+    sources = {e.name: e.source for e in lib.list("class")} if entries and hasattr(lib, "list") else {}
     for c in entries:
-        cs.classes[c.name] = ClassDef.from_dict(c.to_dict())
+        cs.classes[c.name] = _checked_class(c, f"{cs.source} (loaded from {sources[c.name]})" if sources.get(c.name) else cs.source)
         for ex in c.exemplars:
             try:
                 m = lib.movement(ex)
