@@ -266,8 +266,15 @@ class Profile(InterpFn):
 
     @cached_property
     def distances(self) -> Array:
-        """Unnormalised distances ``d_0..d_n``, shape ``(n + 1,)``."""
+        """Unnormalised distances ``d_0..d_n``, shape ``(n + 1,)``.
+
+        Only relative sizes matter: accelerations beyond 1e100 are divided by
+        the largest ``|a_k|`` first, so values near 1e308 do not overflow the sums.
+        """
         acc = np.asarray(self.accelerations)
+        top = float(np.max(np.abs(acc))) if acc.size else 0.0
+        if top > 1e100:
+            acc = acc / top
         v = np.empty_like(acc)
         speed = 0.0
         for k, a in enumerate(acc):  # n is the length of the profile, not of the samples

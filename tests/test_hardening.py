@@ -280,3 +280,24 @@ def test_numpy_runtime_warnings_not_printed_above_cli_error(tmp_path):
     assert p.returncode == 1 and p.stderr == "motive: the one line\n"
     p = subprocess.run([sys.executable, "-W", "default", str(script), "--debug"], capture_output=True, text=True)
     assert "RuntimeWarning: overflow encountered in multiply" in p.stderr and "Traceback" in p.stderr
+
+
+# -- found by the fuzzer ---------------------------------------------------------------------------
+
+
+def test_accelerations_near_1e308_do_not_overflow():
+    u = np.linspace(0.0, 1.0, 11)
+    np.testing.assert_allclose(interp([1e308, 1e308, -1e308])(u), interp([1, 1, -1])(u), atol=1e-15)
+    tr = sample(super_movement({"neck": [simple(quat(1.0, axis(1, 0, 0)), interp([1e308, 1e308, -1e308]), 1.0)]}), rate=10)
+    assert np.all(np.isfinite(tr.positions))
+
+
+def test_file_not_utf8_names_line(tmp_path):
+    from motive.notation import read_paths
+
+    f = tmp_path / "x.toml"
+    f.write_bytes(b"[movement.m]\n# caf\xe9\n")
+    with pytest.raises(NotationError, match=r"x.toml:2: not UTF-8 text: byte 0xe9 at offset 18"):
+        read_paths([f])
+    f.write_bytes(b'[movement.m]\r\ndescription = """a\r\nb"""\r\n' + _step().encode() + b"\r\n")
+    assert read_paths([f]).movements[0].description == "a\nb"

@@ -541,10 +541,14 @@ def collect_paths(paths: Iterable[str | os.PathLike]) -> tuple[Document, list[Pr
         problems.append(Problem(", ".join(str(p) for p in paths) or "(no path)", 0, "", "", "no .toml library files found"))
     for f in files:
         try:
-            items.append((f.read_text(encoding="utf-8"), str(f)))
+            raw = f.read_bytes()
+            items.append((raw.decode("utf-8").replace("\r\n", "\n").replace("\r", "\n"), str(f)))  # newlines as read_text gives them
         except FileNotFoundError:
             problems.append(Problem(str(f), 0, "", "", "no such file"))
-        except (OSError, UnicodeDecodeError) as exc:
+        except UnicodeDecodeError as exc:
+            line = raw.count(b"\n", 0, exc.start) + 1
+            problems.append(Problem(str(f), line, "", "", f"not UTF-8 text: byte {raw[exc.start]:#04x} at offset {exc.start}"))
+        except OSError as exc:
             problems.append(Problem(str(f), 0, "", "", f"cannot read: {exc}"))
     doc, probs = _read_many(items)
     return doc, problems + probs

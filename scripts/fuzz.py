@@ -1,0 +1,395 @@
+"""Fuzz motive's readers with mutated library (TOML) and BVH files.
+
+Every case takes a valid file, mutates it (byte flips, truncation, deleted,
+duplicated and swapped lines, huge, tiny and non-finite numbers, deep
+nesting, odd strings, inserted bytes) and reads it through the public API:
+
+* ``library``: :func:`motive.notation.read_paths` on the file (references to
+  the other shipped files count as known), then every closed movement it
+  defines is sampled on its body, every class is built for the classifier,
+  and the entries are written back and read again (the same entries);
+* ``bvh``: :func:`motive.mocap.read_bvh` (strict or lenient), then
+  :func:`motive.mocap.forward_kinematics`.
+
+A case passes when it ends in a motive error (NotationError, MovementError,
+BodyError, BVHError) whose problems name the file, or in a correct result
+(finite positions, an exact round trip), within 2 s and 1 GB (peak traced
+by ``tracemalloc``). Anything else is a finding: its input is saved to
+``--out`` so it can be replayed with ``--replay FILE``.
+
+Usage::
+
+    python scripts/fuzz.py --cases 5000 --seed 1 --kind all
+    python scripts/fuzz.py --replay fuzz-findings/library-17.toml
+
+Times are wall clock and noisy on a loaded machine; the report prints the
+slowest cases so a limit crossed under load can be re-run alone.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import math
+import random
+import re
+import sys
+import tempfile
+import time
+import tracemalloc
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+import numpy as np  # noqa: E402
+
+from motive.body import BodyError, default_body  # noqa: E402
+from motive.movement import MovementError  # noqa: E402
+from motive.notation import NotationError, dumps, read_paths, read_text  # noqa: E402
+
+LIBRARY = ROOT / "library"
+DATA = ROOT.parent / "shared" / "data"
+TIME_LIMIT = 2.0  # seconds per case
+MEMORY_LIMIT = 1 << 30  # bytes per case
+
+#: Values a number may be replaced by.
+NUMBERS = ["1e308", "-1e308", "1.7976931348623157e308", "1e-310", "5e-324", "0", "-0.0", "nan", "inf", "-inf",
+           "9" * 309, "-" + "9" * 309, "true", "false", "1e400", "0x7fffffffffffffff", "1_000_000", "3.5e6",
+           "250000", '"1e308s"', '"1e-9ms"', '"45deg"', '"-0deg"', "[]", "{}", '"free"', "{range = [1e308, -1e308]}",
+           "{choice = []}", "1979-05-27"]
+#: Values a string may be replaced by.
+STRINGS = ['"free"', '""', '"' + "x" * 1000 + '"', '"../x"', '"\\u0000"', '"right_elbbow"', '"45deg"', '"ease_in_out"',
+           '"nope"', '"-x"', '"linear"', '"simple"', '"super"', "'''\n'''", '"\\ud800"', '"a\\nb"']
+#: Bytes that matter to the formats.
+SPECIAL = b"\x00[]{}\"'\n=#.,:-\r\t\\"
+OPS = ("flip", "truncate", "delete_line", "duplicate_line", "swap_lines", "number", "nest", "insert", "string", "key")
+
+_NUMBER = re.compile(rb"(?<![A-Za-z_0-9.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?![A-Za-z_0-9])")
+_STRING = re.compile(rb'"[^"\n]*"')
+_KEY = re.compile(rb"^\s*([A-Za-z_][A-Za-z0-9_.-]*)\s*=", re.M)
+
+
+def mutate(data: bytes, draw: Callable[[int, int], int], kind: str = "library") -> tuple[bytes, list[str]]:
+    """Apply one to three mutations to ``data``; ``draw(lo, hi)`` picks every choice (inclusive).
+
+    ``draw`` is a random generator's ``randint`` in the script and a
+    hypothesis draw in the test suite, so both explore the same mutations.
+    Returns the mutated bytes and the names of the mutations applied.
+    """
+    done = []
+    for _ in range(draw(1, 3)):
+        op = OPS[draw(0, len(OPS) - 1)]
+        data = _apply(op, data, draw, kind)
+        done.append(op)
+    return data, done
+
+
+def _apply(op: str, data: bytes, draw: Callable[[int, int], int], kind: str) -> bytes:
+    n = len(data)
+    lines = data.split(b"\n")
+    if op == "flip" and n:
+        i = draw(0, n - 1)
+        b = SPECIAL[draw(0, len(SPECIAL) - 1)] if draw(0, 1) else draw(0, 255)
+        return data[:i] + bytes([b]) + data[i + 1:]
+    if op == "truncate" and n:
+        return data[: draw(0, n - 1)]
+    if op == "delete_line" and len(lines) > 1:
+        k = draw(0, len(lines) - 1)
+        return b"\n".join(lines[:k] + lines[k + 1:])
+    if op == "duplicate_line" and lines:
+        k = draw(0, len(lines) - 1)
+        return b"\n".join(lines[: k + 1] + lines[k:])
+    if op == "swap_lines" and len(lines) > 1:
+        a, b = draw(0, len(lines) - 1), draw(0, len(lines) - 1)
+        lines[a], lines[b] = lines[b], lines[a]
+        return b"\n".join(lines)
+    if op == "number":
+        hits = list(_NUMBER.finditer(data))
+        if hits:
+            m = hits[draw(0, len(hits) - 1)]
+            pool = NUMBERS if kind == "library" else [x for x in NUMBERS if not x.startswith(("\"", "[", "{"))]
+            return data[: m.start()] + pool[draw(0, len(pool) - 1)].encode() + data[m.end():]
+    if op == "nest" and lines:
+        depth = (2, 20, 33, 200, 600, 5000)[draw(0, 5)]
+        k = draw(0, len(lines) - 1)
+        line = lines[k]
+        cut = line.find(b"=") + 1 if kind == "library" and b"=" in line else len(line)
+        lines[k] = line[:cut] + b" " + b"[" * depth + b"1" + b"]" * depth
+        return b"\n".join(lines)
+    if op == "insert":
+        i = draw(0, n)
+        chunk = bytes(SPECIAL[draw(0, len(SPECIAL) - 1)] for _ in range(draw(1, 8)))
+        return data[:i] + chunk + data[i:]
+    if op == "string" and kind == "library":
+        hits = list(_STRING.finditer(data))
+        if hits:
+            m = hits[draw(0, len(hits) - 1)]
+            return data[: m.start()] + STRINGS[draw(0, len(STRINGS) - 1)].encode() + data[m.end():]
+    if op == "key" and kind == "library":
+        hits = list(_KEY.finditer(data))
+        if len(hits) > 1:
+            a, b = hits[draw(0, len(hits) - 1)], hits[draw(0, len(hits) - 1)]
+            return data[: a.start(1)] + b.group(1) + data[a.end(1):]
+    if op == "key" and kind == "bvh":
+        for word in (b"ROOT", b"JOINT", b"End Site", b"OFFSET", b"CHANNELS", b"MOTION", b"Frames:", b"Frame Time:"):
+            if word in data and draw(0, 2) == 0:
+                return data.replace(word, (b"", word.lower(), b"Frames: 100000000000", word + word)[draw(0, 3)], 1)
+    return data
+
+
+# ---------------------------------------------------------------------------
+# checking one case
+
+
+class Finding(Exception):
+    """A case that did not end in a motive error or a correct result."""
+
+
+@dataclass
+class Library:
+    """The shipped library files: seeds, and the names each file may refer to."""
+
+    files: dict[str, bytes]
+    known: dict[str, set[str]]
+
+    @classmethod
+    def load(cls) -> "Library":
+        files = {p.name: p.read_bytes() for p in sorted(LIBRARY.glob("*.toml"))}
+        doc = read_paths([LIBRARY])
+        from motive.classify.classes import classes_from_document  # noqa: PLC0415 - imported once, not timed in a case
+
+        classes_from_document(doc)
+        known: dict[str, set[str]] = collections.defaultdict(set)
+        for e in doc.entries:
+            known[e.kind].add(e.name)
+        return cls(files, dict(known))
+
+
+def check_library(data: bytes, path: Path, lib: Library) -> str:
+    """Read one mutated library file and check what comes back; returns the outcome, raises :class:`Finding`."""
+    path.write_bytes(data)
+    try:
+        doc = read_paths([path], known=lib.known)
+    except NotationError as exc:
+        _check_problems(exc, path)
+        return "NotationError"
+    entries = list(doc.entries)
+    bodies = {e.name: e.body for e in doc.bodies}
+    from motive.kinematics import sample  # noqa: PLC0415
+
+    outcome = "read"
+    for e in doc.movements:
+        if e.is_open or e.is_simple:
+            continue
+        body = bodies.get(e.body) if e.body else default_body()
+        if body is None:  # a body stored elsewhere (the shipped body.toml): the default one has its joints
+            body = default_body()
+        try:
+            tr = sample(e.movement, body, rate=10.0)
+        except (MovementError, BodyError) as exc:
+            if "sample:" not in str(exc) and "path" not in str(exc) and "no joint" not in str(exc):
+                raise Finding(f"sampling {e.name}: {type(exc).__name__}: {exc}") from exc
+            outcome = "sample refused"
+            continue
+        if not np.all(np.isfinite(tr.positions)):
+            raise Finding(f"movement {e.name!r}: non-finite positions")
+    if doc.classes:
+        from motive.classify.classes import classes_from_document  # noqa: PLC0415
+
+        try:
+            classes_from_document(doc, str(path))
+        except NotationError as exc:
+            _check_problems(exc, path)
+            outcome = "class refused"
+    text = dumps(entries)
+    back = read_text(text, "<written>", check_refs=False)
+    if [e.to_dict() for e in back.entries] != [e.to_dict() for e in entries]:
+        raise Finding("written entries read back different")
+    return outcome
+
+
+def _check_problems(exc: NotationError, path: Path) -> None:
+    if not exc.problems:
+        raise Finding("NotationError without problems")
+    for p in exc.problems:
+        if p.file not in (str(path), "<written>"):
+            raise Finding(f"problem names file {p.file!r}, not {path}: {p}")
+        if len(p.message) > 500 or "\n" in p.message and "'''" not in str(p):
+            raise Finding(f"message of {len(p.message)} characters: {p.message[:200]!r}")
+
+
+def check_bvh(data: bytes, path: Path, strict: bool) -> str:
+    """Read one mutated BVH file and run forward kinematics; returns the outcome, raises :class:`Finding`."""
+    from motive.mocap import BVHError, forward_kinematics, read_bvh  # noqa: PLC0415
+
+    path.write_bytes(data)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # lenient reading warns; the outcome is what counts
+        try:
+            bvh = read_bvh(path, strict=strict)
+            _, pos = forward_kinematics(bvh)
+        except BVHError as exc:
+            if str(path) not in str(exc):
+                raise Finding(f"BVHError without the file name: {exc}") from exc
+            return "BVHError"
+        except (MovementError, BodyError):
+            return "motive error"
+    if not np.all(np.isfinite(pos)):
+        raise Finding("non-finite positions from forward kinematics")
+    return "read"
+
+
+# ---------------------------------------------------------------------------
+# seeds
+
+
+def bvh_seeds() -> dict[str, bytes]:
+    """Small valid BVH files: one written here, and the first frames of captured clips when the data is there."""
+    seeds = {"small.bvh": SMALL_BVH.encode()}
+    clips = sorted((DATA / "bandai-dev").glob("*.bvh"))[:3] + [DATA / "bvh-samples" / "cmu_01_01.bvh"]
+    for p in clips:
+        if p.exists():
+            seeds[p.name] = _first_frames(p.read_bytes(), 30)
+    return seeds
+
+
+def _first_frames(data: bytes, frames: int) -> bytes:
+    head, _, motion = data.partition(b"MOTION")
+    lines = motion.splitlines()
+    rows = [ln for ln in lines[3:] if ln.strip()][:frames]
+    return head + b"MOTION\nFrames: " + str(len(rows)).encode() + b"\n" + lines[2] + b"\n" + b"\n".join(rows) + b"\n"
+
+
+SMALL_BVH = """HIERARCHY
+ROOT Hips
+{
+  OFFSET 1 2 3
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Spine {
+    OFFSET 0 10 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    End Site
+    {
+      OFFSET 0 5 0
+    }
+  }
+  JOINT Leg
+  {
+    OFFSET 0 -10 0
+    CHANNELS 1 Yrotation
+  }
+}
+MOTION
+Frames: 3
+Frame Time: .0333333
+0 90 0 10 20 30 1 2 3 4
+1 91 2 11 21 31 4 5 6 5
+2 92 4 12 22 32 7 8 9 6
+"""
+
+
+# ---------------------------------------------------------------------------
+# the run
+
+
+@dataclass
+class Report:
+    outcomes: collections.Counter = field(default_factory=collections.Counter)
+    findings: list[tuple[str, str, list[str], str]] = field(default_factory=list)
+    slowest: list[tuple[float, str]] = field(default_factory=list)
+    peak: int = 0
+    cases: int = 0
+
+
+def run_case(kind: str, name: str, data: bytes, ops: list[str], tmp: Path, lib: Library | None, strict: bool,
+             report: Report, trace: bool) -> None:
+    path = tmp / (("case.toml" if kind == "library" else "case.bvh"))
+    if trace:
+        tracemalloc.start()
+    t0 = time.perf_counter()
+    try:
+        if kind == "library":
+            outcome = check_library(data, path, lib)  # type: ignore[arg-type]
+        else:
+            outcome = check_bvh(data, path, strict)
+        problem = ""
+    except Finding as exc:
+        outcome, problem = "FINDING", str(exc)
+    except Exception as exc:  # noqa: BLE001 - any other exception is what the fuzzer looks for
+        outcome, problem = "FINDING", f"{type(exc).__name__}: {str(exc)[:300]}"
+    elapsed = time.perf_counter() - t0
+    if trace:
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        report.peak = max(report.peak, peak)
+        if peak > MEMORY_LIMIT:
+            outcome, problem = "FINDING", f"peak memory {peak / 2**20:.0f} MiB"
+    if elapsed > TIME_LIMIT and outcome != "FINDING":
+        outcome, problem = "FINDING", f"took {elapsed:.2f} s"
+    report.cases += 1
+    report.outcomes[f"{kind}: {outcome}"] += 1
+    report.slowest = sorted(report.slowest + [(elapsed, f"{kind} {name} {'+'.join(ops)}")], reverse=True)[:5]
+    if outcome == "FINDING":
+        report.findings.append((kind, name, ops, problem))
+        return data
+    return None
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cases", type=int, default=2000, help="number of cases (default 2000)")
+    ap.add_argument("--seed", type=int, default=0, help="random seed (default 0); the same seed gives the same cases")
+    ap.add_argument("--kind", choices=("library", "bvh", "all"), default="all", help="what to fuzz (default all: alternate)")
+    ap.add_argument("--out", type=Path, default=Path("fuzz-findings"), help="folder for the inputs of findings (default fuzz-findings/)")
+    ap.add_argument("--no-memory", action="store_true", help="do not trace memory (faster; no 1 GB check)")
+    ap.add_argument("--replay", type=Path, default=None, help="run one saved input (.toml or .bvh) and print its outcome")
+    args = ap.parse_args(argv)
+    if args.cases < 1:
+        ap.error("--cases must be >= 1")
+    from tqdm import tqdm  # noqa: PLC0415
+
+    lib = Library.load()
+    bseeds = bvh_seeds()
+    report = Report()
+    with tempfile.TemporaryDirectory(prefix="motive-fuzz-") as td:
+        tmp = Path(td)
+        if args.replay is not None:
+            kind = "bvh" if args.replay.suffix.lower() == ".bvh" else "library"
+            run_case(kind, args.replay.name, args.replay.read_bytes(), ["replay"], tmp, lib, True, report, not args.no_memory)
+            print(report.outcomes.most_common(1)[0][0], *(f[3] for f in report.findings))
+            return 1 if report.findings else 0
+        rng = random.Random(args.seed)
+        kinds = ("library", "bvh") if args.kind == "all" else (args.kind,)
+        t0 = time.perf_counter()
+        for i in tqdm(range(args.cases), desc="fuzz", unit="case", file=sys.stderr):
+            kind = kinds[i % len(kinds)]
+            seeds = lib.files if kind == "library" else bseeds
+            name = sorted(seeds)[rng.randrange(len(seeds))]
+            data, ops = mutate(seeds[name], rng.randint, kind)
+            bad = run_case(kind, name, data, ops, tmp, lib, rng.random() < 0.7, report, not args.no_memory)
+            if bad is not None:
+                args.out.mkdir(parents=True, exist_ok=True)
+                (args.out / f"{kind}-{i}{'.toml' if kind == 'library' else '.bvh'}").write_bytes(bad)
+        wall = time.perf_counter() - t0
+    print(f"\n{report.cases} cases in {wall:.0f} s (seed {args.seed}, kind {args.kind}); outcomes:")
+    for k, v in sorted(report.outcomes.items()):
+        print(f"  {k:32s} {v:6d}")
+    if not args.no_memory:
+        print(f"peak traced memory of one case: {report.peak / 2**20:.1f} MiB (limit {MEMORY_LIMIT / 2**20:.0f} MiB)")
+    print("slowest cases: " + "; ".join(f"{t:.2f} s {n}" for t, n in report.slowest))
+    if report.findings:
+        print(f"{len(report.findings)} findings (inputs in {args.out}/):")
+        for kind, name, ops, problem in report.findings[:30]:
+            print(f"  {kind} {name} [{'+'.join(ops)}]: {problem}")
+        return 1
+    print("no findings")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
