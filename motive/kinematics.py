@@ -62,7 +62,7 @@ def check_sample_count(count: float, max_samples: int | None, what: str) -> None
         return
     if not (count <= max_samples):  # also refuses inf and nan
         shown = f"{count:,.0f}" if math.isfinite(count) else "infinitely many"
-        raise SampleLimitError(f"sample: {what} is {shown} samples, more than the limit of {max_samples:,} "
+        raise SampleLimitError(f"sample: {what}: {shown} samples, more than the limit of {max_samples:,} "
                                "(max_samples=, or --max-samples on the command line); sample at a lower rate, "
                                "a shorter span, or raise the limit")
 
@@ -674,7 +674,7 @@ def sample(
         if rate is not None:
             raise ValueError("sample: give times or rate, not both")
         t = _times(times)
-        check_sample_count(len(t), max_samples, f"{len(t):,} given times")
+        check_sample_count(len(t), max_samples, "the times given")
     t, q0 = _prepare(sm, body, t, initial)
     lq, g, p = _sample_soa(sm, body, t, q0)
     # (T, J, 4) and (T, J, 3) views of the component arrays; no copy

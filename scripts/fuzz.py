@@ -136,9 +136,12 @@ def _apply(op: str, data: bytes, draw: Callable[[int, int], int], kind: str) -> 
             a, b = hits[draw(0, len(hits) - 1)], hits[draw(0, len(hits) - 1)]
             return data[: a.start(1)] + b.group(1) + data[a.end(1):]
     if op == "key" and kind == "bvh":
-        for word in (b"ROOT", b"JOINT", b"End Site", b"OFFSET", b"CHANNELS", b"MOTION", b"Frames:", b"Frame Time:"):
+        if draw(0, 2) == 0:  # a frame count the data does not back
+            count = (b"0", b"1000000000000", b"200000000", b"99999999999999999999", b"-1", b"1e308")[draw(0, 5)]
+            return re.sub(rb"Frames:[^\n]*", b"Frames: " + count, data, count=1)
+        for word in (b"ROOT", b"JOINT", b"End Site", b"OFFSET", b"CHANNELS", b"MOTION", b"Frame Time:"):
             if word in data and draw(0, 2) == 0:
-                return data.replace(word, (b"", word.lower(), b"Frames: 100000000000", word + word)[draw(0, 3)], 1)
+                return data.replace(word, (b"", word.lower(), word + b" 1e308", word + word)[draw(0, 3)], 1)
     return data
 
 
@@ -250,7 +253,7 @@ def check_bvh(data: bytes, path: Path, strict: bool) -> str:
 
 def bvh_seeds() -> dict[str, bytes]:
     """Small valid BVH files: one written here, and the first frames of captured clips when the data is there."""
-    seeds = {"small.bvh": SMALL_BVH.encode()}
+    seeds = {"small.bvh": SMALL_BVH.encode(), "no-channels.bvh": b"HIERARCHY\nROOT a\n{\n  OFFSET 0 0 0\n  CHANNELS 0\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n\n\n"}
     clips = sorted((DATA / "bandai-dev").glob("*.bvh"))[:3] + [DATA / "bvh-samples" / "cmu_01_01.bvh"]
     for p in clips:
         if p.exists():
@@ -329,8 +332,8 @@ def run_case(kind: str, name: str, data: bytes, ops: list[str], tmp: Path, lib: 
         report.peak = max(report.peak, peak)
         if peak > MEMORY_LIMIT:
             outcome, problem = "FINDING", f"peak memory {peak / 2**20:.0f} MiB"
-    if elapsed > TIME_LIMIT and outcome != "FINDING":
-        outcome, problem = "FINDING", f"took {elapsed:.2f} s"
+    if elapsed > TIME_LIMIT:
+        outcome, problem = "FINDING", "; ".join(x for x in (problem, f"took {elapsed:.2f} s") if x)
     report.cases += 1
     report.outcomes[f"{kind}: {outcome}"] += 1
     report.slowest = sorted(report.slowest + [(elapsed, f"{kind} {name} {'+'.join(ops)}")], reverse=True)[:5]
@@ -348,9 +351,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path("fuzz-findings"), help="folder for the inputs of findings (default fuzz-findings/)")
     ap.add_argument("--no-memory", action="store_true", help="do not trace memory (faster; no 1 GB check)")
     ap.add_argument("--replay", type=Path, default=None, help="run one saved input (.toml or .bvh) and print its outcome")
+    ap.add_argument("--address-limit", type=int, default=3072, metavar="MiB",
+                    help="cap this process's address space (default 3072 MiB), so that a case that allocates far "
+                         "beyond the 1 GB limit fails with MemoryError (reported) instead of exhausting the machine; 0: no cap")
     args = ap.parse_args(argv)
     if args.cases < 1:
         ap.error("--cases must be >= 1")
+    if args.address_limit > 0:
+        import resource  # noqa: PLC0415 - POSIX only
+
+        cap = args.address_limit << 20
+        soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+        resource.setrlimit(resource.RLIMIT_AS, (cap if hard == resource.RLIM_INFINITY else min(cap, hard), hard))
     from tqdm import tqdm  # noqa: PLC0415
 
     lib = Library.load()

@@ -59,11 +59,11 @@ def test_sample_duration_1e9_at_60hz_refused_with_numbers():
     with pytest.raises(SampleLimitError) as ei:
         sample(_long(steps=1000), rate=60)
     msg = str(ei.value)
-    assert "a 1e+09 s movement at 60 Hz is 60,000,000,001 samples" in msg and f"{MAX_SAMPLES:,}" in msg
+    assert "a 1e+09 s movement at 60 Hz: 60,000,000,001 samples" in msg and f"{MAX_SAMPLES:,}" in msg
 
 
 def test_sample_rate_1e12_refused_with_numbers():
-    with pytest.raises(SampleLimitError, match=r"a 2 s movement at 1e\+12 Hz is 2,000,000,000,001 samples"):
+    with pytest.raises(SampleLimitError, match=r"a 2 s movement at 1e\+12 Hz: 2,000,000,000,001 samples"):
         sample(_long(2.0), rate=1e12)
     with pytest.raises(SampleLimitError, match="infinitely many"):
         sample(_long(), rate=1e308)
@@ -76,7 +76,7 @@ def test_sample_max_samples_keyword():
     assert len(sample(mv, rate=60, max_samples=61)) == 61
     with pytest.raises(SampleLimitError, match="61 samples, more than the limit of 60"):
         sample(mv, rate=60, max_samples=60)
-    with pytest.raises(SampleLimitError, match="100 given times"):
+    with pytest.raises(SampleLimitError, match="the times given: 100 samples"):
         sample(mv, times=np.linspace(0, 1, 100), max_samples=99)
     assert len(sample(mv, rate=60, max_samples=None)) == 61
     with pytest.raises(ValueError, match="max_samples"):
