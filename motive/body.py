@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import rotation as R
+from ._text import brief
 
 __all__ = [
     "BodyError",
@@ -63,8 +64,7 @@ def _check_name(name: object) -> str:
     if isinstance(name, Joint):
         return name.name
     if not isinstance(name, str) or not name.strip() or not _NAME.match(name):
-        shown = repr(name) if len(repr(name)) <= 80 else repr(name)[:75] + " ...>"
-        raise BodyError(f"joint name {shown}: must be a name of letters, digits, _, ., :, - and spaces, starting with a letter or _")
+        raise BodyError(f"joint name {brief(name)}: must be a name of letters, digits, _, ., :, - and spaces, starting with a letter or _")
     return name
 
 

@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import rotation as R
+from ._text import brief
 from .timing import LINEAR, Ease, InterpFn, interp_from_dict
 
 __all__ = [
@@ -107,7 +108,7 @@ class Range:
     def __post_init__(self) -> None:
         for b in (self.lo, self.hi):
             if isinstance(b, (bool, np.bool_)) or not isinstance(b, (int, float, np.integer, np.floating)):
-                raise MovementError(f"Range({_brief(self.lo, 30)}, {_brief(self.hi, 30)}): bounds must be numbers, got {_brief(b, 30)}")
+                raise MovementError(f"Range({brief(self.lo, 30)}, {brief(self.hi, 30)}): bounds must be numbers, got {brief(b, 30)}")
         try:
             lo, hi = float(self.lo), float(self.hi)
         except OverflowError:
@@ -174,7 +175,7 @@ def _number(value: object, path: str, *, positive: bool = False, minimum: float 
     if isinstance(value, Choice):
         return Choice(tuple(_number(v, path, positive=positive, minimum=minimum, signed=signed) for v in value.values))
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise MovementError(f"{path}: expected a number, Range, Choice or FREE, got {_brief(value)}")
+        raise MovementError(f"{path}: expected a number, Range, Choice or FREE, got {brief(value)}")
     try:
         v = float(value)
     except OverflowError:
@@ -201,13 +202,6 @@ def _digits(value: object) -> int:
     return int(int(value).bit_length() * 0.30103) + 1  # type: ignore[call-overload]
 
 
-def _brief(value: object, limit: int = 80) -> str:
-    """``repr(value)`` cut to ``limit`` characters (a message never echoes a whole large value)."""
-    try:
-        text = repr(value)
-    except (RecursionError, ValueError):  # a deeply nested value, or an int too long to print
-        text = f"<{type(value).__name__}>"
-    return text if len(text) <= limit else text[: limit - 5] + " ...>"
 
 
 def _axis(value: object, path: str):
@@ -223,22 +217,24 @@ def _axis(value: object, path: str):
             raise MovementError(f"{path}: a rotation axis cannot have zero length")
         if math.isfinite(n):
             return value if n == 1.0 else (x / n, y / n, z / n)
-        return tuple(float(c) for c in R._unit_rows(np.asarray(value))[0])  # components near 1e308
+        return tuple(float(c) for c in R._unit_rows(np.asarray(value)))  # components near 1e308
     if isinstance(value, Choice):
         return Choice(tuple(_axis(v, path) for v in value.values))
     if isinstance(value, (str, bytes)) or (isinstance(value, (list, tuple)) and any(isinstance(x, (bool, np.bool_)) for x in value)):
-        raise MovementError(f"{path}: expected an axis of 3 numbers (x, y, z), Choice or FREE, got {_brief(value)}")
+        raise MovementError(f"{path}: expected an axis of 3 numbers (x, y, z), Choice or FREE, got {brief(value)}")
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError, OverflowError):
-        raise MovementError(f"{path}: expected an axis of 3 finite numbers (x, y, z), Choice or FREE, got {_brief(value)}") from None
+        raise MovementError(f"{path}: expected an axis of 3 finite numbers (x, y, z), Choice or FREE, got {brief(value)}") from None
     if arr.shape != (3,):
-        raise MovementError(f"{path}: expected an axis of 3 numbers, got {_brief(value)}")
+        raise MovementError(f"{path}: expected an axis of 3 numbers, got {brief(value)}")
     if not np.all(np.isfinite(arr)):
-        raise MovementError(f"{path}: must be finite, got {_brief(value)}")
-    if float(np.max(np.abs(arr))) < 1e-12:
+        raise MovementError(f"{path}: must be finite, got {brief(value)}")
+    with np.errstate(over="ignore"):  # a norm beyond the float range is not zero
+        short = float(np.linalg.norm(arr)) < 1e-12
+    if short:
         raise MovementError(f"{path}: a rotation axis cannot have zero length")
-    return tuple(float(x) for x in R._unit_rows(arr)[0])
+    return tuple(float(x) for x in R._unit_rows(arr))
 
 
 def _interp(value: object, path: str):

@@ -24,6 +24,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
+from ._text import brief
+
 __all__ = [
     "IDENTITY",
     "axis",
@@ -60,34 +62,29 @@ _EPS = 1e-12
 def _as_float(a: ArrayLike, name: str) -> Array:
     """``a`` as float64; ``ValueError`` naming ``name`` for text, ragged arrays or numbers beyond float range."""
     if isinstance(a, (str, bytes)):
-        raise ValueError(f"{name}: expected numbers, got {_brief(a)}")
+        raise ValueError(f"{name}: expected numbers, got {brief(a)}")
     try:
         return np.asarray(a, dtype=np.float64)
     except OverflowError:
         raise ValueError(f"{name}: must be finite, got a number beyond the float range") from None
     except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected numbers (an array of one shape), got {_brief(a)}") from None
+        raise ValueError(f"{name}: expected numbers (an array of one shape), got {brief(a)}") from None
 
 
-def _brief(value: object, limit: int = 60) -> str:
-    try:
-        text = repr(value)
-    except (RecursionError, ValueError):
-        text = f"<{type(value).__name__}>"
-    return text if len(text) <= limit else text[: limit - 4] + " ..."
+def _unit_rows(v: Array) -> Array:
+    """``v / |v|`` over the last axis, without overflow for components near 1e308.
 
-
-def _unit_rows(v: Array) -> tuple[Array, Array]:
-    """``(v / |v|, |v| / max|v|)`` over the last axis, without overflow for components near 1e308.
-
-    The vectors are scaled by their largest component before the norm, so
-    ``(1e308, 1e308, 1e308)`` normalises to ``(1, 1, 1) / sqrt 3``; the second
-    result is 0 only for zero vectors.
+    Vectors whose largest component is beyond ``1e150`` (or below ``1e-150``)
+    are divided by it before the norm, so ``(1e308, 1e308, 1e308)``
+    normalises to ``(1, 1, 1) / sqrt 3``; others are divided by their norm
+    directly, exactly as before. Zero vectors stay zero.
     """
     m = np.max(np.abs(v), axis=-1, keepdims=True)
-    s = v / np.where(m > 0, m, 1.0)
-    n = np.linalg.norm(s, axis=-1, keepdims=True)
-    return s / np.where(n > 0, n, 1.0), n
+    extreme = (m > 1e150) | ((m < 1e-150) & (m > 0))
+    if np.any(extreme):
+        v = np.where(extreme, v / np.where(m > 0, m, 1.0), v)
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.where(n > 0, n, 1.0)
 
 
 def axis(x: float, y: float, z: float) -> Array:
@@ -106,15 +103,16 @@ def axis(x: float, y: float, z: float) -> Array:
     for c in (x, y, z):
         if isinstance(c, (bool, np.bool_)):
             raise ValueError(f"axis({x!r}, {y!r}, {z!r}): components must be numbers, not booleans")
-    v = _as_float([x, y, z], f"axis({_brief(x, 20)}, {_brief(y, 20)}, {_brief(z, 20)})")
+    v = _as_float([x, y, z], f"axis({brief(x, 20)}, {brief(y, 20)}, {brief(z, 20)})")
     if v.shape != (3,):
-        raise ValueError(f"axis({_brief(x, 20)}, {_brief(y, 20)}, {_brief(z, 20)}): expected three numbers")
+        raise ValueError(f"axis({brief(x, 20)}, {brief(y, 20)}, {brief(z, 20)}): expected three numbers")
     if not np.all(np.isfinite(v)):
         raise ValueError(f"axis({x}, {y}, {z}): every component must be finite")
-    u, n = _unit_rows(v)
-    if float(np.max(np.abs(v))) < _EPS:
+    with np.errstate(over="ignore"):  # a norm beyond the float range is not zero
+        short = float(np.linalg.norm(v)) < _EPS
+    if short:
         raise ValueError(f"axis({x}, {y}, {z}): a rotation axis cannot have zero length")
-    return u
+    return _unit_rows(v)
 
 
 def _unit_axes(ax: ArrayLike) -> Array:
@@ -122,10 +120,12 @@ def _unit_axes(ax: ArrayLike) -> Array:
     if v.shape[-1:] != (3,):
         raise ValueError(f"an axis must have shape (..., 3), got {v.shape}")
     if not np.all(np.isfinite(v)):
-        raise ValueError(f"an axis must be finite, got {_brief(v.tolist())}")
-    if np.any(np.max(np.abs(v), axis=-1) < _EPS):
+        raise ValueError(f"an axis must be finite, got {brief(v.tolist())}")
+    with np.errstate(over="ignore"):
+        short = np.any(np.linalg.norm(v, axis=-1) < _EPS)
+    if short:
         raise ValueError("a rotation axis cannot have zero length")
-    return _unit_rows(v)[0]
+    return _unit_rows(v)
 
 
 def quat(angle: ArrayLike, ax: ArrayLike) -> Array:

@@ -22,6 +22,8 @@ from typing import Any, ClassVar, Mapping, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._text import brief
+
 __all__ = [
     "Pieces",
     "pchip",
@@ -395,8 +397,7 @@ class Combined(InterpFn):
 
 def _numbers(values: Any, what: str) -> Array:
     """``values`` as a flat float64 array; ``ValueError`` in motive's words for text, ragged or boolean input."""
-    shown = repr(values) if not isinstance(values, np.ndarray) else f"an array of shape {values.shape}"
-    shown = shown if len(shown) <= 60 else shown[:56] + " ..."
+    shown = brief(values, 60) if not isinstance(values, np.ndarray) else f"an array of shape {values.shape}"
     if isinstance(values, (str, bytes, Mapping)) or np.isscalar(values):
         raise ValueError(f"{what}: expected a sequence of numbers, got {shown}")
     if isinstance(values, (list, tuple)) and any(isinstance(v, (bool, np.bool_)) for v in values):

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import argparse
 import collections
-import math
 import random
 import re
 import sys
@@ -310,7 +309,8 @@ class Report:
 
 
 def run_case(kind: str, name: str, data: bytes, ops: list[str], tmp: Path, lib: Library | None, strict: bool,
-             report: Report, trace: bool) -> None:
+             report: Report, trace: bool) -> bytes | None:
+    """Run and record one case; returns its input when it is a finding."""
     path = tmp / (("case.toml" if kind == "library" else "case.bvh"))
     if trace:
         tracemalloc.start()

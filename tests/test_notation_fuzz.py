@@ -77,6 +77,7 @@ def test_unmutated_library_files_read_sample_and_round_trip(workdir, name):
     'neck = [{angle = 1, axis = "x", interp = "linear", duration = {choice = []}}]',
     'right_elbbow = [{angle = 1, axis = "x", interp = "linear", duration = 1}]',
     '"\\u0000" = [{angle = 1, axis = "x", interp = "linear", duration = 1}]',
+    'neck = [{angle = 0.9, axis = [0, 250000, -1], interp = [1, 0, 0], duration = 0.75}]',  # found: round trip moved a bit
 ])
 def test_named_bad_values(workdir, line):
     """Values the fuzzer found or the issue names, as fixed cases: each a NotationError naming the file, or a result."""

@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable
 
+from .._text import brief
+
 __all__ = ["Problem", "NotationError", "brief"]
 
 
@@ -48,11 +50,3 @@ class NotationError(ValueError):
         self.problems: list[Problem] = list(problems)
         super().__init__("\n".join(str(p) for p in self.problems) or "invalid library text")
 
-
-def brief(value: object, limit: int = 80) -> str:
-    """``repr(value)`` cut to ``limit`` characters: a message never echoes a whole large or deeply nested value."""
-    try:
-        text = repr(value)
-    except (RecursionError, ValueError):  # nested too deep to print, or an integer too long to print
-        text = f"<{type(value).__name__}>"
-    return text if len(text) <= limit else text[: limit - 5] + " ...>"

@@ -108,8 +108,8 @@ def unit_fixed_point(v: Any) -> tuple[float, ...]:
     """
     a = np.asarray(v, dtype=np.float64)
     m = float(np.max(np.abs(a))) if a.size else 0.0
-    if m > 0 and math.isfinite(m):
-        a = a / m  # components near 1e308 would overflow the norm
+    if math.isfinite(m) and (m > 1e150 or 0 < m < 1e-150):
+        a = a / m  # components near 1e308 would overflow the norm (others are left alone: the result is a fixed point)
     for _ in range(8):
         b = a / np.linalg.norm(a)
         if np.array_equal(a, b):
@@ -177,7 +177,7 @@ def parse_orientation(v: Any) -> tuple[float, float, float, float]:
             raise ValueError(f"quat: expected 4 numbers [w, x, y, z] (scalar first), got {brief(v['quat'])}")
         raw = np.asarray([_plain_number(x) for x in v["quat"]], dtype=np.float64)
         m = float(np.max(np.abs(raw)))
-        q = R.normalize(raw / m if m > 0 else raw)  # scaled first: components near 1e308 would overflow
+        q = R.normalize(raw / m if m > 1e150 else raw)  # scaled first: components near 1e308 would overflow
     elif keys == {"angle", "axis"}:
         q = R.quat(float(parse_angle(v["angle"])), parse_axis(v["axis"]))
     else:

@@ -637,7 +637,9 @@ class Library:
         added through the API go to ``bodies.toml``, ``poses.toml``,
         ``movements.toml`` or ``classes.toml``. Files are written in a
         deterministic order and format, and loading them back gives equal
-        entries.
+        entries. Nothing is written outside ``folder``: a stored source that
+        would land elsewhere (``..``, an absolute path, a symbolic link out)
+        is a :class:`LibraryError` before any file is written.
         """
         fallback = {"body": "bodies.toml", "pose": "poses.toml", "movement": "movements.toml", "class": "classes.toml"}
         files: dict[str, list[Entry]] = {}
