@@ -65,6 +65,9 @@ _TOL = 1e-9
 #: refused, as they only come from mistakes and lose all precision in ``t / d``.
 MIN_DURATION = 1e-3
 
+#: Most turns a cone path may make (more would overflow its angles).
+MAX_TURNS = 1e6
+
 #: Longest duration or delay, seconds (a million seconds, about 11.6 days):
 #: larger ones are refused so that every time a movement reaches is finite.
 MAX_SECONDS = 1e6
@@ -157,23 +160,29 @@ def _is_open_value(v: object) -> bool:
 # attribute normalisation
 
 
-def _number(value: object, path: str, *, positive: bool = False, minimum: float = 0.0, signed: bool = False) -> Number:
+def _number(value: object, path: str, *, positive: bool = False, minimum: float = 0.0, signed: bool = False,
+            seconds: bool = False, limit: float = math.inf) -> Number:
     """Validate a numeric attribute: a finite number, Range, Choice of numbers or FREE.
 
-    Times (``signed=False``) must lie in ``[minimum, MAX_SECONDS]``, and a
-    duration (``positive=True``) at least :data:`MIN_DURATION`.
+    ``positive``: ``> 0``; ``signed``: any sign, else ``>= minimum``;
+    ``seconds`` (durations and delays): at most :data:`MAX_SECONDS`, and a
+    positive one (a duration) at least :data:`MIN_DURATION`; ``limit``: at
+    most this in size.
     """
     if isinstance(value, Free):
         return value
-    if positive:
-        minimum = max(minimum, MIN_DURATION)
+    if seconds:
+        limit = min(limit, MAX_SECONDS)
+        if positive:
+            minimum = max(minimum, MIN_DURATION)
     if isinstance(value, Range):
-        if not signed:
-            _time_bounds(value.lo, path, positive, minimum, f"range [{value.lo:g}, {value.hi:g}]")
-            _time_bounds(value.hi, path, positive, minimum, f"range [{value.lo:g}, {value.hi:g}]")
+        shown = f"range [{value.lo:g}, {value.hi:g}]"
+        for b in (value.lo, value.hi):
+            _bounds_of(b, path, positive, minimum, signed, seconds, limit, shown)
         return value
     if isinstance(value, Choice):
-        return Choice(tuple(_number(v, path, positive=positive, minimum=minimum, signed=signed) for v in value.values))
+        return Choice(tuple(_number(v, path, positive=positive, minimum=minimum, signed=signed, seconds=seconds, limit=limit)
+                            for v in value.values))
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise MovementError(f"{path}: expected a number, Range, Choice or FREE, got {brief(value)}")
     try:
@@ -182,19 +191,21 @@ def _number(value: object, path: str, *, positive: bool = False, minimum: float 
         raise MovementError(f"{path}: must be finite, got an integer of about {_digits(value)} digits") from None
     if not math.isfinite(v):
         raise MovementError(f"{path}: must be finite, got {value!r}")
-    if not signed:
-        _time_bounds(v, path, positive, minimum, repr(value))
+    _bounds_of(v, path, positive, minimum, signed, seconds, limit, repr(value))
     return v
 
 
-def _time_bounds(v: float, path: str, positive: bool, minimum: float, shown: str) -> None:
-    if positive and v <= 0:
-        raise MovementError(f"{path}: must be > 0, got {shown}")
-    if v < minimum:
-        unit = " (1 ms)" if minimum == MIN_DURATION else ""
-        raise MovementError(f"{path}: must be >= {minimum:g} s{unit}, got {shown}")
-    if v > MAX_SECONDS:
-        raise MovementError(f"{path}: must be at most {MAX_SECONDS:g} s (about 11.6 days), got {shown}")
+def _bounds_of(v: float, path: str, positive: bool, minimum: float, signed: bool, seconds: bool, limit: float, shown: str) -> None:
+    unit = " s" if seconds else ""
+    if not signed:
+        if positive and v <= 0:
+            raise MovementError(f"{path}: must be > 0, got {shown}")
+        if v < minimum:
+            note = " (1 ms)" if seconds and minimum == MIN_DURATION else ""
+            raise MovementError(f"{path}: must be >= {minimum:g}{unit}{note}, got {shown}")
+    if abs(v) > limit:
+        note = " (about 11.6 days)" if seconds and limit == MAX_SECONDS else ""
+        raise MovementError(f"{path}: must be at most {limit:g}{unit}{note}" + (" in size" if signed else "") + f", got {shown}")
 
 
 def _digits(value: object) -> int:
@@ -305,7 +316,7 @@ class SimpleMovement:
             object.__setattr__(self, "angle", _number(self.angle, "angle", signed=True))
             object.__setattr__(self, "axis", _axis(self.axis, "axis"))
         object.__setattr__(self, "interp", _interp(self.interp, "interp"))
-        object.__setattr__(self, "duration", _number(self.duration, "duration", positive=True))
+        object.__setattr__(self, "duration", _number(self.duration, "duration", positive=True, seconds=True))
 
     # -- state ----------------------------------------------------------------
     @cached_property
@@ -376,7 +387,7 @@ class SimpleMovement:
                 raise MovementError(f"close: {', '.join(sorted(path_values))} belong to a cone path, and this movement has none")
             pnew = {}
             for k, v in path_values.items():
-                checked = _axis(v, f"path.{k}") if k == "tilt" else _number(v, f"path.{k}", positive=True)
+                checked = _axis(v, f"path.{k}") if k == "tilt" else _number(v, f"path.{k}", positive=True, limit=MAX_TURNS if k == "turns" else math.inf)
                 kind = "axis" if k == "tilt" else k
                 if _is_open_value(checked):
                     pnew[k] = _narrow(getattr(self.path, k), checked, kind)
@@ -392,7 +403,7 @@ class SimpleMovement:
                 new[k] = v
                 continue
             checked = {"angle": lambda x: _number(x, "angle", signed=True), "axis": lambda x: _axis(x, "axis"),
-                       "interp": lambda x: _interp(x, "interp"), "duration": lambda x: _number(x, "duration", positive=True)}[k](v)
+                       "interp": lambda x: _interp(x, "interp"), "duration": lambda x: _number(x, "duration", positive=True, seconds=True)}[k](v)
             if _is_open_value(checked):
                 new[k] = _narrow(getattr(self, k), checked, k)
                 continue
@@ -526,7 +537,7 @@ class Step:
     movement: SimpleMovement
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "delay", _number(self.delay, "delay", minimum=0.0))
+        object.__setattr__(self, "delay", _number(self.delay, "delay", minimum=0.0, seconds=True))
         if not isinstance(self.movement, SimpleMovement):
             raise MovementError(f"a step needs a SimpleMovement, got {self.movement!r}")
 
@@ -654,7 +665,7 @@ class SuperMovement:
             step = tracks[joint][idx]
             try:
                 if attr == "delay":
-                    v = _number(value, "delay", minimum=0.0)
+                    v = _number(value, "delay", minimum=0.0, seconds=True)
                     if _is_open_value(v):
                         v = _narrow(step.delay, v, "delay")
                     elif not _attr_admits(step.delay, v, "delay"):

@@ -115,14 +115,14 @@ class Cone(Path):
     kind = "cone"
 
     def __post_init__(self) -> None:
-        from .movement import MovementError, _axis, _number
+        from .movement import MAX_TURNS, MovementError, _axis, _number
 
         ha = _number(self.half_angle, "path.half_angle", positive=True)
         if _bounds_of(ha)[1] >= math.pi:
             raise MovementError(f"path.half_angle: must be below pi, got {self.half_angle!r}")
         object.__setattr__(self, "half_angle", ha)
         object.__setattr__(self, "tilt", _axis(self.tilt, "path.tilt"))
-        turns = _number(self.turns, "path.turns", signed=True)
+        turns = _number(self.turns, "path.turns", signed=True, limit=MAX_TURNS)
         if isinstance(turns, float) and turns == 0.0:
             raise MovementError("path.turns: must not be 0 (negative turns go the other way round)")
         object.__setattr__(self, "turns", turns)

@@ -301,3 +301,16 @@ def test_file_not_utf8_names_line(tmp_path):
         read_paths([f])
     f.write_bytes(b'[movement.m]\r\ndescription = """a\r\nb"""\r\n' + _step().encode() + b"\r\n")
     assert read_paths([f]).movements[0].description == "a\nb"
+
+
+def test_cone_turns_bounded_and_angles_not_held_to_time_limits():
+    """Found by the fuzzer: a cone of 1.8e308 turns sampled to nan. Turns are at most 1e6; angles keep no time limits."""
+    from motive.paths import Cone
+
+    with pytest.raises(MovementError, match=r"path.turns: must be at most 1e\+06 in size"):
+        Cone(0.5, (-1.0, 0.0, 0.0), 1.7976931348623157e308)
+    cone = _one('right_shoulder = [{path = {kind = "cone", half_angle = "30deg", tilt = "-x", turns = 1.7976931348623157e308}, '
+                'interp = "linear", duration = 3}]')
+    assert "right_shoulder[0].path: path.turns: must be at most 1e+06 in size" in _problem(cone)
+    assert Cone(0.0005, (-1.0, 0.0, 0.0), -2.0).half_angle == 0.0005  # below 1 ms would be refused for a duration
+    assert simple((2e6, (1.0, 0.0, 0.0)), linear(), 1.0).angle == 2e6
