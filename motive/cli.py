@@ -19,6 +19,7 @@ import json
 import pkgutil
 import re
 import sys
+import warnings
 from typing import Any, Sequence
 
 __all__ = ["main", "build_parser", "CommandError", "emit"]
@@ -128,7 +129,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("motive: name a command; 'motive --help' lists them", file=sys.stderr)
         return 2
     try:
-        rc = args.func(args)
+        with warnings.catch_warnings():
+            if not getattr(args, "debug", False):  # numpy's "overflow encountered in ..." would print above the one-line error
+                warnings.filterwarnings("ignore", message=r".*encountered in ", category=RuntimeWarning)
+            rc = args.func(args)
         return int(rc or 0)
     except KeyboardInterrupt:
         print("motive: interrupted", file=sys.stderr)

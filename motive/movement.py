@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import rotation as R
+from ._text import brief
 from .timing import LINEAR, Ease, InterpFn, interp_from_dict
 
 __all__ = [
@@ -59,6 +60,17 @@ __all__ = [
 
 Array = NDArray[np.float64]
 _TOL = 1e-9
+
+#: Shortest duration of a simple movement, seconds (1 ms): shorter ones are
+#: refused, as they only come from mistakes and lose all precision in ``t / d``.
+MIN_DURATION = 1e-3
+
+#: Most turns a cone path may make (more would overflow its angles).
+MAX_TURNS = 1e6
+
+#: Longest duration or delay, seconds (a million seconds, about 11.6 days):
+#: larger ones are refused so that every time a movement reaches is finite.
+MAX_SECONDS = 1e6
 
 
 class MovementError(ValueError):
@@ -97,7 +109,13 @@ class Range:
     hi: float
 
     def __post_init__(self) -> None:
-        lo, hi = float(self.lo), float(self.hi)
+        for b in (self.lo, self.hi):
+            if isinstance(b, (bool, np.bool_)) or not isinstance(b, (int, float, np.integer, np.floating)):
+                raise MovementError(f"Range({brief(self.lo, 30)}, {brief(self.hi, 30)}): bounds must be numbers, got {brief(b, 30)}")
+        try:
+            lo, hi = float(self.lo), float(self.hi)
+        except OverflowError:
+            raise MovementError(f"Range: bounds must be finite, got an integer of about {max(_digits(self.lo), _digits(self.hi))} digits") from None
         if not (math.isfinite(lo) and math.isfinite(hi)):
             raise MovementError(f"Range({self.lo!r}, {self.hi!r}): bounds must be finite")
         if lo > hi:
@@ -142,30 +160,59 @@ def _is_open_value(v: object) -> bool:
 # attribute normalisation
 
 
-def _number(value: object, path: str, *, positive: bool = False, minimum: float = 0.0, signed: bool = False) -> Number:
-    """Validate a numeric attribute: a finite number, Range, Choice of numbers or FREE."""
+def _number(value: object, path: str, *, positive: bool = False, minimum: float = 0.0, signed: bool = False,
+            seconds: bool = False, limit: float = math.inf) -> Number:
+    """Validate a numeric attribute: a finite number, Range, Choice of numbers or FREE.
+
+    ``positive``: ``> 0``; ``signed``: any sign, else ``>= minimum``;
+    ``seconds`` (durations and delays): at most :data:`MAX_SECONDS`, and a
+    positive one (a duration) at least :data:`MIN_DURATION`; ``limit``: at
+    most this in size.
+    """
     if isinstance(value, Free):
         return value
+    if seconds:
+        limit = min(limit, MAX_SECONDS)
+        if positive:
+            minimum = max(minimum, MIN_DURATION)
     if isinstance(value, Range):
-        if not signed:
-            if positive and value.lo <= 0:
-                raise MovementError(f"{path}: must be > 0, got range [{value.lo:g}, {value.hi:g}]")
-            if value.lo < minimum:
-                raise MovementError(f"{path}: must be >= {minimum:g}, got range [{value.lo:g}, {value.hi:g}]")
+        shown = f"range [{value.lo:g}, {value.hi:g}]"
+        for b in (value.lo, value.hi):
+            _bounds_of(b, path, positive, minimum, signed, seconds, limit, shown)
         return value
     if isinstance(value, Choice):
-        return Choice(tuple(_number(v, path, positive=positive, minimum=minimum, signed=signed) for v in value.values))
+        return Choice(tuple(_number(v, path, positive=positive, minimum=minimum, signed=signed, seconds=seconds, limit=limit)
+                            for v in value.values))
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise MovementError(f"{path}: expected a number, Range, Choice or FREE, got {value!r}")
-    v = float(value)
+        raise MovementError(f"{path}: expected a number, Range, Choice or FREE, got {brief(value)}")
+    try:
+        v = float(value)
+    except OverflowError:
+        raise MovementError(f"{path}: must be finite, got an integer of about {_digits(value)} digits") from None
     if not math.isfinite(v):
         raise MovementError(f"{path}: must be finite, got {value!r}")
+    _bounds_of(v, path, positive, minimum, signed, seconds, limit, repr(value))
+    return v
+
+
+def _bounds_of(v: float, path: str, positive: bool, minimum: float, signed: bool, seconds: bool, limit: float, shown: str) -> None:
+    unit = " s" if seconds else ""
     if not signed:
         if positive and v <= 0:
-            raise MovementError(f"{path}: must be > 0, got {value!r}")
+            raise MovementError(f"{path}: must be > 0, got {shown}")
         if v < minimum:
-            raise MovementError(f"{path}: must be >= {minimum:g}, got {value!r}")
-    return v
+            note = " (1 ms)" if seconds and minimum == MIN_DURATION else ""
+            raise MovementError(f"{path}: must be >= {minimum:g}{unit}{note}, got {shown}")
+    if abs(v) > limit:
+        note = " (about 11.6 days)" if seconds and limit == MAX_SECONDS else ""
+        raise MovementError(f"{path}: must be at most {limit:g}{unit}{note}" + (" in size" if signed else "") + f", got {shown}")
+
+
+def _digits(value: object) -> int:
+    """Decimal digits of a (large) integer, without converting it to text."""
+    return int(int(value).bit_length() * 0.30103) + 1  # type: ignore[call-overload]
+
+
 
 
 def _axis(value: object, path: str):
@@ -174,26 +221,31 @@ def _axis(value: object, path: str):
     if isinstance(value, tuple) and len(value) == 3 and all(type(x) is float for x in value):
         # the common case (an axis already normalised, or rebuilt from data): plain floats
         x, y, z = value
-        n = math.sqrt(x * x + y * y + z * z)
-        if not math.isfinite(n):
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
             raise MovementError(f"{path}: must be finite, got {value!r}")
+        n = math.sqrt(x * x + y * y + z * z)
         if n < 1e-12:
             raise MovementError(f"{path}: a rotation axis cannot have zero length")
-        return value if n == 1.0 else (x / n, y / n, z / n)
+        if math.isfinite(n):
+            return value if n == 1.0 else (x / n, y / n, z / n)
+        return tuple(float(c) for c in R._unit_rows(np.asarray(value)))  # components near 1e308
     if isinstance(value, Choice):
         return Choice(tuple(_axis(v, path) for v in value.values))
+    if isinstance(value, (str, bytes)) or (isinstance(value, (list, tuple)) and any(isinstance(x, (bool, np.bool_)) for x in value)):
+        raise MovementError(f"{path}: expected an axis of 3 numbers (x, y, z), Choice or FREE, got {brief(value)}")
     try:
         arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise MovementError(f"{path}: expected an axis (x, y, z), Choice or FREE, got {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise MovementError(f"{path}: expected an axis of 3 finite numbers (x, y, z), Choice or FREE, got {brief(value)}") from None
     if arr.shape != (3,):
-        raise MovementError(f"{path}: expected an axis of 3 numbers, got {value!r}")
+        raise MovementError(f"{path}: expected an axis of 3 numbers, got {brief(value)}")
     if not np.all(np.isfinite(arr)):
-        raise MovementError(f"{path}: must be finite, got {value!r}")
-    n = float(np.linalg.norm(arr))
-    if n < 1e-12:
+        raise MovementError(f"{path}: must be finite, got {brief(value)}")
+    with np.errstate(over="ignore"):  # a norm beyond the float range is not zero
+        short = float(np.linalg.norm(arr)) < 1e-12
+    if short:
         raise MovementError(f"{path}: a rotation axis cannot have zero length")
-    return tuple(float(x) for x in arr / n)
+    return tuple(float(x) for x in R._unit_rows(arr))
 
 
 def _interp(value: object, path: str):
@@ -264,7 +316,7 @@ class SimpleMovement:
             object.__setattr__(self, "angle", _number(self.angle, "angle", signed=True))
             object.__setattr__(self, "axis", _axis(self.axis, "axis"))
         object.__setattr__(self, "interp", _interp(self.interp, "interp"))
-        object.__setattr__(self, "duration", _number(self.duration, "duration", positive=True))
+        object.__setattr__(self, "duration", _number(self.duration, "duration", positive=True, seconds=True))
 
     # -- state ----------------------------------------------------------------
     @cached_property
@@ -335,7 +387,7 @@ class SimpleMovement:
                 raise MovementError(f"close: {', '.join(sorted(path_values))} belong to a cone path, and this movement has none")
             pnew = {}
             for k, v in path_values.items():
-                checked = _axis(v, f"path.{k}") if k == "tilt" else _number(v, f"path.{k}", positive=True)
+                checked = _axis(v, f"path.{k}") if k == "tilt" else _number(v, f"path.{k}", positive=True, limit=MAX_TURNS if k == "turns" else math.inf)
                 kind = "axis" if k == "tilt" else k
                 if _is_open_value(checked):
                     pnew[k] = _narrow(getattr(self.path, k), checked, kind)
@@ -351,7 +403,7 @@ class SimpleMovement:
                 new[k] = v
                 continue
             checked = {"angle": lambda x: _number(x, "angle", signed=True), "axis": lambda x: _axis(x, "axis"),
-                       "interp": lambda x: _interp(x, "interp"), "duration": lambda x: _number(x, "duration", positive=True)}[k](v)
+                       "interp": lambda x: _interp(x, "interp"), "duration": lambda x: _number(x, "duration", positive=True, seconds=True)}[k](v)
             if _is_open_value(checked):
                 new[k] = _narrow(getattr(self, k), checked, k)
                 continue
@@ -485,7 +537,7 @@ class Step:
     movement: SimpleMovement
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "delay", _number(self.delay, "delay", minimum=0.0))
+        object.__setattr__(self, "delay", _number(self.delay, "delay", minimum=0.0, seconds=True))
         if not isinstance(self.movement, SimpleMovement):
             raise MovementError(f"a step needs a SimpleMovement, got {self.movement!r}")
 
@@ -613,7 +665,7 @@ class SuperMovement:
             step = tracks[joint][idx]
             try:
                 if attr == "delay":
-                    v = _number(value, "delay", minimum=0.0)
+                    v = _number(value, "delay", minimum=0.0, seconds=True)
                     if _is_open_value(v):
                         v = _narrow(step.delay, v, "delay")
                     elif not _attr_admits(step.delay, v, "delay"):

@@ -24,6 +24,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
+from ._text import brief
+
 __all__ = [
     "IDENTITY",
     "axis",
@@ -59,8 +61,31 @@ _EPS = 1e-12
 
 
 def _as_float(a: ArrayLike, name: str) -> Array:
-    arr = np.asarray(a, dtype=np.float64)
-    return arr
+    """``a`` as float64; ``ValueError`` naming ``name`` for text, ragged arrays or numbers beyond float range."""
+    if isinstance(a, (str, bytes)):
+        raise ValueError(f"{name}: expected numbers, got {brief(a)}")
+    try:
+        return np.asarray(a, dtype=np.float64)
+    except OverflowError:
+        raise ValueError(f"{name}: must be finite, got a number beyond the float range") from None
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected numbers (an array of one shape), got {brief(a)}") from None
+
+
+def _unit_rows(v: Array) -> Array:
+    """``v / |v|`` over the last axis, without overflow for components near 1e308.
+
+    Vectors whose largest component is beyond ``1e150`` (or below ``1e-150``)
+    are divided by it before the norm, so ``(1e308, 1e308, 1e308)``
+    normalises to ``(1, 1, 1) / sqrt 3``; others are divided by their norm
+    directly, exactly as before. Zero vectors stay zero.
+    """
+    m = np.max(np.abs(v), axis=-1, keepdims=True)
+    extreme = (m > 1e150) | ((m < 1e-150) & (m > 0))
+    if np.any(extreme):
+        v = np.where(extreme, v / np.where(m > 0, m, 1.0), v)
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.where(n > 0, n, 1.0)
 
 
 def axis(x: float, y: float, z: float) -> Array:
@@ -76,13 +101,19 @@ def axis(x: float, y: float, z: float) -> Array:
     >>> axis(-1, 0, 0)
     array([-1.,  0.,  0.])
     """
-    v = np.array([x, y, z], dtype=np.float64)
+    for c in (x, y, z):
+        if isinstance(c, (bool, np.bool_)):
+            raise ValueError(f"axis({x!r}, {y!r}, {z!r}): components must be numbers, not booleans")
+    v = _as_float([x, y, z], f"axis({brief(x, 20)}, {brief(y, 20)}, {brief(z, 20)})")
+    if v.shape != (3,):
+        raise ValueError(f"axis({brief(x, 20)}, {brief(y, 20)}, {brief(z, 20)}): expected three numbers")
     if not np.all(np.isfinite(v)):
         raise ValueError(f"axis({x}, {y}, {z}): every component must be finite")
-    n = float(np.linalg.norm(v))
-    if n < _EPS:
+    with np.errstate(over="ignore"):  # a norm beyond the float range is not zero
+        short = float(np.linalg.norm(v)) < _EPS
+    if short:
         raise ValueError(f"axis({x}, {y}, {z}): a rotation axis cannot have zero length")
-    return v / n
+    return _unit_rows(v)
 
 
 def _unit_axes(ax: ArrayLike) -> Array:
@@ -90,11 +121,12 @@ def _unit_axes(ax: ArrayLike) -> Array:
     if v.shape[-1:] != (3,):
         raise ValueError(f"an axis must have shape (..., 3), got {v.shape}")
     if not np.all(np.isfinite(v)):
-        raise ValueError("an axis must be finite")
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
-    if np.any(n < _EPS):
+        raise ValueError(f"an axis must be finite, got {brief(v.tolist())}")
+    with np.errstate(over="ignore"):
+        short = np.any(np.linalg.norm(v, axis=-1) < _EPS)
+    if short:
         raise ValueError("a rotation axis cannot have zero length")
-    return v / n
+    return _unit_rows(v)
 
 
 def quat(angle: ArrayLike, ax: ArrayLike) -> Array:
@@ -177,7 +209,7 @@ def inverse(q: ArrayLike) -> Array:
 
 def normalize(q: ArrayLike) -> Array:
     """Scale quaternions to unit norm; raises ``ValueError`` on zero or non-finite input."""
-    q = np.asarray(q, dtype=np.float64)
+    q = _as_float(q, "normalize")
     if not np.all(np.isfinite(q)):
         raise ValueError("normalize: quaternion components must be finite")
     n = np.linalg.norm(q, axis=-1, keepdims=True)
@@ -193,7 +225,7 @@ def check_quaternion(q: ArrayLike, *, name: str = "quaternion", tol: float = 1e-
     finite, or a norm differs from 1 by more than ``tol``. Quaternions within
     ``tol`` are renormalised.
     """
-    arr = np.asarray(q, dtype=np.float64)
+    arr = _as_float(q, name)
     if arr.shape[-1:] != (4,):
         raise ValueError(f"{name}: expected shape (..., 4) scalar first (w, x, y, z), got {arr.shape}")
     if not np.all(np.isfinite(arr)):

@@ -22,6 +22,8 @@ from typing import Any, ClassVar, Mapping, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._text import brief
+
 __all__ = [
     "Pieces",
     "pchip",
@@ -224,7 +226,7 @@ def _finite_tuple(values: Sequence[float] | ArrayLike, what: str) -> tuple[float
     if isinstance(values, tuple) and all(type(v) is float for v in values):
         out = values  # the common case (values rebuilt from stored data): no numpy round trip
     else:
-        out = tuple(float(x) for x in np.asarray(values, dtype=np.float64).ravel())
+        out = tuple(float(x) for x in _numbers(values, what))
     if not all(math.isfinite(v) for v in out):
         raise ValueError(f"{what}: every value must be finite, got {list(out)}")
     return out
@@ -266,8 +268,15 @@ class Profile(InterpFn):
 
     @cached_property
     def distances(self) -> Array:
-        """Unnormalised distances ``d_0..d_n``, shape ``(n + 1,)``."""
+        """Unnormalised distances ``d_0..d_n``, shape ``(n + 1,)``.
+
+        Only relative sizes matter: accelerations beyond 1e100 are divided by
+        the largest ``|a_k|`` first, so values near 1e308 do not overflow the sums.
+        """
         acc = np.asarray(self.accelerations)
+        top = float(np.max(np.abs(acc))) if acc.size else 0.0
+        if top > 1e100:
+            acc = acc / top
         v = np.empty_like(acc)
         speed = 0.0
         for k, a in enumerate(acc):  # n is the length of the profile, not of the samples
@@ -386,14 +395,35 @@ class Combined(InterpFn):
         return f"combine_interp({self.first!r}, {self.second!r}, {self.alpha!r})"
 
 
+def _numbers(values: Any, what: str) -> Array:
+    """``values`` as a flat float64 array; ``ValueError`` in motive's words for text, ragged or boolean input."""
+    shown = brief(values, 60) if not isinstance(values, np.ndarray) else f"an array of shape {values.shape}"
+    if isinstance(values, (str, bytes, Mapping)) or np.isscalar(values):
+        raise ValueError(f"{what}: expected a sequence of numbers, got {shown}")
+    if isinstance(values, (list, tuple)) and any(isinstance(v, (bool, np.bool_)) for v in values):
+        raise ValueError(f"{what}: expected numbers, not booleans, got {shown}")
+    try:
+        arr = np.asarray(values, dtype=np.float64)
+    except OverflowError:
+        raise ValueError(f"{what}: every value must be finite, got a number beyond the float range") from None
+    except (TypeError, ValueError):
+        raise ValueError(f"{what}: expected a flat sequence of numbers, got {shown}") from None
+    if arr.ndim != 1:
+        raise ValueError(f"{what}: expected a flat sequence of numbers, got shape {arr.shape}")
+    return arr
+
+
 def interp(accelerations: Sequence[float] | ArrayLike) -> Profile:
     """Interpolation function from notional accelerations, as in the reference.
+
+    Raises ``ValueError`` when ``accelerations`` is not a flat sequence of
+    finite numbers, or never moves.
 
     >>> f = interp([10, 0, 0, -5, -5])
     >>> float(f(0.0)), float(f(1.0))
     (0.0, 1.0)
     """
-    return Profile(tuple(np.asarray(accelerations, dtype=np.float64).ravel().tolist()))
+    return Profile(tuple(_numbers(accelerations, "interp").tolist()))
 
 
 def linear() -> Linear:

@@ -5,7 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable
 
-__all__ = ["Problem", "NotationError"]
+from .._text import brief
+
+__all__ = ["Problem", "NotationError", "brief"]
 
 
 @dataclass(frozen=True)
@@ -47,3 +49,4 @@ class NotationError(ValueError):
     def __init__(self, problems: Iterable[Problem]):
         self.problems: list[Problem] = list(problems)
         super().__init__("\n".join(str(p) for p in self.problems) or "invalid library text")
+

@@ -27,6 +27,7 @@ from ..movement import Choice, Free, Range, SimpleMovement, SuperMovement
 from ..notation.entries import KINDS, BodyEntry, Entry, MovementClass, MovementEntry, PoseEntry, entry_from_dict
 from ..notation.errors import NotationError
 from ..notation.reader import check_references, collect_paths, library_files
+from ..notation.sources import target_below, unsafe_source
 from ..notation.writer import write_library
 from .engine import make_engine, resolve_url, writer
 from .models import UNBOUNDED, BodyRow, ClassRow, ClipRow, ExemplarRow, MovementRow, PoseRow, StepRow
@@ -291,7 +292,9 @@ class Library:
                 for k, n in _references(e):
                     wanted.setdefault(k, set()).add(n)
             known = {k: self._existing(s, k, sorted(ns)) for k, ns in wanted.items()}
-            problems += check_references(doc, known)
+            stored = {n: entry_from_dict(json.loads(d)).body  # the joints of stored bodies the files name
+                      for n, d in s.execute(select(BodyRow.name, BodyRow.data).where(BodyRow.name.in_(sorted(known.get("body", ())))))}
+            problems += check_references(doc, known, stored)
             if problems:
                 raise NotationError(problems)
             sources = {key: rel.get(f, Path(f).name) for key, (f, _line) in doc.sources.items()}
@@ -343,6 +346,8 @@ class Library:
             for e in batch:
                 data = dumped[(kind, e.name)] if dumped and (kind, e.name) in dumped else _dumps(e)
                 src = sources.get((kind, e.name), "")
+                if src and unsafe_source(src):  # export writes DIR/source: it must stay below DIR
+                    raise LibraryError(f"{kind} {e.name!r}: source {src!r} {unsafe_source(src)}; nothing was changed")
                 if e.name in existing:
                     oid, odata, osrc = existing[e.name]
                     if odata == data and (osrc == src or not src):
@@ -694,7 +699,9 @@ class Library:
         added through the API go to ``bodies.toml``, ``poses.toml``,
         ``movements.toml`` or ``classes.toml``. Files are written in a
         deterministic order and format, and loading them back gives equal
-        entries.
+        entries. Nothing is written outside ``folder``: a stored source that
+        would land elsewhere (``..``, an absolute path, a symbolic link out)
+        is a :class:`LibraryError` before any file is written.
         """
         fallback = {"body": "bodies.toml", "pose": "poses.toml", "movement": "movements.toml", "class": "classes.toml"}
         files: dict[str, list[Entry]] = {}
@@ -703,6 +710,14 @@ class Library:
                 row = _ROW[k]
                 for d, src in s.execute(select(row.data, row.source).order_by(row.name)):
                     files.setdefault(src or fallback[k], []).append(entry_from_dict(json.loads(d)))
+        bad = []  # whatever the database holds, nothing is written outside folder
+        for rel, ents in files.items():
+            try:
+                target_below(folder, rel)
+            except ValueError as exc:
+                bad.append(f"{ents[0].kind} {ents[0].name!r}" + (f" and {len(ents) - 1} more" if len(ents) > 1 else "") + f": {exc}")
+        if bad:
+            raise LibraryError("export refused, nothing was written: " + "; ".join(bad))
         return write_library(folder, files)
 
 
