@@ -22,7 +22,7 @@ import sys
 import warnings
 from typing import Any, Sequence
 
-__all__ = ["main", "build_parser", "CommandError", "emit"]
+__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand"]
 
 
 class CommandError(Exception):
@@ -82,6 +82,21 @@ def emit(args: argparse.Namespace, data: Any, text: str | None = None) -> None:
         sys.stdout.write("\n")
     else:
         print(text if text is not None else data)
+
+
+def needs_subcommand(parser: argparse.ArgumentParser, noun: str) -> Any:
+    """The ``func`` of a command that only groups others (``motive db``): usage on stderr, exit status 2.
+
+    ``noun`` names what is missing (``"an action"``), as ``motive`` alone says
+    ``name a command``.
+    """
+
+    def run(args: argparse.Namespace) -> int:
+        parser.print_usage(sys.stderr)
+        print(f"{parser.prog}: name {noun}; '{parser.prog} --help' lists them", file=sys.stderr)
+        return 2
+
+    return run
 
 
 def _json_default(o: Any) -> Any:

@@ -29,6 +29,18 @@ def test_no_command_prints_usage_and_exits_2(capsys):
     assert err.startswith("usage: motive") and "motive --help" in err
 
 
+@pytest.mark.parametrize("command, word", [("db", "ACTION"), ("batch", "TASK")])
+def test_command_without_its_action_prints_usage_and_exits_2(command, word, capsys):
+    """``motive db`` alone printed the whole help on stdout and exited 0, unlike ``motive`` alone."""
+    assert main([command]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert err.startswith(f"usage: motive {command}") and word in err
+    assert err.splitlines()[-1] == f"motive {command}: name {'an action' if word == 'ACTION' else 'a task'}; " \
+                                   f"'motive {command} --help' lists them"
+    assert main([command, "--json"]) == 2  # an option alone names no action either
+
+
 @pytest.mark.parametrize("argv", [["--json", "db", "info"], ["db", "info", "--json"], ["db", "--json", "info"]])
 def test_json_before_or_after_the_subcommand(argv, tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "lib.db"))

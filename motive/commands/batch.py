@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..cli import CommandError, emit
+from ..cli import CommandError, emit, needs_subcommand
 from ._dbopts import db_options
 
 
@@ -44,7 +44,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                     help="classes to use: a database URL or library files every worker reaches (default: each worker's "
                          "default library, $MOTIVE_DB there, else the shipped files)")
     pc.set_defaults(func=run_batch_command, task="classify")
-    p.set_defaults(func=lambda a: (p.print_help(), 0)[1])
+    p.set_defaults(func=needs_subcommand(p, "a task"))
 
 
 def run_batch_command(args: argparse.Namespace) -> int:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..cli import CommandError, emit
+from ..cli import CommandError, emit, needs_subcommand
 from ._dbopts import PROGRESS_THRESHOLD, db_options, open_library
 
 
@@ -34,7 +34,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                                      "schema version, in one transaction: on any error nothing changes. A library of a newer "
                                      "motive is refused. Every user of a shared library then needs this motive or newer.")
     pu.set_defaults(func=run_upgrade)
-    p.set_defaults(func=lambda a: (p.print_help(), 0)[1])
+    p.set_defaults(func=needs_subcommand(p, "an action"))
 
 
 def run_init(args: argparse.Namespace) -> int:
