@@ -5,6 +5,7 @@ from __future__ import annotations
 import pydoc
 import subprocess
 import sys
+from pathlib import Path
 
 import motive
 
@@ -55,3 +56,27 @@ def test_default_database_is_in_the_platform_data_folder(tmp_path, monkeypatch):
     assert default_url() == f"sqlite:///{platformdirs.user_data_path('motive', appauthor=False) / 'library.db'}"
     monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "other.db"))
     assert resolve_url() == f"sqlite:///{tmp_path / 'other.db'}"
+
+
+def test_texts_say_where_the_default_database_is():
+    """The default folder is platformdirs' user data dir; ``$XDG_DATA_HOME`` is where it is on Linux only.
+
+    Every docstring, help text and README line that names ``$XDG_DATA_HOME`` says
+    so (the store's docstrings gave it as the one place, for every platform).
+    """
+    import re
+
+    repo = Path(__file__).resolve().parent.parent
+    files = [*sorted((repo / "motive").rglob("*.py")), repo / "README.md"]
+    wrong = []
+    for f in files:
+        text = f.read_text(encoding="utf-8")
+        for m in re.finditer(r"\$XDG_DATA_HOME", text):
+            near = " ".join(text[max(0, m.start() - 200):m.end() + 200].split())
+            if "XDG_RUNTIME_DIR" not in near and "Linux" not in near:
+                wrong.append(f"{f.relative_to(repo)}: ...{near}...")
+    assert not wrong, "\n".join(wrong)
+    import motive.store
+
+    for doc in (motive.store.__doc__, motive.store.Library.__doc__):
+        assert "user data" in doc and "platformdirs" in doc

@@ -1,8 +1,9 @@
 """The movement library's store: SQLAlchemy models, engine setup and the :class:`Library` API.
 
-Default database: an SQLite file ``$XDG_DATA_HOME/motive/library.db``
-(``~/.local/share/motive/library.db``); ``$MOTIVE_DB`` or an explicit URL
-selects any SQLAlchemy database (PostgreSQL: ``postgresql+psycopg://...``
+Default database: an SQLite file ``library.db`` in motive's user data folder,
+:func:`platformdirs.user_data_dir` (on Linux ``$XDG_DATA_HOME/motive``, by
+default ``~/.local/share/motive``; see :func:`.default_url` for macOS and
+Windows); ``$MOTIVE_DB`` or an explicit URL selects any SQLAlchemy database (PostgreSQL: ``postgresql+psycopg://...``
 with ``pip install 'motive[postgres]'``). :mod:`.schema` versions the layout
 (Alembic revisions in ``migrations/``).
 """

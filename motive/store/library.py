@@ -171,7 +171,9 @@ class Library:
     ----------
     url : str, optional
         Any SQLAlchemy URL, or a file path (SQLite). Default ``$MOTIVE_DB``,
-        else ``$XDG_DATA_HOME/motive/library.db`` (``~/.local/share/...``).
+        else ``library.db`` in the user data folder,
+        :func:`platformdirs.user_data_dir` (on Linux ``$XDG_DATA_HOME/motive``,
+        by default ``~/.local/share/motive``; see :func:`~motive.store.default_url`).
     create : bool
         Create the tables when the database is empty (``motive db init``).
         Without it, a missing library raises :class:`NotInitialisedError`.
