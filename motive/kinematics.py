@@ -49,7 +49,21 @@ MAX_SAMPLES = 250_000
 
 
 class SampleLimitError(MovementError):
-    """A request for more samples than the limit (:data:`MAX_SAMPLES` or ``max_samples=``)."""
+    """A request for more samples than the limit (:data:`MAX_SAMPLES` or ``max_samples=``).
+
+    Attributes
+    ----------
+    count : float
+        The samples asked for (``inf`` when unbounded).
+    limit : int
+        The limit it exceeds.
+    what : str
+        The request, as the message words it (``"a 7 s movement at 60 Hz"``).
+    """
+
+    def __init__(self, message: str, count: float = math.nan, limit: int = 0, what: str = ""):
+        super().__init__(message)
+        self.count, self.limit, self.what = count, limit, what
 
 
 def check_sample_count(count: float, max_samples: int | None, what: str) -> None:
@@ -64,7 +78,7 @@ def check_sample_count(count: float, max_samples: int | None, what: str) -> None
         shown = f"{count:,.0f}" if math.isfinite(count) else "infinitely many"
         raise SampleLimitError(f"sample: {what}: {shown} samples, more than the limit of {max_samples:,} "
                                "(max_samples=, or --max-samples on the command line); sample at a lower rate, "
-                               "a shorter span, or raise the limit")
+                               "a shorter span, or raise the limit", count, max_samples, what)
 
 
 @dataclass(frozen=True)

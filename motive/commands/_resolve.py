@@ -21,6 +21,7 @@ the movement's own initial pose.
 from __future__ import annotations
 
 import argparse
+import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable
@@ -28,7 +29,8 @@ from typing import Any, Callable
 from ..body import Body, Pose, default_body
 from ..cli import CommandError
 
-__all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "resolve_pose", "EXAMPLES"]
+__all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "resolve_pose", "EXAMPLES", "add_max_samples",
+           "check_count", "limit_error"]
 
 #: Reference movements known by name without a library.
 EXAMPLES: tuple[str, ...] = ("salute", "flagging_wave", "listing_3_2")
@@ -57,13 +59,66 @@ class Resolved:
     initial: Pose | None = None
     _trajectory: Callable[[float], Any] | None = None
 
-    def trajectory(self, rate: float = 60.0) -> Any:
-        """Sample the movement (or return the captured trajectory) at ``rate`` Hz."""
+    def trajectory(self, rate: float = 60.0, max_samples: int | None = None, remedy: str = "", note: str = "") -> Any:
+        """Sample the movement (or return the captured trajectory) at ``rate`` Hz.
+
+        A movement that needs more than ``max_samples`` samples (default
+        :data:`motive.kinematics.MAX_SAMPLES`) is refused before anything is
+        allocated, with a one-line :class:`CommandError` naming the numbers and
+        ``--max-samples``; ``note`` follows the request in it (``"(render samples
+        at 60 Hz)"``) and ``remedy`` (``"give a lower --rate"``) comes first among
+        the ways out. A capture's frames are as recorded.
+        """
         if self._trajectory is not None:
             return self._trajectory(rate)
-        from ..kinematics import sample  # noqa: PLC0415
+        from ..kinematics import MAX_SAMPLES, SampleLimitError, sample  # noqa: PLC0415
 
-        return sample(self.movement, self.body, rate=rate, initial=self.initial)
+        try:
+            return sample(self.movement, self.body, rate=rate, initial=self.initial,
+                          max_samples=MAX_SAMPLES if max_samples is None else max_samples)
+        except SampleLimitError as exc:
+            raise limit_error(f"{self.name}: {exc.what}{' ' + note if note else ''}", exc, "samples", remedy) from None
+
+
+def add_max_samples(p: argparse.ArgumentParser, what: str = "samples") -> None:
+    """The ``--max-samples N`` option (default :data:`motive.kinematics.MAX_SAMPLES`), ``what`` saying what it counts."""
+    from ..kinematics import MAX_SAMPLES  # noqa: PLC0415
+
+    p.add_argument("--max-samples", type=_positive_int, default=MAX_SAMPLES, metavar="N",
+                   help=f"refuse to take more than N {what}; default {MAX_SAMPLES:,}")
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}")
+    return n
+
+
+def limit_error(what: str, exc: Any, unit: str = "samples", remedy: str = "") -> CommandError:
+    """The one-line error for a :class:`~motive.kinematics.SampleLimitError` ``exc``, in the options' words."""
+    shown = ("infinitely many" if not math.isfinite(exc.count) else f"{exc.count:,.0f}" if exc.count < 1e15
+             else f"{exc.count:.3g}")
+    ways = f"{remedy} or raise --max-samples" if remedy else "raise --max-samples"
+    return CommandError(f"{what} gives {shown} {unit}, more than --max-samples {exc.limit:,}; {ways}")
+
+
+def check_count(count: float, args: argparse.Namespace, what: str, unit: str = "samples", remedy: str = "") -> None:
+    """Refuse ``count`` (``unit``) above ``--max-samples``, before anything is allocated.
+
+    The comparison is :func:`motive.kinematics.check_sample_count` (``inf`` and
+    ``nan`` are refused); the message is one line, ``"{what} gives {count}
+    {unit}, more than --max-samples N; {remedy} or raise --max-samples"``.
+    """
+    from ..kinematics import SampleLimitError, check_sample_count  # noqa: PLC0415
+
+    try:
+        check_sample_count(count, args.max_samples, what)
+    except SampleLimitError as exc:
+        raise limit_error(what, exc, unit, remedy) from None
 
 
 def _examples() -> dict[str, Callable[[], Any]]:
@@ -289,8 +344,11 @@ def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
     return resolved
 
 
-def add_movement_arguments(p: argparse.ArgumentParser) -> None:
-    """The ``NAME|FILE`` argument, ``--initial POSE`` and ``--db URL`` that every viewing command takes."""
+def add_movement_arguments(p: argparse.ArgumentParser, samples: str = "samples of a defined movement") -> None:
+    """The ``NAME|FILE`` argument, ``--initial POSE``, ``--db URL`` and ``--max-samples N`` every viewing command takes.
+
+    ``samples`` says what ``--max-samples`` counts for the command.
+    """
     from ._dbopts import DB_HELP  # noqa: PLC0415
 
     p.add_argument("movement", metavar="NAME|FILE",
@@ -299,3 +357,4 @@ def add_movement_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--initial", metavar="POSE", default=None,
                    help="start from this pose (a library pose, a .toml file with one pose, or rest) instead of the movement's own")
     p.add_argument("--db", metavar="URL", default=None, help=DB_HELP)
+    add_max_samples(p, samples)

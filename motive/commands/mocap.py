@@ -9,6 +9,7 @@ from pathlib import Path
 
 from ..cli import CommandError, emit
 from ._dbopts import db_options, open_library
+from ._resolve import add_max_samples
 
 
 def _located(path, exc: Exception) -> str:
@@ -82,6 +83,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     e.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None, help="for a .bvh NAME: its skeleton (default: detect)")
     e.add_argument("--lenient", action="store_true", help="for a .bvh NAME: read it leniently (see motive import --help)")
     e.add_argument("--partial", action="store_true", help="for a .bvh NAME: accept a partial skeleton mapping")
+    add_max_samples(e, "frames of a defined movement")
     e.set_defaults(func=run_export)
 
 
@@ -166,8 +168,9 @@ def _store(args: argparse.Namespace, captures: list) -> list[str]:
 
 
 def run_export(args: argparse.Namespace) -> int:
+    from ..kinematics import SampleLimitError
     from ..mocap import movement_to_bvh, retarget_bvh, trajectory_to_bvh, write_bvh
-    from ._resolve import resolve_movement
+    from ._resolve import limit_error, resolve_movement
 
     if not args.rate > 0:
         raise CommandError(f"--rate must be > 0, got {args.rate}")
@@ -187,7 +190,11 @@ def run_export(args: argparse.Namespace) -> int:
         label = f"{src.stem} (capture, skeleton {r.skeleton})"
     else:
         res = resolve_movement(args.name, args)
-        bvh = movement_to_bvh(res.movement, res.body, res.initial, rate=args.rate, scale=args.scale)
+        try:
+            bvh = movement_to_bvh(res.movement, res.body, res.initial, rate=args.rate, scale=args.scale,
+                                  max_samples=args.max_samples)
+        except SampleLimitError as exc:
+            raise limit_error(f"{res.name}: {exc.what}", exc, "frames", "give a lower --rate") from None
         label = f"{res.name} ({res.source})"
     out = Path(args.output)
     if out.parent and not out.parent.exists():

@@ -17,7 +17,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         description="Plot a movement: joint angles from rest, wrist and hand heights, and its simple movements as spans "
                     "(matplotlib, the plot extra). A .bvh capture is fitted with simple movements first, as motive import does.",
     )
-    add_movement_arguments(p)
+    add_movement_arguments(p, "samples (a defined movement at --rate)")
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="image file (.png, .svg or .pdf)")
     p.add_argument("--rate", type=float, default=60.0, metavar="HZ", help="samples per second (default 60)")
     p.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None,
@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
         except (BVHError, ValueError, KeyError) as exc:
             raise CommandError(f"{args.movement}: {str(exc).splitlines()[0]}") from None
     else:
-        trajectory = resolved.trajectory(args.rate)
+        trajectory = resolved.trajectory(args.rate, args.max_samples, "give a lower --rate")
     try:
         path = plot_movement(trajectory, out, title=resolved.name)
     except ImportError as exc:  # matplotlib missing: the message says which extra to install

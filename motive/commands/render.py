@@ -6,7 +6,10 @@ import argparse
 from pathlib import Path
 
 from ..cli import CommandError, emit
-from ._resolve import add_movement_arguments, resolve_movement
+from ._resolve import add_movement_arguments, check_count, resolve_movement
+
+#: The rate (Hz) a defined movement is sampled at to be drawn; frames between samples are interpolated.
+RATE = 60.0
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -43,7 +46,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
             "animations at --fps frames per second."
         ),
     )
-    add_movement_arguments(p)
+    add_movement_arguments(p, f"samples (a defined movement is sampled at {RATE:g} Hz) or frames")
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file: .png, .gif or .mp4")
     p.add_argument("--size", type=parse_size, default=None, metavar="WxH", help="image size in pixels (default 480x640 stills, 240x320 GIF, 640x480 MP4)")
     p.add_argument("--fps", type=float, default=None, metavar="N", help="animation frame rate (default 12 for GIF, 30 for MP4)")
@@ -76,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np  # noqa: PLC0415
 
     from ..view import ViewUnavailable  # noqa: PLC0415
-    from ..view.offscreen import Renderer, frame_times, save  # noqa: PLC0415
+    from ..view.offscreen import Renderer, frame_count, frame_times, save  # noqa: PLC0415
     from ..view.scene import Clip, Scene  # noqa: PLC0415
 
     still_at = None
@@ -86,7 +89,8 @@ def run(args: argparse.Namespace) -> int:
         trajs, labels = matches_for(resolved, args.movement, args)
         still_at = peak_time(trajs[0])
     else:
-        trajs, labels = [resolved.trajectory(60.0)], None
+        trajs = [resolved.trajectory(RATE, args.max_samples, note=f"(render samples movements at {RATE:g} Hz)")]
+        labels = None
     clips = [Clip.from_trajectory(t, name) for t, name in zip(trajs, labels or [resolved.name])]
     if still_at is not None and ext == ".png" and args.at is None and not args.frames:
         # one still of several movements: each exemplar at its own peak, moved in time onto the input's
@@ -103,6 +107,12 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"--at {', '.join(f'{t:g}' for t in outside)}: outside {resolved.name}, which runs from "
                            f"{start:g} to {end:g} s")
     fps = args.fps or (12.0 if ext == ".gif" else 30.0)
+    if args.frames:
+        check_count(args.frames, args, f"--frames {args.frames}", "frames")
+    elif ext != ".png":
+        wall = (end - start) / args.speed
+        check_count(frame_count(0.0, wall, fps), args, f"--fps {fps:g} for {wall:g} s ({resolved.name} at --speed {args.speed:g})",
+                    "frames", "give a lower --fps, a higher --speed")
     if ext == ".png":
         if args.frames:
             times = np.linspace(start, end, args.frames)

@@ -19,7 +19,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
             "right/left arrow or . , step, R restart, +/- speed, Q or Esc quit. The mouse turns the view."
         ),
     )
-    add_movement_arguments(p)
+    add_movement_arguments(p, "samples (a defined movement is sampled at 60 Hz)")
     p.add_argument("--speed", type=float, default=1.0, help="movement seconds per second (default 1)")
     p.add_argument("--once", action="store_true", help="play once and close at the end instead of looping")
     p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS", help="close after this many seconds")
@@ -51,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
         else:
             from ..view.scene import Clip  # noqa: PLC0415
 
-            clip = Clip.from_trajectory(resolved.trajectory(60.0), resolved.name)  # a capture has no movement to name it
+            traj = resolved.trajectory(60.0, args.max_samples, note="(view samples movements at 60 Hz)")
+            clip = Clip.from_trajectory(traj, resolved.name)  # a capture has no movement to name it
             result = play(clip, speed=args.speed, loop=not args.once, exit_at_end=args.once,
                           time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name}")
     except NoDisplay as exc:

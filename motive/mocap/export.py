@@ -17,6 +17,7 @@ other tools show it upright.
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import os
@@ -27,6 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import rotation as R
 from ..body import Body, Pose, default_body
+from ..kinematics import MAX_SAMPLES, check_sample_count
 from ..movement import SuperMovement
 from .bvh_types import BVH, BVHJoint
 from .bvh_write import write_bvh
@@ -106,23 +108,32 @@ def trajectory_to_bvh(body: Body, local: ArrayLike, frame_time: float, root_posi
 
 
 def movement_to_bvh(movement: SuperMovement, body: Body | None = None, initial: Pose | None = None, *,
-                    rate: float = 30.0, scale: float = 1.0) -> BVH:
-    """Sample ``movement`` on ``body`` at ``rate`` Hz and return it as a BVH (see :func:`trajectory_to_bvh`)."""
+                    rate: float = 30.0, scale: float = 1.0, max_samples: int | None = MAX_SAMPLES) -> BVH:
+    """Sample ``movement`` on ``body`` at ``rate`` Hz and return it as a BVH (see :func:`trajectory_to_bvh`).
+
+    More than ``max_samples`` frames (default :data:`motive.kinematics.MAX_SAMPLES`,
+    ``None`` for no limit) raises :class:`~motive.kinematics.SampleLimitError`
+    before anything is allocated.
+    """
     from ..kinematics import sample
 
     body = default_body() if body is None else body
     if not rate > 0:
         raise ValueError(f"rate must be > 0, got {rate!r}")
-    n = int(np.ceil(movement.end * rate - 1e-9)) + 1  # uniform frames; the last one at or after the end
-    tr = sample(movement, body, times=np.arange(n) / rate, initial=initial)
+    span = movement.end * rate  # a Python float: overflows to inf, never raises
+    count = math.ceil(span - 1e-9) + 1.0 if math.isfinite(span) else math.inf  # the last frame at or after the end
+    check_sample_count(count, max_samples, f"a {movement.end:g} s movement at {rate:g} Hz")
+    tr = sample(movement, body, times=np.arange(int(count)) / rate, initial=initial, max_samples=max_samples)
     return trajectory_to_bvh(body, tr.local, 1.0 / rate, scale=scale)
 
 
 def export_bvh(movement: SuperMovement, path: str | os.PathLike[str], body: Body | None = None,
                initial: Pose | None = None, *, rate: float = 30.0, scale: float = 1.0,
-               precision: int | None = 9) -> Path:
+               precision: int | None = 9, max_samples: int | None = MAX_SAMPLES) -> Path:
     """Write ``movement`` sampled on ``body`` to a BVH file; returns the path.
 
-    ``precision`` significant digits (default 9; ``None`` for exact round trip).
+    ``precision`` significant digits (default 9; ``None`` for exact round trip);
+    ``max_samples`` as in :func:`movement_to_bvh`.
     """
-    return write_bvh(movement_to_bvh(movement, body, initial, rate=rate, scale=scale), path, precision=precision)
+    bvh = movement_to_bvh(movement, body, initial, rate=rate, scale=scale, max_samples=max_samples)
+    return write_bvh(bvh, path, precision=precision)

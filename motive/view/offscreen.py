@@ -10,6 +10,7 @@ Arrays are ``(H, W, 3)`` ``uint8``, row 0 at the top, in the pixel layout of
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 from typing import Any, Iterable, Sequence
@@ -26,6 +27,7 @@ __all__ = [
     "Renderer",
     "apply_camera",
     "default_camera",
+    "frame_count",
     "frame_times",
     "render_frames",
     "save_png",
@@ -138,6 +140,17 @@ class Renderer:
             self.close()
         except Exception:
             pass
+
+
+def frame_count(start: float, end: float, fps: float) -> float:
+    """How many times :func:`frame_times` gives, without making them (``inf`` for an unbounded span)."""
+    if not fps > 0:
+        raise ValueError(f"fps must be > 0, got {fps}")
+    span = (end - start) * fps  # a Python float: overflows to inf, never raises
+    if not math.isfinite(span):
+        return math.inf
+    n = math.floor(span + 1e-9) + 1
+    return float(n + ((n - 1) / fps < (end - start) - 1e-9))
 
 
 def frame_times(start: float, end: float, fps: float) -> NDArray[np.float64]:
