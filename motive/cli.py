@@ -22,7 +22,7 @@ import sys
 import warnings
 from typing import Any, Sequence
 
-__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand"]
+__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "warn"]
 
 
 class CommandError(Exception):
@@ -84,6 +84,36 @@ def emit(args: argparse.Namespace, data: Any, text: str | None = None) -> None:
         print(text if text is not None else data)
 
 
+_warned: set[str] = set()  # the warnings this run has printed
+
+
+def warn(message: str) -> None:
+    """Print ``motive: warning: <message>`` on stderr, on one line, once per run.
+
+    The one way a command warns: motive's own Python warnings (a lenient
+    BVH read's :class:`~motive.mocap.BVHWarning`) that reach :func:`main` come
+    here too, so the same note is not printed twice, nor as a Python warning
+    with a file name and line of motive's source.
+    """
+    line = " ".join(str(message).split())
+    if line not in _warned:
+        _warned.add(line)
+        print(f"motive: warning: {line}", file=sys.stderr)
+
+
+def _motive_warnings_as_lines(previous: Any) -> Any:
+    """A ``warnings.showwarning`` that prints motive's own warnings with :func:`warn` and passes others to ``previous``."""
+
+    def show(message: Any, category: type[Warning], filename: str, lineno: int, file: Any = None,
+             line: str | None = None) -> None:
+        if category.__module__.split(".")[0] == "motive":
+            warn(str(message))
+        else:
+            previous(message, category, filename, lineno, file, line)
+
+    return show
+
+
 def needs_subcommand(parser: argparse.ArgumentParser, noun: str) -> Any:
     """The ``func`` of a command that only groups others (``motive db``): usage on stderr, exit status 2.
 
@@ -143,10 +173,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_usage(sys.stderr)
         print("motive: name a command; 'motive --help' lists them", file=sys.stderr)
         return 2
+    _warned.clear()
     try:
         with warnings.catch_warnings():
             if not getattr(args, "debug", False):  # numpy's "overflow encountered in ..." would print above the one-line error
                 warnings.filterwarnings("ignore", message=r".*encountered in ", category=RuntimeWarning)
+                warnings.showwarning = _motive_warnings_as_lines(warnings.showwarning)  # restored when the block ends
             rc = args.func(args)
         return int(rc or 0)
     except KeyboardInterrupt:

@@ -4,8 +4,10 @@ One helper, :func:`resolve_movement`, so every viewing command resolves names
 the same way and new sources (capture files, other libraries) are added in one
 place. Order:
 
-1. a path ending in ``.bvh``: captured motion, through :mod:`motive.mocap`
-   (when it offers a function returning a body and a trajectory);
+1. a path ending in ``.bvh``: captured motion, through :mod:`motive.mocap`,
+   read strictly unless ``--lenient`` (:func:`read_capture`, which turns the
+   reader's warnings into ``motive: warning:`` lines), retarget with
+   ``--skeleton`` and, with ``--partial``, an incomplete mapping;
 2. a path ending in ``.toml``: the one movement that library file defines;
 3. a movement in the movement library (:class:`motive.store.Library`, the
    default database or ``--db``), when the library exists and has it;
@@ -27,10 +29,10 @@ from pathlib import Path
 from typing import Any, Callable
 
 from ..body import Body, Pose, default_body
-from ..cli import CommandError
+from ..cli import CommandError, warn
 
 __all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "resolve_pose", "EXAMPLES", "add_max_samples",
-           "check_count", "limit_error"]
+           "check_count", "limit_error", "read_capture", "capture_error", "add_capture_arguments"]
 
 #: Reference movements known by name without a library.
 EXAMPLES: tuple[str, ...] = ("salute", "flagging_wave", "listing_3_2")
@@ -50,6 +52,8 @@ class Resolved:
         ``"example"``, ``"library"``, ``"file"`` or ``"bvh"``.
     initial : Pose or None
         The pose the movement starts from.
+    bvh : BVH or None
+        For captured motion, the file as read (to fit it without reading it again).
     """
 
     name: str
@@ -58,6 +62,7 @@ class Resolved:
     source: str
     initial: Pose | None = None
     _trajectory: Callable[[float], Any] | None = None
+    bvh: Any = None
 
     def trajectory(self, rate: float = 60.0, max_samples: int | None = None, remedy: str = "", note: str = "") -> Any:
         """Sample the movement (or return the captured trajectory) at ``rate`` Hz.
@@ -147,30 +152,81 @@ class CapturedTrajectory:
     movement: Any = None
 
 
+def capture_error(path: Path | str, exc: Exception) -> CommandError:
+    """A reading or retargeting error as one line, ``path: message``, in the command line's words.
+
+    The path is not repeated when the message starts with it; the library's
+    ``strict=False`` and ``partial=True`` become ``--lenient`` and ``--partial``.
+    """
+    msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    msg = msg.replace("strict=False", "--lenient").replace("partial=True, --partial", "--partial")
+    return CommandError(msg if msg.startswith(str(path)) else f"{path}: {msg}")
+
+
+def read_capture(path: Path, lenient: bool = False) -> tuple[Any, list[str]]:
+    """Read a BVH file for a command: ``(bvh, notes)``; each note is printed as one ``motive: warning:`` line.
+
+    Strict unless ``lenient``: a frame count that disagrees with the data is a
+    one-line :class:`CommandError` naming file and line, with ``--lenient`` as
+    the way out. A lenient read's :class:`~motive.mocap.BVHWarning` s are
+    printed with :func:`motive.cli.warn` and returned (for JSON output), never
+    shown by Python's warnings machinery; other warnings pass on unchanged.
+    """
+    import warnings  # noqa: PLC0415
+
+    from ..mocap import BVHError, BVHWarning, read_bvh  # noqa: PLC0415
+
+    if not Path(path).is_file():
+        raise CommandError(f"{path}: no such file")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", BVHWarning)
+        try:
+            bvh = read_bvh(path, strict=not lenient)
+        except BVHError as exc:
+            raise capture_error(path, exc) from exc
+    notes = []
+    for w in caught:
+        if issubclass(w.category, BVHWarning):
+            notes.append(" ".join(str(w.message).split()))
+        else:  # not ours: pass it on unchanged
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    for n in notes:
+        warn(n)
+    return bvh, notes
+
+
+def add_capture_arguments(p: argparse.ArgumentParser, prefix: str = "for a .bvh capture: ") -> None:
+    """``--skeleton``, ``--lenient`` and ``--partial``: how a command reads and maps a ``.bvh`` file."""
+    p.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None,
+                   help=f"{prefix}bandai, cmu, mixamo, or a .toml/.json file mapping motive joints to capture joints "
+                        "(default: detect)")
+    p.add_argument("--lenient", action="store_true",
+                   help=f"{prefix}read a file whose frame count disagrees with its data: take the complete frames it "
+                        "holds, with a one-line warning (default: refuse it)")
+    p.add_argument("--partial", action="store_true",
+                   help=f"{prefix}accept a skeleton mapping that leaves joints of the body's limbs out (they are "
+                        "carried rigidly; default: refuse it, naming them)")
+
+
 def _from_bvh(path: Path, args: argparse.Namespace) -> Resolved:
     """A .bvh file retargeted onto the default body by :mod:`motive.mocap`, played in place.
 
-    The base stays at the body's rest position (root travel is dropped): the
-    legacy renderer's lights follow the scene's bounding box, and a body that
-    walks metres towards the camera goes dark and leaves the frame.
+    Read strictly unless ``--lenient``; ``--skeleton`` and ``--partial`` as
+    :func:`motive.mocap.retarget_bvh` takes them. The base stays at the
+    body's rest position (root travel is dropped): the legacy renderer's
+    lights follow the scene's bounding box, and a body that walks metres
+    towards the camera goes dark and leaves the frame.
     """
+    from ..mocap.retarget import retarget_bvh  # noqa: PLC0415
+
+    bvh, _ = read_capture(path, getattr(args, "lenient", False))
     try:
-        from ..mocap import read_bvh  # noqa: PLC0415
-        from ..mocap.retarget import retarget_bvh  # noqa: PLC0415
-    except ImportError:
-        raise CommandError(
-            f"{path}: BVH playback needs motive.mocap to turn a .bvh file into a body and a trajectory "
-            "(motive.mocap.retarget.retarget_bvh), which this installation lacks"
-        ) from None
-    if not path.exists():
-        raise CommandError(f"{path}: no such file")
-    try:
-        ret = retarget_bvh(read_bvh(path), getattr(args, "skeleton", None))
-    except ValueError as exc:  # BVHError and mapping errors are ValueErrors with a located message
-        raise CommandError(f"{path}: {str(exc).splitlines()[0]}") from None
+        ret = retarget_bvh(bvh, getattr(args, "skeleton", None), partial=getattr(args, "partial", False))
+    except ValueError as exc:  # mapping errors are ValueErrors with a located message
+        raise capture_error(path, exc) from None
     orientations, positions = ret.positions(in_place=True)
     traj = CapturedTrajectory(ret.body, ret.times, orientations, positions)
-    return Resolved(path.stem, ret.body, None, "bvh", None, lambda rate: traj)
+    return Resolved(path.stem, ret.body, None, "bvh", None, lambda rate: traj, bvh)
 
 
 class _Lookup:
@@ -345,7 +401,11 @@ def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
 
 
 def add_movement_arguments(p: argparse.ArgumentParser, samples: str = "samples of a defined movement") -> None:
-    """The ``NAME|FILE`` argument, ``--initial POSE``, ``--db URL`` and ``--max-samples N`` every viewing command takes.
+    """The ``NAME|FILE`` argument and the options every viewing command takes.
+
+    ``--initial POSE``, ``--db URL``, ``--max-samples N`` and, for a ``.bvh``
+    capture, ``--skeleton``, ``--lenient`` and ``--partial``
+    (:func:`add_capture_arguments`).
 
     ``samples`` says what ``--max-samples`` counts for the command.
     """
@@ -358,3 +418,4 @@ def add_movement_arguments(p: argparse.ArgumentParser, samples: str = "samples o
                    help="start from this pose (a library pose, a .toml file with one pose, or rest) instead of the movement's own")
     p.add_argument("--db", metavar="URL", default=None, help=DB_HELP)
     add_max_samples(p, samples)
+    add_capture_arguments(p)

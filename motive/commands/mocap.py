@@ -4,48 +4,11 @@ from __future__ import annotations
 
 import argparse
 import sys
-import warnings
 from pathlib import Path
 
 from ..cli import CommandError, emit
 from ._dbopts import db_options, open_library
-from ._resolve import add_max_samples
-
-
-def _located(path, exc: Exception) -> str:
-    """``path: message``, without naming the file twice when the message already starts with it."""
-    msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-    return msg if msg.startswith(str(path)) else f"{path}: {msg}"
-
-
-def _read(path: Path, lenient: bool) -> tuple:
-    """Read a BVH file for a command: ``(bvh, warnings)``, each warning one line.
-
-    Strict unless ``lenient``: a frame count that disagrees with the data is a
-    one-line error naming file and line, with ``--lenient`` as the way out. Lenient
-    reading's :class:`BVHWarning` s are returned (for one ``motive: warning:``
-    line each and the JSON output), never printed by Python's warnings machinery.
-    """
-    from ..mocap import BVHError, BVHWarning, read_bvh
-
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", BVHWarning)
-        try:
-            bvh = read_bvh(path, strict=not lenient)
-        except BVHError as exc:
-            raise CommandError(_located(path, exc).replace("strict=False", "--lenient")) from exc
-    notes = []
-    for w in caught:
-        if issubclass(w.category, BVHWarning):
-            notes.append(" ".join(str(w.message).split()))
-        else:  # not ours: pass it on unchanged
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    return bvh, notes
-
-
-def _warn(notes: list[str]) -> None:
-    for n in notes:
-        print(f"motive: warning: {n}", file=sys.stderr)
+from ._resolve import add_capture_arguments, add_max_samples, capture_error, read_capture
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -55,18 +18,11 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                     "fit every joint's track with simple movements within --tolerance degrees RMS. Prints the "
                     "error per joint; --store adds each fitted movement and its initial pose to the library.")
     p.add_argument("files", nargs="+", metavar="FILE.bvh")
-    p.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None,
-                   help="bandai, cmu, mixamo, or a .toml/.json file mapping motive joints to capture joints (default: detect)")
+    add_capture_arguments(p, "")
     p.add_argument("--tolerance", type=float, default=5.0, metavar="DEG", help="RMS error per joint to fit within (default 5)")
     p.add_argument("--max-steps", type=int, default=None, metavar="N", help="at most N simple movements per joint")
     p.add_argument("--min-duration", type=float, default=0.0, metavar="S", help="shortest simple movement, seconds")
     p.add_argument("--keep-facing", action="store_true", help="do not turn the capture to face +z")
-    p.add_argument("--lenient", action="store_true",
-                   help="read a file whose frame count disagrees with its data: take the complete frames it holds, "
-                        "with a one-line warning (default: refuse it)")
-    p.add_argument("--partial", action="store_true",
-                   help="accept a skeleton mapping that leaves joints of the body's limbs out (they are carried "
-                        "rigidly; default: refuse it, naming them)")
     p.add_argument("--name", default=None, help="movement name (with several files: a prefix); default the file's stem")
     p.add_argument("--store", action="store_true", help="add the movements and their initial poses to the library")
     p.add_argument("--summary", action="store_true", help="one line per file instead of the per-joint table")
@@ -80,9 +36,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     e.add_argument("-o", "--output", required=True, metavar="FILE", help="the .bvh file to write")
     e.add_argument("--rate", type=float, default=30.0, metavar="HZ", help="frames per second (default 30)")
     e.add_argument("--scale", type=float, default=1.0, help="file units per metre (100 for centimetres; default 1)")
-    e.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None, help="for a .bvh NAME: its skeleton (default: detect)")
-    e.add_argument("--lenient", action="store_true", help="for a .bvh NAME: read it leniently (see motive import --help)")
-    e.add_argument("--partial", action="store_true", help="for a .bvh NAME: accept a partial skeleton mapping")
+    add_capture_arguments(e, "for a .bvh NAME: ")
     add_max_samples(e, "frames of a defined movement")
     e.set_defaults(func=run_export)
 
@@ -112,14 +66,13 @@ def run_import(args: argparse.Namespace) -> int:
                disable=len(files) < 2 or not sys.stderr.isatty())
     notes: dict[Path, list[str]] = {}
     for f, n in bar:
-        bvh, notes[f] = _read(f, args.lenient)
-        _warn(notes[f])
+        bvh, notes[f] = read_capture(f, args.lenient)
         try:
             c = capture_from_bvh(bvh, args.skeleton, tolerance_deg=args.tolerance, name=f.stem,
                                  face_forward=not args.keep_facing, max_steps=args.max_steps,
                                  min_duration=args.min_duration, partial=args.partial)
         except (BVHError, ValueError, KeyError) as exc:
-            raise CommandError(_located(f, exc)) from exc
+            raise capture_error(f, exc) from exc
         captures.append((f, n, c))
     stored: list[str] = []
     if args.store:
@@ -178,14 +131,11 @@ def run_export(args: argparse.Namespace) -> int:
         raise CommandError(f"--scale must be > 0, got {args.scale}")
     if Path(args.name).suffix.lower() == ".bvh":  # a capture: retargeted onto the body, frames as captured
         src = Path(args.name)
-        if not src.is_file():
-            raise CommandError(f"{src}: no such file")
-        cap, notes = _read(src, args.lenient)
-        _warn(notes)
+        cap, _ = read_capture(src, args.lenient)
         try:
             r = retarget_bvh(cap, args.skeleton, partial=args.partial)
         except ValueError as exc:
-            raise CommandError(_located(src, exc)) from exc
+            raise capture_error(src, exc) from exc
         bvh = trajectory_to_bvh(r.body, r.local, r.frame_time or 1.0 / args.rate, r.root_positions, scale=args.scale)
         label = f"{src.stem} (capture, skeleton {r.skeleton})"
     else:

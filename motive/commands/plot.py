@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from ..cli import CommandError, emit
-from ._resolve import add_movement_arguments, resolve_movement
+from ._resolve import add_movement_arguments, capture_error, resolve_movement
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -20,8 +20,6 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     add_movement_arguments(p, "samples (a defined movement at --rate)")
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="image file (.png, .svg or .pdf)")
     p.add_argument("--rate", type=float, default=60.0, metavar="HZ", help="samples per second (default 60)")
-    p.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None,
-                   help="for a .bvh capture: its skeleton (bandai, cmu, mixamo or a mapping file; default: detect)")
     p.set_defaults(func=run)
 
 
@@ -37,12 +35,13 @@ def run(args: argparse.Namespace) -> int:
 
     resolved = resolve_movement(args.movement, args)
     if resolved.source == "bvh":  # the capture as captured, its fitted simple movements as the schedule
-        from ..mocap import BVHError, load_capture  # noqa: PLC0415
+        from ..mocap import capture_from_bvh  # noqa: PLC0415
 
-        try:
-            trajectory = load_capture(args.movement, args.skeleton, report=False).trajectory
-        except (BVHError, ValueError, KeyError) as exc:
-            raise CommandError(f"{args.movement}: {str(exc).splitlines()[0]}") from None
+        try:  # the file as resolve_movement read it (--lenient, --skeleton, --partial)
+            trajectory = capture_from_bvh(resolved.bvh, args.skeleton, name=resolved.name, report=False,
+                                          partial=args.partial).trajectory
+        except (ValueError, KeyError) as exc:
+            raise capture_error(args.movement, exc) from None
     else:
         trajectory = resolved.trajectory(args.rate, args.max_samples, "give a lower --rate")
     try:

@@ -85,14 +85,13 @@ def capture_from_bvh(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | Ske
 
 
 def load_capture(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
-                 body: Body | None = None, tolerance_deg: float = 5.0, **options) -> Capture:
+                 body: Body | None = None, tolerance_deg: float = 5.0, *, strict: bool = False, **options) -> Capture:
     """Read a BVH file, retarget it onto ``body`` and fit it with simple movements.
 
     Parameters
     ----------
     path : str or PathLike
-        A ``.bvh`` file (read leniently: a file with fewer frames than it
-        declares gives a warning and the frames it holds).
+        A ``.bvh`` file.
     skeleton : str, path, mapping or SkeletonMapping, optional
         Preset name (``bandai``, ``cmu``, ``mixamo``), mapping file or dict;
         default: detected from the joint names.
@@ -100,6 +99,12 @@ def load_capture(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str]
         Default :func:`motive.body.default_body`.
     tolerance_deg : float
         RMS error per joint the fit aims at (degrees).
+    strict : bool
+        Refuse (:class:`~motive.mocap.BVHError`) a file whose frame count
+        disagrees with its data. Default ``False``: read it leniently, taking
+        the frames it holds with a :class:`~motive.mocap.BVHWarning` (the
+        ``motive`` command prints those as one ``motive: warning:`` line each;
+        its commands read strictly unless ``--lenient``).
     **options
         ``face_forward``, ``partial``, ``max_steps``, ``min_duration``, ``report``
         (``False`` skips measuring the fit's error by re-sampling, when only
@@ -111,5 +116,5 @@ def load_capture(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str]
     Capture
     """
     p = Path(path)
-    bvh = read_bvh(p, strict=False)
+    bvh = read_bvh(p, strict=strict)
     return capture_from_bvh(bvh, skeleton, body, tolerance_deg, name=p.stem, **options)
