@@ -133,3 +133,17 @@ def test_motive_warnings_reaching_the_command_line_are_one_line_each_once(capsys
     with pytest.warns(DeprecationWarning, match="not motive's"):  # others go on to Python's machinery
         assert cli.main([]) == 0
     assert capsys.readouterr().err == "motive: warning: f.bvh:3: declares 7 frames holds 5\n"
+
+
+def test_sample_of_a_capture_takes_the_nearest_frame(files, tmp_path, capsys):
+    """With ``Frame Time: 0.0333333`` (as the Bandai files say), frame 15 is at 0.4999995 s: the row for 0.5 s
+    showed the next frame, 0.53 s."""
+    text = files["good"].read_text()
+    line = next(x for x in text.splitlines() if x.startswith("Frame Time:"))
+    f = tmp_path / "rounded.bvh"
+    f.write_text(text.replace(line, "Frame Time: 0.0333333"))
+    assert main(["sample", str(f), "--every", "0.5", "--json"]) == 0
+    t = np.array([r["t"] for r in json.loads(capsys.readouterr().out)["rows"]])
+    want = np.append(np.arange(0.0, t[-1] - 1e-6, 0.5), t[-1])
+    assert len(t) == len(want) > 3
+    np.testing.assert_allclose(t, want, atol=0.0333333 / 2)

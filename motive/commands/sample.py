@@ -40,9 +40,15 @@ def run(args: argparse.Namespace) -> int:
         times = np.append(np.arange(0.0, span, args.every), span) if span > 0 else np.zeros(1)
         traj = sample(resolved.movement, body, times=times, initial=resolved.initial, max_samples=args.max_samples)
         k = np.arange(len(times))
-    else:  # captured motion: the recorded frame at or after each row's time
-        times = np.append(np.arange(traj.times[0], traj.times[-1], args.every), traj.times[-1])
-        k = np.clip(np.searchsorted(traj.times, times), 0, len(traj.times) - 1)
+    else:  # captured motion: the recorded frame nearest each row's time
+        tt = traj.times
+        times = np.append(np.arange(tt[0], tt[-1], args.every), tt[-1])
+        k = np.clip(np.searchsorted(tt, times), 1, max(len(tt) - 1, 1))
+        if len(tt) > 1:
+            k -= times - tt[k - 1] <= tt[k] - times
+        else:
+            k[:] = 0
+        k = k[np.r_[True, np.diff(k) > 0]]  # a row per frame when --every is shorter than a frame
     pos = traj.positions[k, body.index(args.joint)]
     rows = [{"t": float(traj.times[i]), "x": float(p[0]), "y": float(p[1]), "z": float(p[2])} for i, p in zip(k, pos)]
     lines = [f"{resolved.name}: {args.joint} position (metres; +x body's left, +y up, +z ahead)",
