@@ -196,4 +196,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    # ``python -m motive.cli``: run the motive.cli the commands import, not this second copy of it
+    # (else its warn() and CommandError are not the ones the commands use)
+    from motive.cli import main as _main
+
+    sys.exit(_main())

@@ -147,3 +147,20 @@ def test_sample_of_a_capture_takes_the_nearest_frame(files, tmp_path, capsys):
     want = np.append(np.arange(0.0, t[-1] - 1e-6, 0.5), t[-1])
     assert len(t) == len(want) > 3
     np.testing.assert_allclose(t, want, atol=0.0333333 / 2)
+
+
+def test_python_m_motive_cli_prints_a_warning_once(files, tmp_path):
+    """``python -m motive.cli`` ran a second copy of the module: a note read twice (``render --matches``
+    reads the capture again to classify it) was printed twice."""
+    import os
+    import subprocess
+    import sys
+
+    pytest.importorskip("open3d")
+    out = tmp_path / "m.png"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(Path(__file__).resolve().parent.parent),
+                                                        os.environ.get("PYTHONPATH", "")])}
+    r = subprocess.run([sys.executable, "-m", "motive.cli", "render", str(files["short"]), "--lenient", "--matches",
+                        "-o", str(out), "--size", "320x240"], capture_output=True, text=True, env=env, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.count("motive: warning:") == 1 and "complete frames" in r.stderr, r.stderr
