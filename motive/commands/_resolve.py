@@ -23,16 +23,16 @@ the movement's own initial pose.
 from __future__ import annotations
 
 import argparse
-import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable
 
 from ..body import Body, Pose, default_body
-from ..cli import CommandError, warn
+from ..cli import CommandError
+from ._capture import add_capture_arguments, capture_error, read_capture
+from ._limits import add_max_samples, limit_error
 
-__all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "resolve_pose", "EXAMPLES", "add_max_samples",
-           "check_count", "limit_error", "read_capture", "capture_error", "add_capture_arguments"]
+__all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "resolve_pose", "EXAMPLES", "add_movement_arguments"]
 
 #: Reference movements known by name without a library.
 EXAMPLES: tuple[str, ...] = ("salute", "flagging_wave", "listing_3_2")
@@ -85,47 +85,6 @@ class Resolved:
             raise limit_error(f"{self.name}: {exc.what}{' ' + note if note else ''}", exc, "samples", remedy) from None
 
 
-def add_max_samples(p: argparse.ArgumentParser, what: str = "samples") -> None:
-    """The ``--max-samples N`` option (default :data:`motive.kinematics.MAX_SAMPLES`), ``what`` saying what it counts."""
-    from ..kinematics import MAX_SAMPLES  # noqa: PLC0415
-
-    p.add_argument("--max-samples", type=_positive_int, default=MAX_SAMPLES, metavar="N",
-                   help=f"refuse to take more than N {what}; default {MAX_SAMPLES:,}")
-
-
-def _positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be a whole number >= 1, got {text!r}")
-    return n
-
-
-def limit_error(what: str, exc: Any, unit: str = "samples", remedy: str = "") -> CommandError:
-    """The one-line error for a :class:`~motive.kinematics.SampleLimitError` ``exc``, in the options' words."""
-    shown = ("infinitely many" if not math.isfinite(exc.count) else f"{exc.count:,.0f}" if exc.count < 1e15
-             else f"{exc.count:.3g}")
-    ways = f"{remedy} or raise --max-samples" if remedy else "raise --max-samples"
-    return CommandError(f"{what} gives {shown} {unit}, more than --max-samples {exc.limit:,}; {ways}")
-
-
-def check_count(count: float, args: argparse.Namespace, what: str, unit: str = "samples", remedy: str = "") -> None:
-    """Refuse ``count`` (``unit``) above ``--max-samples``, before anything is allocated.
-
-    The comparison is :func:`motive.kinematics.check_sample_count` (``inf`` and
-    ``nan`` are refused); the message is one line, ``"{what} gives {count}
-    {unit}, more than --max-samples N; {remedy} or raise --max-samples"``.
-    """
-    from ..kinematics import SampleLimitError, check_sample_count  # noqa: PLC0415
-
-    try:
-        check_sample_count(count, args.max_samples, what)
-    except SampleLimitError as exc:
-        raise limit_error(what, exc, unit, remedy) from None
-
-
 def _examples() -> dict[str, Callable[[], Any]]:
     from .. import examples  # noqa: PLC0415
 
@@ -150,62 +109,6 @@ class CapturedTrajectory:
     orientations: Any
     positions: Any
     movement: Any = None
-
-
-def capture_error(path: Path | str, exc: Exception) -> CommandError:
-    """A reading or retargeting error as one line, ``path: message``, in the command line's words.
-
-    The path is not repeated when the message starts with it; the library's
-    ``strict=False`` and ``partial=True`` become ``--lenient`` and ``--partial``.
-    """
-    msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-    msg = msg.replace("strict=False", "--lenient").replace("partial=True, --partial", "--partial")
-    return CommandError(msg if msg.startswith(str(path)) else f"{path}: {msg}")
-
-
-def read_capture(path: Path, lenient: bool = False) -> tuple[Any, list[str]]:
-    """Read a BVH file for a command: ``(bvh, notes)``; each note is printed as one ``motive: warning:`` line.
-
-    Strict unless ``lenient``: a frame count that disagrees with the data is a
-    one-line :class:`CommandError` naming file and line, with ``--lenient`` as
-    the way out. A lenient read's :class:`~motive.mocap.BVHWarning` s are
-    printed with :func:`motive.cli.warn` and returned (for JSON output), never
-    shown by Python's warnings machinery; other warnings pass on unchanged.
-    """
-    import warnings  # noqa: PLC0415
-
-    from ..mocap import BVHError, BVHWarning, read_bvh  # noqa: PLC0415
-
-    if not Path(path).is_file():
-        raise CommandError(f"{path}: no such file")
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", BVHWarning)
-        try:
-            bvh = read_bvh(path, strict=not lenient)
-        except BVHError as exc:
-            raise capture_error(path, exc) from exc
-    notes = []
-    for w in caught:
-        if issubclass(w.category, BVHWarning):
-            notes.append(" ".join(str(w.message).split()))
-        else:  # not ours: pass it on unchanged
-            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-    for n in notes:
-        warn(n)
-    return bvh, notes
-
-
-def add_capture_arguments(p: argparse.ArgumentParser, prefix: str = "for a .bvh capture: ") -> None:
-    """``--skeleton``, ``--lenient`` and ``--partial``: how a command reads and maps a ``.bvh`` file."""
-    p.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None,
-                   help=f"{prefix}bandai, cmu, mixamo, or a .toml/.json file mapping motive joints to capture joints "
-                        "(default: detect)")
-    p.add_argument("--lenient", action="store_true",
-                   help=f"{prefix}read a file whose frame count disagrees with its data: take the complete frames it "
-                        "holds, with a one-line warning (default: refuse it)")
-    p.add_argument("--partial", action="store_true",
-                   help=f"{prefix}accept a skeleton mapping that leaves joints of the body's limbs out (they are "
-                        "carried rigidly; default: refuse it, naming them)")
 
 
 def _from_bvh(path: Path, args: argparse.Namespace) -> Resolved:

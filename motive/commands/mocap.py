@@ -7,8 +7,9 @@ import sys
 from pathlib import Path
 
 from ..cli import CommandError, emit
+from ._capture import add_capture_arguments, capture_error, read_capture
 from ._dbopts import db_options, open_library
-from ._resolve import add_capture_arguments, add_max_samples, capture_error, read_capture
+from ._limits import add_max_samples
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -123,7 +124,8 @@ def _store(args: argparse.Namespace, captures: list) -> list[str]:
 def run_export(args: argparse.Namespace) -> int:
     from ..kinematics import SampleLimitError
     from ..mocap import movement_to_bvh, retarget_bvh, trajectory_to_bvh, write_bvh
-    from ._resolve import limit_error, resolve_movement
+    from ._limits import limit_error
+    from ._resolve import resolve_movement
 
     if not args.rate > 0:
         raise CommandError(f"--rate must be > 0, got {args.rate}")

@@ -6,7 +6,8 @@ import argparse
 from pathlib import Path
 
 from ..cli import CommandError, emit
-from ._resolve import add_movement_arguments, capture_error, resolve_movement
+from ._capture import capture_error
+from ._resolve import add_movement_arguments, resolve_movement
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:

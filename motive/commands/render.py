@@ -6,7 +6,8 @@ import argparse
 from pathlib import Path
 
 from ..cli import CommandError, emit
-from ._resolve import add_movement_arguments, check_count, resolve_movement
+from ._limits import check_count
+from ._resolve import add_movement_arguments, resolve_movement
 
 #: The rate (Hz) a defined movement is sampled at to be drawn; frames between samples are interpolated.
 RATE = 60.0

@@ -8,7 +8,8 @@ import numpy as np
 
 from ..cli import CommandError, emit
 from ..kinematics import sample
-from ._resolve import add_movement_arguments, check_count, resolve_movement
+from ._limits import check_count
+from ._resolve import add_movement_arguments, resolve_movement
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:

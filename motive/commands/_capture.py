@@ -1,0 +1,72 @@
+"""A ``.bvh`` file on the command line: one way to read it, map it and report its problems.
+
+Every command that reads a capture (``import``, ``export-bvh`` and the
+viewing commands through :mod:`._resolve`) takes :func:`add_capture_arguments`
+and reads with :func:`read_capture`.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from ..cli import CommandError, warn
+
+__all__ = ["add_capture_arguments", "capture_error", "read_capture"]
+
+
+def capture_error(path: Path | str, exc: Exception) -> CommandError:
+    """A reading or retargeting error as one line, ``path: message``, in the command line's words.
+
+    The path is not repeated when the message starts with it; the library's
+    ``strict=False`` and ``partial=True`` become ``--lenient`` and ``--partial``.
+    """
+    msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    msg = msg.replace("strict=False", "--lenient").replace("partial=True, --partial", "--partial")
+    return CommandError(msg if msg.startswith(str(path)) else f"{path}: {msg}")
+
+
+def read_capture(path: Path, lenient: bool = False) -> tuple[Any, list[str]]:
+    """Read a BVH file for a command: ``(bvh, notes)``; each note is printed as one ``motive: warning:`` line.
+
+    Strict unless ``lenient``: a frame count that disagrees with the data is a
+    one-line :class:`CommandError` naming file and line, with ``--lenient`` as
+    the way out. A lenient read's :class:`~motive.mocap.BVHWarning` s are
+    printed with :func:`motive.cli.warn` and returned (for JSON output), never
+    shown by Python's warnings machinery; other warnings pass on unchanged.
+    """
+    import warnings  # noqa: PLC0415
+
+    from ..mocap import BVHError, BVHWarning, read_bvh  # noqa: PLC0415
+
+    if not Path(path).is_file():
+        raise CommandError(f"{path}: no such file")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", BVHWarning)
+        try:
+            bvh = read_bvh(path, strict=not lenient)
+        except BVHError as exc:
+            raise capture_error(path, exc) from exc
+    notes = []
+    for w in caught:
+        if issubclass(w.category, BVHWarning):
+            notes.append(" ".join(str(w.message).split()))
+        else:  # not ours: pass it on unchanged
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    for n in notes:
+        warn(n)
+    return bvh, notes
+
+
+def add_capture_arguments(p: argparse.ArgumentParser, prefix: str = "for a .bvh capture: ") -> None:
+    """``--skeleton``, ``--lenient`` and ``--partial``: how a command reads and maps a ``.bvh`` file."""
+    p.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None,
+                   help=f"{prefix}bandai, cmu, mixamo, or a .toml/.json file mapping motive joints to capture joints "
+                        "(default: detect)")
+    p.add_argument("--lenient", action="store_true",
+                   help=f"{prefix}read a file whose frame count disagrees with its data: take the complete frames it "
+                        "holds, with a one-line warning (default: refuse it)")
+    p.add_argument("--partial", action="store_true",
+                   help=f"{prefix}accept a skeleton mapping that leaves joints of the body's limbs out (they are "
+                        "carried rigidly; default: refuse it, naming them)")
