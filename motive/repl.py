@@ -203,7 +203,7 @@ def namespace() -> dict[str, Any]:
     except Exception:  # no library yet, or none readable: the prompt works without one
         pass
     try:
-        from .classify import classify  # type: ignore[attr-defined]  # noqa: PLC0415
+        from .recognition import classify  # noqa: PLC0415
 
         ns["classify"] = classify
     except Exception:

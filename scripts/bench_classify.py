@@ -23,9 +23,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from motive.classify import Classifier  # noqa: E402
-from motive.classify.classes import LIBRARY_DIR  # noqa: E402
-from motive.classify.grammar import GRAMMAR_DIR, default_grammar  # noqa: E402
+from motive.recognition import Classifier  # noqa: E402
+from motive.recognition.classes import LIBRARY_DIR  # noqa: E402
+from motive.recognition.grammar import GRAMMAR_DIR, default_grammar  # noqa: E402
 from motive.notation import read_paths  # noqa: E402
 
 

@@ -3,8 +3,9 @@
 
 Reads ``DIR/labels.csv`` (columns ``file, label``; more columns are kept for
 the report, e.g. ``style``), and for every clip: reads the BVH, retargets it
-onto the default body, fits it into simple movements, and classifies it from
-its first frame (the initial pose) with the classes of the shipped library.
+onto the default body, runs forward kinematics and classifies the trajectory
+itself (detectors, events, parse; no fitting of simple movements) with the
+classes of the shipped library.
 The prediction is the top-ranked of the six gesture classes
 (``raise_right_hand``, ``raise_left_hand``, ``raise_both_hands``,
 ``wave_right_hand``, ``wave_left_hand``, ``wave_both_hands``), or ``none``
@@ -13,7 +14,7 @@ the library's general definitions.
 
 Prints a confusion matrix, per-class precision and recall, the overall
 accuracy, accuracy by style, the misclassified clips, and clips per second
-(wall clock, reading + fitting + classifying, on all cores).
+(wall clock, reading + forward kinematics + classifying, on all cores).
 
     .venv/bin/python scripts/evaluate.py ../shared/data/bandai-dev [--jsonl out.jsonl] [--workers N] [--json]
 """
@@ -34,37 +35,32 @@ GESTURES = ("raise_right_hand", "raise_left_hand", "raise_both_hands", "wave_rig
 LABELS = GESTURES + ("none",)
 
 _CLASSIFIER = None
-# Degrees RMS per joint of the fit (--tolerance). The class criteria read the
-# captured trajectory itself; the fitted movement only supplies the grammar's
-# tokens and the speed qualifiers, for which 10 degrees is enough: on the
-# development clips 5 and 10 give the same predictions, 10 about 15% faster.
-_TOLERANCE = 10.0
 
 
 def _init_worker() -> None:
     global _CLASSIFIER
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    from motive.classify import default_classifier
+    from motive.recognition import default_recogniser
 
-    _CLASSIFIER = default_classifier()
+    _CLASSIFIER = default_recogniser()
 
 
 def classify_clip(path: str) -> dict:
-    """Read, fit and classify one clip; never raises (errors are reported per clip)."""
-    from motive.mocap import load_capture
+    """Read and classify one clip from its trajectory; never raises (errors are reported per clip)."""
+    from motive.commands._capture import read_trajectory
 
     t0 = time.perf_counter()
     try:
-        cap = load_capture(path, tolerance_deg=_TOLERANCE, report=False)  # the fit error is measured by the tests
+        traj = read_trajectory(path)
         t1 = time.perf_counter()
-        result = _CLASSIFIER.classify_trajectory(cap.trajectory, cap.movement, explain=False)
+        result = _CLASSIFIER.classify(traj, explain=False)
         ranked = result.names
         top = next((n.split(" ")[0] for n in ranked if n.split(" ")[0] in GESTURES), "none")
-        return {"file": Path(path).name, "predicted": top, "ranked": ranked, "steps": cap.movement.step_count,
-                "seconds_fit": t1 - t0, "seconds_classify": time.perf_counter() - t1, "error": None}
+        return {"file": Path(path).name, "predicted": top, "ranked": ranked, "frames": len(traj.times),
+                "seconds_read": t1 - t0, "seconds_classify": time.perf_counter() - t1, "error": None}
     except Exception as exc:  # a broken clip is a result, not a crash of the whole run
-        return {"file": Path(path).name, "predicted": "none", "ranked": [], "steps": None,
-                "seconds_fit": time.perf_counter() - t0, "seconds_classify": 0.0, "error": f"{type(exc).__name__}: {exc}"}
+        return {"file": Path(path).name, "predicted": "none", "ranked": [], "frames": None,
+                "seconds_read": time.perf_counter() - t0, "seconds_classify": 0.0, "error": f"{type(exc).__name__}: {exc}"}
 
 
 def read_labels(folder: Path) -> list[dict]:
@@ -121,7 +117,7 @@ def report(rows: list[dict], wall: float, workers: int) -> dict:
         "wall_seconds": wall,
         "clips_per_second": len(rows) / wall if wall > 0 else None,
         "workers": workers,
-        "seconds_fit": sum(r["seconds_fit"] for r in rows),
+        "seconds_read": sum(r["seconds_read"] for r in rows),
         "seconds_classify": sum(r["seconds_classify"] for r in rows),
     }
 
@@ -149,7 +145,7 @@ def print_report(rep: dict) -> None:
     print()
     print(f"accuracy: {rep['accuracy']:.3f} ({round(rep['accuracy'] * rep['clips'])}/{rep['clips']})")
     print(f"speed: {rep['clips_per_second']:.1f} clips/s ({rep['clips']} clips in {rep['wall_seconds']:.1f} s on {rep['workers']} "
-          f"worker(s); read+fit {rep['seconds_fit']:.1f} s, classify {rep['seconds_classify']:.1f} s of worker time)")
+          f"worker(s); read+kinematics {rep['seconds_read']:.1f} s, classify {rep['seconds_classify']:.1f} s of worker time)")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -159,16 +155,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     ap.add_argument("--limit", type=int, help="only the first N clips")
     ap.add_argument("--json", action="store_true", help="print the report as JSON")
-    ap.add_argument("--tolerance", type=float, default=10.0, metavar="DEG",
-                    help="fit each captured joint track within DEG degrees RMS (default 10; the criteria read the "
-                         "captured trajectory, the fit gives the grammar tokens and speeds)")
     a = ap.parse_args(argv)
     if a.workers < 1:
         raise SystemExit("evaluate: --workers must be >= 1")
-    if not a.tolerance > 0:
-        raise SystemExit("evaluate: --tolerance must be > 0")
-    global _TOLERANCE
-    _TOLERANCE = a.tolerance
     rows = read_labels(a.folder)[: a.limit]
     from tqdm import tqdm
 
@@ -191,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
         from motive._files import write_text_atomic
 
         write_text_atomic(a.jsonl, "".join(
-            json.dumps({k: r.get(k) for k in ("file", "label", "style", "predicted", "ranked", "steps", "error")}) + "\n"
+            json.dumps({k: r.get(k) for k in ("file", "label", "style", "predicted", "ranked", "frames", "error")}) + "\n"
             for r in rows))
     if a.json:
         json.dump(rep, sys.stdout, indent=2)

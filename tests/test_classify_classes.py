@@ -8,8 +8,8 @@ import math
 import pytest
 
 from motive import Pose, default_body, quat, sample, simple, super_movement
-from motive.classify import Classifier, classify_open
-from motive.classify.classes import LIBRARY_DIR, ClassDef, load_classes
+from motive.recognition import Classifier, classify_open
+from motive.recognition.classes import LIBRARY_DIR, ClassDef, load_classes
 from motive.movement import Range
 from motive.rotation import axis
 from motive.timing import ease
@@ -137,12 +137,15 @@ def test_classes_from_python_data():
     assert ClassDef.from_dict(c.to_dict()) == c
 
 
-def test_library_classes_have_criteria():
+def test_every_library_class_is_a_grammar_symbol():
+    from motive.recognition import default_event_grammar
+
     cs = load_classes(LIBRARY_DIR)
-    for name in ("raise_hand", "raise_right_hand", "raise_left_hand", "raise_both_hands", "wave_right_hand",
-                 "wave_left_hand", "wave_both_hands", "salute", "point", "hand_on_heart"):
-        assert cs[name].criteria or cs[name].refines
-    assert cs["raise_hand"].symbol == "RAISE_HAND"
+    g = default_event_grammar()
+    for c in cs:
+        # a class is its own symbol, or an adverb's refinement of classes that are
+        assert (c.symbol in g.symbols) or (c.adverb and c.refines), c.name
+    assert cs["raise_hand"].symbol == "RAISE_HAND" and cs["raise_hand"].criteria
 
 
 def test_cli_classify_jsonl(capsys):

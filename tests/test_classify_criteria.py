@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from motive import Pose, default_body, quat, sample, simple, super_movement
-from motive.classify.classes import LIBRARY_DIR, load_classes
-from motive.classify.criteria import (AllOf, AnyOf, JointAngle, Not, Oscillation, OrientationNear, Relation,
+from motive.recognition.classes import LIBRARY_DIR, load_classes
+from motive.recognition.criteria import (AllOf, AnyOf, JointAngle, Not, Oscillation, OrientationNear, Relation,
                                       SegmentDirection, Speed, criterion_from_dict, schmitt)
-from motive.classify.features import sample_features, twist_angle
+from motive.recognition.features import sample_features, twist_angle
 from motive.rotation import axis
 from motive.timing import ease, linear
 

@@ -10,8 +10,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from motive import quat, simple, super_movement
-from motive.classify.grammar import GRAMMAR_DIR, MovementGrammar, default_grammar, learn, write_pcfg
-from motive.classify.lexer import anatomical_name, lex
+from motive.recognition.grammar import GRAMMAR_DIR, MovementGrammar, default_grammar, learn, write_pcfg
+from motive.recognition.lexer import anatomical_name, lex
 from motive.examples import flagging_wave, salute
 from motive.rotation import axis
 from motive.timing import ease

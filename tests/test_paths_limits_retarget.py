@@ -203,7 +203,7 @@ def test_retarget_refuses_what_cannot_be_carried():
 def _library():
     from pathlib import Path
 
-    from motive.classify import Classifier, load_classes
+    from motive.recognition import Classifier, load_classes
     from motive.notation import read_paths
 
     lib = Path(__file__).resolve().parents[1] / "library"

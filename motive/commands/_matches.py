@@ -12,7 +12,7 @@ __all__ = ["matches_for"]
 
 
 def _classify(resolved: Resolved, path: str, args: argparse.Namespace):
-    from ..classify import default_classifier  # noqa: PLC0415
+    from ..recognition import default_classifier  # noqa: PLC0415
 
     clf = default_classifier()
     if resolved.source == "bvh":
@@ -25,7 +25,7 @@ def _classify(resolved: Resolved, path: str, args: argparse.Namespace):
 
 def _exemplars(args: argparse.Namespace) -> tuple[dict[str, tuple[str, ...]], Any]:
     """Class name -> exemplar names, and a function giving (movement, initial pose) by name."""
-    from ..classify.classes import LIBRARY_DIR  # noqa: PLC0415
+    from ..recognition.classes import LIBRARY_DIR  # noqa: PLC0415
     from ..notation import read_paths  # noqa: PLC0415
 
     try:

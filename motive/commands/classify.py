@@ -58,7 +58,7 @@ class _Source:
                     raise CommandError(f"cannot open the library {db}: {str(exc).splitlines()[0]}") from None
                 self.lib = None
         if self.lib is None:
-            from ..classify.classes import LIBRARY_DIR  # noqa: PLC0415
+            from ..recognition.classes import LIBRARY_DIR  # noqa: PLC0415
             from ..notation import read_paths  # noqa: PLC0415
 
             self.doc = read_paths([LIBRARY_DIR])
@@ -209,7 +209,7 @@ def _text(obj: dict, args: argparse.Namespace) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..classify import Classifier  # noqa: PLC0415
+    from ..recognition import Classifier  # noqa: PLC0415
 
     src = _Source(args.db)
     args.body_override = src.body(args.body) if args.body else None
@@ -219,7 +219,7 @@ def run(args: argparse.Namespace) -> int:
         elif src.lib is not None and any(c.criteria or c.symbol for c in src.lib.entries("class")):
             classes = src.lib
         else:
-            from ..classify.classes import LIBRARY_DIR  # noqa: PLC0415
+            from ..recognition.classes import LIBRARY_DIR  # noqa: PLC0415
 
             classes = LIBRARY_DIR
         clf = Classifier(classes)

@@ -27,9 +27,9 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..classify.classes import LIBRARY_DIR, load_classes  # noqa: PLC0415
-    from ..classify.grammar import GRAMMAR_DIR, MovementGrammar, learn, write_pcfg  # noqa: PLC0415
-    from ..classify.lexer import lex  # noqa: PLC0415
+    from ..recognition.classes import LIBRARY_DIR, load_classes  # noqa: PLC0415
+    from ..recognition.grammar import GRAMMAR_DIR, MovementGrammar, learn, write_pcfg  # noqa: PLC0415
+    from ..recognition.lexer import lex  # noqa: PLC0415
 
     cfg = Path(args.grammar) if args.grammar else GRAMMAR_DIR / "movement.cfg"
     out = Path(args.out) if args.out else cfg.with_suffix(".pcfg")

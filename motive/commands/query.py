@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
         if args.feasible_for:
             from ..store.feasibility import feasibility
 
-            from ..classify import Classifier  # noqa: PLC0415
+            from ..recognition import Classifier  # noqa: PLC0415
 
             body = lib.body(args.feasible_for).body
             clf = Classifier(lib)

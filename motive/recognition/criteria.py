@@ -7,7 +7,7 @@ library stores a class's criteria as a JSON array of such tables.
 Evaluation has two layers.
 
 1. **Per sample.** :meth:`Criterion.evaluate` returns, for every sample time
-   of a :class:`~motive.classify.features.Features`, a *margin* (how far
+   of a :class:`~motive.recognition.features.Features`, a *margin* (how far
    inside the criterion the sample is, in the criterion's unit: radians or
    body heights; positive or zero inside) and a boolean *state*. The state
    has hysteresis: once inside, a sample stays inside until the margin drops
@@ -373,7 +373,7 @@ class JointAngle(Criterion):
 
     ``measure="twist"`` (default): the angle of the twist component of the
     joint's orientation about ``axis`` (swing-twist decomposition, see
-    :func:`~motive.classify.features.twist_angle`), signed by the right-hand
+    :func:`~motive.recognition.features.twist_angle`), signed by the right-hand
     rule about ``axis``, in ``(-pi, pi]``. With ``axis = -x`` on a shoulder this
     is its flexion: 0 hanging, pi/2 ahead, pi straight up.
 

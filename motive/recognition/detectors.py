@@ -1,0 +1,516 @@
+"""The event layer: named detectors turn a trajectory into timed events.
+
+A *detector* is defined once, by name, in ``grammars/detectors.toml`` and
+referenced by that name from the event grammar (``grammars/events.cfg``):
+its events are the grammar's terminals. Two kinds:
+
+``state``
+    A per-sample condition (an orientation criterion of :mod:`.criteria`,
+    plain data under ``when``), e.g. "the right wrist is above the right
+    shoulder". Each run of samples inside it gives up to three events:
+    ``NAME+`` (entered, when the run begins after the first sample; it starts
+    where the joints involved began to move towards the state), ``NAME``
+    (held, when the run lasts at least ``min_seconds`` or reaches the end:
+    the last pose is held after a movement ends) and ``NAME-`` (left, when
+    the run ends before the last sample; it ends where the joints came to
+    rest).
+``swing``
+    Oscillation of a segment, as the signed angle (degrees) of its direction
+    towards ``along`` (``asin(u . along)``), while a state detector
+    (``during``) holds. Turning points are found with a hysteresis that is
+    the larger of an absolute floor (``floor``: degrees, or body heights for ``measure = "length"``; above sensor jitter) and
+    ``relative`` times the largest swing in the same stretch: a movement's
+    swings are measured against its own range, so quiet waves count. Every
+    swing between two turning points is an event ``NAME`` (the movement into
+    the stretch and out of it are not swings); swings between
+    half the hysteresis and the hysteresis are emitted as *candidates* with
+    confidence ``amplitude / hysteresis`` (0.5-1), so that a swing too small
+    to be sure of costs probability in the parse instead of vanishing.
+
+Sided detectors (``sided = true``) are written once with ``{side}`` (and
+``{other}``, ``{out}`` = the axis pointing away from the body on that side:
+``-x`` right, ``x`` left) and expand to ``right_NAME`` and ``left_NAME``.
+A condition may include another state detector with ``{ref = "NAME"}``.
+
+Every formula runs on arrays over all samples (numpy, no per-sample Python
+loop): a captured clip, a sampled symbolic movement and a long recording go
+through the same code. Units: distances in body heights, angles in degrees
+for swings (radians in criteria), times in seconds.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .criteria import Criterion, _vec, criterion_from_dict
+from .features import Features
+
+__all__ = ["Detector", "DetectorSet", "Event", "load_detectors", "detect", "DETECTORS_FILE"]
+
+Array = NDArray[np.float64]
+
+#: The shipped detector definitions.
+DETECTORS_FILE = Path(__file__).resolve().parent.parent.parent / "grammars" / "detectors.toml"
+
+_SIDES = {"right": {"side": "right", "other": "left", "out": "-x", "in": "x"},
+          "left": {"side": "left", "other": "right", "out": "x", "in": "-x"}}
+
+
+@dataclass(frozen=True)
+class Event:
+    """One detected event.
+
+    Attributes
+    ----------
+    token : str
+        The grammar terminal (``NAME``, ``NAME+`` or ``NAME-``).
+    start, end : float
+        Seconds.
+    confidence : float
+        In ``(0, 1]``; the parse multiplies its probability by it.
+    detector : str
+        The detector's name.
+    amount : float
+        What was measured: a swing's amplitude (degrees), a state's duration (s).
+    """
+
+    token: str
+    start: float
+    end: float
+    confidence: float = 1.0
+    detector: str = ""
+    amount: float = 0.0
+
+    def __str__(self) -> str:
+        c = "" if self.confidence >= 0.999 else f" p={self.confidence:.2f}"
+        a = f" {self.amount:.0f} deg" if self.token == self.detector and self.amount and self.detector.endswith("swing") else ""
+        return f"{self.start:6.2f}-{self.end:6.2f} s  {self.token}{a}{c}"
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"event": self.token, "start": round(self.start, 3), "end": round(self.end, 3),
+                "confidence": round(self.confidence, 3), "amount": round(self.amount, 3)}
+
+
+@dataclass(frozen=True)
+class Detector:
+    """A named detector (see the module docstring).
+
+    Attributes
+    ----------
+    name : str
+    kind : str
+        ``"state"`` or ``"swing"``.
+    description : str
+    when : Criterion or None
+        The state's condition (state detectors).
+    min_seconds : float
+        Shortest run that counts as held (state detectors).
+    segment : tuple of str
+        ``(from_joint, to_joint)`` whose direction swings (swing detectors).
+    along : tuple of float
+        Unit body-frame axis the swing angle is measured towards.
+    during : str or None
+        The state detector that gates the swings.
+    floor, relative : float
+        The swing hysteresis: ``max(floor, relative * largest swing)``.
+    joints : tuple of str
+        The joints whose motion times the onset of a state.
+    """
+
+    name: str
+    kind: str
+    description: str = ""
+    when: Criterion | None = None
+    min_seconds: float = 0.0
+    segment: tuple[str, str] = ("", "")
+    along: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    during: str | None = None
+    floor: float = 5.0
+    relative: float = 0.35
+    joints: tuple[str, ...] = ()
+    measure: str = "angle"
+
+    @property
+    def tokens(self) -> tuple[str, ...]:
+        """The terminals this detector can emit."""
+        return (self.name + "+", self.name, self.name + "-") if self.kind != "swing" else (self.name,)
+
+
+def _subst(v: Any, sub: Mapping[str, str]) -> Any:
+    if isinstance(v, str):
+        for k, x in sub.items():
+            v = v.replace("{" + k + "}", x)
+        return v
+    if isinstance(v, list):
+        return [_subst(x, sub) for x in v]
+    if isinstance(v, Mapping):
+        return {k: _subst(x, sub) for k, x in v.items()}
+    return v
+
+
+def _inline(v: Any, raw: Mapping[str, Mapping], where: str, depth: int = 0) -> Any:
+    """Replace ``{ref = NAME}`` tables by the named state detector's condition."""
+    if depth > 20:
+        raise ValueError(f"{where}: detector references nest too deep (a cycle?)")
+    if isinstance(v, list):
+        return [_inline(x, raw, where, depth) for x in v]
+    if isinstance(v, Mapping):
+        if set(v) == {"ref"}:
+            name = v["ref"]
+            d = raw.get(name)
+            if d is None or d.get("kind", "state") != "state":
+                raise ValueError(f"{where}: ref {name!r} names no state detector")
+            return _inline(d["when"], raw, f"{where} -> {name}", depth + 1)
+        return {k: _inline(x, raw, where, depth) for k, x in v.items()}
+    return v
+
+
+def _criterion_joints(c: Any) -> set[str]:
+    out: set[str] = set()
+    for k in ("joint", "a", "b"):
+        x = getattr(c, k, None)
+        if isinstance(x, str):
+            out.add(x)
+    of = getattr(c, "of", None)
+    for x in (of if isinstance(of, tuple) else (of,) if of is not None else ()):
+        out |= _criterion_joints(x)
+    return out
+
+
+class DetectorSet:
+    """The detectors by name (see :func:`load_detectors`).
+
+    Attributes
+    ----------
+    detectors : dict
+        ``name -> Detector`` in file order (a gate before the swings it gates).
+    suppresses : dict
+        ``class -> classes it wins over`` when both hold over overlapping
+        times (a hard negative over the gesture it resembles).
+    """
+
+    def __init__(self, detectors: Mapping[str, Detector], suppresses: Mapping[str, tuple[str, ...]] | None = None,
+                 source: str = ""):
+        self.detectors = dict(detectors)
+        self.suppresses = {k: tuple(v) for k, v in (suppresses or {}).items()}
+        self.source = source
+        for d in self.detectors.values():
+            if d.kind == "swing" and d.during is not None and d.during not in self.detectors:
+                raise ValueError(f"{source}: detector {d.name}: during {d.during!r} names no detector")
+
+    def __getitem__(self, name: str) -> Detector:
+        return self.detectors[name]
+
+    def __iter__(self):
+        return iter(self.detectors.values())
+
+    def __len__(self) -> int:
+        return len(self.detectors)
+
+    @property
+    def terminals(self) -> set[str]:
+        return {t for d in self for t in d.tokens}
+
+    def __repr__(self) -> str:
+        return f"DetectorSet({len(self)} detectors from {self.source or 'data'})"
+
+
+def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where: str) -> Detector:
+    kind = d.get("kind", "state")
+    known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
+             "relative", "measure", "joint", "min_speed"}
+    extra = sorted(set(d) - known)
+    if extra:
+        raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
+    desc = str(d.get("description", ""))
+    if kind == "state":
+        if "when" not in d:
+            raise ValueError(f"{where}: a state detector needs 'when' (a criterion table)")
+        try:
+            crit = criterion_from_dict(_inline(d["when"], raw, where))
+        except ValueError as exc:
+            raise ValueError(f"{where}: when: {exc}") from None
+        ms = float(d.get("min_seconds", 0.0))
+        if not (math.isfinite(ms) and ms >= 0):
+            raise ValueError(f"{where}: min_seconds must be >= 0, got {d.get('min_seconds')!r}")
+        return Detector(name, "state", desc, crit, ms, joints=tuple(sorted(_criterion_joints(crit))))
+    if kind == "swing":
+        seg = d.get("segment")
+        if not (isinstance(seg, list) and len(seg) == 2 and all(isinstance(s, str) for s in seg)):
+            raise ValueError(f"{where}: segment must be [from_joint, to_joint], got {seg!r}")
+        floor = float(d.get("floor", 5.0))
+        rel = float(d.get("relative", 0.35))
+        if not (floor > 0 and 0 <= rel < 1):
+            raise ValueError(f"{where}: floor must be > 0 and relative in [0, 1)")
+        measure = d.get("measure", "angle")
+        if measure not in ("angle", "length"):
+            raise ValueError(f"{where}: measure must be 'angle' or 'length', got {measure!r}")
+        return Detector(name, "swing", desc, None, 0.0, (seg[0], seg[1]), _vec(d.get("along", "x"), f"{where}: along"),
+                        d.get("during"), floor, rel, joints=(seg[0], seg[1]), measure=measure)
+    if kind == "travel":
+        j = d.get("joint")
+        sp = d.get("min_speed")
+        if not isinstance(j, str) or not isinstance(sp, (int, float)):
+            raise ValueError(f"{where}: a travel detector needs joint (a name) and min_speed (body heights/s)")
+        ms = float(d.get("min_seconds", 0.0))
+        return Detector(name, "travel", desc, None, ms, (j, j), _vec(d.get("along", "z"), f"{where}: along"),
+                        None, float(sp), 0.0, joints=(j,))
+    raise ValueError(f"{where}: kind must be 'state', 'swing' or 'travel', got {kind!r}")
+
+
+def load_detectors(path: str | Path | None = None) -> DetectorSet:
+    """Read detector definitions (TOML; default the shipped ``grammars/detectors.toml``).
+
+    Raises ``ValueError`` naming the file and the detector at fault.
+    """
+    p = Path(path) if path is not None else DETECTORS_FILE
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{p}: {exc}") from None
+    except OSError as exc:
+        raise ValueError(f"{p}: cannot read: {exc.strerror or exc}") from None
+    tables = data.get("detector", {})
+    if not isinstance(tables, Mapping):
+        raise ValueError(f"{p}: [detector.NAME] tables expected")
+    raw: dict[str, dict] = {}
+    order: list[tuple[str, dict, str]] = []
+    for name, d in tables.items():
+        if not isinstance(d, Mapping):
+            raise ValueError(f"{p}: detector.{name} must be a table")
+        if d.get("sided"):
+            for side, sub in _SIDES.items():
+                full = f"{side}_{name}"
+                body = _subst({k: v for k, v in d.items() if k != "sided"}, sub)
+                raw[full] = body
+                order.append((full, body, f"{p}: detector.{name} ({side})"))
+        else:
+            raw[name] = dict(d)
+            order.append((name, dict(d), f"{p}: detector.{name}"))
+    dets = {name: _detector(name, body, raw, where) for name, body, where in order}
+    sup = data.get("suppresses", {})
+    if not isinstance(sup, Mapping) or not all(isinstance(v, list) for v in sup.values()):
+        raise ValueError(f"{p}: [suppresses] maps a class to a list of classes")
+    return DetectorSet(dets, {k: tuple(v) for k, v in sup.items()}, str(p))
+
+
+_DEFAULT: DetectorSet | None = None
+
+
+def default_detectors() -> DetectorSet:
+    """The shipped detectors (read once)."""
+    global _DEFAULT
+    if _DEFAULT is None:
+        _DEFAULT = load_detectors()
+    return _DEFAULT
+
+
+# ---------------------------------------------------------------------------
+# evaluation
+
+
+def _runs(state: NDArray[np.bool_]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Half-open index runs ``[a, b)`` where ``state`` is true, as two arrays."""
+    d = np.diff(np.concatenate([[0], state.astype(np.int8), [0]]))
+    return np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]
+
+
+def _speed(f: Features, joints: tuple[str, ...]) -> Array:
+    """Largest speed of ``joints`` (body heights per second) at each sample, ``(T,)``."""
+    t = f.times
+    if t.size < 2 or not joints:
+        return np.zeros(t.size)
+    p = np.stack([f.positions_t(j) for j in joints])          # (K, T, 3)
+    v = np.linalg.norm(np.gradient(p, t, axis=1), axis=-1) / f.height
+    return v.max(axis=0)
+
+
+def _onset(speed: Array, lo: int, hi: int) -> int:
+    """The last sample in ``[lo, hi]`` before which motion towards ``hi`` began (speed under 15% of its peak)."""
+    if hi <= lo:
+        return hi
+    w = speed[lo:hi + 1]
+    peak = w.max()
+    if peak <= 1e-9:
+        return hi
+    quiet = np.nonzero(w < 0.15 * peak)[0]
+    quiet = quiet[quiet < int(np.argmax(w))] if quiet.size else quiet
+    return lo + int(quiet[-1]) if quiet.size else lo
+
+
+def _offset(speed: Array, lo: int, hi: int) -> int:
+    """The first sample in ``[lo, hi]`` where the motion that began at ``lo`` has come to rest."""
+    if hi <= lo:
+        return lo
+    w = speed[lo:hi + 1]
+    peak = w.max()
+    if peak <= 1e-9:
+        return lo
+    k = int(np.argmax(w))
+    quiet = np.nonzero(w[k:] < 0.15 * peak)[0]
+    return lo + k + int(quiet[0]) if quiet.size else hi
+
+
+def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
+    """Per-sample state ``(T,)`` of a state or travel detector."""
+    key = ("detector-state", d.name)
+    st = f.cache.get(key)
+    if st is not None:
+        return st
+    if d.kind == "travel":
+        t = f.times
+        if t.size < 3:
+            st = np.zeros(t.size, dtype=bool)
+        else:
+            p = f.positions_t(d.segment[0]) @ np.asarray(d.along) / f.height
+            dt = float(np.median(np.diff(t)))
+            v = _smooth(np.gradient(p, t), max(1, int(round(0.5 / max(dt, 1e-6)))))
+            st = v >= d.floor
+    else:
+        st = np.asarray(d.when.evaluate(f).state, dtype=bool)  # type: ignore[union-attr]
+    f.cache[key] = st
+    return st
+
+
+def state_events(d: Detector, f: Features) -> list[Event]:
+    """Events of a state detector on ``f`` (see the module docstring)."""
+    st = state_of(d, f)
+    t = f.times
+    T = t.size
+    if T == 0:
+        return []
+    a_s, b_s = _runs(st)
+    if a_s.size == 0:
+        return []
+    speed = _speed(f, d.joints)
+    edges = np.concatenate([[t[0]], 0.5 * (t[1:] + t[:-1]), [t[-1]]])
+    out: list[Event] = []
+    prev_end = 0
+    for k, (a, b) in enumerate(zip(a_s.tolist(), b_s.tolist())):
+        nxt = int(a_s[k + 1]) if k + 1 < a_s.size else T - 1
+        if a > 0:
+            s = _onset(speed, prev_end, a)
+            out.append(Event(d.name + "+", float(min(t[s], edges[a])), float(edges[a]), 1.0, d.name))
+        dur = (math.inf if b == T else float(edges[b] - edges[a]))
+        if dur >= d.min_seconds - 1e-9:
+            out.append(Event(d.name, float(edges[a]), float(t[-1] if b == T else edges[b]), 1.0, d.name,
+                             float(edges[b] - edges[a]) if b < T else float(t[-1] - edges[a])))
+        if b < T:
+            e = _offset(speed, b, nxt)
+            out.append(Event(d.name + "-", float(edges[b]), float(max(t[e], edges[b])), 1.0, d.name))
+        prev_end = b
+    return out
+
+
+def _smooth(x: Array, width: int) -> Array:
+    if width <= 1 or x.size < 3:
+        return x
+    k = np.ones(width) / width
+    pad = width // 2
+    xp = np.concatenate([np.full(pad, x[0]), x, np.full(width - 1 - pad, x[-1])])
+    return np.convolve(xp, k, mode="valid")
+
+
+def _turning_points(s: Array, hyst: float) -> NDArray[np.int64]:
+    """Indices of alternating extrema of ``s`` with prominence at least ``hyst`` (the ends of ``s`` excluded)."""
+    from scipy.signal import find_peaks  # noqa: PLC0415
+
+    if s.size < 3 or hyst <= 0:
+        return np.zeros(0, dtype=np.int64)
+    hi, _ = find_peaks(s, prominence=hyst)
+    lo, _ = find_peaks(-s, prominence=hyst)
+    idx = np.concatenate([hi, lo])
+    kind = np.concatenate([np.ones(hi.size, np.int8), -np.ones(lo.size, np.int8)])
+    order = np.argsort(idx, kind="stable")
+    idx, kind = idx[order], kind[order]
+    if idx.size:
+        # consecutive extrema of the same kind: keep the most extreme of each group
+        grp = np.concatenate([[0], np.cumsum(kind[1:] != kind[:-1])])
+        val = s[idx] * kind
+        best = np.lexsort((-val, grp))
+        first = np.concatenate([[True], grp[best][1:] != grp[best][:-1]])
+        keep = np.sort(best[first])
+        idx, kind = idx[keep], kind[keep]
+    # the ends of the stretch are not turning points: the arrival into the gate
+    # and the departure from it are one-way movements, not swings
+    return idx.astype(np.int64)
+
+
+def swing_signal(d: Detector, f: Features) -> Array:
+    """The swing angle of ``d``'s segment towards ``d.along``, degrees, ``(T,)`` (smoothed over ~0.08 s)."""
+    a, b = d.segment
+    u = f.positions_t(b) - f.positions_t(a)
+    n = np.linalg.norm(u, axis=-1)
+    if d.measure == "length":
+        s = n / f.height
+    else:
+        c = (u @ np.asarray(d.along)) / np.where(n < 1e-12, 1.0, n)
+        s = np.degrees(np.arcsin(np.clip(c, -1.0, 1.0)))
+    t = f.times
+    if t.size > 2:
+        dt = float(np.median(np.diff(t)))
+        s = _smooth(s, max(1, int(round(0.08 / max(dt, 1e-6)))))
+    return s
+
+
+def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> list[Event]:
+    """Swing events of ``d`` on ``f`` within the samples where ``gate`` holds (see the module docstring)."""
+    t = f.times
+    if t.size < 3:
+        return []
+    s = swing_signal(d, f)
+    st = np.ones(t.size, dtype=bool) if gate is None else gate
+    out: list[Event] = []
+    for a, b in zip(*_runs(st)):
+        a, b = int(a), int(b)
+        if b - a < 3:
+            continue
+        seg = s[a:b]
+        tp = _turning_points(seg, 0.5 * d.floor)
+        if tp.size < 2:
+            continue
+        biggest = float(np.max(np.abs(np.diff(seg[tp]))))
+        hyst = max(d.floor, d.relative * biggest)
+        tp = _turning_points(seg, 0.5 * hyst)
+        if tp.size < 2:
+            continue
+        amp = np.abs(np.diff(seg[tp]))
+        conf = np.minimum(1.0, amp / hyst)
+        for k in np.nonzero(conf >= 0.5)[0].tolist():
+            out.append(Event(d.name, float(t[a + tp[k]]), float(t[a + tp[k + 1]]), float(conf[k]), d.name,
+                             float(amp[k])))
+    return out
+
+
+def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None) -> dict[str, list[Event]]:
+    """Every event of every detector (or those in ``names``, and the gates they need) on ``f``.
+
+    Returns
+    -------
+    dict
+        ``detector name -> events`` in time order.
+    """
+    need: set[str] | None = None
+    if names is not None:
+        need = set(names)
+        for n in list(need):
+            d = detectors.detectors.get(n)
+            if d is not None and d.during:
+                need.add(d.during)
+    out: dict[str, list[Event]] = {}
+    for d in detectors:
+        if need is not None and d.name not in need:
+            continue
+        if d.kind != "swing":
+            out[d.name] = state_events(d, f)
+        else:
+            gate = state_of(detectors[d.during], f) if d.during is not None else None
+            out[d.name] = swing_events(d, f, gate)
+    return out

@@ -1,0 +1,278 @@
+"""A probabilistic, error-tolerant chart parser over event streams.
+
+The event grammar (``grammars/events.cfg``, probabilities in
+``grammars/events.pcfg``) is an nltk PCFG whose terminals are detector events.
+:class:`EventParser` finds, for one nonterminal and a sequence of events, the
+most probable derivation of every span (a Viterbi chart over dotted rules, in
+log space), with two kinds of error (Ivanov and Bobick 2000; Moore and Essa
+2002):
+
+* **insertion** -- an event inside a constituent that the rule does not
+  expect (a fidget) is skipped at probability ``p_insert`` each;
+* **deletion** -- a terminal the rule expects but the stream lacks (a swing too
+  small to detect) is assumed at probability ``p_delete`` each; never the
+  first symbol of a rule, so every constituent starts on a real event.
+
+Each event's confidence multiplies the probability of the terminal it
+matches. A derivation's *probability* is the product of its rule
+probabilities, event confidences and error probabilities; its *evidence* is
+the product of the last two (1 for a clean parse of sure events), which
+decides whether a class holds.
+
+Without errors (``p_insert = p_delete = 0``) and with sure events the best
+derivation and its probability equal :class:`nltk.ViterbiParser`'s; the
+tests check it.
+
+Cost: ``O(n^2 L |G|)`` for ``n`` events and spans of at most ``L`` events
+(``max_span``), so long recordings parse in linear time in ``n``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+from nltk.grammar import PCFG, Nonterminal
+from nltk.tree import Tree
+
+__all__ = ["EventParser", "Derivation", "P_INSERT", "P_DELETE"]
+
+#: Probability of one unexpected event inside a constituent.
+P_INSERT = 0.6
+#: Probability of one expected terminal that is missing.
+P_DELETE = 0.25
+
+_NEG = -math.inf
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """The best derivation of a symbol over a span of the event sequence.
+
+    Attributes
+    ----------
+    symbol : str
+    start, end : int
+        Half-open span of event indices.
+    logp : float
+        log probability (rules, confidences, errors).
+    log_evidence : float
+        log of the confidences and error probabilities alone.
+    children : tuple
+        ``(kind, value)`` pairs: ``("rule", Derivation)``, ``("event", index)``,
+        ``("insert", index)``, ``("delete", terminal)``.
+    production : Any
+        The nltk production used.
+    """
+
+    symbol: str
+    start: int
+    end: int
+    logp: float
+    log_evidence: float
+    children: tuple
+    production: Any = None
+
+    @property
+    def probability(self) -> float:
+        return math.exp(self.logp)
+
+    @property
+    def evidence(self) -> float:
+        return math.exp(self.log_evidence)
+
+    def errors(self) -> tuple[list[int], list[str]]:
+        """``(inserted event indices, deleted terminals)`` anywhere in the derivation."""
+        ins: list[int] = []
+        dele: list[str] = []
+        for kind, v in self.children:
+            if kind == "rule":
+                a, b = v.errors()
+                ins += a
+                dele += b
+            elif kind == "insert":
+                ins.append(v)
+            elif kind == "delete":
+                dele.append(v)
+        return ins, dele
+
+    def events(self) -> list[int]:
+        """Indices of the events the derivation uses (not the inserted ones)."""
+        out: list[int] = []
+        for kind, v in self.children:
+            if kind == "rule":
+                out += v.events()
+            elif kind == "event":
+                out.append(v)
+        return out
+
+    def tree(self, tokens: Sequence[str]) -> Tree:
+        """An nltk tree; inserted events appear as ``(INSERTED tok)``, deleted terminals as ``(MISSING tok)``."""
+        kids: list[Any] = []
+        for kind, v in self.children:
+            if kind == "rule":
+                kids.append(v.tree(tokens))
+            elif kind == "event":
+                kids.append(tokens[v])
+            elif kind == "insert":
+                kids.append(Tree("INSERTED", [tokens[v]]))
+            else:
+                kids.append(Tree("MISSING", [v]))
+        return Tree(self.symbol, kids)
+
+
+class EventParser:
+    """Viterbi chart parsing with insertions and deletions (see the module docstring).
+
+    Parameters
+    ----------
+    grammar : nltk.PCFG
+    p_insert, p_delete : float
+        Error probabilities (0 turns an error kind off).
+    max_span : int
+        Longest span, in events.
+    """
+
+    def __init__(self, grammar: PCFG, *, p_insert: float = P_INSERT, p_delete: float = P_DELETE, max_span: int = 40):
+        self.grammar = grammar
+        self.l_ins = math.log(p_insert) if p_insert > 0 else None
+        self.l_del = math.log(p_delete) if p_delete > 0 else None
+        self.max_span = int(max_span)
+        self.prods = list(grammar.productions())
+        self.rhs = [tuple(str(x) if isinstance(x, Nonterminal) else ("'", x) for x in p.rhs()) for p in self.prods]
+        self.lhs = [str(p.lhs()) for p in self.prods]
+        self.lp = [math.log(p.prob()) if p.prob() > 0 else _NEG for p in self.prods]
+        self.by_first: dict[Any, list[int]] = {}
+        for k, r in enumerate(self.rhs):
+            self.by_first.setdefault(r[0], []).append(k)
+        self._reach: dict[str, frozenset] = {}
+
+    def terminals_of(self, symbol: str) -> frozenset:
+        """The terminals ``symbol`` can derive (its alphabet)."""
+        out = self._reach.get(symbol)
+        if out is None:
+            seen: set[str] = set()
+            terms: set[str] = set()
+            stack = [symbol]
+            while stack:
+                s = stack.pop()
+                if s in seen:
+                    continue
+                seen.add(s)
+                for p in self.grammar.productions(lhs=Nonterminal(s)):
+                    for x in p.rhs():
+                        if isinstance(x, Nonterminal):
+                            stack.append(str(x))
+                        else:
+                            terms.add(x)
+            out = self._reach[symbol] = frozenset(terms)
+        return out
+
+    def chart(self, tokens: Sequence[str], confidences: Sequence[float] | None = None,
+              symbols: set[str] | None = None, min_evidence: float = 0.0) -> dict[tuple[int, int], dict[str, Derivation]]:
+        """Best derivation of every nonterminal over every span ``(i, j)`` with ``j - i <= max_span``.
+
+        ``symbols`` (optional) keeps only those nonterminals in the returned
+        chart. ``min_evidence`` prunes partial derivations whose evidence
+        (confidences and errors, which only ever fall as a derivation grows)
+        is already below it: the result is exact for every derivation at or
+        above it, and the parse much faster on long, noisy streams.
+        """
+        n = len(tokens)
+        conf = [1.0] * n if confidences is None else list(confidences)
+        lconf = [math.log(max(c, 1e-12)) for c in conf]
+        rhs, lhs, lp, by_first = self.rhs, self.lhs, self.lp, self.by_first
+        l_ins, l_del = self.l_ins, self.l_del
+        # complete[i][j]: {symbol: Derivation}; active[i][j]: {(p, d): (logp, logev, children)}
+        complete: list[dict[int, dict[str, Derivation]]] = [dict() for _ in range(n + 1)]
+        active: list[dict[int, dict[tuple[int, int], tuple]]] = [dict() for _ in range(n + 1)]
+        L = self.max_span
+
+        floor = math.log(min_evidence) - 1e-12 if min_evidence > 0 else _NEG
+
+        def add_active(act: dict, key: tuple[int, int], lpv: float, lev: float, kids: tuple) -> None:
+            if lev < floor:
+                return
+            old = act.get(key)
+            if old is None or lpv > old[0]:
+                act[key] = (lpv, lev, kids)
+
+        for j in range(1, n + 1):
+            for i in range(j - 1, max(-1, j - L - 1), -1):
+                C: dict[str, Derivation] = {}
+                act: dict[tuple[int, int], tuple] = {}
+                # 1. extend active items of [i, m) by a constituent or an event over [m, j)
+                for m in range(i + 1, j):
+                    items = active[i].get(m)
+                    if not items:
+                        continue
+                    right = complete[m].get(j)
+                    for (p, d), (a_lp, a_ev, kids) in items.items():
+                        want = rhs[p][d]
+                        if isinstance(want, str):
+                            if right and want in right:
+                                r = right[want]
+                                add_active(act, (p, d + 1), a_lp + r.logp, a_ev + r.log_evidence, kids + (("rule", r),))
+                        elif j == m + 1 and want[1] == tokens[m]:
+                            add_active(act, (p, d + 1), a_lp + lconf[m], a_ev + lconf[m], kids + (("event", m),))
+                    # insertion: skip the event at m (only inside a constituent: d >= 1 and j == m + 1)
+                    if l_ins is not None and j == m + 1:
+                        for (p, d), (a_lp, a_ev, kids) in items.items():
+                            if d < len(rhs[p]):
+                                add_active(act, (p, d), a_lp + l_ins, a_ev + l_ins, kids + (("insert", m),))
+                # 2. a single event starts rules over [i, i + 1)
+                seeds: list[tuple[Any, float, float, tuple]] = []
+                if j == i + 1:
+                    tok = ("'", tokens[i])
+                    for p in by_first.get(tok, ()):
+                        add_active(act, (p, 1), lp[p] + lconf[i], lconf[i], (("event", i),))
+                # 3. deletions, completions and unary closure until nothing improves
+                changed = True
+                rounds = 0
+                while changed and rounds < 8:
+                    changed = False
+                    rounds += 1
+                    if l_del is not None:
+                        for (p, d), (a_lp, a_ev, kids) in list(act.items()):
+                            while d < len(rhs[p]) and not isinstance(rhs[p][d], str):
+                                d += 1
+                                a_lp += l_del
+                                a_ev += l_del
+                                kids = kids + (("delete", rhs[p][d - 1][1]),)
+                                if a_ev < floor:
+                                    break
+                                old = act.get((p, d))
+                                if old is None or a_lp > old[0]:
+                                    act[(p, d)] = (a_lp, a_ev, kids)
+                    for (p, d), (a_lp, a_ev, kids) in list(act.items()):
+                        if d == len(rhs[p]):
+                            sym = lhs[p]
+                            old = C.get(sym)
+                            if old is None or a_lp > old.logp:
+                                C[sym] = Derivation(sym, i, j, a_lp, a_ev, kids, self.prods[p])
+                                changed = True
+                                for q in by_first.get(sym, ()):
+                                    key = (q, 1)
+                                    v = (lp[q] + a_lp, a_ev, (("rule", C[sym]),))
+                                    o2 = act.get(key)
+                                    if o2 is None or v[0] > o2[0]:
+                                        act[key] = v
+                if C:
+                    complete[i][j] = C
+                live = {k: v for k, v in act.items() if k[1] < len(rhs[k[0]])}
+                if live:
+                    active[i][j] = live
+        out: dict[tuple[int, int], dict[str, Derivation]] = {}
+        for i in range(n + 1):
+            for j, C in complete[i].items():
+                keep = C if symbols is None else {s: x for s, x in C.items() if s in symbols}
+                if keep:
+                    out[(i, j)] = keep
+        return out
+
+    def best(self, symbol: str, tokens: Sequence[str], confidences: Sequence[float] | None = None,
+             min_evidence: float = 0.0) -> Derivation | None:
+        """The most probable derivation of ``symbol`` over the whole sequence (``None`` when there is none)."""
+        c = self.chart(tokens, confidences, {symbol}, min_evidence).get((0, len(tokens)), {})
+        return c.get(symbol)

@@ -1,0 +1,827 @@
+"""The two-level recogniser: detectors turn motion into events, a PCFG parses them.
+
+One path for every input. A symbolic movement is sampled onto the body
+(:func:`motive.kinematics.sample`, :data:`RATE` Hz plus every step's start
+and end); a captured or sampled :class:`~motive.kinematics.Trajectory` is used
+as it is. Then:
+
+1. **events** -- every detector of ``grammars/detectors.toml``
+   (:mod:`.detectors`) runs over the trajectory's samples;
+2. **parse** -- each class's grammar symbol (``grammars/events.cfg``) is
+   parsed over the events of its own terminals with the error-tolerant
+   Viterbi parser (:mod:`.parser`): a class's best occurrence is its most
+   probable derivation over any span;
+3. **criteria** -- a class's orientation criteria (the reference's raise
+   hand: shoulder turned between pi/4 and pi, elbow near (pi, 0, 0); a salute's
+   end pose) are checked on the trajectory;
+4. **decide** -- a class holds when its derivation's *evidence* (event
+   confidences and error probabilities, 1 for a clean parse of sure events)
+   is at least :data:`HOLD`, its criteria hold and every class it refines
+   holds; a class that another holding class *suppresses* over overlapping
+   times (``[suppresses]`` in ``detectors.toml``: a hard negative over the
+   gesture its events resemble) is dropped; speed qualifiers (adverbs) then
+   refine each matching class.
+
+Ranking: deeper in the ``refines`` hierarchy first (both hands before one
+hand, wave before raise, "slowly" before plain), then by probability.
+
+:func:`find` reports every occurrence of every class in a long recording
+(spotting: the parse of substrings of the event stream), as :class:`Span`
+values in seconds.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+import numpy as np
+from nltk.grammar import PCFG, CFG, Nonterminal, ProbabilisticProduction
+
+from ..body import Body, Pose, default_body
+from ..kinematics import Trajectory, sample
+from ..movement import Choice, Range, SimpleMovement, Step, SuperMovement
+from .classes import ADVERBS, ClassDef, load_classes
+from .criteria import Outcome
+from .detectors import DetectorSet, Event, default_detectors, detect
+from .features import Features, sample_times
+from .parser import Derivation, EventParser
+
+__all__ = ["Recogniser", "Match", "Result", "Span", "OpenVerdict", "Timings", "EventGrammar", "default_recogniser",
+           "default_event_grammar", "open_members", "HOLD", "RATE", "EVENTS_CFG", "EVENTS_PCFG"]
+
+#: Smallest evidence (event confidences times error probabilities) for a class to hold.
+HOLD = 0.3
+#: Sample rate (Hz) at which symbolic movements are turned into trajectories.
+RATE = 40.0
+_GRAMMARS = Path(__file__).resolve().parent.parent.parent / "grammars"
+EVENTS_CFG = _GRAMMARS / "events.cfg"
+EVENTS_PCFG = _GRAMMARS / "events.pcfg"
+
+
+# ---------------------------------------------------------------------------
+# results
+
+
+@dataclass(frozen=True)
+class Span:
+    """One occurrence of a class in a recording: ``name`` from ``start`` to ``end`` seconds."""
+
+    name: str
+    start: float
+    end: float
+    probability: float
+
+    def __str__(self) -> str:
+        return f"{self.start:7.2f} - {self.end:7.2f} s  {self.name}  (p = {self.probability:.2f})"
+
+    def __repr__(self) -> str:
+        return f"Span({self.name!r}, {self.start:.2f}-{self.end:.2f} s, p={self.probability:.2f})"
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"class": self.name, "start": round(self.start, 3), "end": round(self.end, 3),
+                "probability": round(self.probability, 4)}
+
+
+@dataclass
+class Match:
+    """One class's verdict.
+
+    Attributes
+    ----------
+    name : str
+        The class, or ``"<class> <adverb>"`` for an automatic qualification.
+    held : bool
+    probability : float
+        Of the class's best derivation (rules, event confidences, errors); 1
+        for a class decided by criteria alone.
+    evidence : float
+        Event confidences times error probabilities (decides ``held`` against :data:`HOLD`).
+    start, end : float or None
+        Seconds: the span of the derivation.
+    base, adverb, depth
+        The class the name is built on, the adverb, the depth in ``refines``.
+    specificity : int
+        How much of the movement the class explains: the events its
+        derivation uses, and more than any class it refines.
+    outcomes : list of Outcome
+        The class's criteria.
+    symbol : dict or None
+        ``{"symbol", "found", "span", "tree", "probability"}`` for a class with a grammar symbol.
+    missing : list of str
+        Why it failed or what it tolerated: missing or weak events, fidgets.
+    """
+
+    name: str
+    held: bool
+    probability: float = 0.0
+    evidence: float = 0.0
+    start: float | None = None
+    end: float | None = None
+    base: str = ""
+    adverb: str | None = None
+    depth: int = 1
+    outcomes: list[Outcome] = field(default_factory=list)
+    symbol: dict | None = None
+    missing: list[str] = field(default_factory=list)
+    failed_refines: list[str] = field(default_factory=list)
+    suppressed_by: str | None = None
+    specificity: int = 0
+    near: bool = True
+
+    def rank_key(self) -> tuple:
+        return (-self.specificity, -self.depth, 0 if self.adverb else 1, -self.probability, self.name)
+
+    def __repr__(self) -> str:
+        at = f", {self.start:.2f}-{self.end:.2f} s" if self.start is not None and self.end is not None else ""
+        return f"Match({self.name!r}, p={self.probability:.2f}{at}{'' if self.held else ', not held'})"
+
+    __str__ = __repr__
+
+    def reasons(self) -> list[str]:
+        """Why it failed (empty when it held)."""
+        if self.held:
+            return []
+        out = [o.detail for o in self.outcomes if not o.held]
+        out.extend(self.missing)
+        if self.symbol is not None and not self.symbol.get("found") and not self.missing:
+            out.append(f"no events parse as {self.symbol['symbol']}")
+        out.extend(f"refines {r}, which does not hold" for r in self.failed_refines)
+        if self.suppressed_by:
+            out.append(f"{self.suppressed_by} explains the same events better")
+        return out
+
+    def to_dict(self, explain: bool = True) -> dict[str, Any]:
+        d: dict[str, Any] = {"class": self.name, "held": self.held, "probability": round(self.probability, 4)}
+        if self.start is not None:
+            d["start"] = round(self.start, 3)
+            d["end"] = round(float(self.end), 3)
+        if self.adverb:
+            d["adverb"] = self.adverb
+            d["base"] = self.base
+        if explain:
+            d["evidence"] = round(self.evidence, 4)
+            d["criteria"] = [o.to_dict() for o in self.outcomes]
+            if self.symbol is not None:
+                d["grammar"] = {k: v for k, v in self.symbol.items()}
+            if self.missing:
+                d["tolerated" if self.held else "missing"] = list(self.missing)
+            if self.failed_refines:
+                d["failed_refines"] = list(self.failed_refines)
+            if not self.held:
+                d["reasons"] = self.reasons()
+        return d
+
+    def lines(self) -> list[str]:
+        """Readable explanation lines."""
+        out = []
+        if self.start is not None:
+            out.append(f"    p = {self.probability:.3g} (evidence {self.evidence:.2f}), {self.start:.2f}-{self.end:.2f} s")
+        for o in self.outcomes:
+            out.extend(o.lines("    "))
+        s = self.symbol
+        if s is not None:
+            if s.get("found"):
+                out.append(f"    + parses as {s['symbol']} over events {s['span'][0]}..{s['span'][1]}")
+                if s.get("tree"):
+                    out.extend("      " + ln for ln in str(s["tree"]).splitlines())
+            else:
+                out.append(f"    - no events parse as {s['symbol']}")
+        for m in self.missing:
+            out.append(f"    {'~' if self.held else '-'} {m}")
+        for r in self.failed_refines:
+            out.append(f"    - refines {r}, which does not hold")
+        if self.suppressed_by:
+            out.append(f"    - {self.suppressed_by} explains the same events better")
+        return out
+
+
+@dataclass
+class Result:
+    """What :func:`classify` found.
+
+    Attributes
+    ----------
+    matches : list of Match
+        Classes that hold, ranked.
+    near_misses : list of Match
+        Classes that narrowly failed (when asked for), with reasons.
+    events : list of Event
+        The event stream, in time order.
+    """
+
+    matches: list[Match]
+    near_misses: list[Match] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
+    duration: float = 0.0
+
+    @property
+    def names(self) -> list[str]:
+        return [m.name for m in self.matches]
+
+    @property
+    def tokens(self) -> list[Event]:
+        """The events (kept under the name earlier versions used)."""
+        return self.events
+
+    def __repr__(self) -> str:
+        shown = ", ".join(f"{m.name} ({m.probability:.2f})" for m in self.matches[:6])
+        more = f", +{len(self.matches) - 6} more" if len(self.matches) > 6 else ""
+        return f"Result([{shown}{more}], {len(self.events)} events)"
+
+    def __str__(self) -> str:
+        return ", ".join(self.names) if self.matches else "no class"
+
+    def to_dict(self, explain: bool = True) -> dict[str, Any]:
+        d: dict[str, Any] = {"matches": [m.to_dict(explain) for m in self.matches]}
+        if explain:
+            d["events"] = [e.to_dict() for e in self.events]
+        if self.near_misses:
+            d["near_misses"] = [m.to_dict(True) for m in self.near_misses]
+        return d
+
+
+@dataclass
+class OpenVerdict:
+    """An open movement against one class: ``"always"``, ``"sometimes"`` or ``"never"``."""
+
+    name: str
+    verdict: str
+    members_in: int
+    members: int
+    example_in: int | None = None
+    example_out: int | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"class": self.name, "verdict": self.verdict, "members_in": self.members_in, "members": self.members}
+
+
+@dataclass
+class Timings:
+    """Seconds spent per stage (accumulated by a :class:`Recogniser`)."""
+
+    sampling: float = 0.0
+    events: float = 0.0
+    parsing: float = 0.0
+    criteria: float = 0.0
+    count: int = 0
+
+    def reset(self) -> None:
+        self.sampling = self.events = self.parsing = self.criteria = 0.0
+        self.count = 0
+
+
+# ---------------------------------------------------------------------------
+# the grammar
+
+
+class EventGrammar:
+    """The event grammar: nltk CFG text with rule probabilities (nltk PCFG text) beside it.
+
+    Productions missing from the probabilities get the uniform share of what
+    their left-hand side has left, so a grammar without learned
+    probabilities still ranks (every alternative equally likely).
+    """
+
+    def __init__(self, cfg_text: str, pcfg_text: str | None = None, source: str = ""):
+        self.source = source
+        self.cfg_text = cfg_text
+        try:
+            self.cfg = CFG.fromstring(cfg_text)
+        except ValueError as exc:
+            raise ValueError(f"{source or 'event grammar'}: {exc}") from None
+        learned: dict[tuple, float] = {}
+        if pcfg_text:
+            try:
+                for p in PCFG.fromstring(pcfg_text).productions():
+                    learned[(p.lhs(), p.rhs())] = p.prob()
+            except ValueError as exc:
+                raise ValueError(f"{source or 'event grammar'} probabilities: {exc}") from None
+        by_lhs: dict[Any, list] = {}
+        for p in self.cfg.productions():
+            by_lhs.setdefault(p.lhs(), []).append(p)
+        prods = []
+        for lhs, ps in by_lhs.items():
+            known = [learned.get((p.lhs(), p.rhs())) for p in ps]
+            have = sum(x for x in known if x is not None)
+            free = [p for p, x in zip(ps, known) if x is None]
+            share = (max(0.0, 1.0 - have) / len(free)) if free else 0.0
+            if free and share <= 0:
+                share = 1.0 / len(ps)
+            probs = [x if x is not None else share for x in known]
+            tot = sum(probs)
+            prods += [ProbabilisticProduction(p.lhs(), p.rhs(), prob=x / tot) for p, x in zip(ps, probs)]
+        self.pcfg = PCFG(self.cfg.start(), prods)
+        self.symbols = {str(p.lhs()) for p in prods}
+        self.terminals = {t for p in prods for t in p.rhs() if isinstance(t, str)}
+        self.parser = EventParser(self.pcfg)
+
+    @classmethod
+    def load(cls, cfg: str | Path | None = None, pcfg: str | Path | None = None) -> "EventGrammar":
+        """From files (default the shipped ``grammars/events.cfg`` and ``events.pcfg`` when present)."""
+        c = Path(cfg) if cfg is not None else EVENTS_CFG
+        p = Path(pcfg) if pcfg is not None else c.with_suffix(".pcfg")
+        try:
+            text = c.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise ValueError(f"{c}: cannot read the event grammar: {exc.strerror or exc}") from None
+        ptext = p.read_text(encoding="utf-8") if p.is_file() else None
+        return cls(text, ptext, str(c))
+
+    def __repr__(self) -> str:
+        return f"EventGrammar({len(self.symbols)} symbols, {len(self.pcfg.productions())} rules from {self.source or 'text'})"
+
+
+_GRAMMAR: EventGrammar | None = None
+
+
+def default_event_grammar() -> EventGrammar:
+    global _GRAMMAR
+    if _GRAMMAR is None:
+        _GRAMMAR = EventGrammar.load()
+    return _GRAMMAR
+
+
+# ---------------------------------------------------------------------------
+# the recogniser
+
+
+def _sliced(traj: Trajectory, t0: float, t1: float) -> Trajectory:
+    k = (traj.times >= t0 - 1e-9) & (traj.times <= t1 + 1e-9)
+    if k.sum() < 2 or k.all():
+        return traj
+    return Trajectory(traj.times[k], traj.joints, traj.local[k], traj.orientations[k], traj.positions[k], traj.body,
+                      traj.movement)
+
+
+@dataclass
+class _Found:
+    """A class's best derivation in one stream: its events, derivation and times."""
+
+    deriv: Derivation | None
+    stream: list[Event]
+    start: float | None
+    end: float | None
+
+
+class Recogniser:
+    """Classes, detectors and the event grammar, ready to classify and spot.
+
+    Parameters
+    ----------
+    classes : ClassSet, a source for :func:`~motive.recognition.classes.load_classes`, or None
+        Default: the library (store, else shipped files).
+    detectors : DetectorSet, optional
+        Default: the shipped ``grammars/detectors.toml``.
+    grammar : EventGrammar, optional
+        Default: the shipped ``grammars/events.cfg`` / ``events.pcfg``.
+    body : Body, optional
+        For movements classified without one.
+    rate : float
+        Sample rate (Hz) for symbolic movements.
+    """
+
+    def __init__(self, classes: Any = None, detectors: DetectorSet | None = None, grammar: EventGrammar | None = None,
+                 body: Body | None = None, rate: float = RATE):
+        self.classes = load_classes(classes)
+        probs = self.classes.check()
+        if probs:
+            raise ValueError("; ".join(probs))
+        self.detectors = detectors or default_detectors()
+        self.grammar = grammar or default_event_grammar()
+        self.body = body or default_body()
+        self.rate = float(rate)
+        self.timings = Timings()
+        unknown = sorted({c.symbol for c in self.classes if c.symbol and c.symbol not in self.grammar.symbols})
+        if unknown:
+            raise ValueError(f"classes name grammar symbols the event grammar lacks: {', '.join(unknown)}")
+        missing = sorted(self.grammar.terminals - self.detectors.terminals)
+        if missing:
+            raise ValueError(f"{self.grammar.source}: terminals no detector emits: {', '.join(missing[:8])}")
+        self._depth: dict[str, int] = {}
+        for c in self.classes:
+            self._depth_of(c.name)
+        self._qualified = {(r, c.adverb) for c in self.classes for r in c.refines if c.adverb}
+        self._needed = {e[:-1] if e[-1] in "+-" else e for e in self.grammar.terminals}
+        self._adverbs: dict[tuple[str, str], Any] = {}
+
+    def __repr__(self) -> str:
+        return f"Recogniser({len(self.classes)} classes, {len(self.detectors)} detectors)"
+
+    def _depth_of(self, name: str) -> int:
+        d = self._depth.get(name)
+        if d is None:
+            c = self.classes.classes.get(name)
+            d = 1 + max((self._depth_of(r) for r in c.refines), default=0) if c else 1
+            self._depth[name] = d
+        return d
+
+    # -- input -------------------------------------------------------------------------
+    def trajectory(self, x: Any, initial: Pose | None = None, body: Body | None = None) -> Trajectory:
+        """The trajectory of a closed movement (sampled at :attr:`rate` plus step boundaries) or ``x`` itself."""
+        if isinstance(x, Trajectory):
+            return x
+        if isinstance(x, SimpleMovement):
+            raise ValueError("classify: a simple movement has no joint; apply it to a joint in a super movement")
+        if not isinstance(x, SuperMovement):
+            raise TypeError(f"classify: expected a SuperMovement or a Trajectory, got {type(x).__name__}")
+        if x.is_open:
+            raise ValueError("classify: the movement is open (" + ", ".join(x.open_attributes()[:4])
+                             + "); use classify_open for always/sometimes/never")
+        body = body or self.body
+        end = x.end
+        n = max(2, int(math.ceil(end * self.rate)) + 1)
+        times = np.unique(np.concatenate([np.linspace(0.0, end, n), sample_times(x, 2), [end + 0.25]]))
+        return sample(x, body, times=times, initial=initial)
+
+    def events(self, traj: Trajectory) -> tuple[Features, list[Event]]:
+        """The features and the time-ordered event stream of a trajectory."""
+        f = Features.from_trajectory(traj, None, captured=True)
+        by = detect(f, self.detectors, self._needed)
+        evs = sorted((e for v in by.values() for e in v), key=lambda e: (e.start, e.end, e.token))
+        return f, evs
+
+    # -- parsing -----------------------------------------------------------------------
+    def _stream(self, symbol: str, events: list[Event]) -> list[Event]:
+        alpha = self.grammar.parser.terminals_of(symbol)
+        return [e for e in events if e.token in alpha]
+
+    def _occurrences(self, symbol: str, stream: list[Event], min_evidence: float = HOLD) -> list[Derivation]:
+        """Every derivation of ``symbol`` over any span of ``stream`` with at least ``min_evidence``, best first."""
+        if not stream:
+            return []
+        chart = self.grammar.parser.chart([e.token for e in stream], [e.confidence for e in stream], {symbol},
+                                          min_evidence)
+        out = [c[symbol] for c in chart.values()]
+        out.sort(key=lambda d: (-(d.log_evidence >= math.log(HOLD) - 1e-12), -d.logp, -(d.end - d.start)))
+        return out
+
+    def _times(self, d: Derivation, stream: list[Event]) -> tuple[float, float]:
+        used = d.events() or list(range(d.start, d.end))
+        return min(stream[k].start for k in used), max(stream[k].end for k in used)
+
+    def _absent(self, symbol: str, stream: list[Event], f: Features) -> tuple[list[str], bool]:
+        """What is missing for ``symbol`` to parse, with the detectors' margins, and whether it came close.
+
+        Close: every missing state detector has at most two conditions failing at
+        its best sample, by at most 0.1 (body heights or radians), and every
+        missing swing detector swung at least half its floor.
+        """
+        have = {e.token for e in stream}
+        out: list[str] = []
+        near = True
+        for name in sorted({t.rstrip("+-") for t in self.grammar.parser.terminals_of(symbol)}):
+            det = self.detectors.detectors.get(name)
+            if det is None or any(t in have for t in det.tokens):
+                continue
+            if det.kind == "state" and det.when is not None:
+                o = det.when.outcome(f, "some")
+                if o.held:
+                    out.append(f"{name}: inside from the start, never entered")
+                    continue
+                failing = [p for p in o.parts if not p.held] if o.parts else [o]
+                near = near and len(failing) <= 2 and all(p.score >= -0.1 for p in failing)
+                why = "; ".join(p.detail for p in failing) if o.parts else o.detail
+                out.append(f"{name} never entered: {why}")
+            elif det.kind == "swing":
+                from .detectors import swing_signal  # noqa: PLC0415
+
+                sig = swing_signal(det, f)
+                rng = float(sig.max() - sig.min()) if sig.size else 0.0
+                near = near and rng >= 0.5 * det.floor
+                out.append(f"{name}: no swing of at least {det.floor:g} (range {rng:.3g})")
+            else:
+                near = False
+                out.append(f"{name}: never detected")
+        return out, near
+
+    def _describe(self, d: Derivation, stream: list[Event], held: bool) -> list[str]:
+        ins, dele = d.errors()
+        out = [f"missing event {t}" for t in dele]
+        out += [f"unexpected {stream[k].token} at {stream[k].start:.2f} s (a fidget)" for k in ins]
+        for k in d.events():
+            e = stream[k]
+            if e.confidence < 0.999:
+                out.append(f"weak {e.token} at {e.start:.2f} s ({e.amount:.3g}, confidence {e.confidence:.2f})")
+        return out
+
+    # -- classification ------------------------------------------------------------------
+    def classify(self, x: Any, initial: Pose | None = None, body: Body | None = None, *, explain: bool = True,
+                 near_misses: bool = False, classes: Iterable[str] | None = None) -> Result:
+        """Classify a closed movement (applied to ``body`` from ``initial``) or a trajectory (see the module docstring)."""
+        t0 = time.perf_counter()
+        traj = self.trajectory(x, initial, body)
+        t1 = time.perf_counter()
+        f, events = self.events(traj)
+        t2 = time.perf_counter()
+        self.timings.sampling += t1 - t0
+        self.timings.events += t2 - t1
+        res = self._decide(traj, f, events, explain=explain, near_misses=near_misses, only=classes)
+        self.timings.count += 1
+        return res
+
+    def classify_trajectory(self, traj: Trajectory, movement: SuperMovement | None = None, *, explain: bool = True,
+                            near_misses: bool = False, classes: Iterable[str] | None = None, captured: bool = True) -> Result:
+        """Classify a sampled or captured trajectory (``movement`` and ``captured`` are accepted and unused:
+        the trajectory alone decides)."""
+        return self.classify(traj, explain=explain, near_misses=near_misses, classes=classes)
+
+    def classify_many(self, movements: Sequence[Any], initial: Any = None, body: Body | None = None, *,
+                      explain: bool = False, near_misses: bool = False, classes: Iterable[str] | None = None) -> list[Result]:
+        """:meth:`classify` on each movement (``initial``: one pose for all, or one per movement)."""
+        mvs = list(movements)
+        if isinstance(initial, (list, tuple)) and len(initial) == len(mvs) and all(
+                p is None or isinstance(p, (Pose, np.ndarray)) for p in initial):
+            inits = list(initial)
+        else:
+            inits = [initial] * len(mvs)
+        return [self.classify(m, p, body, explain=explain, near_misses=near_misses, classes=classes)
+                for m, p in zip(mvs, inits)]
+
+    def _found(self, c: ClassDef, events: list[Event], cache: dict, loose: bool = False) -> _Found:
+        hit = cache.get(c.symbol)
+        if hit is None:
+            stream = self._stream(c.symbol, events)
+            occ = self._occurrences(c.symbol, stream)
+            if not occ and loose:
+                # what came closest, for explanations: one error or weak event more than may hold
+                occ = self._occurrences(c.symbol, stream, HOLD * 0.25)
+            d = occ[0] if occ else None
+            st, en = self._times(d, stream) if d is not None else (None, None)
+            hit = cache[c.symbol] = _Found(d, stream, st, en)
+        return hit
+
+    def _decide(self, traj: Trajectory, f: Features, events: list[Event], *, explain: bool, near_misses: bool,
+                only: Iterable[str] | None) -> Result:
+        t0 = time.perf_counter()
+        memo: dict[str, Match] = {}
+        cache: dict[str, _Found] = {}
+        tokens = [e.token for e in events]
+
+        def check(name: str) -> Match:
+            m = memo.get(name)
+            if m is not None:
+                return m
+            c = self.classes[name]
+            failed = [r for r in c.refines if not check(r).held]
+            m = Match(name, False, base=name, adverb=c.adverb, depth=self._depth_of(name), failed_refines=failed)
+            memo[name] = m
+            if failed and not near_misses:
+                return m
+            prob, ev, ok = 1.0, 1.0, True
+            if c.symbol:
+                fd = self._found(c, events, cache, explain or near_misses)
+                d = fd.deriv
+                if d is None:
+                    ok, prob, ev = False, 0.0, 0.0
+                    m.symbol = {"symbol": c.symbol, "found": False, "span": None}
+                    if explain or near_misses:
+                        m.missing, m.near = self._absent(c.symbol, fd.stream, f)
+                else:
+                    prob, ev = d.probability, d.evidence
+                    ok = ev >= HOLD - 1e-12
+                    m.symbol = {"symbol": c.symbol, "found": ok, "span": [d.start, d.end], "probability": prob}
+                    m.start, m.end = fd.start, fd.end
+                    m.specificity = len(d.events())
+                    if explain or near_misses or not ok:
+                        m.missing = self._describe(d, fd.stream, ok)
+                    if explain:
+                        m.symbol["tree"] = d.tree([e.token for e in fd.stream]).pformat(margin=100)
+            elif refined := [memo[r] for r in c.refines if memo[r].held]:
+                # a refinement without a symbol of its own (an adverb): the span of what it refines
+                m.start = min(x.start for x in refined if x.start is not None) if any(x.start is not None for x in refined) else None
+                m.end = max(x.end for x in refined if x.end is not None) if any(x.end is not None for x in refined) else None
+                prob = min(x.probability for x in refined)
+                ev = min(x.evidence for x in refined)
+            if c.criteria and (ok or explain or near_misses):
+                s = time.perf_counter()
+                ff = f
+                if m.start is not None and m.end is not None and (m.start > traj.times[0] + 1e-6):
+                    ff = Features.from_trajectory(_sliced(traj, m.start, traj.times[-1]), None, captured=True)
+                m.outcomes = [cr.outcome(ff) for cr in c.criteria]
+                ok = ok and all(o.held for o in m.outcomes)
+                self.timings.criteria += time.perf_counter() - s
+            m.probability, m.evidence = prob, ev
+            m.specificity = max([m.specificity] + [memo[r].specificity + 1 for r in c.refines])
+            m.held = ok and not failed
+            return m
+
+        names = list(only) if only is not None else list(self.classes.classes)
+        for n in names:
+            check(n)
+        # suppression: a holding class wins over the classes it suppresses when their times overlap
+        for a, losers in self.detectors.suppresses.items():
+            ma = memo.get(a)
+            if ma is None or not ma.held or ma.start is None:
+                continue
+            for b in losers:
+                mb = memo.get(b)
+                if mb is None or not mb.held:
+                    continue
+                if mb.start is None or _overlap(ma, mb) >= 0.5 * max(1e-9, mb.end - mb.start):
+                    mb.held = False
+                    mb.suppressed_by = a
+        # a refinement of a suppressed class does not hold either
+        for n in sorted(names, key=self._depth_of):
+            m = memo[n]
+            if m.held and any(not memo[r].held for r in self.classes[n].refines if r in memo):
+                m.held = False
+                m.failed_refines = [r for r in self.classes[n].refines if not memo[r].held]
+        extra = self._qualify(memo, names, f) if any(memo[n].held for n in names) else []
+        matches = sorted([memo[n] for n in names if memo[n].held] + extra, key=Match.rank_key)
+        misses: list[Match] = []
+        if near_misses:
+            for n in names:
+                m = memo[n]
+                if m.held or m.failed_refines:
+                    continue
+                failing = len([o for o in m.outcomes if not o.held]) + len(m.missing) + (1 if m.suppressed_by else 0)
+                if m.near and 0 < failing <= 2:
+                    misses.append(m)
+            misses.sort(key=Match.rank_key)
+        self.timings.parsing += time.perf_counter() - t0
+        return Result(matches, misses, events, float(traj.times[-1] - traj.times[0]) if len(traj.times) else 0.0)
+
+    def _qualify(self, memo: dict[str, Match], names: list[str], f: Features) -> list[Match]:
+        """Speed qualifiers ("slowly", "quickly") of each matching class without an explicit refinement by that adverb."""
+        extra = []
+        for n in names:
+            m = memo[n]
+            if not m.held or m.adverb:
+                continue
+            joints = self._class_joints(n)
+            for adv, crit in ADVERBS.items():
+                if (n, adv) in self._qualified:
+                    continue
+                c2 = self._adverbs.get((n, adv))
+                if c2 is None:
+                    c2 = self._adverbs[(n, adv)] = replace(crit, joints=tuple(joints))
+                o = c2.outcome(f)
+                if o.held:
+                    extra.append(Match(f"{n} {adv}", True, m.probability, m.evidence, m.start, m.end, n, adv,
+                                       m.depth + 1, [*m.outcomes, o], m.symbol, specificity=m.specificity + 1))
+        return extra
+
+    def _class_joints(self, name: str) -> list[str]:
+        """The sided limb joints of a class (from its symbol's detectors and criteria, and what it refines)."""
+        c = self.classes[name]
+        out: set[str] = set()
+        stack = [c]
+        while stack:
+            k = stack.pop()
+            out |= {j for j in k.joints() if j.startswith(("right_", "left_"))}
+            if k.symbol:
+                for t in self.grammar.parser.terminals_of(k.symbol):
+                    d = self.detectors.detectors.get(t.rstrip("+-"))
+                    if d is not None:
+                        out |= {j for j in d.joints if j.startswith(("right_", "left_"))}
+            stack.extend(self.classes.classes[r] for r in k.refines if r in self.classes.classes)
+        body = self.body
+        full: set[str] = set()
+        for j in out:
+            x: str | None = j
+            while x is not None and x in body and x.startswith(("right_", "left_")):
+                full.add(x)
+                x = body.parent(x)
+        return sorted(j for j in full if not j.endswith("_hand"))
+
+    # -- spotting -------------------------------------------------------------------------
+    def find(self, x: Any, names: Iterable[str] | None = None, *, initial: Pose | None = None,
+             body: Body | None = None) -> list[Span]:
+        """Every occurrence of every class (or of ``names``) in a recording, in time order.
+
+        Each class's symbol is parsed over every span of its events; the
+        occurrences that hold (evidence at least :data:`HOLD`) are taken best
+        first without overlapping one another. An occurrence is dropped when
+        a class that refines it, or suppresses it, has an occurrence over
+        most of its time (a raise inside a wave is the wave). Classes without
+        a symbol of their own (adverbs) are not spotted.
+        """
+        traj = self.trajectory(x, initial, body)
+        f, events = self.events(traj)
+        want = list(names) if names is not None else [c.name for c in self.classes]
+        for n in want:
+            if n not in self.classes.classes:
+                raise ValueError(f"find: no class {n!r}; known: {', '.join(sorted(self.classes.classes))}")
+        # every class that could refine or suppress a wanted one takes part, to drop what it explains better
+        involved = set(want)
+        for c in self.classes:
+            if set(c.refines) & involved or set(self.detectors.suppresses.get(c.name, ())) & involved:
+                involved.add(c.name)
+        spans: dict[str, list[Span]] = {}
+        cache: dict[str, list[Span]] = {}
+        for n in sorted(involved, key=self._depth_of):
+            c = self.classes[n]
+            if not c.symbol:
+                continue
+            got = cache.get(c.symbol)
+            if got is None:
+                got = cache[c.symbol] = self._spot(c.symbol, events)
+            spans[n] = [replace(s, name=n) for s in got]
+        # refinements hold only where what they refine holds
+        for n in sorted(spans, key=self._depth_of):
+            for r in self.classes[n].refines:
+                if r in spans:
+                    spans[n] = [s for s in spans[n] if any(_ov(s, p) >= 0.5 * (s.end - s.start) for p in spans[r])]
+        drop: dict[str, set[int]] = {n: set() for n in spans}
+        for n, ss in spans.items():
+            beaters = [c.name for c in self.classes if n in c.refines and c.name in spans]
+            beaters += [a for a, losers in self.detectors.suppresses.items() if n in losers and a in spans]
+            for k, s in enumerate(ss):
+                if any(_ov(s, p) >= 0.5 * max(1e-9, s.end - s.start) for b in beaters for p in spans[b]):
+                    drop[n].add(k)
+        out = [s for n in want if n in spans for k, s in enumerate(spans[n]) if k not in drop[n]]
+        return sorted(out, key=lambda s: (s.start, s.end, s.name))
+
+    def _spot(self, symbol: str, events: list[Event]) -> list[Span]:
+        stream = self._stream(symbol, events)
+        chosen: list[tuple[float, float, float]] = []
+        for d in self._occurrences(symbol, stream):
+            if d.log_evidence < math.log(HOLD) - 1e-12:
+                break
+            a, b = self._times(d, stream)
+            if any(not (b <= x0 or a >= x1) for x0, x1, _ in chosen):
+                continue
+            chosen.append((a, b, d.probability))
+        return [Span(symbol, a, b, p) for a, b, p in sorted(chosen)]
+
+    # -- open movements -----------------------------------------------------------------------
+    def classify_open(self, movement: SuperMovement, initial: Pose | None = None, body: Body | None = None, *,
+                      members: int = 24, seed: int = 0) -> list[OpenVerdict]:
+        """Always / sometimes / never per class, decided on the corner members and ``members`` seeded random ones."""
+        mems = open_members(movement, members, seed)
+        counts: dict[str, list[int]] = {n: [] for n in self.classes.classes}
+        for i, m in enumerate(mems):
+            for n in self.classify(m, initial, body, explain=False).names:
+                counts.setdefault(n, []).append(i)
+        N = len(mems)
+        out = []
+        for n, ins in counts.items():
+            k = len(ins)
+            verdict = "always" if k == N else ("never" if k == 0 else "sometimes")
+            inside = set(ins)
+            ex_out = next((i for i in range(N) if i not in inside), None)
+            out.append(OpenVerdict(n, verdict, k, N, ins[0] if ins else None, ex_out))
+        order = {"always": 0, "sometimes": 1, "never": 2}
+        out.sort(key=lambda v: (order[v.verdict], -v.members_in, v.name))
+        return out
+
+
+def _overlap(a: Match, b: Match) -> float:
+    if a.start is None or b.start is None:
+        return 0.0
+    return max(0.0, min(a.end, b.end) - max(a.start, b.start))  # type: ignore[type-var]
+
+
+def _ov(a: Span, b: Span) -> float:
+    return max(0.0, min(a.end, b.end) - max(a.start, b.start))
+
+
+def _attr(step: Step, attr: str) -> Any:
+    return step.delay if attr == "delay" else getattr(step.movement, attr)
+
+
+def _pick(v: Any, where: str) -> Any:
+    if isinstance(v, Range):
+        return {"lo": v.lo, "hi": v.hi, "mid": 0.5 * (v.lo + v.hi)}[where]
+    if isinstance(v, Choice):
+        vals = v.values
+        pick = {"lo": vals[0], "hi": vals[-1], "mid": vals[len(vals) // 2]}[where]
+        return _pick(pick, where) if isinstance(pick, (Range, Choice)) else pick
+    return None  # FREE: drawn at random
+
+
+def open_members(movement: SuperMovement, count: int = 24, seed: int = 0) -> list[SuperMovement]:
+    """Corner members (open ranges all low, all high, all middle) then ``count`` seeded random members."""
+    if not movement.is_open:
+        return [movement]
+    rng = np.random.default_rng(seed)
+    out: list[SuperMovement] = []
+    for where in ("lo", "hi", "mid"):
+        binds = {}
+        for j, seq in movement.tracks:
+            for i, s in enumerate(seq):
+                for attr in ("delay", "angle", "axis", "interp", "duration"):
+                    v = _attr(s, attr)
+                    if isinstance(v, (Range, Choice)):
+                        p = _pick(v, where)
+                        if p is not None:
+                            binds[f"{j}[{i}].{attr}"] = p
+        m = movement.close(binds) if binds else movement
+        out.append(m.sample_member(rng) if m.is_open else m)
+    out.extend(movement.members(count, seed))
+    return out
+
+
+_DEFAULT: Recogniser | None = None
+
+
+def default_recogniser() -> Recogniser:
+    """A shared :class:`Recogniser` over the default classes, detectors and grammar (built once)."""
+    global _DEFAULT
+    if _DEFAULT is None:
+        _DEFAULT = Recogniser()
+    return _DEFAULT
