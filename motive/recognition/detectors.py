@@ -379,7 +379,7 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
     return st
 
 
-def state_events(d: Detector, f: Features) -> list[Event]:
+def state_events(d: Detector, f: Features, assume_entry: float | None = None) -> list[Event]:
     """Events of a state detector on ``f`` (see the module docstring)."""
     st = state_of(d, f)
     t = f.times
@@ -398,6 +398,8 @@ def state_events(d: Detector, f: Features) -> list[Event]:
         if a > 0:
             s = _onset(speed, prev_end, a)
             out.append(Event(d.name + "+", float(min(t[s], edges[a])), float(edges[a]), 1.0, d.name))
+        elif assume_entry is not None:
+            out.append(Event(d.name + "+", float(t[0]), float(t[0]), float(assume_entry), d.name))
         dur = (math.inf if b == T else float(edges[b] - edges[a]))
         if dur >= d.min_seconds - 1e-9:
             out.append(Event(d.name, float(edges[a]), float(t[-1] if b == T else edges[b]), 1.0, d.name,
@@ -489,8 +491,13 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
     return out
 
 
-def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None) -> dict[str, list[Event]]:
+def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None, *,
+           assume_entry: float | None = None) -> dict[str, list[Event]]:
     """Every event of every detector (or those in ``names``, and the gates they need) on ``f``.
+
+    ``assume_entry``: when given, a state the first sample is already inside
+    gets an entry event at the first sample with that confidence (for
+    captures, whose first frame need not be where the movement began).
 
     Returns
     -------
@@ -509,7 +516,7 @@ def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None) -
         if need is not None and d.name not in need:
             continue
         if d.kind != "swing":
-            out[d.name] = state_events(d, f)
+            out[d.name] = state_events(d, f, assume_entry)
         else:
             gate = state_of(detectors[d.during], f) if d.during is not None else None
             out[d.name] = swing_events(d, f, gate)

@@ -39,7 +39,7 @@ from nltk.tree import Tree
 __all__ = ["EventParser", "Derivation", "P_INSERT", "P_DELETE"]
 
 #: Probability of one unexpected event inside a constituent.
-P_INSERT = 0.6
+P_INSERT = 0.75
 #: Probability of one expected terminal that is missing.
 P_DELETE = 0.25
 

@@ -54,7 +54,9 @@ __all__ = ["Recogniser", "Match", "Result", "Span", "OpenVerdict", "Timings", "E
            "default_event_grammar", "open_members", "HOLD", "RATE", "EVENTS_CFG", "EVENTS_PCFG"]
 
 #: Smallest evidence (event confidences times error probabilities) for a class to hold.
-HOLD = 0.3
+HOLD = 0.5
+#: Confidence of the entry into a state a capture starts in (its start was not seen).
+ASSUMED_ENTRY = 0.6
 #: Sample rate (Hz) at which symbolic movements are turned into trajectories.
 RATE = 40.0
 _GRAMMARS = Path(__file__).resolve().parent.parent.parent / "grammars"
@@ -438,9 +440,16 @@ class Recogniser:
         return sample(x, body, times=times, initial=initial)
 
     def events(self, traj: Trajectory) -> tuple[Features, list[Event]]:
-        """The features and the time-ordered event stream of a trajectory."""
+        """The features and the time-ordered event stream of a trajectory.
+
+        A trajectory that is not the sampling of a movement (a capture, whose
+        first frame need not be where the movement began) may start inside a
+        state: its entry is then assumed, at confidence :data:`ASSUMED_ENTRY`.
+        """
         f = Features.from_trajectory(traj, None, captured=True)
-        by = detect(f, self.detectors, self._needed)
+        mv = traj.movement
+        captured = mv is None or not getattr(mv, "tracks", ())
+        by = detect(f, self.detectors, self._needed, assume_entry=ASSUMED_ENTRY if captured else None)
         evs = sorted((e for v in by.values() for e in v), key=lambda e: (e.start, e.end, e.token))
         return f, evs
 
