@@ -46,6 +46,16 @@ from .timing import Ease, InterpFn, Linear, Profile, Table, combine_interp, ease
 
 __version__ = "0.1.0"
 
+
+def __getattr__(name: str):
+    """``motive.classify`` and ``motive.find`` (:mod:`motive.recognition`), imported on first use."""
+    if name in ("classify", "find"):
+        from . import recognition  # noqa: PLC0415
+
+        return getattr(recognition.api, name)
+    raise AttributeError(f"module 'motive' has no attribute {name!r}")
+
+
 __all__ = [
     "Body", "BodyError", "Joint", "Limb", "Pose", "Segment", "default_body",
     "Trajectory", "end_pose", "forward_kinematics", "sample", "schedule",
@@ -54,4 +64,5 @@ __all__ = [
     "append", "combine", "combine_duration", "combine_rotation", "merge", "mirror", "repeat", "scale_time",
     "angle_between", "axis", "qmul", "quat", "slerp",
     "Ease", "InterpFn", "Linear", "Profile", "Table", "combine_interp", "ease", "interp", "linear",
+    "classify", "find",
 ]

@@ -1,15 +1,21 @@
-"""Benchmark: classify many closed movements against every class of the shipped library.
+"""Benchmark: classify many closed movements against every class of the shipped library, and spot gestures
+in a long recording.
 
 Movements are seeded random members of the library's open definitions (raise,
 wave, point, nod, ...) and its closed exemplars, each applied from the rest
-pose or one of the library's poses, and classified in batches
-(``Classifier.classify_many``; ``--single`` for one at a time). Prints
-movements per second and the share of time spent sampling, checking criteria
-and parsing. Measure on one core: ``OPENBLAS_NUM_THREADS=1``.
+pose or one of the library's poses, and classified one at a time
+(``Recogniser.classify``: sampling, detectors, parse, criteria) or as a list
+(``classify_many``, the same path). The baseline, run in the same process on
+the same movements, is sampling them alone (``motive.sample`` at the same
+rate): the ratio says what recognition costs on top of the kinematics.
 
-    .venv/bin/python scripts/bench_classify.py            # 10,000 movements
-    .venv/bin/python scripts/bench_classify.py -n 2000
-    .venv/bin/python scripts/bench_classify.py --single
+``--spot MINUTES`` instead builds a recording of that length at 120 Hz
+(the library's exemplars one after another with rests between, sampled
+and concatenated) and times ``Recogniser.find`` on it, against sampling it.
+
+    .venv/bin/python scripts/bench_classify.py            # 2,000 movements
+    .venv/bin/python scripts/bench_classify.py -n 500 --many
+    .venv/bin/python scripts/bench_classify.py --spot 10
     OPENBLAS_NUM_THREADS=1 .venv/bin/python scripts/bench_classify.py --repeat 3   # best of three
 """
 
@@ -23,20 +29,17 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from motive.recognition import Classifier  # noqa: E402
-from motive.recognition.classes import LIBRARY_DIR  # noqa: E402
-from motive.recognition.grammar import GRAMMAR_DIR, default_grammar  # noqa: E402
+import numpy as np  # noqa: E402
+
+from motive import Trajectory, default_body, sample  # noqa: E402
 from motive.notation import read_paths  # noqa: E402
+from motive.recognition import Recogniser  # noqa: E402
+from motive.recognition.classes import LIBRARY_DIR  # noqa: E402
 
 
 def movements(n: int, seed: int = 0) -> list:
     doc = read_paths([LIBRARY_DIR])
-    pool = []
-    for e in doc.movements:
-        mv = e.movement
-        if not hasattr(mv, "tracks"):
-            continue
-        pool.append(mv)
+    pool = [e.movement for e in doc.movements if hasattr(e.movement, "tracks")]
     poses = [None] + [p.pose for p in doc.poses]
     out = []
     per = max(1, n // len(pool) + 1)
@@ -47,44 +50,82 @@ def movements(n: int, seed: int = 0) -> list:
     return out[:n]
 
 
+def recording(minutes: float, rate: float = 120.0) -> Trajectory:
+    """The library's exemplars one after another with 2 s rests, ``minutes`` long, sampled at ``rate`` Hz."""
+    rec = Recogniser(LIBRARY_DIR)
+    body = default_body()
+    parts = []
+    for mv, pose, b in rec.classes.exemplars.values():
+        if pose is None:
+            parts.append(sample(mv, body, times=np.arange(0.0, mv.end + 2.0, 1.0 / rate)))
+    times, local, glob, pos = [], [], [], []
+    clock, k = 0.0, 0
+    while clock < minutes * 60.0:
+        p = parts[k % len(parts)]
+        times.append(p.times + clock)
+        local.append(p.local)
+        glob.append(p.orientations)
+        pos.append(p.positions)
+        clock += float(p.times[-1]) + 1.0 / rate
+        k += 1
+    return Trajectory(np.concatenate(times), body.joints, np.concatenate(local), np.concatenate(glob),
+                      np.concatenate(pos), body, parts[0].movement)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("-n", type=int, default=10_000, help="movements to classify (default 10000)")
+    ap.add_argument("-n", type=int, default=2000, help="movements to classify (default 2000)")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--single", action="store_true",
-                    help="classify one movement at a time (Classifier.classify) instead of in batches (classify_many)")
-    ap.add_argument("--repeat", type=int, default=1,
-                    help="runs, each with a fresh classifier and grammar (cold parse caches); the best is reported last")
+    ap.add_argument("--many", action="store_true", help="classify_many on the whole list instead of one at a time")
+    ap.add_argument("--spot", type=float, metavar="MINUTES", help="time find() on a recording this long (120 Hz)")
+    ap.add_argument("--repeat", type=int, default=1, help="runs; the best is reported")
     args = ap.parse_args(argv)
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "n/a"
+    if args.spot:
+        traj = recording(args.spot)
+        rec = Recogniser(LIBRARY_DIR)
+        best = None
+        for _ in range(max(1, args.repeat)):
+            t0 = time.perf_counter()
+            base = sample(traj.movement, traj.body, times=traj.times[: min(len(traj.times), 1000)])  # warm
+            t1 = time.perf_counter()
+            spans = rec.find(traj)
+            t2 = time.perf_counter()
+            if best is None or t2 - t1 < best[0]:
+                best = (t2 - t1, len(spans))
+        print(f"spotting a {args.spot:g}-minute recording ({len(traj.times):,} samples at 120 Hz, every class): "
+              f"{best[0]:.2f} s, {best[1]} occurrences (load average {load})")
+        return 0
     work = movements(args.n, args.seed)
+    body = default_body()
     best = None
     for run in range(max(1, args.repeat)):
-        clf = Classifier(LIBRARY_DIR, grammar=default_grammar(GRAMMAR_DIR))  # a fresh grammar: nothing parsed yet
-        clf.classify(work[0][0], work[0][1], explain=False)  # warm the code paths
-        clf.timings.reset()
+        rec = Recogniser(LIBRARY_DIR)
+        rec.classify(work[0][0], work[0][1], explain=False)  # warm the code paths
+        rec.timings.reset()
+        t0 = time.perf_counter()
+        for mv, pose in work:
+            rec.trajectory(mv, pose, body)
+        base = time.perf_counter() - t0
         hits = 0
         t0 = time.perf_counter()
-        if args.single:
-            for mv, pose in work:
-                r = clf.classify(mv, pose, explain=False)
+        if args.many:
+            for r in rec.classify_many([w[0] for w in work], [w[1] for w in work], explain=False):
                 hits += bool(r.matches)
         else:
-            for r in clf.classify_many([w[0] for w in work], [w[1] for w in work], explain=False):
-                hits += bool(r.matches)
+            for mv, pose in work:
+                hits += bool(rec.classify(mv, pose, explain=False).matches)
         wall = time.perf_counter() - t0
-        tm = clf.timings
+        tm = rec.timings
         if best is None or wall < best[0]:
-            best = (wall, tm.sampling, tm.criteria, tm.parsing, hits, len(clf.classes))
-        if args.repeat > 1:
-            print(f"run {run + 1}: {len(work) / wall:,.0f} movements/s")
-    wall, sampling, criteria, parsing, hits, n_classes = best
-    other = max(0.0, wall - sampling - criteria - parsing)
-    load = ", ".join(f"{x:.2f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "n/a"
+            best = (wall, base, tm.sampling, tm.events, tm.parsing, tm.criteria, hits, len(rec.classes))
+    wall, base, sampling, events, parsing, criteria, hits, n_classes = best
     print(f"{len(work)} movements x {n_classes} classes in {wall:.2f} s: {len(work) / wall:,.0f} movements/s "
-          f"({hits} with at least one class; {'one at a time' if args.single else 'in batches'}; "
-          f"{'best of ' + str(args.repeat) + '; ' if args.repeat > 1 else ''}load average {load})")
-    for name, v in (("sampling", sampling), ("criteria", criteria), ("parsing", parsing), ("other", other)):
-        print(f"  {name:9s} {v:7.3f} s  {100 * v / wall:5.1f}%")
+          f"({hits} with at least one class; {'classify_many' if args.many else 'one at a time'}; load average {load})")
+    print(f"baseline, sampling the same movements alone: {len(work) / base:,.0f} movements/s; "
+          f"recognition costs {wall / base:.1f}x the sampling")
+    for name, v in (("sampling", sampling), ("events", events), ("parse+decide", parsing)):
+        print(f"  {name:13s} {v:7.3f} s  {100 * v / wall:5.1f}%")
     return 0
 
 

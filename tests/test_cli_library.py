@@ -41,7 +41,7 @@ def test_init_load_list_show_query_export(db, capsys, tmp_path):
     assert [e["kind"] for e in json.loads(out)] == ["class"]
     rc, out, _ = run(capsys, "query", "--admits", "raise_both_hands_high", "--json")
     data = json.loads(out)
-    assert data["admitted_by"] == ["raise_both_hands_forward", "raise_both_hands_high"] and data["classes"] == ["raise_both_hands", "raise_hand"]
+    assert data["admitted_by"] == ["raise_both_hands_forward", "raise_both_hands_high", "raise_both_hands_up"] and data["classes"] == ["raise_both_hands", "raise_hand"]
     rc, out, _ = run(capsys, "query", "--joint", "neck", "--closed")
     assert rc == 0 and "nod_yes" in out and "nod " not in out
     rc, out, _ = run(capsys, "query", "--classes", "wave_both_hands")

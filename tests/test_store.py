@@ -110,7 +110,7 @@ def test_admitting_matches_scan(lib):
         want = {x.name for x in everything if type(x.movement) is type(e.movement) and x.movement.admits(e.movement)}
         assert got == want and e.name in got, e.name
     m = lib.movement("raise_right_hand_slow").movement
-    assert {c.name for c in lib.classes_admitting(m)} == {"raise_hand", "raise_right_hand", "raise_right_hand_slowly"}
+    assert {c.name for c in lib.classes_admitting(m)} == {"raise_right_hand", "raise_right_hand_slowly"}  # 120 deg: not the reference's arm-up raise_hand
 
 
 def test_admits_sign_and_tolerance(lib):

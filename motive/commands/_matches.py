@@ -12,15 +12,14 @@ __all__ = ["matches_for"]
 
 
 def _classify(resolved: Resolved, path: str, args: argparse.Namespace):
-    from ..recognition import default_classifier  # noqa: PLC0415
+    from ..recognition import default_recogniser  # noqa: PLC0415
 
-    clf = default_classifier()
+    rec = default_recogniser()
     if resolved.source == "bvh":
-        from ..mocap import load_capture  # noqa: PLC0415
+        from ._capture import read_trajectory  # noqa: PLC0415
 
-        cap = load_capture(path, getattr(args, "skeleton", None), report=False)
-        return clf.classify_trajectory(cap.trajectory, cap.movement, explain=False)
-    return clf.classify(resolved.movement, resolved.initial, resolved.body, explain=False)
+        return rec.classify(read_trajectory(path, getattr(args, "skeleton", None)), explain=False)
+    return rec.classify(resolved.movement, resolved.initial, resolved.body, explain=False)
 
 
 def _exemplars(args: argparse.Namespace) -> tuple[dict[str, tuple[str, ...]], Any]:

@@ -1,15 +1,16 @@
 """``motive classify``: name the classes of movements, with explanations.
 
-``motive classify NAME|FILE... [--initial POSE] [--explain] [--near-misses] [--json | --jsonl]``
+motive classify NAME|FILE... [--initial POSE] [--spans] [--explain] [--near-misses] [--json | --jsonl]
 
-Each input is a movement of the library (the database given by ``--db`` or the
-default one when it exists, else the shipped ``library/`` files, else a
-reference example), a library text file (``.toml``: every movement in it) or
-a captured ``.bvh`` file (read, retargeted and fitted by
-:func:`motive.mocap.load_capture`, classified from its first frame). Open
-movements are reported as always / sometimes / never per class. ``--jsonl``
-prints one JSON object per input as soon as it is classified, so many inputs
-run in one process.
+Each input is a movement of the library (the database given by --db or the
+default one when it exists, else the shipped library files, else a
+reference example), a library text file (.toml: every movement in it) or a
+captured .bvh file (read, retargeted onto the default body and classified
+from its trajectory). Open movements are reported as always / sometimes /
+never per class. --spans lists every occurrence of every class with its
+start and end (seconds) instead of the classes of the whole input. --jsonl
+prints one JSON object per input (per span with --spans) as soon as it is
+found, so many inputs run in one process.
 """
 
 from __future__ import annotations
@@ -28,7 +29,9 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                        description=__doc__.split("\n\n")[1] if __doc__ else None)
     p.add_argument("inputs", nargs="+", metavar="NAME|FILE")
     p.add_argument("--initial", metavar="POSE", help="initial pose (a library pose name) for symbolic movements")
-    p.add_argument("--explain", action="store_true", help="show which criteria held, by how much, and parse trees")
+    p.add_argument("--explain", action="store_true",
+                   help="show the event stream with times, parse trees, probabilities and criteria margins")
+    p.add_argument("--spans", action="store_true", help="every occurrence of every class, with start and end times")
     p.add_argument("--near-misses", action="store_true", help="also show classes that narrowly failed, and why")
     p.add_argument("--jsonl", action="store_true", help="one JSON object per input, one per line")
     p.add_argument("--db", metavar="URL", default=None, help="library database (default: $MOTIVE_DB or the default database, else the shipped files)")
@@ -152,16 +155,15 @@ def _inputs(args: argparse.Namespace, src: _Source) -> Iterator[tuple[str, str, 
 def _classify_one(clf: Any, name: str, kind: str, payload: Any, args: argparse.Namespace) -> dict:
     explain = args.explain or args.near_misses
     if kind == "capture":
-        try:
-            from ..mocap import load_capture  # noqa: PLC0415
-        except ImportError:
-            raise CommandError("classifying .bvh files needs motive.mocap.load_capture") from None
+        from ._capture import read_trajectory  # noqa: PLC0415
+
         if not payload.exists():
             raise CommandError(f"{payload}: no such file")
-        cap = load_capture(payload)
-        r = clf.classify_trajectory(cap.trajectory, cap.movement, explain=explain, near_misses=args.near_misses)
-        out = {"input": name, "source": "bvh", **r.to_dict(explain)}
-        return out
+        traj = read_trajectory(payload)
+        if args.spans:
+            return {"input": name, "source": "bvh", "spans": [s.to_dict() for s in clf.find(traj)]}
+        r = clf.classify(traj, explain=explain, near_misses=args.near_misses)
+        return {"input": name, "source": "bvh", **_result_dict(r, explain), "_result": r}
     mv, pose, body = payload
     if getattr(args, "body_override", None) is not None:
         body = args.body_override
@@ -176,8 +178,17 @@ def _classify_one(clf: Any, name: str, kind: str, payload: Any, args: argparse.N
     if mv.is_open:
         verdicts = clf.classify_open(mv, pose, body, members=args.members, seed=args.seed)
         return {"input": name, "open": True, "classes": [v.to_dict() for v in verdicts if v.verdict != "never"]}
+    if args.spans:
+        return {"input": name, "spans": [s.to_dict() for s in clf.find(mv, initial=pose, body=body)]}
     r = clf.classify(mv, pose, body, explain=explain, near_misses=args.near_misses)
-    return {"input": name, **r.to_dict(explain), "_result": r}
+    return {"input": name, **_result_dict(r, explain), "_result": r}
+
+
+def _result_dict(r: Any, explain: bool) -> dict:
+    d = r.to_dict(explain)
+    if explain:
+        d["tokens"] = [e.token for e in r.events]
+    return d
 
 
 def _text(obj: dict, args: argparse.Namespace) -> str:
@@ -189,11 +200,19 @@ def _text(obj: dict, args: argparse.Namespace) -> str:
         vs = obj["_violations"]
         more = f" (+{len(vs) - 1} more)" if len(vs) > 1 else ""
         return f"{obj['input']}: cannot be performed by body {obj['body']!r}: {vs[0]}{more}"
+    if "spans" in obj:
+        head = f"{obj['input']}: " + (f"{len(obj['spans'])} occurrence(s)" if obj["spans"] else "no class found")
+        return "\n".join([head] + [f"  {s['start']:8.2f} - {s['end']:8.2f} s  {s['class']}  (p = {s['probability']:.2f})"
+                                    for s in obj["spans"]])
     names = [m["class"] for m in obj["matches"]]
-    lines = [f"{obj['input']}: " + (", ".join(names) if names else "no class")]
+    lines = [f"{obj['input']}: " + (", ".join(f"{m['class']} ({m['probability']:.2f})" for m in obj["matches"])
+                                    if names else "no class")]
     if r is not None and (args.explain or args.near_misses):
-        if r.tokens:
-            lines.append("  tokens: " + " ".join(t.text for t in r.tokens))
+        if r.events and args.explain:
+            lines.append(f"  events ({len(r.events)}):")
+            lines.extend("    " + str(e) for e in r.events[:200])
+            if len(r.events) > 200:
+                lines.append(f"    ... {len(r.events) - 200} more (--json lists them all)")
         for m in r.matches if args.explain else []:
             lines.append(f"  {m.name}")
             lines.extend(m.lines())
@@ -229,7 +248,11 @@ def run(args: argparse.Namespace) -> int:
             if args.jsonl:
                 obj.pop("_result", None)
                 obj.pop("_violations", None)
-                sys.stdout.write(json.dumps(obj) + "\n")
+                if "spans" in obj:
+                    for sp in obj["spans"]:
+                        sys.stdout.write(json.dumps({"input": obj["input"], **sp}) + "\n")
+                else:
+                    sys.stdout.write(json.dumps(obj) + "\n")
                 sys.stdout.flush()
             else:
                 results.append(obj)

@@ -1,10 +1,14 @@
-"""``motive learn``: re-estimate the grammar's rule probabilities from the library's exemplars.
+"""``motive learn``: re-estimate the event grammar's rule probabilities from the library's exemplars.
 
-Every exemplar of every class is lexed and parsed with ``grammars/movement.cfg``;
-the productions of its parse (the one that contains its class's symbol, when it
-has one) are counted, every rule once more (add-one smoothing), and
-:func:`nltk.induce_pcfg` turns the counts into probabilities. The result is
-written atomically to ``grammars/movement.pcfg`` (or ``--out``).
+motive learn [--db URL | --classes PATH...] [--grammar CFG] [--out PCFG] [--dry-run] [--json]
+
+Classes and exemplars come from --classes, else the database (--db, else
+$MOTIVE_DB or the default database when it exists), else the shipped library
+files. Every exemplar of every class is sampled, turned into events and
+parsed as its class's grammar symbol (grammars/events.cfg); the rules of the
+parses are counted with add-one smoothing and the probabilities written
+atomically to grammars/events.pcfg (or --out). With no exemplar that parses,
+nothing is written. Exemplars that do not parse are named.
 """
 
 from __future__ import annotations
@@ -12,47 +16,52 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ..cli import emit
+from ..cli import CommandError, emit
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser("learn", parents=[common], help="re-estimate grammar rule probabilities from the exemplars",
                        description=__doc__.split("\n\n")[1] if __doc__ else None)
-    p.add_argument("--db", metavar="URL", default=None, help="library database to read classes and exemplars from")
+    p.add_argument("--db", metavar="URL", default=None,
+                   help="library database to read classes and exemplars from (default: $MOTIVE_DB or the default "
+                        "database when it exists, else the shipped files)")
     p.add_argument("--classes", metavar="PATH", action="append", help="library files or folders instead")
-    p.add_argument("--grammar", metavar="CFG", default=None, help="grammar rules (default grammars/movement.cfg)")
+    p.add_argument("--grammar", metavar="CFG", default=None, help="event grammar rules (default grammars/events.cfg)")
     p.add_argument("--out", metavar="PCFG", default=None, help="where to write (default beside the rules, .pcfg)")
     p.add_argument("--dry-run", action="store_true", help="estimate and report, but write nothing")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..recognition.classes import LIBRARY_DIR, load_classes  # noqa: PLC0415
-    from ..recognition.grammar import GRAMMAR_DIR, MovementGrammar, learn, write_pcfg  # noqa: PLC0415
-    from ..recognition.lexer import lex  # noqa: PLC0415
+    from ..recognition.classes import load_classes  # noqa: PLC0415
+    from ..recognition.learning import learn_event_grammar, write_event_pcfg  # noqa: PLC0415
+    from ..recognition.recogniser import EVENTS_CFG, EventGrammar, Recogniser  # noqa: PLC0415
 
-    cfg = Path(args.grammar) if args.grammar else GRAMMAR_DIR / "movement.cfg"
+    cfg = Path(args.grammar) if args.grammar else EVENTS_CFG
     out = Path(args.out) if args.out else cfg.with_suffix(".pcfg")
-    if args.classes:
-        cs = load_classes([Path(p) for p in args.classes])
-    elif args.db:
-        cs = load_classes(args.db if "://" in args.db else f"sqlite:///{args.db}")
-    else:
-        cs = load_classes(LIBRARY_DIR)
-    g = MovementGrammar.from_files(cfg)
-    samples = []
-    for c in cs:
-        for ex in c.exemplars:
-            if ex not in cs.exemplars:
-                continue
-            mv = cs.exemplars[ex][0]
-            terms, _ = g.terminals(lex(mv))
-            samples.append((terms, c.symbol))
-    new, report = learn(g, samples)
-    report.update({"rules": str(cfg), "out": str(out), "written": not args.dry_run})
+    try:
+        if args.classes:
+            cs = load_classes([Path(p) for p in args.classes])
+        elif args.db:
+            cs = load_classes(args.db if "://" in args.db else f"sqlite:///{args.db}")
+        else:
+            cs = load_classes(None)  # $MOTIVE_DB or the default database, else the shipped files
+        grammar = EventGrammar(cfg.read_text(encoding="utf-8"), None, str(cfg))
+        rec = Recogniser(cs, grammar=grammar)
+    except (OSError, ValueError) as exc:
+        raise CommandError(f"learn: {exc}") from None
+    learned = learn_event_grammar(rec)
+    report = {**learned.report(), "classes": cs.source or "library", "rules": str(cfg), "out": str(out)}
+    lines = [f"  not parsed: {c} exemplar {e}: {r}" for c, e, r in learned.unparsed]
+    if not learned.parsed:
+        report["written"] = False
+        emit(args, report, "\n".join([f"learn: no exemplar parsed ({report['exemplars']} found in {report['classes']}); "
+                                      f"{out} left unchanged"] + lines))
+        return 1
+    report["written"] = not args.dry_run
     if not args.dry_run:
-        write_pcfg(new, out, header=f"# Rule probabilities for {cfg.name}, estimated by `motive learn` from "
-                                    f"{report['exemplars']} exemplar(s) with add-one smoothing. Do not edit: edit {cfg.name} and re-run.")
-    emit(args, report, f"{'estimated' if args.dry_run else 'wrote'} {out}: {report['productions']} rules from "
-                       f"{report['exemplars']} exemplars ({report['unparsed']} not parsed)")
+        write_event_pcfg(learned, out, cfg.name)
+    head = (f"{'estimated (dry run, nothing written)' if args.dry_run else 'wrote'} {out}: {report['productions']} rules "
+            f"from {len(learned.parsed)} of {report['exemplars']} exemplars")
+    emit(args, report, "\n".join([head] + lines))
     return 0

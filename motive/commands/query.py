@@ -51,10 +51,10 @@ def run(args: argparse.Namespace) -> int:
         if args.feasible_for:
             from ..store.feasibility import feasibility
 
-            from ..recognition import Classifier  # noqa: PLC0415
+            from ..recognition import Recogniser  # noqa: PLC0415
 
             body = lib.body(args.feasible_for).body
-            clf = Classifier(lib)
+            clf = Recogniser(lib)
             rep = feasibility(lib, body, classify=lambda m, initial, b: clf.classify(m, initial, b, explain=False).names)
             lines = [f"body {body.name!r}: {len(rep.feasible)} movement(s) feasible, {len(rep.infeasible)} not"
                      + (f", {len(rep.skipped)} skipped" if rep.skipped else "")]

@@ -119,7 +119,11 @@ class Detector:
     during : str or None
         The state detector that gates the swings.
     floor, relative : float
-        The swing hysteresis: ``max(floor, relative * largest swing)``.
+        The swing hysteresis: ``max(floor, relative * largest swing)``
+        (for travel detectors, ``floor`` is the least speed, body heights per second).
+    measure, ends, reference
+        Swing detectors: ``"angle"`` or ``"length"``; whether the stretch's
+        ends count as turning points; the axis angles are measured from.
     joints : tuple of str
         The joints whose motion times the onset of a state.
     """
@@ -136,6 +140,8 @@ class Detector:
     relative: float = 0.35
     joints: tuple[str, ...] = ()
     measure: str = "angle"
+    ends: bool = False
+    reference: tuple[float, float, float] | None = None
 
     @property
     def tokens(self) -> tuple[str, ...]:
@@ -194,12 +200,17 @@ class DetectorSet:
     suppresses : dict
         ``class -> classes it wins over`` when both hold over overlapping
         times (a hard negative over the gesture it resembles).
+    explains : dict
+        ``class -> classes inside it`` that spotting does not report
+        separately (a wave explains the raise it begins with); both still
+        hold when a whole movement is classified.
     """
 
     def __init__(self, detectors: Mapping[str, Detector], suppresses: Mapping[str, tuple[str, ...]] | None = None,
-                 source: str = ""):
+                 source: str = "", explains: Mapping[str, tuple[str, ...]] | None = None):
         self.detectors = dict(detectors)
         self.suppresses = {k: tuple(v) for k, v in (suppresses or {}).items()}
+        self.explains = {k: tuple(v) for k, v in (explains or {}).items()}
         self.source = source
         for d in self.detectors.values():
             if d.kind == "swing" and d.during is not None and d.during not in self.detectors:
@@ -225,7 +236,7 @@ class DetectorSet:
 def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where: str) -> Detector:
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
-             "relative", "measure", "joint", "min_speed"}
+             "relative", "measure", "joint", "min_speed", "ends", "reference"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
@@ -253,7 +264,9 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         if measure not in ("angle", "length"):
             raise ValueError(f"{where}: measure must be 'angle' or 'length', got {measure!r}")
         return Detector(name, "swing", desc, None, 0.0, (seg[0], seg[1]), _vec(d.get("along", "x"), f"{where}: along"),
-                        d.get("during"), floor, rel, joints=(seg[0], seg[1]), measure=measure)
+                        d.get("during"), floor, rel, joints=(seg[0], seg[1]), measure=measure,
+                        ends=bool(d.get("ends", False)),
+                        reference=_vec(d["reference"], f"{where}: reference") if "reference" in d else None)
     if kind == "travel":
         j = d.get("joint")
         sp = d.get("min_speed")
@@ -295,10 +308,14 @@ def load_detectors(path: str | Path | None = None) -> DetectorSet:
             raw[name] = dict(d)
             order.append((name, dict(d), f"{p}: detector.{name}"))
     dets = {name: _detector(name, body, raw, where) for name, body, where in order}
-    sup = data.get("suppresses", {})
-    if not isinstance(sup, Mapping) or not all(isinstance(v, list) for v in sup.values()):
-        raise ValueError(f"{p}: [suppresses] maps a class to a list of classes")
-    return DetectorSet(dets, {k: tuple(v) for k, v in sup.items()}, str(p))
+    tabs = {}
+    for key in ("suppresses", "explains"):
+        t = data.get(key, {})
+        if not isinstance(t, Mapping) or not all(isinstance(v, list) and all(isinstance(x, str) for x in v)
+                                                 for v in t.values()):
+            raise ValueError(f"{p}: [{key}] maps a class to a list of class names")
+        tabs[key] = {k: tuple(v) for k, v in t.items()}
+    return DetectorSet(dets, tabs["suppresses"], str(p), tabs["explains"])
 
 
 _DEFAULT: DetectorSet | None = None
@@ -332,30 +349,32 @@ def _speed(f: Features, joints: tuple[str, ...]) -> Array:
     return v.max(axis=0)
 
 
-def _onset(speed: Array, lo: int, hi: int) -> int:
-    """The last sample in ``[lo, hi]`` before which motion towards ``hi`` began (speed under 15% of its peak)."""
+def _onset(speed: Array, lo: int, hi: int, t: Array) -> int:
+    """Where the motion into the state at ``hi`` began: the last sample in ``[lo, hi]`` slower than 15% of
+    the peak speed of the second before ``hi`` (``lo`` when there is none)."""
     if hi <= lo:
         return hi
     w = speed[lo:hi + 1]
-    peak = w.max()
+    near = w[t[lo:hi + 1] >= t[hi] - 1.0]
+    peak = near.max() if near.size else 0.0
     if peak <= 1e-9:
         return hi
     quiet = np.nonzero(w < 0.15 * peak)[0]
-    quiet = quiet[quiet < int(np.argmax(w))] if quiet.size else quiet
     return lo + int(quiet[-1]) if quiet.size else lo
 
 
-def _offset(speed: Array, lo: int, hi: int) -> int:
-    """The first sample in ``[lo, hi]`` where the motion that began at ``lo`` has come to rest."""
+def _offset(speed: Array, lo: int, hi: int, t: Array) -> int:
+    """Where the motion out of the state at ``lo`` ended: the first sample in ``[lo, hi]`` slower than 15%
+    of the peak speed of the second after ``lo`` (``hi`` when there is none)."""
     if hi <= lo:
         return lo
     w = speed[lo:hi + 1]
-    peak = w.max()
+    near = w[t[lo:hi + 1] <= t[lo] + 1.0]
+    peak = near.max() if near.size else 0.0
     if peak <= 1e-9:
         return lo
-    k = int(np.argmax(w))
-    quiet = np.nonzero(w[k:] < 0.15 * peak)[0]
-    return lo + k + int(quiet[0]) if quiet.size else hi
+    quiet = np.nonzero(w < 0.15 * peak)[0]
+    return lo + int(quiet[0]) if quiet.size else hi
 
 
 def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
@@ -396,7 +415,7 @@ def state_events(d: Detector, f: Features, assume_entry: float | None = None) ->
     for k, (a, b) in enumerate(zip(a_s.tolist(), b_s.tolist())):
         nxt = int(a_s[k + 1]) if k + 1 < a_s.size else T - 1
         if a > 0:
-            s = _onset(speed, prev_end, a)
+            s = _onset(speed, prev_end, a, t)
             out.append(Event(d.name + "+", float(min(t[s], edges[a])), float(edges[a]), 1.0, d.name))
         elif assume_entry is not None:
             out.append(Event(d.name + "+", float(t[0]), float(t[0]), float(assume_entry), d.name))
@@ -405,7 +424,7 @@ def state_events(d: Detector, f: Features, assume_entry: float | None = None) ->
             out.append(Event(d.name, float(edges[a]), float(t[-1] if b == T else edges[b]), 1.0, d.name,
                              float(edges[b] - edges[a]) if b < T else float(t[-1] - edges[a])))
         if b < T:
-            e = _offset(speed, b, nxt)
+            e = _offset(speed, b, nxt, t)
             out.append(Event(d.name + "-", float(edges[b]), float(max(t[e], edges[b])), 1.0, d.name))
         prev_end = b
     return out
@@ -420,8 +439,13 @@ def _smooth(x: Array, width: int) -> Array:
     return np.convolve(xp, k, mode="valid")
 
 
-def _turning_points(s: Array, hyst: float) -> NDArray[np.int64]:
-    """Indices of alternating extrema of ``s`` with prominence at least ``hyst`` (the ends of ``s`` excluded)."""
+def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int64]:
+    """Indices of alternating extrema of ``s`` with prominence at least ``hyst``.
+
+    The ends of ``s`` are included only with ``ends`` (when the signal moved
+    at least ``hyst`` away from them): for a wave the arrival into the
+    stretch is not a swing, for a nod the dip from the start is.
+    """
     from scipy.signal import find_peaks  # noqa: PLC0415
 
     if s.size < 3 or hyst <= 0:
@@ -440,18 +464,34 @@ def _turning_points(s: Array, hyst: float) -> NDArray[np.int64]:
         first = np.concatenate([[True], grp[best][1:] != grp[best][:-1]])
         keep = np.sort(best[first])
         idx, kind = idx[keep], kind[keep]
-    # the ends of the stretch are not turning points: the arrival into the gate
-    # and the departure from it are one-way movements, not swings
-    return idx.astype(np.int64)
+    if not ends:
+        return idx.astype(np.int64)
+    if idx.size == 0:
+        lo_i, hi_i = int(np.argmin(s)), int(np.argmax(s))
+        if s[hi_i] - s[lo_i] < hyst:
+            return np.zeros(0, dtype=np.int64)
+        idx = np.array([i for i in sorted({lo_i, hi_i}) if 0 < i < s.size - 1], dtype=np.int64)
+    head = [0] if (idx.size == 0 or idx[0] > 0) and abs(s[idx[0] if idx.size else -1] - s[0]) >= hyst else []
+    tail = [s.size - 1] if idx.size and idx[-1] < s.size - 1 and abs(s[idx[-1]] - s[-1]) >= hyst else []
+    return np.array(head + idx.tolist() + tail, dtype=np.int64)
 
 
 def swing_signal(d: Detector, f: Features) -> Array:
-    """The swing angle of ``d``'s segment towards ``d.along``, degrees, ``(T,)`` (smoothed over ~0.08 s)."""
+    """The swing signal of ``d``, ``(T,)``, smoothed over ~0.08 s.
+
+    ``asin(u . along)`` in degrees for the segment's unit direction ``u``; with
+    a ``reference`` axis ``atan2(u . along, u . reference)`` (the angle from
+    that axis, monotone over half a turn, for swings that pass the
+    horizontal); with ``measure = "length"`` the segment's length in body heights.
+    """
     a, b = d.segment
     u = f.positions_t(b) - f.positions_t(a)
     n = np.linalg.norm(u, axis=-1)
     if d.measure == "length":
         s = n / f.height
+    elif d.reference is not None:
+        # the angle from the reference axis towards along, in their plane: monotone over half a turn
+        s = np.degrees(np.arctan2(u @ np.asarray(d.along), u @ np.asarray(d.reference)))
     else:
         c = (u @ np.asarray(d.along)) / np.where(n < 1e-12, 1.0, n)
         s = np.degrees(np.arcsin(np.clip(c, -1.0, 1.0)))
@@ -475,12 +515,12 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
         if b - a < 3:
             continue
         seg = s[a:b]
-        tp = _turning_points(seg, 0.5 * d.floor)
+        tp = _turning_points(seg, 0.5 * d.floor, d.ends)
         if tp.size < 2:
             continue
         biggest = float(np.max(np.abs(np.diff(seg[tp]))))
         hyst = max(d.floor, d.relative * biggest)
-        tp = _turning_points(seg, 0.5 * hyst)
+        tp = _turning_points(seg, 0.5 * hyst, d.ends)
         if tp.size < 2:
             continue
         amp = np.abs(np.diff(seg[tp]))

@@ -76,7 +76,19 @@ class Derivation:
 
     @property
     def probability(self) -> float:
+        """The derivation's probability: rules times confidences times errors."""
         return math.exp(self.logp)
+
+    def rules(self) -> int:
+        """How many productions the derivation applies."""
+        return 1 + sum(v.rules() for kind, v in self.children if kind == "rule")
+
+    @property
+    def score(self) -> float:
+        """Evidence times the geometric mean of the rule probabilities: in ``[0, 1]``, comparable between
+        derivations of different lengths (what a match reports as its probability)."""
+        rules = self.logp - self.log_evidence
+        return math.exp(self.log_evidence + rules / max(1, self.rules()))
 
     @property
     def evidence(self) -> float:

@@ -98,8 +98,9 @@ class Match:
         The class, or ``"<class> <adverb>"`` for an automatic qualification.
     held : bool
     probability : float
-        Of the class's best derivation (rules, event confidences, errors); 1
-        for a class decided by criteria alone.
+        Of the class's best derivation: its evidence times the geometric mean
+        of its rule probabilities (so that a long wave and a short raise
+        compare); the raw product is ``symbol["probability"]``.
     evidence : float
         Event confidences times error probabilities (decides ``held`` against :data:`HOLD`).
     start, end : float or None
@@ -465,7 +466,8 @@ class Recogniser:
         chart = self.grammar.parser.chart([e.token for e in stream], [e.confidence for e in stream], {symbol},
                                           min_evidence)
         out = [c[symbol] for c in chart.values()]
-        out.sort(key=lambda d: (-(d.log_evidence >= math.log(HOLD) - 1e-12), -d.logp, -(d.end - d.start)))
+        # the holding derivations first, the one that explains most of the stream (its longest span) first
+        out.sort(key=lambda d: (-(d.log_evidence >= math.log(HOLD) - 1e-12), -(d.end - d.start), -d.logp))
         return out
 
     def _times(self, d: Derivation, stream: list[Event]) -> tuple[float, float]:
@@ -590,9 +592,9 @@ class Recogniser:
                     if explain or near_misses:
                         m.missing, m.near = self._absent(c.symbol, fd.stream, f)
                 else:
-                    prob, ev = d.probability, d.evidence
+                    prob, ev = d.score, d.evidence
                     ok = ev >= HOLD - 1e-12
-                    m.symbol = {"symbol": c.symbol, "found": ok, "span": [d.start, d.end], "probability": prob}
+                    m.symbol = {"symbol": c.symbol, "found": ok, "span": [d.start, d.end], "probability": d.probability}
                     m.start, m.end = fd.start, fd.end
                     m.specificity = len(d.events())
                     if explain or near_misses or not ok:
@@ -706,7 +708,9 @@ class Recogniser:
         occurrences that hold (evidence at least :data:`HOLD`) are taken best
         first without overlapping one another. An occurrence is dropped when
         a class that refines it, or suppresses it, has an occurrence over
-        most of its time (a raise inside a wave is the wave). Classes without
+        most of its time, or when another class asked for explains it
+        (``[explains]`` in ``detectors.toml``: a raise inside a wave is the
+        wave). Classes without
         a symbol of their own (adverbs) are not spotted.
         """
         traj = self.trajectory(x, initial, body)
@@ -729,6 +733,11 @@ class Recogniser:
             got = cache.get(c.symbol)
             if got is None:
                 got = cache[c.symbol] = self._spot(c.symbol, events)
+            if c.criteria:
+                # the moment criteria, on the stretch the occurrence covers
+                got = [s for s in got if all(cr.outcome(Features.from_trajectory(_sliced(traj, s.start, s.end), None,
+                                                                                 captured=True)).held
+                                             for cr in c.criteria)]
             spans[n] = [replace(s, name=n) for s in got]
         # refinements hold only where what they refine holds
         for n in sorted(spans, key=self._depth_of):
@@ -739,6 +748,7 @@ class Recogniser:
         for n, ss in spans.items():
             beaters = [c.name for c in self.classes if n in c.refines and c.name in spans]
             beaters += [a for a, losers in self.detectors.suppresses.items() if n in losers and a in spans]
+            beaters += [a for a, inner in self.detectors.explains.items() if n in inner and a in spans and a in want]
             for k, s in enumerate(ss):
                 if any(_ov(s, p) >= 0.5 * max(1e-9, s.end - s.start) for b in beaters for p in spans[b]):
                     drop[n].add(k)
@@ -754,7 +764,7 @@ class Recogniser:
             a, b = self._times(d, stream)
             if any(not (b <= x0 or a >= x1) for x0, x1, _ in chosen):
                 continue
-            chosen.append((a, b, d.probability))
+            chosen.append((a, b, d.score))
         return [Span(symbol, a, b, p) for a, b, p in sorted(chosen)]
 
     # -- open movements -----------------------------------------------------------------------
