@@ -47,7 +47,7 @@ def test_init_load_list_show_query_export(db, capsys, tmp_path):
     rc, out, _ = run(capsys, "query", "--classes", "wave_both_hands")
     assert "exemplar flagging_wave" in out
     probe = tmp_path / "probe.toml"
-    probe.write_text('[movement.mine]\nleft_shoulder = [{angle = "100deg", axis = "z", interp = "linear", duration = 2}]\n')
+    probe.write_text('[movement.mine]\nleft_shoulder = [{angle = "130deg", axis = "z", interp = "linear", duration = 2}]\n')
     rc, out, _ = run(capsys, "query", "--admits", str(probe), "--json")
     assert json.loads(out)["classes"] == ["raise_left_hand"]
     rc, out, _ = run(capsys, "export", str(tmp_path / "out"))

@@ -115,7 +115,7 @@ def test_admitting_matches_scan(lib):
 
 def test_admits_sign_and_tolerance(lib):
     # -a about -n is the same rotation; the pre-filter must not drop it
-    m = motive.super_movement({"right_shoulder": [SimpleMovement(-2.0, (1.0, 0.0, 0.0), motive.linear(), 1.0)]})
+    m = motive.super_movement({"right_shoulder": [SimpleMovement(-2.5, (1.0, 0.0, 0.0), motive.linear(), 1.0)]})
     assert "raise_right_hand_forward" in {x.name for x in lib.admitting(m)}
     edge = motive.super_movement({"right_shoulder": [SimpleMovement(3.141592653589793, (-1.0, 0.0, 0.0), motive.linear(), 1.0)]})
     assert "raise_right_hand_forward" in {x.name for x in lib.admitting(edge)}

@@ -14,6 +14,12 @@ its events are the grammar's terminals. Two kinds:
     the last pose is held after a movement ends) and ``NAME-`` (left, when
     the run ends before the last sample; it ends where the joints came to
     rest).
+``travel`` / ``step``
+    The hips travelling along an axis (body heights per second, smoothed over
+    half a second), or a joint of a lifted leg (its foot ``lift`` body heights
+    above the other) moving along an axis relative to the hips: stepping, also
+    on the spot.
+    They emit events as state detectors do.
 ``swing``
     Oscillation of a segment, as the signed angle (degrees) of its direction
     towards ``along`` (``asin(u . along)``), while a state detector
@@ -87,6 +93,17 @@ class Event:
     confidence: float = 1.0
     detector: str = ""
     amount: float = 0.0
+
+    @property
+    def order(self) -> tuple[float, int, str]:
+        """Sort key of the event stream: the moment the event is detected (an entry at its end, where the
+        state is entered; a hold or an exit at its start; a swing at its start), entries before holds
+        before exits."""
+        if self.token.endswith("+"):
+            return (self.end, 0, self.token)
+        if self.token.endswith("-"):
+            return (self.start, 2, self.token)
+        return (self.start, 1, self.token)
 
     def __str__(self) -> str:
         c = "" if self.confidence >= 0.999 else f" p={self.confidence:.2f}"
@@ -236,7 +253,7 @@ class DetectorSet:
 def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where: str) -> Detector:
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
-             "relative", "measure", "joint", "min_speed", "ends", "reference"}
+             "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
@@ -275,7 +292,15 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         ms = float(d.get("min_seconds", 0.0))
         return Detector(name, "travel", desc, None, ms, (j, j), _vec(d.get("along", "z"), f"{where}: along"),
                         None, float(sp), 0.0, joints=(j,))
-    raise ValueError(f"{where}: kind must be 'state', 'swing' or 'travel', got {kind!r}")
+    if kind == "step":
+        j, ft, o, sp = d.get("joint"), d.get("foot"), d.get("other"), d.get("min_speed")
+        if not all(isinstance(x, str) for x in (j, ft, o)) or not isinstance(sp, (int, float)):
+            raise ValueError(f"{where}: a step detector needs joint (the one that moves), foot and other (the feet) "
+                             "and min_speed (body heights/s)")
+        return Detector(name, "step", desc, None, float(d.get("min_seconds", 0.0)), (ft, o),
+                        _vec(d.get("along", "-z"), f"{where}: along"), None, float(sp), float(d.get("lift", 0.02)),
+                        joints=(j, ft, o, str(d.get("hip", "hip"))))
+    raise ValueError(f"{where}: kind must be 'state', 'swing', 'travel' or 'step', got {kind!r}")
 
 
 def load_detectors(path: str | Path | None = None) -> DetectorSet:
@@ -383,7 +408,18 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
     st = f.cache.get(key)
     if st is not None:
         return st
-    if d.kind == "travel":
+    if d.kind == "step":
+        t = f.times
+        if t.size < 3:
+            st = np.zeros(t.size, dtype=bool)
+        else:
+            knee, foot, other, hip = d.joints
+            lifted = (f.positions_t(foot)[:, 1] - f.positions_t(other)[:, 1]) / f.height >= d.relative
+            z = (f.positions_t(knee) - f.positions_t(hip)) @ np.asarray(d.along) / f.height
+            dt = float(np.median(np.diff(t)))
+            v = _smooth(np.gradient(z, t), max(1, int(round(0.1 / max(dt, 1e-6)))))
+            st = lifted & (v >= d.floor)
+    elif d.kind == "travel":
         t = f.times
         if t.size < 3:
             st = np.zeros(t.size, dtype=bool)

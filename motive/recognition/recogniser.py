@@ -134,6 +134,7 @@ class Match:
     suppressed_by: str | None = None
     specificity: int = 0
     near: bool = True
+    core_end: float | None = None
 
     def rank_key(self) -> tuple:
         return (-self.specificity, -self.depth, 0 if self.adverb else 1, -self.probability, self.name)
@@ -451,7 +452,7 @@ class Recogniser:
         mv = traj.movement
         captured = mv is None or not getattr(mv, "tracks", ())
         by = detect(f, self.detectors, self._needed, assume_entry=ASSUMED_ENTRY if captured else None)
-        evs = sorted((e for v in by.values() for e in v), key=lambda e: (e.start, e.end, e.token))
+        evs = sorted((e for v in by.values() for e in v), key=lambda e: e.order)
         return f, evs
 
     # -- parsing -----------------------------------------------------------------------
@@ -474,16 +475,24 @@ class Recogniser:
         used = d.events() or list(range(d.start, d.end))
         return min(stream[k].start for k in used), max(stream[k].end for k in used)
 
+    @staticmethod
+    def _core_end(d: Derivation, stream: list[Event]) -> float:
+        """When the derivation's last state ends, not counting the way out of it (an exit's return to rest)."""
+        used = d.events() or list(range(d.start, d.end))
+        ends = [stream[k].end for k in used if not stream[k].token.endswith("-")]
+        return max(ends) if ends else max(stream[k].start for k in used)
+
     def _absent(self, symbol: str, stream: list[Event], f: Features) -> tuple[list[str], bool]:
         """What is missing for ``symbol`` to parse, with the detectors' margins, and whether it came close.
 
-        Close: every missing state detector has at most two conditions failing at
-        its best sample, by at most 0.1 (body heights or radians), and every
-        missing swing detector swung at least half its floor.
+        Close: some missing state detector has at most two conditions failing at
+        its best sample, by at most 0.1 (body heights or radians), or some
+        missing swing detector swung at least half its floor (a symbol's
+        alternatives need different detectors: one close one is enough).
         """
         have = {e.token for e in stream}
         out: list[str] = []
-        near = True
+        near = False
         for name in sorted({t.rstrip("+-") for t in self.grammar.parser.terminals_of(symbol)}):
             det = self.detectors.detectors.get(name)
             if det is None or any(t in have for t in det.tokens):
@@ -494,7 +503,7 @@ class Recogniser:
                     out.append(f"{name}: inside from the start, never entered")
                     continue
                 failing = [p for p in o.parts if not p.held] if o.parts else [o]
-                near = near and len(failing) <= 2 and all(p.score >= -0.1 for p in failing)
+                near = near or (len(failing) <= 2 and all(p.score >= -0.1 for p in failing))
                 why = "; ".join(p.detail for p in failing) if o.parts else o.detail
                 out.append(f"{name} never entered: {why}")
             elif det.kind == "swing":
@@ -502,10 +511,9 @@ class Recogniser:
 
                 sig = swing_signal(det, f)
                 rng = float(sig.max() - sig.min()) if sig.size else 0.0
-                near = near and rng >= 0.5 * det.floor
+                near = near or rng >= 0.5 * det.floor
                 out.append(f"{name}: no swing of at least {det.floor:g} (range {rng:.3g})")
             else:
-                near = False
                 out.append(f"{name}: never detected")
         return out, near
 
@@ -596,6 +604,7 @@ class Recogniser:
                     ok = ev >= HOLD - 1e-12
                     m.symbol = {"symbol": c.symbol, "found": ok, "span": [d.start, d.end], "probability": d.probability}
                     m.start, m.end = fd.start, fd.end
+                    m.core_end = self._core_end(d, fd.stream)
                     m.specificity = len(d.events())
                     if explain or near_misses or not ok:
                         m.missing = self._describe(d, fd.stream, ok)
@@ -624,17 +633,36 @@ class Recogniser:
         for n in names:
             check(n)
         # suppression: a holding class wins over the classes it suppresses when their times overlap
-        for a, losers in self.detectors.suppresses.items():
-            ma = memo.get(a)
-            if ma is None or not ma.held or ma.start is None:
-                continue
-            for b in losers:
-                mb = memo.get(b)
-                if mb is None or not mb.held:
-                    continue
-                if mb.start is None or _overlap(ma, mb) >= 0.5 * max(1e-9, mb.end - mb.start):
-                    mb.held = False
-                    mb.suppressed_by = a
+        # (over half the loser's time); of two classes that suppress each other, the one whose
+        # state lasts later (the movement goes on in it; then the more probable) stays
+        held = [memo[n] for n in names if memo[n].held]
+        sup = self.detectors.suppresses
+
+        def beats(k: Match, m: Match) -> bool:
+            if m.name not in sup.get(k.name, ()) or k.start is None:
+                return False
+            if m.start is not None and _overlap(k, m) < 0.5 * max(1e-9, m.end - m.start):
+                return False
+            if k.name in sup.get(m.name, ()):  # mutual: the one the movement goes on in (its state lasts later) wins
+                ck = k.core_end if k.core_end is not None else -1.0
+                cm = m.core_end if m.core_end is not None else -1.0
+                return (round(ck, 3), k.probability, m.name) > (round(cm, 3), m.probability, k.name)
+            return True
+
+        # a class is dropped when a class that is not dropped beats it (iterated to a fixed point)
+        dropped: dict[str, str] = {}
+        for _ in range(len(held) + 1):
+            now = {}
+            for m in held:
+                by = next((k for k in held if k is not m and k.name not in dropped and beats(k, m)), None)
+                if by is not None:
+                    now[m.name] = by.name
+            if now == dropped:
+                break
+            dropped = now
+        for n, by in dropped.items():
+            memo[n].held = False
+            memo[n].suppressed_by = by
         # a refinement of a suppressed class does not hold either
         for n in sorted(names, key=self._depth_of):
             m = memo[n]
