@@ -472,8 +472,22 @@ class Recogniser:
         return out
 
     def _times(self, d: Derivation, stream: list[Event]) -> tuple[float, float]:
+        """Start and end (seconds) of an occurrence: its events, and the way out of the states it holds.
+
+        When the derivation does not use the exit of a state it holds (the
+        grammar lets a gesture end either way), the exit that follows the
+        hold still ends the occurrence: the hand lowered after a raise or a
+        wave belongs to it.
+        """
         used = d.events() or list(range(d.start, d.end))
-        return min(stream[k].start for k in used), max(stream[k].end for k in used)
+        start = min(stream[k].start for k in used)
+        end = max(stream[k].end for k in used)
+        holds = {stream[k].token: stream[k].end for k in used
+                 if stream[k].token == stream[k].detector and not stream[k].token.endswith(("+", "-"))}
+        for e in stream[max(used) + 1:]:
+            if e.token.endswith("-") and abs(holds.get(e.token[:-1], -1e9) - e.start) < 0.05:
+                end = max(end, e.end)
+        return start, end
 
     @staticmethod
     def _core_end(d: Derivation, stream: list[Event]) -> float:
