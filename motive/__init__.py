@@ -37,7 +37,10 @@ Further on, each with its own help:
 
 * ``motive.store.Library`` -- the movement library in a database
   (``library["salute"]``, ``"salute" in library``, ``for entry in library``);
-* ``motive.classify`` -- classes of movements from criteria and a grammar;
+* ``classify(movement_or_trajectory, initial=None, body=None)`` -> ranked
+  classes, and ``find(trajectory)`` -> the gestures in a long recording, with
+  start and end times (``motive.recognition``: detectors, timed events and a
+  probabilistic grammar);
 * ``motive.mocap`` -- BVH capture in (retargeted and fitted) and out;
 * ``motive.view`` -- windows, offscreen images and plots (the ``view`` and
   ``plot`` extras);
@@ -86,6 +89,16 @@ from .timing import Ease, InterpFn, Linear, Profile, Table, combine_interp, ease
 
 __version__ = "0.1.0"
 
+
+def __getattr__(name: str):
+    """``motive.classify`` and ``motive.find`` (:mod:`motive.recognition`), imported on first use."""
+    if name in ("classify", "find"):
+        from . import recognition  # noqa: PLC0415
+
+        return getattr(recognition.api, name)
+    raise AttributeError(f"module 'motive' has no attribute {name!r}")
+
+
 # No ``__all__``: with one, pydoc's help(motive) prints every class and
 # function above in full (1,600 lines) instead of this guide. ``VOCABULARY``
 # lists the public names (what ``motive repl`` puts in scope).
@@ -97,4 +110,5 @@ VOCABULARY = (
     "append", "combine", "combine_duration", "combine_rotation", "merge", "mirror", "repeat", "scale_time",
     "angle_between", "axis", "qmul", "quat", "slerp",
     "Ease", "InterpFn", "Linear", "Profile", "Table", "combine_interp", "ease", "interp", "linear",
+    "classify", "find",
 )

@@ -163,7 +163,7 @@ class Library:
     def load(cls) -> "Library":
         files = {p.name: p.read_bytes() for p in sorted(LIBRARY.glob("*.toml"))}
         doc = read_paths([LIBRARY])
-        from motive.classify.classes import classes_from_document  # noqa: PLC0415 - imported once, not timed in a case
+        from motive.recognition.classes import classes_from_document  # noqa: PLC0415 - imported once, not timed in a case
 
         classes_from_document(doc)
         known: dict[str, set[str]] = collections.defaultdict(set)
@@ -201,7 +201,7 @@ def check_library(data: bytes, path: Path, lib: Library) -> str:
         if not np.all(np.isfinite(tr.positions)):
             raise Finding(f"movement {e.name!r}: non-finite positions")
     if doc.classes:
-        from motive.classify.classes import classes_from_document  # noqa: PLC0415
+        from motive.recognition.classes import classes_from_document  # noqa: PLC0415
 
         try:
             classes_from_document(doc, str(path))

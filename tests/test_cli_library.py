@@ -42,13 +42,13 @@ def test_init_load_list_show_query_export(db, capsys, tmp_path):
     assert [e["kind"] for e in json.loads(out)] == ["class"]
     rc, out, _ = run(capsys, "query", "--admits", "raise_both_hands_high", "--json")
     data = json.loads(out)
-    assert data["admitted_by"] == ["raise_both_hands_forward", "raise_both_hands_high"] and data["classes"] == ["raise_both_hands", "raise_hand"]
+    assert data["admitted_by"] == ["raise_both_hands_forward", "raise_both_hands_high", "raise_both_hands_up"] and data["classes"] == ["raise_both_hands", "raise_hand"]
     rc, out, _ = run(capsys, "query", "--joint", "neck", "--closed")
     assert rc == 0 and "nod_yes" in out and "nod " not in out
     rc, out, _ = run(capsys, "query", "--classes", "wave_both_hands")
     assert "exemplar flagging_wave" in out
     probe = tmp_path / "probe.toml"
-    probe.write_text('[movement.mine]\nleft_shoulder = [{angle = "100deg", axis = "z", interp = "linear", duration = 2}]\n')
+    probe.write_text('[movement.mine]\nleft_shoulder = [{angle = "130deg", axis = "z", interp = "linear", duration = 2}]\n')
     rc, out, _ = run(capsys, "query", "--admits", str(probe), "--json")
     assert json.loads(out)["classes"] == ["raise_left_hand"]
     rc, out, _ = run(capsys, "export", str(tmp_path / "out"))

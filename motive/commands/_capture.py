@@ -1,8 +1,10 @@
 """A ``.bvh`` file on the command line: one way to read it, map it and report its problems.
 
-Every command that reads a capture (``import``, ``export-bvh`` and the
-viewing commands through :mod:`._resolve`) takes :func:`add_capture_arguments`
-and reads with :func:`read_capture`.
+Every command that reads a capture (``import``, ``export-bvh``, the viewing
+commands through :mod:`._resolve`, ``classify`` and ``find``) takes
+:func:`add_capture_arguments` and reads with :func:`read_capture`; the
+recognising commands take the capture as a trajectory, without fitting, from
+:func:`read_trajectory`.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from typing import Any
 
 from ..cli import CommandError, warn
 
-__all__ = ["add_capture_arguments", "capture_error", "read_capture"]
+__all__ = ["add_capture_arguments", "capture_error", "read_capture", "read_trajectory"]
 
 
 def capture_error(path: Path | str, exc: Exception) -> CommandError:
@@ -70,3 +72,22 @@ def add_capture_arguments(p: argparse.ArgumentParser, prefix: str = "for a .bvh 
     p.add_argument("--partial", action="store_true",
                    help=f"{prefix}accept a skeleton mapping that leaves joints of the body's limbs out (they are "
                         "carried rigidly; default: refuse it, naming them)")
+
+
+def read_trajectory(path: Path | str, args: argparse.Namespace | None = None, bvh: Any = None) -> Any:
+    """A ``.bvh`` file as a :class:`~motive.kinematics.Trajectory` on the default body, without fitting.
+
+    What the recogniser reads (fitting simple movements is for import and
+    storage). ``args`` supplies ``--skeleton``, ``--lenient`` and ``--partial``
+    (:func:`add_capture_arguments`); without it the file is read strictly with
+    a detected skeleton. ``bvh``: the file already read (it is not read
+    again). Errors are one-line :class:`CommandError` s.
+    """
+    from ..mocap import trajectory_from_bvh  # noqa: PLC0415
+
+    if bvh is None:
+        bvh, _ = read_capture(Path(path), getattr(args, "lenient", False))
+    try:
+        return trajectory_from_bvh(bvh, getattr(args, "skeleton", None), partial=getattr(args, "partial", False))
+    except ValueError as exc:  # mapping errors are ValueErrors with a located message
+        raise capture_error(path, exc) from None

@@ -12,15 +12,15 @@ __all__ = ["matches_for", "moved_joints", "peak_time"]
 
 
 def _classify(resolved: Resolved, path: str, args: argparse.Namespace):
-    from ..classify import default_classifier  # noqa: PLC0415
+    from ..recognition import default_recogniser  # noqa: PLC0415
 
-    clf = default_classifier()
+    rec = default_recogniser()
     if resolved.source == "bvh":
-        from ..mocap import load_capture  # noqa: PLC0415
+        from ._capture import read_trajectory  # noqa: PLC0415
 
-        cap = load_capture(path, getattr(args, "skeleton", None), report=False)
-        return clf.classify_trajectory(cap.trajectory, cap.movement, explain=False), cap.trajectory
-    result = clf.classify(resolved.movement, resolved.initial, resolved.body, explain=False)
+        traj = read_trajectory(path, args, resolved.bvh)
+        return rec.classify(traj, explain=False), traj
+    result = rec.classify(resolved.movement, resolved.initial, resolved.body, explain=False)
     return result, resolved.trajectory(30.0)
 
 

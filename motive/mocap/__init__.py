@@ -26,7 +26,7 @@ from .bvh import (
     read_bvh,
     write_bvh,
 )
-from .capture import Capture, capture_from_bvh, load_capture
+from .capture import Capture, capture_from_bvh, load_capture, load_trajectory, trajectory_from_bvh
 from .export import euler_zxy, export_bvh, movement_to_bvh, trajectory_to_bvh
 from .fuzz import fuzz_target
 from .fit import Fit, FitReport, fit_error, fit_tracks
@@ -51,6 +51,8 @@ __all__ = [
     "Capture",
     "load_capture",
     "capture_from_bvh",
+    "load_trajectory",
+    "trajectory_from_bvh",
     "Retargeted",
     "retarget_bvh",
     "IncompleteMappingError",

@@ -22,7 +22,7 @@ from .fit import FitReport, fit_tracks
 from .presets import SkeletonMapping
 from .retarget import Retargeted, retarget_bvh
 
-__all__ = ["Capture", "load_capture", "capture_from_bvh"]
+__all__ = ["Capture", "load_capture", "capture_from_bvh", "load_trajectory", "trajectory_from_bvh"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,9 +79,36 @@ def capture_from_bvh(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | Ske
     ft = bvh.frame_time if bvh.frame_time > 0 else 1.0 / 30.0
     fit = fit_tracks(r.local, r.fitted_joints, ft, r.body, tolerance_deg=tolerance_deg, max_steps=max_steps,
                      min_duration=min_duration, name=name, report=report)
+    return Capture(r.body, fit.movement, fit.initial, fit.report, _trajectory(r, fit.movement), r, name)
+
+
+def _trajectory(r: Retargeted, movement: SuperMovement) -> Trajectory:
+    """The retargeted capture's forward kinematics as a trajectory (base following the capture's root)."""
     g, p = forward_kinematics(r.body, r.local, r.root_positions)
-    tr = Trajectory(r.times, r.body.joints, r.local, g, p, r.body, fit.movement)
-    return Capture(r.body, fit.movement, fit.initial, fit.report, tr, r, name)
+    return Trajectory(r.times, r.body.joints, r.local, g, p, r.body, movement)
+
+
+def trajectory_from_bvh(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
+                        body: Body | None = None, *, face_forward: bool = True, partial: bool = False) -> Trajectory:
+    """A BVH already read, retargeted onto ``body`` (default body), as a trajectory without fitting.
+
+    What the recogniser reads: ``times (T,)`` seconds, local and body-frame
+    orientations ``(T, J, 4)``, positions ``(T, J, 3)`` metres; its movement
+    is empty (no simple movements are fitted). See
+    :func:`~motive.mocap.retarget.retarget_bvh` for the options.
+    """
+    r = retarget_bvh(bvh, skeleton, body, face_forward=face_forward, partial=partial)
+    return _trajectory(r, SuperMovement(()))
+
+
+def load_trajectory(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
+                    body: Body | None = None, *, strict: bool = False, **options) -> Trajectory:
+    """Read a BVH file and retarget it onto ``body`` as a trajectory, without fitting.
+
+    ``strict`` as in :func:`load_capture`; ``options``: ``face_forward``,
+    ``partial`` (:func:`trajectory_from_bvh`).
+    """
+    return trajectory_from_bvh(read_bvh(Path(path), strict=strict), skeleton, body, **options)
 
 
 def load_capture(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
