@@ -90,9 +90,14 @@ from .timing import Ease, InterpFn, Linear, Profile, Table, combine_interp, ease
 __version__ = "0.1.0"
 
 
+#: Names imported on first use (the recogniser and nltk take as long to import as the rest of motive):
+#: ``from motive import classify, find`` works; ``from motive import *`` leaves them out.
+LAZY = ("classify", "find")
+
+
 def __getattr__(name: str):
     """``motive.classify`` and ``motive.find`` (:mod:`motive.recognition`), imported on first use."""
-    if name in ("classify", "find"):
+    if name in LAZY:
         from . import recognition  # noqa: PLC0415
 
         return getattr(recognition.api, name)

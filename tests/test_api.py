@@ -24,9 +24,20 @@ def test_the_vocabulary_is_importable_and_named_in_the_guide():
 
 
 def test_star_import_keeps_the_vocabulary():
-    code = "from motive import *; import motive; missing = [n for n in motive.VOCABULARY if n not in globals()]; print(missing)"
+    """``from motive import *`` gives the model's vocabulary; the recogniser's two names are imported by name."""
+    code = ("from motive import *; import motive; "
+            "print([n for n in motive.VOCABULARY if n not in globals() and n not in motive.LAZY])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "[]"
+    assert set(motive.LAZY) == {"classify", "find"} <= set(motive.VOCABULARY)
+
+
+def test_classify_and_find_are_functions_imported_on_first_use():
+    code = ("import sys, motive; before = 'motive.recognition' in sys.modules; "
+            "from motive import classify, find; print(before, callable(classify), callable(find), "
+            "'motive.recognition' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == "False True True True"
 
 
 def test_repl_namespace_has_the_vocabulary_and_the_library(tmp_path, monkeypatch):

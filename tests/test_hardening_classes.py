@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from motive.classify.classes import load_classes
+from motive.recognition.classes import load_classes
 from motive.cli import main
 from motive.notation import NotationError
 from motive.store import Library
