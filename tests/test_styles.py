@@ -59,7 +59,7 @@ def test_the_report_counts_what_it_is_given():
 
 
 @pytest.mark.xfail(strict=False,
-                   reason="issue 11's acceptance floor (0.97) is not reached yet: the recogniser measures 0.747 "
+                   reason="issue 11's acceptance floor (0.97) is not reached yet: the recogniser measures 0.784 "
                           "on the 1,050-movement suite (scripts/evaluate_styles.py); passes once it does")
 def test_a_slice_of_the_style_suite_is_recognised_at_the_floor():
     specs = suite_specs(len(LABELS), seed=11)  # one of every label, a different seed from the scripts'
