@@ -47,7 +47,7 @@ def _init_worker() -> None:
 
 def classify_clip(path: str) -> dict:
     """Read and classify one clip from its trajectory; never raises (errors are reported per clip)."""
-    from motive.commands._capture import read_trajectory
+    from motive.commands._trajectory import read_trajectory
 
     t0 = time.perf_counter()
     try:

@@ -16,7 +16,7 @@ def _classify(resolved: Resolved, path: str, args: argparse.Namespace):
 
     rec = default_recogniser()
     if resolved.source == "bvh":
-        from ._capture import read_trajectory  # noqa: PLC0415
+        from ._trajectory import read_trajectory  # noqa: PLC0415
 
         return rec.classify(read_trajectory(path, getattr(args, "skeleton", None)), explain=False)
     return rec.classify(resolved.movement, resolved.initial, resolved.body, explain=False)

@@ -155,7 +155,7 @@ def _inputs(args: argparse.Namespace, src: _Source) -> Iterator[tuple[str, str, 
 def _classify_one(clf: Any, name: str, kind: str, payload: Any, args: argparse.Namespace) -> dict:
     explain = args.explain or args.near_misses
     if kind == "capture":
-        from ._capture import read_trajectory  # noqa: PLC0415
+        from ._trajectory import read_trajectory  # noqa: PLC0415
 
         if not payload.exists():
             raise CommandError(f"{payload}: no such file")

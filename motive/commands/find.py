@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
                                f"{', '.join(sorted(rec.classes.classes))}")
         path = Path(target)
         if path.suffix.lower() == ".bvh":
-            from ._capture import read_trajectory  # noqa: PLC0415
+            from ._trajectory import read_trajectory  # noqa: PLC0415
 
             if not path.is_file():
                 raise CommandError(f"{path}: no such file")
