@@ -57,13 +57,14 @@ from numpy.typing import NDArray
 
 from .criteria import Criterion, _vec, criterion_from_dict
 from .features import Features
+from .grammar import GRAMMAR_DIR
 
 __all__ = ["Detector", "DetectorSet", "Event", "load_detectors", "detect", "DETECTORS_FILE"]
 
 Array = NDArray[np.float64]
 
 #: The shipped detector definitions.
-DETECTORS_FILE = Path(__file__).resolve().parent.parent.parent / "grammars" / "detectors.toml"
+DETECTORS_FILE = GRAMMAR_DIR / "detectors.toml"
 
 _SIDES = {"right": {"side": "right", "other": "left", "out": "-x", "in": "x"},
           "left": {"side": "left", "other": "right", "out": "x", "in": "-x"}}

@@ -48,6 +48,7 @@ from .classes import ADVERBS, ClassDef, load_classes
 from .criteria import Outcome
 from .detectors import DetectorSet, Event, default_detectors, detect
 from .features import Features, sample_times
+from .grammar import GRAMMAR_DIR
 from .parser import Derivation, EventParser
 
 __all__ = ["Recogniser", "Match", "Result", "Span", "OpenVerdict", "Timings", "EventGrammar", "default_recogniser",
@@ -59,9 +60,8 @@ HOLD = 0.5
 ASSUMED_ENTRY = 0.6
 #: Sample rate (Hz) at which symbolic movements are turned into trajectories.
 RATE = 40.0
-_GRAMMARS = Path(__file__).resolve().parent.parent.parent / "grammars"
-EVENTS_CFG = _GRAMMARS / "events.cfg"
-EVENTS_PCFG = _GRAMMARS / "events.pcfg"
+EVENTS_CFG = GRAMMAR_DIR / "events.cfg"
+EVENTS_PCFG = GRAMMAR_DIR / "events.pcfg"
 
 
 # ---------------------------------------------------------------------------
