@@ -38,8 +38,8 @@ __all__ = ["TASKS", "Job", "BatchReport", "BatchError", "find_clips", "file_sha2
            "classify_capture", "read_jsonl_done"]
 
 TASKS = ("import", "classify")
-#: Default fit tolerance (degrees RMS per joint) per task: import keeps the movement, classify reads the trajectory.
-DEFAULT_TOLERANCE = {"import": 5.0, "classify": 10.0}
+#: Default fit tolerance of import (degrees RMS per joint); classify reads the trajectory and fits nothing.
+DEFAULT_TOLERANCE = 5.0
 #: ``source`` recorded for entries imported by a batch (``Library.export`` writes them to this file).
 IMPORT_SOURCE = "captures.toml"
 
@@ -118,41 +118,34 @@ def file_sha256(path: str | os.PathLike) -> str:
 
 
 # -- the worker side ----------------------------------------------------------
-_CLASSIFIERS: dict[Any, Any] = {}
+_RECOGNISERS: dict[Any, Any] = {}
 
 
-def _classifier(classes: Any) -> Any:
-    """This process's classifier over ``classes`` (built once per source)."""
-    if classes not in _CLASSIFIERS:
-        try:  # the recogniser's new home first, then today's
-            from motive.recognition import Classifier, default_classifier  # type: ignore[import-not-found]  # noqa: PLC0415
-        except ImportError:
-            from motive.classify import Classifier, default_classifier  # noqa: PLC0415
-        _CLASSIFIERS[classes] = default_classifier() if classes is None else Classifier(classes)
-    return _CLASSIFIERS[classes]
+def _recogniser(classes: Any) -> Any:
+    """This process's :class:`~motive.recognition.Recogniser` over ``classes`` (built once per source)."""
+    if classes not in _RECOGNISERS:
+        from .recognition import Recogniser, default_recogniser  # noqa: PLC0415
+
+        _RECOGNISERS[classes] = default_recogniser() if classes is None else Recogniser(classes)
+    return _RECOGNISERS[classes]
 
 
-def _new_api() -> Any:
-    """``motive.classify`` when motive exports it as a function (the recogniser API), else ``None``."""
-    import motive  # noqa: PLC0415
+def classify_capture(trajectory: Any, classes: Any = None, spans: bool = False) -> dict[str, Any]:
+    """The one place batch work calls the recogniser: a captured clip's classes (and spans).
 
-    f = getattr(motive, "classify", None)
-    return f if callable(f) else None
-
-
-def classify_capture(capture: Any, classes: Any = None) -> list[str]:
-    """The ranked class names of a captured clip: the one place batch work calls the recogniser.
-
-    Uses ``motive.classify(trajectory)`` when motive exports it as a function
-    (the recogniser API) and no ``classes`` are given, else a
-    ``Classifier(classes).classify_trajectory``; ``classes`` is any source
-    ``load_classes`` accepts (default: the worker's default library).
+    ``trajectory``: the clip retargeted onto the body, not fitted
+    (:func:`motive.mocap.load_trajectory`), as ``motive classify FILE.bvh``
+    reads it. ``classes``: any source :func:`~motive.recognition.load_classes`
+    accepts (default: the worker's default library). Returns ``{"classes":
+    ranked names, "frames": T}`` and, with ``spans``, ``"spans"``: every
+    occurrence as ``{class, start, end, probability}`` (seconds).
     """
-    recognise = _new_api()
-    if recognise is not None and classes is None:
-        r = recognise(capture.trajectory)
-        return list(r.names) if hasattr(r, "names") else [getattr(m, "name", m) for m in r]
-    return list(_classifier(classes).classify_trajectory(capture.trajectory, capture.movement, explain=False).names)
+    rec = _recogniser(classes)
+    out: dict[str, Any] = {"classes": list(rec.classify(trajectory, explain=False).names),
+                           "frames": int(len(trajectory.times))}
+    if spans:
+        out["spans"] = [s.to_dict() for s in rec.find(trajectory)]
+    return out
 
 
 def _entry_name(path: Path) -> str:
@@ -215,16 +208,15 @@ def run_job(job: Job) -> dict[str, Any]:
     t0 = time.perf_counter()
     entries: list[Any] = []
     try:
-        from .mocap import load_capture  # noqa: PLC0415
+        from .mocap import load_capture, load_trajectory  # noqa: PLC0415
 
         o = job.options
-        tol = float(o.get("tolerance") or DEFAULT_TOLERANCE[job.task])
-        cap = load_capture(job.path, o.get("skeleton"), tolerance_deg=tol, report=job.task == "import")
-        if job.task == "classify":
-            result: dict[str, Any] = {"classes": classify_capture(cap, o.get("classes")), "steps": cap.movement.step_count,
-                                      "frames": int(len(cap.trajectory.times))}
+        if job.task == "classify":  # from the trajectory, without fitting
+            result: dict[str, Any] = classify_capture(load_trajectory(job.path, o.get("skeleton")), o.get("classes"),
+                                                      bool(o.get("spans")))
         elif job.task == "import":
-            result, entries = _import(job, cap)
+            tol = float(o.get("tolerance") or DEFAULT_TOLERANCE)
+            result, entries = _import(job, load_capture(job.path, o.get("skeleton"), tolerance_deg=tol))
         else:
             raise ValueError(f"unknown task {job.task!r}; expected one of {', '.join(TASKS)}")
         ok, error = True, None
@@ -243,8 +235,8 @@ def _preload(task: str, classes: Any) -> None:
     """Import (and for classify build the classifier) before forking, so forked workers start ready."""
     from . import mocap  # noqa: F401, PLC0415
 
-    if task == "classify" and not (_new_api() is not None and classes is None):
-        _classifier(classes)
+    if task == "classify":
+        _recogniser(classes)
 
 
 # -- outputs -------------------------------------------------------------------

@@ -72,12 +72,12 @@ def test_classify_parallel_writes_as_it_goes(clips, tmp_path, capsys):
     recs = {Path(r["file"]).stem: r for r in lines(out)}
     assert set(recs) == set(MOVEMENTS) | {"broken"}
     # the same classes as classifying each clip in this process
-    from motive.mocap import load_capture
+    from motive.mocap import load_trajectory
 
     for n in ["nod_yes", "bow_polite"]:
         f = recs[n]["file"]
-        want = batch.classify_capture(load_capture(f, tolerance_deg=10.0, report=False), OPTS["classes"])
-        assert recs[n]["result"]["classes"] == want and want
+        want = batch.classify_capture(load_trajectory(f), OPTS["classes"])
+        assert recs[n]["result"] == want and want["classes"]
         assert recs[n]["sha256"] == batch.file_sha256(f)
     assert recs["nod_yes"]["result"]["classes"][0].startswith("nod")
 
@@ -197,21 +197,18 @@ def test_errors(clips, tmp_path, monkeypatch, capsys):
     assert "--workers must be >= 1" in capsys.readouterr().err
 
 
-def test_adapter_prefers_the_recogniser_api(clips, monkeypatch):
-    import motive
-    from motive.mocap import load_capture
+def test_batch_classify_is_motive_classify_of_the_trajectory(clips, tmp_path):
+    """One clip's batch result is what ``motive.classify`` and ``motive.find`` say of its unfitted trajectory."""
+    from motive import classify, find
+    from motive.mocap import load_trajectory
 
-    cap = load_capture(clips / "nod_yes.bvh", tolerance_deg=10.0, report=False)
-    today = batch.classify_capture(cap, OPTS["classes"])
-    got = []
-
-    class Found:
-        names = ["nod"]
-
-    def recognise(traj):  # what `from motive import classify` will be: a function of a Trajectory
-        got.append(traj)
-        return Found()
-
-    monkeypatch.setattr(motive, "classify", recognise, raising=False)
-    assert batch.classify_capture(cap) == ["nod"] and got == [cap.trajectory]
-    assert batch.classify_capture(cap, OPTS["classes"]) == today  # explicit classes: the Classifier path
+    traj = load_trajectory(clips / "nod_yes.bvh")
+    got = batch.classify_capture(traj, spans=True)
+    assert got["classes"] == classify(traj, explain=False).names and got["classes"][0].startswith("nod")
+    assert got["frames"] == len(traj.times)
+    assert got["spans"] == [s.to_dict() for s in find(traj)] and got["spans"]
+    assert {"class", "start", "end", "probability"} <= set(got["spans"][0])
+    out = tmp_path / "spans.jsonl"
+    rep = run_batch("classify", [clips / "nod_yes.bvh"], jsonl=out, workers=1, options={"spans": True})
+    assert rep.ok == 1
+    assert lines(out)[0]["result"] == got

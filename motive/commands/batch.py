@@ -29,20 +29,22 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     run.add_argument("--scheduler", metavar="ADDRESS", default=None,
                      help="run on the Dask distributed scheduler at ADDRESS (tcp://host:8786) instead of local processes")
     run.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None, help="bandai, cmu, mixamo or a mapping file (default: detect)")
-    run.add_argument("--tolerance", type=float, default=None, metavar="DEG",
-                     help="fit each joint within DEG degrees RMS (default 5 for import, 10 for classify)")
     run.add_argument("--retries", type=int, default=1, metavar="N", help="resubmissions of a clip whose worker died (default 1)")
     pi = bsub.add_parser("import", parents=[common, db_options(), run], help="fit every clip into a movement and store it",
                          description="Read, retarget and fit every BVH file into a movement and its initial pose; with --store "
                                      "add both to the library (one transaction per clip, entries named after the files).")
     pi.add_argument("--prefix", default="", help="prefix of the stored names (default none: the file's stem)")
+    pi.add_argument("--tolerance", type=float, default=None, metavar="DEG",
+                    help="fit each joint within DEG degrees RMS (default 5)")
     pi.set_defaults(func=run_batch_command, task="import")
     pc = bsub.add_parser("classify", parents=[common, db_options(), run], help="name the classes of every clip",
-                         description="Read, retarget and fit every BVH file and classify it from its first frame; one JSON "
+                         description="Read and retarget every BVH file and classify its trajectory (nothing is fitted); one JSON "
                                      "object per clip (classes ranked) to --jsonl, and with --store to the library's clips table.")
     pc.add_argument("--classes", metavar="URL|PATH", default=None,
                     help="classes to use: a database URL or library files every worker reaches (default: each worker's "
                          "default library, $MOTIVE_DB there, else the shipped files)")
+    pc.add_argument("--spans", action="store_true",
+                    help="also every occurrence of every class in each clip, with start and end times (as motive find)")
     pc.set_defaults(func=run_batch_command, task="classify")
     p.set_defaults(func=needs_subcommand(p, "a task"))
 
@@ -53,17 +55,19 @@ def run_batch_command(args: argparse.Namespace) -> int:
 
     if args.workers is not None and args.workers < 1:
         raise CommandError(f"--workers must be >= 1, got {args.workers}")
-    if args.tolerance is not None and not args.tolerance > 0:
+    if getattr(args, "tolerance", None) is not None and not args.tolerance > 0:
         raise CommandError(f"--tolerance must be > 0, got {args.tolerance}")
     if args.retries < 0:
         raise CommandError(f"--retries must be >= 0, got {args.retries}")
     if not args.store and args.jsonl is None:
         raise CommandError(f"batch {args.task}: nothing would keep the results; give --store, --jsonl OUT, or both")
-    options = {"tolerance": args.tolerance, "skeleton": args.skeleton}
+    options = {"skeleton": args.skeleton}
     if args.task == "classify":
         options["classes"] = args.classes
+        options["spans"] = args.spans
     else:
         options["prefix"] = args.prefix
+        options["tolerance"] = args.tolerance
     from tqdm import tqdm
 
     def on_result(res: dict) -> None:
