@@ -536,7 +536,9 @@ def _gait(c: _Ctx, t0: float, run: bool, backwards: bool) -> float:
             fl = (elbow + (10 if sgn > 0 else 0)) * _DEG
             arms.update(arm_pose(side, u, _FWD if abs(e) < 80 * _DEG else _UP, fl, math.radians(60)))
         for side, sgn in (("right", s), ("left", -s)):
-            arms.update(leg_pose(side, sgn * hip * _DEG, (5 if sgn > 0 else 15) * _DEG))
+            # the leg behind extends less than the one ahead flexes (gait: about 30 degrees
+            # of flexion to 10-20 of extension), and stays inside the hip's extension range
+            arms.update(leg_pose(side, (hip if sgn > 0 else -0.6 * hip) * _DEG, (5 if sgn > 0 else 15) * _DEG))
         arms["spine"] = R.quat(s * twist, _UP)
         return arms
 
