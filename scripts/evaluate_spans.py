@@ -11,8 +11,7 @@ probability). Precision is matched / found, recall matched / true, per class
 and overall; start and end errors are over the matched spans; *near misses*
 are true spans overlapped by a found span of their class that misses the
 tolerance, with the signed offsets (found minus true) of the nearest. The
-recogniser is called through ``scripts/_recognise.py`` only; without
-``find`` the script says so and exits with status 2.
+recogniser is called through ``scripts/_recognise.py`` only.
 
     PYTHONPATH=$PWD .venv/bin/python scripts/evaluate_spans.py [--recordings 20] [--minutes 2] [--workers N] [--json] [--jsonl FILE]
 """
@@ -29,7 +28,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _recognise import api, find_spans, has_find  # noqa: E402
+from _recognise import api, find_spans  # noqa: E402
 
 from motive.generate import GESTURES, recording  # noqa: E402
 
@@ -164,14 +163,6 @@ def main(argv: list[str] | None = None) -> int:
     if a.workers < 1 or a.recordings < 1 or not a.minutes > 0 or not a.tolerance > 0:
         raise SystemExit("evaluate_spans: --workers and --recordings must be >= 1, --minutes and --tolerance > 0")
     _MINUTES = a.minutes
-    if not has_find():
-        msg = ("evaluate_spans: the recogniser has no find() yet (issue 11's `from motive import find`); "
-               f"spotting is not available with {api()}")
-        if a.json:
-            json.dump({"recogniser": api(), "available": False, "error": msg}, sys.stdout, indent=2)
-            print()
-        print(msg, file=sys.stderr)
-        return 2
     from tqdm import tqdm
 
     t0 = time.perf_counter()

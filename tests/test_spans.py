@@ -20,7 +20,6 @@ def _load(name: str):
     return mod
 
 
-recognise = _load("_recognise")
 evaluate_spans = _load("evaluate_spans")
 
 
@@ -57,18 +56,21 @@ def test_the_report_gives_precision_recall_and_errors_per_class():
     assert rep["per_class"]["raise_right_hand"]["precision"] == 0.0
 
 
-def test_without_find_the_script_says_so(capsys):
-    if recognise.has_find():
-        pytest.skip("the recogniser has find(); this checks the message of the fallback")
-    assert evaluate_spans.main(["--recordings", "1"]) == 2
-    assert "no find()" in capsys.readouterr().err
+@pytest.fixture(scope="module")
+def spotted():
+    rows = [evaluate_spans.run_one(i) for i in (0, 1)]
+    assert [r["error"] for r in rows] == [None, None]
+    return rows, evaluate_spans.report(rows, 0.3, 1.0, 1)
 
 
-@pytest.mark.skipif(not recognise.has_find(), reason="issue 11: the recogniser's find() has not landed")
-@pytest.mark.xfail(strict=False, reason="issue 11's spotting floor (precision and recall 0.95) is not reached yet; "
-                                        "scripts/evaluate_spans.py measures it")
-def test_gestures_are_spotted_in_a_recording():
-    row = evaluate_spans.run_one(0)
-    assert row["error"] is None
-    rep = evaluate_spans.report([row], 0.3, 1.0, 1)
-    assert rep["precision"] >= 0.95 and rep["recall"] >= 0.95, row["found"]
+def test_spotting_does_not_regress(spotted):
+    """What spotting reaches today on recordings 0 and 1 (precision 0.63, recall 0.34): a floor against regressions."""
+    rows, rep = spotted
+    assert rep["precision"] >= 0.5 and rep["recall"] >= 0.25, [r["found"] for r in rows]
+
+
+@pytest.mark.xfail(strict=True, reason="issue 11's spotting floor (precision and recall 0.95) is not reached yet; "
+                                       "scripts/evaluate_spans.py measures it; when this passes, drop the mark")
+def test_gestures_are_spotted_in_a_recording(spotted):
+    rows, rep = spotted
+    assert rep["precision"] >= 0.95 and rep["recall"] >= 0.95, [r["found"] for r in rows]

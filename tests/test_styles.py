@@ -32,7 +32,6 @@ evaluate_styles = _load("evaluate_styles")
 
 from motive.generate import GESTURES, LABELS, suite_specs  # noqa: E402
 
-NEW_RECOGNISER = recognise.api() == "motive.classify/find"
 
 
 def test_predictions_take_the_top_ranked_label_of_the_suite():
@@ -58,15 +57,30 @@ def test_the_report_counts_what_it_is_given():
     assert rep["accuracy_by"]["body=tall"] == 0.5
 
 
-@pytest.mark.xfail(strict=False,
-                   reason="issue 11's acceptance floor (0.97) is not reached yet: the recogniser measures 0.784 "
-                          "on the 1,050-movement suite (scripts/evaluate_styles.py); passes once it does")
-def test_a_slice_of_the_style_suite_is_recognised_at_the_floor():
-    specs = suite_specs(len(LABELS), seed=11)  # one of every label, a different seed from the scripts'
+@pytest.fixture(scope="module")
+def slice_rows():
+    """Three of every label (63 movements), from seeds other than the scripts'."""
+    specs = [s for seed in (11, 12, 13) for s in suite_specs(len(LABELS), seed=seed)]
     rows = [evaluate_styles.run_one(s) for s in specs]
     assert not [r["error"] for r in rows if r["error"]]
-    acc = sum(r["correct"] for r in rows) / len(rows)
-    wrong = [(r["label"], r["predicted"]) for r in rows if not r["correct"]]
+    return rows
+
+
+def _accuracy(rows) -> tuple[float, list]:
+    return sum(r["correct"] for r in rows) / len(rows), [(r["label"], r["predicted"]) for r in rows if not r["correct"]]
+
+
+def test_a_slice_of_the_style_suite_does_not_regress(slice_rows):
+    """What the recogniser reaches today (0.873 on this slice, 0.784 on the whole suite): a floor against regressions."""
+    acc, wrong = _accuracy(slice_rows)
+    assert acc >= 0.80, wrong
+
+
+@pytest.mark.xfail(strict=True, reason="issue 11's acceptance floor (0.97) is not reached yet: the recogniser measures "
+                                       "0.784 on the 1,050-movement suite (scripts/evaluate_styles.py); when this passes, "
+                                       "drop the mark")
+def test_a_slice_of_the_style_suite_is_recognised_at_the_floor(slice_rows):
+    acc, wrong = _accuracy(slice_rows)
     assert acc >= 0.97, wrong
-    gestures = [r for r in rows if r["label"] in GESTURES]
+    gestures = [r for r in slice_rows if r["label"] in GESTURES]
     assert all(r["correct"] for r in gestures), wrong
