@@ -133,3 +133,23 @@ def test_frames_of_a_long_render_within_the_limit_are_counted_not_made(monkeypat
     monkeypatch.setattr(off, "frame_times", boom)
     assert main(["render", "salute", "-o", str(tmp_path / "a.gif"), "--fps", "1e9"]) == 1
     assert "7,000,000,001 frames" in _one_line_error(capsys)
+
+
+def test_classify_refuses_more_samples_than_the_limit_before_allocating(tmp_path, capsys):
+    f = _long_movement(tmp_path)
+    tracemalloc.start()
+    try:
+        assert main(["classify", str(f)]) == 1
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    err = _one_line_error(capsys)
+    assert "a 1e+06 s movement at 40 Hz gives 40,000,001 samples, more than --max-samples 250,000" in err
+    assert peak < 50e6  # refused before the 40 M sample times (320 MB) were made
+
+
+@pytest.mark.parametrize("command", [["classify"], ["find", "salute"]])
+def test_classify_and_find_take_max_samples(command, capsys):
+    assert main([*command, "salute", "--max-samples", "100"]) == 1
+    assert "salute: a 7 s movement at 40 Hz gives 281 samples, more than --max-samples 100" in _one_line_error(capsys)
+    assert main([*command, "salute", "--json"]) == 0  # within the default limit

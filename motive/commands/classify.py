@@ -23,6 +23,7 @@ from typing import Any, Iterator
 
 from ..cli import CommandError, emit
 from ._capture import add_capture_arguments
+from ._limits import add_max_samples, limit_error
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -44,6 +45,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--members", type=int, default=24, help="random members per open movement (default 24)")
     p.add_argument("--seed", type=int, default=0, help="seed for the members of open movements")
     add_capture_arguments(p)
+    add_max_samples(p, "samples of a movement (the recogniser samples movements at 40 Hz)")
     p.set_defaults(func=run)
 
 
@@ -230,6 +232,7 @@ def _text(obj: dict, args: argparse.Namespace) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..kinematics import SampleLimitError  # noqa: PLC0415
     from ..recognition import Classifier  # noqa: PLC0415
 
     src = _Source(args.db)
@@ -243,10 +246,13 @@ def run(args: argparse.Namespace) -> int:
             from ..recognition.classes import LIBRARY_DIR  # noqa: PLC0415
 
             classes = LIBRARY_DIR
-        clf = Classifier(classes)
+        clf = Classifier(classes, max_samples=args.max_samples)
         results = []
         for name, kind, payload in _inputs(args, src):
-            obj = _classify_one(clf, name, kind, payload, args)
+            try:
+                obj = _classify_one(clf, name, kind, payload, args)
+            except SampleLimitError as exc:
+                raise limit_error(f"{name}: {exc.what}", exc) from None
             if args.jsonl:
                 obj.pop("_result", None)
                 obj.pop("_violations", None)

@@ -20,6 +20,7 @@ from pathlib import Path
 
 from ..cli import CommandError, emit
 from ._capture import add_capture_arguments
+from ._limits import add_max_samples, limit_error
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -31,6 +32,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                    help="library database (default: $MOTIVE_DB or the default database, else the shipped files)")
     p.add_argument("--classes", metavar="PATH", action="append", help="library files or folders to read classes from instead")
     add_capture_arguments(p, "for a .bvh recording: ")
+    add_max_samples(p, "samples of a movement (the recogniser samples movements at 40 Hz)")
     p.set_defaults(func=run)
 
 
@@ -51,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
             from ..recognition.classes import LIBRARY_DIR  # noqa: PLC0415
 
             classes = LIBRARY_DIR
-        rec = Recogniser(classes)
+        rec = Recogniser(classes, max_samples=args.max_samples)
         unknown = [n for n in names if n not in rec.classes.classes]
         if unknown:
             raise CommandError(f"find: no class {', '.join(map(repr, unknown))}; known: "
@@ -70,7 +72,12 @@ def run(args: argparse.Namespace) -> int:
             mv, pose, body = found
             if mv.is_open:
                 raise CommandError(f"find: {target!r} is an open movement; close it (motive sample) first")
-            spans = rec.find(mv, names, initial=pose, body=body)
+            from ..kinematics import SampleLimitError  # noqa: PLC0415
+
+            try:
+                spans = rec.find(mv, names, initial=pose, body=body)
+            except SampleLimitError as exc:
+                raise limit_error(f"{target}: {exc.what}", exc) from None
     finally:
         if src.lib is not None:
             src.lib.close()

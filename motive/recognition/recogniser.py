@@ -42,7 +42,7 @@ import numpy as np
 from nltk.grammar import PCFG, CFG, Nonterminal, ProbabilisticProduction
 
 from ..body import Body, Pose, default_body
-from ..kinematics import Trajectory, sample
+from ..kinematics import MAX_SAMPLES, Trajectory, check_sample_count, sample
 from ..movement import Choice, Range, SimpleMovement, Step, SuperMovement
 from .classes import ADVERBS, ClassDef, load_classes
 from .criteria import Outcome
@@ -389,7 +389,7 @@ class Recogniser:
     """
 
     def __init__(self, classes: Any = None, detectors: DetectorSet | None = None, grammar: EventGrammar | None = None,
-                 body: Body | None = None, rate: float = RATE):
+                 body: Body | None = None, rate: float = RATE, max_samples: int | None = MAX_SAMPLES):
         self.classes = load_classes(classes)
         probs = self.classes.check()
         if probs:
@@ -398,6 +398,8 @@ class Recogniser:
         self.grammar = grammar or default_event_grammar()
         self.body = body or default_body()
         self.rate = float(rate)
+        #: Most samples :meth:`trajectory` takes of a movement (``None``: no limit); more is a SampleLimitError.
+        self.max_samples = max_samples
         self.timings = Timings()
         unknown = sorted({c.symbol for c in self.classes if c.symbol and c.symbol not in self.grammar.symbols})
         if unknown:
@@ -437,9 +439,11 @@ class Recogniser:
                              + "); use classify_open for always/sometimes/never")
         body = body or self.body
         end = x.end
+        count = end * self.rate + 1
+        check_sample_count(count, self.max_samples, f"a {end:g} s movement at {self.rate:g} Hz")  # before allocating
         n = max(2, int(math.ceil(end * self.rate)) + 1)
         times = np.unique(np.concatenate([np.linspace(0.0, end, n), sample_times(x, 2), [end + 0.25]]))
-        return sample(x, body, times=times, initial=initial)
+        return sample(x, body, times=times, initial=initial, max_samples=self.max_samples)
 
     def events(self, traj: Trajectory) -> tuple[Features, list[Event]]:
         """The features and the time-ordered event stream of a trajectory.
