@@ -211,12 +211,14 @@ def run_job(job: Job) -> dict[str, Any]:
         from .mocap import load_capture, load_trajectory  # noqa: PLC0415
 
         o = job.options
+        # strict unless options["lenient"], as every command reads a .bvh; options["partial"] as retarget_bvh
+        reading = {"strict": not o.get("lenient"), "partial": bool(o.get("partial"))}
         if job.task == "classify":  # from the trajectory, without fitting
-            result: dict[str, Any] = classify_capture(load_trajectory(job.path, o.get("skeleton")), o.get("classes"),
-                                                      bool(o.get("spans")))
+            result: dict[str, Any] = classify_capture(load_trajectory(job.path, o.get("skeleton"), **reading),
+                                                      o.get("classes"), bool(o.get("spans")))
         elif job.task == "import":
             tol = float(o.get("tolerance") or DEFAULT_TOLERANCE)
-            result, entries = _import(job, load_capture(job.path, o.get("skeleton"), tolerance_deg=tol))
+            result, entries = _import(job, load_capture(job.path, o.get("skeleton"), tolerance_deg=tol, **reading))
         else:
             raise ValueError(f"unknown task {job.task!r}; expected one of {', '.join(TASKS)}")
         ok, error = True, None

@@ -212,3 +212,20 @@ def test_batch_classify_is_motive_classify_of_the_trajectory(clips, tmp_path):
     rep = run_batch("classify", [clips / "nod_yes.bvh"], jsonl=out, workers=1, options={"spans": True})
     assert rep.ok == 1
     assert lines(out)[0]["result"] == got
+
+
+def test_batch_reads_strictly_unless_lenient(clips, tmp_path, capsys):
+    """A frame count the data does not back is refused, as ``motive classify FILE.bvh`` refuses it, unless --lenient."""
+    text = (clips / "nod_yes.bvh").read_text()
+    short = tmp_path / "short" / "nod_short.bvh"
+    short.parent.mkdir()
+    short.write_text(text.rstrip("\n").rsplit("\n", 1)[0] + "\n")  # the last frame row is gone
+    out = tmp_path / "a.jsonl"
+    assert main(["batch", "classify", str(short.parent), "--jsonl", str(out), "--workers", "1",
+                 "--classes", str(LIBRARY)]) == 1
+    err = capsys.readouterr().err
+    assert "nod_short.bvh" in err and "--lenient" in err and "strict=False" not in err
+    out2 = tmp_path / "b.jsonl"
+    assert main(["batch", "classify", str(short.parent), "--jsonl", str(out2), "--workers", "1",
+                 "--classes", str(LIBRARY), "--lenient"]) == 0
+    assert lines(out2)[0]["ok"] and lines(out2)[0]["result"]["classes"][0].startswith("nod")

@@ -50,11 +50,9 @@ def peak_time(trajectory: Any) -> float:
     The still ``render --matches`` shows by default: a capture that raises a
     hand and lowers it again is shown with the hand up, not at its end.
     """
-    from ..rotation import angle_between  # noqa: PLC0415
-
     import numpy as np  # noqa: PLC0415
 
-    from ..rotation import conjugate, qmul  # noqa: PLC0415
+    from ..rotation import angle_between, conjugate, qmul  # noqa: PLC0415
 
     q = getattr(trajectory, "local", None)
     if q is None:  # a played-back capture keeps body-frame orientations: make them local to each parent

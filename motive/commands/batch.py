@@ -14,6 +14,7 @@ import argparse
 import sys
 
 from ..cli import CommandError, emit, needs_subcommand
+from ._capture import add_capture_arguments
 from ._dbopts import db_options
 
 
@@ -28,7 +29,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     run.add_argument("--workers", type=int, default=None, metavar="N", help="local worker processes (default: the cores)")
     run.add_argument("--scheduler", metavar="ADDRESS", default=None,
                      help="run on the Dask distributed scheduler at ADDRESS (tcp://host:8786) instead of local processes")
-    run.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None, help="bandai, cmu, mixamo or a mapping file (default: detect)")
+    add_capture_arguments(run, "")
     run.add_argument("--retries", type=int, default=1, metavar="N", help="resubmissions of a clip whose worker died (default 1)")
     pi = bsub.add_parser("import", parents=[common, db_options(), run], help="fit every clip into a movement and store it",
                          description="Read, retarget and fit every BVH file into a movement and its initial pose; with --store "
@@ -61,7 +62,7 @@ def run_batch_command(args: argparse.Namespace) -> int:
         raise CommandError(f"--retries must be >= 0, got {args.retries}")
     if not args.store and args.jsonl is None:
         raise CommandError(f"batch {args.task}: nothing would keep the results; give --store, --jsonl OUT, or both")
-    options = {"skeleton": args.skeleton}
+    options = {"skeleton": args.skeleton, "lenient": args.lenient, "partial": args.partial}
     if args.task == "classify":
         options["classes"] = args.classes
         options["spans"] = args.spans
@@ -72,7 +73,9 @@ def run_batch_command(args: argparse.Namespace) -> int:
 
     def on_result(res: dict) -> None:
         if not res["ok"]:
-            tqdm.write(f"motive: {res['error']}", file=sys.stderr)
+            # the reader's keyword arguments in the command line's words, as capture_error says them
+            err = res["error"].replace("strict=False", "--lenient").replace("partial=True, --partial", "--partial")
+            tqdm.write(f"motive: {err}", file=sys.stderr)
 
     try:
         report = run_batch(args.task, args.inputs, jsonl=args.jsonl, store=resolve_url(args.db) if args.store else None,

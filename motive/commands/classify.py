@@ -236,8 +236,8 @@ def run(args: argparse.Namespace) -> int:
     from ..recognition import Classifier  # noqa: PLC0415
 
     src = _Source(args.db)
-    args.body_override = src.body(args.body) if args.body else None
     try:
+        args.body_override = src.body(args.body) if args.body else None
         if args.classes:
             classes: Any = [Path(p) for p in args.classes]
         elif src.lib is not None and any(c.criteria or c.symbol for c in src.lib.entries("class")):
