@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import importlib.util
 import json
 import os
 import sys
@@ -14,11 +13,10 @@ import pytest
 from motive.mocap import export_bvh
 from motive.notation import read_paths
 
+from _scripts import load_script
+
 ROOT = Path(__file__).resolve().parents[1]
-spec = importlib.util.spec_from_file_location("evaluate", ROOT / "scripts" / "evaluate.py")
-evaluate = importlib.util.module_from_spec(spec)
-sys.modules["evaluate"] = evaluate  # the worker processes find classify_clip by module name
-spec.loader.exec_module(evaluate)
+evaluate = load_script("evaluate")  # registered: the worker processes find classify_clip by module name
 
 CLIPS = {
     "raise_right_hand_high": "raise_right_hand",

@@ -11,23 +11,17 @@ limits are measured by the script, not here.
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-ROOT = Path(__file__).resolve().parents[1]
+from _scripts import load_script
 
 
 def _load_fuzz():
-    spec = importlib.util.spec_from_file_location("motive_fuzz_script", ROOT / "scripts" / "fuzz.py")
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("fuzz", "motive_fuzz_script")
 
 
 fuzz = _load_fuzz()

@@ -9,7 +9,6 @@ failure only while ``motive.classify`` is still today's classifier package.
 
 from __future__ import annotations
 
-import importlib.util
 import sys
 from pathlib import Path
 
@@ -18,12 +17,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _load(name: str):
-    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    spec.loader.exec_module(mod)
-    return mod
+from _scripts import load_script as _load  # noqa: E402
 
 
 sys.path.insert(0, str(ROOT / "scripts"))
