@@ -64,10 +64,10 @@ def test_migrations_make_the_models_schema(db):
 
 
 def make_version_1(url: str) -> dict:
-    """A library as the first release wrote it: the base layout, no clips table, no alembic_version; loaded."""
+    """A library as the first release wrote it: the base layout, no clips or library_files table, no alembic_version; loaded."""
     with Library(url, create=True) as lib:
         lib.load([LIBRARY])
-    execute(url, "DROP TABLE clips", "DROP TABLE alembic_version", "UPDATE motive_meta SET value = '1' WHERE key = 'schema_version'")
+    execute(url, "DROP TABLE clips", "DROP TABLE library_files", "DROP TABLE alembic_version", "UPDATE motive_meta SET value = '1' WHERE key = 'schema_version'")
     return snapshot(url)
 
 
@@ -82,8 +82,8 @@ def test_base_revision_is_version_1(db):
             diff = compare_metadata(MigrationContext.configure(conn), Base.metadata)
     finally:
         eng.dispose()
-    # the base layout is version 2's without the clips table
-    assert [d[0] for d in diff] == ["add_table"] and diff[0][1].name == "clips"
+    # the base layout is today's without the tables of later versions
+    assert [d[0] for d in diff] == ["add_table", "add_table"] and sorted(d[1].name for d in diff) == ["clips", "library_files"]
     assert snapshot(db)["motive_meta"] == [("schema_version", "1")]
 
 
@@ -96,7 +96,7 @@ def test_upgrade_brings_an_old_library_up(db, capsys):
     out = json.loads(capsys.readouterr().out)
     assert (out["from"], out["to"], out["changed"]) == (1, SCHEMA_VERSION, True)
     new = snapshot(db)
-    assert new["alembic_version"] == [(HEAD,)] and new["clips"] == []
+    assert new["alembic_version"] == [(HEAD,)] and new["clips"] == [] and new["library_files"] == []
     assert {t: rows for t, rows in new.items() if t in old and t != "motive_meta"} == {t: r for t, r in old.items() if t != "motive_meta"}
     with Library(db) as lib:
         assert lib.schema_version == SCHEMA_VERSION and lib.movement("salute").movement.joints

@@ -96,6 +96,30 @@ def test_export_over_the_loaded_folder_keeps_every_comment(tmp_path, capsys, mon
     assert '"added": 0' in capsys.readouterr().out
 
 
+def test_export_into_an_empty_folder_keeps_every_comment(tmp_path, capsys, monkeypatch):
+    """The database keeps each loaded file's text: a round trip through it alone loses no comment."""
+    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "lib.db"))
+    assert main(["db", "load", str(REPO / "library")]) == 0
+    out = tmp_path / "out"
+    assert main(["export", str(out)]) == 0
+    capsys.readouterr()
+    names = [p.name for p in (REPO / "library").glob("*.toml")]
+    same, diff, missing = filecmp.cmpfiles(REPO / "library", out, names, shallow=False)
+    assert not diff and not missing and len(same) >= 8
+    # a changed entry keeps the comments of its file, and so does every other entry there
+    from motive.store import Library
+    with Library(str(tmp_path / "lib.db")) as lib:
+        src = next(x.source for x in lib.list("movement") if x.name == "salute")
+        lib.add(dataclasses.replace(lib.movement("salute"), description="A changed salute."), source=src)
+    again = tmp_path / "again"
+    assert main(["export", str(again)]) == 0
+    capsys.readouterr()
+    text = (again / src).read_text()
+    assert '"A changed salute."' in text
+    comments = [line for line in (REPO / "library" / src).read_text().splitlines() if line.lstrip().startswith("#")]
+    assert [line for line in text.splitlines() if line.lstrip().startswith("#")] == comments
+
+
 def test_a_changed_entry_keeps_the_comments_of_its_unchanged_keys():
     nod, shake, pose = read_text(TEXT, check_refs=False).entries
     out = merge_text(TEXT, [dataclasses.replace(nod, description="Quicker."), shake, pose])

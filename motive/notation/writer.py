@@ -259,11 +259,13 @@ def merge_text(text: str, entries: Iterable[Entry], file: str = "<text>") -> str
     return out
 
 
-def write_file(path: str | os.PathLike, entries: Iterable[Entry], header: str | None = None) -> Path:
+def write_file(path: str | os.PathLike, entries: Iterable[Entry], header: str | None = None, base: str | None = None) -> Path:
     """Write ``entries`` to one file and return its path.
 
-    A new file gets :func:`dumps` (with ``header``); an existing library file
-    is updated with :func:`merge_text`, keeping its comments and order.
+    An existing library file is updated with :func:`merge_text`, keeping its
+    comments and order; a new file starts from ``base`` (the text the file
+    had when it was loaded) the same way, or gets :func:`dumps` (with
+    ``header``) when there is no base or it cannot say what is asked.
     """
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
@@ -274,17 +276,24 @@ def write_file(path: str | os.PathLike, entries: Iterable[Entry], header: str | 
             text = merge_text(p.read_text(encoding="utf-8"), entries, str(p))
         except (OSError, UnicodeDecodeError):
             text = None
+    elif base is not None:
+        text = merge_text(base, entries, str(p))
     return write_text_atomic(p, text if text is not None else dumps(entries, header))
 
 
-def write_library(folder: str | os.PathLike, files: Mapping[str, Iterable[Entry]]) -> list[Path]:
+def write_library(folder: str | os.PathLike, files: Mapping[str, Iterable[Entry]],
+                  bases: Mapping[str, str] | None = None) -> list[Path]:
     """Write several files into ``folder``: ``{"arm.toml": entries, ...}``, entries sorted by name.
 
     Files already in ``folder`` are updated in place (:func:`write_file`):
-    their comments and entry order survive, new entries follow, sorted.
+    their comments and entry order survive, new entries follow, sorted. A
+    file not there yet starts from ``bases[rel]`` when given (its text as
+    loaded), the same way.
     """
     out = []
+    bases = bases or {}
     for rel in sorted(files):
         ents = sorted(files[rel], key=lambda e: (KINDS.index(e.kind), e.name))
-        out.append(write_file(Path(folder) / rel, ents, header="motive movement library (exported); see library/README.md for the format"))
+        out.append(write_file(Path(folder) / rel, ents, header="motive movement library (exported); see library/README.md for the format",
+                              base=bases.get(rel)))
     return out

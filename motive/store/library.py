@@ -30,7 +30,7 @@ from ..notation.reader import check_references, collect_paths, library_files
 from ..notation.sources import target_below, unsafe_source
 from ..notation.writer import write_library
 from .engine import make_engine, resolve_url, writer
-from .models import UNBOUNDED, BodyRow, ClassRow, ClipRow, ExemplarRow, MovementRow, PoseRow, StepRow
+from .models import UNBOUNDED, BodyRow, ClassRow, ClipRow, ExemplarRow, LibraryFileRow, MovementRow, PoseRow, StepRow
 from .schema import SchemaError, check_state, read_state
 from .schema import create as create_schema
 
@@ -301,8 +301,26 @@ class Library:
                 raise NotationError(problems)
             sources = {key: rel.get(f, Path(f).name) for key, (f, _line) in doc.sources.items()}
             report = self._add(s, doc.entries, sources, on_progress)
+            self._keep_texts(s, {rel[f]: doc.locators[f].text for f in rel if f in doc.locators})
         report.files = len(rel)
         return report
+
+    @staticmethod
+    def _keep_texts(s: Session, texts: Mapping[str, str]) -> None:
+        """Store (or replace) the text of each loaded file, by the source path its entries name; an unchanged one is left."""
+        old: dict[str, str] = {}
+        for chunk in _chunks(sorted(texts), _CHUNK):
+            old.update({path: text for path, text in s.execute(select(LibraryFileRow.path, LibraryFileRow.text).where(LibraryFileRow.path.in_(chunk)))})
+        paths = [p for p in sorted(texts) if old.get(p) != texts[p]]
+        for chunk in _chunks([p for p in paths if p in old], _CHUNK):
+            s.execute(delete(LibraryFileRow).where(LibraryFileRow.path.in_(chunk)))
+        if paths:
+            s.execute(insert(LibraryFileRow), [{"path": p, "text": texts[p]} for p in paths])
+
+    def file_text(self, source: str) -> str | None:
+        """The text of the library file ``source`` (``arm.toml``) as last loaded, or ``None``."""
+        with self._read() as s:
+            return s.execute(select(LibraryFileRow.text).where(LibraryFileRow.path == source)).scalar()
 
     def _existing(self, s: Session, kind: str, names: Sequence[str]) -> set[str]:
         row = _ROW[kind]
@@ -701,9 +719,13 @@ class Library:
         added through the API go to ``bodies.toml``, ``poses.toml``,
         ``movements.toml`` or ``classes.toml``. Files are written in a
         deterministic order and format, and loading them back gives equal
-        entries. Nothing is written outside ``folder``: a stored source that
-        would land elsewhere (``..``, an absolute path, a symbolic link out)
-        is a :class:`LibraryError` before any file is written.
+        entries. A file already in ``folder`` is updated in place; a file
+        that is not there yet starts from its text as last loaded (stored in
+        the database), so comments and entry order survive ``db load`` then
+        ``export`` into an empty folder. Nothing is written outside
+        ``folder``: a stored source that would land elsewhere (``..``, an
+        absolute path, a symbolic link out) is a :class:`LibraryError` before
+        any file is written.
         """
         fallback = {"body": "bodies.toml", "pose": "poses.toml", "movement": "movements.toml", "class": "classes.toml"}
         files: dict[str, list[Entry]] = {}
@@ -712,6 +734,9 @@ class Library:
                 row = _ROW[k]
                 for d, src in s.execute(select(row.data, row.source).order_by(row.name)):
                     files.setdefault(src or fallback[k], []).append(entry_from_dict(json.loads(d)))
+            texts = {}
+            for chunk in _chunks(sorted(files), _CHUNK):
+                texts.update({path: text for path, text in s.execute(select(LibraryFileRow.path, LibraryFileRow.text).where(LibraryFileRow.path.in_(chunk)))})
         bad = []  # whatever the database holds, nothing is written outside folder
         for rel, ents in files.items():
             try:
@@ -720,7 +745,7 @@ class Library:
                 bad.append(f"{ents[0].kind} {ents[0].name!r}" + (f" and {len(ents) - 1} more" if len(ents) > 1 else "") + f": {exc}")
         if bad:
             raise LibraryError("export refused, nothing was written: " + "; ".join(bad))
-        return write_library(folder, files)
+        return write_library(folder, files, texts)
 
 
 def _kind(kind: str | None) -> str:

@@ -15,6 +15,9 @@ Tables
 ``clips``              batch work done on captured clips (schema version 2): one row per
                        (content hash, task), with the file, ok/failed, the result as JSON
                        or the error; what makes ``motive batch`` resumable.
+``library_files``      the text of every library file loaded (schema version 3), by the
+                       path entries name as their ``source``; what lets ``motive export``
+                       into an empty folder keep the files' comments and entry order.
 
 The layout is versioned twice over: ``motive_meta.schema_version`` (what this
 code checks) and Alembic's ``alembic_version`` (which migration made it; see
@@ -30,11 +33,11 @@ from typing import Optional
 from sqlalchemy import Boolean, Float, ForeignKey, Index, Integer, String, Text, UniqueConstraint
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
 
-__all__ = ["SCHEMA_VERSION", "UNBOUNDED", "Base", "MetaRow", "BodyRow", "PoseRow", "MovementRow", "StepRow", "ClassRow", "ExemplarRow", "ClipRow"]
+__all__ = ["SCHEMA_VERSION", "UNBOUNDED", "Base", "MetaRow", "BodyRow", "PoseRow", "MovementRow", "StepRow", "ClassRow", "ExemplarRow", "ClipRow", "LibraryFileRow"]
 
 #: The table layout this code reads and writes. Bump it with any change, and add
 #: the Alembic revision that makes it (``motive/store/migrations/versions``).
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 
 #: Stands for an unbounded end of a range (a free attribute) in bound columns.
 UNBOUNDED = 1.0e300
@@ -158,3 +161,13 @@ class ClipRow(Base):
     seconds: Mapped[float] = mapped_column(Float, default=0.0)
 
     __table_args__ = (UniqueConstraint("sha256", "task", name="uq_clips_sha256_task"),)
+
+
+class LibraryFileRow(Base):
+    """The text of one loaded library file, keyed by the ``source`` its entries name (``arm.toml``)."""
+
+    __tablename__ = "library_files"
+
+    id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    path: Mapped[str] = mapped_column(String(500), unique=True)
+    text: Mapped[str] = mapped_column(Text)

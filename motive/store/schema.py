@@ -26,7 +26,7 @@ from .models import SCHEMA_VERSION, Base, MetaRow
 __all__ = ["SchemaError", "SchemaState", "REVISIONS", "HEAD", "read_state", "check_state", "create", "upgrade"]
 
 #: Alembic revision that makes each schema version.
-REVISIONS = {1: "0001", 2: "0002"}
+REVISIONS = {1: "0001", 2: "0002", 3: "0003"}
 #: The revision of this code's schema version.
 HEAD = REVISIONS[SCHEMA_VERSION]
 _MIGRATIONS = Path(__file__).resolve().parent / "migrations"
