@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from motive.cli import main as motive
+from motive.cli import main as motive_cli
 
 from motive import default_body, sample
 from motive.examples import flagging_wave, salute
@@ -56,7 +56,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def run(*argv: str) -> None:
     print(f"$ motive {' '.join(argv)}")
-    rc = motive(list(argv))
+    rc = motive_cli(list(argv))
     if rc != 0:
         raise SystemExit(f"demo: 'motive {' '.join(argv)}' failed with exit status {rc}")
 
@@ -68,7 +68,9 @@ def main() -> int:
     hand_table(flagging_wave(), np.arange(0.0, 8.61, 0.6))
 
     heading("2. The movement library")
-    run("db", "init")
+    print("$ motive db init")
+    if motive_cli(["db", "init"]) != 0:  # a library left by an older motive: bring it up to date, as its message says
+        run("db", "upgrade")
     run("db", "load", "--shipped")
     run("list", "--kind", "class")
     run("query", "--admits", "raise_right_hand_high")
