@@ -603,7 +603,7 @@ def default_limits() -> dict[str, JointLimits]:
         out[f"{side}_elbow"] = JointLimits.degrees(flexion=(-10, 150))
         out[f"{side}_wrist"] = JointLimits.degrees(flexion=(-70, 80), abduction=(-20, 30))
         out[f"{side}_hip"] = JointLimits.degrees(flexion=(-30, 120), abduction=(-30, 45), rotation=(-45, 45))
-        out[f"{side}_knee"] = JointLimits.degrees(flexion=(-135, 0), backward=True)
+        out[f"{side}_knee"] = JointLimits.degrees(flexion=(0, 135), backward=True)
     out["neck"] = JointLimits.degrees(flexion=(-45, 45), abduction=(-45, 45), rotation=(-80, 80))
     return out
 

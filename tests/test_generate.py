@@ -26,11 +26,7 @@ _TWIST_SLACK = math.radians(15.0)
 
 
 def _violations(tr):
-    # motive.limits reads the knee's backward bend (flexion about +x, as the
-    # library's seated pose has it) as a violation: its `backward` reach is
-    # inverted; the knees are left out here until that is fixed there
-    return [v for v in check_trajectory(tr) if "knee" not in v.joint
-            and v.amount > (_TWIST_SLACK if v.axis == "rotation" else _SLACK)]
+    return [v for v in check_trajectory(tr) if v.amount > (_TWIST_SLACK if v.axis == "rotation" else _SLACK)]
 
 
 def _spread_deg(d: np.ndarray) -> float:

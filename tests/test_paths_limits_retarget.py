@@ -118,6 +118,17 @@ def test_elbow_hyperextension_caught_at_the_right_time_and_amount():
     assert first == pytest.approx(1 + 2 * 100 / 110, abs=0.01)
 
 
+def test_knee_flexes_backwards_and_does_not_hyperextend():
+    b = default_body()
+    for ang in (30, 90, 130):  # the shank bends back (about +x): a normal knee, seated at 90
+        assert check_pose(b, Pose({"right_knee": quat(math.radians(ang), axis(1, 0, 0)),
+                                   "left_knee": quat(math.radians(ang), axis(1, 0, 0))})) == []
+    (v,) = check_pose(b, Pose({"right_knee": quat(math.radians(150), axis(1, 0, 0))}))
+    assert v.movement == "flexion" and v.amount == pytest.approx(math.radians(15))
+    (v,) = check_pose(b, Pose({"left_knee": quat(math.radians(10), axis(-1, 0, 0))}))  # bent forward
+    assert v.movement == "extension" and v.amount == pytest.approx(math.radians(10))
+
+
 def test_reference_movements_respect_default_limits():
     assert check_trajectory(sample(salute(), rate=30)) == []
     assert check_trajectory(sample(flagging_wave(), rate=30)) == []
