@@ -15,6 +15,7 @@ import sys
 import textwrap
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import motive
@@ -176,6 +177,23 @@ def test_references_to_store_allowed(lib, tmp_path):
     with pytest.raises(LibraryError, match="used by .*class 'greeting'"):
         lib.delete("wave_right_hand", "class")
     assert lib.delete("greeting", "class") and not lib.delete("greeting", "class")
+
+
+def test_add_checks_joints_against_the_body(lib, db):
+    """The API checks what a file load checks: a movement's joints belong to its body."""
+    from motive import super_movement
+    from motive.movement import SimpleMovement
+    from motive.notation.entries import MovementEntry
+    from motive.timing import linear
+
+    step = SimpleMovement(0.5, (1.0, 0.0, 0.0), linear(), 1.0)
+    before = snapshot(db)
+    with pytest.raises(LibraryError, match=r"movement 'elbowish': the default body .* has no joint 'rigth_elbow'; did you mean 'right_elbow'"):
+        lib.add(MovementEntry("elbowish", super_movement({"rigth_elbow": [(0.0, step)]}, name="elbowish")))
+    with pytest.raises(LibraryError, match="body 'stiff_right_shoulder' has no joint 'tail'"):
+        lib.add(MovementEntry("tailish", super_movement({"tail": [(0.0, step)]}, name="tailish"), body="stiff_right_shoulder"))
+    assert snapshot(db) == before
+    assert lib.add(MovementEntry("elbowish", super_movement({"right_elbow": [(0.0, step)]}, name="elbowish"))).added
 
 
 def test_schema_version_mismatch(lib, db):

@@ -24,7 +24,7 @@ from sqlalchemy.engine import make_url
 from sqlalchemy.orm import Session
 
 from ..movement import Choice, Free, Range, SimpleMovement, SuperMovement
-from ..notation.entries import KINDS, BodyEntry, Entry, MovementClass, MovementEntry, PoseEntry, entry_from_dict
+from ..notation.entries import KINDS, BodyEntry, Document, Entry, MovementClass, MovementEntry, PoseEntry, entry_from_dict
 from ..notation.errors import NotationError
 from ..notation.reader import check_references, collect_paths, library_files
 from ..notation.sources import target_below, unsafe_source
@@ -267,7 +267,22 @@ class Library:
             missing = self._missing_references(s, entries)
             if missing:
                 raise LibraryError("; ".join(f"{e.kind} {e.name!r} refers to {k} {n!r}, which is not defined" for e, k, n in missing))
+            bad = self._joint_problems(s, entries)
+            if bad:
+                raise LibraryError("; ".join(f"{p.where}: {p.message}" for p in bad) + "; nothing was changed")
             return self._add(s, entries, sources or {}, on_progress)
+
+    def _joint_problems(self, s: Session, entries: Sequence[Entry]) -> list:
+        """Joints of movements and poses that their body (given, stored or the default) does not have."""
+        known: dict[str, set[str]] = {}
+        for e in entries:
+            for k, n in _references(e):
+                known.setdefault(k, set()).add(n)
+        given = {e.name for e in entries if e.kind == "body"}
+        wanted = sorted(known.get("body", set()) - given)
+        stored = {n: entry_from_dict(json.loads(d)).body
+                  for n, d in s.execute(select(BodyRow.name, BodyRow.data).where(BodyRow.name.in_(wanted)))} if wanted else {}
+        return check_references(Document(entries=list(entries)), known, stored)
 
     def load(self, paths: Iterable[str | os.PathLike], *, on_progress: Callable[[int], None] | None = None,
              on_count: Callable[[int], None] | None = None) -> LoadReport:
