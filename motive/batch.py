@@ -300,7 +300,8 @@ def _local(jobs: list[Job], workers: int, retries: int) -> Iterator[dict[str, An
     pending_jobs = list(jobs)
     while pending_jobs:
         broken: list[Job] = []
-        with ProcessPoolExecutor(max_workers=max(1, min(workers, len(pending_jobs))), mp_context=ctx) as pool:
+        pool = ProcessPoolExecutor(max_workers=max(1, min(workers, len(pending_jobs))), mp_context=ctx)
+        try:
             futures = {pool.submit(run_job, j): j for j in pending_jobs}
             pending_jobs = []
             todo = set(futures)
@@ -312,6 +313,10 @@ def _local(jobs: list[Job], workers: int, retries: int) -> Iterator[dict[str, An
                         yield f.result()
                     except BrokenProcessPool:
                         broken.append(j)
+        except BaseException:  # Ctrl-C, or the caller stopped reading: drop the queued jobs instead of running them all
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+        pool.shutdown(wait=True)
         for j in broken:
             tries[j.sha256] += 1
             if tries[j.sha256] > retries:

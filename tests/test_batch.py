@@ -229,3 +229,24 @@ def test_batch_reads_strictly_unless_lenient(clips, tmp_path, capsys):
     assert main(["batch", "classify", str(short.parent), "--jsonl", str(out2), "--workers", "1",
                  "--classes", str(LIBRARY), "--lenient"]) == 0
     assert lines(out2)[0]["ok"] and lines(out2)[0]["result"]["classes"][0].startswith("nod")
+
+
+def _slow_job(job):
+    import time as _time
+    _time.sleep(0.3)
+    return {"file": job.path, "sha256": job.sha256, "task": job.task, "ok": True, "error": None, "result": None, "seconds": 0.3}
+
+
+def test_stopping_early_drops_the_queued_jobs(monkeypatch):
+    """Ctrl-C or a reader that stops: the pool does not run the 40 queued jobs first."""
+    import time
+
+    import motive.batch as batch
+
+    monkeypatch.setattr(batch, "run_job", _slow_job)  # the forked workers see it too
+    jobs = [batch.Job("classify", f"clip{i}.bvh", f"{i:064d}") for i in range(40)]
+    t0 = time.perf_counter()
+    results = batch._local(jobs, 2, 0)
+    first = next(results)
+    results.close()  # what an interrupted loop does (GeneratorExit at the yield)
+    assert first["ok"] and time.perf_counter() - t0 < 3.0  # all 40 would take 6 s on 2 workers
