@@ -58,7 +58,7 @@ def test_init_load_list_show_query_export(db, capsys, tmp_path):
 
 
 def test_errors_are_one_line(db, capsys, tmp_path):
-    rc, out, err = run(capsys, "list")
+    rc, out, err = run(capsys, "list", "--db", str(db))  # a library that is named must exist
     assert rc != 0 and err.count("\n") == 1 and "motive db init" in err
     run(capsys, "db", "load", str(LIBRARY))
     rc, out, err = run(capsys, "show", "nothing_here")
@@ -67,6 +67,24 @@ def test_errors_are_one_line(db, capsys, tmp_path):
     assert rc != 0 and "closed" in err and err.count("\n") == 1
     rc, out, err = run(capsys, "db", "load", str(tmp_path / "missing"))
     assert rc != 0 and "no such file" in err
+
+
+def test_list_and_show_read_the_shipped_library_before_there_is_a_database(db, capsys):
+    """As classify, render and sample do: without --db and before db init, the shipped files, said in one line."""
+    from motive.commands._dbopts import SHIPPED_NOTE
+    from motive.notation import read_paths
+    from motive.resources import LIBRARY_DIR
+
+    shipped = read_paths([LIBRARY_DIR])
+    rc, out, err = run(capsys, "list", "--kind", "class", "--json")
+    assert rc == 0 and err == f"motive: note: {SHIPPED_NOTE}\n"
+    assert [r["name"] for r in json.loads(out)] == sorted(c.name for c in shipped.classes)
+    rc, out, err = run(capsys, "show", "wave_right_hand_hello")
+    assert rc == 0 and "[movement.wave_right_hand_hello]" in out and "# exemplar of class(es): wave_right_hand" in out
+    assert err.count("\n") == 1
+    rc, out, err = run(capsys, "show", "nothing_here")
+    assert rc == 1 and err.splitlines()[-1].startswith("motive: no entry named 'nothing_here'")
+    assert not db.exists()  # nothing was created
 
 
 def test_bad_file_lists_every_problem(db, capsys, tmp_path):

@@ -8,7 +8,10 @@ from typing import Iterator
 
 from ..cli import CommandError
 
-__all__ = ["db_options", "open_library", "PROGRESS_THRESHOLD", "DB_HELP"]
+__all__ = ["db_options", "open_library", "PROGRESS_THRESHOLD", "DB_HELP", "SHIPPED_NOTE"]
+
+#: What ``list`` and ``show`` say (on stderr) when they read the shipped files because there is no library yet.
+SHIPPED_NOTE = "no library database yet: showing the shipped library (`motive db load --shipped` stores it)"
 
 #: Loads of more entries than this show a progress bar (on a terminal).
 PROGRESS_THRESHOLD = 300
@@ -26,17 +29,45 @@ def db_options() -> argparse.ArgumentParser:
     return p
 
 
+def _shipped_library() -> "object":
+    """The shipped library files loaded into an in-memory library (what commands read without a database)."""
+    import sys
+
+    from ..resources import LIBRARY_DIR
+    from ..store import Library
+
+    lib = Library("sqlite://", create=True)
+    try:
+        lib.load([LIBRARY_DIR])
+    except BaseException:
+        lib.close()
+        raise
+    print(f"motive: note: {SHIPPED_NOTE}", file=sys.stderr)
+    return lib
+
+
 @contextmanager
-def open_library(args: argparse.Namespace, *, create: bool = False) -> Iterator["object"]:
-    """Open the library named by ``--db`` and turn its errors into one-line :class:`CommandError`."""
+def open_library(args: argparse.Namespace, *, create: bool = False, shipped: bool = False) -> Iterator["object"]:
+    """Open the library named by ``--db`` and turn its errors into one-line :class:`CommandError`.
+
+    With ``shipped``, reading commands (``list``, ``show``) without ``--db``
+    read the shipped library files when the default library does not exist
+    yet, as ``classify``, ``render`` and ``sample`` do, and say so in one
+    line on stderr (:data:`SHIPPED_NOTE`). A library named by ``--db`` must exist.
+    """
     from sqlalchemy.exc import SQLAlchemyError
 
     from ..notation import NotationError
-    from ..store import Library, LibraryError, SchemaError
+    from ..store import Library, LibraryError, NotInitialisedError, SchemaError
 
     lib = None
     try:
-        lib = Library(args.db, create=create)
+        try:
+            lib = Library(args.db, create=create)
+        except NotInitialisedError:
+            if not (shipped and args.db is None):
+                raise
+            lib = _shipped_library()
         yield lib
     except NotationError as exc:
         n = len(exc.problems)

@@ -7,14 +7,14 @@ from typing import Any
 
 from ..cli import CommandError
 from ._resolve import Resolved
+from ._source import Source, recogniser
 
 __all__ = ["matches_for", "moved_joints", "peak_time"]
 
 
-def _classify(resolved: Resolved, path: str, args: argparse.Namespace):
-    from ..recognition import default_recogniser  # noqa: PLC0415
-
-    rec = default_recogniser()
+def _classify(resolved: Resolved, path: str, args: argparse.Namespace, src: Source):
+    """The recogniser's result for the movement (with the classes ``--db`` gives, see :func:`recogniser`) and its trajectory."""
+    rec = recogniser(args, src)
     if resolved.source == "bvh":
         from ._capture import read_trajectory  # noqa: PLC0415
 
@@ -69,28 +69,15 @@ def peak_time(trajectory: Any) -> float:
     return float(trajectory.times[(first + last) // 2])  # the middle of the first time it is held there
 
 
-def _exemplars(args: argparse.Namespace) -> tuple[dict[str, tuple[tuple[str, ...], tuple[str, ...]]], Any]:
-    """Class name -> (exemplar names, classes it refines), and a function giving (movement, initial pose) by name."""
-    from ..notation import read_paths  # noqa: PLC0415
-    from ..resources import LIBRARY_DIR  # noqa: PLC0415
+def _exemplars(src: Source) -> tuple[dict[str, tuple[tuple[str, ...], tuple[str, ...]]], Any]:
+    """Class name -> (exemplar names, classes it refines), and a function giving (movement, initial pose) by name.
 
-    try:
-        from ..store import Library  # noqa: PLC0415
-
-        lib = Library(getattr(args, "db", None))
-    except Exception:  # no library database: the shipped text files
-        lib = None
-    if lib is not None:
-        with lib:
-            class_entries = lib.entries("class")
-            movements = {e.name: e for e in lib.entries("movement")}
-            poses = {e.name: e.pose for e in lib.entries("pose")}
-    else:
-        doc = read_paths([LIBRARY_DIR])
-        class_entries = doc.classes
-        movements = {e.name: e for e in doc.movements}
-        poses = {e.name: e.pose for e in doc.poses}
-    classes = {c.name: (tuple(c.exemplars), tuple(c.refines)) for c in class_entries}
+    From ``src`` (the ``--db`` library, else the shipped files), where the
+    recogniser's classes come from too.
+    """
+    classes = {c.name: (tuple(c.exemplars), tuple(c.refines)) for c in src.entries("class")}
+    movements = {e.name: e for e in src.entries("movement")}
+    poses = {e.name: e.pose for e in src.entries("pose")}
 
     def get(name: str):
         e = movements[name]
@@ -131,8 +118,9 @@ def matches_for(resolved: Resolved, path: str, args: argparse.Namespace, most: i
     """
     from ..kinematics import sample  # noqa: PLC0415
 
-    result, traj = _classify(resolved, path, args)
-    classes, get = _exemplars(args)
+    with Source(getattr(args, "db", None)) as src:
+        result, traj = _classify(resolved, path, args, src)
+        classes, get = _exemplars(src)
     trajs, labels = [resolved.trajectory(60.0)], [f"{resolved.name}"]
     matched = list(dict.fromkeys(n.split(" ")[0] for n in result.names))
     joints = moved_joints(traj)

@@ -4,9 +4,11 @@ motive classify NAME|FILE... [--initial POSE] [--spans] [--explain] [--near-miss
 
 Each input is a movement of the library (the database given by --db or the
 default one when it exists, else the shipped library files, else a
-reference example), a library text file (.toml: every movement in it) or a
-captured .bvh file (read, retargeted onto the default body and classified
-from its trajectory). Open movements are reported as always / sometimes /
+reference example), a library text file (.toml: every movement in it, from
+the initial pose and on the body its entry names) or a captured .bvh file
+(read, retargeted onto the default body and classified from its
+trajectory; --initial, --body and --feasible are for defined movements and
+are refused with one). Open movements are reported as always / sometimes /
 never per class. --spans lists every occurrence of every class with its
 start and end (seconds) instead of the classes of the whole input. --jsonl
 prints one JSON object per input (per span with --spans) as soon as it is
@@ -24,6 +26,7 @@ from typing import Any, Iterator
 from ..cli import CommandError, emit
 from ._capture import add_capture_arguments
 from ._limits import add_max_samples, limit_error
+from ._source import Source, recogniser
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -49,98 +52,61 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.set_defaults(func=run)
 
 
-class _Source:
-    """Movements, poses and bodies by name: the store when there is one, else the shipped files."""
-
-    def __init__(self, db: str | None):
-        self.lib = None
-        self.doc = None
-        if db is not None or _default_db_exists():
-            try:
-                from ..store import Library  # noqa: PLC0415
-
-                self.lib = Library(db)
-            except Exception as exc:  # noqa: BLE001
-                if db is not None:
-                    raise CommandError(f"cannot open the library {db}: {str(exc).splitlines()[0]}") from None
-                self.lib = None
-        if self.lib is None:
-            from ..recognition.classes import LIBRARY_DIR  # noqa: PLC0415
-            from ..notation import read_paths  # noqa: PLC0415
-
-            self.doc = read_paths([LIBRARY_DIR])
-
-    def movement(self, name: str) -> tuple[Any, Any, Any] | None:
-        from ..body import default_body  # noqa: PLC0415
-
-        if self.lib is not None:
-            found = self.lib.find(name, ["movement"])
-            if found:
-                e = found[0]
-                body = self.lib.body(e.body).body if e.body else default_body()
-                pose = self.lib.pose(e.pose).pose if e.pose else None
-                return e.movement, pose, body
-        elif self.doc is not None:
-            for e in self.doc.movements:
-                if e.name == name:
-                    return e.movement, self.pose(e.pose) if e.pose else None, default_body()
-        return None
-
-    def pose(self, name: str) -> Any:
-        if self.lib is not None:
-            found = self.lib.find(name, ["pose"])
-            if found:
-                return found[0].pose
-        if self.doc is not None:
-            for p in self.doc.poses:
-                if p.name == name:
-                    return p.pose
-        if name == "rest":
-            return None
-        raise CommandError(f"no pose named {name!r}")
-
-    def body(self, name: str) -> Any:
-        if self.lib is not None:
-            found = self.lib.find(name, ["body"])
-            if found:
-                return found[0].body
-        if self.doc is not None:
-            for b in self.doc.bodies:
-                if b.name == name:
-                    return b.body
-        raise CommandError(f"no body named {name!r}")
+#: The options that apply to defined movements only; a captured .bvh input refuses them (see :func:`refuse_for_capture`).
+MOVEMENT_ONLY = (("initial", "--initial"), ("body", "--body"), ("feasible", "--feasible"))
 
 
-def _default_db_exists() -> bool:
+def refuse_for_capture(path: Path | str, args: argparse.Namespace) -> None:
+    """A one-line :class:`CommandError` when ``args`` gives an option of :data:`MOVEMENT_ONLY` for a .bvh ``path``.
+
+    Captured motion is recognised from its own frames, on the body it was
+    retargeted to: it has no initial pose to replace, no body to move to
+    and no movement to check against joint limits.
+    """
+    given = [flag for attr, flag in MOVEMENT_ONLY if getattr(args, attr, None)]
+    if given:
+        raise CommandError(f"{path}: captured motion is classified from its own frames; {', '.join(given)} "
+                           f"{'is' if len(given) == 1 else 'are'} for defined movements (library names and .toml files)")
+
+
+def toml_movements(path: Path, src: Source) -> Iterator[tuple[str, Any, Any, Any]]:
+    """``(name, movement, initial pose, body)`` of every super movement a library file defines.
+
+    The pose and body an entry names come from the file, else from the
+    library (:meth:`Source.parts`); simple movements are parts, skipped.
+    """
+    from ..notation import NotationError, read_paths  # noqa: PLC0415
+
+    if not path.is_file():
+        raise CommandError(f"{path}: no such file")
     try:
-        from ..store.engine import resolve_url  # noqa: PLC0415
-    except Exception:  # noqa: BLE001
-        return False
-    url = resolve_url(None)
-    return not url.startswith("sqlite:///") or Path(url[len("sqlite:///"):]).exists()
+        doc = read_paths([path], check_refs=False)
+    except NotationError as exc:
+        raise CommandError(str(exc)) from None
+    for e in doc.movements:
+        if not e.is_simple:
+            body, pose = src.parts(e, doc)
+            yield e.name, e.movement, pose, body
 
 
-def _inputs(args: argparse.Namespace, src: _Source) -> Iterator[tuple[str, str, Any]]:
-    """``(name, kind, payload)``: kind ``movement`` (movement, pose, body) or ``capture``."""
+def _inputs(args: argparse.Namespace, src: Source) -> Iterator[tuple[str, str, Any]]:
+    """``(name, kind, payload)``: kind ``movement`` (movement, pose, body) or ``capture``.
+
+    ``--initial`` replaces every movement's own initial pose; a .bvh input
+    with ``--initial``, ``--body`` or ``--feasible`` is refused (:func:`refuse_for_capture`).
+    """
     from ..movement import SimpleMovement  # noqa: PLC0415
 
     initial = src.pose(args.initial) if args.initial else None
     for text in args.inputs:
         path = Path(text)
         if path.suffix.lower() == ".bvh":
+            refuse_for_capture(path, args)
             yield text, "capture", path
             continue
         if path.suffix.lower() == ".toml":
-            if not path.exists():
-                raise CommandError(f"{path}: no such file")
-            from ..body import default_body  # noqa: PLC0415
-            from ..notation import read_paths  # noqa: PLC0415
-
-            doc = read_paths([path], check_refs=False)
-            for e in doc.movements:
-                if isinstance(e.movement, SimpleMovement):
-                    continue
-                yield e.name, "movement", (e.movement, initial, default_body())
+            for name, mv, pose, body in toml_movements(path, src):
+                yield name, "movement", (mv, initial if args.initial else pose, body)
             continue
         found = src.movement(text)
         if found is None:
@@ -153,7 +119,7 @@ def _inputs(args: argparse.Namespace, src: _Source) -> Iterator[tuple[str, str, 
         mv, pose, body = found
         if isinstance(mv, SimpleMovement):
             raise CommandError(f"{text!r} is a simple movement (no joint): classify a super movement that applies it")
-        yield text, "movement", (mv, initial if initial is not None else pose, body)
+        yield text, "movement", (mv, initial if args.initial else pose, body)
 
 
 def _classify_one(clf: Any, name: str, kind: str, payload: Any, args: argparse.Namespace) -> dict:
@@ -233,20 +199,11 @@ def _text(obj: dict, args: argparse.Namespace) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from ..kinematics import SampleLimitError  # noqa: PLC0415
-    from ..recognition import Classifier  # noqa: PLC0415
 
-    src = _Source(args.db)
+    src = Source(args.db)
     try:
         args.body_override = src.body(args.body) if args.body else None
-        if args.classes:
-            classes: Any = [Path(p) for p in args.classes]
-        elif src.lib is not None and any(c.criteria or c.symbol for c in src.lib.entries("class")):
-            classes = src.lib
-        else:
-            from ..recognition.classes import LIBRARY_DIR  # noqa: PLC0415
-
-            classes = LIBRARY_DIR
-        clf = Classifier(classes, max_samples=args.max_samples)
+        clf = recogniser(args, src)
         results = []
         for name, kind, payload in _inputs(args, src):
             try:
@@ -265,8 +222,7 @@ def run(args: argparse.Namespace) -> int:
             else:
                 results.append(obj)
     finally:
-        if src.lib is not None:
-            src.lib.close()
+        src.close()
     if args.jsonl:
         return 0
     data = [{k: v for k, v in o.items() if not k.startswith("_")} for o in results]

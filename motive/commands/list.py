@@ -12,7 +12,7 @@ KINDS = ("movement", "class", "pose", "body")
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser("list", parents=[common, db_options()], help="list the library's movements, classes, poses and bodies",
-                       description="List the entries of the movement library, by kind then name.")
+                       description="List the entries of the movement library, by kind then name. Without --db and before 'motive db init' or 'db load', the shipped library's entries (with a note on stderr).")
     p.add_argument("--kind", choices=KINDS, help="only entries of this kind")
     p.set_defaults(func=run)
 
@@ -27,7 +27,7 @@ def describe(s) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    with open_library(args) as lib:
+    with open_library(args, shipped=True) as lib:
         rows = lib.list(args.kind)
     text = "\n".join(describe(s) for s in rows) if rows else "(the library is empty; load the shipped library with `motive db load --shipped`)"
     emit(args, [s.to_dict() for s in rows], text)

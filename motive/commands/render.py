@@ -8,6 +8,7 @@ from pathlib import Path
 from ..cli import CommandError, emit
 from ._limits import check_count
 from ._resolve import add_movement_arguments, resolve_movement
+from ._spans import add_spans_argument, captions_of, spans_for
 
 #: The rate (Hz) a defined movement is sampled at to be drawn; frames between samples are interpolated.
 RATE = 60.0
@@ -44,7 +45,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
             "Render a movement on the body offscreen (CPU). A .png is a still at --at SECONDS (default: the end; with "
             "--matches, when the movement is furthest from its first pose), "
             "or a strip of frames when --at lists several times or --frames N is given; .gif and .mp4 are "
-            "animations at --fps frames per second."
+            "animations at --fps frames per second. --spans writes the class of each occurrence that motive find "
+            "finds in the movement on the floor while it lasts."
         ),
     )
     add_movement_arguments(p, f"samples (a defined movement is sampled at {RATE:g} Hz) or frames")
@@ -58,6 +60,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                    help="render the movement beside an exemplar of each class it matches (labelled, in step)")
     p.add_argument("--trace", action="append", default=[], metavar="JOINT",
                    help="draw the whole path of JOINT as a line (repeat for several), e.g. --trace right_wrist")
+    add_spans_argument(p, "write on the floor, in every frame,")
     p.set_defaults(func=run)
 
 
@@ -76,6 +79,9 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError("--frames N needs N >= 1 and a .png output (a strip)")
     if args.at is not None and ext != ".png":
         raise CommandError("--at picks stills: use it with a .png output")
+    if args.spans is not None and args.matches:
+        raise CommandError("--spans and --matches: give one (--matches shows exemplars beside the movement, "
+                           "--spans the classes found in it over time)")
     resolved = resolve_movement(args.movement, args)
     import numpy as np  # noqa: PLC0415
 
@@ -93,6 +99,7 @@ def run(args: argparse.Namespace) -> int:
         trajs = [resolved.trajectory(RATE, args.max_samples, note=f"(render samples movements at {RATE:g} Hz)")]
         labels = None
     clips = [Clip.from_trajectory(t, name) for t, name in zip(trajs, labels or [resolved.name])]
+    spans = spans_for(resolved, args.movement, args) if args.spans is not None else None
     if still_at is not None and ext == ".png" and args.at is None and not args.frames:
         # one still of several movements: each exemplar at its own peak, moved in time onto the input's
         from dataclasses import replace  # noqa: PLC0415
@@ -125,11 +132,14 @@ def run(args: argparse.Namespace) -> int:
         times = np.minimum(times, end)
     try:
         try:
-            scene = Scene(clips, labels, traces=args.trace)
+            scene = Scene(clips, labels, traces=args.trace, captions=captions_of(spans or []))
         except ValueError as exc:
             raise CommandError(str(exc)) from None
         with Renderer(scene, w, h) as r:
-            images = r.frames(times)
+            images, shown = [], []
+            for t in times:
+                images.append(r.render(float(t)))
+                shown.append(scene.caption)
     except ViewUnavailable as exc:
         raise CommandError(str(exc)) from None
     path = save(images, out, fps)
@@ -137,6 +147,12 @@ def run(args: argparse.Namespace) -> int:
     text = f"{path}: {resolved.name} {kind}, {len(images)} frame{'s' if len(images) != 1 else ''}, {w}x{h}"
     if ext != ".png":
         text += f", {fps:g} fps"
-    emit(args, {"path": str(path), "movement": resolved.name, "frames": len(images), "width": w, "height": h,
-                "fps": fps if ext != ".png" else None, "times": [float(t) for t in times]}, text)
+    data = {"path": str(path), "movement": resolved.name, "frames": len(images), "width": w, "height": h,
+            "fps": fps if ext != ".png" else None, "times": [float(t) for t in times]}
+    if spans is not None:
+        data["spans"] = [s.to_dict() for s in spans]
+        if ext == ".png":
+            data["captions"] = shown  # the class(es) written in each frame ("" between spans)
+        text += f", {len(spans)} span{'s' if len(spans) != 1 else ''} of classes shown" + "".join(f"\n  {s}" for s in spans)
+    emit(args, data, text)
     return 0

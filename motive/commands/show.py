@@ -10,7 +10,8 @@ from ._dbopts import db_options, open_library
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser("show", parents=[common, db_options()], help="show a library entry by name",
-                       description="Show the entries called NAME (a movement and a class may share a name) as library text.")
+                       description="Show the entries called NAME (a movement and a class may share a name) as library text. "
+                       "Without --db and before 'motive db init' or 'db load', the shipped library's (with a note on stderr).")
     p.add_argument("name", metavar="NAME")
     p.add_argument("--kind", choices=("movement", "class", "pose", "body"), help="only the entry of this kind")
     p.set_defaults(func=run)
@@ -20,7 +21,7 @@ def run(args: argparse.Namespace) -> int:
     from ..notation import dumps
     from ..store import LibraryError
 
-    with open_library(args) as lib:
+    with open_library(args, shipped=True) as lib:
         found = lib.find(args.name, [args.kind] if args.kind else ("movement", "class", "pose", "body"))
         if not found:
             lib.get(args.name, args.kind)  # raises with suggestions

@@ -6,6 +6,7 @@ import argparse
 
 from ..cli import CommandError, emit
 from ._resolve import add_movement_arguments, resolve_movement
+from ._spans import add_spans_argument, captions_of, spans_for
 from .render import parse_size
 
 
@@ -16,7 +17,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         help="play a movement in a window (needs a display; see 'motive render' without one)",
         description=(
             "Open a window and play the movement on the body in real time, looping. Keys: space pause, "
-            "right/left arrow or . , step, R restart, +/- speed, Q or Esc quit. The mouse turns the view."
+            "right/left arrow or . , step, R restart, +/- speed, Q or Esc quit. The mouse turns the view. "
+            "--spans shows the class of each occurrence that motive find finds in the movement while it lasts."
         ),
     )
     add_movement_arguments(p, "samples (a defined movement is sampled at 60 Hz)")
@@ -25,6 +27,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS", help="close after this many seconds")
     p.add_argument("--size", type=parse_size, default=(800, 600), metavar="WxH", help="window size (default 800x600)")
     p.add_argument("--matches", action="store_true", help="show the movement beside an exemplar of each class it matches")
+    add_spans_argument(p, "show on the floor")
     p.set_defaults(func=run)
 
 
@@ -36,10 +39,15 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"--speed must be > 0, got {args.speed}")
     if args.time_limit is not None and not args.time_limit > 0:
         raise CommandError(f"--time-limit must be > 0, got {args.time_limit}")
+    if args.spans is not None and args.matches:
+        raise CommandError("--spans and --matches: give one (--matches shows exemplars beside the movement, "
+                           "--spans the classes found in it over time)")
     resolved = resolve_movement(args.movement, args)
     problem = display_problem()
     if problem:
-        raise CommandError(f"{problem}: render to a file instead, e.g. motive render {args.movement} -o {resolved.name}.gif")
+        more = " --spans" if args.spans is not None else ""
+        raise CommandError(f"{problem}: render to a file instead, e.g. motive render {args.movement}{more} -o {resolved.name}.gif")
+    spans = spans_for(resolved, args.movement, args) if args.spans is not None else None
     try:
         if args.matches:
             from ..view.window import view_side_by_side  # noqa: PLC0415
@@ -54,12 +62,17 @@ def run(args: argparse.Namespace) -> int:
             traj = resolved.trajectory(60.0, args.max_samples, note="(view samples movements at 60 Hz)")
             clip = Clip.from_trajectory(traj, resolved.name)  # a capture has no movement to name it
             result = play(clip, speed=args.speed, loop=not args.once, exit_at_end=args.once,
-                          time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name}")
+                          time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name}",
+                          captions=captions_of(spans or []))
     except NoDisplay as exc:
         raise CommandError(f"{exc}, e.g. motive render {args.movement} -o {resolved.name}.gif") from None
     except ViewUnavailable as exc:
         raise CommandError(str(exc)) from None
-    emit(args, {"movement": resolved.name, "reason": result.reason, "frames": result.frames,
-                "seconds": round(result.seconds, 3), "fps": round(result.fps, 1)},
-         f"{resolved.name}: {result.frames} frames in {result.seconds:.1f} s ({result.fps:.0f} fps), {result.reason}")
+    data = {"movement": resolved.name, "reason": result.reason, "frames": result.frames,
+            "seconds": round(result.seconds, 3), "fps": round(result.fps, 1)}
+    text = f"{resolved.name}: {result.frames} frames in {result.seconds:.1f} s ({result.fps:.0f} fps), {result.reason}"
+    if spans is not None:
+        data["spans"] = [s.to_dict() for s in spans]
+        text += f"; {len(spans)} span{'s' if len(spans) != 1 else ''} of classes shown" + "".join(f"\n  {s}" for s in spans)
+    emit(args, data, text)
     return {"interrupt": 130, "sigterm": 143}.get(result.reason, 0)

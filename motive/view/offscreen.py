@@ -165,10 +165,15 @@ def frame_times(start: float, end: float, fps: float) -> NDArray[np.float64]:
 
 
 def render_frames(clips: Clip | Sequence[Clip], times: Iterable[float], width: int = 640, height: int = 480,
-                  *, labels: Sequence[str] | None = None, camera: Camera | None = None) -> list[Image]:
-    """Render one or more clips (side by side) at ``times`` seconds."""
+                  *, labels: Sequence[str] | None = None, camera: Camera | None = None,
+                  captions: Sequence[tuple[float, float, str]] = ()) -> list[Image]:
+    """Render one or more clips (side by side) at ``times`` seconds.
+
+    ``captions``: ``(start, end, text)`` shown on the floor within each span
+    (see :class:`~motive.view.scene.Scene`).
+    """
     cl = [clips] if isinstance(clips, Clip) else list(clips)
-    with Renderer(Scene(cl, labels=labels), width, height, camera) as r:
+    with Renderer(Scene(cl, labels=labels, captions=captions), width, height, camera) as r:
         return r.frames(times)
 
 

@@ -50,6 +50,8 @@ __all__ = [
     "floor_geometry",
     "label_geometry",
     "LABEL_COLOUR",
+    "caption_at",
+    "caption_texts",
 ]
 
 Array = NDArray[np.float64]
@@ -520,6 +522,39 @@ def label_geometry(text: str, centre: ArrayLike, height: float = 0.12, colour: A
 
 
 # ---------------------------------------------------------------------------
+# Captions: text that changes with time
+
+
+def caption_at(captions: Sequence[tuple[float, float, str]], t: float) -> str:
+    """The caption at time ``t`` seconds: the texts of every ``(start, end, text)`` covering ``t``, in order.
+
+    Texts are joined by ``", "`` (each once, in the order of the spans'
+    starts); ``""`` when no span covers ``t``. A span covers its ends.
+    """
+    out: list[str] = []
+    for start, end, text in sorted(captions, key=lambda c: (c[0], c[1])):
+        if start - 1e-9 <= t <= end + 1e-9 and text not in out:
+            out.append(text)
+    return ", ".join(out)
+
+
+def caption_texts(captions: Sequence[tuple[float, float, str]]) -> list[str]:
+    """Every distinct non-empty caption :func:`caption_at` gives, in time order.
+
+    The caption is constant between consecutive span ends, so it is taken
+    at every span end and between every two neighbouring ones.
+    """
+    edges = sorted({float(x) for s, e, _ in captions for x in (s, e)})
+    probes = edges + [(a + b) / 2 for a, b in zip(edges[:-1], edges[1:])]
+    texts = {}
+    for t in sorted(probes):
+        c = caption_at(captions, t)
+        if c:
+            texts.setdefault(c, t)
+    return list(texts)
+
+
+# ---------------------------------------------------------------------------
 # A scene of one or more clips
 
 
@@ -540,10 +575,16 @@ class Scene:
     traces : sequence of str
         Joints whose whole path over the clip is drawn as a thin line (in the
         colour of their side, darker), e.g. ``["right_wrist"]``.
+    captions : sequence of (start, end, text)
+        Text shown on the floor in front of the bodies only while the time
+        is within ``[start, end]`` seconds (the classes of the spans that
+        ``motive render --spans`` finds); where spans overlap their texts
+        are joined (:func:`caption_at`), and nothing is shown between
+        spans. Light letters, like the labels, in front of them.
     """
 
     def __init__(self, clips: Sequence[Clip], labels: Sequence[str] | None = None, spacing: float | None = None, floor: bool = True,
-                 traces: Sequence[str] = ()):
+                 traces: Sequence[str] = (), captions: Sequence[tuple[float, float, str]] = ()):
         if not clips:
             raise ValueError("scene: needs at least one clip")
         if labels is not None and len(labels) != len(clips):
@@ -569,6 +610,16 @@ class Scene:
             if missing:
                 raise ValueError(f"scene: cannot trace {', '.join(missing)}: body {c.body.name!r} has no such joint")
         self.traces = tuple(traces)
+        bad = [c for c in captions if not (np.isfinite(c[0]) and np.isfinite(c[1]) and c[0] <= c[1])]
+        if bad:
+            raise ValueError(f"scene: a caption needs finite start <= end seconds, got {bad[0]!r}")
+        self.captions = [(float(a), float(b), str(t)) for a, b, t in captions]
+        #: The distinct texts the captions show, one mesh each (built by :meth:`caption_geometries`).
+        self.caption_texts = caption_texts(self.captions)
+        self._caption_meshes: list[Any] | None = None
+        self._caption_rest: list[Array] = []
+        self._shown: int | None = None  # index into caption_texts of the caption on screen
+        self._changed: list[int] = []  # captions whose visibility the last set_time changed
         self._static: list[Any] | None = None
         self.time = 0.0
         self.set_time(min(c.start for c in self.clips))
@@ -622,6 +673,29 @@ class Scene:
                         for k, t in enumerate(lines)])
         return out
 
+    def caption_place(self) -> tuple[Array, float]:
+        """Where captions stand: the middle of their bottom line's bottom edge on the floor, and their line height (metres).
+
+        In front of the labels (or where a label would be), centred under
+        the bodies; one size for every caption, so that the longest line fits
+        the width (1.6 body heights for one body, the row of bodies for
+        several). A caption of several classes has a line per class (the
+        first on top).
+        """
+        pts = self.points()
+        h = max(c.body.height for c in self.clips)
+        longest = max((len(line) for t in self.caption_texts for line in t.split(", ")), default=1) or 1
+        width = 1.6 * h if len(self.clips) == 1 else self.spacing * len(self.clips)
+        height = float(min(0.09 * h, 0.95 * width / (LABEL_CHAR_WIDTH * longest)))
+        x = float(np.mean([np.mean(c.positions[0, :, 0]) + b.offset[0] for c, b in zip(self.clips, self.bodies)]))
+        zfront = float(pts[:, 2].max()) + 0.16 * h  # clear of the feet, whose spheres reach past their joints
+        if self.labels:
+            zfront += 1.2 * self.label_height * max(len(lines) for lines in self.label_lines()) + 0.05 * h
+        # the lines above the bottom one lean back towards the bodies: start far enough in front for the top one
+        most = max((len(t.split(", ")) for t in self.caption_texts), default=1)
+        zfront -= (most - 1) * 1.2 * height * label_up()[2]
+        return np.array([x, self.floor_height() + 0.005, zfront]), height
+
     @property
     def label_width(self) -> float:
         """The widest a label line may be, metres: most of the space between neighbours."""
@@ -641,6 +715,12 @@ class Scene:
         for lines in self.label_places():
             for centre, width, _ in lines:
                 extra += [centre - [width / 2, 0, 0], centre + [width / 2, 0, 0], centre + up]
+        if self.caption_texts:
+            centre, lh = self.caption_place()
+            lines = [t.split(", ") for t in self.caption_texts]
+            half = LABEL_CHAR_WIDTH * lh * max(len(x) for ls in lines for x in ls) / 2
+            top = centre + (1.2 * (max(len(ls) for ls in lines) - 1) + 1) * lh * label_up()
+            extra += [centre - [half, 0, 0], centre + [half, 0, 0], top]
         return np.vstack([self.points()] + ([np.asarray(extra)] if extra else []))
 
     def set_time(self, t: float) -> None:
@@ -648,10 +728,49 @@ class Scene:
         self.time = float(t)
         for c, b in zip(self.clips, self.bodies):
             b.pose(*c.at(self.time))
+        self._changed = []
+        if self.caption_texts:
+            text = caption_at(self.captions, self.time)
+            shown = self.caption_texts.index(text) if text else None
+            if shown != self._shown:
+                self._changed = [k for k in (self._shown, shown) if k is not None]
+                self._shown = shown
+                self._show_caption()
+
+    @property
+    def caption(self) -> str:
+        """The caption on screen at the scene's time (``""``: none)."""
+        return "" if self._shown is None else self.caption_texts[self._shown]
+
+    def caption_geometries(self) -> list[Any]:
+        """One open3d text mesh per distinct caption; all but the one on screen are folded to a point."""
+        if self._caption_meshes is None:
+            centre, lh = self.caption_place() if self.caption_texts else (np.zeros(3), 0.0)
+            self._caption_meshes = []
+            for text in self.caption_texts:
+                lines = text.split(", ")
+                mesh = None
+                for k, line in enumerate(lines):
+                    m = label_geometry(line, centre + (len(lines) - 1 - k) * 1.2 * lh * label_up(), height=lh)
+                    mesh = m if mesh is None else mesh + m
+                self._caption_meshes.append(mesh)
+            self._caption_rest = [np.asarray(m.vertices).copy() for m in self._caption_meshes]
+            self._show_caption()
+        return self._caption_meshes
+
+    def _show_caption(self) -> None:
+        """Give the caption on screen its letters and fold the others onto one point (no pixels)."""
+        if self._caption_meshes is None:
+            return
+        for k, (m, rest) in enumerate(zip(self._caption_meshes, self._caption_rest)):
+            v = np.asarray(m.vertices)
+            if len(v):
+                v[:] = rest if k == self._shown else rest[:1]
 
     def moving_geometries(self) -> list[Any]:
-        """The open3d meshes :meth:`set_time` changes (one per body)."""
-        return [b.to_open3d() for b in self.bodies]
+        """The open3d meshes :meth:`set_time` changed: every body, and the captions that appeared or went."""
+        captions = self.caption_geometries()
+        return [b.to_open3d() for b in self.bodies] + [captions[k] for k in self._changed]
 
     def static_geometries(self) -> list[Any]:
         """Floor and labels (open3d geometries built once)."""
@@ -676,5 +795,5 @@ class Scene:
         return self._static
 
     def geometries(self) -> list[Any]:
-        """Everything to add to a visualizer: bodies first, then floor and labels."""
-        return self.moving_geometries() + self.static_geometries()
+        """Everything to add to a visualizer: bodies first, then captions, floor and labels."""
+        return [b.to_open3d() for b in self.bodies] + self.caption_geometries() + self.static_geometries()

@@ -187,6 +187,7 @@ def play(
     exit_at_end: bool = False,
     poll: Callable[[], Any] | None = None,
     quiet: bool = False,
+    captions: Sequence[tuple[float, float, str]] = (),
 ) -> PlayResult:
     """Open a window and play one or more clips (side by side) in real time.
 
@@ -216,6 +217,9 @@ def play(
         camera is reframed and the clock restarts), or the string ``"quit"``.
     quiet : bool
         Do not print the key help.
+    captions : sequence of (start, end, text)
+        Text on the floor while the clock is within a span (see
+        :class:`~motive.view.scene.Scene`), e.g. the classes found in a recording.
 
     Returns
     -------
@@ -230,7 +234,7 @@ def play(
     if problem:
         raise NoDisplay(f"{problem}: use 'motive render' to render to an image file instead")
     o3d = open3d()
-    scene = Scene(_as_clips(clips), labels=labels)
+    scene = Scene(_as_clips(clips), labels=labels, captions=captions)
     vis = o3d.visualization.VisualizerWithKeyCallback()
     state = {"stop": None}
     clock = Clock(scene.start, scene.end, speed=speed, loop=loop)

@@ -1,0 +1,173 @@
+"""Where the recognising commands take movements and classes from: one choice, made here.
+
+``classify``, ``find`` and ``--matches`` / ``--spans`` of ``render`` and
+``view`` read
+
+* movements, poses and bodies from the library database (``--db URL``, or
+  the default database when it exists), else from the shipped library files
+  (:class:`Source`);
+* classes from ``--classes PATH...`` when given, else from that database when
+  it holds class definitions, else from the shipped files
+  (:func:`class_source`), and build their :class:`~motive.recognition.Recogniser`
+  from them (:func:`recogniser`).
+
+A database that is named (``--db``) and cannot be opened, or the default one
+that exists but cannot be read, is a one-line :class:`CommandError`; only a
+default database that does not exist yet falls back to the shipped files.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from ..cli import CommandError
+
+__all__ = ["Source", "open_store", "class_source", "recogniser"]
+
+
+def open_store(db: str | None) -> Any | None:
+    """The library database ``db`` names, or the default one; ``None`` when ``db`` is not given and there is none yet.
+
+    Raises
+    ------
+    CommandError
+        One line, when the database ``db`` names cannot be opened (also when it
+        does not exist), or when the default one exists but cannot be read (a
+        newer schema, a missing driver, a database error).
+    """
+    from sqlalchemy.exc import SQLAlchemyError  # noqa: PLC0415
+
+    from ..store import Library, LibraryError, NotInitialisedError, SchemaError  # noqa: PLC0415
+    from ..store.engine import MissingDriverError  # noqa: PLC0415
+
+    try:
+        return Library(db)
+    except NotInitialisedError as exc:
+        if db is None:  # no library yet: the shipped files
+            return None
+        raise CommandError(str(exc).splitlines()[0]) from None
+    except (LibraryError, SchemaError, MissingDriverError) as exc:
+        raise CommandError(f"cannot open the library{' ' + db if db else ''}: {str(exc).splitlines()[0]}") from None
+    except SQLAlchemyError as exc:
+        orig = getattr(exc, "orig", None) or exc.__class__.__name__
+        raise CommandError(f"cannot open the library{' ' + db if db else ''}: database error: "
+                           f"{str(orig).splitlines()[0]}") from None
+
+
+class Source:
+    """Movements, poses and bodies by name: the library database when there is one, else the shipped files.
+
+    ``lib`` is the open :class:`~motive.store.Library` (or ``None``), ``doc``
+    the shipped files' :class:`~motive.notation.Document` when there is no
+    database. Close with :meth:`close` (or use as a context manager).
+    """
+
+    def __init__(self, db: str | None):
+        self.lib = open_store(db)
+        self.doc = None
+        if self.lib is None:
+            from ..notation import read_paths  # noqa: PLC0415
+            from ..resources import LIBRARY_DIR  # noqa: PLC0415
+
+            self.doc = read_paths([LIBRARY_DIR])
+
+    def close(self) -> None:
+        if self.lib is not None:
+            self.lib.close()
+
+    def __enter__(self) -> "Source":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def _entry(self, kind: str, name: str) -> Any | None:
+        if self.lib is not None:
+            found = self.lib.find(name, [kind])
+            return found[0] if found else None
+        try:
+            return self.doc.get(kind, name)
+        except KeyError:
+            return None
+
+    def entries(self, kind: str) -> list[Any]:
+        """Every entry of ``kind`` (``"movement"``, ``"class"``, ``"pose"``, ``"body"``)."""
+        if self.lib is not None:
+            return self.lib.entries(kind)
+        return [e for e in self.doc.entries if e.kind == kind]
+
+    def movement(self, name: str) -> tuple[Any, Any, Any] | None:
+        """``(movement, initial pose, body)`` of the movement called ``name``, or ``None``."""
+        e = self._entry("movement", name)
+        if e is None:
+            return None
+        body, pose = self.parts(e)
+        return e.movement, pose, body
+
+    def parts(self, entry: Any, doc: Any = None) -> tuple[Any, Any]:
+        """``(body, initial pose)`` a movement entry names: from ``doc`` (the file it is in) first, then here.
+
+        An entry without a body is on the default body; without a pose it starts at rest (``None``).
+        """
+        from ..body import default_body  # noqa: PLC0415
+
+        def get(kind: str, name: str) -> Any:
+            if doc is not None:
+                try:
+                    return doc.get(kind, name)
+                except KeyError:
+                    pass
+            found = self._entry(kind, name)
+            if found is None:
+                raise CommandError(f"movement {entry.name!r} names {kind} {name!r}, which is not defined")
+            return found
+
+        body = get("body", entry.body).body if entry.body else default_body()
+        pose = get("pose", entry.pose).pose if entry.pose else None
+        return body, pose
+
+    def pose(self, name: str) -> Any:
+        """The pose called ``name`` (``"rest"``: ``None``, the rest pose)."""
+        e = self._entry("pose", name)
+        if e is not None:
+            return e.pose
+        if name == "rest":
+            return None
+        raise CommandError(f"no pose named {name!r}")
+
+    def body(self, name: str) -> Any:
+        """The body called ``name``."""
+        e = self._entry("body", name)
+        if e is None:
+            raise CommandError(f"no body named {name!r}")
+        return e.body
+
+
+def class_source(paths: list[str] | None, src: Source) -> Any:
+    """What to read classes from: ``paths`` (``--classes``), else ``src``'s database when it defines classes, else the shipped files."""
+    if paths:
+        return [Path(p) for p in paths]
+    if src.lib is not None and any(c.criteria or c.symbol for c in src.lib.entries("class")):
+        return src.lib
+    from ..resources import LIBRARY_DIR  # noqa: PLC0415
+
+    return LIBRARY_DIR
+
+
+def recogniser(args: argparse.Namespace, src: Source) -> Any:
+    """The :class:`~motive.recognition.Recogniser` of the classes :func:`class_source` picks for ``args``.
+
+    ``args.classes`` (paths) and ``args.max_samples`` are used when present.
+    A class source that does not load (a bad file) is a one-line :class:`CommandError`.
+    """
+    from ..kinematics import MAX_SAMPLES  # noqa: PLC0415
+    from ..notation import NotationError  # noqa: PLC0415
+    from ..recognition import Recogniser  # noqa: PLC0415
+
+    classes = class_source(getattr(args, "classes", None), src)
+    try:
+        return Recogniser(classes, max_samples=getattr(args, "max_samples", MAX_SAMPLES))
+    except (NotationError, ValueError, OSError) as exc:
+        raise CommandError(f"cannot read the classes: {str(exc).splitlines()[0]}") from None
