@@ -146,18 +146,16 @@ class _Lookup:
         self._doc = None
 
     def _library(self, name: str, kind: str) -> Any | None:
+        from ._source import open_store  # noqa: PLC0415
+
         try:
-            from ..store import Library, LibraryError, SchemaError  # noqa: PLC0415
-        except ImportError:
-            return None
-        try:
-            lib = Library(self.db)
-        except LibraryError:  # no library yet (NotInitialisedError is one)
-            return None
-        except SchemaError as exc:  # a library this motive cannot read: say so unless an example is meant
+            lib = open_store(self.db)  # None: no library yet
+        except CommandError:  # a library that cannot be read: say so unless an example is meant
             if self.example:
                 return None
-            raise CommandError(str(exc)) from None
+            raise
+        if lib is None:
+            return None
         with lib:
             found = lib.find(name, [kind])
         return found[0] if found else None
