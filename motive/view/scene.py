@@ -673,28 +673,25 @@ class Scene:
                         for k, t in enumerate(lines)])
         return out
 
-    def caption_place(self) -> tuple[Array, float]:
-        """Where captions stand: the middle of their bottom line's bottom edge on the floor, and their line height (metres).
+    def caption_place(self) -> tuple[Array, list[float]]:
+        """Where captions stand, and how big: the middle of their bottom edge on the floor, and each one's line height (metres).
 
         In front of the labels (or where a label would be), centred under
-        the bodies; one size for every caption, so that the longest line fits
+        the bodies. Each caption (one per :attr:`caption_texts`) is as large
+        as a label may be (0.09 body heights) unless it is too long to fit
         the width (1.6 body heights for one body, the row of bodies for
-        several). A caption of several classes has a line per class (the
-        first on top).
+        several); a caption of several classes is one line (``"a, b"``):
+        lines stacked up the leaning text would rise over the feet.
         """
         pts = self.points()
         h = max(c.body.height for c in self.clips)
-        longest = max((len(line) for t in self.caption_texts for line in t.split(", ")), default=1) or 1
         width = 1.6 * h if len(self.clips) == 1 else self.spacing * len(self.clips)
-        height = float(min(0.09 * h, 0.95 * width / (LABEL_CHAR_WIDTH * longest)))
+        heights = [float(min(0.09 * h, 0.95 * width / (LABEL_CHAR_WIDTH * max(len(t), 1)))) for t in self.caption_texts]
         x = float(np.mean([np.mean(c.positions[0, :, 0]) + b.offset[0] for c, b in zip(self.clips, self.bodies)]))
         zfront = float(pts[:, 2].max()) + 0.16 * h  # clear of the feet, whose spheres reach past their joints
         if self.labels:
             zfront += 1.2 * self.label_height * max(len(lines) for lines in self.label_lines()) + 0.05 * h
-        # the lines above the bottom one lean back towards the bodies: start far enough in front for the top one
-        most = max((len(t.split(", ")) for t in self.caption_texts), default=1)
-        zfront -= (most - 1) * 1.2 * height * label_up()[2]
-        return np.array([x, self.floor_height() + 0.005, zfront]), height
+        return np.array([x, self.floor_height() + 0.005, zfront]), heights
 
     @property
     def label_width(self) -> float:
@@ -716,11 +713,9 @@ class Scene:
             for centre, width, _ in lines:
                 extra += [centre - [width / 2, 0, 0], centre + [width / 2, 0, 0], centre + up]
         if self.caption_texts:
-            centre, lh = self.caption_place()
-            lines = [t.split(", ") for t in self.caption_texts]
-            half = LABEL_CHAR_WIDTH * lh * max(len(x) for ls in lines for x in ls) / 2
-            top = centre + (1.2 * (max(len(ls) for ls in lines) - 1) + 1) * lh * label_up()
-            extra += [centre - [half, 0, 0], centre + [half, 0, 0], top]
+            centre, heights = self.caption_place()
+            half = max(LABEL_CHAR_WIDTH * lh * len(t) for t, lh in zip(self.caption_texts, heights)) / 2
+            extra += [centre - [half, 0, 0], centre + [half, 0, 0], centre + max(heights) * label_up()]
         return np.vstack([self.points()] + ([np.asarray(extra)] if extra else []))
 
     def set_time(self, t: float) -> None:
@@ -745,15 +740,8 @@ class Scene:
     def caption_geometries(self) -> list[Any]:
         """One open3d text mesh per distinct caption; all but the one on screen are folded to a point."""
         if self._caption_meshes is None:
-            centre, lh = self.caption_place() if self.caption_texts else (np.zeros(3), 0.0)
-            self._caption_meshes = []
-            for text in self.caption_texts:
-                lines = text.split(", ")
-                mesh = None
-                for k, line in enumerate(lines):
-                    m = label_geometry(line, centre + (len(lines) - 1 - k) * 1.2 * lh * label_up(), height=lh)
-                    mesh = m if mesh is None else mesh + m
-                self._caption_meshes.append(mesh)
+            centre, heights = self.caption_place() if self.caption_texts else (np.zeros(3), [])
+            self._caption_meshes = [label_geometry(text, centre, height=lh) for text, lh in zip(self.caption_texts, heights)]
             self._caption_rest = [np.asarray(m.vertices).copy() for m in self._caption_meshes]
             self._show_caption()
         return self._caption_meshes
