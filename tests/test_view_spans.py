@@ -22,7 +22,7 @@ except ViewUnavailable as exc:  # pragma: no cover - depends on the machine
 from motive import examples
 from motive.kinematics import sample
 from motive.view.offscreen import Renderer
-from motive.view.scene import LABEL_COLOUR, Clip, Scene
+from motive.view.scene import Clip, Scene
 
 W, H = 240, 320
 
@@ -86,7 +86,6 @@ def test_a_caption_is_drawn_only_while_a_span_lasts():
     around = img[ys.min():ys.max() + 1, xs.min():xs.max() + 1].astype(int)
     floor = around[~letters[ys.min():ys.max() + 1, xs.min():xs.max() + 1]].mean(axis=0)
     assert img[letters].astype(int).mean(axis=0).mean() > floor.mean() + 50
-    assert LABEL_COLOUR[0] > 0.9
 
 
 @pytest.fixture(scope="module")

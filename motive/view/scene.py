@@ -6,7 +6,8 @@ A body is drawn as
 * a sphere at every joint (joints that coincide with their parent at rest,
   as captured skeletons have, get none),
 * a head sphere with a small nose that shows which way the body faces,
-* a tiled floor under the feet, and optional text labels.
+* a tiled floor under the feet, optional text labels, and captions that
+  show only while their time span lasts (``render --spans``).
 
 Colours separate the sides: the body's **left** (``left_*`` joints, or
 ``+x`` when names say nothing) is blue, its **right** red, the middle grey.
