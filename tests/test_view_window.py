@@ -109,3 +109,61 @@ def test_repl_move_keeps_the_prompt(display):
     assert "alive True" in p.stdout and "still here" in p.stdout
     assert "Traceback" not in p.stderr
     assert time.monotonic() - t0 < 40
+
+
+def _grab(display: str):
+    """The virtual screen as an RGB array, or a skip when this Pillow cannot read an X display."""
+    import numpy as np
+    from PIL import ImageGrab
+
+    try:
+        return np.asarray(ImageGrab.grab(xdisplay=display).convert("RGB"))
+    except (OSError, ValueError) as exc:  # pragma: no cover - Pillow without XCB
+        pytest.skip(f"Pillow cannot grab the X display: {exc}")
+
+
+def _caption_pixels_in_window(screen) -> int:
+    """Light, warm (caption-coloured) pixels in the lower 30% of the window (the screen's non-black part)."""
+    import numpy as np
+
+    lit = np.argwhere(screen.max(axis=-1) > 0)
+    (y0, x0), (y1, x1) = lit.min(axis=0), lit.max(axis=0)
+    win = screen[y0:y1 + 1, x0:x1 + 1].astype(int)
+    low = win[int(0.7 * win.shape[0]):]
+    return int(((low.min(axis=-1) > 170) & (low[..., 0] - low[..., 2] >= 8)).sum())
+
+
+def _counts_while_playing(display: str, argv: list[str], tmp_path: Path, grabs: int) -> list[int]:
+    env = env_for(display)
+    env["MOTIVE_DB"] = str(tmp_path / "none.db")  # the shipped classes
+    p = subprocess.Popen([sys.executable, "-m", "motive.cli", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, env=env)
+    counts = []
+    try:
+        deadline = time.monotonic() + 60
+        line = ""
+        while "playing" not in line and time.monotonic() < deadline:  # wait until the loop runs
+            line = p.stderr.readline()
+        time.sleep(0.8)
+        for _ in range(grabs):
+            if p.poll() is not None:
+                break
+            counts.append(_caption_pixels_in_window(_grab(display)))
+            time.sleep(0.3)
+        p.communicate(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 0
+    return counts
+
+
+def test_view_spans_shows_the_class_in_the_window(display, tmp_path):
+    """wave_right_hand_hello is one wave from its start to its end: the window shows its class on the floor, and
+    without --spans no such letters."""
+    shown = _counts_while_playing(display, ["view", "wave_right_hand_hello", "--spans", "--time-limit", "6",
+                                            "--size", "640x480"], tmp_path, 6)
+    assert shown and max(shown) > 30, shown
+    plain = _counts_while_playing(display, ["view", "wave_right_hand_hello", "--time-limit", "3", "--size", "640x480"],
+                                  tmp_path, 3)
+    assert plain and max(plain) < 5, plain
