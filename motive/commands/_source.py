@@ -146,7 +146,8 @@ class Source:
 
 
 def class_source(paths: list[str] | None, src: Source) -> Any:
-    """What to read classes from: ``paths`` (``--classes``), else ``src``'s database when it defines classes, else the shipped files."""
+    """What to read classes from: ``paths`` (``--classes``), else ``src``'s database when it defines classes,
+    else the shipped files."""
     if paths:
         return [Path(p) for p in paths]
     if src.lib is not None and any(c.criteria or c.symbol for c in src.lib.entries("class")):

@@ -32,7 +32,8 @@ from ._source import Source, recogniser
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser("find", parents=[common], help="find every occurrence of classes in a recording, with times",
                        description=__doc__.split("\n\n")[1] if __doc__ else None)
-    p.add_argument("args", nargs="+", metavar="CLASS... FILE", help="one or more class names, then the recording")
+    p.add_argument("args", nargs="+", metavar="CLASS... FILE",
+                   help="one or more class names, then the recording: a .bvh file, a .toml library file or a movement name")
     p.add_argument("--jsonl", action="store_true", help="one JSON object per occurrence: class, start, end, probability")
     p.add_argument("--db", metavar="URL", default=None,
                    help="library database (default: $MOTIVE_DB or the default database, else the shipped files)")

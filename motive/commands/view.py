@@ -46,7 +46,8 @@ def run(args: argparse.Namespace) -> int:
     problem = display_problem()
     if problem:
         more = " --spans" if args.spans is not None else ""
-        raise CommandError(f"{problem}: render to a file instead, e.g. motive render {args.movement}{more} -o {resolved.name}.gif")
+        raise CommandError(f"{problem}: render to a file instead, e.g. "
+                           f"motive render {args.movement}{more} -o {resolved.name}.gif")
     spans = spans_for(resolved, args.movement, args) if args.spans is not None else None
     try:
         if args.matches:
