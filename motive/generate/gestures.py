@@ -502,11 +502,21 @@ def _clap(c: _Ctx, t0: float) -> float:
     up = c.u(-0.18, -0.05) * body.height
     fwd = c.u(0.25, 0.38) * (body.height / 1.75)
     gap = (0.06 + 0.12 * c.frac) * (body.height / 1.75)
+    hand = arm_lengths(body)[2]
     plans = []
     for s in ("right", "left"):
         poses = {}
+        # the elbow's carriage (its swivel about the shoulder-wrist line) is one per arm for the clap:
+        # the hands open and close, the elbows do not flap independently of each other
+        swivel = c.u(-5, 15) * _DEG
         for key, out in (("a", -m + gap), ("b", -m + 0.025)):
-            ua, fa, flex = arm_to_point(body, s, np.array([out, up, fwd]), c.u(-5, 15) * _DEG)
+            ua, fa, flex = arm_to_point(body, s, np.array([out, up, fwd]), swivel)
+            if key == "b":
+                # the hands meet palm to palm: the hand (carried on along the forearm, which points in)
+                # stops about a centimetre from the midline instead of passing through the other hand
+                for _ in range(2):
+                    out += (-m + 0.012) - (out + hand * fa[0])
+                    ua, fa, flex = arm_to_point(body, s, np.array([out, up, fwd]), swivel)
             poses[key] = _pose(c, s, ua, fa, palm=np.array([-1.0, 0.0, 0.0]))
         poses["center"] = poses["a"]
         plans.append(poses)

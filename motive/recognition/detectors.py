@@ -14,11 +14,14 @@ its events are the grammar's terminals. Two kinds:
     the last pose is held after a movement ends) and ``NAME-`` (left, when
     the run ends before the last sample; it ends where the joints came to
     rest).
-``travel`` / ``step``
+``travel`` / ``step`` / ``stride``
     The hips travelling along an axis (body heights per second, smoothed over
     half a second), or a joint of a lifted leg (its foot ``lift`` body heights
     above the other) moving along an axis relative to the hips: stepping, also
-    on the spot.
+    on the spot (``step``: at least ``min_speed`` at each moment; ``stride``:
+    over each whole lift, from lift-off to set-down, the joint ends at least
+    ``min_travel`` body heights further along the axis than it began, the
+    direction of the step whatever its speed profile).
     They emit events as state detectors do.
 ``swing``
     Oscillation of a segment, as the signed angle (degrees) of its direction
@@ -32,6 +35,10 @@ its events are the grammar's terminals. Two kinds:
     half the hysteresis and the hysteresis are emitted as *candidates* with
     confidence ``amplitude / hysteresis`` (0.5-1), so that a swing too small
     to be sure of costs probability in the parse instead of vanishing.
+    With ``minus = [from, to]`` the signal is the segment's angle *minus*
+    that second segment's (one limb against the other): it swings when the
+    two swing in opposition (the arms of walking and running) and stays
+    still when they swing together (clapping, a two-handed wave).
 
 Sided detectors (``sided = true``) are written once with ``{side}`` (and
 ``{other}``, ``{out}`` = the axis pointing away from the body on that side:
@@ -160,6 +167,7 @@ class Detector:
     measure: str = "angle"
     ends: bool = False
     reference: tuple[float, float, float] | None = None
+    minus: tuple[str, str] | None = None
 
     @property
     def tokens(self) -> tuple[str, ...]:
@@ -254,7 +262,8 @@ class DetectorSet:
 def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where: str) -> Detector:
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
-             "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot"}
+             "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot",
+             "min_travel", "minus"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
@@ -281,10 +290,15 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         measure = d.get("measure", "angle")
         if measure not in ("angle", "length"):
             raise ValueError(f"{where}: measure must be 'angle' or 'length', got {measure!r}")
+        minus = d.get("minus")
+        if minus is not None and not (isinstance(minus, list) and len(minus) == 2 and all(isinstance(x, str) for x in minus)
+                                      and measure == "angle"):
+            raise ValueError(f"{where}: minus must be [from_joint, to_joint] (an angle swing), got {minus!r}")
         return Detector(name, "swing", desc, None, 0.0, (seg[0], seg[1]), _vec(d.get("along", "x"), f"{where}: along"),
-                        d.get("during"), floor, rel, joints=(seg[0], seg[1]), measure=measure,
+                        d.get("during"), floor, rel, joints=(seg[0], seg[1], *(minus or ())), measure=measure,
                         ends=bool(d.get("ends", False)),
-                        reference=_vec(d["reference"], f"{where}: reference") if "reference" in d else None)
+                        reference=_vec(d["reference"], f"{where}: reference") if "reference" in d else None,
+                        minus=(minus[0], minus[1]) if minus is not None else None)
     if kind == "travel":
         j = d.get("joint")
         sp = d.get("min_speed")
@@ -301,7 +315,22 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         return Detector(name, "step", desc, None, float(d.get("min_seconds", 0.0)), (ft, o),
                         _vec(d.get("along", "-z"), f"{where}: along"), None, float(sp), float(d.get("lift", 0.02)),
                         joints=(j, ft, o, str(d.get("hip", "hip"))))
-    raise ValueError(f"{where}: kind must be 'state', 'swing', 'travel' or 'step', got {kind!r}")
+    if kind == "stride":
+        return _stride_detector(name, d, desc, where)
+    raise ValueError(f"{where}: kind must be 'state', 'swing', 'travel', 'step' or 'stride', got {kind!r}")
+
+
+def _stride_detector(name: str, d: Mapping[str, Any], desc: str, where: str) -> Detector:
+    """A ``stride`` detector: ``joint`` (the knee), ``foot``, ``other`` (the other foot), ``along``, ``lift``
+    (body heights the foot is above the other while lifted), ``min_travel`` (body heights of net travel
+    along ``along``, relative to ``hip``, over one lift)."""
+    j, ft, o, tr = d.get("joint"), d.get("foot"), d.get("other"), d.get("min_travel")
+    if not all(isinstance(x, str) for x in (j, ft, o)) or not isinstance(tr, (int, float)) or tr < 0:
+        raise ValueError(f"{where}: a stride detector needs joint (the one that travels), foot and other (the feet) "
+                         "and min_travel (body heights, >= 0)")
+    return Detector(name, "stride", desc, None, float(d.get("min_seconds", 0.0)), (ft, o),
+                    _vec(d.get("along", "-z"), f"{where}: along"), None, float(tr), float(d.get("lift", 0.02)),
+                    joints=(j, ft, o, str(d.get("hip", "hip"))))
 
 
 def load_detectors(path: str | Path | None = None) -> DetectorSet:
@@ -409,7 +438,9 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
     st = f.cache.get(key)
     if st is not None:
         return st
-    if d.kind == "step":
+    if d.kind == "stride":
+        st = stride_state(d, f)
+    elif d.kind == "step":
         t = f.times
         if t.size < 3:
             st = np.zeros(t.size, dtype=bool)
@@ -432,6 +463,26 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
     else:
         st = np.asarray(d.when.evaluate(f).state, dtype=bool)  # type: ignore[union-attr]
     f.cache[key] = st
+    return st
+
+
+def stride_state(d: Detector, f: Features) -> NDArray[np.bool_]:
+    """Per-sample state ``(T,)`` of a ``stride`` detector: true over every lift of ``d``'s foot (at least
+    ``d.relative`` body heights above the other foot) in which the knee's net travel along ``d.along``,
+    relative to the hips, from lift-off to set-down is at least ``d.floor`` body heights."""
+    knee, foot, other, hip = d.joints
+    lifted = (f.positions_t(foot)[:, 1] - f.positions_t(other)[:, 1]) / f.height >= d.relative
+    z = (f.positions_t(knee) - f.positions_t(hip)) @ np.asarray(d.along) / f.height
+    a, b = _runs(lifted)
+    st = np.zeros(f.times.size, dtype=bool)
+    if a.size == 0:
+        return st
+    ok = (z[b - 1] - z[a]) >= d.floor
+    idx = np.arange(f.times.size)
+    # sample k is inside run r when a[r] <= k < b[r]; runs do not overlap
+    r = np.searchsorted(a, idx, side="right") - 1
+    inside = (r >= 0) & (idx < b[np.clip(r, 0, None)])
+    st[inside] = ok[r[inside]]
     return st
 
 
@@ -513,25 +564,35 @@ def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int
     return np.array(head + idx.tolist() + tail, dtype=np.int64)
 
 
+def _segment_angle(d: Detector, u: Array, n: Array) -> Array:
+    """Degrees ``(T,)`` of segment vectors ``u`` ``(T, 3)`` (lengths ``n``) towards ``d.along``: from
+    ``d.reference`` in their plane when given (monotone over half a turn, for swings that pass the
+    horizontal), else ``asin(u . along / n)``."""
+    if d.reference is not None:
+        return np.degrees(np.arctan2(u @ np.asarray(d.along), u @ np.asarray(d.reference)))
+    c = (u @ np.asarray(d.along)) / np.where(n < 1e-12, 1.0, n)
+    return np.degrees(np.arcsin(np.clip(c, -1.0, 1.0)))
+
+
 def swing_signal(d: Detector, f: Features) -> Array:
     """The swing signal of ``d``, ``(T,)``, smoothed over ~0.08 s.
 
     ``asin(u . along)`` in degrees for the segment's unit direction ``u``; with
     a ``reference`` axis ``atan2(u . along, u . reference)`` (the angle from
     that axis, monotone over half a turn, for swings that pass the
-    horizontal); with ``measure = "length"`` the segment's length in body heights.
+    horizontal); with ``measure = "length"`` the segment's length in body heights; with
+    ``minus`` the difference of the two segments' angles.
     """
     a, b = d.segment
     u = f.positions_t(b) - f.positions_t(a)
     n = np.linalg.norm(u, axis=-1)
     if d.measure == "length":
         s = n / f.height
-    elif d.reference is not None:
-        # the angle from the reference axis towards along, in their plane: monotone over half a turn
-        s = np.degrees(np.arctan2(u @ np.asarray(d.along), u @ np.asarray(d.reference)))
     else:
-        c = (u @ np.asarray(d.along)) / np.where(n < 1e-12, 1.0, n)
-        s = np.degrees(np.arcsin(np.clip(c, -1.0, 1.0)))
+        s = _segment_angle(d, u, n)
+        if d.minus is not None:
+            v = f.positions_t(d.minus[1]) - f.positions_t(d.minus[0])
+            s = s - _segment_angle(d, v, np.linalg.norm(v, axis=-1))
     t = f.times
     if t.size > 2:
         dt = float(np.median(np.diff(t)))
