@@ -65,12 +65,16 @@ Array = NDArray[np.float64]
 WHENS = ("end", "always", "some", "hold", "reach")
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0),
          "-x": (-1.0, 0.0, 0.0), "-y": (0.0, -1.0, 0.0), "-z": (0.0, 0.0, -1.0)}
+#: The horizontal diagonals ("x-z": the unit vector halfway between x and -z), so that sided
+#: definitions can say "further out than ahead" as ``"{out}-z"``.
+_AXES.update({f"{a}{b}": tuple(float(v) for v in (np.asarray(_AXES[a]) + np.asarray(_AXES[b.lstrip("+")])) / math.sqrt(2.0))
+              for a in ("x", "-x") for b in ("+z", "-z")})
 
 
 def _vec(v: Any, what: str) -> tuple[float, float, float]:
     if isinstance(v, str):
         if v not in _AXES:
-            raise ValueError(f"{what}: unknown axis {v!r}; use x, y, z, -x, -y, -z or [x, y, z]")
+            raise ValueError(f"{what}: unknown axis {v!r}; use x, y, z, -x, -y, -z, a diagonal such as x-z, or [x, y, z]")
         return _AXES[v]
     a = np.asarray(v, dtype=np.float64).ravel()
     if a.shape != (3,) or not np.all(np.isfinite(a)) or np.linalg.norm(a) < 1e-12:
