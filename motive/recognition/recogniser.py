@@ -804,9 +804,7 @@ class Recogniser:
     def _spot(self, symbol: str, events: list[Event]) -> list[Span]:
         stream = self._stream(symbol, events)
         chosen: list[tuple[float, float, float]] = []
-        for d in self._occurrences(symbol, stream):
-            if d.log_evidence < math.log(HOLD) - 1e-12:
-                break
+        for d in _fewest_errors_first(self._occurrences(symbol, stream)):
             a, b = self._times(d, stream)
             if any(not (b <= x0 or a >= x1) for x0, x1, _ in chosen):
                 continue
@@ -833,6 +831,14 @@ class Recogniser:
         order = {"always": 0, "sometimes": 1, "never": 2}
         out.sort(key=lambda v: (order[v.verdict], -v.members_in, v.name))
         return out
+
+
+def _fewest_errors_first(occ: list[Derivation]) -> list[Derivation]:
+    """The holding derivations of ``occ``, those with the fewest tolerated errors (insertions and
+    deletions) first, then the longest: in a long recording, one gesture parsed cleanly is a better
+    occurrence than two neighbours joined by a derivation that skips the events between them."""
+    hold = [d for d in occ if d.log_evidence >= math.log(HOLD) - 1e-12]
+    return sorted(hold, key=lambda d: (sum(len(x) for x in d.errors()), -(d.end - d.start), -d.logp))
 
 
 def _overlap(a: Match, b: Match) -> float:
