@@ -137,7 +137,10 @@ class Match:
     core_end: float | None = None
 
     def rank_key(self) -> tuple:
-        return (-self.specificity, -self.depth, 0 if self.adverb else 1, -self.probability, self.name)
+        # an adverb refines its base's depth only against that base: a deeper class (both hands over one
+        # hand) still comes before an adverb of a shallower one
+        return (-self.specificity, -(self.depth - (1 if self.adverb else 0)), 0 if self.adverb else 1,
+                -self.probability, self.name)
 
     def __repr__(self) -> str:
         at = f", {self.start:.2f}-{self.end:.2f} s" if self.start is not None and self.end is not None else ""
