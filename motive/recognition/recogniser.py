@@ -690,6 +690,7 @@ class Recogniser:
             if m.held and any(not memo[r].held for r in self.classes[n].refines if r in memo):
                 m.held = False
                 m.failed_refines = [r for r in self.classes[n].refines if not memo[r].held]
+        _rank_explainers(memo, self.detectors.explains)
         extra = self._qualify(memo, names, f) if any(memo[n].held for n in names) else []
         matches = sorted([memo[n] for n in names if memo[n].held] + extra, key=Match.rank_key)
         misses: list[Match] = []
@@ -834,6 +835,20 @@ class Recogniser:
         order = {"always": 0, "sometimes": 1, "never": 2}
         out.sort(key=lambda v: (order[v.verdict], -v.members_in, v.name))
         return out
+
+
+def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> None:
+    """A holding class that explains another holding one over overlapping times (``[explains]``: both
+    hands waving explain one hand waving, however many swings that hand made) is at least as specific
+    as it plus one, so that it ranks first. In place, on ``memo``'s matches."""
+    for a, inner in explains.items():
+        m = memo.get(a)
+        if m is None or not m.held:
+            continue
+        for b in inner:
+            k = memo.get(b)
+            if k is not None and k.held and (k.start is None or m.start is None or _overlap(m, k) > 0):
+                m.specificity = max(m.specificity, k.specificity + 1)
 
 
 def _fewest_errors_first(occ: list[Derivation]) -> list[Derivation]:
