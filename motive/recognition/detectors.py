@@ -27,8 +27,7 @@ its events are the grammar's terminals. Two kinds:
     Oscillation of a segment, as the signed angle (degrees) of its direction
     towards ``along`` (``asin(u . along)``), while a state detector
     (``during``) holds. Turning points are found with a hysteresis that is
-    the larger of an absolute floor (``floor``: degrees, or body heights for ``measure = "length"`` or
-    ``"offset"``: a segment's length, or its component along ``along``; above sensor jitter) and
+    the larger of an absolute floor (``floor``: degrees, or body heights for ``measure = "length"``; above sensor jitter) and
     ``relative`` times the largest swing in the same stretch: a movement's
     swings are measured against its own range, so quiet waves count. Every
     swing between two turning points is an event ``NAME`` (the movement into
@@ -289,8 +288,8 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         if not (floor > 0 and 0 <= rel < 1):
             raise ValueError(f"{where}: floor must be > 0 and relative in [0, 1)")
         measure = d.get("measure", "angle")
-        if measure not in ("angle", "length", "offset"):
-            raise ValueError(f"{where}: measure must be 'angle', 'length' or 'offset', got {measure!r}")
+        if measure not in ("angle", "length"):
+            raise ValueError(f"{where}: measure must be 'angle' or 'length', got {measure!r}")
         minus = d.get("minus")
         if minus is not None and not (isinstance(minus, list) and len(minus) == 2 and all(isinstance(x, str) for x in minus)
                                       and measure == "angle"):
@@ -581,8 +580,7 @@ def swing_signal(d: Detector, f: Features) -> Array:
     ``asin(u . along)`` in degrees for the segment's unit direction ``u``; with
     a ``reference`` axis ``atan2(u . along, u . reference)`` (the angle from
     that axis, monotone over half a turn, for swings that pass the
-    horizontal); with ``measure = "length"`` the segment's length in body heights, with
-    ``measure = "offset"`` its component along ``along`` in body heights; with
+    horizontal); with ``measure = "length"`` the segment's length in body heights; with
     ``minus`` the difference of the two segments' angles.
     """
     a, b = d.segment
@@ -590,8 +588,6 @@ def swing_signal(d: Detector, f: Features) -> Array:
     n = np.linalg.norm(u, axis=-1)
     if d.measure == "length":
         s = n / f.height
-    elif d.measure == "offset":
-        s = (u @ np.asarray(d.along)) / f.height
     else:
         s = _segment_angle(d, u, n)
         if d.minus is not None:
