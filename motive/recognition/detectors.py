@@ -600,6 +600,24 @@ def swing_signal(d: Detector, f: Features) -> Array:
     return s
 
 
+#: Smallest share of a swing of one limb against the other (``minus``) that each limb makes.
+OPPOSED_SHARE = 0.2
+
+
+def _opposed(d: Detector, f: Features, idx: NDArray[np.int64]) -> NDArray[np.bool_]:
+    """For a ``minus`` swing detector: whether each swing between consecutive turning points ``idx``
+    (sample indices, ``(K,)``) is made by both limbs moving in opposite directions, each at least
+    :data:`OPPOSED_SHARE` of the swing, ``(K - 1,)``. One arm swinging while the other hangs still
+    (a one-hand wave) changes the difference as much, but is no opposition."""
+    ang = []
+    for a, b in (d.segment, d.minus):
+        u = f.positions_t(b)[idx] - f.positions_t(a)[idx]
+        ang.append(np.diff(_segment_angle(d, u, np.linalg.norm(u, axis=-1))))
+    da, db = ang
+    total = np.abs(da - db)
+    return (da * db < 0) & (np.minimum(np.abs(da), np.abs(db)) >= OPPOSED_SHARE * total)
+
+
 def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> list[Event]:
     """Swing events of ``d`` on ``f`` within the samples where ``gate`` holds (see the module docstring)."""
     t = f.times
@@ -623,6 +641,8 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
             continue
         amp = np.abs(np.diff(seg[tp]))
         conf = np.minimum(1.0, amp / hyst)
+        if d.minus is not None:
+            conf = np.where(_opposed(d, f, a + tp), conf, 0.0)
         for k in np.nonzero(conf >= 0.5)[0].tolist():
             out.append(Event(d.name, float(t[a + tp[k]]), float(t[a + tp[k + 1]]), float(conf[k]), d.name,
                              float(amp[k])))
