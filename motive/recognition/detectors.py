@@ -634,7 +634,10 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
         tp = _turning_points(seg, 0.5 * d.floor, d.ends)
         if tp.size < 2:
             continue
-        biggest = float(np.max(np.abs(np.diff(seg[tp]))))
+        first = np.abs(np.diff(seg[tp]))
+        # the movement's own scale from its inner swings: the first and last of three or more may be
+        # the limb still arriving into the stretch or already leaving it (a hand tilting as it rises)
+        biggest = float(np.max(first[1:-1] if first.size >= 3 else first))
         hyst = max(d.floor, d.relative * biggest)
         tp = _turning_points(seg, 0.5 * hyst, d.ends)
         if tp.size < 2:
