@@ -809,6 +809,8 @@ class Recogniser:
         stream = self._stream(symbol, events)
         chosen: list[tuple[float, float, float]] = []
         for d in _fewest_errors_first(self._occurrences(symbol, stream)):
+            if _skips_an_exit(d, stream):
+                continue
             a, b = self._times(d, stream)
             if any(not (b <= x0 or a >= x1) for x0, x1, _ in chosen):
                 continue
@@ -849,6 +851,17 @@ def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]
             k = memo.get(b)
             if k is not None and k.held and (k.start is None or m.start is None or _overlap(m, k) > 0):
                 m.specificity = max(m.specificity, k.specificity + 1)
+
+
+def _skips_an_exit(d: Derivation, stream: list[Event]) -> bool:
+    """Whether ``d`` tolerates as a fidget the exit (``NAME-``) of a state whose hold (``NAME``) it uses:
+    the state it relies on ended inside the occurrence, so its later events belong to another
+    gesture (in a long recording, a raise and the swings of the next wave are not one wave)."""
+    ins, _ = d.errors()
+    if not ins:
+        return False
+    held = {stream[k].token for k in d.events() if not stream[k].token.endswith(("+", "-"))}
+    return any(stream[k].token.endswith("-") and stream[k].token[:-1] in held for k in ins)
 
 
 def _fewest_errors_first(occ: list[Derivation]) -> list[Derivation]:
