@@ -1,0 +1,106 @@
+"""The physical definitions behind the gait, clap, punch and guide detectors (grammars/detectors.toml).
+
+Each test generates movements (motive.generate, seeded) that differ in the
+one respect a definition is about, and checks that the detector tells them
+apart: the direction of a stride, arms swinging in opposition rather than
+together or alone, hands that meet, a fist thrust out to a straight arm, a
+hand directed to the side rather than ahead.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from motive.generate import generate
+from motive.recognition import Recogniser
+from motive.recognition.classes import LIBRARY_DIR
+from motive.recognition.criteria import _vec
+from motive.recognition.features import Features
+
+
+@pytest.fixture(scope="module")
+def rec() -> Recogniser:
+    return Recogniser(LIBRARY_DIR)
+
+
+def _events(rec: Recogniser, g) -> list:
+    tr = rec.trajectory(g.movement, g.initial, g.body)
+    return rec.events(tr)[1]
+
+
+def _names(rec: Recogniser, g) -> list[str]:
+    return [n.split(" ")[0] for n in rec.classify(g.movement, g.initial, g.body, explain=False).names]
+
+
+def _count(events, token: str) -> int:
+    return sum(e.token == token for e in events)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize("body", ["default", "stocky", "tall"])
+def test_a_stride_is_told_by_where_the_lifted_knee_goes(rec, seed, body):
+    """Walking on the spot backwards carries each lifted knee back; forwards, forwards."""
+    back = _events(rec, generate("walk_backwards", np.random.default_rng(seed), body=body, speed=1.0))
+    fwd = _events(rec, generate("walk_arm_swing", np.random.default_rng(seed), body=body, speed=1.0))
+    steps_back = sum(_count(back, f"{s}_step_back") for s in ("right", "left"))
+    assert steps_back >= 4, [str(e) for e in back if "step" in e.token]
+    assert sum(_count(fwd, f"{s}_step_back") for s in ("right", "left")) == 0
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_arms_swing_in_opposition_when_walking_and_running_only(rec, seed):
+    """Walking and running arms swing one forward as the other goes back; a clap's arms move together and a
+    one-hand wave's other arm hangs still, so neither gives an opposed swing."""
+    rng = lambda: np.random.default_rng(seed)  # noqa: E731
+    run = _events(rec, generate("run_arm_swing", rng(), speed=1.0, amplitude=1.0))
+    walk = _events(rec, generate("walk_arm_swing", rng(), speed=1.0, amplitude=1.0))
+    assert _count(run, "arms_pump") >= 3 and _count(walk, "arms_pendulum") >= 3
+    for label, extra in (("clap", {}), ("wave_right_hand", {"joint": "elbow", "height": "chest"})):
+        ev = _events(rec, generate(label, rng(), speed=1.0, **extra))
+        assert _count(ev, "arms_pump") + _count(ev, "arms_pendulum") <= 1, (label, [str(e) for e in ev if "arms_" in e.token])
+
+
+def test_clapping_hands_meet_without_passing_through_each_other(rec):
+    """The generator's clap stops the hands palm to palm, and the detector sees them meet at every clap."""
+    g = generate("clap", np.random.default_rng(3), speed=1.0, amplitude=1.0, cycles=4)
+    tr = rec.trajectory(g.movement, g.initial, g.body)
+    f = Features.from_trajectory(tr, None, captured=True)
+    right_x = f.positions_t("right_hand")[:, 0] / f.height
+    left_x = f.positions_t("left_hand")[:, 0] / f.height
+    # the right hand stays on the right (-x), the left on the left, to within a centimetre or so
+    assert right_x.max() < 0.008 and left_x.min() > -0.008
+    ev = rec.events(tr)[1]
+    assert _count(ev, "hands_meet+") >= 3
+    guard = _events(rec, generate("boxing_guard", np.random.default_rng(3)))
+    assert _count(guard, "hands_meet+") == 0
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_jab_straightens_the_arm_and_a_wave_does_not(rec, seed):
+    """A punch is a fist thrust out to a straight arm; an elbow wave at shoulder height swings the forearm
+    side to side without straightening it."""
+    punch = _names(rec, generate("punch", np.random.default_rng(seed), speed=1.0, cycles=2))
+    assert punch and punch[0] == "punch", punch
+    wave = _names(rec, generate("wave_right_hand", np.random.default_rng(seed), joint="elbow", height="shoulder",
+                                amplitude=1.4, speed=0.8))
+    assert "punch" not in wave and "wave_right_hand" in wave, wave
+
+
+def test_diagonal_axes_are_unit_and_halfway():
+    for name, want in (("x-z", (1, 0, -1)), ("-x-z", (-1, 0, -1)), ("x+z", (1, 0, 1)), ("-x+z", (-1, 0, 1))):
+        v = np.asarray(_vec(name, "test"))
+        assert np.allclose(v, np.asarray(want) / math.sqrt(2.0))
+    with pytest.raises(ValueError, match="diagonal"):
+        _vec("x-y-z", "test")
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_guiding_is_directed_to_the_side_and_pointing_ahead(rec, seed):
+    for side in ("right", "left"):
+        guide = _names(rec, generate(f"guide_{side}_hand", np.random.default_rng(seed), height="chest"))
+        assert guide and guide[0] == f"guide_{side}_hand", guide
+        point = _names(rec, generate(f"point_{side}", np.random.default_rng(seed), height="chest"))
+        assert point and point[0] in (f"point_{side}", "point") and f"guide_{side}_hand" not in point, point
