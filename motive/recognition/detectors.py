@@ -406,30 +406,39 @@ def _speed(f: Features, joints: tuple[str, ...]) -> Array:
 
 def _onset(speed: Array, lo: int, hi: int, t: Array) -> int:
     """Where the motion into the state at ``hi`` began: the last sample in ``[lo, hi]`` slower than 15% of
-    the peak speed of the second before ``hi`` (``lo`` when there is none)."""
+    the peak speed of the second before ``hi``, before that peak (``lo`` when there is none). A limb
+    that enters the state as it comes to rest (a fast raise whose hand passes the shoulder at the end)
+    began moving before its peak speed, not where it is already slowing down."""
     if hi <= lo:
         return hi
     w = speed[lo:hi + 1]
-    near = w[t[lo:hi + 1] >= t[hi] - 1.0]
-    peak = near.max() if near.size else 0.0
+    close = np.nonzero(t[lo:hi + 1] >= t[hi] - 1.0)[0]
+    if close.size == 0:
+        return hi
+    p = int(close[0] + np.argmax(w[close]))
+    peak = float(w[p])
     if peak <= 1e-9:
         return hi
-    quiet = np.nonzero(w < 0.15 * peak)[0]
+    quiet = np.nonzero(w[:p + 1] < 0.15 * peak)[0]
     return lo + int(quiet[-1]) if quiet.size else lo
 
 
 def _offset(speed: Array, lo: int, hi: int, t: Array) -> int:
     """Where the motion out of the state at ``lo`` ended: the first sample in ``[lo, hi]`` slower than 15%
-    of the peak speed of the second after ``lo`` (``hi`` when there is none)."""
+    of the peak speed of the second after ``lo``, after that peak (``hi`` when there is none): a limb
+    that leaves the state as it starts to move comes to rest after its peak speed."""
     if hi <= lo:
         return lo
     w = speed[lo:hi + 1]
-    near = w[t[lo:hi + 1] <= t[lo] + 1.0]
-    peak = near.max() if near.size else 0.0
+    close = np.nonzero(t[lo:hi + 1] <= t[lo] + 1.0)[0]
+    if close.size == 0:
+        return lo
+    p = int(close[0] + np.argmax(w[close]))
+    peak = float(w[p])
     if peak <= 1e-9:
         return lo
-    quiet = np.nonzero(w < 0.15 * peak)[0]
-    return lo + int(quiet[0]) if quiet.size else hi
+    quiet = np.nonzero(w[p:] < 0.15 * peak)[0]
+    return lo + p + int(quiet[0]) if quiet.size else hi
 
 
 def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:

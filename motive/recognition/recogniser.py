@@ -809,7 +809,7 @@ class Recogniser:
         stream = self._stream(symbol, events)
         chosen: list[tuple[float, float, float]] = []
         for d in _fewest_errors_first(self._occurrences(symbol, stream)):
-            if _skips_an_exit(d, stream):
+            if _skips_an_exit(d, stream) or _has_a_gap(d, stream):
                 continue
             a, b = self._times(d, stream)
             if any(not (b <= x0 or a >= x1) for x0, x1, _ in chosen):
@@ -862,6 +862,23 @@ def _skips_an_exit(d: Derivation, stream: list[Event]) -> bool:
         return False
     held = {stream[k].token for k in d.events() if not stream[k].token.endswith(("+", "-"))}
     return any(stream[k].token.endswith("-") and stream[k].token[:-1] in held for k in ins)
+
+
+#: Longest stillness (seconds) between the events of one occurrence in a recording: nothing detected,
+#: no state held. A gesture's events abut (an exit ends where the limb came to rest, an entry starts
+#: where it began to move, a held pose is an event); seconds of nothing between two are two gestures.
+MAX_GAP = 1.5
+
+
+def _has_a_gap(d: Derivation, stream: list[Event], gap: float = MAX_GAP) -> bool:
+    """Whether more than ``gap`` seconds pass between the events ``d`` uses with none of them going on."""
+    used = sorted(d.events() or range(d.start, d.end), key=lambda k: stream[k].start)
+    reach = stream[used[0]].end
+    for k in used[1:]:
+        if stream[k].start - reach > gap:
+            return True
+        reach = max(reach, stream[k].end)
+    return False
 
 
 def _fewest_errors_first(occ: list[Derivation]) -> list[Derivation]:
