@@ -58,9 +58,9 @@ def spotted():
 
 
 def test_spotting_does_not_regress(spotted):
-    """What spotting reaches today on recordings 0 and 1 (precision 0.82, recall 0.77): a floor against regressions."""
+    """What spotting reaches today on recordings 0 and 1 (precision 0.87, recall 0.90): a floor against regressions."""
     rows, rep = spotted
-    assert rep["precision"] >= 0.75 and rep["recall"] >= 0.70, [r["found"] for r in rows]
+    assert rep["precision"] >= 0.82 and rep["recall"] >= 0.85, [r["found"] for r in rows]
 
 
 @pytest.mark.xfail(strict=True, reason="issue 11's spotting floor (precision and recall 0.95) is not reached yet; "
