@@ -65,13 +65,13 @@ def _accuracy(rows) -> tuple[float, list]:
 
 
 def test_a_slice_of_the_style_suite_does_not_regress(slice_rows):
-    """What the recogniser reaches today (0.968 on this slice, 0.933 on the whole suite): a floor against regressions."""
+    """What the recogniser reaches today (0.968 on this slice, 0.937 on the whole suite): a floor against regressions."""
     acc, wrong = _accuracy(slice_rows)
     assert acc >= 0.93, wrong
 
 
 @pytest.mark.xfail(strict=True, reason="issue 11's acceptance floor (0.97) is not reached yet: the recogniser measures "
-                                       "0.933 on the 1,050-movement suite (scripts/evaluate_styles.py); when this passes, "
+                                       "0.937 on the 1,050-movement suite (scripts/evaluate_styles.py); when this passes, "
                                        "drop the mark")
 def test_a_slice_of_the_style_suite_is_recognised_at_the_floor(slice_rows):
     acc, wrong = _accuracy(slice_rows)
