@@ -137,7 +137,10 @@ class Match:
     core_end: float | None = None
 
     def rank_key(self) -> tuple:
-        return (-self.specificity, -self.depth, 0 if self.adverb else 1, -self.probability, self.name)
+        # an adverb refines its base's depth only against that base: a deeper class (both hands over one
+        # hand) still comes before an adverb of a shallower one
+        return (-self.specificity, -(self.depth - (1 if self.adverb else 0)), 0 if self.adverb else 1,
+                -self.probability, self.name)
 
     def __repr__(self) -> str:
         at = f", {self.start:.2f}-{self.end:.2f} s" if self.start is not None and self.end is not None else ""
@@ -687,6 +690,7 @@ class Recogniser:
             if m.held and any(not memo[r].held for r in self.classes[n].refines if r in memo):
                 m.held = False
                 m.failed_refines = [r for r in self.classes[n].refines if not memo[r].held]
+        _rank_explainers(memo, self.detectors.explains)
         extra = self._qualify(memo, names, f) if any(memo[n].held for n in names) else []
         matches = sorted([memo[n] for n in names if memo[n].held] + extra, key=Match.rank_key)
         misses: list[Match] = []
@@ -804,9 +808,9 @@ class Recogniser:
     def _spot(self, symbol: str, events: list[Event]) -> list[Span]:
         stream = self._stream(symbol, events)
         chosen: list[tuple[float, float, float]] = []
-        for d in self._occurrences(symbol, stream):
-            if d.log_evidence < math.log(HOLD) - 1e-12:
-                break
+        for d in _fewest_errors_first(self._occurrences(symbol, stream)):
+            if _skips_an_exit(d, stream) or _has_a_gap(d, stream):
+                continue
             a, b = self._times(d, stream)
             if any(not (b <= x0 or a >= x1) for x0, x1, _ in chosen):
                 continue
@@ -833,6 +837,56 @@ class Recogniser:
         order = {"always": 0, "sometimes": 1, "never": 2}
         out.sort(key=lambda v: (order[v.verdict], -v.members_in, v.name))
         return out
+
+
+def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> None:
+    """A holding class that explains another holding one over overlapping times (``[explains]``: both
+    hands waving explain one hand waving, however many swings that hand made) is at least as specific
+    as it plus one, so that it ranks first. In place, on ``memo``'s matches."""
+    for a, inner in explains.items():
+        m = memo.get(a)
+        if m is None or not m.held:
+            continue
+        for b in inner:
+            k = memo.get(b)
+            if k is not None and k.held and (k.start is None or m.start is None or _overlap(m, k) > 0):
+                m.specificity = max(m.specificity, k.specificity + 1)
+
+
+def _skips_an_exit(d: Derivation, stream: list[Event]) -> bool:
+    """Whether ``d`` tolerates as a fidget the exit (``NAME-``) of a state whose hold (``NAME``) it uses:
+    the state it relies on ended inside the occurrence, so its later events belong to another
+    gesture (in a long recording, a raise and the swings of the next wave are not one wave)."""
+    ins, _ = d.errors()
+    if not ins:
+        return False
+    held = {stream[k].token for k in d.events() if not stream[k].token.endswith(("+", "-"))}
+    return any(stream[k].token.endswith("-") and stream[k].token[:-1] in held for k in ins)
+
+
+#: Longest stillness (seconds) between the events of one occurrence in a recording: nothing detected,
+#: no state held. A gesture's events abut (an exit ends where the limb came to rest, an entry starts
+#: where it began to move, a held pose is an event); seconds of nothing between two are two gestures.
+MAX_GAP = 1.5
+
+
+def _has_a_gap(d: Derivation, stream: list[Event], gap: float = MAX_GAP) -> bool:
+    """Whether more than ``gap`` seconds pass between the events ``d`` uses with none of them going on."""
+    used = sorted(d.events() or range(d.start, d.end), key=lambda k: stream[k].start)
+    reach = stream[used[0]].end
+    for k in used[1:]:
+        if stream[k].start - reach > gap:
+            return True
+        reach = max(reach, stream[k].end)
+    return False
+
+
+def _fewest_errors_first(occ: list[Derivation]) -> list[Derivation]:
+    """The holding derivations of ``occ``, those with the fewest tolerated errors (insertions and
+    deletions) first, then the longest: in a long recording, one gesture parsed cleanly is a better
+    occurrence than two neighbours joined by a derivation that skips the events between them."""
+    hold = [d for d in occ if d.log_evidence >= math.log(HOLD) - 1e-12]
+    return sorted(hold, key=lambda d: (sum(len(x) for x in d.errors()), -(d.end - d.start), -d.logp))
 
 
 def _overlap(a: Match, b: Match) -> float:
