@@ -6,6 +6,10 @@ rotation channels in the listed order (intrinsic Euler angles, degrees in the
 file); its global orientation is ``global[parent] * local`` and its global
 position ``pos[parent] + rotate(global[parent], local_position)``, with roots
 placed in the world frame. Lengths stay in the BVH's unit.
+
+Everything is computed on component planes: ``w, x, y, z`` each ``(J, F)``
+(joints by frames), vectorised over frames and over the joints of one level
+of the hierarchy, never a Python loop per frame.
 """
 
 from __future__ import annotations
@@ -41,31 +45,25 @@ def _check_size(bvh: BVH, limit: int | None) -> None:
         )
 
 
-def _half_angle_cos_sin(bvh: BVH, cols: NDArray[np.int64]) -> tuple[Array, Array, NDArray[np.int64]]:
-    """``cos`` and ``sin`` of half the angle of the channels ``cols``, and each channel's row in them.
+def _half_angle_cos_sin(angles_deg: Array) -> tuple[Array, Array]:
+    """``cos`` and ``sin`` of half of each angle (degrees), same shape as ``angles_deg``.
 
-    Returns ``cos, sin`` of shape ``(R, F)`` and ``row`` of length ``C``: channel
-    ``c``'s values are ``cos[row[c]]``. Channels constant over the frames
-    (common: unused fingers, fixed channels) are evaluated once and
-    broadcast; the others are computed straight into their rows.
+    Through the tangent of a quarter of the angle, ``t = tan(h / 2)``:
+    ``cos h = 2 / (1 + t^2) - 1``, ``sin h = 2 t / (1 + t^2)``: one
+    transcendental call instead of two (numpy's ``tan`` is also vectorised on
+    more CPUs than its ``sin`` and ``cos``). ``h / 2`` is exactly half of the
+    half angle the direct form evaluates (``pi / 720 = (pi / 360) / 2``), and
+    both identities stay within a few units in the last place for every
+    ``t`` (``tan`` of a finite double is finite, ``t^2`` cannot overflow).
     """
-    m = bvh.motion
-    F = bvh.n_frames
-    row = np.full(bvh.n_channels, -1, dtype=np.int64)
-    const = (m[:, cols] == m[:1, cols]).all(axis=0) if F else np.ones(len(cols), dtype=bool)
-    var_cols, const_cols = cols[~const], cols[const]
-    V = len(var_cols)
-    row[var_cols] = np.arange(V)
-    row[const_cols] = V + np.arange(len(const_cols))
-    cos, sin = np.empty((len(cols), F)), np.empty((len(cols), F))
-    if F:
-        h = m[:, var_cols].T * (np.pi / 360.0)
-        np.cos(h, out=cos[:V])
-        np.sin(h, out=sin[:V])
-        h0 = m[0, const_cols] * (np.pi / 360.0)
-        cos[V:] = np.cos(h0)[:, None]
-        sin[V:] = np.sin(h0)[:, None]
-    return cos, sin, row
+    t = np.multiply(angles_deg, np.pi / 720.0)
+    np.tan(t, out=t)
+    r = np.multiply(t, t)
+    r += 1.0
+    np.divide(2.0, r, out=r)  # 2 / (1 + t^2)
+    s = np.multiply(t, r, out=t)
+    r -= 1.0  # (1 - t^2) / (1 + t^2)
+    return r, s
 
 
 def _times_axis(q: tuple, axis: int, c: Array, s: Array) -> tuple:
@@ -80,37 +78,70 @@ def _times_axis(q: tuple, axis: int, c: Array, s: Array) -> tuple:
     return (w * c - z * s, x * c + y * s, y * c - x * s, w * s + z * c)
 
 
+def _two_axes(a: int, b: int, c0: Array, s0: Array, c1: Array, s1: Array) -> tuple:
+    """``(c0, s0 e_a) * (c1, s1 e_b)`` for two different axes ``a != b``: four products, as
+    ``e_a . e_b = 0`` and ``e_a x e_b = +-e_k`` (``+`` for the cyclic pairs xy, yz, zx)."""
+    q: list = [c0 * c1, None, None, None]
+    q[1 + a] = s0 * c1
+    q[1 + b] = c0 * s1
+    q[4 - a - b] = s0 * s1 if (b - a) % 3 == 1 else -(s0 * s1)
+    return tuple(q)
+
+
+def _channel_product(q: tuple | None, axes: list[int], c: Array, s: Array) -> tuple:
+    """``q * r_0 * r_1 * ...`` with ``r_k = (c[k], s[k] e_{axes[k]})``: a joint's channel
+    rotations in their listed order applied to ``q``; ``q=None`` for their product alone."""
+    k = 0
+    if q is None:
+        if len(axes) == 1:
+            return (c[0], *(s[0] if i == axes[0] else 0.0 for i in range(3)))
+        q, k = _two_axes(axes[0], axes[1], c[0], s[0], c[1], s[1]), 2
+    for k in range(k, len(axes)):
+        q = _times_axis(q, axes[k], c[k], s[k])
+    return q
+
+
+def _rotation_columns(bvh: BVH) -> list[tuple[str, list[int]]]:
+    """Per joint, its rotation axes (``"ZYX"``, ``""``...) and their motion columns, in the listed order."""
+    out = []
+    for start, j in zip(bvh.channel_starts, bvh.joints):
+        rot = [(c[0], start + k) for k, c in enumerate(j.channels) if c.endswith("rotation")]
+        out.append(("".join(a for a, _ in rot), [col for _, col in rot]))
+    return out
+
+
+def _by_order(joints: list[int], rot: list[tuple[str, list[int]]]) -> dict[str, list[int]]:
+    """``joints`` grouped by rotation order (``"ZYX"``, ``""``...), each group in the given order."""
+    out: dict[str, list[int]] = {}
+    for ji in joints:
+        out.setdefault(rot[ji][0], []).append(ji)
+    return out
+
+
+def _angles(bvh: BVH, joints: list[int], rot: list[tuple[str, list[int]]]) -> tuple[Array, Array]:
+    """Half-angle ``cos, sin`` of the rotation channels of ``joints`` (one rotation order of
+    ``k`` axes), each ``(k, n, F)``: channel ``i`` of joint ``joints[m]`` is ``[i, m]``."""
+    cols = np.array([rot[ji][1] for ji in joints], dtype=np.int64).T
+    return _half_angle_cos_sin(bvh.motion.T[cols])
+
+
 def _local_rotation_parts(bvh: BVH) -> Array:
     """Local rotations as component planes ``(4, J, F)``: ``w, x, y, z`` each ``(J, F)``.
 
-    Joints are grouped by their rotation-channel order (``"ZYX"``, ``"ZXY"``,
-    ``""``...): one vectorised product per group and channel, never a loop
-    over frames.
+    Joints are grouped by their rotation-channel order: one vectorised
+    product per group, never a loop over frames.
     """
     F, J = bvh.n_frames, bvh.n_joints
-    out = np.zeros((4, J, F))
-    groups: dict[str, tuple[list[int], list[list[int]]]] = {}
-    for ji, (start, j) in enumerate(zip(bvh.channel_starts, bvh.joints)):
-        rot = [(c[0], start + ci) for ci, c in enumerate(j.channels) if c.endswith("rotation")]
-        order = "".join(a for a, _ in rot)
-        idx, cols = groups.setdefault(order, ([], []))
-        idx.append(ji)
-        cols.append([col for _, col in rot])
-    if "" in groups:
-        out[0, groups.pop("")[0]] = 1.0
-    if not groups:
-        return out
-    rot_cols = np.array(sorted(c for _, cols in groups.values() for cc in cols for c in cc), dtype=np.int64)
-    cos, sin, row = _half_angle_cos_sin(bvh, rot_cols)
-    for order, (idx, cols) in groups.items():
-        ridx = row[np.array(cols).T]  # (len(order), n)
-        a = _AXIS[order[0]]
-        c, s = cos[ridx[0]], sin[ridx[0]]
-        q: tuple = (c, *(s if i == a else 0.0 for i in range(3)))
-        for k in range(1, len(order)):
-            q = _times_axis(q, _AXIS[order[k]], cos[ridx[k]], sin[ridx[k]])
+    out = np.empty((4, J, F))
+    rot = _rotation_columns(bvh)
+    for axes, joints in _by_order(list(range(J)), rot).items():
+        if not axes:
+            out[0, joints] = 1.0
+            out[1:, joints] = 0.0
+            continue
+        q = _channel_product(None, [_AXIS[a] for a in axes], *_angles(bvh, joints, rot))
         for i in range(4):
-            out[i, idx] = q[i]
+            out[i, joints] = q[i]
     return out
 
 
@@ -131,20 +162,32 @@ def local_rotations(bvh: BVH) -> Array:
     return np.ascontiguousarray(_local_rotation_parts(bvh).transpose(2, 1, 0))
 
 
+def _translations(bvh: BVH, joints: list[int], offsets: Array) -> Array:
+    """Local translations of ``joints`` as planes ``(3, n, F)``; ``(3, n, 1)`` (their OFFSETs,
+    ``offsets`` is ``(J, 3)``) when none of them has a position channel."""
+    out = offsets[joints].T[:, :, None]
+    moved = [
+        (r, _AXIS[c[0]], bvh.channel_starts[ji] + k)
+        for r, ji in enumerate(joints)
+        for k, c in enumerate(bvh.joints[ji].channels)
+        if c.endswith("position")
+    ]
+    if not moved:
+        return out
+    out = np.repeat(out, bvh.n_frames, axis=2)
+    add = bvh.position_mode == "add"
+    for r, a, col in moved:
+        if add:
+            out[a, r] += bvh.motion[:, col]
+        else:
+            out[a, r] = bvh.motion[:, col]
+    return out
+
+
 def _local_position_parts(bvh: BVH) -> Array:
     """Local translations as component planes ``(3, J, F)``."""
-    F, J = bvh.n_frames, bvh.n_joints
-    out = np.empty((3, J, F))
-    out[:] = bvh.offsets.T[:, :, None]
-    add = bvh.position_mode == "add"
-    for ji, (start, j) in enumerate(zip(bvh.channel_starts, bvh.joints)):
-        for ci, c in enumerate(j.channels):
-            if c.endswith("position"):
-                a = _AXIS[c[0]]
-                if add:
-                    out[a, ji] += bvh.motion[:, start + ci]
-                else:
-                    out[a, ji] = bvh.motion[:, start + ci]
+    out = np.empty((3, bvh.n_joints, bvh.n_frames))
+    out[:] = _translations(bvh, list(range(bvh.n_joints)), bvh.offsets)
     return out
 
 
@@ -201,17 +244,14 @@ def forward_kinematics(bvh: BVH, *, max_joint_frames: int | None = MAX_JOINT_FRA
     parents = bvh.parents
     depth = _depths(parents)
     n_levels = int(depth.max(initial=-1)) + 1
-    if n_levels <= _LEVEL_LOOP_MAX:
-        gq, gp = _fk_by_levels(bvh, parents, depth)
-    else:
-        gq, gp = _fk_by_doubling(bvh, parents)
-    # frames first: (4, J, F) -> (F, J, 4), one component at a time (no second full copy)
     F, J = bvh.n_frames, bvh.n_joints
     orient, pos = np.empty((F, J, 4)), np.empty((F, J, 3))
-    for i in range(4):
-        orient[:, :, i] = gq[i].T
-    for i in range(3):
-        pos[:, :, i] = gp[i].T
+    if n_levels <= _LEVEL_LOOP_MAX:
+        # planes (4, J, F), (3, J, F) as transposed views: the results go straight to (F, J, 4)
+        _fk_by_levels(bvh, parents, depth, orient.transpose(2, 1, 0), pos.transpose(2, 1, 0))
+    else:
+        gq, gp = _fk_by_doubling(bvh, parents)
+        orient[:], pos[:] = gq.transpose(2, 1, 0), gp.transpose(2, 1, 0)
     return orient, pos
 
 
@@ -220,31 +260,54 @@ def forward_kinematics(bvh: BVH, *, max_joint_frames: int | None = MAX_JOINT_FRA
 _LEVEL_LOOP_MAX = 48
 
 
-def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64]) -> tuple[Array, Array]:
-    """Global planes ``(4, J, F)``, ``(3, J, F)``: one vectorised step per level of the hierarchy."""
-    # joints sorted by depth: every level is a contiguous block, its parents are in earlier blocks
+def _rows(idx: list[int]) -> list[int] | slice:
+    """``idx`` as a slice when it is a run of consecutive joints (indexing then gives a view)."""
+    if idx and idx[-1] - idx[0] == len(idx) - 1 and all(b == a + 1 for a, b in zip(idx, idx[1:])):
+        return slice(idx[0], idx[-1] + 1)
+    return idx
+
+
+def _fk_by_levels(
+    bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64], gq: Array | None = None, gp: Array | None = None
+) -> tuple[Array, Array]:
+    """Global planes ``(4, J, F)``, ``(3, J, F)``, into ``gq``, ``gp`` if given (any strides).
+
+    One vectorised step per level of the hierarchy (and rotation order in
+    it). A joint's channel rotations are applied to its parent's orientation
+    one axis at a time (:func:`_times_axis`): no local quaternion is formed.
+    Temporaries are a level's size, not the whole pose's.
+    """
+    F, J = bvh.n_frames, bvh.n_joints
+    gq = np.empty((4, J, F)) if gq is None else gq
+    gp = np.empty((3, J, F)) if gp is None else gp
+    offsets = bvh.offsets
+    rot = _rotation_columns(bvh)
     order = np.argsort(depth, kind="stable")
-    rank = np.empty_like(order)
-    rank[order] = np.arange(len(order))
-    lq = _local_rotation_parts(bvh)
-    lp = _local_position_parts(bvh)
-    gq = np.empty_like(lq)
-    gp = np.empty_like(lp)
-    bounds = np.searchsorted(depth[order], np.arange(int(depth.max(initial=0)) + 2))
+    bounds = np.searchsorted(depth[order], np.arange(int(depth.max(initial=0)) + 2)).tolist()
     for lo, hi in zip(bounds[:-1], bounds[1:]):
-        idx = order[lo:hi]
-        par = parents[idx]
-        if par[0] < 0:  # the roots' level
-            gq[:, idx] = lq[:, idx]
-            gp[:, idx] = lp[:, idx]
-            continue
-        pq = tuple(gq[:, par])
-        q = qmul_parts(pq, tuple(lq[:, idx]))
-        v = rotate_parts(pq, tuple(lp[:, idx]))
-        for i in range(4):
-            gq[i, idx] = q[i]
+        level = order[lo:hi].tolist()  # ascending joint indices
+        rows = _rows(level)
+        v = _translations(bvh, level, offsets)
+        pq: Array | None = None
+        if lo:  # below the roots: turned and moved by the parents
+            ps = parents[level]
+            pq = np.stack([gq[i, ps] for i in range(4)])  # C order, whatever gq's strides
+            v = rotate_parts(tuple(pq), tuple(v))
+            for i, vi in enumerate(v):
+                vi += gp[i, ps]
         for i in range(3):
-            gp[i, idx] = gp[i, par] + v[i]
+            gp[i, rows] = v[i]
+        for axes, joints in _by_order(level, rot).items():
+            whole = len(joints) == len(level)  # the level has one rotation order
+            jr = rows if whole else joints
+            sub = None if pq is None else pq if whole else pq[:, np.searchsorted(level, joints)]
+            if not axes:
+                gq[:, jr] = np.array([1.0, 0.0, 0.0, 0.0])[:, None, None] if sub is None else sub
+                continue
+            c, s = _angles(bvh, joints, rot)
+            q = _channel_product(None if sub is None else tuple(sub), [_AXIS[a] for a in axes], c, s)
+            for i in range(4):
+                gq[i, jr] = q[i]
     return gq, gp
 
 

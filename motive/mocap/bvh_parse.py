@@ -19,6 +19,7 @@ does not back (with no channels, a frame is an empty row and must be there).
 
 from __future__ import annotations
 
+import io
 import math
 import os
 import re
@@ -292,10 +293,11 @@ def _fast_motion(body: str, n_frames: int, n_ch: int) -> np.ndarray | None:
     if n_frames == 0 or n_ch == 0:
         return None
     try:
+        data = io.BytesIO(body.encode("ascii"))  # numpy's reader splits the lines itself, in C
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            values = np.loadtxt(body.split("\n"), dtype=np.float64, comments=None, ndmin=2)
-    except ValueError:
+            values = np.loadtxt(data, dtype=np.float64, comments=None, ndmin=2)
+    except ValueError:  # UnicodeEncodeError is one
         return None
     if values.shape != (n_frames, n_ch) or not _within_limit(values):  # also False for nan
         return None
