@@ -244,15 +244,12 @@ def forward_kinematics(bvh: BVH, *, max_joint_frames: int | None = MAX_JOINT_FRA
     parents = bvh.parents
     depth = _depths(parents)
     n_levels = int(depth.max(initial=-1)) + 1
-    F, J = bvh.n_frames, bvh.n_joints
-    orient, pos = np.empty((F, J, 4)), np.empty((F, J, 3))
     if n_levels <= _LEVEL_LOOP_MAX:
-        # planes (4, J, F), (3, J, F) as transposed views: the results go straight to (F, J, 4)
-        _fk_by_levels(bvh, parents, depth, orient.transpose(2, 1, 0), pos.transpose(2, 1, 0))
+        gq, gp = _fk_by_levels(bvh, parents, depth)
     else:
         gq, gp = _fk_by_doubling(bvh, parents)
-        orient[:], pos[:] = gq.transpose(2, 1, 0), gp.transpose(2, 1, 0)
-    return orient, pos
+    # frames first: (4, J, F) -> (F, J, 4), one copy of each (numpy copies a transposed view in blocks)
+    return np.ascontiguousarray(gq.transpose(2, 1, 0)), np.ascontiguousarray(gp.transpose(2, 1, 0))
 
 
 #: Hierarchies up to this many levels are computed level by level; deeper ones
