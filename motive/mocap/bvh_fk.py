@@ -45,7 +45,7 @@ def _check_size(bvh: BVH, limit: int | None) -> None:
         )
 
 
-def _half_angle_cos_sin(angles_deg: Array) -> tuple[Array, Array]:
+def _half_angle_cos_sin(angles_deg: Array, *, overwrite: bool = False) -> tuple[Array, Array]:
     """``cos`` and ``sin`` of half of each angle (degrees), same shape as ``angles_deg``.
 
     Through the tangent of a quarter of the angle, ``t = tan(h / 2)``:
@@ -55,8 +55,9 @@ def _half_angle_cos_sin(angles_deg: Array) -> tuple[Array, Array]:
     half angle the direct form evaluates (``pi / 720 = (pi / 360) / 2``), and
     both identities stay within a few units in the last place for every
     ``t`` (``tan`` of a finite double is finite, ``t^2`` cannot overflow).
+    ``overwrite=True`` lets the sine take the place of ``angles_deg``.
     """
-    t = np.multiply(angles_deg, np.pi / 720.0)
+    t = np.multiply(angles_deg, np.pi / 720.0, out=angles_deg if overwrite else None)
     np.tan(t, out=t)
     r = np.multiply(t, t)
     r += 1.0
@@ -118,11 +119,33 @@ def _by_order(joints: list[int], rot: list[tuple[str, list[int]]]) -> dict[str, 
     return out
 
 
-def _angles(bvh: BVH, joints: list[int], rot: list[tuple[str, list[int]]]) -> tuple[Array, Array]:
-    """Half-angle ``cos, sin`` of the rotation channels of ``joints`` (one rotation order of
-    ``k`` axes), each ``(k, n, F)``: channel ``i`` of joint ``joints[m]`` is ``[i, m]``."""
-    cols = np.array([rot[ji][1] for ji in joints], dtype=np.int64).T
-    return _half_angle_cos_sin(bvh.motion.T[cols])
+class _HalfAngles:
+    """Half-angle ``cos`` and ``sin`` of the rotation channels of ``joints``, computed at once.
+
+    Rows follow ``joints`` and, per joint, its rotation channels in file
+    order, so the channels of consecutive joints of one rotation order are
+    read as views (:meth:`of`).
+    """
+
+    def __init__(self, bvh: BVH, joints: list[int], rot: list[tuple[str, list[int]]]) -> None:
+        self.first = [0] * bvh.n_joints  # row of each joint's first channel
+        self.rot = rot
+        cols: list[int] = []
+        for ji in joints:
+            self.first[ji] = len(cols)
+            cols += rot[ji][1]
+        angles = np.ascontiguousarray(bvh.motion[:, cols].T)  # (R, F)
+        self.cos, self.sin = _half_angle_cos_sin(angles, overwrite=True)
+
+    def of(self, joints: list[int]) -> tuple[Array, Array]:
+        """``cos, sin`` of ``joints`` (one rotation order of ``k`` axes), each ``(k, n, F)``:
+        channel ``i`` of ``joints[m]`` at ``[i, m]``."""
+        k, n, F = len(self.rot[joints[0]][0]), len(joints), self.cos.shape[1]
+        r0 = self.first[joints[0]]
+        if all(self.first[ji] == r0 + m * k for m, ji in enumerate(joints)):  # one block of rows: views
+            return tuple(a[r0 : r0 + n * k].reshape(n, k, F).transpose(1, 0, 2) for a in (self.cos, self.sin))  # type: ignore[return-value]
+        rows = np.array([self.first[ji] for ji in joints])[None, :] + np.arange(k)[:, None]
+        return self.cos[rows], self.sin[rows]
 
 
 def _local_rotation_parts(bvh: BVH) -> Array:
@@ -134,12 +157,13 @@ def _local_rotation_parts(bvh: BVH) -> Array:
     F, J = bvh.n_frames, bvh.n_joints
     out = np.empty((4, J, F))
     rot = _rotation_columns(bvh)
+    half = _HalfAngles(bvh, list(range(J)), rot)
     for axes, joints in _by_order(list(range(J)), rot).items():
         if not axes:
             out[0, joints] = 1.0
             out[1:, joints] = 0.0
             continue
-        q = _channel_product(None, [_AXIS[a] for a in axes], *_angles(bvh, joints, rot))
+        q = _channel_product(None, [_AXIS[a] for a in axes], *half.of(joints))
         for i in range(4):
             out[i, joints] = q[i]
     return out
@@ -280,6 +304,7 @@ def _fk_by_levels(
     offsets = bvh.offsets
     rot = _rotation_columns(bvh)
     order = np.argsort(depth, kind="stable")
+    half = _HalfAngles(bvh, order.tolist(), rot)
     bounds = np.searchsorted(depth[order], np.arange(int(depth.max(initial=0)) + 2)).tolist()
     for lo, hi in zip(bounds[:-1], bounds[1:]):
         level = order[lo:hi].tolist()  # ascending joint indices
@@ -301,8 +326,7 @@ def _fk_by_levels(
             if not axes:
                 gq[:, jr] = np.array([1.0, 0.0, 0.0, 0.0])[:, None, None] if sub is None else sub
                 continue
-            c, s = _angles(bvh, joints, rot)
-            q = _channel_product(None if sub is None else tuple(sub), [_AXIS[a] for a in axes], c, s)
+            q = _channel_product(None if sub is None else tuple(sub), [_AXIS[a] for a in axes], *half.of(joints))
             for i in range(4):
                 gq[i, jr] = q[i]
     return gq, gp
