@@ -258,3 +258,81 @@ def test_lenient_mode_is_quiet_on_good_files() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         parse_bvh(SIMPLE, strict=False)
+
+
+def _chain(n: int, name: str = "j") -> str:
+    """A BVH text of a chain of ``n`` joints (one rotation channel each below the root), 3 frames."""
+    lines = ["HIERARCHY", f"ROOT {name}0", "{", "OFFSET 0 0 0", "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"]
+    for i in range(1, n):
+        lines += [f"JOINT {name}{i}", "{", "OFFSET 0 1 0", "CHANNELS 1 Zrotation"]
+    lines += ["}"] * n + ["MOTION", "Frames: 3", "Frame Time: 0.01"]
+    rng = np.random.default_rng(n)
+    rows = [" ".join(f"{v:.4f}" for v in rng.uniform(-90, 90, 5 + n)) for _ in range(3)]
+    return "\n".join(lines + rows) + "\n"
+
+
+@pytest.mark.parametrize(
+    "case",
+    ["lf", "crlf", "cr", "long_header", "latin1_name", "wrapped_rows", "blank_lines", "data_on_frame_time_line"],
+)
+def test_read_bvh_equals_parse_of_the_text(tmp_path: Path, case: str) -> None:
+    """read_bvh hands the rows to numpy from the file when it can; the result is parse_bvh's."""
+    text, encoding = _chain(4), "utf-8"
+    if case == "long_header":  # the header does not fit in the first bytes read
+        text = _chain(3000)
+    elif case == "latin1_name":
+        text, encoding = _chain(4, name="j\u00e9"), "latin-1"
+    elif case == "wrapped_rows":
+        head, rows = text.split("Frame Time: 0.01\n")
+        text = head + "Frame Time: 0.01\n" + "".join(" ".join(r.split()[:3]) + "\n" + " ".join(r.split()[3:]) + "\n"
+                                                    for r in rows.splitlines())
+    elif case == "blank_lines":
+        text = text.replace("\n", "\n\n", 3).replace("Frame Time: 0.01\n", "Frame Time: 0.01\n\n  \n") + "\n\n"
+    elif case == "data_on_frame_time_line":
+        text = text.replace("Frame Time: 0.01\n", "Frame Time: 0.01 ")
+    newline = {"crlf": "\r\n", "cr": "\r"}.get(case, "\n")
+    p = tmp_path / "t.bvh"
+    p.write_bytes(text.replace("\n", newline).encode(encoding))
+    got, want = read_bvh(p), parse_bvh(text)
+    assert got == want and got.names == want.names
+    assert np.array_equal(np.signbit(got.motion), np.signbit(want.motion))
+
+
+@pytest.mark.parametrize(
+    "change",
+    [("0.01\n", "0.01\nnan "), ("Frames: 3", "Frames: 4"), ("Frames: 3", "Frames: 2"), ("OFFSET 0 1 0", "OFFSET 0 1e13 0")],
+    ids=["nan", "short", "long", "big_offset"],
+)
+@pytest.mark.parametrize("strict", [True, False])
+def test_read_bvh_errors_and_warnings_are_parse_bvhs(tmp_path: Path, change: tuple[str, str], strict: bool) -> None:
+    text = _chain(4).replace(*change, 1)
+    p = tmp_path / "t.bvh"
+    p.write_text(text)
+    outcomes = []
+    for read in (lambda: read_bvh(p, strict=strict), lambda: parse_bvh(text, source=str(p), strict=strict)):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                outcomes.append(("ok", read().motion.shape, [str(w.message) for w in caught]))
+            except BVHError as e:
+                outcomes.append(("error", str(e), [str(w.message) for w in caught]))
+    assert outcomes[0] == outcomes[1]
+    assert outcomes[0][0] == "error" or outcomes[0][2], outcomes  # every change is refused or warned about
+
+
+@pytest.mark.parametrize("newline", ["\n", "\r\n"])
+def test_read_bvh_reads_plain_rows_from_the_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, newline: str) -> None:
+    """One row per frame: the header is parsed and numpy reads the rows from the file, no whole-text parse."""
+    from motive.mocap import bvh_parse
+
+    p = write(tmp_path, SIMPLE, newline=newline)
+    want = parse_bvh(SIMPLE)
+
+    def whole_text(*args: object, **kwargs: object) -> None:
+        raise AssertionError("read whole")
+
+    monkeypatch.setattr(bvh_parse, "parse_bvh", whole_text)
+    assert read_bvh(p) == want
+    assert read_bvh(p, scale=0.5) == want.scaled(0.5)
+    with pytest.raises(AssertionError, match="read whole"):  # wrapped rows: the whole text
+        read_bvh(write(tmp_path, SIMPLE.replace("30 1 2 3", "30\n1 2 3")))

@@ -25,6 +25,7 @@ import os
 import re
 import warnings
 from collections.abc import Iterator
+from typing import BinaryIO
 from pathlib import Path
 
 import numpy as np
@@ -284,16 +285,18 @@ def _locate(text: str, pos: int) -> tuple[int, int]:
     return line, col
 
 
-def _fast_motion(body: str, n_frames: int, n_ch: int) -> np.ndarray | None:
+def _fast_motion(body: str | BinaryIO, n_frames: int, n_ch: int) -> np.ndarray | None:
     """One row of ``n_ch`` finite numbers per line, ``n_frames`` rows: numpy's C reader.
 
-    Returns None for anything else; the token-stream reader then parses the
-    data (wrapped rows) or reports exactly where and what is wrong.
+    ``body`` is the text after the Frame Time value, or a binary file at
+    that place. Returns None for anything else; the token-stream reader then
+    parses the data (wrapped rows) or reports exactly where and what is wrong.
     """
     if n_frames == 0 or n_ch == 0:
         return None
     try:
-        data = io.BytesIO(body.encode("ascii"))  # numpy's reader splits the lines itself, in C
+        # bytes: numpy's reader splits the lines itself, in C
+        data = io.BytesIO(body.encode("ascii")) if isinstance(body, str) else body
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             values = np.loadtxt(data, dtype=np.float64, comments=None, ndmin=2)
@@ -452,16 +455,20 @@ def parse_bvh(
     lx = _Lexer(text, source)
     nodes = _parse_hierarchy(lx)
     n_frames, frames_tok, frame_time, end = _motion_header(lx)
-    joints = tuple(
-        BVHJoint(n.name, n.parent, n.offset, n.channels or (), n.end_site)  # type: ignore[arg-type]
-        for n in nodes
-    )
+    joints = _joints(nodes)
     n_ch = sum(len(j.channels) for j in joints)
     motion = _parse_motion(text, end, n_frames, n_ch, frames_tok, source, strict)
+    return _bvh(joints, frame_time, motion, position_mode, scale)
+
+
+def _joints(nodes: list[_Node]) -> tuple[BVHJoint, ...]:
+    return tuple(BVHJoint(n.name, n.parent, n.offset, n.channels or (), n.end_site) for n in nodes)  # type: ignore[arg-type]
+
+
+def _bvh(joints: tuple[BVHJoint, ...], frame_time: float, motion: np.ndarray, position_mode: PositionMode,
+         scale: float) -> BVH:
     bvh = BVH(joints, frame_time, motion, position_mode)
-    if scale != 1.0:
-        bvh = bvh.scaled(scale)
-    return bvh
+    return bvh.scaled(scale) if scale != 1.0 else bvh
 
 
 def read_bvh(
@@ -476,10 +483,52 @@ def read_bvh(
 
     Bytes that are not valid ``encoding`` fall back to Latin-1 (names only;
     numbers are ASCII). Lengths are in the file's unit times ``scale``.
+
+    The header is read first and the rows of numbers are handed to numpy's
+    reader straight from the file; a file that is not one row of ``C``
+    finite numbers per frame, ``F`` rows (or whose header is not in the first
+    64 KiB) is then read whole and parsed as :func:`parse_bvh` does, with
+    the same result and the same errors.
     """
     p = Path(path)
-    return parse_bvh(decode_bvh(p.read_bytes(), encoding), source=str(p), strict=strict,
+    if position_mode not in ("replace", "add"):
+        raise ValueError(f"position_mode {position_mode!r}: expected 'replace' or 'add'")
+    with open(p, "rb") as fh:
+        bvh = _read_rows(fh, str(p), encoding, position_mode, scale)
+        if bvh is not None:
+            return bvh
+        fh.seek(0)
+        data = fh.read()
+    return parse_bvh(decode_bvh(data, encoding), source=str(p), strict=strict,
                      position_mode=position_mode, scale=scale)
+
+
+#: Bytes :func:`read_bvh` reads first, for the header.
+_HEAD_BYTES = 1 << 16
+
+
+def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: PositionMode, scale: float) -> BVH | None:
+    """The BVH of an open file if its header lies in its first bytes and :func:`_fast_motion`
+    takes its rows, read from the file as they are; None for anything else (errors included)."""
+    head = fh.read(_HEAD_BYTES)
+    try:
+        text = head.decode(encoding)
+    except UnicodeDecodeError:  # Latin-1 names, or a character cut at the end of the bytes read
+        return None
+    if "\r" in text and text.count("\r") != text.count("\r\n"):  # lone CRs: line numbers change
+        return None
+    lx = _Lexer(text, source)  # a CR before LF is a space to it, as to numpy's reader
+    try:
+        nodes = _parse_hierarchy(lx)
+        n_frames, _, frame_time, end = _motion_header(lx)
+    except BVHError:
+        return None
+    if end >= len(text) or not text[end].isspace():  # the frame time may go on after the bytes read
+        return None
+    joints = _joints(nodes)
+    fh.seek(end if text.isascii() else len(text[:end].encode(encoding)))
+    motion = _fast_motion(fh, n_frames, sum(len(j.channels) for j in joints))
+    return None if motion is None else _bvh(joints, frame_time, motion, position_mode, scale)
 
 
 def decode_bvh(data: bytes, encoding: str = "utf-8") -> str:
