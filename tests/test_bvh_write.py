@@ -151,3 +151,33 @@ def test_written_file_mode_follows_umask(tmp_path: Path) -> None:
         assert write_bvh(b, p).stat().st_mode & 0o777 == 0o604
     finally:
         os.umask(old)
+
+
+@st.composite
+def fixed_point_motion(draw: st.DrawFn) -> np.ndarray:
+    """Columns of decimals with 0 to 6 places (what capture files hold), some constant, some negative."""
+    F, C = draw(st.integers(1, 9)), draw(st.integers(1, 8))
+    cols = []
+    for _ in range(C):
+        d = draw(st.integers(0, 6))
+        top = draw(st.sampled_from([9, 10**3, 10**6, 10**9 - 1]))
+        ints = draw(st.lists(st.integers(-top * 10**d, top * 10**d), min_size=F, max_size=F))
+        if draw(st.booleans()):
+            ints = [ints[0]] * F
+        cols.append(np.array(ints, dtype=np.float64) / 10.0**d)
+    return np.stack(cols, axis=1)
+
+
+@settings(max_examples=200, deadline=None)
+@given(fixed_point_motion(), st.sampled_from([1, 7, 1 << 16]))
+def test_fixed_point_rows_are_what_percent_writes(m: np.ndarray, block: int) -> None:
+    """The vectorised digits equal Python's ``'%.{d}f' % value`` for every value, in blocks of any size."""
+    m = m + 0.0
+    fmts = [bvh_write._column_formats(m[:, c : c + 1], None)[0] for c in range(m.shape[1])]
+    want = "".join(" ".join(f % v for f, v in zip(fmts, row)) + "\n" for row in m.tolist())
+    old = bvh_write._BLOCK_VALUES
+    bvh_write._BLOCK_VALUES = block
+    try:
+        assert bvh_write._motion_text(m, None) == want
+    finally:
+        bvh_write._BLOCK_VALUES = old

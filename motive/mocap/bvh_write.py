@@ -83,23 +83,100 @@ def _column_formats(motion: np.ndarray, precision: int | None) -> list[str]:
 def _motion_text(motion: np.ndarray, precision: int | None) -> str:
     """The MOTION rows of ``motion`` ``(F, C)``, ``F >= 1``, ``C >= 1``.
 
-    One row format for all frames and a single C-level ``%`` over the values
-    (no Python loop per frame or value). A column that holds one value in
-    every frame (unused fingers, fixed channels) is formatted once and put
-    into the row format as text.
+    A column that holds one value in every frame (unused fingers, fixed
+    channels) is formatted once. When every other column has a fixed-point
+    form (:func:`_column_formats`) the digits are worked out with numpy
+    (:func:`_fixed_point_rows`); otherwise one row format serves all frames
+    in a single C-level ``%`` over the values. Never a Python loop per frame
+    or value.
     """
     motion = motion + 0.0  # -0.0 + 0.0 is +0.0: no "-0" in the file
     const = (motion == motion[:1]).all(axis=0)
     varies = np.flatnonzero(~const)
     fmts = [""] * motion.shape[1]
     for c, f in zip(np.flatnonzero(const), _column_formats(motion[:1, const], precision)):
-        fmts[int(c)] = (f % float(motion[0, c])).replace("%", "%%")
+        fmts[int(c)] = f % float(motion[0, c])  # the text itself
     for c, f in zip(varies, _column_formats(motion[:, varies], precision)):
         fmts[int(c)] = f
+    if varies.size and all(fmts[int(c)][-1] == "f" for c in varies):
+        decimals = {int(c): int(fmts[int(c)][2:-1]) for c in varies}
+        return _fixed_point_rows(motion, {c: t for c, t in enumerate(fmts) if c not in decimals}, decimals)
+    for c in np.flatnonzero(const):
+        fmts[int(c)] = fmts[int(c)].replace("%", "%%")
     row = " ".join(fmts) + "\n"
     if varies.size == 0:
         return row * motion.shape[0]
     return (row * motion.shape[0]) % tuple(motion[:, varies].ravel().tolist())
+
+
+#: Values the vectorised writer formats at a time (a block of rows; bounds its temporaries).
+_BLOCK_VALUES = 1 << 16
+
+
+def _fixed_point_rows(motion: np.ndarray, texts: dict[int, str], decimals: dict[int, int]) -> str:
+    """Rows of ``motion`` ``(F, C)``: column ``c`` is ``texts[c]`` in every row, or else
+    ``'%.{d}f' % value`` with ``d = decimals[c]``, the same characters as ``%`` writes.
+
+    Valid for columns that :func:`_column_formats` gives ``%.{d}f``: every
+    value is ``n / 10**d`` for an integer ``|n| < 1e15`` (exact in float64),
+    so ``n = rint(|x| * 10**d)`` and its decimal digits are found by float
+    division by 10 (exact on such integers). Each value is built right-aligned
+    in a cell of bytes padded with NULs, which are then deleted
+    (``bytes.translate``).
+    """
+    F, C = motion.shape
+    groups: dict[int, list[int]] = {}
+    for c, d in decimals.items():
+        groups.setdefault(d, []).append(c)
+    width = {d: 1 + len(str(int(np.rint(np.abs(motion[:, cols]).max() * 10.0**d)) // 10**d)) + d + (d > 0)
+             for d, cols in groups.items()}  # sign, integer digits, point, decimals
+    W = max([*width.values(), *(len(t) for t in texts.values())])
+    template = np.zeros((C, W + 1), dtype=np.uint8)  # a row of cells; the last byte separates
+    for c, t in texts.items():
+        template[c, W - len(t) : W] = np.frombuffer(t.encode("ascii"), dtype=np.uint8)
+    template[:, W] = ord(" ")
+    template[-1, W] = ord("\n")
+    step = max(1, _BLOCK_VALUES // C)
+    parts = []
+    for r0 in range(0, F, step):
+        block = motion[r0 : r0 + step]
+        cells = np.empty((len(block), C, W + 1), dtype=np.uint8)
+        cells[:] = template
+        for d, cols in groups.items():
+            cells[:, cols, W - width[d] : W] = _fixed_point_cells(block[:, cols], d, width[d])
+        parts.append(cells.tobytes().translate(None, b"\0"))
+    return b"".join(parts).decode("ascii")
+
+
+def _fixed_point_cells(x: np.ndarray, d: int, w: int) -> np.ndarray:
+    """``'%.{d}f' % v`` of every ``v`` of ``x`` ``(n, G)``, right-aligned in ``w`` bytes, NUL-padded:
+    ``(n, G, w)`` uint8. ``x`` holds values ``m / 10**d`` (see :func:`_fixed_point_rows`)."""
+    a = np.rint(np.abs(x) * 10.0**d)  # the digits as an integer, exact in float64
+    pending = np.signbit(x) & (a > 0)  # a '-' still to be written left of the digits
+    cells = np.zeros(x.shape + (w,), dtype=np.uint8)
+    q, t = np.empty_like(a), np.empty_like(a)
+    pos = w - 1
+    n_digits = w - 1 - (d > 0)  # the widest value's digits
+    for j in range(n_digits):
+        if d and j == d:
+            cells[..., pos] = ord(".")
+            pos -= 1
+        np.divide(a, 10.0, out=q)
+        np.floor(q, out=q)
+        np.multiply(q, -10.0, out=t)
+        t += a  # the digit
+        t += ord("0")
+        if j > d:  # left of the units digit: a digit while some remain, then the sign, then nothing
+            shown = a > 0
+            sign = pending & ~shown
+            t *= shown
+            t += sign * float(ord("-"))
+            pending &= shown
+        cells[..., pos] = t
+        a, q = q, a
+        pos -= 1
+    cells[..., 0] += pending * np.uint8(ord("-"))  # the widest negatives: sign in the first byte
+    return cells
 
 
 def format_bvh(bvh: BVH, *, precision: int | None = None) -> str:
