@@ -135,3 +135,37 @@ def test_axis_product_matches_the_hamilton_product() -> None:
         e[:, 1 + axis] = np.sin(h)
         got = np.stack(_times_axis(tuple(q.T), axis, np.cos(h), np.sin(h)), -1)
         np.testing.assert_allclose(got, R.qmul(q, e), atol=1e-15)
+
+
+def test_half_angle_cos_sin_through_tan() -> None:
+    """cos and sin of half angles from one tan, against numpy's cos and sin (any angle, poles included)."""
+    from motive.mocap.bvh_fk import _half_angle_cos_sin
+
+    rng = np.random.default_rng(5)
+    special = np.array([0.0, -0.0, 90, 180, -180, 270, 360, -360, 540, 720, 1080, 1e-300, 5e-324, 1e6, -1e12, 1e12])
+    deg = np.concatenate([special, rng.uniform(-720, 720, 2000), rng.uniform(-1e12, 1e12, 200)])
+    c, s = _half_angle_cos_sin(deg.copy())
+    h = deg * (np.pi / 360.0)
+    np.testing.assert_allclose(c, np.cos(h), rtol=0, atol=4e-16)
+    np.testing.assert_allclose(s, np.sin(h), rtol=0, atol=4e-16)
+    np.testing.assert_allclose(c * c + s * s, 1.0, rtol=0, atol=1e-15)
+    again = deg.copy()
+    c2, s2 = _half_angle_cos_sin(again, overwrite=True)
+    assert s2 is again and np.array_equal(c2, c) and np.array_equal(s2, s)
+
+
+def test_two_axis_product_matches_the_hamilton_product() -> None:
+    from motive import rotation as R
+    from motive.mocap.bvh_fk import _two_axes
+
+    rng = np.random.default_rng(6)
+    h0, h1 = rng.uniform(-3, 3, size=(2, 50))
+    for a in range(3):
+        for b in range(3):
+            if a == b:
+                continue
+            e0, e1 = np.zeros((50, 4)), np.zeros((50, 4))
+            e0[:, 0], e0[:, 1 + a] = np.cos(h0), np.sin(h0)
+            e1[:, 0], e1[:, 1 + b] = np.cos(h1), np.sin(h1)
+            got = np.stack(_two_axes(a, b, np.cos(h0), np.sin(h0), np.cos(h1), np.sin(h1)), -1)
+            np.testing.assert_allclose(got, R.qmul(e0, e1), atol=1e-15)

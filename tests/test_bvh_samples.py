@@ -63,3 +63,20 @@ def test_bandai(path: Path, tmp_path: Path) -> None:
     # every joint carries position channels equal to its OFFSET: replace and add differ by it
     p_add = forward_kinematics(read_bvh(path, position_mode="add"))[1]
     assert not np.allclose(p, p_add)
+
+
+def test_cmu_reads_and_poses_as_independent_readers_do(cmu) -> None:
+    """The motion is numpy's own reading of the data rows, bit for bit; the joint positions are
+    pybvh's (an independent forward kinematics) to 1e-9 of the capture's size."""
+    text = CMU.read_text()
+    rows = text[text.index("Frame Time:"):].split("\n", 1)[1]
+    assert np.array_equal(cmu.motion, np.loadtxt(rows.splitlines(), ndmin=2))
+    pybvh = pytest.importorskip("pybvh")
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        other = pybvh.read_bvh_file(CMU, world_up="+y")
+    assert [n.name for n in other.nodes if not n.is_end_site()] == list(cmu.names)
+    _, p = forward_kinematics(cmu)
+    np.testing.assert_allclose(p, other.joint_positions(), rtol=0, atol=1e-9 * np.abs(p).max())

@@ -50,8 +50,9 @@ def _half_angle_cos_sin(angles_deg: Array, *, overwrite: bool = False) -> tuple[
 
     Through the tangent of a quarter of the angle, ``t = tan(h / 2)``:
     ``cos h = 2 / (1 + t^2) - 1``, ``sin h = 2 t / (1 + t^2)``: one
-    transcendental call instead of two (numpy's ``tan`` is also vectorised on
-    more CPUs than its ``sin`` and ``cos``). ``h / 2`` is exactly half of the
+    transcendental call instead of two (and numpy's float64 ``tan`` is the
+    faster one: 8 times its ``sin`` where ``tan`` has a SIMD loop, as with
+    AVX-512). ``h / 2`` is exactly half of the
     half angle the direct form evaluates (``pi / 720 = (pi / 360) / 2``), and
     both identities stay within a few units in the last place for every
     ``t`` (``tan`` of a finite double is finite, ``t^2`` cannot overflow).
@@ -288,10 +289,8 @@ def _rows(idx: list[int]) -> list[int] | slice:
     return idx
 
 
-def _fk_by_levels(
-    bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64], gq: Array | None = None, gp: Array | None = None
-) -> tuple[Array, Array]:
-    """Global planes ``(4, J, F)``, ``(3, J, F)``, into ``gq``, ``gp`` if given (any strides).
+def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64]) -> tuple[Array, Array]:
+    """Global planes ``(4, J, F)``, ``(3, J, F)``.
 
     One vectorised step per level of the hierarchy (and rotation order in
     it). A joint's channel rotations are applied to its parent's orientation
@@ -299,8 +298,7 @@ def _fk_by_levels(
     Temporaries are a level's size, not the whole pose's.
     """
     F, J = bvh.n_frames, bvh.n_joints
-    gq = np.empty((4, J, F)) if gq is None else gq
-    gp = np.empty((3, J, F)) if gp is None else gp
+    gq, gp = np.empty((4, J, F)), np.empty((3, J, F))
     offsets = bvh.offsets
     rot = _rotation_columns(bvh)
     order = np.argsort(depth, kind="stable")
@@ -313,7 +311,7 @@ def _fk_by_levels(
         pq: Array | None = None
         if lo:  # below the roots: turned and moved by the parents
             ps = parents[level]
-            pq = np.stack([gq[i, ps] for i in range(4)])  # C order, whatever gq's strides
+            pq = gq[:, ps]
             v = rotate_parts(tuple(pq), tuple(v))
             for i, vi in enumerate(v):
                 vi += gp[i, ps]
