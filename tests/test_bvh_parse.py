@@ -300,8 +300,9 @@ def test_read_bvh_equals_parse_of_the_text(tmp_path: Path, case: str) -> None:
 
 @pytest.mark.parametrize(
     "change",
-    [("0.01\n", "0.01\nnan "), ("Frames: 3", "Frames: 4"), ("Frames: 3", "Frames: 2"), ("OFFSET 0 1 0", "OFFSET 0 1e13 0")],
-    ids=["nan", "short", "long", "big_offset"],
+    [("0.01\n", "0.01\nnan "), ("Frames: 3", "Frames: 4"), ("Frames: 3", "Frames: 2"), ("OFFSET 0 1 0", "OFFSET 0 1e13 0"),
+     ("Frames: 3", f"Frames: {10**15}")],
+    ids=["nan", "short", "long", "big_offset", "unbacked_count"],
 )
 @pytest.mark.parametrize("strict", [True, False])
 def test_read_bvh_errors_and_warnings_are_parse_bvhs(tmp_path: Path, change: tuple[str, str], strict: bool) -> None:

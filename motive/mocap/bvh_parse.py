@@ -285,21 +285,25 @@ def _locate(text: str, pos: int) -> tuple[int, int]:
     return line, col
 
 
-def _fast_motion(body: str | BinaryIO, n_frames: int, n_ch: int) -> np.ndarray | None:
+def _fast_motion(body: str | BinaryIO, n_frames: int, n_ch: int, size: int) -> np.ndarray | None:
     """One row of ``n_ch`` finite numbers per line, ``n_frames`` rows: numpy's C reader.
 
     ``body`` is the text after the Frame Time value, or a binary file at
-    that place. Returns None for anything else; the token-stream reader then
-    parses the data (wrapped rows) or reports exactly where and what is wrong.
+    that place, ``size`` characters or bytes long. Returns None for anything
+    else; the token-stream reader then parses the data (wrapped rows) or
+    reports exactly where and what is wrong.
     """
-    if n_frames == 0 or n_ch == 0:
+    # a row takes at least 2 * n_ch characters (a digit and a space or line break per value), so
+    # the file cannot back more frames than that; numpy allocates max_rows rows up front
+    if n_frames == 0 or n_ch == 0 or n_frames * 2 * n_ch > size + 1:
         return None
     try:
         # bytes: numpy's reader splits the lines itself, in C
         data = io.BytesIO(body.encode("ascii")) if isinstance(body, str) else body
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            values = np.loadtxt(data, dtype=np.float64, comments=None, ndmin=2)
+            # one row more than declared: a longer file shows, and no array grows while reading
+            values = np.loadtxt(data, dtype=np.float64, comments=None, ndmin=2, max_rows=n_frames + 1)
     except ValueError:  # UnicodeEncodeError is one
         return None
     if values.shape != (n_frames, n_ch) or not _within_limit(values):  # also False for nan
@@ -312,7 +316,7 @@ def _parse_motion(
     text: str, start: int, n_frames: int, n_ch: int, frames_tok: _Tok, source: str, strict: bool
 ) -> np.ndarray:
     body = text[start:]
-    fast = _fast_motion(body, n_frames, n_ch)
+    fast = _fast_motion(body, n_frames, n_ch, len(body))
     if fast is not None:
         return fast
     try:
@@ -526,8 +530,9 @@ def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: Position
     if end >= len(text) or not text[end].isspace():  # the frame time may go on after the bytes read
         return None
     joints = _joints(nodes)
-    fh.seek(end if text.isascii() else len(text[:end].encode(encoding)))
-    motion = _fast_motion(fh, n_frames, sum(len(j.channels) for j in joints))
+    start = end if text.isascii() else len(text[:end].encode(encoding))
+    fh.seek(start)
+    motion = _fast_motion(fh, n_frames, sum(len(j.channels) for j in joints), os.fstat(fh.fileno()).st_size - start)
     return None if motion is None else _bvh(joints, frame_time, motion, position_mode, scale)
 
 
