@@ -285,13 +285,14 @@ def _locate(text: str, pos: int) -> tuple[int, int]:
     return line, col
 
 
-def _fast_motion(body: str | BinaryIO, n_frames: int, n_ch: int, size: int) -> np.ndarray | None:
+def _fast_motion(body: str | BinaryIO, n_frames: int, n_ch: int, size: int, *, check: bool = True) -> np.ndarray | None:
     """One row of ``n_ch`` finite numbers per line, ``n_frames`` rows: numpy's C reader.
 
     ``body`` is the text after the Frame Time value, or a binary file at
     that place, ``size`` characters or bytes long. Returns None for anything
     else; the token-stream reader then parses the data (wrapped rows) or
-    reports exactly where and what is wrong.
+    reports exactly where and what is wrong. ``check=False`` leaves the
+    finite-and-in-range test to the caller (:class:`BVH` makes it).
     """
     # a row takes at least 2 * n_ch characters (a digit and a space or line break per value), so
     # the file cannot back more frames than that; numpy allocates max_rows rows up front
@@ -306,7 +307,7 @@ def _fast_motion(body: str | BinaryIO, n_frames: int, n_ch: int, size: int) -> n
             values = np.loadtxt(data, dtype=np.float64, comments=None, ndmin=2, max_rows=n_frames + 1)
     except ValueError:  # UnicodeEncodeError is one
         return None
-    if values.shape != (n_frames, n_ch) or not _within_limit(values):  # also False for nan
+    if values.shape != (n_frames, n_ch) or check and not _within_limit(values):  # also False for nan
         return None
     values.setflags(write=False)  # BVH keeps it as it is, without a copy
     return values
@@ -532,8 +533,14 @@ def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: Position
     joints = _joints(nodes)
     start = end if text.isascii() else len(text[:end].encode(encoding))
     fh.seek(start)
-    motion = _fast_motion(fh, n_frames, sum(len(j.channels) for j in joints), os.fstat(fh.fileno()).st_size - start)
-    return None if motion is None else _bvh(joints, frame_time, motion, position_mode, scale)
+    motion = _fast_motion(fh, n_frames, sum(len(j.channels) for j in joints), os.fstat(fh.fileno()).st_size - start,
+                          check=False)
+    if motion is None:
+        return None
+    try:
+        return _bvh(joints, frame_time, motion, position_mode, scale)  # refuses nan, inf and values > 1e12
+    except BVHError:  # read whole: the token reader names the line and column
+        return None
 
 
 def decode_bvh(data: bytes, encoding: str = "utf-8") -> str:
