@@ -308,6 +308,8 @@ def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64]
         level = order[lo:hi].tolist()  # ascending joint indices
         rows = _rows(level)
         v = _translations(bvh, level, offsets)
+        if v.shape[2] != F:  # whole planes: numpy's loops over (n, F) x (n, 1) are slower than the copy
+            v = np.repeat(v, F, axis=2)
         pq: Array | None = None
         if lo:  # below the roots: turned and moved by the parents
             ps = parents[level]
