@@ -121,11 +121,12 @@ def _by_order(joints: list[int], rot: list[tuple[str, list[int]]]) -> dict[str, 
 
 
 class _HalfAngles:
-    """Half-angle ``cos`` and ``sin`` of the rotation channels of ``joints``, computed at once.
+    """Half-angle ``cos`` and ``sin`` of the rotation channels of ``joints``, group by group.
 
-    Rows follow ``joints`` and, per joint, its rotation channels in file
-    order, so the channels of consecutive joints of one rotation order are
-    read as views (:meth:`of`).
+    The channels' degrees are gathered once, in rows that follow ``joints``
+    and, per joint, its rotation channels in file order; ``cos`` and ``sin``
+    are computed when a group asks (:meth:`of`), in temporaries of the
+    group's size, which stay in the CPU's caches.
     """
 
     def __init__(self, bvh: BVH, joints: list[int], rot: list[tuple[str, list[int]]]) -> None:
@@ -135,18 +136,14 @@ class _HalfAngles:
         for ji in joints:
             self.first[ji] = len(cols)
             cols += rot[ji][1]
-        angles = np.ascontiguousarray(bvh.motion[:, cols].T)  # (R, F)
-        self.cos, self.sin = _half_angle_cos_sin(angles, overwrite=True)
+        self.degrees = np.ascontiguousarray(bvh.motion[:, cols].T)  # (R, F)
 
     def of(self, joints: list[int]) -> tuple[Array, Array]:
         """``cos, sin`` of ``joints`` (one rotation order of ``k`` axes), each ``(k, n, F)``:
         channel ``i`` of ``joints[m]`` at ``[i, m]``."""
-        k, n, F = len(self.rot[joints[0]][0]), len(joints), self.cos.shape[1]
-        r0 = self.first[joints[0]]
-        if all(self.first[ji] == r0 + m * k for m, ji in enumerate(joints)):  # one block of rows: views
-            return tuple(a[r0 : r0 + n * k].reshape(n, k, F).transpose(1, 0, 2) for a in (self.cos, self.sin))  # type: ignore[return-value]
+        k = len(self.rot[joints[0]][0])
         rows = np.array([self.first[ji] for ji in joints])[None, :] + np.arange(k)[:, None]
-        return self.cos[rows], self.sin[rows]
+        return _half_angle_cos_sin(self.degrees[rows], overwrite=True)
 
 
 def _local_rotation_parts(bvh: BVH) -> Array:
