@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import warnings
 from pathlib import Path
 
@@ -337,3 +338,18 @@ def test_read_bvh_reads_plain_rows_from_the_file(tmp_path: Path, monkeypatch: py
     assert read_bvh(p, scale=0.5) == want.scaled(0.5)
     with pytest.raises(AssertionError, match="read whole"):  # wrapped rows: the whole text
         read_bvh(write(tmp_path, SIMPLE.replace("30 1 2 3", "30\n1 2 3")))
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="named pipes are POSIX")
+def test_read_bvh_from_a_pipe(tmp_path: Path) -> None:
+    """A file that cannot seek (a named pipe) is read whole."""
+    import threading
+
+    fifo = tmp_path / "p.bvh"
+    os.mkfifo(fifo)
+    writer = threading.Thread(target=lambda: fifo.write_text(SIMPLE), daemon=True)
+    writer.start()
+    try:
+        assert read_bvh(fifo) == parse_bvh(SIMPLE)
+    finally:
+        writer.join(timeout=10)

@@ -499,11 +499,14 @@ def read_bvh(
     if position_mode not in ("replace", "add"):
         raise ValueError(f"position_mode {position_mode!r}: expected 'replace' or 'add'")
     with open(p, "rb") as fh:
-        bvh = _read_rows(fh, str(p), encoding, position_mode, scale)
-        if bvh is not None:
-            return bvh
-        fh.seek(0)
-        data = fh.read()
+        if not fh.seekable():  # a pipe: read it whole
+            data = fh.read()
+        else:
+            bvh = _read_rows(fh, str(p), encoding, position_mode, scale)
+            if bvh is not None:
+                return bvh
+            fh.seek(0)
+            data = fh.read()
     return parse_bvh(decode_bvh(data, encoding), source=str(p), strict=strict,
                      position_mode=position_mode, scale=scale)
 
