@@ -169,3 +169,21 @@ def test_two_axis_product_matches_the_hamilton_product() -> None:
             e1[:, 0], e1[:, 1 + b] = np.cos(h1), np.sin(h1)
             got = np.stack(_two_axes(a, b, np.cos(h0), np.sin(h0), np.cos(h1), np.sin(h1)), -1)
             np.testing.assert_allclose(got, R.qmul(e0, e1), atol=1e-15)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_fk_with_zero_offsets_matches_scipy(seed: int) -> None:
+    """Joints with a zero OFFSET and no position channel sit at their parent (helper joints)."""
+    rng = np.random.default_rng(100 + seed)
+    b = random_bvh(rng, n_joints=16)
+    joints = tuple(
+        BVHJoint(j.name, j.parent, np.zeros(3) if rng.random() < 0.5 else j.offset, j.channels, j.end_site)
+        for j in b.joints
+    )
+    b = BVH(joints, b.frame_time, b.motion, b.position_mode)
+    assert any(not j.offset.any() and not any(c.endswith("position") for c in j.channels) for j in b.joints[1:])
+    q, p = forward_kinematics(b)
+    R_ref, P_ref = scipy_fk(b)
+    R = Rotation.from_quat(q.reshape(-1, 4), scalar_first=True).as_matrix().reshape(R_ref.shape)
+    np.testing.assert_allclose(R, R_ref, atol=1e-9)
+    np.testing.assert_allclose(p, P_ref, atol=1e-9 * max(1.0, np.abs(P_ref).max()))

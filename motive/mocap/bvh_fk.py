@@ -286,6 +286,12 @@ def _rows(idx: list[int]) -> list[int] | slice:
     return idx
 
 
+def _planes(v: Array, F: int) -> Array:
+    """``v`` ``(3, n, 1)`` or ``(3, n, F)`` as whole planes ``(3, n, F)``: numpy's loops over
+    ``(n, F) x (n, 1)`` are slower than the copy."""
+    return v if v.shape[2] == F else np.repeat(v, F, axis=2)
+
+
 def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64]) -> tuple[Array, Array]:
     """Global planes ``(4, J, F)``, ``(3, J, F)``.
 
@@ -301,21 +307,28 @@ def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64]
     order = np.argsort(depth, kind="stable")
     half = _HalfAngles(bvh, order.tolist(), rot)
     bounds = np.searchsorted(depth[order], np.arange(int(depth.max(initial=0)) + 2)).tolist()
+    # joints a turn of the parent moves: those with a translation (helper joints often have none)
+    shifted = [bool(np.any(o != 0.0)) or any(c.endswith("position") for c in j.channels)
+               for o, j in zip(offsets, bvh.joints)]
     for lo, hi in zip(bounds[:-1], bounds[1:]):
         level = order[lo:hi].tolist()  # ascending joint indices
         rows = _rows(level)
-        v = _translations(bvh, level, offsets)
-        if v.shape[2] != F:  # whole planes: numpy's loops over (n, F) x (n, 1) are slower than the copy
-            v = np.repeat(v, F, axis=2)
         pq: Array | None = None
-        if lo:  # below the roots: turned and moved by the parents
+        if not lo:  # the roots
+            gp[:, rows] = _planes(_translations(bvh, level, offsets), F)
+        else:  # turned and moved by the parents
             ps = parents[level]
             pq = gq[:, ps]
-            v = rotate_parts(tuple(pq), tuple(v))
-            for i, vi in enumerate(v):
-                vi += gp[i, ps]
-        for i in range(3):
-            gp[i, rows] = v[i]
+            turn = [m for m, ji in enumerate(level) if shifted[ji]]
+            if len(turn) < len(level):  # the others sit where their parent is
+                gp[:, rows] = gp[:, ps]
+            if turn:
+                moved = [level[m] for m in turn]
+                v = rotate_parts(tuple(pq[:, turn] if len(turn) < len(level) else pq),
+                                 tuple(_planes(_translations(bvh, moved, offsets), F)))
+                for i, vi in enumerate(v):
+                    vi += gp[i, ps[turn]]
+                    gp[i, _rows(moved)] = vi
         for axes, joints in _by_order(level, rot).items():
             whole = len(joints) == len(level)  # the level has one rotation order
             jr = rows if whole else joints
