@@ -19,11 +19,13 @@ does not back (with no channels, a frame is an empty row and must be there).
 
 from __future__ import annotations
 
+import io
 import math
 import os
 import re
 import warnings
 from collections.abc import Iterator
+from typing import BinaryIO
 from pathlib import Path
 
 import numpy as np
@@ -283,21 +285,29 @@ def _locate(text: str, pos: int) -> tuple[int, int]:
     return line, col
 
 
-def _fast_motion(body: str, n_frames: int, n_ch: int) -> np.ndarray | None:
+def _fast_motion(body: str | BinaryIO, n_frames: int, n_ch: int, size: int, *, check: bool = True) -> np.ndarray | None:
     """One row of ``n_ch`` finite numbers per line, ``n_frames`` rows: numpy's C reader.
 
-    Returns None for anything else; the token-stream reader then parses the
-    data (wrapped rows) or reports exactly where and what is wrong.
+    ``body`` is the text after the Frame Time value, or a binary file at
+    that place, ``size`` characters or bytes long. Returns None for anything
+    else; the token-stream reader then parses the data (wrapped rows) or
+    reports exactly where and what is wrong. ``check=False`` leaves the
+    finite-and-in-range test to the caller (:class:`BVH` makes it).
     """
-    if n_frames == 0 or n_ch == 0:
+    # a row takes at least 2 * n_ch characters (a digit and a space or line break per value), so
+    # the file cannot back more frames than that; numpy allocates max_rows rows up front
+    if n_frames == 0 or n_ch == 0 or n_frames * 2 * n_ch > size + 1:
         return None
     try:
+        # bytes: numpy's reader splits the lines itself, in C
+        data = io.BytesIO(body.encode("ascii")) if isinstance(body, str) else body
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            values = np.loadtxt(body.split("\n"), dtype=np.float64, comments=None, ndmin=2)
-    except ValueError:
+            # one row more than declared: a longer file shows, and no array grows while reading
+            values = np.loadtxt(data, dtype=np.float64, comments=None, ndmin=2, max_rows=n_frames + 1)
+    except ValueError:  # UnicodeEncodeError is one
         return None
-    if values.shape != (n_frames, n_ch) or not _within_limit(values):  # also False for nan
+    if values.shape != (n_frames, n_ch) or check and not _within_limit(values):  # also False for nan
         return None
     values.setflags(write=False)  # BVH keeps it as it is, without a copy
     return values
@@ -307,7 +317,7 @@ def _parse_motion(
     text: str, start: int, n_frames: int, n_ch: int, frames_tok: _Tok, source: str, strict: bool
 ) -> np.ndarray:
     body = text[start:]
-    fast = _fast_motion(body, n_frames, n_ch)
+    fast = _fast_motion(body, n_frames, n_ch, len(body))
     if fast is not None:
         return fast
     try:
@@ -450,16 +460,20 @@ def parse_bvh(
     lx = _Lexer(text, source)
     nodes = _parse_hierarchy(lx)
     n_frames, frames_tok, frame_time, end = _motion_header(lx)
-    joints = tuple(
-        BVHJoint(n.name, n.parent, n.offset, n.channels or (), n.end_site)  # type: ignore[arg-type]
-        for n in nodes
-    )
+    joints = _joints(nodes)
     n_ch = sum(len(j.channels) for j in joints)
     motion = _parse_motion(text, end, n_frames, n_ch, frames_tok, source, strict)
+    return _bvh(joints, frame_time, motion, position_mode, scale)
+
+
+def _joints(nodes: list[_Node]) -> tuple[BVHJoint, ...]:
+    return tuple(BVHJoint(n.name, n.parent, n.offset, n.channels or (), n.end_site) for n in nodes)  # type: ignore[arg-type]
+
+
+def _bvh(joints: tuple[BVHJoint, ...], frame_time: float, motion: np.ndarray, position_mode: PositionMode,
+         scale: float) -> BVH:
     bvh = BVH(joints, frame_time, motion, position_mode)
-    if scale != 1.0:
-        bvh = bvh.scaled(scale)
-    return bvh
+    return bvh.scaled(scale) if scale != 1.0 else bvh
 
 
 def read_bvh(
@@ -474,10 +488,62 @@ def read_bvh(
 
     Bytes that are not valid ``encoding`` fall back to Latin-1 (names only;
     numbers are ASCII). Lengths are in the file's unit times ``scale``.
+
+    The header is read first and the rows of numbers are handed to numpy's
+    reader straight from the file; a file that is not one row of ``C``
+    finite numbers per frame, ``F`` rows (or whose header is not in the first
+    64 KiB) is then read whole and parsed as :func:`parse_bvh` does, with
+    the same result and the same errors.
     """
     p = Path(path)
-    return parse_bvh(decode_bvh(p.read_bytes(), encoding), source=str(p), strict=strict,
+    if position_mode not in ("replace", "add"):
+        raise ValueError(f"position_mode {position_mode!r}: expected 'replace' or 'add'")
+    with open(p, "rb") as fh:
+        if not fh.seekable():  # a pipe: read it whole
+            data = fh.read()
+        else:
+            bvh = _read_rows(fh, str(p), encoding, position_mode, scale)
+            if bvh is not None:
+                return bvh
+            fh.seek(0)
+            data = fh.read()
+    return parse_bvh(decode_bvh(data, encoding), source=str(p), strict=strict,
                      position_mode=position_mode, scale=scale)
+
+
+#: Bytes :func:`read_bvh` reads first, for the header.
+_HEAD_BYTES = 1 << 16
+
+
+def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: PositionMode, scale: float) -> BVH | None:
+    """The BVH of an open file if its header lies in its first bytes and :func:`_fast_motion`
+    takes its rows, read from the file as they are; None for anything else (errors included)."""
+    head = fh.read(_HEAD_BYTES)
+    try:
+        text = head.decode(encoding)
+    except UnicodeDecodeError:  # Latin-1 names, or a character cut at the end of the bytes read
+        return None
+    if "\r" in text and text.count("\r") != text.count("\r\n"):  # lone CRs: line numbers change
+        return None
+    lx = _Lexer(text, source)  # a CR before LF is a space to it, as to numpy's reader
+    try:
+        nodes = _parse_hierarchy(lx)
+        n_frames, _, frame_time, end = _motion_header(lx)
+    except BVHError:
+        return None
+    if end >= len(text) or not text[end].isspace():  # the frame time may go on after the bytes read
+        return None
+    joints = _joints(nodes)
+    start = end if text.isascii() else len(text[:end].encode(encoding))
+    fh.seek(start)
+    motion = _fast_motion(fh, n_frames, sum(len(j.channels) for j in joints), os.fstat(fh.fileno()).st_size - start,
+                          check=False)
+    if motion is None:
+        return None
+    try:
+        return _bvh(joints, frame_time, motion, position_mode, scale)  # refuses nan, inf and values > 1e12
+    except BVHError:  # read whole: the token reader names the line and column
+        return None
 
 
 def decode_bvh(data: bytes, encoding: str = "utf-8") -> str:
