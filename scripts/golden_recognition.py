@@ -111,6 +111,7 @@ def main(argv: list[str] | None = None) -> int:
     want = json.loads(args.check.read_text())
     if args.no_bvh:
         want["bvh"] = {}
+    want["recordings"] = want["recordings"][:args.recordings]
     problems: list[str] = []
     _diff(json.loads(json.dumps(got)), want, args.tol, "golden", problems)
     if problems:

@@ -79,12 +79,14 @@ def _vec(v: Any, what: str) -> tuple[float, float, float]:
     return (float(a[0]), float(a[1]), float(a[2]))
 
 
-def schmitt(margin: Array, hysteresis: float) -> NDArray[np.bool_]:
+def schmitt(margin: Array, hysteresis: float, starts: NDArray[np.int64] | None = None) -> NDArray[np.bool_]:
     """States with hysteresis: enter at ``margin >= 0``, leave at ``margin < -hysteresis``.
 
     Vectorised: each sample takes the state of the last decisive sample
     (entering or leaving) at or before it; samples between the thresholds
     before any decisive one start outside. NaN margins are outside.
+    ``starts`` (ascending sample indices, the first 0): where each of several
+    movements laid end to end begins; each starts outside afresh, as it would alone.
     """
     m = np.asarray(margin, dtype=np.float64)
     on = m >= 0.0
@@ -93,6 +95,11 @@ def schmitt(margin: Array, hysteresis: float) -> NDArray[np.bool_]:
     decisive = on | ~(m >= -hysteresis)
     idx = np.where(decisive, np.arange(m.size), -1)
     np.maximum.accumulate(idx, out=idx)
+    if starts is not None and len(starts) > 1:
+        first = np.zeros(m.size, dtype=np.int64)
+        first[starts[1:]] = np.diff(starts)
+        np.cumsum(first, out=first)  # the start of each sample's movement
+        return on[np.maximum(idx, 0)] & (idx >= first)
     return np.where(idx >= 0, on[np.maximum(idx, 0)], False)
 
 
@@ -285,7 +292,7 @@ class Criterion:
                 margin = np.broadcast_to(np.asarray(margin, dtype=np.float64), (T,))
             if np.ndim(value) != 1 or len(value) != T:
                 value = np.broadcast_to(np.asarray(value, dtype=np.float64), (T,))
-            c = f.cache[key] = Check(margin, schmitt(margin, self.hysteresis), value, unit)
+            c = f.cache[key] = Check(margin, schmitt(margin, self.hysteresis, getattr(f, "starts", None)), value, unit)
         return c
 
     def _quantify(self, f: Features, chk: Check, when: str) -> Outcome:

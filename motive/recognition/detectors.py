@@ -59,7 +59,7 @@ from .criteria import Criterion, _vec, criterion_from_dict
 from .features import Features
 from .grammar import GRAMMAR_DIR
 
-__all__ = ["Detector", "DetectorSet", "Event", "load_detectors", "detect", "DETECTORS_FILE"]
+__all__ = ["Detector", "DetectorSet", "Event", "load_detectors", "detect", "detect_many", "per_sample", "DETECTORS_FILE"]
 
 Array = NDArray[np.float64]
 
@@ -568,6 +568,59 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
     return out
 
 
+def per_sample(c: Any) -> bool:
+    """Whether a criterion's state at a sample depends on that sample alone (hysteresis aside): no ``when``,
+    no speed or oscillation, in it or in its parts. Such states can be evaluated on many movements at once."""
+    from .criteria import AllOf, AnyOf, JointAngle, Not, OrientationNear, Relation, SegmentDirection  # noqa: PLC0415
+
+    if getattr(c, "when", None) is not None:
+        return False
+    if isinstance(c, (AllOf, AnyOf)):
+        return all(per_sample(x) for x in c.of)
+    if isinstance(c, Not):
+        return per_sample(c.of)
+    return isinstance(c, (JointAngle, OrientationNear, SegmentDirection, Relation))
+
+
+def _needed(detectors: DetectorSet, names: set[str] | None) -> set[str] | None:
+    """``names`` and the gates their swing detectors need (``None``: all)."""
+    if names is None:
+        return None
+    need = set(names)
+    for n in list(need):
+        d = detectors.detectors.get(n)
+        if d is not None and d.during:
+            need.add(d.during)
+    return need
+
+
+def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | None = None, *,
+                assume_entry: float | None = None) -> list[dict[str, list[Event]]]:
+    """:func:`detect` on each of several movements' features, the per-sample states of all of them at once.
+
+    The movements on one body are laid end to end
+    (:meth:`Features.concatenate`) and every state detector whose condition
+    is :func:`per_sample` is evaluated once over all their samples; its
+    states, cut back per movement, are what :func:`state_of` then finds. The
+    rest (runs, swings, onsets) is per movement. A single movement is a batch of one.
+    """
+    need = _needed(detectors, names)
+    groups: dict[int, list[Features]] = {}
+    for f in fs:
+        groups.setdefault(id(f.body), []).append(f)
+    for group in groups.values():
+        if len(group) < 2:
+            continue
+        whole = Features.concatenate(group)
+        for d in detectors:
+            if d.kind != "state" or (need is not None and d.name not in need) or not per_sample(d.when):
+                continue
+            key = ("detector-state", d.name)
+            for f, st in zip(group, whole.split(state_of(d, whole))):
+                f.cache.setdefault(key, st)
+    return [detect(f, detectors, names, assume_entry=assume_entry) for f in fs]
+
+
 def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None, *,
            assume_entry: float | None = None) -> dict[str, list[Event]]:
     """Every event of every detector (or those in ``names``, and the gates they need) on ``f``.
@@ -581,13 +634,7 @@ def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None, *
     dict
         ``detector name -> events`` in time order.
     """
-    need: set[str] | None = None
-    if names is not None:
-        need = set(names)
-        for n in list(need):
-            d = detectors.detectors.get(n)
-            if d is not None and d.during:
-                need.add(d.during)
+    need = _needed(detectors, names)
     out: dict[str, list[Event]] = {}
     for d in detectors:
         if need is not None and d.name not in need:

@@ -133,6 +133,8 @@ class Features:
         self._global: dict[int, Array] = {}
         self._pos: dict[int, Array] = {}
         self.cache: dict[Any, Any] = {}
+        #: Where each movement begins, for :meth:`concatenate`\ d features (``None``: one movement).
+        self.starts: NDArray[np.int64] | None = None
         t = self.times
         if t.size > 1:
             mid = (t[1:] + t[:-1]) / 2.0
@@ -158,6 +160,42 @@ class Features:
         loc, glo, pos = traj.local, traj.orientations, traj.positions
         return cls(traj.times, body, mv, lambda i: loc[:, i], global_fn=lambda i: glo[:, i],
                    position_fn=lambda i: pos[:, i], captured=captured)
+
+    @classmethod
+    def concatenate(cls, parts: "list[Features]") -> "Features":
+        """Several movements' features on one body as one, their samples end to end, for per-sample work.
+
+        Every joint's arrays are the parts' arrays concatenated (a constant
+        part repeated over its samples), computed when first asked for.
+        :attr:`starts` holds where each part begins, so that what carries
+        state from sample to sample (hysteresis) starts afresh in each part;
+        anything over time (runs, speeds, ``when``) belongs to the parts.
+        One part is returned as it is (a single movement is a batch of one).
+        """
+        if len(parts) == 1:
+            return parts[0]
+        if not parts:
+            raise ValueError("Features.concatenate: no parts")
+        body = parts[0].body
+        if any(f.body is not body for f in parts):
+            raise ValueError("Features.concatenate: the parts must share one body")
+        sizes = [len(f) for f in parts]
+
+        def cat(get: Callable[[Features], Array], width: int) -> Array:
+            return np.concatenate([np.broadcast_to(a, (n, width)) if (a := get(f)).ndim == 1 else a
+                                   for f, n in zip(parts, sizes)])
+
+        out = cls(np.concatenate([f.times for f in parts]), body, None,
+                  lambda i: cat(lambda f: f.local(i), 4), global_fn=lambda i: cat(lambda f: f.orientation(i), 4),
+                  position_fn=lambda i: cat(lambda f: f.position(i), 3), captured=parts[0].captured)
+        out.starts = np.cumsum([0] + sizes[:-1]).astype(np.int64)
+        return out
+
+    def split(self, x: Array) -> list[Array]:
+        """Per-sample values of a :meth:`concatenate`\ d features cut back into the parts' (views)."""
+        if self.starts is None:
+            return [x]
+        return np.split(x, self.starts[1:])
 
     # -- accessors ----------------------------------------------------------------
     def index(self, joint: str) -> int:

@@ -159,6 +159,7 @@ class EventParser:
         for k, r in enumerate(self.rhs):
             self.by_first.setdefault(r[0], []).append(k)
         self._reach: dict[str, frozenset] = {}
+        self._first: dict[str, frozenset | None] = {}
 
     def terminals_of(self, symbol: str) -> frozenset:
         """The terminals ``symbol`` can derive (its alphabet)."""
@@ -180,6 +181,36 @@ class EventParser:
                             terms.add(x)
             out = self._reach[symbol] = frozenset(terms)
         return out
+
+    def first_terminals(self, symbol: str) -> frozenset | None:
+        """The terminals a derivation of ``symbol`` can begin with (every constituent begins on a real event),
+        or ``None`` when the grammar has empty rules (then any may)."""
+        if symbol in self._first:
+            return self._first[symbol]
+        out: frozenset | None = None
+        if all(self.rhs):
+            seen: set[str] = set()
+            terms: set[str] = set()
+            stack = [symbol]
+            while stack:
+                s = stack.pop()
+                if s in seen:
+                    continue
+                seen.add(s)
+                for p in self.grammar.productions(lhs=Nonterminal(s)):
+                    x = p.rhs()[0]
+                    if isinstance(x, Nonterminal):
+                        stack.append(str(x))
+                    else:
+                        terms.add(x)
+            out = frozenset(terms)
+        self._first[symbol] = out
+        return out
+
+    def can_start(self, symbol: str, tokens: Sequence[str]) -> bool:
+        """Whether some token can begin a derivation of ``symbol`` (when not, :meth:`chart` finds none)."""
+        first = self.first_terminals(symbol)
+        return first is None or any(t in first for t in tokens)
 
     def chart(self, tokens: Sequence[str], confidences: Sequence[float] | None = None,
               symbols: set[str] | None = None, min_evidence: float = 0.0) -> dict[tuple[int, int], dict[str, Derivation]]:

@@ -46,7 +46,7 @@ from ..kinematics import MAX_SAMPLES, Trajectory, check_sample_count, sample
 from ..movement import Choice, Range, SimpleMovement, Step, SuperMovement
 from .classes import ADVERBS, ClassDef, load_classes
 from .criteria import Outcome
-from .detectors import DetectorSet, Event, default_detectors, detect
+from .detectors import DetectorSet, Event, default_detectors, detect_many
 from .features import Features, sample_times
 from .grammar import GRAMMAR_DIR
 from .parser import Derivation, EventParser
@@ -60,6 +60,10 @@ HOLD = 0.5
 ASSUMED_ENTRY = 0.6
 #: Sample rate (Hz) at which symbolic movements are turned into trajectories.
 RATE = 40.0
+#: Movements :meth:`Recogniser.classify_many` samples and detects on together.
+_BATCH = 128
+#: Most parses a recogniser remembers (the oldest is forgotten first).
+_PARSE_MEMO = 4096
 EVENTS_CFG = GRAMMAR_DIR / "events.cfg"
 EVENTS_PCFG = GRAMMAR_DIR / "events.pcfg"
 
@@ -413,6 +417,8 @@ class Recogniser:
         self._qualified = {(r, c.adverb) for c in self.classes for r in c.refines if c.adverb}
         self._needed = {e[:-1] if e[-1] in "+-" else e for e in self.grammar.terminals}
         self._adverbs: dict[tuple[str, str], Any] = {}
+        #: Parses by (symbol, tokens, confidences, least evidence): see :meth:`_occurrences`.
+        self._parses: dict[tuple, tuple[Derivation, ...]] = {}
 
     def __repr__(self) -> str:
         return f"Recogniser({len(self.classes)} classes, {len(self.detectors)} detectors)"
@@ -452,12 +458,22 @@ class Recogniser:
         first frame need not be where the movement began) may start inside a
         state: its entry is then assumed, at confidence :data:`ASSUMED_ENTRY`.
         """
-        f = Features.from_trajectory(traj, None, captured=True)
-        mv = traj.movement
-        captured = mv is None or not getattr(mv, "tracks", ())
-        by = detect(f, self.detectors, self._needed, assume_entry=ASSUMED_ENTRY if captured else None)
-        evs = sorted((e for v in by.values() for e in v), key=lambda e: e.order)
-        return f, evs
+        return self.events_many([traj])[0]
+
+    def events_many(self, trajs: Sequence[Trajectory]) -> list[tuple[Features, list[Event]]]:
+        """:meth:`events` of several trajectories, their per-sample detector states evaluated together
+        (:func:`~motive.recognition.detectors.detect_many`); the same events as one at a time."""
+        fs = [Features.from_trajectory(t, None, captured=True) for t in trajs]
+        out = []
+        for kind in (True, False):
+            # captures (their entries assumed) and samplings of movements
+            ks = [k for k, t in enumerate(trajs) if _captured(t) is kind]
+            if ks:
+                got = detect_many([fs[k] for k in ks], self.detectors, self._needed,
+                                  assume_entry=ASSUMED_ENTRY if kind else None)
+                out += [(k, by) for k, by in zip(ks, got)]
+        out.sort(key=lambda x: x[0])
+        return [(fs[k], sorted((e for v in by.values() for e in v), key=lambda e: e.order)) for k, by in out]
 
     # -- parsing -----------------------------------------------------------------------
     def _stream(self, symbol: str, events: list[Event]) -> list[Event]:
@@ -468,11 +484,24 @@ class Recogniser:
         """Every derivation of ``symbol`` over any span of ``stream`` with at least ``min_evidence``, best first."""
         if not stream:
             return []
-        chart = self.grammar.parser.chart([e.token for e in stream], [e.confidence for e in stream], {symbol},
-                                          min_evidence)
-        out = [c[symbol] for c in chart.values()]
-        # the holding derivations first, the one that explains most of the stream (its longest span) first
-        out.sort(key=lambda d: (-(d.log_evidence >= math.log(HOLD) - 1e-12), -(d.end - d.start), -d.logp))
+        tokens = tuple(e.token for e in stream)
+        conf = tuple(e.confidence for e in stream)
+        # the parse depends on the tokens and confidences alone (derivations index the stream), so
+        # movements whose streams agree share it
+        key = (symbol, tokens, conf, min_evidence)
+        hit = self._parses.get(key)
+        if hit is not None:
+            return list(hit)
+        if not self.grammar.parser.can_start(symbol, tokens):
+            out: list[Derivation] = []
+        else:
+            chart = self.grammar.parser.chart(tokens, conf, {symbol}, min_evidence)
+            out = [c[symbol] for c in chart.values()]
+            # the holding derivations first, the one that explains most of the stream (its longest span) first
+            out.sort(key=lambda d: (-(d.log_evidence >= math.log(HOLD) - 1e-12), -(d.end - d.start), -d.logp))
+        if len(self._parses) >= _PARSE_MEMO:
+            self._parses.pop(next(iter(self._parses)))
+        self._parses[key] = tuple(out)
         return out
 
     def _times(self, d: Derivation, stream: list[Event]) -> tuple[float, float]:
@@ -568,15 +597,26 @@ class Recogniser:
 
     def classify_many(self, movements: Sequence[Any], initial: Any = None, body: Body | None = None, *,
                       explain: bool = False, near_misses: bool = False, classes: Iterable[str] | None = None) -> list[Result]:
-        """:meth:`classify` on each movement (``initial``: one pose for all, or one per movement)."""
+        """:meth:`classify` on each movement (``initial``: one pose for all, or one per movement): the same
+        results, the detectors' per-sample states evaluated on all the movements at once (:meth:`events_many`)."""
         mvs = list(movements)
         if isinstance(initial, (list, tuple)) and len(initial) == len(mvs) and all(
                 p is None or isinstance(p, (Pose, np.ndarray)) for p in initial):
             inits = list(initial)
         else:
             inits = [initial] * len(mvs)
-        return [self.classify(m, p, body, explain=explain, near_misses=near_misses, classes=classes)
-                for m, p in zip(mvs, inits)]
+        out: list[Result] = []
+        for c0 in range(0, len(mvs), _BATCH):  # in batches, to bound the memory the trajectories take
+            t0 = time.perf_counter()
+            trajs = [self.trajectory(m, p, body) for m, p in zip(mvs[c0:c0 + _BATCH], inits[c0:c0 + _BATCH])]
+            t1 = time.perf_counter()
+            evs = self.events_many(trajs)
+            self.timings.sampling += t1 - t0
+            self.timings.events += time.perf_counter() - t1
+            out += [self._decide(t, f, e, explain=explain, near_misses=near_misses, only=classes)
+                    for t, (f, e) in zip(trajs, evs)]
+        self.timings.count += len(out)
+        return out
 
     def _found(self, c: ClassDef, events: list[Event], cache: dict, loose: bool = False) -> _Found:
         hit = cache.get(c.symbol)
@@ -833,6 +873,12 @@ class Recogniser:
         order = {"always": 0, "sometimes": 1, "never": 2}
         out.sort(key=lambda v: (order[v.verdict], -v.members_in, v.name))
         return out
+
+
+def _captured(traj: Trajectory) -> bool:
+    """A trajectory that is not the sampling of a symbolic movement (its first frame need not be at rest)."""
+    mv = traj.movement
+    return mv is None or not getattr(mv, "tracks", ())
 
 
 def _overlap(a: Match, b: Match) -> float:
