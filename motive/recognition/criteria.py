@@ -58,7 +58,8 @@ from .features import Features, twist_angle
 
 __all__ = [
     "Criterion", "Check", "Outcome", "JointAngle", "OrientationNear", "SegmentDirection", "Relation",
-    "Speed", "Oscillation", "AllOf", "AnyOf", "Not", "criterion_from_dict", "WHENS", "schmitt",
+    "Speed", "Oscillation", "AllOf", "AnyOf", "Not", "criterion_from_dict", "WHENS", "schmitt", "schmitt_rows",
+    "relation_checks",
 ]
 
 Array = NDArray[np.float64]
@@ -592,6 +593,77 @@ class Relation(Criterion):
         else:
             m = self.max - v
         return m, v, "h"
+
+
+class _RelationPlan:
+    """What :func:`relation_checks` needs of a list of distinct body-frame relations, worked out once."""
+
+    def __init__(self, rels: list["Relation"]):
+        self.keys = [_key(r) for r in rels]
+        self.joints = sorted({j for r in rels for j in (r.a, r.b)})
+        at = {j: n for n, j in enumerate(self.joints)}
+        self.ia = np.array([at[r.a] for r in rels], dtype=np.int64)
+        self.ib = np.array([at[r.b] for r in rels], dtype=np.int64)
+        self.dist = np.array([r.along == "distance" for r in rels], dtype=bool)
+        self.any_dist, self.all_dist = bool(self.dist.any()), bool(self.dist.all())
+        self.along = (np.stack([_along_vec(r) for r, d in zip(rels, self.dist) if not d])
+                      if not self.all_dist else np.zeros((0, 3)))
+        self.lo = np.array([-np.inf if r.min is None else r.min for r in rels])[:, None]
+        self.hi = np.array([np.inf if r.max is None else r.max for r in rels])[:, None]
+        self.hyst = np.array([r.hysteresis for r in rels], dtype=np.float64)
+
+
+_PLANS: dict[tuple, _RelationPlan] = {}
+
+
+def relation_checks(relations: Sequence["Relation"], f: Features) -> None:
+    """The per-sample checks of many relations at once, into ``f``'s cache (what :meth:`Criterion.evaluate`
+    of each then finds): the same margins, values and states as one at a time, in a few array operations
+    over ``(relations, samples)`` instead of a few per relation. Relations in the root frame, and those
+    already in the cache, are left alone."""
+    ids = tuple(id(r) for r in relations)
+    plan = _PLANS.get(ids)
+    if plan is None:
+        todo: dict[str, Relation] = {}
+        for r in relations:
+            if r.frame == "body":
+                todo.setdefault(_key(r), r)
+        if len(_PLANS) > 256:
+            _PLANS.clear()
+        plan = _PLANS[ids] = _RelationPlan(list(todo.values()))
+        plan.refs = list(relations)  # type: ignore[attr-defined]  # keeps the ids valid
+    if len(plan.keys) < 2 or all(("raw", k) in f.cache for k in plan.keys):
+        return
+    P = np.stack([f.positions_t(j) for j in plan.joints])                     # (J, T, 3)
+    D = P[plan.ia] - P[plan.ib]                                               # (R, T, 3)
+    V = np.empty(D.shape[:2])
+    if plan.any_dist:
+        V[plan.dist] = np.linalg.norm(D[plan.dist], axis=-1) / f.height
+    if not plan.all_dist:
+        V[~plan.dist] = np.einsum("rtk,rk->rt", D[~plan.dist], plan.along) / f.height
+    M = np.minimum(V - plan.lo, plan.hi - V)   # exactly v - min or max - v when a bound is absent
+    S = schmitt_rows(M, plan.hyst, getattr(f, "starts", None))
+    cache = f.cache
+    for k, key in enumerate(plan.keys):
+        cache.setdefault(("raw", key), Check(M[k], S[k], V[k], "h"))
+
+
+def schmitt_rows(margin: Array, hysteresis: Array, starts: NDArray[np.int64] | None = None) -> NDArray[np.bool_]:
+    """:func:`schmitt` of each row of ``margin`` ``(R, T)`` with its own ``hysteresis`` ``(R,)``."""
+    m = np.asarray(margin, dtype=np.float64)
+    on = m >= 0.0
+    if m.size == 0:
+        return on
+    h = np.asarray(hysteresis, dtype=np.float64)[:, None]
+    decisive = on | ~(m >= -h)
+    idx = np.where(decisive, np.arange(m.shape[1]), -1)
+    np.maximum.accumulate(idx, axis=1, out=idx)
+    first = np.zeros(m.shape[1], dtype=np.int64)
+    if starts is not None and len(starts) > 1:
+        first[starts[1:]] = np.diff(starts)
+        np.cumsum(first, out=first)
+    st = np.take_along_axis(on, np.maximum(idx, 0), axis=1) & (idx >= first)
+    return np.where(h > 0.0, st, on)
 
 
 @dataclass(frozen=True)

@@ -55,7 +55,8 @@ from typing import Any, Mapping
 import numpy as np
 from numpy.typing import NDArray
 
-from .criteria import Criterion, _vec, criterion_from_dict
+from .criteria import AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear, Relation, SegmentDirection, _vec, \
+    criterion_from_dict, relation_checks
 from .features import Features
 from .grammar import GRAMMAR_DIR
 
@@ -230,6 +231,8 @@ class DetectorSet:
         self.suppresses = {k: tuple(v) for k, v in (suppresses or {}).items()}
         self.explains = {k: tuple(v) for k, v in (explains or {}).items()}
         self.source = source
+        #: What :func:`detect_many` works out once per set of detectors asked for.
+        self.plans: dict[frozenset | None, tuple[list[Detector], list[Criterion]]] = {}
         for d in self.detectors.values():
             if d.kind == "swing" and d.during is not None and d.during not in self.detectors:
                 raise ValueError(f"{source}: detector {d.name}: during {d.during!r} names no detector")
@@ -571,8 +574,6 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
 def per_sample(c: Any) -> bool:
     """Whether a criterion's state at a sample depends on that sample alone (hysteresis aside): no ``when``,
     no speed or oscillation, in it or in its parts. Such states can be evaluated on many movements at once."""
-    from .criteria import AllOf, AnyOf, JointAngle, Not, OrientationNear, Relation, SegmentDirection  # noqa: PLC0415
-
     if getattr(c, "when", None) is not None:
         return False
     if isinstance(c, (AllOf, AnyOf)):
@@ -594,6 +595,28 @@ def _needed(detectors: DetectorSet, names: set[str] | None) -> set[str] | None:
     return need
 
 
+def _relations(c: Any) -> list[Any]:
+    """The relations a criterion tree is made of."""
+    if isinstance(c, Relation):
+        return [c]
+    if isinstance(c, (AllOf, AnyOf)):
+        return [r for x in c.of for r in _relations(x)]
+    if isinstance(c, Not):
+        return _relations(c.of)
+    return []
+
+
+def _prepare(f: Features, detectors: DetectorSet, need: set[str] | None) -> list[Detector]:
+    """The state detectors whose conditions are :func:`per_sample`, their relations evaluated together on ``f``."""
+    key = None if need is None else frozenset(need)
+    plan = detectors.plans.get(key)
+    if plan is None:
+        dets = [d for d in detectors if d.kind == "state" and (need is None or d.name in need) and per_sample(d.when)]
+        plan = detectors.plans[key] = (dets, [r for d in dets for r in _relations(d.when)])
+    relation_checks(plan[1], f)
+    return plan[0]
+
+
 def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | None = None, *,
                 assume_entry: float | None = None) -> list[dict[str, list[Event]]]:
     """:func:`detect` on each of several movements' features, the per-sample states of all of them at once.
@@ -610,11 +633,10 @@ def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | No
         groups.setdefault(id(f.body), []).append(f)
     for group in groups.values():
         if len(group) < 2:
+            _prepare(group[0], detectors, need)
             continue
         whole = Features.concatenate(group)
-        for d in detectors:
-            if d.kind != "state" or (need is not None and d.name not in need) or not per_sample(d.when):
-                continue
+        for d in _prepare(whole, detectors, need):
             key = ("detector-state", d.name)
             for f, st in zip(group, whole.split(state_of(d, whole))):
                 f.cache.setdefault(key, st)
