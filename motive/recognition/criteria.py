@@ -59,7 +59,7 @@ from .features import Features, twist_angle
 __all__ = [
     "Criterion", "Check", "Outcome", "JointAngle", "OrientationNear", "SegmentDirection", "Relation",
     "Speed", "Oscillation", "AllOf", "AnyOf", "Not", "criterion_from_dict", "WHENS", "schmitt", "schmitt_rows",
-    "relation_checks",
+    "relation_checks", "run_bounds",
 ]
 
 Array = NDArray[np.float64]
@@ -193,14 +193,28 @@ class Outcome:
         return out
 
 
+_NONE = np.zeros(0, dtype=np.int64)
+
+
+def run_bounds(state: NDArray[np.bool_]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Half-open index runs ``[a, b)`` where ``state`` is true, as two arrays (starts, ends)."""
+    s = np.asarray(state, dtype=bool)
+    if s.size == 0 or not s.any():
+        return _NONE, _NONE
+    ch = np.flatnonzero(s[1:] != s[:-1]) + 1
+    up = s[ch]
+    starts, ends = ch[up], ch[~up]
+    if s[0]:
+        starts = np.concatenate([[0], starts])
+    if s[-1]:
+        ends = np.concatenate([ends, [s.size]])
+    return starts.astype(np.int64, copy=False), ends.astype(np.int64, copy=False)
+
+
 def _runs(state: NDArray[np.bool_]) -> list[tuple[int, int]]:
     """``[(i, j), ...]`` half-open index runs where ``state`` is true."""
-    if state.size == 0:
-        return []
-    d = np.diff(np.concatenate([[0], state.astype(np.int8), [0]]))
-    starts = np.nonzero(d == 1)[0]
-    ends = np.nonzero(d == -1)[0]
-    return list(zip(starts.tolist(), ends.tolist()))
+    a, b = run_bounds(state)
+    return list(zip(a.tolist(), b.tolist()))
 
 
 class Criterion:

@@ -56,7 +56,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .criteria import AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear, Relation, SegmentDirection, _vec, \
-    criterion_from_dict, relation_checks
+    criterion_from_dict, relation_checks, run_bounds
 from .features import Features
 from .grammar import GRAMMAR_DIR
 
@@ -362,10 +362,15 @@ def default_detectors() -> DetectorSet:
 # evaluation
 
 
-def _runs(state: NDArray[np.bool_]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """Half-open index runs ``[a, b)`` where ``state`` is true, as two arrays."""
-    d = np.diff(np.concatenate([[0], state.astype(np.int8), [0]]))
-    return np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]
+_runs = run_bounds
+
+
+def _dt(f: Features) -> float:
+    """The median sample interval (seconds) of ``f`` (at least two samples)."""
+    dt = f.cache.get("median-dt")
+    if dt is None:
+        dt = f.cache["median-dt"] = float(np.median(np.diff(f.times)))
+    return dt
 
 
 def _speed(f: Features, joints: tuple[str, ...]) -> Array:
@@ -373,9 +378,18 @@ def _speed(f: Features, joints: tuple[str, ...]) -> Array:
     t = f.times
     if t.size < 2 or not joints:
         return np.zeros(t.size)
-    p = np.stack([f.positions_t(j) for j in joints])          # (K, T, 3)
-    v = np.linalg.norm(np.gradient(p, t, axis=1), axis=-1) / f.height
-    return v.max(axis=0)
+    key = ("speed-of", joints)
+    v = f.cache.get(key)
+    if v is None:
+        per = []
+        for j in joints:
+            s = f.cache.get(("joint-speed", j))
+            if s is None:
+                s = f.cache[("joint-speed", j)] = np.linalg.norm(np.gradient(f.positions_t(j), t, axis=0),
+                                                                 axis=-1) / f.height
+            per.append(s)
+        v = f.cache[key] = per[0] if len(per) == 1 else np.maximum.reduce(per)
+    return v
 
 
 def _onset(speed: Array, lo: int, hi: int, t: Array) -> int:
@@ -420,7 +434,7 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
             knee, foot, other, hip = d.joints
             lifted = (f.positions_t(foot)[:, 1] - f.positions_t(other)[:, 1]) / f.height >= d.relative
             z = (f.positions_t(knee) - f.positions_t(hip)) @ np.asarray(d.along) / f.height
-            dt = float(np.median(np.diff(t)))
+            dt = _dt(f)
             v = _smooth(np.gradient(z, t), max(1, int(round(0.1 / max(dt, 1e-6)))))
             st = lifted & (v >= d.floor)
     elif d.kind == "travel":
@@ -429,7 +443,7 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
             st = np.zeros(t.size, dtype=bool)
         else:
             p = f.positions_t(d.segment[0]) @ np.asarray(d.along) / f.height
-            dt = float(np.median(np.diff(t)))
+            dt = _dt(f)
             v = _smooth(np.gradient(p, t), max(1, int(round(0.5 / max(dt, 1e-6)))))
             st = v >= d.floor
     else:
@@ -537,7 +551,7 @@ def swing_signal(d: Detector, f: Features) -> Array:
         s = np.degrees(np.arcsin(np.clip(c, -1.0, 1.0)))
     t = f.times
     if t.size > 2:
-        dt = float(np.median(np.diff(t)))
+        dt = _dt(f)
         s = _smooth(s, max(1, int(round(0.08 / max(dt, 1e-6)))))
     return s
 

@@ -133,7 +133,7 @@ class Features:
         self._global: dict[int, Array] = {}
         self._pos: dict[int, Array] = {}
         self.cache: dict[Any, Any] = {}
-        #: Where each movement begins, for :meth:`concatenate`\ d features (``None``: one movement).
+        #: Where each movement begins, for :meth:`concatenate`-d features (``None``: one movement).
         self.starts: NDArray[np.int64] | None = None
         t = self.times
         if t.size > 1:
@@ -192,7 +192,7 @@ class Features:
         return out
 
     def split(self, x: Array) -> list[Array]:
-        """Per-sample values of a :meth:`concatenate`\ d features cut back into the parts' (views)."""
+        """Per-sample values of a :meth:`concatenate`-d features cut back into the parts' (views)."""
         if self.starts is None:
             return [x]
         return np.split(x, self.starts[1:])

@@ -1,0 +1,140 @@
+"""One implementation for one movement and many: batched detection and classification equal one at a time.
+
+``classify_many`` evaluates the detectors' per-sample states of all its
+movements at once (their samples end to end); these tests check that the
+events, matches and probabilities are those of each movement classified
+alone, and that the array helpers the batch relies on (hysteresis restarted
+per movement, run bounds, relations evaluated together) equal their one-row
+forms.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from motive.generate import style_suite
+from motive.recognition import Recogniser
+from motive.recognition.classes import LIBRARY_DIR
+from motive.recognition.criteria import Relation, relation_checks, run_bounds, schmitt, schmitt_rows
+from motive.recognition.detectors import detect, detect_many
+from motive.recognition.features import Features
+
+
+@pytest.fixture(scope="module")
+def rec() -> Recogniser:
+    return Recogniser(LIBRARY_DIR)
+
+
+@pytest.fixture(scope="module")
+def suite_slice() -> list:
+    # every 25th of the style suite: all kinds of label, three bodies, various lengths
+    return [g for k, g in enumerate(style_suite(1050)) if k % 25 == 0]
+
+
+margins = st.lists(st.floats(-1.0, 1.0, allow_nan=False), min_size=1, max_size=60)
+
+
+@given(margins, st.floats(0.0, 0.5), st.lists(st.integers(1, 20), min_size=1, max_size=5))
+@settings(max_examples=200, deadline=None)
+def test_schmitt_restarts_per_movement(m, h, sizes):
+    parts = [np.asarray((m * 30)[sum(sizes[:k]):sum(sizes[:k + 1])]) for k in range(len(sizes))]
+    parts = [p for p in parts if p.size]
+    whole = np.concatenate(parts)
+    starts = np.cumsum([0] + [p.size for p in parts[:-1]])
+    want = np.concatenate([schmitt(p, h) for p in parts])
+    assert np.array_equal(schmitt(whole, h, starts), want)
+    rows = np.stack([whole, -whole])
+    got = schmitt_rows(rows, np.array([h, 0.0]), starts)
+    assert np.array_equal(got[0], want)
+    assert np.array_equal(got[1], np.concatenate([schmitt(-p, 0.0) for p in parts]))
+
+
+@given(st.lists(st.booleans(), max_size=50))
+@settings(max_examples=200, deadline=None)
+def test_run_bounds(state):
+    s = np.asarray(state, dtype=bool)
+    d = np.diff(np.concatenate([[0], s.astype(np.int8), [0]]))
+    a, b = run_bounds(s)
+    assert a.tolist() == np.nonzero(d == 1)[0].tolist()
+    assert b.tolist() == np.nonzero(d == -1)[0].tolist()
+
+
+def test_relations_together_equal_one_at_a_time(rec, suite_slice):
+    g = suite_slice[3]
+    traj = rec.trajectory(g.movement, g.initial, g.body)
+    rels = [Relation("right_wrist", "right_shoulder", "y", min=-0.1, hysteresis=0.02),
+            Relation("right_wrist", "right_shoulder", "-x", max=0.13, hysteresis=0.02),
+            Relation("left_hand", "neck", "distance", min=0.05, max=0.3),
+            Relation("right_wrist", "neck", (0.3, 0.2, 0.9), min=0.0, hysteresis=0.01)]
+    f = Features.from_trajectory(traj)
+    relation_checks(rels, f)
+    for r in rels:
+        alone = r._raw_check(Features.from_trajectory(traj))
+        got = r.evaluate(f)
+        assert np.allclose(got.margin, alone.margin, rtol=0, atol=1e-12)
+        assert np.array_equal(got.state, alone.state)
+
+
+def _events(by: dict) -> list:
+    return sorted((e for v in by.values() for e in v), key=lambda e: e.order)
+
+
+def test_events_of_a_batch_equal_events_alone(rec, suite_slice):
+    trajs = [rec.trajectory(g.movement, g.initial, g.body) for g in suite_slice]
+    batch = detect_many([Features.from_trajectory(t) for t in trajs], rec.detectors)
+    for t, by in zip(trajs, batch):
+        alone = detect(Features.from_trajectory(t), rec.detectors)
+        assert _events(by) == _events(alone)
+    assert sum(len(_events(b)) for b in batch) > len(batch)  # the movements do have events
+
+
+def test_features_concatenate(rec, suite_slice):
+    same = [g for g in suite_slice if g.body is suite_slice[0].body][:3]
+    fs = [Features.from_trajectory(rec.trajectory(g.movement, g.initial, g.body)) for g in same]
+    whole = Features.concatenate(fs)
+    assert len(whole) == sum(len(f) for f in fs)
+    assert [x.tolist() for x in whole.split(whole.positions_t("right_wrist"))] == \
+        [f.positions_t("right_wrist").tolist() for f in fs]
+    assert Features.concatenate(fs[:1]) is fs[0]
+    other = next(g for g in suite_slice if g.body is not same[0].body)
+    with pytest.raises(ValueError, match="one body"):
+        Features.concatenate([fs[0], Features.from_trajectory(rec.trajectory(other.movement, other.initial,
+                                                                             other.body))])
+
+
+def _answer(r) -> list:
+    return [(m.name, m.probability, m.evidence, m.start, m.end) for m in r.matches]
+
+
+def test_classify_many_equals_one_at_a_time(rec, suite_slice):
+    # movements on several bodies and sample counts in one batch, each from its own initial pose
+    by_body: dict = {}
+    for g in suite_slice:
+        by_body.setdefault(g.body.name, []).append(g)
+    checked = 0
+    for gs in by_body.values():
+        many = rec.classify_many([g.movement for g in gs], [g.initial for g in gs], gs[0].body)
+        for g, r in zip(gs, many):
+            one = rec.classify(g.movement, g.initial, g.body, explain=False)
+            assert r.names == one.names
+            for a, b in zip(_answer(r), _answer(one)):
+                assert a[0] == b[0] and a[1:] == pytest.approx(b[1:], rel=1e-9, abs=1e-12)
+            assert [e.to_dict() for e in r.events] == [e.to_dict() for e in one.events]
+            checked += bool(one.matches)
+    assert checked >= len(suite_slice) // 2
+
+
+def test_classify_many_of_trajectories(rec):
+    """Captured-like trajectories (no movement) take the captured path in a batch too."""
+    from motive import Trajectory
+
+    trajs = []
+    for mv, pose, body in list(rec.classes.exemplars.values())[:6]:
+        t = rec.trajectory(mv, pose, body)
+        trajs.append(Trajectory(t.times, t.joints, t.local, t.orientations, t.positions, body, None))
+    assert len(trajs) >= 2
+    many = rec.classify_many(trajs)
+    assert [r.names for r in many] == [rec.classify(t, explain=False).names for t in trajs]
