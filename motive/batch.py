@@ -118,16 +118,12 @@ def file_sha256(path: str | os.PathLike) -> str:
 
 
 # -- the worker side ----------------------------------------------------------
-_RECOGNISERS: dict[Any, Any] = {}
-
-
 def _recogniser(classes: Any) -> Any:
-    """This process's :class:`~motive.recognition.Recogniser` over ``classes`` (built once per source)."""
-    if classes not in _RECOGNISERS:
-        from .recognition import Recogniser, default_recogniser  # noqa: PLC0415
+    """This process's :class:`~motive.recognition.Recogniser` over ``classes`` (built once per source:
+    :func:`~motive.recognition.recogniser.recogniser_for`)."""
+    from .recognition.recogniser import recogniser_for  # noqa: PLC0415
 
-        _RECOGNISERS[classes] = default_recogniser() if classes is None else Recogniser(classes)
-    return _RECOGNISERS[classes]
+    return recogniser_for(classes)
 
 
 def classify_capture(trajectory: Any, classes: Any = None, spans: bool = False) -> dict[str, Any]:

@@ -5,7 +5,9 @@ Reads ``DIR/labels.csv`` (columns ``file, label``; more columns are kept for
 the report, e.g. ``style``), and for every clip: reads the BVH, retargets it
 onto the default body, runs forward kinematics and classifies the trajectory
 itself (detectors, events, parse; no fitting of simple movements) with the
-classes of the shipped library.
+classes of the shipped library. Each worker reads :data:`BATCH` clips and
+classifies them together (``Recogniser.classify_many``: the results of one
+at a time, the detectors' per-sample work done on all of them at once).
 The prediction is the top-ranked of the six gesture classes
 (``raise_right_hand``, ``raise_left_hand``, ``raise_both_hands``,
 ``wave_right_hand``, ``wave_left_hand``, ``wave_both_hands``), or ``none``
@@ -33,6 +35,8 @@ from pathlib import Path
 
 GESTURES = ("raise_right_hand", "raise_left_hand", "raise_both_hands", "wave_right_hand", "wave_left_hand", "wave_both_hands")
 LABELS = GESTURES + ("none",)
+#: Clips a worker reads and classifies together.
+BATCH = 16
 
 _CLASSIFIER = None
 
@@ -45,22 +49,49 @@ def _init_worker() -> None:
     _CLASSIFIER = default_recogniser()
 
 
-def classify_clip(path: str) -> dict:
-    """Read and classify one clip from its trajectory; never raises (errors are reported per clip)."""
+def _row(path: str, ranked: list[str], frames: int | None, read: float, classify: float, error: str | None) -> dict:
+    top = next((n.split(" ")[0] for n in ranked if n.split(" ")[0] in GESTURES), "none")
+    return {"file": Path(path).name, "predicted": top, "ranked": ranked, "frames": frames,
+            "seconds_read": read, "seconds_classify": classify, "error": error}
+
+
+def classify_clips(paths: list[str]) -> list[dict]:
+    """Read clips and classify them from their trajectories, together (``classify_many``: the same results as
+    one at a time, the detectors' per-sample work done on all at once); never raises (errors are per clip)."""
     from motive.mocap import load_trajectory
 
+    out: dict[int, dict] = {}
+    trajs, read, ks = [], [], []
+    for k, path in enumerate(paths):
+        t0 = time.perf_counter()
+        try:
+            trajs.append(load_trajectory(path))  # lenient, as the clips come; no fitting
+            read.append(time.perf_counter() - t0)
+            ks.append(k)
+        except Exception as exc:  # a broken clip is a result, not a crash of the whole run
+            out[k] = _row(path, [], None, time.perf_counter() - t0, 0.0, f"{type(exc).__name__}: {exc}")
     t0 = time.perf_counter()
     try:
-        traj = load_trajectory(path)  # lenient, as the clips come; no fitting
+        results = _CLASSIFIER.classify_many(trajs, explain=False)
+    except Exception:  # noqa: BLE001 - find the clip at fault: one at a time
+        results = None
+    share = (time.perf_counter() - t0) / max(1, len(trajs))
+    for j, (k, traj) in enumerate(zip(ks, trajs)):
+        if results is not None:
+            out[k] = _row(paths[k], results[j].names, len(traj.times), read[j], share, None)
+            continue
         t1 = time.perf_counter()
-        result = _CLASSIFIER.classify(traj, explain=False)
-        ranked = result.names
-        top = next((n.split(" ")[0] for n in ranked if n.split(" ")[0] in GESTURES), "none")
-        return {"file": Path(path).name, "predicted": top, "ranked": ranked, "frames": len(traj.times),
-                "seconds_read": t1 - t0, "seconds_classify": time.perf_counter() - t1, "error": None}
-    except Exception as exc:  # a broken clip is a result, not a crash of the whole run
-        return {"file": Path(path).name, "predicted": "none", "ranked": [], "frames": None,
-                "seconds_read": time.perf_counter() - t0, "seconds_classify": 0.0, "error": f"{type(exc).__name__}: {exc}"}
+        try:
+            names = _CLASSIFIER.classify(traj, explain=False).names
+            out[k] = _row(paths[k], names, len(traj.times), read[j], time.perf_counter() - t1, None)
+        except Exception as exc:  # noqa: BLE001
+            out[k] = _row(paths[k], [], len(traj.times), read[j], time.perf_counter() - t1, f"{type(exc).__name__}: {exc}")
+    return [out[k] for k in range(len(paths))]
+
+
+def classify_clip(path: str) -> dict:
+    """Read and classify one clip from its trajectory; never raises (errors are reported per clip)."""
+    return classify_clips([path])[0]
 
 
 def read_labels(folder: Path) -> list[dict]:
@@ -169,9 +200,13 @@ def main(argv: list[str] | None = None) -> int:
         # build the classifier (and import everything) once; the forked workers inherit it
         _init_worker()
     with ctx.Pool(a.workers, initializer=None if fork else _init_worker) as pool:
-        it = pool.imap_unordered(classify_clip, [r["path"] for r in rows], chunksize=4)
-        for res in tqdm(it, total=len(rows), desc="clips", unit="clip", disable=None, file=sys.stderr):
-            by_file[res["file"]] = res
+        paths = [r["path"] for r in rows]
+        batches = [paths[k:k + BATCH] for k in range(0, len(paths), BATCH)]
+        with tqdm(total=len(rows), desc="clips", unit="clip", disable=None, file=sys.stderr) as bar:
+            for got in pool.imap_unordered(classify_clips, batches):
+                for res in got:
+                    by_file[res["file"]] = res
+                bar.update(len(got))
     wall = time.perf_counter() - t0
     for r in rows:
         r.update(by_file[Path(r["path"]).name])

@@ -117,7 +117,7 @@ def test_explanations_and_near_misses(clf):
 def test_classify_trajectory_matches_classify(clf):
     m = mv({"right_shoulder": [(2.9, R_OUT)], "right_elbow": [(0.3, FWD)]})
     traj = sample(m, default_body(), rate=30)
-    assert clf.classify_trajectory(traj, captured=True).names[:1] == clf.classify(m).names[:1]
+    assert clf.classify_trajectory(traj).names[:1] == clf.classify(m).names[:1]
 
 
 def test_open_movement_always_sometimes_never(clf):

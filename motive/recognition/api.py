@@ -5,17 +5,12 @@ from __future__ import annotations
 from typing import Any, Iterable
 
 from ..body import Body, Pose
-from .recogniser import OpenVerdict, Recogniser, Result, Span, default_recogniser
+from .recogniser import OpenVerdict, Result, Span, recogniser_for
 
 __all__ = ["classify", "find", "classify_trajectory", "classify_open"]
 
 
-def _recogniser(classes: Any) -> Recogniser:
-    if classes is None:
-        return default_recogniser()
-    if isinstance(classes, Recogniser):
-        return classes
-    return Recogniser(classes)
+_recogniser = recogniser_for
 
 
 def classify(movement_or_trajectory: Any, initial: Pose | None = None, body: Body | None = None, classes: Any = None,
@@ -66,9 +61,8 @@ def find(trajectory_or_movement: Any, classes: Any = None, *, body: Body | None 
     return _recogniser(classes).find(trajectory_or_movement, names, initial=initial, body=body)
 
 
-def classify_trajectory(traj: Any, movement: Any = None, classes: Any = None, *, explain: bool = True,
-                        near_misses: bool = False, captured: bool = True) -> Result:
-    """:func:`classify` of a trajectory (kept for earlier callers)."""
+def classify_trajectory(traj: Any, classes: Any = None, *, explain: bool = True, near_misses: bool = False) -> Result:
+    """:func:`classify` of a sampled or captured trajectory (kept for earlier callers)."""
     return _recogniser(classes).classify(traj, explain=explain, near_misses=near_misses)
 
 

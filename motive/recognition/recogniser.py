@@ -52,6 +52,7 @@ from .grammar import GRAMMAR_DIR
 from .parser import Derivation, EventParser
 
 __all__ = ["Recogniser", "Match", "Result", "Span", "OpenVerdict", "Timings", "EventGrammar", "default_recogniser",
+           "recogniser_for",
            "default_event_grammar", "open_members", "HOLD", "RATE", "EVENTS_CFG", "EVENTS_PCFG"]
 
 #: Smallest evidence (event confidences times error probabilities) for a class to hold.
@@ -589,10 +590,9 @@ class Recogniser:
         self.timings.count += 1
         return res
 
-    def classify_trajectory(self, traj: Trajectory, movement: SuperMovement | None = None, *, explain: bool = True,
-                            near_misses: bool = False, classes: Iterable[str] | None = None, captured: bool = True) -> Result:
-        """Classify a sampled or captured trajectory (``movement`` and ``captured`` are accepted and unused:
-        the trajectory alone decides)."""
+    def classify_trajectory(self, traj: Trajectory, *, explain: bool = True, near_misses: bool = False,
+                            classes: Iterable[str] | None = None) -> Result:
+        """:meth:`classify` of a sampled or captured trajectory (kept for earlier callers)."""
         return self.classify(traj, explain=explain, near_misses=near_misses, classes=classes)
 
     def classify_many(self, movements: Sequence[Any], initial: Any = None, body: Body | None = None, *,
@@ -927,12 +927,27 @@ def open_members(movement: SuperMovement, count: int = 24, seed: int = 0) -> lis
     return out
 
 
-_DEFAULT: Recogniser | None = None
+#: This process's recognisers by class source (``None``: the default classes), built once each.
+_RECOGNISERS: dict[Any, Recogniser] = {}
 
 
 def default_recogniser() -> Recogniser:
     """A shared :class:`Recogniser` over the default classes, detectors and grammar (built once)."""
-    global _DEFAULT
-    if _DEFAULT is None:
-        _DEFAULT = Recogniser()
-    return _DEFAULT
+    return recogniser_for(None)
+
+
+def recogniser_for(classes: Any = None) -> Recogniser:
+    """The recogniser over ``classes``: ``None`` the default classes, a :class:`Recogniser` itself, a
+    source :func:`~motive.recognition.classes.load_classes` reads (a folder, a file, a store URL) built
+    once per process and shared; a source that cannot be a key (a ``ClassSet``) is built each time."""
+    if isinstance(classes, Recogniser):
+        return classes
+    try:
+        key = None if classes is None else ("source", str(classes) if isinstance(classes, Path) else classes)
+        hash(key)
+    except TypeError:
+        return Recogniser(classes)
+    rec = _RECOGNISERS.get(key)
+    if rec is None:
+        rec = _RECOGNISERS[key] = Recogniser(classes)
+    return rec
