@@ -26,6 +26,7 @@ import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -34,7 +35,7 @@ from . import rotation as R
 from .body import Body, BodyError, Pose, default_body
 from .movement import MovementError, SimpleMovement, Step, SuperMovement
 
-__all__ = ["MAX_SAMPLES", "SampleLimitError", "Trajectory", "sample", "local_orientations", "forward_kinematics", "end_pose", "schedule", "StepTiming", "segment_direction"]
+__all__ = ["MAX_SAMPLES", "SampleLimitError", "Trajectory", "sample", "sample_many", "local_orientations", "forward_kinematics", "end_pose", "schedule", "StepTiming", "segment_direction"]
 
 Array = NDArray[np.float64]
 
@@ -693,6 +694,48 @@ def sample(
     lq, g, p = _sample_soa(sm, body, t, q0)
     # (T, J, 4) and (T, J, 3) views of the component arrays; no copy
     return Trajectory(t, body.joints, lq.transpose(2, 1, 0), g.transpose(2, 1, 0), p.transpose(2, 1, 0), body, sm)
+
+
+def sample_many(movements: Sequence[SuperMovement], body: Body, times: Sequence[ArrayLike],
+                initials: Sequence[Pose | ArrayLike | None] | None = None, *,
+                max_samples: int | None = MAX_SAMPLES) -> list[Trajectory]:
+    """:func:`sample` of several closed movements on one body, each at its own ``times``: the same
+    trajectories, the forward kinematics of all their samples done at once (laid end to end).
+
+    Parameters
+    ----------
+    movements : sequence of SuperMovement
+        Closed.
+    body : Body
+    times : sequence of arrays ``(T_k,)``
+        Seconds, per movement.
+    initials : sequence of Pose or ``(J, 4)`` or None, optional
+        Per movement (default the rest pose for all).
+    max_samples : int or None
+        As :func:`sample`, per movement.
+    """
+    mvs = list(movements)
+    if len(times) != len(mvs) or (initials is not None and len(initials) != len(mvs)):
+        raise ValueError(f"sample_many: {len(mvs)} movements need as many times and initial poses")
+    parts, ts = [], []
+    for k, mv in enumerate(mvs):
+        t = _times(times[k])
+        check_sample_count(len(t), max_samples, f"the times given for movement {k}")
+        t, q0 = _prepare(mv, body, t, None if initials is None else initials[k])
+        parts.append(_local_soa(mv, body, t, q0))
+        ts.append(t)
+    if not parts:
+        return []
+    lq = parts[0] if len(parts) == 1 else np.concatenate(parts, axis=2)
+    g, p = _fk_soa(body, lq, None)
+    out = []
+    lo = 0
+    for mv, t in zip(mvs, ts):
+        hi = lo + t.shape[0]
+        out.append(Trajectory(t, body.joints, lq[:, :, lo:hi].transpose(2, 1, 0), g[:, :, lo:hi].transpose(2, 1, 0),
+                              p[:, :, lo:hi].transpose(2, 1, 0), body, mv))
+        lo = hi
+    return out
 
 
 def end_pose(movement: SuperMovement | SimpleMovement, body: Body | None = None, initial: Pose | ArrayLike | None = None, *, joint: str | None = None) -> Array:

@@ -138,3 +138,18 @@ def test_classify_many_of_trajectories(rec):
     assert len(trajs) >= 2
     many = rec.classify_many(trajs)
     assert [r.names for r in many] == [rec.classify(t, explain=False).names for t in trajs]
+
+
+def test_sample_many_equals_sample(rec, suite_slice):
+    from motive.kinematics import sample, sample_many
+
+    gs = [g for g in suite_slice if g.body is suite_slice[0].body][:6]
+    times = [rec._times_of(g.movement) for g in gs]
+    many = sample_many([g.movement for g in gs], gs[0].body, times, [g.initial for g in gs])
+    for g, t, got in zip(gs, times, many):
+        want = sample(g.movement, g.body, times=t, initial=g.initial)
+        for a in ("times", "local", "orientations", "positions"):
+            assert np.array_equal(getattr(got, a), getattr(want, a)), a
+        assert got.movement is g.movement
+    with pytest.raises(ValueError, match="as many"):
+        sample_many([gs[0].movement], gs[0].body, [])

@@ -42,7 +42,7 @@ import numpy as np
 from nltk.grammar import PCFG, CFG, Nonterminal, ProbabilisticProduction
 
 from ..body import Body, Pose, default_body
-from ..kinematics import MAX_SAMPLES, Trajectory, check_sample_count, sample
+from ..kinematics import MAX_SAMPLES, Trajectory, check_sample_count, sample, sample_many
 from ..movement import Choice, Range, SimpleMovement, Step, SuperMovement
 from .classes import ADVERBS, ClassDef, load_classes
 from .criteria import Outcome
@@ -437,6 +437,24 @@ class Recogniser:
         """The trajectory of a closed movement (sampled at :attr:`rate` plus step boundaries) or ``x`` itself."""
         if isinstance(x, Trajectory):
             return x
+        return sample(x, body or self.body, times=self._times_of(x), initial=initial, max_samples=self.max_samples)
+
+    def trajectories(self, xs: Sequence[Any], initials: Sequence[Pose | None], body: Body | None = None) -> list[Trajectory]:
+        """:meth:`trajectory` of each (trajectories as they are; the movements sampled together,
+        :func:`~motive.kinematics.sample_many`)."""
+        body = body or self.body
+        out: list[Trajectory | None] = [x if isinstance(x, Trajectory) else None for x in xs]
+        ks = [k for k, x in enumerate(xs) if out[k] is None]
+        if ks:
+            times = [self._times_of(xs[k]) for k in ks]
+            for k, t in zip(ks, sample_many([xs[k] for k in ks], body, times, [initials[k] for k in ks],
+                                            max_samples=self.max_samples)):
+                out[k] = t
+        return out  # type: ignore[return-value]
+
+    def _times_of(self, x: Any) -> np.ndarray:
+        """The sample times of a closed movement: :attr:`rate` Hz, every step's start and end, and a
+        quarter second after the end (the final pose held)."""
         if isinstance(x, SimpleMovement):
             raise ValueError("classify: a simple movement has no joint; apply it to a joint in a super movement")
         if not isinstance(x, SuperMovement):
@@ -444,13 +462,11 @@ class Recogniser:
         if x.is_open:
             raise ValueError("classify: the movement is open (" + ", ".join(x.open_attributes()[:4])
                              + "); use classify_open for always/sometimes/never")
-        body = body or self.body
         end = x.end
         count = end * self.rate + 1
         check_sample_count(count, self.max_samples, f"a {end:g} s movement at {self.rate:g} Hz")  # before allocating
         n = max(2, int(math.ceil(end * self.rate)) + 1)
-        times = np.unique(np.concatenate([np.linspace(0.0, end, n), sample_times(x, 2), [end + 0.25]]))
-        return sample(x, body, times=times, initial=initial, max_samples=self.max_samples)
+        return np.unique(np.concatenate([np.linspace(0.0, end, n), sample_times(x, 2), [end + 0.25]]))
 
     def events(self, traj: Trajectory) -> tuple[Features, list[Event]]:
         """The features and the time-ordered event stream of a trajectory.
@@ -608,7 +624,7 @@ class Recogniser:
         out: list[Result] = []
         for c0 in range(0, len(mvs), _BATCH):  # in batches, to bound the memory the trajectories take
             t0 = time.perf_counter()
-            trajs = [self.trajectory(m, p, body) for m, p in zip(mvs[c0:c0 + _BATCH], inits[c0:c0 + _BATCH])]
+            trajs = self.trajectories(mvs[c0:c0 + _BATCH], inits[c0:c0 + _BATCH], body)
             t1 = time.perf_counter()
             evs = self.events_many(trajs)
             self.timings.sampling += t1 - t0
