@@ -56,8 +56,15 @@ def record(n: int, stride: int, bvh: Path | None, recordings: int, many: bool) -
     if bvh is not None and bvh.is_dir():
         from motive.mocap import load_trajectory
 
-        for p in sorted(bvh.glob("*.bvh")):
-            out["bvh"][p.name] = _result(rec.classify(load_trajectory(str(p)), explain=False))
+        paths = sorted(bvh.glob("*.bvh"))
+        if many:
+            for k in range(0, len(paths), 16):
+                chunk = paths[k:k + 16]
+                for p, r in zip(chunk, rec.classify_many([load_trajectory(str(p)) for p in chunk])):
+                    out["bvh"][p.name] = _result(r)
+        else:
+            for p in paths:
+                out["bvh"][p.name] = _result(rec.classify(load_trajectory(str(p)), explain=False))
     for seed in range(recordings):
         r = recording(seed)
         spans = rec.find(r.movement, initial=r.initial, body=r.body)
@@ -97,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--bvh", type=Path, default=BVH_DIR)
     ap.add_argument("--no-bvh", action="store_true")
     ap.add_argument("--recordings", type=int, default=2)
-    ap.add_argument("--many", action="store_true", help="classify the suite slice with classify_many")
+    ap.add_argument("--many", action="store_true", help="classify the suite slice and the clips with classify_many")
     ap.add_argument("--tol", type=float, default=1e-9)
     args = ap.parse_args(argv)
     t0 = time.perf_counter()

@@ -153,3 +153,19 @@ def test_sample_many_equals_sample(rec, suite_slice):
         assert got.movement is g.movement
     with pytest.raises(ValueError, match="as many"):
         sample_many([gs[0].movement], gs[0].body, [])
+
+
+@given(st.lists(st.tuples(st.integers(2, 12), st.booleans()), min_size=1, max_size=5), st.integers(0, 2**32 - 1))
+@settings(max_examples=150, deadline=None)
+def test_gradient_parts_equals_numpy_per_part(parts, seed):
+    from motive.recognition.detectors import gradient_parts
+
+    rng = np.random.default_rng(seed)
+    ts, ys = [], []
+    for n, even in parts:
+        ts.append(np.arange(n) / 40.0 if even else np.cumsum(rng.uniform(0.01, 0.05, n)))
+        ys.append(rng.normal(size=(n, 3)))
+    starts = np.cumsum([0] + [len(t) for t in ts[:-1]])
+    got = gradient_parts(np.concatenate(ys), np.concatenate(ts), starts)
+    want = np.concatenate([np.gradient(y, t, axis=0) for y, t in zip(ys, ts)])
+    assert np.array_equal(got, want)

@@ -373,6 +373,35 @@ def _dt(f: Features) -> float:
     return dt
 
 
+def gradient_parts(y: Array, t: Array, starts: NDArray[np.int64]) -> Array:
+    """``np.gradient(y, t, axis=0)`` of each part of several laid end to end (``starts``: where each begins,
+    every part at least two samples), all at once: element for element the same arithmetic as numpy's
+    (second-order central differences inside, on evenly spaced parts numpy's scalar-spacing form,
+    first-order differences at each part's two ends)."""
+    N = t.shape[0]
+    ends = np.append(starts[1:], N)
+    dx = np.diff(t)                                             # dx[i] = t[i+1] - t[i]
+    out = np.empty_like(y)
+    if N > 2:
+        dx1, dx2 = dx[:-1], dx[1:]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # across the joins: overwritten below
+            a = (-(dx2) / (dx1 * (dx1 + dx2)))[:, None]
+            b = ((dx2 - dx1) / (dx1 * dx2))[:, None]
+            c = (dx1 / (dx2 * (dx1 + dx2)))[:, None]
+            out[1:-1] = a * y[:-2] + b * y[1:-1] + c * y[2:]
+        even = np.array([bool((dx[s:e - 1] == dx[s]).all()) for s, e in zip(starts.tolist(), ends.tolist())])
+        if even.any():
+            first = np.repeat(dx[np.minimum(starts, N - 2)], ends - starts)
+            inner = np.repeat(even, ends - starts)
+            inner[starts] = False
+            inner[ends - 1] = False
+            k = np.flatnonzero(inner)
+            out[k] = (y[k + 1] - y[k - 1]) / (2. * first[k])[:, None]
+    out[starts] = (y[starts + 1] - y[starts]) / dx[starts][:, None]
+    out[ends - 1] = (y[ends - 1] - y[ends - 2]) / dx[ends - 2][:, None]
+    return out
+
+
 def _speed(f: Features, joints: tuple[str, ...]) -> Array:
     """Largest speed of ``joints`` (body heights per second) at each sample, ``(T,)``."""
     t = f.times
@@ -650,10 +679,17 @@ def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | No
             _prepare(group[0], detectors, need)
             continue
         whole = Features.concatenate(group)
-        for d in _prepare(whole, detectors, need):
+        dets = _prepare(whole, detectors, need)
+        for d in dets:
             key = ("detector-state", d.name)
             for f, st in zip(group, whole.split(state_of(d, whole))):
                 f.cache.setdefault(key, st)
+        if whole.starts is not None and all(len(f) >= 2 for f in group):
+            # the joints' speeds, which time the states' onsets and offsets
+            for j in sorted({j for d in dets for j in d.joints}):
+                v = np.linalg.norm(gradient_parts(whole.positions_t(j), whole.times, whole.starts), axis=-1) / whole.height
+                for f, x in zip(group, whole.split(v)):
+                    f.cache.setdefault(("joint-speed", j), x)
     return [detect(f, detectors, names, assume_entry=assume_entry) for f in fs]
 
 
