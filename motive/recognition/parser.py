@@ -155,6 +155,10 @@ class EventParser:
         self.rhs = [tuple(str(x) if isinstance(x, Nonterminal) else ("'", x) for x in p.rhs()) for p in self.prods]
         self.lhs = [str(p.lhs()) for p in self.prods]
         self.lp = [math.log(p.prob()) if p.prob() > 0 else _NEG for p in self.prods]
+        # per rule and dot position: the nonterminal wanted there (or None) and the terminal (or None)
+        self._nts = [tuple(x if isinstance(x, str) else None for x in r) + (None,) for r in self.rhs]
+        self._terms = [tuple(x[1] if not isinstance(x, str) else None for x in r) + (None,) for r in self.rhs]
+        self._size = [len(r) for r in self.rhs]
         self.by_first: dict[Any, list[int]] = {}
         for k, r in enumerate(self.rhs):
             self.by_first.setdefault(r[0], []).append(k)
@@ -234,42 +238,73 @@ class EventParser:
 
         floor = math.log(min_evidence) - 1e-12 if min_evidence > 0 else _NEG
 
-        def add_active(act: dict, key: tuple[int, int], lpv: float, lev: float, kids: tuple) -> None:
-            if lev < floor:
-                return
-            old = act.get(key)
-            if old is None or lpv > old[0]:
-                act[key] = (lpv, lev, kids)
-
+        nts, terms, size = self._nts, self._terms, self._size
+        prods = self.prods
         for j in range(1, n + 1):
             for i in range(j - 1, max(-1, j - L - 1), -1):
+                ai = active[i]
+                if not ai and j != i + 1:
+                    continue  # nothing starts at i: no item to extend and no event to seed
                 C: dict[str, Derivation] = {}
                 act: dict[tuple[int, int], tuple] = {}
+                get = act.get
                 # 1. extend active items of [i, m) by a constituent or an event over [m, j)
-                for m in range(i + 1, j):
-                    items = active[i].get(m)
-                    if not items:
-                        continue
+                #    (ai holds its ends m in ascending order, all below j)
+                for m, items in ai.items():
                     right = complete[m].get(j)
-                    for (p, d), (a_lp, a_ev, kids) in items.items():
-                        want = rhs[p][d]
-                        if isinstance(want, str):
-                            if right and want in right:
-                                r = right[want]
-                                add_active(act, (p, d + 1), a_lp + r.logp, a_ev + r.log_evidence, kids + (("rule", r),))
-                        elif j == m + 1 and want[1] == tokens[m]:
-                            add_active(act, (p, d + 1), a_lp + lconf[m], a_ev + lconf[m], kids + (("event", m),))
-                    # insertion: skip the event at m (only inside a constituent: d >= 1 and j == m + 1)
-                    if l_ins is not None and j == m + 1:
+                    last = j == m + 1
+                    if right:
                         for (p, d), (a_lp, a_ev, kids) in items.items():
-                            if d < len(rhs[p]):
-                                add_active(act, (p, d), a_lp + l_ins, a_ev + l_ins, kids + (("insert", m),))
+                            want = nts[p][d]
+                            if want is not None and want in right:
+                                r = right[want]
+                                lev = a_ev + r.log_evidence
+                                if lev >= floor:
+                                    lpv = a_lp + r.logp
+                                    old = get((p, d + 1))
+                                    if old is None or lpv > old[0]:
+                                        act[(p, d + 1)] = (lpv, lev, kids + (("rule", r),))
+                            elif last and terms[p][d] == tokens[m]:
+                                lev = a_ev + lconf[m]
+                                if lev >= floor:
+                                    lpv = a_lp + lconf[m]
+                                    old = get((p, d + 1))
+                                    if old is None or lpv > old[0]:
+                                        act[(p, d + 1)] = (lpv, lev, kids + (("event", m),))
+                    elif last:
+                        tok = tokens[m]
+                        for (p, d), (a_lp, a_ev, kids) in items.items():
+                            if terms[p][d] == tok:
+                                lev = a_ev + lconf[m]
+                                if lev >= floor:
+                                    lpv = a_lp + lconf[m]
+                                    old = get((p, d + 1))
+                                    if old is None or lpv > old[0]:
+                                        act[(p, d + 1)] = (lpv, lev, kids + (("event", m),))
+                    else:
+                        continue
+                    # insertion: skip the event at m (only inside a constituent, and j == m + 1;
+                    # every active item is inside its rule)
+                    if l_ins is not None and last:
+                        for key, (a_lp, a_ev, kids) in items.items():
+                            lev = a_ev + l_ins
+                            if lev >= floor:
+                                lpv = a_lp + l_ins
+                                old = get(key)
+                                if old is None or lpv > old[0]:
+                                    act[key] = (lpv, lev, kids + (("insert", m),))
                 # 2. a single event starts rules over [i, i + 1)
-                seeds: list[tuple[Any, float, float, tuple]] = []
                 if j == i + 1:
                     tok = ("'", tokens[i])
-                    for p in by_first.get(tok, ()):
-                        add_active(act, (p, 1), lp[p] + lconf[i], lconf[i], (("event", i),))
+                    lc = lconf[i]
+                    if lc >= floor:
+                        for p in by_first.get(tok, ()):
+                            lpv = lp[p] + lc
+                            old = get((p, 1))
+                            if old is None or lpv > old[0]:
+                                act[(p, 1)] = (lpv, lc, (("event", i),))
+                if not act:
+                    continue
                 # 3. deletions, completions and unary closure until nothing improves
                 changed = True
                 rounds = 0
@@ -278,34 +313,34 @@ class EventParser:
                     rounds += 1
                     if l_del is not None:
                         for (p, d), (a_lp, a_ev, kids) in list(act.items()):
-                            while d < len(rhs[p]) and not isinstance(rhs[p][d], str):
+                            while d < size[p] and nts[p][d] is None:
                                 d += 1
                                 a_lp += l_del
                                 a_ev += l_del
-                                kids = kids + (("delete", rhs[p][d - 1][1]),)
+                                kids = kids + (("delete", terms[p][d - 1]),)
                                 if a_ev < floor:
                                     break
-                                old = act.get((p, d))
+                                old = get((p, d))
                                 if old is None or a_lp > old[0]:
                                     act[(p, d)] = (a_lp, a_ev, kids)
                     for (p, d), (a_lp, a_ev, kids) in list(act.items()):
-                        if d == len(rhs[p]):
+                        if d == size[p]:
                             sym = lhs[p]
                             old = C.get(sym)
                             if old is None or a_lp > old.logp:
-                                C[sym] = Derivation(sym, i, j, a_lp, a_ev, kids, self.prods[p])
+                                C[sym] = Derivation(sym, i, j, a_lp, a_ev, kids, prods[p])
                                 changed = True
                                 for q in by_first.get(sym, ()):
                                     key = (q, 1)
                                     v = (lp[q] + a_lp, a_ev, (("rule", C[sym]),))
-                                    o2 = act.get(key)
+                                    o2 = get(key)
                                     if o2 is None or v[0] > o2[0]:
                                         act[key] = v
                 if C:
                     complete[i][j] = C
-                live = {k: v for k, v in act.items() if k[1] < len(rhs[k[0]])}
+                live = {k: v for k, v in act.items() if k[1] < size[k[0]]}
                 if live:
-                    active[i][j] = live
+                    ai[j] = live
         out: dict[tuple[int, int], dict[str, Derivation]] = {}
         for i in range(n + 1):
             for j, C in complete[i].items():
