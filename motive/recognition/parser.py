@@ -164,6 +164,7 @@ class EventParser:
             self.by_first.setdefault(r[0], []).append(k)
         self._reach: dict[str, frozenset] = {}
         self._first: dict[str, frozenset | None] = {}
+        self._by_first_of: dict[frozenset, dict[Any, list[int]]] = {}
 
     def terminals_of(self, symbol: str) -> frozenset:
         """The terminals ``symbol`` can derive (its alphabet)."""
@@ -211,6 +212,22 @@ class EventParser:
         self._first[symbol] = out
         return out
 
+    def _first_index(self, symbols: frozenset) -> dict[Any, list[int]]:
+        """:attr:`by_first` restricted to the rules reachable from ``symbols``."""
+        idx = self._by_first_of.get(symbols)
+        if idx is None:
+            seen: set[str] = set()
+            stack = [s for s in symbols]
+            while stack:
+                x = stack.pop()
+                if x in seen:
+                    continue
+                seen.add(x)
+                stack.extend(y for k, r in enumerate(self.rhs) if self.lhs[k] == x for y in r if isinstance(y, str))
+            idx = {tok: [k for k in ks if self.lhs[k] in seen] for tok, ks in self.by_first.items()}
+            idx = self._by_first_of[symbols] = {tok: ks for tok, ks in idx.items() if ks}
+        return idx
+
     def can_start(self, symbol: str, tokens: Sequence[str]) -> bool:
         """Whether some token can begin a derivation of ``symbol`` (when not, :meth:`chart` finds none)."""
         first = self.first_terminals(symbol)
@@ -238,6 +255,9 @@ class EventParser:
 
         floor = math.log(min_evidence) - 1e-12 if min_evidence > 0 else _NEG
 
+        if symbols is not None:
+            # only the rules the symbols can use: derivations of the others never take part in theirs
+            by_first = self._first_index(frozenset(symbols))
         nts, terms, size = self._nts, self._terms, self._size
         prods = self.prods
         for j in range(1, n + 1):
