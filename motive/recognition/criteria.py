@@ -614,14 +614,10 @@ class _RelationPlan:
 
     def __init__(self, rels: list["Relation"]):
         self.keys = [_key(r) for r in rels]
-        self.joints = sorted({j for r in rels for j in (r.a, r.b)})
-        at = {j: n for n, j in enumerate(self.joints)}
-        self.ia = np.array([at[r.a] for r in rels], dtype=np.int64)
-        self.ib = np.array([at[r.b] for r in rels], dtype=np.int64)
-        self.dist = np.array([r.along == "distance" for r in rels], dtype=bool)
-        self.any_dist, self.all_dist = bool(self.dist.any()), bool(self.dist.all())
-        self.along = (np.stack([_along_vec(r) for r, d in zip(rels, self.dist) if not d])
-                      if not self.all_dist else np.zeros((0, 3)))
+        #: ``(a, b) -> [(row, along vector or None for the distance)]``: each offset is taken once
+        self.pairs: dict[tuple[str, str], list[tuple[int, Array | None]]] = {}
+        for k, r in enumerate(rels):
+            self.pairs.setdefault((r.a, r.b), []).append((k, None if r.along == "distance" else _along_vec(r)))
         self.lo = np.array([-np.inf if r.min is None else r.min for r in rels])[:, None]
         self.hi = np.array([np.inf if r.max is None else r.max for r in rels])[:, None]
         self.hyst = np.array([r.hysteresis for r in rels], dtype=np.float64)
@@ -648,13 +644,11 @@ def relation_checks(relations: Sequence["Relation"], f: Features) -> None:
         plan.refs = list(relations)  # type: ignore[attr-defined]  # keeps the ids valid
     if len(plan.keys) < 2 or all(("raw", k) in f.cache for k in plan.keys):
         return
-    P = np.stack([f.positions_t(j) for j in plan.joints])                     # (J, T, 3)
-    D = P[plan.ia] - P[plan.ib]                                               # (R, T, 3)
-    V = np.empty(D.shape[:2])
-    if plan.any_dist:
-        V[plan.dist] = np.linalg.norm(D[plan.dist], axis=-1) / f.height
-    if not plan.all_dist:
-        V[~plan.dist] = np.einsum("rtk,rk->rt", D[~plan.dist], plan.along) / f.height
+    V = np.empty((len(plan.keys), len(f)))
+    for (a, b), rows in plan.pairs.items():
+        d = f.positions_t(a) - f.positions_t(b)                               # (T, 3), as Relation._evaluate
+        for k, along in rows:
+            V[k] = (np.linalg.norm(d, axis=-1) if along is None else d @ along) / f.height
     M = np.minimum(V - plan.lo, plan.hi - V)   # exactly v - min or max - v when a bound is absent
     S = schmitt_rows(M, plan.hyst, getattr(f, "starts", None))
     cache = f.cache

@@ -359,11 +359,21 @@ def default_event_grammar() -> EventGrammar:
 
 
 def _sliced(traj: Trajectory, t0: float, t1: float) -> Trajectory:
-    k = (traj.times >= t0 - 1e-9) & (traj.times <= t1 + 1e-9)
-    if k.sum() < 2 or k.all():
+    """The samples from ``t0`` to ``t1`` seconds (views, when the times ascend), or ``traj`` itself when
+    that is all of them or fewer than two."""
+    t = traj.times
+    if np.any(t[1:] < t[:-1]):  # not ascending: pick them one by one
+        k = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+        if k.sum() < 2 or k.all():
+            return traj
+        return Trajectory(t[k], traj.joints, traj.local[k], traj.orientations[k], traj.positions[k], traj.body,
+                          traj.movement)
+    lo = int(np.searchsorted(t, t0 - 1e-9, side="left"))
+    hi = int(np.searchsorted(t, t1 + 1e-9, side="right"))
+    if hi - lo < 2 or (lo == 0 and hi == t.size):
         return traj
-    return Trajectory(traj.times[k], traj.joints, traj.local[k], traj.orientations[k], traj.positions[k], traj.body,
-                      traj.movement)
+    return Trajectory(t[lo:hi], traj.joints, traj.local[lo:hi], traj.orientations[lo:hi], traj.positions[lo:hi],
+                      traj.body, traj.movement)
 
 
 @dataclass
