@@ -169,3 +169,23 @@ def test_gradient_parts_equals_numpy_per_part(parts, seed):
     got = gradient_parts(np.concatenate(ys), np.concatenate(ts), starts)
     want = np.concatenate([np.gradient(y, t, axis=0) for y, t in zip(ys, ts)])
     assert np.array_equal(got, want)
+
+
+def test_state_plan_equals_each_condition_alone(rec, suite_slice):
+    from motive.recognition.criteria import StatePlan
+    from motive.recognition.detectors import per_sample
+
+    dets = [d for d in rec.detectors if d.kind == "state" and per_sample(d.when)]
+    assert len(dets) >= 10
+    plan = StatePlan([d.when for d in dets])
+
+    def size(c) -> int:
+        of = getattr(c, "of", ())
+        return 1 + sum(size(x) for x in (of if isinstance(of, tuple) else (of,)))
+
+    assert len(plan.nodes) < sum(size(d.when) for d in dets)  # shared parts (refs) are one node
+    for g in suite_slice[::4]:
+        traj = rec.trajectory(g.movement, g.initial, g.body)
+        got = plan.states(Features.from_trajectory(traj))
+        for d, st in zip(dets, got):
+            assert np.array_equal(st, d.when.evaluate(Features.from_trajectory(traj)).state), d.name

@@ -59,7 +59,7 @@ from .features import Features, twist_angle
 __all__ = [
     "Criterion", "Check", "Outcome", "JointAngle", "OrientationNear", "SegmentDirection", "Relation",
     "Speed", "Oscillation", "AllOf", "AnyOf", "Not", "criterion_from_dict", "WHENS", "schmitt", "schmitt_rows",
-    "relation_checks", "run_bounds",
+    "relation_checks", "run_bounds", "StatePlan",
 ]
 
 Array = NDArray[np.float64]
@@ -654,6 +654,72 @@ def relation_checks(relations: Sequence["Relation"], f: Features) -> None:
     cache = f.cache
     for k, key in enumerate(plan.keys):
         cache.setdefault(("raw", key), Check(M[k], S[k], V[k], "h"))
+
+
+class StatePlan:
+    """Per-sample states of many criteria trees at once, their shared parts evaluated once.
+
+    The trees (no ``when``, no speed or oscillation in them: see
+    :func:`motive.recognition.detectors.per_sample`) are flattened into
+    distinct nodes in post-order; :meth:`states` fills a ``(nodes, samples)``
+    matrix of states and one of margins: the relations together
+    (:func:`relation_checks`), any other leaf by its own :meth:`Criterion.evaluate`,
+    then each ``all``, ``any`` and ``not`` from its parts' rows by the same
+    formulas as :meth:`AllOf._raw_check`, :meth:`AnyOf._evaluate` and
+    :meth:`Not._evaluate` (with :func:`schmitt` where those apply hysteresis).
+    """
+
+    def __init__(self, roots: Sequence[Criterion]):
+        self.nodes: list[tuple[str, Criterion, tuple[int, ...]]] = []
+        self._row: dict[str, int] = {}
+        self.roots = [self._add(c) for c in roots]
+        self.relations = [c for kind, c, _ in self.nodes if kind == "relation"]
+
+    def _add(self, c: Criterion) -> int:
+        k = _key(c)
+        row = self._row.get(k)
+        if row is not None:
+            return row
+        if isinstance(c, AllOf):
+            kind, kids = "all", tuple(self._add(x) for x in c.of)
+        elif isinstance(c, AnyOf):
+            kind, kids = "any", tuple(self._add(x) for x in c.of)
+        elif isinstance(c, Not):
+            kind, kids = "not", (self._add(c.of),)
+        else:
+            kind, kids = ("relation" if isinstance(c, Relation) and c.frame == "body" else "leaf"), ()
+        row = self._row[k] = len(self.nodes)
+        self.nodes.append((kind, c, kids))
+        return row
+
+    def states(self, f: Features) -> list[NDArray[np.bool_]]:
+        """The state ``(T,)`` of each root, in order."""
+        relation_checks(self.relations, f)
+        starts = getattr(f, "starts", None)
+        T = len(f)
+        S = np.empty((len(self.nodes), T), dtype=bool)
+        M = np.empty((len(self.nodes), T))
+        for r, (kind, c, kids) in enumerate(self.nodes):
+            if kind == "all":
+                sub = S[list(kids)]
+                st = np.logical_and.reduce(sub, axis=0)
+                S[r] = st
+                M[r] = np.where(st, 0.0, np.sum(sub, axis=0).astype(np.float64) - len(kids))
+            elif kind == "any":
+                ks = list(kids)
+                m = np.max(np.where(S[ks], np.maximum(M[ks], 0.0), np.minimum(M[ks], -1e-12)), axis=0)
+                M[r] = m
+                S[r] = schmitt(m, c.hysteresis, starts)
+            elif kind == "not":
+                k = kids[0]
+                m = np.where(S[k], -np.maximum(M[k], 1e-12), np.maximum(-M[k], 0.0))
+                M[r] = m
+                S[r] = schmitt(m, c.hysteresis, starts)
+            else:
+                chk = c.evaluate(f)
+                S[r] = chk.state
+                M[r] = chk.margin
+        return [S[r] for r in self.roots]
 
 
 def schmitt_rows(margin: Array, hysteresis: Array, starts: NDArray[np.int64] | None = None) -> NDArray[np.bool_]:

@@ -56,7 +56,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .criteria import AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear, Relation, SegmentDirection, _vec, \
-    criterion_from_dict, relation_checks, run_bounds
+    StatePlan, criterion_from_dict, run_bounds
 from .features import Features
 from .grammar import GRAMMAR_DIR
 
@@ -232,7 +232,7 @@ class DetectorSet:
         self.explains = {k: tuple(v) for k, v in (explains or {}).items()}
         self.source = source
         #: What :func:`detect_many` works out once per set of detectors asked for.
-        self.plans: dict[frozenset | None, tuple[list[Detector], list[Criterion]]] = {}
+        self.plans: dict[frozenset | None, tuple[list[Detector], Any]] = {}
         for d in self.detectors.values():
             if d.kind == "swing" and d.during is not None and d.during not in self.detectors:
                 raise ValueError(f"{source}: detector {d.name}: during {d.during!r} names no detector")
@@ -638,26 +638,15 @@ def _needed(detectors: DetectorSet, names: set[str] | None) -> set[str] | None:
     return need
 
 
-def _relations(c: Any) -> list[Any]:
-    """The relations a criterion tree is made of."""
-    if isinstance(c, Relation):
-        return [c]
-    if isinstance(c, (AllOf, AnyOf)):
-        return [r for x in c.of for r in _relations(x)]
-    if isinstance(c, Not):
-        return _relations(c.of)
-    return []
-
-
-def _prepare(f: Features, detectors: DetectorSet, need: set[str] | None) -> list[Detector]:
-    """The state detectors whose conditions are :func:`per_sample`, their relations evaluated together on ``f``."""
+def _prepare(f: Features, detectors: DetectorSet, need: set[str] | None) -> list[tuple[Detector, NDArray[np.bool_]]]:
+    """The state detectors whose conditions are :func:`per_sample` and their states on ``f``, evaluated
+    together (:class:`~motive.recognition.criteria.StatePlan`)."""
     key = None if need is None else frozenset(need)
     plan = detectors.plans.get(key)
     if plan is None:
         dets = [d for d in detectors if d.kind == "state" and (need is None or d.name in need) and per_sample(d.when)]
-        plan = detectors.plans[key] = (dets, [r for d in dets for r in _relations(d.when)])
-    relation_checks(plan[1], f)
-    return plan[0]
+        plan = detectors.plans[key] = (dets, StatePlan([d.when for d in dets]))  # type: ignore[misc]
+    return list(zip(plan[0], plan[1].states(f)))
 
 
 def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | None = None, *,
@@ -675,15 +664,12 @@ def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | No
     for f in fs:
         groups.setdefault(id(f.body), []).append(f)
     for group in groups.values():
-        if len(group) < 2:
-            _prepare(group[0], detectors, need)
-            continue
-        whole = Features.concatenate(group)
-        dets = _prepare(whole, detectors, need)
-        for d in dets:
-            key = ("detector-state", d.name)
-            for f, st in zip(group, whole.split(state_of(d, whole))):
-                f.cache.setdefault(key, st)
+        whole = Features.concatenate(group)  # one movement: itself
+        dets = []
+        for d, state in _prepare(whole, detectors, need):
+            dets.append(d)
+            for f, st in zip(group, whole.split(state)):
+                f.cache.setdefault(("detector-state", d.name), st)
         if whole.starts is not None and all(len(f) >= 2 for f in group):
             # the joints' speeds, which time the states' onsets and offsets
             for j in sorted({j for d in dets for j in d.joints}):
