@@ -189,3 +189,26 @@ def test_state_plan_equals_each_condition_alone(rec, suite_slice):
         got = plan.states(Features.from_trajectory(traj))
         for d, st in zip(dets, got):
             assert np.array_equal(st, d.when.evaluate(Features.from_trajectory(traj)).state), d.name
+
+
+_GRAMMAR_TERMINALS = sorted(Recogniser(LIBRARY_DIR).grammar.terminals)
+
+
+@given(st.sampled_from(["WAVE_BOTH_HANDS", "WAVE_RIGHT_HAND", "RAISE_HAND", "CIRCLE_RIGHT_ARM", "BECKON", "NOD"]),
+       st.lists(st.integers(0, 9), min_size=1, max_size=14), st.integers(0, 2**32 - 1),
+       st.sampled_from([0.0, 0.125, 0.5]))
+@settings(max_examples=120, deadline=None)
+def test_chart_of_one_symbol_equals_the_full_chart(symbol, picks, seed, least):
+    """The parse of one symbol prunes rules and predictions; its derivations (trees, ties) are the full chart's."""
+    from motive.recognition import default_event_grammar
+
+    parser = default_event_grammar().parser
+    alpha = sorted(parser.terminals_of(symbol))
+    rng = np.random.default_rng(seed)
+    # mostly the symbol's own terminals, some others (fidgets)
+    tokens = [alpha[k % len(alpha)] if k < 7 else _GRAMMAR_TERMINALS[int(rng.integers(len(_GRAMMAR_TERMINALS)))]
+              for k in picks]
+    conf = [float(x) for x in rng.choice([1.0, 1.0, 0.8, 0.6], size=len(tokens))]
+    full = parser.chart(tokens, conf, None, least)
+    want = {span: {symbol: c[symbol]} for span, c in full.items() if symbol in c}
+    assert parser.chart(tokens, conf, {symbol}, least) == want

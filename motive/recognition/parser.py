@@ -165,6 +165,7 @@ class EventParser:
         self._reach: dict[str, frozenset] = {}
         self._first: dict[str, frozenset | None] = {}
         self._by_first_of: dict[frozenset, dict[Any, list[int]]] = {}
+        self._lc: dict[frozenset, frozenset] = {}
 
     def terminals_of(self, symbol: str) -> frozenset:
         """The terminals ``symbol`` can derive (its alphabet)."""
@@ -210,6 +211,23 @@ class EventParser:
                         terms.add(x)
             out = frozenset(terms)
         self._first[symbol] = out
+        return out
+
+    def _left_corners(self, symbols: frozenset) -> frozenset:
+        """``symbols`` and every nonterminal that can begin a derivation of one of them."""
+        out = self._lc.get(symbols)
+        if out is None:
+            seen: set[str] = set()
+            stack = list(symbols)
+            while stack:
+                x = stack.pop()
+                if x in seen:
+                    continue
+                seen.add(x)
+                stack.extend(r[0] for k, r in enumerate(self.rhs) if self.lhs[k] == x and r and isinstance(r[0], str))
+            if len(self._lc) > 4096:
+                self._lc.clear()
+            out = self._lc[symbols] = frozenset(seen)
         return out
 
     def _first_index(self, symbols: frozenset) -> dict[Any, list[int]]:
@@ -260,17 +278,35 @@ class EventParser:
             by_first = self._first_index(frozenset(symbols))
         nts, terms, size = self._nts, self._terms, self._size
         prods = self.prods
+        ends_at: list[list[int]] = [[] for _ in range(n + 1)]  # ends_at[j]: the i of complete[i][j], descending
+        # a deletion can keep a derivation at or above the floor only when some evidence can reach
+        # l_del above it (evidence is at most the sum of the confidences' positive logs: 0 for confidences <= 1)
+        deleting = l_del is not None and l_del + sum(x for x in lconf if x > 0.0) >= floor
+        # top-down filter (with ``symbols``): a rule may start at i only when its symbol can be used there,
+        # by a derivation of one of ``symbols`` or by an item that ends at i (all known by then)
+        targets = None if symbols is None else self._left_corners(frozenset(symbols))
+        pred: list[frozenset | None] = [None] * (n + 1)
         for j in range(1, n + 1):
             for i in range(j - 1, max(-1, j - L - 1), -1):
                 ai = active[i]
                 if not ai and j != i + 1:
                     continue  # nothing starts at i: no item to extend and no event to seed
+                if targets is not None and pred[i] is None:
+                    wanted = {nts[p][d] for k in range(max(0, i - L), i) for (p, d) in active[k].get(i, ())}
+                    wanted.discard(None)
+                    pred[i] = targets | self._left_corners(frozenset(wanted)) if wanted else targets
+                ok = pred[i]
                 C: dict[str, Derivation] = {}
                 act: dict[tuple[int, int], tuple] = {}
                 get = act.get
-                # 1. extend active items of [i, m) by a constituent or an event over [m, j)
-                #    (ai holds its ends m in ascending order, all below j)
-                for m, items in ai.items():
+                # 1. extend active items of [i, m) by a constituent or an event over [m, j): only the m
+                #    where a constituent ends at j, and j - 1 (an event), in ascending order
+                ms = ends_at[j]  # descending, all above i
+                cand = ms[::-1] if ms and ms[0] == j - 1 else ms[::-1] + [j - 1]
+                for m in cand:
+                    items = ai.get(m)
+                    if not items:
+                        continue
                     right = complete[m].get(j)
                     last = j == m + 1
                     if right:
@@ -319,6 +355,8 @@ class EventParser:
                     lc = lconf[i]
                     if lc >= floor:
                         for p in by_first.get(tok, ()):
+                            if ok is not None and lhs[p] not in ok:
+                                continue
                             lpv = lp[p] + lc
                             old = get((p, 1))
                             if old is None or lpv > old[0]:
@@ -331,7 +369,7 @@ class EventParser:
                 while changed and rounds < 8:
                     changed = False
                     rounds += 1
-                    if l_del is not None:
+                    if deleting:
                         for (p, d), (a_lp, a_ev, kids) in list(act.items()):
                             while d < size[p] and nts[p][d] is None:
                                 d += 1
@@ -351,6 +389,8 @@ class EventParser:
                                 C[sym] = Derivation(sym, i, j, a_lp, a_ev, kids, prods[p])
                                 changed = True
                                 for q in by_first.get(sym, ()):
+                                    if ok is not None and lhs[q] not in ok:
+                                        continue
                                     key = (q, 1)
                                     v = (lp[q] + a_lp, a_ev, (("rule", C[sym]),))
                                     o2 = get(key)
@@ -358,6 +398,7 @@ class EventParser:
                                         act[key] = v
                 if C:
                     complete[i][j] = C
+                    ends_at[j].append(i)
                 live = {k: v for k, v in act.items() if k[1] < size[k[0]]}
                 if live:
                     ai[j] = live
