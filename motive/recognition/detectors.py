@@ -603,7 +603,8 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
             continue
         biggest = float(np.max(np.abs(np.diff(seg[tp]))))
         hyst = max(d.floor, d.relative * biggest)
-        tp = _turning_points(seg, 0.5 * hyst, d.ends)
+        if hyst != d.floor:  # (at the floor: the turning points just found)
+            tp = _turning_points(seg, 0.5 * hyst, d.ends)
         if tp.size < 2:
             continue
         amp = np.abs(np.diff(seg[tp]))
