@@ -16,7 +16,9 @@ the library's general definitions.
 
 Prints a confusion matrix, per-class precision and recall, the overall
 accuracy, accuracy by style, the misclassified clips, and clips per second
-(wall clock, reading + forward kinematics + classifying, on all cores).
+(wall clock, reading + retargeting + forward kinematics + classifying, on all
+cores; the one-time setup before the first clip, imports and building the
+recogniser, is reported apart and in a second figure with it).
 
     .venv/bin/python scripts/evaluate.py ../shared/data/bandai-dev [--jsonl out.jsonl] [--workers N] [--json]
 """
@@ -123,7 +125,8 @@ def confusion(rows: list[dict]) -> dict[str, Counter]:
     return m
 
 
-def report(rows: list[dict], wall: float, workers: int) -> dict:
+def report(rows: list[dict], wall: float, workers: int, setup: float = 0.0) -> dict:
+    """The figures; ``wall`` seconds in all, of which ``setup`` (imports, building the recogniser) came first."""
     m = confusion(rows)
     correct = sum(r["label"] == r["predicted"] for r in rows)
     per_class = {}
@@ -146,7 +149,10 @@ def report(rows: list[dict], wall: float, workers: int) -> dict:
                           for r in rows if r["label"] != r["predicted"]],
         "errors": sum(r["error"] is not None for r in rows),
         "wall_seconds": wall,
-        "clips_per_second": len(rows) / wall if wall > 0 else None,
+        "setup_seconds": setup,
+        # the clips' own work (read, retarget, forward kinematics, events, parse) on all workers
+        "clips_per_second": len(rows) / (wall - setup) if wall > setup else None,
+        "clips_per_second_with_setup": len(rows) / wall if wall > 0 else None,
         "workers": workers,
         "seconds_read": sum(r["seconds_read"] for r in rows),
         "seconds_classify": sum(r["seconds_classify"] for r in rows),
@@ -175,8 +181,10 @@ def print_report(rep: dict) -> None:
             print(f"  {r['file']:<48} {r['label']:>17} -> {r['predicted']:<17}{extra}")
     print()
     print(f"accuracy: {rep['accuracy']:.3f} ({round(rep['accuracy'] * rep['clips'])}/{rep['clips']})")
-    print(f"speed: {rep['clips_per_second']:.1f} clips/s ({rep['clips']} clips in {rep['wall_seconds']:.1f} s on {rep['workers']} "
-          f"worker(s); read+kinematics {rep['seconds_read']:.1f} s, classify {rep['seconds_classify']:.1f} s of worker time)")
+    print(f"speed: {rep['clips_per_second']:.1f} clips/s ({rep['clips']} clips in {rep['wall_seconds'] - rep['setup_seconds']:.2f} s "
+          f"on {rep['workers']} worker(s), after {rep['setup_seconds']:.2f} s of setup: "
+          f"{rep['clips_per_second_with_setup']:.1f} clips/s with it; "
+          f"read+kinematics {rep['seconds_read']:.1f} s, classify {rep['seconds_classify']:.1f} s of worker time)")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -199,6 +207,7 @@ def main(argv: list[str] | None = None) -> int:
     if fork:
         # build the classifier (and import everything) once; the forked workers inherit it
         _init_worker()
+    setup = time.perf_counter() - t0
     with ctx.Pool(a.workers, initializer=None if fork else _init_worker) as pool:
         paths = [r["path"] for r in rows]
         batches = [paths[k:k + BATCH] for k in range(0, len(paths), BATCH)]
@@ -210,7 +219,7 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.perf_counter() - t0
     for r in rows:
         r.update(by_file[Path(r["path"]).name])
-    rep = report(rows, wall, a.workers)
+    rep = report(rows, wall, a.workers, setup)
     if a.jsonl:
         from motive._files import write_text_atomic
 
