@@ -590,13 +590,13 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
     t = f.times
     if t.size < 3:
         return []
-    s = swing_signal(d, f)
     st = np.ones(t.size, dtype=bool) if gate is None else gate
+    runs = [(int(a), int(b)) for a, b in zip(*_runs(st)) if b - a >= 3]
+    if not runs:
+        return []
+    s = swing_signal(d, f)
     out: list[Event] = []
-    for a, b in zip(*_runs(st)):
-        a, b = int(a), int(b)
-        if b - a < 3:
-            continue
+    for a, b in runs:
         seg = s[a:b]
         tp = _turning_points(seg, 0.5 * d.floor, d.ends)
         if tp.size < 2:
