@@ -212,3 +212,16 @@ def test_chart_of_one_symbol_equals_the_full_chart(symbol, picks, seed, least):
     full = parser.chart(tokens, conf, None, least)
     want = {span: {symbol: c[symbol]} for span, c in full.items() if symbol in c}
     assert parser.chart(tokens, conf, {symbol}, least) == want
+
+
+def test_one_recogniser_cache(rec):
+    from motive.recognition import classify, default_recogniser
+    from motive.recognition.recogniser import recogniser_for
+
+    assert recogniser_for(None) is default_recogniser()
+    assert recogniser_for(rec) is rec
+    a = recogniser_for(LIBRARY_DIR)
+    assert recogniser_for(str(LIBRARY_DIR)) is a and a is not rec
+    from motive import examples
+
+    assert classify(examples.salute(), classes=LIBRARY_DIR).names == rec.classify(examples.salute()).names
