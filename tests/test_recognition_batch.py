@@ -82,7 +82,12 @@ def _events(by: dict) -> list:
     return sorted((e for v in by.values() for e in v), key=lambda e: e.order)
 
 
-def test_events_of_a_batch_equal_events_alone(rec, suite_slice):
+@pytest.mark.parametrize("batch_samples", [None, 400])
+def test_events_of_a_batch_equal_events_alone(rec, suite_slice, batch_samples, monkeypatch):
+    if batch_samples is not None:  # batches cut into several concatenations
+        import motive.recognition.detectors as dets
+
+        monkeypatch.setattr(dets, "BATCH_SAMPLES", batch_samples)
     trajs = [rec.trajectory(g.movement, g.initial, g.body) for g in suite_slice]
     batch = detect_many([Features.from_trajectory(t) for t in trajs], rec.detectors)
     for t, by in zip(trajs, batch):

@@ -650,21 +650,30 @@ def _prepare(f: Features, detectors: DetectorSet, need: set[str] | None) -> list
     return list(zip(plan[0], plan[1].states(f)))
 
 
+#: Most samples :func:`detect_many` lays end to end at once (bounds the memory of a batch's states).
+BATCH_SAMPLES = 200_000
+
+
 def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | None = None, *,
                 assume_entry: float | None = None) -> list[dict[str, list[Event]]]:
     """:func:`detect` on each of several movements' features, the per-sample states of all of them at once.
 
-    The movements on one body are laid end to end
-    (:meth:`Features.concatenate`) and every state detector whose condition
+    The movements on one body are laid end to end (:meth:`Features.concatenate`;
+    at most :data:`BATCH_SAMPLES` samples at a time) and every state detector whose condition
     is :func:`per_sample` is evaluated once over all their samples; its
     states, cut back per movement, are what :func:`state_of` then finds. The
     rest (runs, swings, onsets) is per movement. A single movement is a batch of one.
     """
     need = _needed(detectors, names)
-    groups: dict[int, list[Features]] = {}
+    groups: list[list[Features]] = []
+    open_: dict[int, list[Features]] = {}  # the group of each body being filled
     for f in fs:
-        groups.setdefault(id(f.body), []).append(f)
-    for group in groups.values():
+        g = open_.get(id(f.body))
+        if g is None or sum(len(x) for x in g) + len(f) > BATCH_SAMPLES:
+            g = open_[id(f.body)] = []
+            groups.append(g)
+        g.append(f)
+    for group in groups:
         whole = Features.concatenate(group)  # one movement: itself
         dets = []
         for d, state in _prepare(whole, detectors, need):
