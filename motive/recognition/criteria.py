@@ -58,7 +58,8 @@ from .features import Features, twist_angle
 
 __all__ = [
     "Criterion", "Check", "Outcome", "JointAngle", "OrientationNear", "SegmentDirection", "Relation",
-    "Speed", "Oscillation", "AllOf", "AnyOf", "Not", "criterion_from_dict", "WHENS", "schmitt",
+    "Speed", "Oscillation", "AllOf", "AnyOf", "Not", "criterion_from_dict", "WHENS", "schmitt", "schmitt_rows",
+    "relation_checks", "run_bounds", "StatePlan",
 ]
 
 Array = NDArray[np.float64]
@@ -83,12 +84,14 @@ def _vec(v: Any, what: str) -> tuple[float, float, float]:
     return (float(a[0]), float(a[1]), float(a[2]))
 
 
-def schmitt(margin: Array, hysteresis: float) -> NDArray[np.bool_]:
+def schmitt(margin: Array, hysteresis: float, starts: NDArray[np.int64] | None = None) -> NDArray[np.bool_]:
     """States with hysteresis: enter at ``margin >= 0``, leave at ``margin < -hysteresis``.
 
     Vectorised: each sample takes the state of the last decisive sample
     (entering or leaving) at or before it; samples between the thresholds
     before any decisive one start outside. NaN margins are outside.
+    ``starts`` (ascending sample indices, the first 0): where each of several
+    movements laid end to end begins; each starts outside afresh, as it would alone.
     """
     m = np.asarray(margin, dtype=np.float64)
     on = m >= 0.0
@@ -97,6 +100,11 @@ def schmitt(margin: Array, hysteresis: float) -> NDArray[np.bool_]:
     decisive = on | ~(m >= -hysteresis)
     idx = np.where(decisive, np.arange(m.size), -1)
     np.maximum.accumulate(idx, out=idx)
+    if starts is not None and len(starts) > 1:
+        first = np.zeros(m.size, dtype=np.int64)
+        first[starts[1:]] = np.diff(starts)
+        np.cumsum(first, out=first)  # the start of each sample's movement
+        return on[np.maximum(idx, 0)] & (idx >= first)
     return np.where(idx >= 0, on[np.maximum(idx, 0)], False)
 
 
@@ -189,14 +197,28 @@ class Outcome:
         return out
 
 
+_NONE = np.zeros(0, dtype=np.int64)
+
+
+def run_bounds(state: NDArray[np.bool_]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Half-open index runs ``[a, b)`` where ``state`` is true, as two arrays (starts, ends)."""
+    s = np.asarray(state, dtype=bool)
+    if s.size == 0 or not s.any():
+        return _NONE, _NONE
+    ch = np.flatnonzero(s[1:] != s[:-1]) + 1
+    up = s[ch]
+    starts, ends = ch[up], ch[~up]
+    if s[0]:
+        starts = np.concatenate([[0], starts])
+    if s[-1]:
+        ends = np.concatenate([ends, [s.size]])
+    return starts.astype(np.int64, copy=False), ends.astype(np.int64, copy=False)
+
+
 def _runs(state: NDArray[np.bool_]) -> list[tuple[int, int]]:
     """``[(i, j), ...]`` half-open index runs where ``state`` is true."""
-    if state.size == 0:
-        return []
-    d = np.diff(np.concatenate([[0], state.astype(np.int8), [0]]))
-    starts = np.nonzero(d == 1)[0]
-    ends = np.nonzero(d == -1)[0]
-    return list(zip(starts.tolist(), ends.tolist()))
+    a, b = run_bounds(state)
+    return list(zip(a.tolist(), b.tolist()))
 
 
 class Criterion:
@@ -289,7 +311,7 @@ class Criterion:
                 margin = np.broadcast_to(np.asarray(margin, dtype=np.float64), (T,))
             if np.ndim(value) != 1 or len(value) != T:
                 value = np.broadcast_to(np.asarray(value, dtype=np.float64), (T,))
-            c = f.cache[key] = Check(margin, schmitt(margin, self.hysteresis), value, unit)
+            c = f.cache[key] = Check(margin, schmitt(margin, self.hysteresis, getattr(f, "starts", None)), value, unit)
         return c
 
     def _quantify(self, f: Features, chk: Check, when: str) -> Outcome:
@@ -589,6 +611,137 @@ class Relation(Criterion):
         else:
             m = self.max - v
         return m, v, "h"
+
+
+class _RelationPlan:
+    """What :func:`relation_checks` needs of a list of distinct body-frame relations, worked out once."""
+
+    def __init__(self, rels: list["Relation"]):
+        self.keys = [_key(r) for r in rels]
+        #: ``(a, b) -> [(row, along vector or None for the distance)]``: each offset is taken once
+        self.pairs: dict[tuple[str, str], list[tuple[int, Array | None]]] = {}
+        for k, r in enumerate(rels):
+            self.pairs.setdefault((r.a, r.b), []).append((k, None if r.along == "distance" else _along_vec(r)))
+        self.lo = np.array([-np.inf if r.min is None else r.min for r in rels])[:, None]
+        self.hi = np.array([np.inf if r.max is None else r.max for r in rels])[:, None]
+        self.hyst = np.array([r.hysteresis for r in rels], dtype=np.float64)
+
+
+_PLANS: dict[tuple, _RelationPlan] = {}
+
+
+def relation_checks(relations: Sequence["Relation"], f: Features) -> None:
+    """The per-sample checks of many relations at once, into ``f``'s cache (what :meth:`Criterion.evaluate`
+    of each then finds): the same margins, values and states as one at a time, in a few array operations
+    over ``(relations, samples)`` instead of a few per relation. Relations in the root frame, and those
+    already in the cache, are left alone."""
+    ids = tuple(id(r) for r in relations)
+    plan = _PLANS.get(ids)
+    if plan is None:
+        todo: dict[str, Relation] = {}
+        for r in relations:
+            if r.frame == "body":
+                todo.setdefault(_key(r), r)
+        if len(_PLANS) > 256:
+            _PLANS.clear()
+        plan = _PLANS[ids] = _RelationPlan(list(todo.values()))
+        plan.refs = list(relations)  # type: ignore[attr-defined]  # keeps the ids valid
+    if len(plan.keys) < 2 or all(("raw", k) in f.cache for k in plan.keys):
+        return
+    V = np.empty((len(plan.keys), len(f)))
+    for (a, b), rows in plan.pairs.items():
+        d = f.positions_t(a) - f.positions_t(b)                               # (T, 3), as Relation._evaluate
+        for k, along in rows:
+            V[k] = (np.linalg.norm(d, axis=-1) if along is None else d @ along) / f.height
+    M = np.minimum(V - plan.lo, plan.hi - V)   # exactly v - min or max - v when a bound is absent
+    S = schmitt_rows(M, plan.hyst, getattr(f, "starts", None))
+    cache = f.cache
+    for k, key in enumerate(plan.keys):
+        cache.setdefault(("raw", key), Check(M[k], S[k], V[k], "h"))
+
+
+class StatePlan:
+    """Per-sample states of many criteria trees at once, their shared parts evaluated once.
+
+    The trees (no ``when``, no speed or oscillation in them: see
+    :func:`motive.recognition.detectors.per_sample`) are flattened into
+    distinct nodes in post-order; :meth:`states` fills a ``(nodes, samples)``
+    matrix of states and one of margins: the relations together
+    (:func:`relation_checks`), any other leaf by its own :meth:`Criterion.evaluate`,
+    then each ``all``, ``any`` and ``not`` from its parts' rows by the same
+    formulas as :meth:`AllOf._raw_check`, :meth:`AnyOf._evaluate` and
+    :meth:`Not._evaluate` (with :func:`schmitt` where those apply hysteresis).
+    """
+
+    def __init__(self, roots: Sequence[Criterion]):
+        self.nodes: list[tuple[str, Criterion, tuple[int, ...]]] = []
+        self._row: dict[str, int] = {}
+        self.roots = [self._add(c) for c in roots]
+        self.relations = [c for kind, c, _ in self.nodes if kind == "relation"]
+
+    def _add(self, c: Criterion) -> int:
+        k = _key(c)
+        row = self._row.get(k)
+        if row is not None:
+            return row
+        if isinstance(c, AllOf):
+            kind, kids = "all", tuple(self._add(x) for x in c.of)
+        elif isinstance(c, AnyOf):
+            kind, kids = "any", tuple(self._add(x) for x in c.of)
+        elif isinstance(c, Not):
+            kind, kids = "not", (self._add(c.of),)
+        else:
+            kind, kids = ("relation" if isinstance(c, Relation) and c.frame == "body" else "leaf"), ()
+        row = self._row[k] = len(self.nodes)
+        self.nodes.append((kind, c, kids))
+        return row
+
+    def states(self, f: Features) -> list[NDArray[np.bool_]]:
+        """The state ``(T,)`` of each root, in order."""
+        relation_checks(self.relations, f)
+        starts = getattr(f, "starts", None)
+        T = len(f)
+        S = np.empty((len(self.nodes), T), dtype=bool)
+        M = np.empty((len(self.nodes), T))
+        for r, (kind, c, kids) in enumerate(self.nodes):
+            if kind == "all":
+                sub = S[list(kids)]
+                st = np.logical_and.reduce(sub, axis=0)
+                S[r] = st
+                M[r] = np.where(st, 0.0, np.sum(sub, axis=0).astype(np.float64) - len(kids))
+            elif kind == "any":
+                ks = list(kids)
+                m = np.max(np.where(S[ks], np.maximum(M[ks], 0.0), np.minimum(M[ks], -1e-12)), axis=0)
+                M[r] = m
+                S[r] = schmitt(m, c.hysteresis, starts)
+            elif kind == "not":
+                k = kids[0]
+                m = np.where(S[k], -np.maximum(M[k], 1e-12), np.maximum(-M[k], 0.0))
+                M[r] = m
+                S[r] = schmitt(m, c.hysteresis, starts)
+            else:
+                chk = c.evaluate(f)
+                S[r] = chk.state
+                M[r] = chk.margin
+        return [S[r] for r in self.roots]
+
+
+def schmitt_rows(margin: Array, hysteresis: Array, starts: NDArray[np.int64] | None = None) -> NDArray[np.bool_]:
+    """:func:`schmitt` of each row of ``margin`` ``(R, T)`` with its own ``hysteresis`` ``(R,)``."""
+    m = np.asarray(margin, dtype=np.float64)
+    on = m >= 0.0
+    if m.size == 0:
+        return on
+    h = np.asarray(hysteresis, dtype=np.float64)[:, None]
+    decisive = on | ~(m >= -h)
+    idx = np.where(decisive, np.arange(m.shape[1]), -1)
+    np.maximum.accumulate(idx, axis=1, out=idx)
+    first = np.zeros(m.shape[1], dtype=np.int64)
+    if starts is not None and len(starts) > 1:
+        first[starts[1:]] = np.diff(starts)
+        np.cumsum(first, out=first)
+    st = np.take_along_axis(on, np.maximum(idx, 0), axis=1) & (idx >= first)
+    return np.where(h > 0.0, st, on)
 
 
 @dataclass(frozen=True)

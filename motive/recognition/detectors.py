@@ -62,11 +62,12 @@ from typing import Any, Mapping
 import numpy as np
 from numpy.typing import NDArray
 
-from .criteria import Criterion, _vec, criterion_from_dict
+from .criteria import AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear, Relation, SegmentDirection, _vec, \
+    StatePlan, criterion_from_dict, run_bounds
 from .features import Features
 from .grammar import GRAMMAR_DIR
 
-__all__ = ["Detector", "DetectorSet", "Event", "load_detectors", "detect", "DETECTORS_FILE"]
+__all__ = ["Detector", "DetectorSet", "Event", "load_detectors", "detect", "detect_many", "per_sample", "DETECTORS_FILE"]
 
 Array = NDArray[np.float64]
 
@@ -238,6 +239,8 @@ class DetectorSet:
         self.suppresses = {k: tuple(v) for k, v in (suppresses or {}).items()}
         self.explains = {k: tuple(v) for k, v in (explains or {}).items()}
         self.source = source
+        #: What :func:`detect_many` works out once per set of detectors asked for.
+        self.plans: dict[frozenset | None, tuple[list[Detector], Any]] = {}
         for d in self.detectors.values():
             if d.kind == "swing" and d.during is not None and d.during not in self.detectors:
                 raise ValueError(f"{source}: detector {d.name}: during {d.during!r} names no detector")
@@ -388,10 +391,44 @@ def default_detectors() -> DetectorSet:
 # evaluation
 
 
-def _runs(state: NDArray[np.bool_]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """Half-open index runs ``[a, b)`` where ``state`` is true, as two arrays."""
-    d = np.diff(np.concatenate([[0], state.astype(np.int8), [0]]))
-    return np.nonzero(d == 1)[0], np.nonzero(d == -1)[0]
+_runs = run_bounds
+
+
+def _dt(f: Features) -> float:
+    """The median sample interval (seconds) of ``f`` (at least two samples)."""
+    dt = f.cache.get("median-dt")
+    if dt is None:
+        dt = f.cache["median-dt"] = float(np.median(np.diff(f.times)))
+    return dt
+
+
+def gradient_parts(y: Array, t: Array, starts: NDArray[np.int64]) -> Array:
+    """``np.gradient(y, t, axis=0)`` of each part of several laid end to end (``starts``: where each begins,
+    every part at least two samples), all at once: element for element the same arithmetic as numpy's
+    (second-order central differences inside, on evenly spaced parts numpy's scalar-spacing form,
+    first-order differences at each part's two ends)."""
+    N = t.shape[0]
+    ends = np.append(starts[1:], N)
+    dx = np.diff(t)                                             # dx[i] = t[i+1] - t[i]
+    out = np.empty_like(y)
+    if N > 2:
+        dx1, dx2 = dx[:-1], dx[1:]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # across the joins: overwritten below
+            a = (-(dx2) / (dx1 * (dx1 + dx2)))[:, None]
+            b = ((dx2 - dx1) / (dx1 * dx2))[:, None]
+            c = (dx1 / (dx2 * (dx1 + dx2)))[:, None]
+            out[1:-1] = a * y[:-2] + b * y[1:-1] + c * y[2:]
+        even = np.array([bool((dx[s:e - 1] == dx[s]).all()) for s, e in zip(starts.tolist(), ends.tolist())])
+        if even.any():
+            first = np.repeat(dx[np.minimum(starts, N - 2)], ends - starts)
+            inner = np.repeat(even, ends - starts)
+            inner[starts] = False
+            inner[ends - 1] = False
+            k = np.flatnonzero(inner)
+            out[k] = (y[k + 1] - y[k - 1]) / (2. * first[k])[:, None]
+    out[starts] = (y[starts + 1] - y[starts]) / dx[starts][:, None]
+    out[ends - 1] = (y[ends - 1] - y[ends - 2]) / dx[ends - 2][:, None]
+    return out
 
 
 def _speed(f: Features, joints: tuple[str, ...]) -> Array:
@@ -399,9 +436,18 @@ def _speed(f: Features, joints: tuple[str, ...]) -> Array:
     t = f.times
     if t.size < 2 or not joints:
         return np.zeros(t.size)
-    p = np.stack([f.positions_t(j) for j in joints])          # (K, T, 3)
-    v = np.linalg.norm(np.gradient(p, t, axis=1), axis=-1) / f.height
-    return v.max(axis=0)
+    key = ("speed-of", joints)
+    v = f.cache.get(key)
+    if v is None:
+        per = []
+        for j in joints:
+            s = f.cache.get(("joint-speed", j))
+            if s is None:
+                s = f.cache[("joint-speed", j)] = np.linalg.norm(np.gradient(f.positions_t(j), t, axis=0),
+                                                                 axis=-1) / f.height
+            per.append(s)
+        v = f.cache[key] = per[0] if len(per) == 1 else np.maximum.reduce(per)
+    return v
 
 
 def _onset(speed: Array, lo: int, hi: int, t: Array) -> int:
@@ -457,7 +503,7 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
             knee, foot, other, hip = d.joints
             lifted = (f.positions_t(foot)[:, 1] - f.positions_t(other)[:, 1]) / f.height >= d.relative
             z = (f.positions_t(knee) - f.positions_t(hip)) @ np.asarray(d.along) / f.height
-            dt = float(np.median(np.diff(t)))
+            dt = _dt(f)
             v = _smooth(np.gradient(z, t), max(1, int(round(0.1 / max(dt, 1e-6)))))
             st = lifted & (v >= d.floor)
     elif d.kind == "travel":
@@ -466,7 +512,7 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
             st = np.zeros(t.size, dtype=bool)
         else:
             p = f.positions_t(d.segment[0]) @ np.asarray(d.along) / f.height
-            dt = float(np.median(np.diff(t)))
+            dt = _dt(f)
             v = _smooth(np.gradient(p, t), max(1, int(round(0.5 / max(dt, 1e-6)))))
             st = v >= d.floor
     else:
@@ -604,7 +650,7 @@ def swing_signal(d: Detector, f: Features) -> Array:
             s = s - _segment_angle(d, v, np.linalg.norm(v, axis=-1))
     t = f.times
     if t.size > 2:
-        dt = float(np.median(np.diff(t)))
+        dt = _dt(f)
         s = _smooth(s, max(1, int(round(0.08 / max(dt, 1e-6)))))
     return s
 
@@ -632,13 +678,13 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
     t = f.times
     if t.size < 3:
         return []
-    s = swing_signal(d, f)
     st = np.ones(t.size, dtype=bool) if gate is None else gate
+    runs = [(int(a), int(b)) for a, b in zip(*_runs(st)) if b - a >= 3]
+    if not runs:
+        return []
+    s = swing_signal(d, f)
     out: list[Event] = []
-    for a, b in zip(*_runs(st)):
-        a, b = int(a), int(b)
-        if b - a < 3:
-            continue
+    for a, b in runs:
         seg = s[a:b]
         tp = _turning_points(seg, 0.5 * d.floor, d.ends)
         if tp.size < 2:
@@ -648,7 +694,8 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
         # the limb still arriving into the stretch or already leaving it (a hand tilting as it rises)
         biggest = float(np.max(first[1:-1] if first.size >= 3 else first))
         hyst = max(d.floor, d.relative * biggest)
-        tp = _turning_points(seg, 0.5 * hyst, d.ends)
+        if hyst != d.floor:  # (at the floor: the turning points just found)
+            tp = _turning_points(seg, 0.5 * hyst, d.ends)
         if tp.size < 2:
             continue
         amp = np.abs(np.diff(seg[tp]))
@@ -659,6 +706,80 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
             out.append(Event(d.name, float(t[a + tp[k]]), float(t[a + tp[k + 1]]), float(conf[k]), d.name,
                              float(amp[k])))
     return out
+
+
+def per_sample(c: Any) -> bool:
+    """Whether a criterion's state at a sample depends on that sample alone (hysteresis aside): no ``when``,
+    no speed or oscillation, in it or in its parts. Such states can be evaluated on many movements at once."""
+    if getattr(c, "when", None) is not None:
+        return False
+    if isinstance(c, (AllOf, AnyOf)):
+        return all(per_sample(x) for x in c.of)
+    if isinstance(c, Not):
+        return per_sample(c.of)
+    return isinstance(c, (JointAngle, OrientationNear, SegmentDirection, Relation))
+
+
+def _needed(detectors: DetectorSet, names: set[str] | None) -> set[str] | None:
+    """``names`` and the gates their swing detectors need (``None``: all)."""
+    if names is None:
+        return None
+    need = set(names)
+    for n in list(need):
+        d = detectors.detectors.get(n)
+        if d is not None and d.during:
+            need.add(d.during)
+    return need
+
+
+def _prepare(f: Features, detectors: DetectorSet, need: set[str] | None) -> list[tuple[Detector, NDArray[np.bool_]]]:
+    """The state detectors whose conditions are :func:`per_sample` and their states on ``f``, evaluated
+    together (:class:`~motive.recognition.criteria.StatePlan`)."""
+    key = None if need is None else frozenset(need)
+    plan = detectors.plans.get(key)
+    if plan is None:
+        dets = [d for d in detectors if d.kind == "state" and (need is None or d.name in need) and per_sample(d.when)]
+        plan = detectors.plans[key] = (dets, StatePlan([d.when for d in dets]))  # type: ignore[misc]
+    return list(zip(plan[0], plan[1].states(f)))
+
+
+#: Most samples :func:`detect_many` lays end to end at once (bounds the memory of a batch's states).
+BATCH_SAMPLES = 200_000
+
+
+def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | None = None, *,
+                assume_entry: float | None = None) -> list[dict[str, list[Event]]]:
+    """:func:`detect` on each of several movements' features, the per-sample states of all of them at once.
+
+    The movements on one body are laid end to end (:meth:`Features.concatenate`;
+    at most :data:`BATCH_SAMPLES` samples at a time) and every state detector whose condition
+    is :func:`per_sample` is evaluated once over all their samples; its
+    states, cut back per movement, are what :func:`state_of` then finds. The
+    rest (runs, swings, onsets) is per movement. A single movement is a batch of one.
+    """
+    need = _needed(detectors, names)
+    groups: list[list[Features]] = []
+    open_: dict[int, list[Features]] = {}  # the group of each body being filled
+    for f in fs:
+        g = open_.get(id(f.body))
+        if g is None or sum(len(x) for x in g) + len(f) > BATCH_SAMPLES:
+            g = open_[id(f.body)] = []
+            groups.append(g)
+        g.append(f)
+    for group in groups:
+        whole = Features.concatenate(group)  # one movement: itself
+        dets = []
+        for d, state in _prepare(whole, detectors, need):
+            dets.append(d)
+            for f, st in zip(group, whole.split(state)):
+                f.cache.setdefault(("detector-state", d.name), st)
+        if whole.starts is not None and all(len(f) >= 2 for f in group):
+            # the joints' speeds, which time the states' onsets and offsets
+            for j in sorted({j for d in dets for j in d.joints}):
+                v = np.linalg.norm(gradient_parts(whole.positions_t(j), whole.times, whole.starts), axis=-1) / whole.height
+                for f, x in zip(group, whole.split(v)):
+                    f.cache.setdefault(("joint-speed", j), x)
+    return [detect(f, detectors, names, assume_entry=assume_entry) for f in fs]
 
 
 def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None, *,
@@ -674,13 +795,7 @@ def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None, *
     dict
         ``detector name -> events`` in time order.
     """
-    need: set[str] | None = None
-    if names is not None:
-        need = set(names)
-        for n in list(need):
-            d = detectors.detectors.get(n)
-            if d is not None and d.during:
-                need.add(d.during)
+    need = _needed(detectors, names)
     out: dict[str, list[Event]] = {}
     for d in detectors:
         if need is not None and d.name not in need:

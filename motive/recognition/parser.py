@@ -155,10 +155,17 @@ class EventParser:
         self.rhs = [tuple(str(x) if isinstance(x, Nonterminal) else ("'", x) for x in p.rhs()) for p in self.prods]
         self.lhs = [str(p.lhs()) for p in self.prods]
         self.lp = [math.log(p.prob()) if p.prob() > 0 else _NEG for p in self.prods]
+        # per rule and dot position: the nonterminal wanted there (or None) and the terminal (or None)
+        self._nts = [tuple(x if isinstance(x, str) else None for x in r) + (None,) for r in self.rhs]
+        self._terms = [tuple(x[1] if not isinstance(x, str) else None for x in r) + (None,) for r in self.rhs]
+        self._size = [len(r) for r in self.rhs]
         self.by_first: dict[Any, list[int]] = {}
         for k, r in enumerate(self.rhs):
             self.by_first.setdefault(r[0], []).append(k)
         self._reach: dict[str, frozenset] = {}
+        self._first: dict[str, frozenset | None] = {}
+        self._by_first_of: dict[frozenset, dict[Any, list[int]]] = {}
+        self._lc: dict[frozenset, frozenset] = {}
 
     def terminals_of(self, symbol: str) -> frozenset:
         """The terminals ``symbol`` can derive (its alphabet)."""
@@ -180,6 +187,69 @@ class EventParser:
                             terms.add(x)
             out = self._reach[symbol] = frozenset(terms)
         return out
+
+    def first_terminals(self, symbol: str) -> frozenset | None:
+        """The terminals a derivation of ``symbol`` can begin with (every constituent begins on a real event),
+        or ``None`` when the grammar has empty rules (then any may)."""
+        if symbol in self._first:
+            return self._first[symbol]
+        out: frozenset | None = None
+        if all(self.rhs):
+            seen: set[str] = set()
+            terms: set[str] = set()
+            stack = [symbol]
+            while stack:
+                s = stack.pop()
+                if s in seen:
+                    continue
+                seen.add(s)
+                for p in self.grammar.productions(lhs=Nonterminal(s)):
+                    x = p.rhs()[0]
+                    if isinstance(x, Nonterminal):
+                        stack.append(str(x))
+                    else:
+                        terms.add(x)
+            out = frozenset(terms)
+        self._first[symbol] = out
+        return out
+
+    def _left_corners(self, symbols: frozenset) -> frozenset:
+        """``symbols`` and every nonterminal that can begin a derivation of one of them."""
+        out = self._lc.get(symbols)
+        if out is None:
+            seen: set[str] = set()
+            stack = list(symbols)
+            while stack:
+                x = stack.pop()
+                if x in seen:
+                    continue
+                seen.add(x)
+                stack.extend(r[0] for k, r in enumerate(self.rhs) if self.lhs[k] == x and r and isinstance(r[0], str))
+            if len(self._lc) > 4096:
+                self._lc.clear()
+            out = self._lc[symbols] = frozenset(seen)
+        return out
+
+    def _first_index(self, symbols: frozenset) -> dict[Any, list[int]]:
+        """:attr:`by_first` restricted to the rules reachable from ``symbols``."""
+        idx = self._by_first_of.get(symbols)
+        if idx is None:
+            seen: set[str] = set()
+            stack = [s for s in symbols]
+            while stack:
+                x = stack.pop()
+                if x in seen:
+                    continue
+                seen.add(x)
+                stack.extend(y for k, r in enumerate(self.rhs) if self.lhs[k] == x for y in r if isinstance(y, str))
+            idx = {tok: [k for k in ks if self.lhs[k] in seen] for tok, ks in self.by_first.items()}
+            idx = self._by_first_of[symbols] = {tok: ks for tok, ks in idx.items() if ks}
+        return idx
+
+    def can_start(self, symbol: str, tokens: Sequence[str]) -> bool:
+        """Whether some token can begin a derivation of ``symbol`` (when not, :meth:`chart` finds none)."""
+        first = self.first_terminals(symbol)
+        return first is None or any(t in first for t in tokens)
 
     def chart(self, tokens: Sequence[str], confidences: Sequence[float] | None = None,
               symbols: set[str] | None = None, min_evidence: float = 0.0) -> dict[tuple[int, int], dict[str, Derivation]]:
@@ -203,78 +273,135 @@ class EventParser:
 
         floor = math.log(min_evidence) - 1e-12 if min_evidence > 0 else _NEG
 
-        def add_active(act: dict, key: tuple[int, int], lpv: float, lev: float, kids: tuple) -> None:
-            if lev < floor:
-                return
-            old = act.get(key)
-            if old is None or lpv > old[0]:
-                act[key] = (lpv, lev, kids)
-
+        if symbols is not None:
+            # only the rules the symbols can use: derivations of the others never take part in theirs
+            by_first = self._first_index(frozenset(symbols))
+        nts, terms, size = self._nts, self._terms, self._size
+        prods = self.prods
+        ends_at: list[list[int]] = [[] for _ in range(n + 1)]  # ends_at[j]: the i of complete[i][j], descending
+        # a deletion can keep a derivation at or above the floor only when some evidence can reach
+        # l_del above it (evidence is at most the sum of the confidences' positive logs: 0 for confidences <= 1)
+        deleting = l_del is not None and l_del + sum(x for x in lconf if x > 0.0) >= floor
+        # top-down filter (with ``symbols``): a rule may start at i only when its symbol can be used there,
+        # by a derivation of one of ``symbols`` or by an item that ends at i (all known by then)
+        targets = None if symbols is None else self._left_corners(frozenset(symbols))
+        pred: list[frozenset | None] = [None] * (n + 1)
         for j in range(1, n + 1):
             for i in range(j - 1, max(-1, j - L - 1), -1):
+                ai = active[i]
+                if not ai and j != i + 1:
+                    continue  # nothing starts at i: no item to extend and no event to seed
+                if targets is not None and pred[i] is None:
+                    wanted = {nts[p][d] for k in range(max(0, i - L), i) for (p, d) in active[k].get(i, ())}
+                    wanted.discard(None)
+                    pred[i] = targets | self._left_corners(frozenset(wanted)) if wanted else targets
+                ok = pred[i]
                 C: dict[str, Derivation] = {}
                 act: dict[tuple[int, int], tuple] = {}
-                # 1. extend active items of [i, m) by a constituent or an event over [m, j)
-                for m in range(i + 1, j):
-                    items = active[i].get(m)
+                get = act.get
+                # 1. extend active items of [i, m) by a constituent or an event over [m, j): only the m
+                #    where a constituent ends at j, and j - 1 (an event), in ascending order
+                ms = ends_at[j]  # descending, all above i
+                cand = ms[::-1] if ms and ms[0] == j - 1 else ms[::-1] + [j - 1]
+                for m in cand:
+                    items = ai.get(m)
                     if not items:
                         continue
                     right = complete[m].get(j)
-                    for (p, d), (a_lp, a_ev, kids) in items.items():
-                        want = rhs[p][d]
-                        if isinstance(want, str):
-                            if right and want in right:
-                                r = right[want]
-                                add_active(act, (p, d + 1), a_lp + r.logp, a_ev + r.log_evidence, kids + (("rule", r),))
-                        elif j == m + 1 and want[1] == tokens[m]:
-                            add_active(act, (p, d + 1), a_lp + lconf[m], a_ev + lconf[m], kids + (("event", m),))
-                    # insertion: skip the event at m (only inside a constituent: d >= 1 and j == m + 1)
-                    if l_ins is not None and j == m + 1:
+                    last = j == m + 1
+                    if right:
                         for (p, d), (a_lp, a_ev, kids) in items.items():
-                            if d < len(rhs[p]):
-                                add_active(act, (p, d), a_lp + l_ins, a_ev + l_ins, kids + (("insert", m),))
+                            want = nts[p][d]
+                            if want is not None and want in right:
+                                r = right[want]
+                                lev = a_ev + r.log_evidence
+                                if lev >= floor:
+                                    lpv = a_lp + r.logp
+                                    old = get((p, d + 1))
+                                    if old is None or lpv > old[0]:
+                                        act[(p, d + 1)] = (lpv, lev, kids + (("rule", r),))
+                            elif last and terms[p][d] == tokens[m]:
+                                lev = a_ev + lconf[m]
+                                if lev >= floor:
+                                    lpv = a_lp + lconf[m]
+                                    old = get((p, d + 1))
+                                    if old is None or lpv > old[0]:
+                                        act[(p, d + 1)] = (lpv, lev, kids + (("event", m),))
+                    elif last:
+                        tok = tokens[m]
+                        for (p, d), (a_lp, a_ev, kids) in items.items():
+                            if terms[p][d] == tok:
+                                lev = a_ev + lconf[m]
+                                if lev >= floor:
+                                    lpv = a_lp + lconf[m]
+                                    old = get((p, d + 1))
+                                    if old is None or lpv > old[0]:
+                                        act[(p, d + 1)] = (lpv, lev, kids + (("event", m),))
+                    else:
+                        continue
+                    # insertion: skip the event at m (only inside a constituent, and j == m + 1;
+                    # every active item is inside its rule)
+                    if l_ins is not None and last:
+                        for key, (a_lp, a_ev, kids) in items.items():
+                            lev = a_ev + l_ins
+                            if lev >= floor:
+                                lpv = a_lp + l_ins
+                                old = get(key)
+                                if old is None or lpv > old[0]:
+                                    act[key] = (lpv, lev, kids + (("insert", m),))
                 # 2. a single event starts rules over [i, i + 1)
-                seeds: list[tuple[Any, float, float, tuple]] = []
                 if j == i + 1:
                     tok = ("'", tokens[i])
-                    for p in by_first.get(tok, ()):
-                        add_active(act, (p, 1), lp[p] + lconf[i], lconf[i], (("event", i),))
+                    lc = lconf[i]
+                    if lc >= floor:
+                        for p in by_first.get(tok, ()):
+                            if ok is not None and lhs[p] not in ok:
+                                continue
+                            lpv = lp[p] + lc
+                            old = get((p, 1))
+                            if old is None or lpv > old[0]:
+                                act[(p, 1)] = (lpv, lc, (("event", i),))
+                if not act:
+                    continue
                 # 3. deletions, completions and unary closure until nothing improves
                 changed = True
                 rounds = 0
                 while changed and rounds < 8:
                     changed = False
                     rounds += 1
-                    if l_del is not None:
+                    if deleting:
                         for (p, d), (a_lp, a_ev, kids) in list(act.items()):
-                            while d < len(rhs[p]) and not isinstance(rhs[p][d], str):
+                            while d < size[p] and nts[p][d] is None:
                                 d += 1
                                 a_lp += l_del
                                 a_ev += l_del
-                                kids = kids + (("delete", rhs[p][d - 1][1]),)
+                                kids = kids + (("delete", terms[p][d - 1]),)
                                 if a_ev < floor:
                                     break
-                                old = act.get((p, d))
+                                old = get((p, d))
                                 if old is None or a_lp > old[0]:
                                     act[(p, d)] = (a_lp, a_ev, kids)
                     for (p, d), (a_lp, a_ev, kids) in list(act.items()):
-                        if d == len(rhs[p]):
+                        if d == size[p]:
                             sym = lhs[p]
                             old = C.get(sym)
                             if old is None or a_lp > old.logp:
-                                C[sym] = Derivation(sym, i, j, a_lp, a_ev, kids, self.prods[p])
+                                C[sym] = Derivation(sym, i, j, a_lp, a_ev, kids, prods[p])
                                 changed = True
                                 for q in by_first.get(sym, ()):
+                                    if ok is not None and lhs[q] not in ok:
+                                        continue
                                     key = (q, 1)
                                     v = (lp[q] + a_lp, a_ev, (("rule", C[sym]),))
-                                    o2 = act.get(key)
+                                    o2 = get(key)
                                     if o2 is None or v[0] > o2[0]:
                                         act[key] = v
                 if C:
                     complete[i][j] = C
-                live = {k: v for k, v in act.items() if k[1] < len(rhs[k[0]])}
+                    ends_at[j].append(i)
+                live = {k: v for k, v in act.items() if k[1] < size[k[0]]}
                 if live:
-                    active[i][j] = live
+                    ai[j] = live
         out: dict[tuple[int, int], dict[str, Derivation]] = {}
         for i in range(n + 1):
             for j, C in complete[i].items():

@@ -42,16 +42,17 @@ import numpy as np
 from nltk.grammar import PCFG, CFG, Nonterminal, ProbabilisticProduction
 
 from ..body import Body, Pose, default_body
-from ..kinematics import MAX_SAMPLES, Trajectory, check_sample_count, sample
+from ..kinematics import MAX_SAMPLES, Trajectory, check_sample_count, sample, sample_many
 from ..movement import Choice, Range, SimpleMovement, Step, SuperMovement
 from .classes import ADVERBS, ClassDef, load_classes
 from .criteria import Outcome
-from .detectors import DetectorSet, Event, default_detectors, detect
+from .detectors import DetectorSet, Event, default_detectors, detect_many
 from .features import Features, sample_times
 from .grammar import GRAMMAR_DIR
 from .parser import Derivation, EventParser
 
 __all__ = ["Recogniser", "Match", "Result", "Span", "OpenVerdict", "Timings", "EventGrammar", "default_recogniser",
+           "recogniser_for",
            "default_event_grammar", "open_members", "HOLD", "RATE", "EVENTS_CFG", "EVENTS_PCFG"]
 
 #: Smallest evidence (event confidences times error probabilities) for a class to hold.
@@ -60,6 +61,10 @@ HOLD = 0.5
 ASSUMED_ENTRY = 0.6
 #: Sample rate (Hz) at which symbolic movements are turned into trajectories.
 RATE = 40.0
+#: Movements :meth:`Recogniser.classify_many` samples and detects on together.
+_BATCH = 128
+#: Most parses a recogniser remembers (the oldest is forgotten first).
+_PARSE_MEMO = 4096
 EVENTS_CFG = GRAMMAR_DIR / "events.cfg"
 EVENTS_PCFG = GRAMMAR_DIR / "events.pcfg"
 
@@ -357,11 +362,21 @@ def default_event_grammar() -> EventGrammar:
 
 
 def _sliced(traj: Trajectory, t0: float, t1: float) -> Trajectory:
-    k = (traj.times >= t0 - 1e-9) & (traj.times <= t1 + 1e-9)
-    if k.sum() < 2 or k.all():
+    """The samples from ``t0`` to ``t1`` seconds (views, when the times ascend), or ``traj`` itself when
+    that is all of them or fewer than two."""
+    t = traj.times
+    if np.any(t[1:] < t[:-1]):  # not ascending: pick them one by one
+        k = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+        if k.sum() < 2 or k.all():
+            return traj
+        return Trajectory(t[k], traj.joints, traj.local[k], traj.orientations[k], traj.positions[k], traj.body,
+                          traj.movement)
+    lo = int(np.searchsorted(t, t0 - 1e-9, side="left"))
+    hi = int(np.searchsorted(t, t1 + 1e-9, side="right"))
+    if hi - lo < 2 or (lo == 0 and hi == t.size):
         return traj
-    return Trajectory(traj.times[k], traj.joints, traj.local[k], traj.orientations[k], traj.positions[k], traj.body,
-                      traj.movement)
+    return Trajectory(t[lo:hi], traj.joints, traj.local[lo:hi], traj.orientations[lo:hi], traj.positions[lo:hi],
+                      traj.body, traj.movement)
 
 
 @dataclass
@@ -416,6 +431,8 @@ class Recogniser:
         self._qualified = {(r, c.adverb) for c in self.classes for r in c.refines if c.adverb}
         self._needed = {e[:-1] if e[-1] in "+-" else e for e in self.grammar.terminals}
         self._adverbs: dict[tuple[str, str], Any] = {}
+        #: Parses by (symbol, tokens, confidences, least evidence): see :meth:`_occurrences`.
+        self._parses: dict[tuple, tuple[Derivation, ...]] = {}
 
     def __repr__(self) -> str:
         return f"Recogniser({len(self.classes)} classes, {len(self.detectors)} detectors)"
@@ -433,6 +450,24 @@ class Recogniser:
         """The trajectory of a closed movement (sampled at :attr:`rate` plus step boundaries) or ``x`` itself."""
         if isinstance(x, Trajectory):
             return x
+        return sample(x, body or self.body, times=self._times_of(x), initial=initial, max_samples=self.max_samples)
+
+    def trajectories(self, xs: Sequence[Any], initials: Sequence[Pose | None], body: Body | None = None) -> list[Trajectory]:
+        """:meth:`trajectory` of each (trajectories as they are; the movements sampled together,
+        :func:`~motive.kinematics.sample_many`)."""
+        body = body or self.body
+        out: list[Trajectory | None] = [x if isinstance(x, Trajectory) else None for x in xs]
+        ks = [k for k, x in enumerate(xs) if out[k] is None]
+        if ks:
+            times = [self._times_of(xs[k]) for k in ks]
+            for k, t in zip(ks, sample_many([xs[k] for k in ks], body, times, [initials[k] for k in ks],
+                                            max_samples=self.max_samples)):
+                out[k] = t
+        return out  # type: ignore[return-value]
+
+    def _times_of(self, x: Any) -> np.ndarray:
+        """The sample times of a closed movement: :attr:`rate` Hz, every step's start and end, and a
+        quarter second after the end (the final pose held)."""
         if isinstance(x, SimpleMovement):
             raise ValueError("classify: a simple movement has no joint; apply it to a joint in a super movement")
         if not isinstance(x, SuperMovement):
@@ -440,13 +475,11 @@ class Recogniser:
         if x.is_open:
             raise ValueError("classify: the movement is open (" + ", ".join(x.open_attributes()[:4])
                              + "); use classify_open for always/sometimes/never")
-        body = body or self.body
         end = x.end
         count = end * self.rate + 1
         check_sample_count(count, self.max_samples, f"a {end:g} s movement at {self.rate:g} Hz")  # before allocating
         n = max(2, int(math.ceil(end * self.rate)) + 1)
-        times = np.unique(np.concatenate([np.linspace(0.0, end, n), sample_times(x, 2), [end + 0.25]]))
-        return sample(x, body, times=times, initial=initial, max_samples=self.max_samples)
+        return np.unique(np.concatenate([np.linspace(0.0, end, n), sample_times(x, 2), [end + 0.25]]))
 
     def events(self, traj: Trajectory) -> tuple[Features, list[Event]]:
         """The features and the time-ordered event stream of a trajectory.
@@ -455,12 +488,22 @@ class Recogniser:
         first frame need not be where the movement began) may start inside a
         state: its entry is then assumed, at confidence :data:`ASSUMED_ENTRY`.
         """
-        f = Features.from_trajectory(traj, None, captured=True)
-        mv = traj.movement
-        captured = mv is None or not getattr(mv, "tracks", ())
-        by = detect(f, self.detectors, self._needed, assume_entry=ASSUMED_ENTRY if captured else None)
-        evs = sorted((e for v in by.values() for e in v), key=lambda e: e.order)
-        return f, evs
+        return self.events_many([traj])[0]
+
+    def events_many(self, trajs: Sequence[Trajectory]) -> list[tuple[Features, list[Event]]]:
+        """:meth:`events` of several trajectories, their per-sample detector states evaluated together
+        (:func:`~motive.recognition.detectors.detect_many`); the same events as one at a time."""
+        fs = [Features.from_trajectory(t, None, captured=True) for t in trajs]
+        out = []
+        for kind in (True, False):
+            # captures (their entries assumed) and samplings of movements
+            ks = [k for k, t in enumerate(trajs) if _captured(t) is kind]
+            if ks:
+                got = detect_many([fs[k] for k in ks], self.detectors, self._needed,
+                                  assume_entry=ASSUMED_ENTRY if kind else None)
+                out += [(k, by) for k, by in zip(ks, got)]
+        out.sort(key=lambda x: x[0])
+        return [(fs[k], sorted((e for v in by.values() for e in v), key=lambda e: e.order)) for k, by in out]
 
     # -- parsing -----------------------------------------------------------------------
     def _stream(self, symbol: str, events: list[Event]) -> list[Event]:
@@ -471,11 +514,24 @@ class Recogniser:
         """Every derivation of ``symbol`` over any span of ``stream`` with at least ``min_evidence``, best first."""
         if not stream:
             return []
-        chart = self.grammar.parser.chart([e.token for e in stream], [e.confidence for e in stream], {symbol},
-                                          min_evidence)
-        out = [c[symbol] for c in chart.values()]
-        # the holding derivations first, the one that explains most of the stream (its longest span) first
-        out.sort(key=lambda d: (-(d.log_evidence >= math.log(HOLD) - 1e-12), -(d.end - d.start), -d.logp))
+        tokens = tuple(e.token for e in stream)
+        conf = tuple(e.confidence for e in stream)
+        # the parse depends on the tokens and confidences alone (derivations index the stream), so
+        # movements whose streams agree share it
+        key = (symbol, tokens, conf, min_evidence)
+        hit = self._parses.get(key)
+        if hit is not None:
+            return list(hit)
+        if not self.grammar.parser.can_start(symbol, tokens):
+            out: list[Derivation] = []
+        else:
+            chart = self.grammar.parser.chart(tokens, conf, {symbol}, min_evidence)
+            out = [c[symbol] for c in chart.values()]
+            # the holding derivations first, the one that explains most of the stream (its longest span) first
+            out.sort(key=lambda d: (-(d.log_evidence >= math.log(HOLD) - 1e-12), -(d.end - d.start), -d.logp))
+        if len(self._parses) >= _PARSE_MEMO:
+            self._parses.pop(next(iter(self._parses)))
+        self._parses[key] = tuple(out)
         return out
 
     def _times(self, d: Derivation, stream: list[Event]) -> tuple[float, float]:
@@ -563,23 +619,33 @@ class Recogniser:
         self.timings.count += 1
         return res
 
-    def classify_trajectory(self, traj: Trajectory, movement: SuperMovement | None = None, *, explain: bool = True,
-                            near_misses: bool = False, classes: Iterable[str] | None = None, captured: bool = True) -> Result:
-        """Classify a sampled or captured trajectory (``movement`` and ``captured`` are accepted and unused:
-        the trajectory alone decides)."""
+    def classify_trajectory(self, traj: Trajectory, *, explain: bool = True, near_misses: bool = False,
+                            classes: Iterable[str] | None = None) -> Result:
+        """:meth:`classify` of a sampled or captured trajectory (kept for earlier callers)."""
         return self.classify(traj, explain=explain, near_misses=near_misses, classes=classes)
 
     def classify_many(self, movements: Sequence[Any], initial: Any = None, body: Body | None = None, *,
                       explain: bool = False, near_misses: bool = False, classes: Iterable[str] | None = None) -> list[Result]:
-        """:meth:`classify` on each movement (``initial``: one pose for all, or one per movement)."""
+        """:meth:`classify` on each movement (``initial``: one pose for all, or one per movement): the same
+        results, the detectors' per-sample states evaluated on all the movements at once (:meth:`events_many`)."""
         mvs = list(movements)
         if isinstance(initial, (list, tuple)) and len(initial) == len(mvs) and all(
                 p is None or isinstance(p, (Pose, np.ndarray)) for p in initial):
             inits = list(initial)
         else:
             inits = [initial] * len(mvs)
-        return [self.classify(m, p, body, explain=explain, near_misses=near_misses, classes=classes)
-                for m, p in zip(mvs, inits)]
+        out: list[Result] = []
+        for c0 in range(0, len(mvs), _BATCH):  # in batches, to bound the memory the trajectories take
+            t0 = time.perf_counter()
+            trajs = self.trajectories(mvs[c0:c0 + _BATCH], inits[c0:c0 + _BATCH], body)
+            t1 = time.perf_counter()
+            evs = self.events_many(trajs)
+            self.timings.sampling += t1 - t0
+            self.timings.events += time.perf_counter() - t1
+            out += [self._decide(t, f, e, explain=explain, near_misses=near_misses, only=classes)
+                    for t, (f, e) in zip(trajs, evs)]
+        self.timings.count += len(out)
+        return out
 
     def _found(self, c: ClassDef, events: list[Event], cache: dict, loose: bool = False) -> _Found:
         hit = cache.get(c.symbol)
@@ -889,6 +955,12 @@ def _fewest_errors_first(occ: list[Derivation]) -> list[Derivation]:
     return sorted(hold, key=lambda d: (sum(len(x) for x in d.errors()), -(d.end - d.start), -d.logp))
 
 
+def _captured(traj: Trajectory) -> bool:
+    """A trajectory that is not the sampling of a symbolic movement (its first frame need not be at rest)."""
+    mv = traj.movement
+    return mv is None or not getattr(mv, "tracks", ())
+
+
 def _overlap(a: Match, b: Match) -> float:
     if a.start is None or b.start is None:
         return 0.0
@@ -935,12 +1007,27 @@ def open_members(movement: SuperMovement, count: int = 24, seed: int = 0) -> lis
     return out
 
 
-_DEFAULT: Recogniser | None = None
+#: This process's recognisers by class source (``None``: the default classes), built once each.
+_RECOGNISERS: dict[Any, Recogniser] = {}
 
 
 def default_recogniser() -> Recogniser:
     """A shared :class:`Recogniser` over the default classes, detectors and grammar (built once)."""
-    global _DEFAULT
-    if _DEFAULT is None:
-        _DEFAULT = Recogniser()
-    return _DEFAULT
+    return recogniser_for(None)
+
+
+def recogniser_for(classes: Any = None) -> Recogniser:
+    """The recogniser over ``classes``: ``None`` the default classes, a :class:`Recogniser` itself, a
+    source :func:`~motive.recognition.classes.load_classes` reads (a folder, a file, a store URL) built
+    once per process and shared; a source that cannot be a key (a ``ClassSet``) is built each time."""
+    if isinstance(classes, Recogniser):
+        return classes
+    try:
+        key = None if classes is None else ("source", str(classes) if isinstance(classes, Path) else classes)
+        hash(key)
+    except TypeError:
+        return Recogniser(classes)
+    rec = _RECOGNISERS.get(key)
+    if rec is None:
+        rec = _RECOGNISERS[key] = Recogniser(classes)
+    return rec
