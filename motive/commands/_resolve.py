@@ -31,6 +31,7 @@ from ..body import Body, Pose, default_body
 from ..cli import CommandError
 from ._capture import add_capture_arguments, capture_error, read_capture
 from ._limits import add_max_samples, limit_error
+from ._source import entry_parts
 
 __all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "resolve_pose", "EXAMPLES", "add_movement_arguments"]
 
@@ -195,21 +196,7 @@ def _closed_super(name: str, mv: Any) -> Any:
 
 def _entry_parts(entry: Any, lookup: _Lookup, doc: Any = None) -> tuple[Body, Pose | None]:
     """The body and initial pose a movement entry names, from ``doc`` first, then the library."""
-
-    def get(kind: str, name: str) -> Any:
-        if doc is not None:
-            try:
-                return doc.get(kind, name)
-            except KeyError:
-                pass
-        found = lookup.entry(name, kind)
-        if found is None:
-            raise CommandError(f"movement {entry.name!r} names {kind} {name!r}, which is not defined")
-        return found
-
-    body = get("body", entry.body).body if entry.body else default_body()
-    initial = get("pose", entry.pose).pose if entry.pose else None
-    return body, initial
+    return entry_parts(entry, lambda kind, name: lookup.entry(name, kind), doc)
 
 
 def _from_toml(path: Path, args: argparse.Namespace) -> Resolved:

@@ -20,11 +20,11 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from ..cli import CommandError
 
-__all__ = ["Source", "open_store", "class_source", "recogniser"]
+__all__ = ["Source", "open_store", "class_source", "recogniser", "entry_parts"]
 
 
 def open_store(db: str | None) -> Any | None:
@@ -54,6 +54,30 @@ def open_store(db: str | None) -> Any | None:
         orig = getattr(exc, "orig", None) or exc.__class__.__name__
         raise CommandError(f"cannot open the library{' ' + db if db else ''}: database error: "
                            f"{str(orig).splitlines()[0]}") from None
+
+
+def entry_parts(entry: Any, find: Callable[[str, str], Any], doc: Any = None) -> tuple[Any, Any]:
+    """``(body, initial pose)`` a movement entry names: from ``doc`` (the file it is in) first, then ``find(kind, name)``.
+
+    An entry without a body is on the default body; without a pose it starts
+    at rest (``None``). A name found nowhere is a :class:`CommandError`.
+    """
+    from ..body import default_body  # noqa: PLC0415
+
+    def get(kind: str, name: str) -> Any:
+        if doc is not None:
+            try:
+                return doc.get(kind, name)
+            except KeyError:
+                pass
+        found = find(kind, name)
+        if found is None:
+            raise CommandError(f"movement {entry.name!r} names {kind} {name!r}, which is not defined")
+        return found
+
+    body = get("body", entry.body).body if entry.body else default_body()
+    pose = get("pose", entry.pose).pose if entry.pose else None
+    return body, pose
 
 
 class Source:
@@ -107,26 +131,8 @@ class Source:
         return e.movement, pose, body
 
     def parts(self, entry: Any, doc: Any = None) -> tuple[Any, Any]:
-        """``(body, initial pose)`` a movement entry names: from ``doc`` (the file it is in) first, then here.
-
-        An entry without a body is on the default body; without a pose it starts at rest (``None``).
-        """
-        from ..body import default_body  # noqa: PLC0415
-
-        def get(kind: str, name: str) -> Any:
-            if doc is not None:
-                try:
-                    return doc.get(kind, name)
-                except KeyError:
-                    pass
-            found = self._entry(kind, name)
-            if found is None:
-                raise CommandError(f"movement {entry.name!r} names {kind} {name!r}, which is not defined")
-            return found
-
-        body = get("body", entry.body).body if entry.body else default_body()
-        pose = get("pose", entry.pose).pose if entry.pose else None
-        return body, pose
+        """``(body, initial pose)`` a movement entry names: from ``doc`` (the file it is in) first, then here."""
+        return entry_parts(entry, self._entry, doc)
 
     def pose(self, name: str) -> Any:
         """The pose called ``name`` (``"rest"``: ``None``, the rest pose)."""
