@@ -50,6 +50,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Mapping
 
 import numpy as np
@@ -175,16 +176,20 @@ def wahba(rest: Array, observed: Array) -> Array:
     ndarray, shape ``(T, 4)``
         Unit quaternions ``q`` minimising ``sum_k |observed_k - rotate(q, rest_k)|^2``.
     """
-    B = np.einsum("tki,kj->tij", observed, rest)
+    return R.from_matrix(_wahba_matrix(np.einsum("tki,kj->tij", observed, rest)))
+
+
+def _wahba_matrix(B: Array) -> Array:
+    """Rotation matrices solving Wahba's problem from its attitude profile matrices ``B`` ``(..., 3, 3)``."""
     U, _, Vt = np.linalg.svd(B)
     d = np.sign(np.linalg.det(U @ Vt))
     d[d == 0] = 1.0
     U[..., :, 2] *= d[..., None]
-    return R.from_matrix(U @ Vt)
+    return U @ Vt
 
 
-def _frame(d: Array, a: Array, u: Array, f: Array) -> Array:
-    """Rotations carrying the rest pairs (``d``, axis ``a``) onto (``u``, ``u x f``); all ``(..., 3)`` -> ``(..., 4)``."""
+def _frame_matrix(d: Array, a: Array, u: Array, f: Array) -> Array:
+    """Rotation matrices carrying the rest pairs (``d``, axis ``a``) onto (``u``, ``u x f``); ``(..., 3)`` -> ``(..., 3, 3)``."""
 
     def dot(x: Array, y: Array) -> Array:
         return np.einsum("...i,...i->...", x, y)[..., None]
@@ -194,7 +199,7 @@ def _frame(d: Array, a: Array, u: Array, f: Array) -> Array:
     n = _unit(n - dot(n, u) * u)
     rest = np.stack([d, a, _cross(d, a)], axis=-1)
     obs = np.stack([u, n, _cross(u, n)], axis=-1)
-    return R.from_matrix(obs @ np.swapaxes(rest, -1, -2))
+    return obs @ np.swapaxes(rest, -1, -2)
 
 
 class IncompleteMappingError(ValueError):
@@ -330,73 +335,108 @@ def retarget_bvh(
 
     J = len(body)
     rest_dirs = _unit(body.offsets)
-    O = np.empty((F, J, 4))
+    parents = np.asarray(body.parents, dtype=np.intp)
     cparents = bvh.parents
-    fitted: list[str] = []
     eps = 1e-9 * max(1.0, float(np.abs(P[t0]).max()))
-    # Joint by joint, only the reference frame: all a joint takes from its parent is the
-    # parent's orientation there (O0[p]). The frames are then done in a few batched steps.
-    cues = _bend_cues(body, found, P, t0, rest_dirs, eps)
-    O0 = np.empty((J, 4))
-    rigid: list[int] = []  # carried by the parent
-    follow: list[tuple[int, int, Array]] = []  # (joint, capture joint, alignment): no mapped child
-    aim: list[tuple[int, int, int, int, Array, Array]] = []  # (joint, capture joint, its child, driver, alignment, rest direction)
+    cap = np.array([found.get(j, -1) for j in body.joints], dtype=np.intp)  # capture joint per body joint
+    # capture length at the reference frame of every body segment whose ends are both mapped (else 0)
+    both = (parents >= 0) & (cap >= 0) & (cap[np.maximum(parents, 0)] >= 0)
+    seg = np.zeros(J)
+    seg[both] = np.linalg.norm(P[t0, cap[both]] - P[t0, cap[parents[both]]], axis=-1)
+    has_rest = np.linalg.norm(body.offsets, axis=-1) > 0
+    kids_of: list[list[int]] = [[] for _ in range(J)]
+    for k in range(1, J):
+        kids_of[parents[k]].append(k)
+    cue_keys, cue_m = _bend_cues(body, cap, kids_of, P, t0, rest_dirs, eps)
+
+    # What each joint does, from the reference frame's segment lengths alone (no orientations yet).
+    RIGID, WAHBA, FOLLOW, AIM = range(4)
+    kind = np.full(J, RIGID)
+    child = np.full(J, -1, dtype=np.intp)  # the one mapped child an aiming joint points at
+    fitted: list[str] = []
+    solve: list[tuple[int, list[int]]] = []  # (joint, mapped children) for Wahba's problem
     for ji, j in enumerate(body.joints):
-        p = int(body.parents[ji])
-        Op0 = R.IDENTITY if p < 0 else O0[p]
-        kids_all = body.children(j)
-        if j not in found or not kids_all:
-            O0[ji] = Op0
-            rigid.append(ji)
+        if cap[ji] < 0 or not kids_of[ji]:
             continue
-        cj = found[j]
-        kids = [k for k in kids_all if k in found and np.linalg.norm(body.offsets[body.index(k)]) > 0
-                and np.linalg.norm(P[t0, found[k]] - P[t0, cj]) > eps]
+        kids = [k for k in kids_of[ji] if cap[k] >= 0 and has_rest[k] and seg[k] > eps]
         fitted.append(j)
-        if len(kids) >= 2:
-            rest = np.stack([rest_dirs[body.index(k)] for k in kids])
-            if np.linalg.matrix_rank(rest, tol=1e-6) >= 2:
-                O[:, ji] = wahba(rest, _unit(P[:, [found[k] for k in kids]] - P[:, cj, None]))
-                O0[ji] = O[t0, ji]
-                continue
-            kids = kids[:1]
-        if not kids:
-            C0 = G[t0, cj]
-            A = R.qmul(R.conjugate(C0), Op0)
-            follow.append((ji, cj, A))
-            O0[ji] = R.qmul(C0, A)
-            continue
-        k = kids[0]
-        d = rest_dirs[body.index(k)]
-        ck = found[k]
-        driver = int(cparents[ck]) if cparents[ck] >= 0 else cj
-        u0 = _unit(P[t0, ck] - P[t0, cj])
-        ref = cues.get(k)
-        if ref is None:  # the shortest swing from the rest direction in the parent's frame
-            ref = R.qmul(Op0, swing(d, R.rotate(R.conjugate(Op0), u0)))
-        A = R.qmul(R.conjugate(G[t0, driver]), ref)
-        aim.append((ji, cj, ck, driver, A, d))
-        Oj0 = R.qmul(G[t0, driver], A)
-        O0[ji] = R.qmul(swing(R.rotate(Oj0, d), u0), Oj0)
-    if follow:
-        idx, cjs, As = zip(*follow)
-        O[:, list(idx)] = R.qmul(G[:, list(cjs)], np.stack(As))
-    if aim:
-        idx, cjs, cks, drivers, As, ds = zip(*aim)
+        if len(kids) >= 2 and _spans_plane(rest_dirs[kids]):
+            kind[ji] = WAHBA
+            solve.append((ji, kids))
+        elif kids:
+            kind[ji], child[ji] = AIM, kids[0]
+        else:
+            kind[ji] = FOLLOW
+    O = np.empty((F, J, 4))
+    # Wahba's problems in one batch of SVDs; their rotations and the bend cues' in one conversion
+    B = np.stack([np.einsum("tki,kj->tij", _unit(P[:, cap[kids]] - P[:, cap[ji], None]), rest_dirs[kids])
+                  for ji, kids in solve]) if solve else np.empty((0, F, 3, 3))
+    q = R.from_matrix(np.concatenate([cue_m, _wahba_matrix(B).reshape(-1, 3, 3)]))
+    cues = dict(zip(cue_keys, q[:len(cue_keys)]))
+    if solve:
+        O[:, [ji for ji, _ in solve]] = np.swapaxes(q[len(cue_keys):].reshape(len(solve), F, 4), 0, 1)
+    aim = np.flatnonzero(kind == AIM)
+    ck = cap[child[aim]]
+    driver = np.where(cparents[ck] >= 0, cparents[ck], cap[aim])  # capture joint carrying the segment
+    follow = np.flatnonzero(kind == FOLLOW)
+
+    # Reference frame, level by level of the tree (a joint takes its parent's orientation there):
+    # the alignments A of the following and aiming joints, all joints of a level at once.
+    depth = np.zeros(J, dtype=np.intp)
+    for k in range(1, J):
+        depth[k] = depth[parents[k]] + 1
+    O0 = np.empty((J, 4))
+    A_all = np.empty((J, 4))
+    G0, P0 = G[t0], P[t0]
+    for level in range(int(depth.max()) + 1):
+        at = depth == level
+        Op0 = R.identity((J,)) if level == 0 else O0[np.maximum(parents, 0)]  # rows of this level are read
+        r = np.flatnonzero(at & (kind == RIGID))
+        O0[r] = Op0[r]
+        w = np.flatnonzero(at & (kind == WAHBA))
+        O0[w] = O[t0, w]
+        f = np.flatnonzero(at & (kind == FOLLOW))
+        if len(f):
+            C0 = G0[cap[f]]
+            A_all[f] = R.qmul(R.conjugate(C0), Op0[f])
+            O0[f] = R.qmul(C0, A_all[f])
+        sel = at[aim]
+        if np.any(sel):
+            a, d = aim[sel], rest_dirs[child[aim[sel]]]
+            u0 = _unit(P0[ck[sel]] - P0[cap[a]])
+            ref = R.qmul(Op0[a], swing(d, R.rotate(R.conjugate(Op0[a]), u0)))  # shortest swing in the parent's frame
+            for n, ji in enumerate(a):
+                cue = cues.get(int(child[ji]))
+                if cue is not None:
+                    ref[n] = cue
+            G0d = G0[driver[sel]]
+            A_all[a] = R.qmul(R.conjugate(G0d), ref)
+            Oj0 = R.qmul(G0d, A_all[a])
+            O0[a] = R.qmul(swing(R.rotate(Oj0, d), u0), Oj0)
+    if len(follow):
+        O[:, follow] = R.qmul(G[:, cap[follow]], A_all[follow])
+    if len(aim):
         # the capture joint's own orientation carried through the alignment, then the shortest
         # swing that points the segment exactly along the captured direction
-        Oj = R.qmul(G[:, list(drivers)], np.stack(As))  # (F, n, 4)
-        V = _unit(P[:, list(cks)] - P[:, list(cjs)])
-        O[:, list(idx)] = R.qmul(swing(R.rotate(Oj, np.stack(ds)), V), Oj)
-    for ji in rigid:  # body order: a parent is done before its children
-        p = int(body.parents[ji])
-        O[:, ji] = R.IDENTITY if p < 0 else O[:, p]
+        Oj = R.qmul(G[:, driver], A_all[aim])  # (F, n, 4)
+        V = _unit(P[:, ck] - P[:, cap[aim]])
+        O[:, aim] = R.qmul(swing(R.rotate(Oj, rest_dirs[child[aim]]), V), Oj)
+    # rigid joints: the orientation of the nearest ancestor that is not rigid (identity above the base)
+    rigid = np.flatnonzero(kind == RIGID)
+    if len(rigid):
+        src = np.arange(J)
+        for ji in rigid:  # body order: a parent's source is known before its children's
+            src[ji] = -1 if parents[ji] < 0 else src[parents[ji]]
+        moved = rigid[src[rigid] >= 0]
+        O[:, rigid] = R.IDENTITY
+        O[:, moved] = O[:, src[moved]]
     O /= np.linalg.norm(O, axis=-1, keepdims=True)
     local = np.empty_like(O)
     local[:, 0] = O[:, 0]
     local[:, 1:] = R.qmul(R.conjugate(O[:, body.parents[1:]]), O[:, 1:])
 
-    size = _size_ratio(body, found, P[t0])
+    keep = seg > 0
+    size = float(np.linalg.norm(body.offsets[keep], axis=-1).sum() / seg[keep].sum()) if np.any(keep) else 1.0
     root = body.root_position + size * (P[:, found[body.root]] - P[t0, found[body.root]])
     times = np.arange(F) * bvh.frame_time
     return Retargeted(
@@ -414,52 +454,49 @@ def retarget_bvh(
     )
 
 
-def _bend_cues(body: Body, found: Mapping[str, int], P: Array, t0: int, rest_dirs: Array,
-               eps: float) -> dict[str, Array]:
+def _bend_cues(body: Body, cap: NDArray[np.intp], kids_of: list[list[int]], P: Array, t0: int,
+               rest_dirs: Array, eps: float) -> tuple[list[int], Array]:
     """Reference-frame orientations of shoulders and leg hips set by the bent elbow or knee below them.
 
     For each mapped elbow or knee ``k`` (child of ``j``) bent by more than
     15 degrees at the reference frame, the body-frame orientation of ``j``
     that points ``j``'s segment along the captured ``u = P[k] - P[j]`` and
     puts ``k``'s flexion axis on ``u x f`` (``f`` the captured direction below
-    ``k``). One batched conversion for all of them. Keyed by ``k``.
+    ``k``). ``cap`` ``(J,)``: capture joint of each body joint (-1 unmapped);
+    ``kids_of``: body children of each joint; ``P`` ``(T, Jc, 3)``. Returns
+    the indices of those ``k`` and the orientations as rotation matrices
+    ``(n, 3, 3)`` (converted by the caller in one batch).
     """
-    keys, ds, axes, us, fs = [], [], [], [], []
+    keys, ends, axes = [], [], []
     for ki, k in enumerate(body.joints):
         flex = next((a for suffix, a in _FLEX_AXES.items() if k.endswith(suffix)), None)
         p = int(body.parents[ki])
-        if flex is None or k not in found or p < 0 or body.joints[p] not in found:
+        if flex is None or cap[ki] < 0 or p < 0 or cap[p] < 0:
             continue
-        grand = [g for g in body.children(k) if g in found]
-        if not grand:
-            continue
-        u = P[t0, found[k]] - P[t0, found[body.joints[p]]]
-        f = P[t0, found[grand[0]]] - P[t0, found[k]]
-        nu, nf = float(np.linalg.norm(u)), float(np.linalg.norm(f))
-        if nu <= eps or nf <= eps:
-            continue
-        u, f = u / nu, f / nf
-        if np.arccos(np.clip(np.dot(u, f), -1.0, 1.0)) > _CUE_MIN_BEND:
-            keys.append(k)
-            ds.append(rest_dirs[ki])
+        grand = [g for g in kids_of[ki] if cap[g] >= 0]
+        if grand:
+            keys.append(ki)
+            ends.append((cap[p], cap[ki], cap[grand[0]]))
             axes.append(flex)
-            us.append(u)
-            fs.append(f)
     if not keys:
-        return {}
-    q = _frame(np.array(ds), np.array(axes), np.array(us), np.array(fs))
-    return dict(zip(keys, q))
+        return [], np.empty((0, 3, 3))
+    e = np.array(ends)
+    u = P[t0, e[:, 1]] - P[t0, e[:, 0]]
+    f = P[t0, e[:, 2]] - P[t0, e[:, 1]]
+    nu, nf = np.linalg.norm(u, axis=-1), np.linalg.norm(f, axis=-1)
+    ok = (nu > eps) & (nf > eps)
+    u, f = u[ok] / nu[ok, None], f[ok] / nf[ok, None]
+    bent = np.arccos(np.clip(np.einsum("ki,ki->k", u, f), -1.0, 1.0)) > _CUE_MIN_BEND
+    idx = np.flatnonzero(ok)[bent]
+    m = _frame_matrix(rest_dirs[[keys[i] for i in idx]], np.array(axes)[idx], u[bent], f[bent])
+    return [keys[i] for i in idx], m
 
 
-def _size_ratio(body: Body, found: dict[str, int], P0: Array) -> float:
-    """Body length over capture length, summed over mapped segments (capture units -> metres)."""
-    num = den = 0.0
-    for ji, j in enumerate(body.joints):
-        p = int(body.parents[ji])
-        if p < 0 or j not in found or body.joints[p] not in found:
-            continue
-        cap = float(np.linalg.norm(P0[found[j]] - P0[found[body.joints[p]]]))
-        if cap > 0:
-            num += float(np.linalg.norm(body.offsets[ji]))
-            den += cap
-    return num / den if den > 0 else 1.0
+@lru_cache(maxsize=256)
+def _spans_plane_cached(rest: bytes) -> bool:
+    return bool(np.linalg.matrix_rank(np.frombuffer(rest).reshape(-1, 3), tol=1e-6) >= 2)
+
+
+def _spans_plane(rest: Array) -> bool:
+    """Whether the rest directions ``(K, 3)`` span at least a plane (Wahba's problem has one answer)."""
+    return _spans_plane_cached(np.ascontiguousarray(rest, dtype=np.float64).tobytes())
