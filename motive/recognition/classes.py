@@ -274,16 +274,18 @@ def load_classes(source: Any = None) -> ClassSet:
 def _default_store() -> ClassSet | None:
     """Classes of the default library database, or ``None`` when there is none (or it has no criteria)."""
     try:
+        from .._dburl import resolve_url  # noqa: PLC0415 - no SQLAlchemy import for a database that is not there
+
+        url = resolve_url(None)
+    except Exception:  # noqa: BLE001
+        return None
+    if url.startswith("sqlite:///") and not Path(url[len("sqlite:///"):]).exists():
+        return None
+    try:
         from ..store import Library  # noqa: PLC0415
-        from ..store.engine import resolve_url  # noqa: PLC0415
     except Exception:  # noqa: BLE001 - no store: use the files
         return None
     try:
-        url = resolve_url(None)
-        if url.startswith("sqlite:///"):
-            path = Path(url[len("sqlite:///"):])
-            if not path.exists():
-                return None
         with Library(url) as lib:
             cs = _from_library(lib)
     except Exception:  # noqa: BLE001 - an unreadable or uninitialised database: use the files

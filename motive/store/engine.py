@@ -12,11 +12,12 @@ after waiting for the lock they see what the previous writer committed.
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 from sqlalchemy import Engine, create_engine, event
 from sqlalchemy.engine import make_url
+
+from .._dburl import default_url, resolve_url
 
 __all__ = ["default_url", "resolve_url", "make_engine", "BUSY_TIMEOUT_MS", "WRITE_LOCK_KEY", "MissingDriverError", "is_postgres"]
 
@@ -33,34 +34,6 @@ _EXTRAS = {"psycopg": "postgres", "psycopg2": "postgres"}
 
 class MissingDriverError(ImportError):
     """The database driver of a URL is not installed; the message names the extra that brings it."""
-
-
-def default_url() -> str:
-    """``sqlite:///`` + ``library.db`` in the user's data folder for motive.
-
-    The folder is :func:`platformdirs.user_data_dir`: on Linux
-    ``$XDG_DATA_HOME/motive`` (default ``~/.local/share/motive``), on macOS
-    ``~/Library/Application Support/motive``, on Windows
-    ``%LOCALAPPDATA%\\motive``.
-    """
-    from platformdirs import user_data_dir  # noqa: PLC0415
-
-    return f"sqlite:///{Path(user_data_dir('motive', appauthor=False)) / 'library.db'}"
-
-
-def resolve_url(url: str | None = None) -> str:
-    """The URL to use: ``url``, else ``$MOTIVE_DB``, else :func:`default_url`.
-
-    A bare path (no ``://``) is taken as an SQLite file. ``postgresql://``
-    without a driver means psycopg 3 (``postgresql+psycopg://``), the driver
-    of the ``motive[postgres]`` extra.
-    """
-    url = url or os.environ.get("MOTIVE_DB") or default_url()
-    if "://" not in url:
-        url = f"sqlite:///{Path(url).expanduser()}"
-    elif url.startswith(("postgresql://", "postgres://")):
-        url = "postgresql+psycopg://" + url.split("://", 1)[1]
-    return url
 
 
 def is_postgres(engine_or_url: Engine | str) -> bool:
