@@ -305,6 +305,22 @@ class Features:
         self.cache[key] = out
         return out
 
+    def _joint_speeds(self, dt: Array) -> tuple[dict[Any, int], Array]:
+        """Angular speed (rad/s) of every moving joint's local orientation between samples, ``(T - 1, n)``,
+        one column per joint (the dict gives the column); all joints at once, shared by every set of joints."""
+        out = self.cache.get("joint speeds")
+        if out is None:
+            names = [j for j in self.body.joints if self.local(j).ndim != 1]
+            if names:
+                Q = np.stack([self.local(j) for j in names], axis=1)
+                S = R.angle_between(Q[1:], Q[:-1]) / dt[:, None]
+            else:
+                S = np.zeros((dt.size, 0))
+            col: dict[Any, int] = {j: k for k, j in enumerate(names)}
+            col.update({self.body.index(j): k for k, j in enumerate(names)})  # by index too, as local() takes both
+            out = self.cache["joint speeds"] = (col, S)
+        return out
+
     def _speed_from_samples(self, joints: list[str] | None) -> tuple[float, float, float]:
         t = self.times
         if t.size < 2:
@@ -313,11 +329,13 @@ class Features:
         dt = np.diff(t)
         dt = np.where(dt <= 0, 1e-9, dt)
         speed = np.zeros(t.size - 1)
+        col, S = self._joint_speeds(dt)
         for j in names:
-            q = self.local(j)
-            if q.ndim == 1:
+            k = col.get(j)
+            if k is None:
+                self.local(j)  # a joint the body lacks raises as local() does; a still one adds nothing
                 continue
-            speed = np.maximum(speed, R.angle_between(q[1:], q[:-1]) / dt)
+            speed = np.maximum(speed, S[:, k])
         peak = float(speed.max()) if speed.size else 0.0
         if peak <= 1e-9:
             return 0.0, 0.0, 0.0
