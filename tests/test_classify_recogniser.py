@@ -131,6 +131,9 @@ def test_detectors_are_defined_once_and_expand_by_side(tmp_path: Path):
     bad.write_text('[detector.w]\nkind = "swing"\nsegment = ["a", "b"]\nmax_seconds = 0\n')
     with pytest.raises(ValueError, match="detector.w: max_seconds must be > 0"):
         load_detectors(bad)
+    bad.write_text('[detector.v]\nkind = "swing"\nsegment = ["a", "b"]\nrival = "nothing"\n')
+    with pytest.raises(ValueError, match="detector v: rival 'nothing' names no other angle swing detector"):
+        load_detectors(bad)
     bad.write_text('[detector.z]\nwhen = {ref = "nothing"}\n')
     with pytest.raises(ValueError, match="ref 'nothing' names no state detector"):
         load_detectors(bad)
@@ -192,6 +195,34 @@ def test_swings_seconds_apart_are_no_wave(rec):
     assert "raise_right_hand" in names and not any(n.startswith("wave") for n in names), names
     ds = load_detectors()
     assert ds["right_hand_swing"].max_seconds == 2.5 and math.isinf(ds["right_hand_curl"].max_seconds)
+    assert ds["right_hand_swing"].rival == "right_hand_curl" and ds["left_hand_curl"].rival == "left_hand_swing"
+
+
+def _sway_and_curl(sideways_deg: float, curl_deg: float):
+    """The hand held up ahead of the chest swings sideways at the elbow by ``sideways_deg`` while it curls
+    up and back at the wrist by ``curl_deg``, in step (six swings of 0.35 s)."""
+    def swings(ax, deg):
+        return [(0, simple(quat(math.radians(deg if k else deg / 2), axis(*[(1 if k % 2 == 0 else -1) * c for c in ax])),
+                           ease(), 0.35)) for k in range(6)]
+
+    curl = swings(FWD, curl_deg)
+    return super_movement({
+        "right_shoulder": [(0, simple(quat(math.radians(45), axis(*FWD)), ease(), 0.8))],
+        "right_elbow": [(0, simple(quat(math.radians(60), axis(*FWD)), ease(), 0.8))] + swings((0, 0, -1), sideways_deg),
+        "right_wrist": [(0.8, curl[0][1])] + curl[1:],
+    })
+
+
+@pytest.mark.parametrize("sideways, curl, expected, kept", [(40, 20, "wave_right_hand", "right_hand_swing"),
+                                                            (15, 50, "beckon", "right_hand_curl")])
+def test_the_larger_of_sideways_swing_and_curl_decides(rec, sideways, curl, expected, kept):
+    """A hand that swings sideways and curls at once waves when the sideways swing is larger and beckons
+    when the curl is: only the larger movement's swings are events."""
+    mv = _sway_and_curl(sideways, curl)
+    f, events = rec.events(rec.trajectory(mv))
+    moved = {e.token for e in events if e.token in ("right_hand_swing", "right_hand_curl")}
+    assert moved == {kept}, moved
+    assert rec.classify(mv).names[0] == expected
 
 
 def test_wave_at_the_wrist_and_at_chest_height(rec):

@@ -157,6 +157,9 @@ class Detector:
     max_seconds : float
         Swing detectors: the longest a swing (turning point to turning point) may take, seconds;
         a longer one is no swing (``inf``: every swing counts).
+    rival : str or None
+        Swing detectors: another angle swing detector of the same segment; a swing counts only
+        when it is at least as large as the rival's signal moves over the same time.
     joints : tuple of str
         The joints whose motion times the onset of a state.
     """
@@ -177,6 +180,7 @@ class Detector:
     reference: tuple[float, float, float] | None = None
     minus: tuple[str, str] | None = None
     max_seconds: float = math.inf
+    rival: str | None = None
 
     @property
     def tokens(self) -> tuple[str, ...]:
@@ -252,6 +256,10 @@ class DetectorSet:
         for d in self.detectors.values():
             if d.kind == "swing" and d.during is not None and d.during not in self.detectors:
                 raise ValueError(f"{source}: detector {d.name}: during {d.during!r} names no detector")
+            if d.rival is not None:
+                r = self.detectors.get(d.rival)
+                if r is None or r.kind != "swing" or r.measure != "angle" or r.minus is not None or r is d:
+                    raise ValueError(f"{source}: detector {d.name}: rival {d.rival!r} names no other angle swing detector")
 
     def __getitem__(self, name: str) -> Detector:
         return self.detectors[name]
@@ -274,7 +282,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
              "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot",
-             "min_travel", "minus", "max_seconds"}
+             "min_travel", "minus", "max_seconds", "rival"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
@@ -298,6 +306,9 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         rel = float(d.get("relative", 0.35))
         if not (floor > 0 and 0 <= rel < 1):
             raise ValueError(f"{where}: floor must be > 0 and relative in [0, 1)")
+        rival = d.get("rival")
+        if rival is not None and (not isinstance(rival, str) or d.get("measure", "angle") != "angle"):
+            raise ValueError(f"{where}: rival must name another angle swing detector, got {rival!r}")
         mx = float(d.get("max_seconds", math.inf))
         if not mx > 0:
             raise ValueError(f"{where}: max_seconds must be > 0, got {d.get('max_seconds')!r}")
@@ -312,7 +323,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
                         d.get("during"), floor, rel, joints=(seg[0], seg[1], *(minus or ())), measure=measure,
                         ends=bool(d.get("ends", False)),
                         reference=_vec(d["reference"], f"{where}: reference") if "reference" in d else None,
-                        minus=(minus[0], minus[1]) if minus is not None else None, max_seconds=mx)
+                        minus=(minus[0], minus[1]) if minus is not None else None, max_seconds=mx, rival=rival)
     if kind == "travel":
         j = d.get("joint")
         sp = d.get("min_speed")
@@ -684,8 +695,26 @@ def _opposed(d: Detector, f: Features, idx: NDArray[np.int64]) -> NDArray[np.boo
     return (da * db < 0) & (np.minimum(np.abs(da), np.abs(db)) >= OPPOSED_SHARE * total)
 
 
-def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> list[Event]:
-    """Swing events of ``d`` on ``f`` within the samples where ``gate`` holds (see the module docstring)."""
+def _ranges(x: Array, tp: NDArray[np.int64]) -> Array:
+    """``max - min`` of ``x`` ``(T,)`` between each pair of consecutive indices ``tp`` (inclusive), ``(K - 1,)``."""
+    lo, hi = int(tp[0]), int(tp[-1])
+    seg = x[lo: hi + 1]
+    at = tp[:-1] - lo
+    # each stretch [tp[k], tp[k+1]] includes its end: reduce over the samples up to (not including) the
+    # next start, then fold in the end sample
+    mx = np.maximum(np.maximum.reduceat(seg[:-1], at), x[tp[1:]])
+    mn = np.minimum(np.minimum.reduceat(seg[:-1], at), x[tp[1:]])
+    return mx - mn
+
+
+def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival: Detector | None = None,
+                 rival_gate: NDArray[np.bool_] | None = None) -> list[Event]:
+    """Swing events of ``d`` on ``f`` within the samples where ``gate`` holds (see the module docstring).
+
+    With ``rival`` (``d.rival``'s detector; its gate ``rival_gate``, ``(T,)``, ``None``: always), a swing
+    throughout which the rival's gate also holds counts only when it is at least as large as the rival's
+    signal moves over the same time (its range, degrees, between the swing's turning points): where both
+    movements could be made, the larger of the two decides what the segment is doing."""
     t = f.times
     if t.size < 3:
         return []
@@ -694,6 +723,7 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
     if not runs:
         return []
     s = swing_signal(d, f)
+    r_sig = swing_signal(rival, f) if rival is not None else s
     out: list[Event] = []
     for a, b in runs:
         seg = s[a:b]
@@ -715,6 +745,12 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None) -> li
             conf = np.where(_opposed(d, f, a + tp), conf, 0.0)
         if math.isfinite(d.max_seconds):
             conf = np.where(np.diff(t[a + tp]) <= d.max_seconds, conf, 0.0)
+        if rival is not None:
+            contest = np.ones(tp.size - 1, dtype=bool)
+            if rival_gate is not None:  # the rival's gate held from each swing's start to its end
+                out_of = np.concatenate([[0], np.cumsum(~rival_gate[a:b])])
+                contest = out_of[tp[1:] + 1] == out_of[tp[:-1]]
+            conf = np.where(contest & (amp < _ranges(r_sig[a:b], tp)), 0.0, conf)
         for k in np.nonzero(conf >= 0.5)[0].tolist():
             out.append(Event(d.name, float(t[a + tp[k]]), float(t[a + tp[k + 1]]), float(conf[k]), d.name,
                              float(amp[k])))
@@ -817,5 +853,7 @@ def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None, *
             out[d.name] = state_events(d, f, assume_entry)
         else:
             gate = state_of(detectors[d.during], f) if d.during is not None else None
-            out[d.name] = swing_events(d, f, gate)
+            rival = detectors[d.rival] if d.rival is not None else None
+            rival_gate = state_of(detectors[rival.during], f) if rival is not None and rival.during is not None else None
+            out[d.name] = swing_events(d, f, gate, rival, rival_gate)
     return out
