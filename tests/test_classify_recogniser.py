@@ -119,6 +119,7 @@ def test_fidgets_and_missing_events_cost_probability():
 def test_detectors_are_defined_once_and_expand_by_side(tmp_path: Path):
     ds = load_detectors()
     assert {"right_hand_up", "left_hand_up", "right_hand_swing", "left_hand_swing"} <= set(ds.detectors)
+    assert ds["right_hand_swing"].rival == "right_hand_curl" and ds["left_hand_curl"].rival == "left_hand_swing"
     # every grammar terminal is emitted by a detector
     assert default_event_grammar().terminals <= ds.terminals
     bad = tmp_path / "d.toml"
@@ -127,9 +128,6 @@ def test_detectors_are_defined_once_and_expand_by_side(tmp_path: Path):
         load_detectors(bad)
     bad.write_text('[detector.y]\nkind = "swing"\nsegment = ["a"]\n')
     with pytest.raises(ValueError, match="detector.y: segment"):
-        load_detectors(bad)
-    bad.write_text('[detector.w]\nkind = "swing"\nsegment = ["a", "b"]\nmax_seconds = 0\n')
-    with pytest.raises(ValueError, match="detector.w: max_seconds must be > 0"):
         load_detectors(bad)
     bad.write_text('[detector.v]\nkind = "swing"\nsegment = ["a", "b"]\nrival = "nothing"\n')
     with pytest.raises(ValueError, match="detector v: rival 'nothing' names no other angle swing detector"):
@@ -167,35 +165,6 @@ def test_jitter_makes_no_swing(rec):
     noisy = Trajectory(tr.times, tr.joints, local, g, p, body, tr.movement)
     names = rec.classify(noisy).names
     assert "raise_right_hand" in names and not any(n.startswith("wave") for n in names), names
-
-
-def _two_flicks(hold: float):
-    """The raised hand flicks out and back (25 degrees at the elbow), is held still ``hold`` s, and flicks
-    out and back again: the tilts of a hand arriving into a raise and leaving it."""
-    out = (0, 0, -1)
-
-    def flick(sign: int, delay: float = 0.0):
-        return (delay, simple(quat(math.radians(25), axis(*[sign * c for c in out])), ease(), 0.3))
-
-    return super_movement({
-        "right_shoulder": [(0, simple(quat(math.radians(85), axis(*out)), ease(), 0.8))],
-        "right_elbow": [(0, simple(quat(math.radians(90), axis(*out)), ease(), 0.8)),
-                        flick(1), flick(-1), flick(1, hold), flick(-1)],
-    })
-
-
-def test_swings_seconds_apart_are_no_wave(rec):
-    """A wave is rhythmic: the same two flicks in quick succession are a (short) wave, but with the hand
-    held still for 6 s between them the turning points are over 2.5 s apart: no swings, a raise."""
-    quick = _swings(rec, _two_flicks(0.2))
-    assert len(quick) >= 2 and max(e.end - e.start for e in quick) < 1.0
-    assert rec.classify(_two_flicks(0.2)).names[0] == "wave_right_hand"
-    assert _swings(rec, _two_flicks(6.0)) == []
-    names = rec.classify(_two_flicks(6.0)).names
-    assert "raise_right_hand" in names and not any(n.startswith("wave") for n in names), names
-    ds = load_detectors()
-    assert ds["right_hand_swing"].max_seconds == 2.5 and math.isinf(ds["right_hand_curl"].max_seconds)
-    assert ds["right_hand_swing"].rival == "right_hand_curl" and ds["left_hand_curl"].rival == "left_hand_swing"
 
 
 def _sway_and_curl(sideways_deg: float, curl_deg: float):

@@ -60,21 +60,30 @@ def slice_rows():
     return rows
 
 
+@pytest.fixture(scope="module")
+def suite_sample():
+    """Every fifth movement of the scored suite itself (``suite_specs(1050, 0)``, 210 movements): its mix of
+    variations, which a slice of one movement per label and seed does not have (those draw milder ones)."""
+    rows = [evaluate_styles.run_one(s) for s in suite_specs(1050, 0)[::5]]
+    assert not [r["error"] for r in rows if r["error"]]
+    return rows
+
+
 def _accuracy(rows) -> tuple[float, list]:
     return sum(r["correct"] for r in rows) / len(rows), [(r["label"], r["predicted"]) for r in rows if not r["correct"]]
 
 
 def test_a_slice_of_the_style_suite_does_not_regress(slice_rows):
-    """What the recogniser reaches today (0.968 on this slice, 0.937 on the whole suite): a floor against regressions."""
+    """What the recogniser reaches today (1.000 on this slice, 0.943 on the whole suite): a floor against regressions."""
     acc, wrong = _accuracy(slice_rows)
-    assert acc >= 0.93, wrong
+    assert acc >= 0.95, wrong
 
 
 @pytest.mark.xfail(strict=True, reason="issue 11's acceptance floor (0.97) is not reached yet: the recogniser measures "
-                                       "0.937 on the 1,050-movement suite (scripts/evaluate_styles.py); when this passes, "
-                                       "drop the mark")
-def test_a_slice_of_the_style_suite_is_recognised_at_the_floor(slice_rows):
-    acc, wrong = _accuracy(slice_rows)
+                                       "0.943 on the 1,050-movement suite (scripts/evaluate_styles.py), 0.938 on this "
+                                       "sample of it; when this passes, drop the mark")
+def test_a_sample_of_the_style_suite_is_recognised_at_the_floor(suite_sample):
+    acc, wrong = _accuracy(suite_sample)
     assert acc >= 0.97, wrong
-    gestures = [r for r in slice_rows if r["label"] in GESTURES]
+    gestures = [r for r in suite_sample if r["label"] in GESTURES]
     assert all(r["correct"] for r in gestures), wrong

@@ -39,10 +39,6 @@ its events are the grammar's terminals. Two kinds:
     that second segment's (one limb against the other): it swings when the
     two swing in opposition (the arms of walking and running) and stays
     still when they swing together (clapping, a two-handed wave).
-    With ``max_seconds`` a swing counts only when it takes at most that long
-    from turning point to turning point (a rhythmic oscillation's swings
-    follow each other within a second or two; a tilt into a hold and another
-    out of it, seconds apart, are no swings).
 
 Sided detectors (``sided = true``) are written once with ``{side}`` (and
 ``{other}``, ``{out}`` = the axis pointing away from the body on that side:
@@ -154,9 +150,6 @@ class Detector:
     measure, ends, reference
         Swing detectors: ``"angle"`` or ``"length"``; whether the stretch's
         ends count as turning points; the axis angles are measured from.
-    max_seconds : float
-        Swing detectors: the longest a swing (turning point to turning point) may take, seconds;
-        a longer one is no swing (``inf``: every swing counts).
     rival : str or None
         Swing detectors: another angle swing detector of the same segment; a swing counts only
         when it is at least as large as the rival's signal moves over the same time.
@@ -179,7 +172,6 @@ class Detector:
     ends: bool = False
     reference: tuple[float, float, float] | None = None
     minus: tuple[str, str] | None = None
-    max_seconds: float = math.inf
     rival: str | None = None
 
     @property
@@ -282,7 +274,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
              "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot",
-             "min_travel", "minus", "max_seconds", "rival"}
+             "min_travel", "minus", "rival"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
@@ -309,9 +301,6 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         rival = d.get("rival")
         if rival is not None and (not isinstance(rival, str) or d.get("measure", "angle") != "angle"):
             raise ValueError(f"{where}: rival must name another angle swing detector, got {rival!r}")
-        mx = float(d.get("max_seconds", math.inf))
-        if not mx > 0:
-            raise ValueError(f"{where}: max_seconds must be > 0, got {d.get('max_seconds')!r}")
         measure = d.get("measure", "angle")
         if measure not in ("angle", "length"):
             raise ValueError(f"{where}: measure must be 'angle' or 'length', got {measure!r}")
@@ -323,7 +312,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
                         d.get("during"), floor, rel, joints=(seg[0], seg[1], *(minus or ())), measure=measure,
                         ends=bool(d.get("ends", False)),
                         reference=_vec(d["reference"], f"{where}: reference") if "reference" in d else None,
-                        minus=(minus[0], minus[1]) if minus is not None else None, max_seconds=mx, rival=rival)
+                        minus=(minus[0], minus[1]) if minus is not None else None, rival=rival)
     if kind == "travel":
         j = d.get("joint")
         sp = d.get("min_speed")
@@ -743,8 +732,6 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
         conf = np.minimum(1.0, amp / hyst)
         if d.minus is not None:
             conf = np.where(_opposed(d, f, a + tp), conf, 0.0)
-        if math.isfinite(d.max_seconds):
-            conf = np.where(np.diff(t[a + tp]) <= d.max_seconds, conf, 0.0)
         if rival is not None:
             contest = np.ones(tp.size - 1, dtype=bool)
             if rival_gate is not None:  # the rival's gate held from each swing's start to its end
