@@ -39,6 +39,11 @@ its events are the grammar's terminals. Two kinds:
     that second segment's (one limb against the other): it swings when the
     two swing in opposition (the arms of walking and running) and stays
     still when they swing together (clapping, a two-handed wave).
+    With ``rival = NAME`` (another angle swing detector of the same segment,
+    in another plane) a swing made where the rival's gate holds too counts
+    only when it is at least as large as the rival's signal moves between
+    the same turning points: the larger movement decides (a wave's sideways
+    swing against a beckon's curl).
 
 Sided detectors (``sided = true``) are written once with ``{side}`` (and
 ``{other}``, ``{out}`` = the axis pointing away from the body on that side:
