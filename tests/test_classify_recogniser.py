@@ -119,6 +119,7 @@ def test_fidgets_and_missing_events_cost_probability():
 def test_detectors_are_defined_once_and_expand_by_side(tmp_path: Path):
     ds = load_detectors()
     assert {"right_hand_up", "left_hand_up", "right_hand_swing", "left_hand_swing"} <= set(ds.detectors)
+    assert ds["right_hand_swing"].rival == "right_hand_curl" and ds["left_hand_curl"].rival == "left_hand_swing"
     # every grammar terminal is emitted by a detector
     assert default_event_grammar().terminals <= ds.terminals
     bad = tmp_path / "d.toml"
@@ -127,6 +128,9 @@ def test_detectors_are_defined_once_and_expand_by_side(tmp_path: Path):
         load_detectors(bad)
     bad.write_text('[detector.y]\nkind = "swing"\nsegment = ["a"]\n')
     with pytest.raises(ValueError, match="detector.y: segment"):
+        load_detectors(bad)
+    bad.write_text('[detector.v]\nkind = "swing"\nsegment = ["a", "b"]\nrival = "nothing"\n')
+    with pytest.raises(ValueError, match="detector v: rival 'nothing' names no other angle swing detector"):
         load_detectors(bad)
     bad.write_text('[detector.z]\nwhen = {ref = "nothing"}\n')
     with pytest.raises(ValueError, match="ref 'nothing' names no state detector"):
@@ -161,6 +165,33 @@ def test_jitter_makes_no_swing(rec):
     noisy = Trajectory(tr.times, tr.joints, local, g, p, body, tr.movement)
     names = rec.classify(noisy).names
     assert "raise_right_hand" in names and not any(n.startswith("wave") for n in names), names
+
+
+def _sway_and_curl(sideways_deg: float, curl_deg: float):
+    """The hand held up ahead of the chest swings sideways at the elbow by ``sideways_deg`` while it curls
+    up and back at the wrist by ``curl_deg``, in step (six swings of 0.35 s)."""
+    def swings(ax, deg):
+        return [(0, simple(quat(math.radians(deg if k else deg / 2), axis(*[(1 if k % 2 == 0 else -1) * c for c in ax])),
+                           ease(), 0.35)) for k in range(6)]
+
+    curl = swings(FWD, curl_deg)
+    return super_movement({
+        "right_shoulder": [(0, simple(quat(math.radians(45), axis(*FWD)), ease(), 0.8))],
+        "right_elbow": [(0, simple(quat(math.radians(60), axis(*FWD)), ease(), 0.8))] + swings((0, 0, -1), sideways_deg),
+        "right_wrist": [(0.8, curl[0][1])] + curl[1:],
+    })
+
+
+@pytest.mark.parametrize("sideways, curl, expected, kept", [(40, 20, "wave_right_hand", "right_hand_swing"),
+                                                            (15, 50, "beckon", "right_hand_curl")])
+def test_the_larger_of_sideways_swing_and_curl_decides(rec, sideways, curl, expected, kept):
+    """A hand that swings sideways and curls at once waves when the sideways swing is larger and beckons
+    when the curl is: only the larger movement's swings are events."""
+    mv = _sway_and_curl(sideways, curl)
+    f, events = rec.events(rec.trajectory(mv))
+    moved = {e.token for e in events if e.token in ("right_hand_swing", "right_hand_curl")}
+    assert moved == {kept}, moved
+    assert rec.classify(mv).names[0] == expected
 
 
 def test_wave_at_the_wrist_and_at_chest_height(rec):
