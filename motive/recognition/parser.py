@@ -167,51 +167,37 @@ class EventParser:
         self._by_first_of: dict[frozenset, dict[Any, list[int]]] = {}
         self._lc: dict[frozenset, frozenset] = {}
 
+    def _terminals_below(self, symbol: str, first_only: bool) -> frozenset:
+        """The terminals reached from ``symbol`` through every right-hand side (or only their first symbols)."""
+        seen: set[str] = set()
+        terms: set[str] = set()
+        stack = [symbol]
+        while stack:
+            s = stack.pop()
+            if s in seen:
+                continue
+            seen.add(s)
+            for p in self.grammar.productions(lhs=Nonterminal(s)):
+                for x in p.rhs()[:1] if first_only else p.rhs():
+                    if isinstance(x, Nonterminal):
+                        stack.append(str(x))
+                    else:
+                        terms.add(x)
+        return frozenset(terms)
+
     def terminals_of(self, symbol: str) -> frozenset:
         """The terminals ``symbol`` can derive (its alphabet)."""
         out = self._reach.get(symbol)
         if out is None:
-            seen: set[str] = set()
-            terms: set[str] = set()
-            stack = [symbol]
-            while stack:
-                s = stack.pop()
-                if s in seen:
-                    continue
-                seen.add(s)
-                for p in self.grammar.productions(lhs=Nonterminal(s)):
-                    for x in p.rhs():
-                        if isinstance(x, Nonterminal):
-                            stack.append(str(x))
-                        else:
-                            terms.add(x)
-            out = self._reach[symbol] = frozenset(terms)
+            out = self._reach[symbol] = self._terminals_below(symbol, first_only=False)
         return out
 
     def first_terminals(self, symbol: str) -> frozenset | None:
         """The terminals a derivation of ``symbol`` can begin with (every constituent begins on a real event),
         or ``None`` when the grammar has empty rules (then any may)."""
-        if symbol in self._first:
-            return self._first[symbol]
-        out: frozenset | None = None
-        if all(self.rhs):
-            seen: set[str] = set()
-            terms: set[str] = set()
-            stack = [symbol]
-            while stack:
-                s = stack.pop()
-                if s in seen:
-                    continue
-                seen.add(s)
-                for p in self.grammar.productions(lhs=Nonterminal(s)):
-                    x = p.rhs()[0]
-                    if isinstance(x, Nonterminal):
-                        stack.append(str(x))
-                    else:
-                        terms.add(x)
-            out = frozenset(terms)
-        self._first[symbol] = out
-        return out
+        if symbol not in self._first:
+            self._first[symbol] = self._terminals_below(symbol, first_only=True) if all(self.rhs) else None
+        return self._first[symbol]
 
     def _left_corners(self, symbols: frozenset) -> frozenset:
         """``symbols`` and every nonterminal that can begin a derivation of one of them."""
