@@ -233,12 +233,13 @@ def test_batch_reads_strictly_unless_lenient(clips, tmp_path, capsys):
 
 def _slow_job(job):
     import time as _time
-    _time.sleep(0.3)
-    return {"file": job.path, "sha256": job.sha256, "task": job.task, "ok": True, "error": None, "result": None, "seconds": 0.3}
+    _time.sleep(0.5)
+    return {"file": job.path, "sha256": job.sha256, "task": job.task, "ok": True, "error": None, "result": None, "seconds": 0.5}
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the workers see the patched job through fork (Linux)")
 def test_stopping_early_drops_the_queued_jobs(monkeypatch):
-    """Ctrl-C or a reader that stops: the pool does not run the 40 queued jobs first."""
+    """Ctrl-C or a reader that stops: the pool does not run the 40 queued jobs first (10 s on 2 workers)."""
     import time
 
     import motive.batch as batch
@@ -249,4 +250,4 @@ def test_stopping_early_drops_the_queued_jobs(monkeypatch):
     results = batch._local(jobs, 2, 0)
     first = next(results)
     results.close()  # what an interrupted loop does (GeneratorExit at the yield)
-    assert first["ok"] and time.perf_counter() - t0 < 3.0  # all 40 would take 6 s on 2 workers
+    assert first["ok"] and time.perf_counter() - t0 < 5.0  # all 40 would take 10 s on 2 workers

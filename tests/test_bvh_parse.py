@@ -353,3 +353,21 @@ def test_read_bvh_from_a_pipe(tmp_path: Path) -> None:
         assert read_bvh(fifo) == parse_bvh(SIMPLE)
     finally:
         writer.join(timeout=10)
+
+
+@pytest.mark.parametrize("encoding", ["utf-8-sig", "utf-16"])
+def test_read_bvh_with_a_byte_order_mark_reads_the_rows_from_the_right_byte(tmp_path: Path, encoding: str) -> None:
+    """Decoding drops the BOM: the rows' byte offset must count it, or numpy starts inside the Frame Time."""
+    text = _chain(4)
+    p = tmp_path / "bom.bvh"
+    p.write_bytes(text.encode(encoding))
+    got, want = read_bvh(p, encoding=encoding), parse_bvh(text)
+    assert got == want
+    one = "HIERARCHY\nROOT r\n{\n  OFFSET 0 0 0\n  CHANNELS 1 Xrotation\n  End Site\n  {\n    OFFSET 0 1 0\n  }\n}\n" \
+          "MOTION\nFrames: 3\nFrame Time: 0.0083333\n10\n20\n"
+    p.write_bytes(one.encode(encoding))
+    with pytest.raises(BVHError, match="3 frames"):
+        read_bvh(p, encoding=encoding)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", BVHWarning)
+        assert read_bvh(p, encoding=encoding, strict=False).motion[:, 0].tolist() == [10.0, 20.0]

@@ -534,7 +534,8 @@ def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: Position
     if end >= len(text) or not text[end].isspace():  # the frame time may go on after the bytes read
         return None
     joints = _joints(nodes)
-    start = end if text.isascii() else len(text[:end].encode(encoding))
+    # the byte offset of the rows (a byte-order mark that decoding dropped counts: encode puts it back)
+    start = len(text[:end].encode(encoding))
     fh.seek(start)
     motion = _fast_motion(fh, n_frames, sum(len(j.channels) for j in joints), os.fstat(fh.fileno()).st_size - start,
                           check=False)

@@ -62,7 +62,7 @@ def find(trajectory_or_movement: Any, classes: Any = None, *, body: Body | None 
 
 
 def classify_trajectory(traj: Any, classes: Any = None, *, explain: bool = True, near_misses: bool = False) -> Result:
-    """:func:`classify` of a sampled or captured trajectory (kept for earlier callers)."""
+    """:func:`classify` of a sampled or captured trajectory (the same as ``classify(traj, classes=classes)``)."""
     return _recogniser(classes).classify(traj, explain=explain, near_misses=near_misses)
 
 

@@ -621,7 +621,7 @@ class Recogniser:
 
     def classify_trajectory(self, traj: Trajectory, *, explain: bool = True, near_misses: bool = False,
                             classes: Iterable[str] | None = None) -> Result:
-        """:meth:`classify` of a sampled or captured trajectory (kept for earlier callers)."""
+        """:meth:`classify` of a sampled or captured trajectory (the same as ``classify(traj)``)."""
         return self.classify(traj, explain=explain, near_misses=near_misses, classes=classes)
 
     def classify_many(self, movements: Sequence[Any], initial: Any = None, body: Body | None = None, *,
