@@ -230,3 +230,25 @@ def test_one_recogniser_cache(rec):
     from motive import examples
 
     assert classify(examples.salute(), classes=LIBRARY_DIR).names == rec.classify(examples.salute()).names
+
+
+def test_the_cache_sees_an_edited_class_file(tmp_path):
+    """A notebook that edits its class file gets a recogniser of the new classes, not the first one."""
+    import os
+    import shutil
+
+    from motive.recognition.recogniser import recogniser_for
+
+    lib = tmp_path / "library"
+    shutil.copytree(LIBRARY_DIR, lib)
+    a = recogniser_for(lib)
+    assert recogniser_for(lib) is a and "beckon" in a.classes.classes
+    f = lib / "classes.toml"
+    text = f.read_text()
+    start = text.index("[class.beckon]")
+    end = text.index("\n[", start + 1)
+    f.write_text(text[:start] + text[end + 1:])
+    st = f.stat()
+    os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns + 1_000_000_000))
+    b = recogniser_for(lib)
+    assert b is not a and "beckon" not in b.classes.classes

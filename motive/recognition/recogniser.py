@@ -1007,8 +1007,26 @@ def open_members(movement: SuperMovement, count: int = 24, seed: int = 0) -> lis
     return out
 
 
-#: This process's recognisers by class source (``None``: the default classes), built once each.
+#: This process's recognisers by class source (``None``: the default classes), built once each;
+#: the most recent :data:`_CACHE_SIZE` are kept.
 _RECOGNISERS: dict[Any, Recogniser] = {}
+_CACHE_SIZE = 16
+
+
+def _files_stamp(classes: Any) -> tuple:
+    """``(file, mtime, size)`` of the library files a folder or file source names (empty for others):
+    a source edited since its recogniser was built gets a new one."""
+    if not isinstance(classes, (str, Path)):
+        return ()
+    try:
+        p = Path(classes)
+        if not p.exists():  # a store URL
+            return ()
+        from ..notation.reader import library_files  # noqa: PLC0415
+
+        return tuple((str(f), st.st_mtime_ns, st.st_size) for f in library_files([p]) for st in [f.stat()])
+    except (OSError, ValueError):
+        return ()
 
 
 def default_recogniser() -> Recogniser:
@@ -1019,15 +1037,19 @@ def default_recogniser() -> Recogniser:
 def recogniser_for(classes: Any = None) -> Recogniser:
     """The recogniser over ``classes``: ``None`` the default classes, a :class:`Recogniser` itself, a
     source :func:`~motive.recognition.classes.load_classes` reads (a folder, a file, a store URL) built
-    once per process and shared; a source that cannot be a key (a ``ClassSet``) is built each time."""
+    once per process and shared (again when a source file or folder has changed since); a source that
+    cannot be a key (a ``ClassSet``) is built each time."""
     if isinstance(classes, Recogniser):
         return classes
     try:
-        key = None if classes is None else ("source", str(classes) if isinstance(classes, Path) else classes)
+        key = None if classes is None else ("source", str(classes) if isinstance(classes, Path) else classes,
+                                            _files_stamp(classes))
         hash(key)
     except TypeError:
         return Recogniser(classes)
     rec = _RECOGNISERS.get(key)
     if rec is None:
+        if len(_RECOGNISERS) >= _CACHE_SIZE:
+            _RECOGNISERS.pop(next(k for k in _RECOGNISERS if k is not None))
         rec = _RECOGNISERS[key] = Recogniser(classes)
     return rec
