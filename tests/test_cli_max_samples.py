@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from motive import axis, linear, quat, simple, super_movement
@@ -68,6 +68,7 @@ def test_max_samples_must_be_a_whole_number(capsys):
 
 @settings(max_examples=200, deadline=None)
 @given(st.floats(0, 1e4), st.floats(0, 100), st.floats(0.01, 1e3))
+@example(1.0, 1e-9, 1.0)  # a last frame 1e-9 s short: frame_count had added it, frame_times had not
 def test_frame_count_is_the_length_of_frame_times(start, span, fps):
     assert frame_count(start, start + span, fps) == len(frame_times(start, start + span, fps))
 

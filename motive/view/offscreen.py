@@ -150,7 +150,7 @@ def frame_count(start: float, end: float, fps: float) -> float:
     if not math.isfinite(span):
         return math.inf
     n = math.floor(span + 1e-9) + 1
-    return float(n + ((n - 1) / fps < (end - start) - 1e-9))
+    return float(n + (start + (n - 1) / fps < end - 1e-9))  # the very comparison frame_times makes
 
 
 def frame_times(start: float, end: float, fps: float) -> NDArray[np.float64]:
