@@ -31,7 +31,7 @@ from ..body import Body, Pose, default_body
 from ..cli import CommandError
 from ._capture import add_capture_arguments, capture_error, read_capture
 from ._limits import add_max_samples, limit_error
-from ._source import entry_parts
+from ._source import entry_parts, read_toml
 
 __all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "resolve_pose", "EXAMPLES", "add_movement_arguments"]
 
@@ -201,14 +201,7 @@ def _entry_parts(entry: Any, lookup: _Lookup, doc: Any = None) -> tuple[Body, Po
 
 def _from_toml(path: Path, args: argparse.Namespace) -> Resolved:
     """The one movement defined in a library file (its pose and body from the file or the library)."""
-    from ..notation import NotationError, read_paths  # noqa: PLC0415
-
-    if not path.is_file():
-        raise CommandError(f"{path}: no such file")
-    try:
-        doc = read_paths([path], check_refs=False)
-    except NotationError as exc:
-        raise CommandError(str(exc)) from None
+    doc = read_toml(path)
     movements = [e for e in doc.movements if not e.is_simple]  # simple movements are parts, not something to show
     if len(movements) != 1:
         names = ", ".join(e.name for e in movements)
@@ -228,14 +221,7 @@ def resolve_pose(spec: str, args: argparse.Namespace) -> Pose | None:
         return None
     path = Path(spec)
     if path.suffix.lower() == ".toml":
-        from ..notation import NotationError, read_paths  # noqa: PLC0415
-
-        if not path.is_file():
-            raise CommandError(f"{path}: no such file")
-        try:
-            poses = read_paths([path], check_refs=False).poses
-        except NotationError as exc:
-            raise CommandError(str(exc)) from None
+        poses = read_toml(path).poses
         if len(poses) != 1:
             raise CommandError(f"{path}: defines {len(poses)} poses; --initial needs a file with one")
         return poses[0].pose

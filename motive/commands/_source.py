@@ -24,7 +24,7 @@ from typing import Any, Callable
 
 from ..cli import CommandError
 
-__all__ = ["Source", "open_store", "class_source", "recogniser", "entry_parts"]
+__all__ = ["Source", "open_store", "class_source", "recogniser", "entry_parts", "read_toml"]
 
 
 def open_store(db: str | None) -> Any | None:
@@ -54,6 +54,19 @@ def open_store(db: str | None) -> Any | None:
         orig = getattr(exc, "orig", None) or exc.__class__.__name__
         raise CommandError(f"cannot open the library{' ' + db if db else ''}: database error: "
                            f"{str(orig).splitlines()[0]}") from None
+
+
+def read_toml(path: Path) -> Any:
+    """The entries of one library file named on the command line (references not checked), or one
+    :class:`CommandError` line naming the file, line and key at fault."""
+    from ..notation import NotationError, read_paths  # noqa: PLC0415
+
+    if not path.is_file():
+        raise CommandError(f"{path}: no such file")
+    try:
+        return read_paths([path], check_refs=False)
+    except NotationError as exc:
+        raise CommandError(str(exc)) from None
 
 
 def entry_parts(entry: Any, find: Callable[[str, str], Any], doc: Any = None) -> tuple[Any, Any]:

@@ -26,7 +26,7 @@ from typing import Any, Iterator
 from ..cli import CommandError, emit
 from ._capture import add_capture_arguments
 from ._limits import add_max_samples, limit_error
-from ._source import Source, recogniser
+from ._source import Source, read_toml, recogniser
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -75,14 +75,7 @@ def toml_movements(path: Path, src: Source) -> Iterator[tuple[str, Any, Any, Any
     The pose and body an entry names come from the file, else from the
     library (:meth:`Source.parts`); simple movements are parts, skipped.
     """
-    from ..notation import NotationError, read_paths  # noqa: PLC0415
-
-    if not path.is_file():
-        raise CommandError(f"{path}: no such file")
-    try:
-        doc = read_paths([path], check_refs=False)
-    except NotationError as exc:
-        raise CommandError(str(exc)) from None
+    doc = read_toml(path)
     for e in doc.movements:
         if not e.is_simple:
             body, pose = src.parts(e, doc)
