@@ -139,12 +139,24 @@ def report(rows: list[dict], wall: float, workers: int, setup: float = 0.0) -> d
     styles: dict[str, list[bool]] = defaultdict(list)
     for r in rows:
         styles[r.get("style") or "-"].append(r["label"] == r["predicted"])
+    # every class reported beside the label's own (hard negatives included): what a user of `motive classify` sees
+    groups: dict[str, list[dict]] = defaultdict(list)
+    for r in rows:
+        groups[r.get("content") or r["label"]].append(r)
+    also: dict[str, dict] = {}
+    for g, members in sorted(groups.items()):
+        seen = Counter(c for r in members for c in {n.split(" ")[0] for n in r["ranked"]} - {r["label"]})
+        top = Counter(r["ranked"][0].split(" ")[0] if r["ranked"] else "none" for r in members)
+        also[g] = {"clips": len(members), "label": members[0]["label"],
+                   "top_ranked": dict(top.most_common()),
+                   "also_reported": {c: n / len(members) for c, n in seen.most_common()}}
     return {
         "clips": len(rows),
         "accuracy": correct / len(rows),
         "confusion": {t: dict(m[t]) for t in LABELS},
         "per_class": per_class,
         "accuracy_by_style": {s: sum(v) / len(v) for s, v in sorted(styles.items())},
+        "other_classes": also,
         "misclassified": [{k: r.get(k) for k in ("file", "label", "predicted", "style", "ranked", "error")}
                           for r in rows if r["label"] != r["predicted"]],
         "errors": sum(r["error"] is not None for r in rows),
@@ -172,6 +184,12 @@ def print_report(rep: dict) -> None:
         p = "-" if v["precision"] is None else f"{v['precision']:.3f}"
         r = "-" if v["recall"] is None else f"{v['recall']:.3f}"
         print(f"{c:<18}{p:>10}{r:>8}{v['support']:>7}")
+    print()
+    print("what classify ranks first, and the other classes it reports (share of clips), by content:")
+    for g, v in rep["other_classes"].items():
+        top = ", ".join(f"{c} {n}" for c, n in list(v["top_ranked"].items())[:3])
+        others = ", ".join(f"{c} {f:.0%}" for c, f in list(v["also_reported"].items())[:5]) or "-"
+        print(f"  {g:<22}{v['clips']:>4}  first: {top};  also: {others}")
     print()
     print("accuracy by style: " + ", ".join(f"{s} {a:.3f}" for s, a in rep["accuracy_by_style"].items()))
     if rep["misclassified"]:

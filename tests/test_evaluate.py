@@ -66,6 +66,26 @@ def test_text_report_has_the_matrix_and_speed(folder, capsys):
     assert "confusion matrix" in text and "accuracy: 1.000 (3/3)" in text and "clips/s" in text
 
 
+def test_report_counts_the_other_classes_reported_by_content(capsys):
+    rows = [
+        {"file": "w1.bvh", "label": "none", "content": "walk", "predicted": "none", "ranked": ["nod quickly", "nod", "bow"]},
+        {"file": "w2.bvh", "label": "none", "content": "walk", "predicted": "none", "ranked": []},
+        {"file": "r1.bvh", "label": "raise_right_hand", "predicted": "raise_right_hand",
+         "ranked": ["raise_right_hand slowly", "raise_right_hand", "nod"]},
+    ]
+    for r in rows:
+        r.update(seconds_read=0.0, seconds_classify=0.0, error=None)
+    rep = evaluate.report(rows, wall=1.0, workers=1)
+    walk = rep["other_classes"]["walk"]
+    assert walk["clips"] == 2 and walk["top_ranked"] == {"nod": 1, "none": 1}
+    assert walk["also_reported"] == {"nod": 0.5, "bow": 0.5}
+    # grouped by label where there is no content column; the label's own class is not "other"
+    assert rep["other_classes"]["raise_right_hand"]["also_reported"] == {"nod": 1.0}
+    evaluate.print_report(rep)
+    lines = capsys.readouterr().out.split("by content:")[1].splitlines()
+    assert any(x.split()[:2] == ["walk", "2"] and "nod 50%" in x for x in lines), lines
+
+
 def test_bad_labels_name_the_line(tmp_path):
     (tmp_path / "labels.csv").write_text("file,label\nmissing.bvh,raise_right_hand\n")
     with pytest.raises(SystemExit, match=r"labels.csv:2: no such clip"):
