@@ -104,3 +104,33 @@ def test_guiding_is_directed_to_the_side_and_pointing_ahead(rec, seed):
         assert guide and guide[0] == f"guide_{side}_hand", guide
         point = _names(rec, generate(f"point_{side}", np.random.default_rng(seed), height="chest"))
         assert point and point[0] in (f"point_{side}", "point") and f"guide_{side}_hand" not in point, point
+
+
+def test_quadrature_is_a_turn_of_the_other_component_in_the_middle_half():
+    from motive.recognition.detectors import _in_quadrature
+
+    tp = np.array([0, 8, 16, 24])
+    # a loop: the other component turns half-way through each swing; a line: it turns with this one
+    assert _in_quadrature(tp, np.array([4, 12, 20])).tolist() == [True, True, True]
+    assert _in_quadrature(tp, np.array([0, 8, 16, 24])).tolist() == [False, False, False]
+    assert _in_quadrature(tp, np.array([1, 15])).tolist() == [False, False, False]
+    assert _in_quadrature(tp, np.zeros(0, dtype=np.int64)).tolist() == [False, False, False]
+    assert _in_quadrature(tp, np.array([2, 14, 18])).tolist() == [True, True, True]
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_arm_circles_of_any_width_go_round_and_pendulum_swings_do_not(rec, seed):
+    """An arm circle's sideways and forward components turn a quarter of a turn apart, for narrow and wide
+    cones alike (15-60 degrees, the library's arm_circles_any); the arm swing of walking and running and a
+    slash move both components together, so they are no circle however large."""
+    from motive.notation import read_paths
+
+    circles = read_paths([LIBRARY_DIR]).get("movement", "arm_circles_any").movement.members(8, seed=seed)
+    for m in circles:
+        assert "circle_right_arm" in [n.split(" ")[0] for n in rec.classify(m, explain=False).names], m
+    from motive.generate import build_spec, suite_specs
+
+    # the style suite's own variation (amplitude, speed, jitter, fidgets, bodies) of each
+    for spec in suite_specs(n=24, seed=seed, labels=("run_arm_swing", "walk_arm_swing", "slash", "scratch_head")):
+        g = build_spec(spec)
+        assert "circle_right_arm" not in _names(rec, g), g.params

@@ -44,6 +44,12 @@ its events are the grammar's terminals. Two kinds:
     only when it is at least as large as the rival's signal moves between
     the same turning points: the larger movement decides (a wave's sideways
     swing against a beckon's curl).
+    With ``quadrature = NAME`` (another angle swing detector of the same
+    segment, in a perpendicular plane) a swing counts only when the other
+    swing turns in the middle half of it: the two components a quarter of a
+    turn apart, as when the limb goes round a loop (an arm circle), not back
+    and forth along a line, where both turn together (a pendulum swing of
+    the arm, a slash).
 
 Sided detectors (``sided = true``) are written once with ``{side}`` (and
 ``{other}``, ``{out}`` = the axis pointing away from the body on that side:
@@ -158,6 +164,9 @@ class Detector:
     rival : str or None
         Swing detectors: another angle swing detector of the same segment; a swing counts only
         when it is at least as large as the rival's signal moves over the same time.
+    quadrature : str or None
+        Swing detectors: another angle swing detector of the same segment; a swing counts only
+        when that one turns in the middle half of it (a loop, not a line).
     joints : tuple of str
         The joints whose motion times the onset of a state.
     """
@@ -178,6 +187,7 @@ class Detector:
     reference: tuple[float, float, float] | None = None
     minus: tuple[str, str] | None = None
     rival: str | None = None
+    quadrature: str | None = None
 
     @property
     def tokens(self) -> tuple[str, ...]:
@@ -253,10 +263,13 @@ class DetectorSet:
         for d in self.detectors.values():
             if d.kind == "swing" and d.during is not None and d.during not in self.detectors:
                 raise ValueError(f"{source}: detector {d.name}: during {d.during!r} names no detector")
-            if d.rival is not None:
-                r = self.detectors.get(d.rival)
+            for key in ("rival", "quadrature"):
+                other = getattr(d, key)
+                if other is None:
+                    continue
+                r = self.detectors.get(other)
                 if r is None or r.kind != "swing" or r.measure != "angle" or r.minus is not None or r is d:
-                    raise ValueError(f"{source}: detector {d.name}: rival {d.rival!r} names no other angle swing detector")
+                    raise ValueError(f"{source}: detector {d.name}: {key} {other!r} names no other angle swing detector")
 
     def __getitem__(self, name: str) -> Detector:
         return self.detectors[name]
@@ -279,7 +292,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
              "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot",
-             "min_travel", "minus", "rival"}
+             "min_travel", "minus", "rival", "quadrature"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
@@ -303,9 +316,10 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         rel = float(d.get("relative", 0.35))
         if not (floor > 0 and 0 <= rel < 1):
             raise ValueError(f"{where}: floor must be > 0 and relative in [0, 1)")
-        rival = d.get("rival")
-        if rival is not None and (not isinstance(rival, str) or d.get("measure", "angle") != "angle"):
-            raise ValueError(f"{where}: rival must name another angle swing detector, got {rival!r}")
+        rival, quad = d.get("rival"), d.get("quadrature")
+        for key, other in (("rival", rival), ("quadrature", quad)):
+            if other is not None and (not isinstance(other, str) or d.get("measure", "angle") != "angle"):
+                raise ValueError(f"{where}: {key} must name another angle swing detector, got {other!r}")
         measure = d.get("measure", "angle")
         if measure not in ("angle", "length"):
             raise ValueError(f"{where}: measure must be 'angle' or 'length', got {measure!r}")
@@ -317,7 +331,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
                         d.get("during"), floor, rel, joints=(seg[0], seg[1], *(minus or ())), measure=measure,
                         ends=bool(d.get("ends", False)),
                         reference=_vec(d["reference"], f"{where}: reference") if "reference" in d else None,
-                        minus=(minus[0], minus[1]) if minus is not None else None, rival=rival)
+                        minus=(minus[0], minus[1]) if minus is not None else None, rival=rival, quadrature=quad)
     if kind == "travel":
         j = d.get("joint")
         sp = d.get("min_speed")
@@ -701,14 +715,44 @@ def _ranges(x: Array, tp: NDArray[np.int64]) -> Array:
     return mx - mn
 
 
+def _swing_turns(d: Detector, seg: Array) -> tuple[NDArray[np.int64], float]:
+    """Turning points of swing detector ``d`` in ``seg`` (one gated stretch of its signal), and the hysteresis
+    they were found with, ``max(floor, relative * largest swing)``; fewer than two: no swing."""
+    tp = _turning_points(seg, 0.5 * d.floor, d.ends)
+    if tp.size < 2:
+        return tp, d.floor
+    first = np.abs(np.diff(seg[tp]))
+    # the movement's own scale from its inner swings: the first and last of three or more may be
+    # the limb still arriving into the stretch or already leaving it (a hand tilting as it rises)
+    biggest = float(np.max(first[1:-1] if first.size >= 3 else first))
+    hyst = max(d.floor, d.relative * biggest)
+    if hyst != d.floor:  # (at the floor: the turning points just found)
+        tp = _turning_points(seg, 0.5 * hyst, d.ends)
+    return tp, hyst
+
+
+def _in_quadrature(tp: NDArray[np.int64], other: NDArray[np.int64]) -> NDArray[np.bool_]:
+    """For each swing between turning points ``tp[k]`` and ``tp[k + 1]``: whether a turning point of the other
+    component (``other``, sorted sample indices) falls in the swing's middle half."""
+    lo = tp[:-1] + 0.25 * (tp[1:] - tp[:-1])
+    hi = tp[1:] - 0.25 * (tp[1:] - tp[:-1])
+    if other.size == 0:
+        return np.zeros(lo.size, dtype=bool)
+    k = np.searchsorted(other, lo, side="left")
+    return (k < other.size) & (other[np.minimum(k, other.size - 1)] <= hi)
+
+
 def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival: Detector | None = None,
-                 rival_gate: NDArray[np.bool_] | None = None) -> list[Event]:
+                 rival_gate: NDArray[np.bool_] | None = None, quad: Detector | None = None) -> list[Event]:
     """Swing events of ``d`` on ``f`` within the samples where ``gate`` holds (see the module docstring).
 
     With ``rival`` (``d.rival``'s detector; its gate ``rival_gate``, ``(T,)``, ``None``: always), a swing
     throughout which the rival's gate also holds counts only when it is at least as large as the rival's
     signal moves over the same time (its range, degrees, between the swing's turning points): where both
-    movements could be made, the larger of the two decides what the segment is doing."""
+    movements could be made, the larger of the two decides what the segment is doing.
+
+    With ``quad`` (``d.quadrature``'s detector) a swing counts only when ``quad``'s own turning points (found
+    in the same stretch, with its own floor and relative hysteresis) put one in the swing's middle half."""
     t = f.times
     if t.size < 3:
         return []
@@ -718,19 +762,11 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
         return []
     s = swing_signal(d, f)
     r_sig = swing_signal(rival, f) if rival is not None else s
+    q_sig = swing_signal(quad, f) if quad is not None else s
     out: list[Event] = []
     for a, b in runs:
         seg = s[a:b]
-        tp = _turning_points(seg, 0.5 * d.floor, d.ends)
-        if tp.size < 2:
-            continue
-        first = np.abs(np.diff(seg[tp]))
-        # the movement's own scale from its inner swings: the first and last of three or more may be
-        # the limb still arriving into the stretch or already leaving it (a hand tilting as it rises)
-        biggest = float(np.max(first[1:-1] if first.size >= 3 else first))
-        hyst = max(d.floor, d.relative * biggest)
-        if hyst != d.floor:  # (at the floor: the turning points just found)
-            tp = _turning_points(seg, 0.5 * hyst, d.ends)
+        tp, hyst = _swing_turns(d, seg)
         if tp.size < 2:
             continue
         amp = np.abs(np.diff(seg[tp]))
@@ -743,6 +779,8 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
                 out_of = np.concatenate([[0], np.cumsum(~rival_gate[a:b])])
                 contest = out_of[tp[1:] + 1] == out_of[tp[:-1]]
             conf = np.where(contest & (amp < _ranges(r_sig[a:b], tp)), 0.0, conf)
+        if quad is not None:
+            conf = np.where(_in_quadrature(tp, _swing_turns(quad, q_sig[a:b])[0]), conf, 0.0)
         for k in np.nonzero(conf >= 0.5)[0].tolist():
             out.append(Event(d.name, float(t[a + tp[k]]), float(t[a + tp[k + 1]]), float(conf[k]), d.name,
                              float(amp[k])))
@@ -847,5 +885,6 @@ def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None, *
             gate = state_of(detectors[d.during], f) if d.during is not None else None
             rival = detectors[d.rival] if d.rival is not None else None
             rival_gate = state_of(detectors[rival.during], f) if rival is not None and rival.during is not None else None
-            out[d.name] = swing_events(d, f, gate, rival, rival_gate)
+            quad = detectors[d.quadrature] if d.quadrature is not None else None
+            out[d.name] = swing_events(d, f, gate, rival, rival_gate, quad)
     return out
