@@ -27,7 +27,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _recognise import api, classify_names, predicted  # noqa: E402
+from _recognise import api, classify_names, first_is, predicted  # noqa: E402
 
 from motive.generate import GESTURES, LABELS, build_spec, suite_specs  # noqa: E402
 
@@ -52,6 +52,7 @@ def run_one(spec) -> dict:
     fold = (lambda x: x if x in GESTURES else "other")
     return {"index": spec.index, "label": label, "predicted": pred, "correct": ok,
             "gesture_correct": fold(label) == fold(pred if pred != "none" else "rest"),
+            "first_correct": err is None and first_is(ranked, label),
             "ranked": ranked[:6], "params": (g.params if g is not None else spec.to_dict()), "error": err,
             "seconds_build": t1 - t0, "seconds_classify": t2 - t1}
 
@@ -84,6 +85,9 @@ def report(rows: list[dict], wall: float, workers: int) -> dict:
         "recogniser": api(), "movements": len(rows),
         "accuracy": sum(r["correct"] for r in rows) / len(rows),
         "gesture_accuracy": sum(r["gesture_correct"] for r in rows) / len(rows),
+        "first_ranked_accuracy": sum(r["first_correct"] for r in rows) / len(rows),
+        "first_ranked_misses": dict(Counter(f"{r['label']} -> {(r['ranked'] or ['none'])[0].split(' ')[0]}"
+                                            for r in rows if r["correct"] and not r["first_correct"]).most_common()),
         "gesture_recall": _share([r["correct"] for r in rows if r["label"] in GESTURES]),
         "negatives_rejected": _share([r["predicted"] not in GESTURES for r in rows if r["label"] not in GESTURES]),
         "confusion": {t: dict(m[t]) for t in LABELS}, "per_class": per,
@@ -125,6 +129,9 @@ def print_report(rep: dict) -> None:
     print(f"recogniser: {rep['recogniser']}")
     print(f"accuracy: {rep['accuracy']:.3f} ({round(rep['accuracy'] * rep['movements'])}/{rep['movements']}); "
           f"gesture accuracy (hard negatives and rest folded into 'other'): {rep['gesture_accuracy']:.3f}")
+    fm = ", ".join(f"{k} {n}" for k, n in list(rep["first_ranked_misses"].items())[:4])
+    print(f"first-ranked class (of every class, as `motive classify` lists them) right: {rep['first_ranked_accuracy']:.3f}"
+          + (f"; right label but another class first: {fm}" if fm else ""))
     gr, nr = rep["gesture_recall"], rep["negatives_rejected"]
     print(f"gestures recognised: {'-' if gr is None else f'{gr:.3f}'}; hard negatives and rest not taken for a gesture: "
           f"{'-' if nr is None else f'{nr:.3f}'}")
@@ -173,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.jsonl:
         from motive._files import write_text_atomic
 
-        write_text_atomic(a.jsonl, "".join(json.dumps({k: r[k] for k in ("index", "label", "predicted", "correct", "gesture_correct", "ranked",
+        write_text_atomic(a.jsonl, "".join(json.dumps({k: r[k] for k in ("index", "label", "predicted", "correct", "gesture_correct", "first_correct", "ranked",
                                                                            "params", "error")}) + "\n" for r in rows))
     if a.json:
         json.dump(rep, sys.stdout, indent=2)

@@ -33,14 +33,26 @@ def test_predictions_take_the_top_ranked_label_of_the_suite():
     assert recognise.predicted(["salute", "nod"], LABELS) == "none"
 
 
+def test_the_first_ranked_class_counts_when_it_is_the_label_or_refines_it():
+    assert recognise.first_is(["raise_right_hand_slowly", "raise_right_hand"], "raise_right_hand")
+    assert recognise.first_is(["raise_both_hands"], "raise_left_hand")
+    assert recognise.first_is(["raise_right_hand quickly", "nod"], "raise_right_hand")
+    assert not recognise.first_is(["nod", "raise_right_hand"], "raise_right_hand")
+    assert not recognise.first_is(["raise_right_hand"], "raise_right_hand_slowly")
+    assert recognise.first_is([], "rest") and not recognise.first_is([], "clap")
+
+
 def test_the_report_counts_what_it_is_given():
     rows = [{"label": "raise_right_hand", "predicted": "raise_right_hand", "correct": True, "gesture_correct": True,
+             "first_correct": False, "ranked": ["nod", "raise_right_hand"],
              "params": {"body": "default", "speed": 1.0}, "error": None, "seconds_build": 0.1, "seconds_classify": 0.1,
              "index": 0},
             {"label": "rest", "predicted": "none", "correct": True, "gesture_correct": True,
+             "first_correct": True, "ranked": [],
              "params": {"body": "tall", "speed": 0.4}, "error": None, "seconds_build": 0.1, "seconds_classify": 0.1,
              "index": 1},
             {"label": "guide_left_hand", "predicted": "raise_left_hand", "correct": False, "gesture_correct": False,
+             "first_correct": False, "ranked": ["raise_left_hand"],
              "params": {"body": "tall", "speed": 2.0}, "error": None, "seconds_build": 0.1, "seconds_classify": 0.1,
              "index": 2}]
     rep = evaluate_styles.report(rows, 1.0, 1)
@@ -49,6 +61,9 @@ def test_the_report_counts_what_it_is_given():
     assert rep["per_class"]["raise_left_hand"]["precision"] == 0.0
     assert rep["per_class"]["rest"]["recall"] == 1.0
     assert rep["accuracy_by"]["body=tall"] == 0.5
+    # the first-ranked figure is over every class; a wrong prediction is not counted again as a first-ranked miss
+    assert rep["first_ranked_accuracy"] == pytest.approx(1 / 3)
+    assert rep["first_ranked_misses"] == {"raise_right_hand -> nod": 1}
 
 
 @pytest.fixture(scope="module")
