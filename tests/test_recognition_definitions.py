@@ -134,3 +134,31 @@ def test_arm_circles_of_any_width_go_round_and_pendulum_swings_do_not(rec, seed)
     for spec in suite_specs(n=24, seed=seed, labels=("run_arm_swing", "walk_arm_swing", "slash", "scratch_head")):
         g = build_spec(spec)
         assert "circle_right_arm" not in _names(rec, g), g.params
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_bow_carries_the_head_down_without_a_nod(rec, seed):
+    """A nod is the head tipping on the trunk: a bow tips the head with the trunk and is no nod, and a nod
+    (the library's 10-35 degrees, any pace) is one."""
+    from motive.notation import read_paths
+
+    doc = read_paths([LIBRARY_DIR])
+    for m in doc.get("movement", "bow").movement.members(6, seed=seed):
+        names = [n.split(" ")[0] for n in rec.classify(m, explain=False).names]
+        assert "bow" in names and "nod" not in names, (m, names)
+    for m in doc.get("movement", "nod").movement.members(6, seed=seed):
+        assert "nod" in [n.split(" ")[0] for n in rec.classify(m, explain=False).names], m
+
+
+def test_relative_to_is_the_difference_without_opposition():
+    from motive.recognition.detectors import load_detectors
+
+    from motive.recognition.detectors import _detector
+
+    with pytest.raises(ValueError, match="not both"):
+        _detector("x", {"kind": "swing", "segment": ["neck", "head"], "minus": ["spine", "neck"],
+                        "relative_to": ["spine", "neck"]}, {}, "test")
+    d = _detector("x", {"kind": "swing", "segment": ["neck", "head"], "relative_to": ["spine", "neck"]}, {}, "test")
+    assert d.minus == ("spine", "neck") and not d.opposed
+    shipped = load_detectors()
+    assert shipped["arms_pendulum"].opposed and shipped["head_dip"].minus == ("spine", "neck")

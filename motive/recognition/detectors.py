@@ -39,6 +39,9 @@ its events are the grammar's terminals. Two kinds:
     that second segment's (one limb against the other): it swings when the
     two swing in opposition (the arms of walking and running) and stays
     still when they swing together (clapping, a two-handed wave).
+    ``relative_to = [from, to]`` takes the same difference without asking
+    for opposition: one segment's swing against the segment it sits on (the
+    head tipping on the trunk, whatever the trunk does).
     With ``rival = NAME`` (another angle swing detector of the same segment,
     in another plane) a swing made where the rival's gate holds too counts
     only when it is at least as large as the rival's signal moves between
@@ -186,6 +189,9 @@ class Detector:
     ends: bool = False
     reference: tuple[float, float, float] | None = None
     minus: tuple[str, str] | None = None
+    #: With ``minus``: whether each swing must be made by both segments in opposition (``minus``), or the
+    #: difference alone counts (``relative_to``).
+    opposed: bool = True
     rival: str | None = None
     quadrature: str | None = None
 
@@ -292,7 +298,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
              "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot",
-             "min_travel", "minus", "rival", "quadrature"}
+             "min_travel", "minus", "relative_to", "rival", "quadrature"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
@@ -323,15 +329,19 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         measure = d.get("measure", "angle")
         if measure not in ("angle", "length"):
             raise ValueError(f"{where}: measure must be 'angle' or 'length', got {measure!r}")
-        minus = d.get("minus")
+        if "minus" in d and "relative_to" in d:
+            raise ValueError(f"{where}: give minus (in opposition) or relative_to (the difference alone), not both")
+        key = "relative_to" if "relative_to" in d else "minus"
+        minus = d.get(key)
         if minus is not None and not (isinstance(minus, list) and len(minus) == 2 and all(isinstance(x, str) for x in minus)
                                       and measure == "angle"):
-            raise ValueError(f"{where}: minus must be [from_joint, to_joint] (an angle swing), got {minus!r}")
+            raise ValueError(f"{where}: {key} must be [from_joint, to_joint] (an angle swing), got {minus!r}")
         return Detector(name, "swing", desc, None, 0.0, (seg[0], seg[1]), _vec(d.get("along", "x"), f"{where}: along"),
                         d.get("during"), floor, rel, joints=(seg[0], seg[1], *(minus or ())), measure=measure,
                         ends=bool(d.get("ends", False)),
                         reference=_vec(d["reference"], f"{where}: reference") if "reference" in d else None,
-                        minus=(minus[0], minus[1]) if minus is not None else None, rival=rival, quadrature=quad)
+                        minus=(minus[0], minus[1]) if minus is not None else None, opposed=key == "minus",
+                        rival=rival, quadrature=quad)
     if kind == "travel":
         j = d.get("joint")
         sp = d.get("min_speed")
@@ -771,7 +781,7 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
             continue
         amp = np.abs(np.diff(seg[tp]))
         conf = np.minimum(1.0, amp / hyst)
-        if d.minus is not None:
+        if d.minus is not None and d.opposed:
             conf = np.where(_opposed(d, f, a + tp), conf, 0.0)
         if rival is not None:
             contest = np.ones(tp.size - 1, dtype=bool)
