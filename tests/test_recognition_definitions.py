@@ -162,3 +162,31 @@ def test_relative_to_is_the_difference_without_opposition():
     assert d.minus == ("spine", "neck") and not d.opposed
     shipped = load_detectors()
     assert shipped["arms_pendulum"].opposed and shipped["head_dip"].minus == ("spine", "neck")
+
+
+def _turned(initial, body, angle: float):
+    """``initial`` with the whole body turned ``angle`` radians about the vertical (at the root)."""
+    from motive import rotation as R
+    from motive.body import Pose
+    from motive.generate import body_named
+
+    b = body_named(body) if isinstance(body, str) else body
+    root = b.joints[int(np.nonzero(np.asarray(b.parents) < 0)[0][0])]
+    q = dict(initial.orientations) if initial is not None else {}
+    q[root] = tuple(R.qmul(R.quat(angle, [0.0, 1.0, 0.0]), np.asarray(q.get(root, (1.0, 0.0, 0.0, 0.0)))))
+    return Pose(q, "turned")
+
+
+@pytest.mark.parametrize("label,kw", [("wave_right_hand", {"joint": "wrist"}), ("wave_left_hand", {"joint": "elbow"}),
+                                      ("guide_right_hand", {}), ("point_left", {}), ("beckon", {}),
+                                      ("raise_right_hand", {}), ("walk_backwards", {}), ("walk_arm_swing", {})])
+def test_a_body_that_faces_another_way_makes_the_same_gesture(rec, label, kw):
+    """The body frame turns with the way the body faces: a performer turned round (in a long recording, a
+    capture whose first frame faced elsewhere) waves side to side, guides to their own side and steps back."""
+    g = generate(label, np.random.default_rng(3), speed=1.0, amplitude=1.0, **kw)
+    ahead = _names(rec, g)
+    assert label in ahead
+    for angle in (math.pi / 2, math.pi, -2.0):
+        init = _turned(g.initial, g.body, angle)
+        got = [n.split(" ")[0] for n in rec.classify(g.movement, init, g.body, explain=False).names]
+        assert got == ahead, (label, angle)

@@ -551,9 +551,11 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
         if t.size < 3:
             st = np.zeros(t.size, dtype=bool)
         else:
-            p = f.positions_t(d.segment[0]) @ np.asarray(d.along) / f.height
+            # the velocity along ``along`` of the way the body faces at each moment (:func:`_heading`)
+            p = f.positions_t(d.segment[0])
             dt = _dt(f)
-            v = _smooth(np.gradient(p, t), max(1, int(round(0.5 / max(dt, 1e-6)))))
+            v = _heading(f, np.gradient(p, t, axis=0)) @ np.asarray(d.along) / f.height
+            v = _smooth(v, max(1, int(round(0.5 / max(dt, 1e-6)))))
             st = v >= d.floor
     else:
         st = np.asarray(d.when.evaluate(f).state, dtype=bool)  # type: ignore[union-attr]
@@ -561,10 +563,24 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
     return st
 
 
+def _heading(f: Features, v: Array) -> Array:
+    """World-aligned vectors ``v`` (``(T, 3)``: the root's velocity, which :func:`~motive.recognition.features.facing_ahead`
+    leaves as travelled) in the frame of the way the body faces at each sample (``f.yaw``), so that ``+z`` is
+    ahead of the body however it has turned (a walker who turns round still walks forwards)."""
+    if not np.any(f.yaw):
+        return v
+    c, s_ = np.cos(f.yaw), np.sin(f.yaw)
+    out = np.array(v, dtype=float, copy=True)
+    out[:, 0] = c * v[:, 0] - s_ * v[:, 2]
+    out[:, 2] = s_ * v[:, 0] + c * v[:, 2]
+    return out
+
+
 def stride_state(d: Detector, f: Features) -> NDArray[np.bool_]:
     """Per-sample state ``(T,)`` of a ``stride`` detector: true over every lift of ``d``'s foot (at least
     ``d.relative`` body heights above the other foot) in which the knee's net travel along ``d.along``,
-    relative to the hips, from lift-off to set-down is at least ``d.floor`` body heights."""
+    relative to the hips (in the body frame, which turns with the way the body faces), from lift-off to
+    set-down is at least ``d.floor`` body heights."""
     knee, foot, other, hip = d.joints
     lifted = (f.positions_t(foot)[:, 1] - f.positions_t(other)[:, 1]) / f.height >= d.relative
     z = (f.positions_t(knee) - f.positions_t(hip)) @ np.asarray(d.along) / f.height

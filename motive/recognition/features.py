@@ -99,6 +99,54 @@ def sample_times(movement: SuperMovement, samples: int = DEFAULT_SAMPLES) -> Arr
     return t
 
 
+#: Seconds over which the root's heading is averaged into the way the body faces: longer than a step or a
+#: gesture, so the hips' swing with each step and their twist in a slash or a punch stay part of the movement
+#: while a real turn (a walk round a corner, turning round in a long recording) turns the frame.
+FACING_SECONDS = 1.0
+
+
+def facing_ahead(body: Body, local: Array, orientations: Array, positions: Array,
+                 times: Array | None = None) -> tuple[Array, Array, Array, Array]:
+    """A trajectory's arrays in the body frame that turns with the way the body faces.
+
+    ``local``, ``orientations`` ``(T, J, 4)`` and ``positions`` ``(T, J, 3)`` as a
+    :class:`~motive.kinematics.Trajectory` holds them; the root's heading at each
+    sample (its forward axis projected on the floor, radians about ``+y``; held where it
+    points straight up or down), averaged over :data:`FACING_SECONDS` around the sample
+    (with ``times``), is taken out of every orientation and of every position about the
+    root's, which keeps its travel. Returns the three arrays and
+    the heading ``(T,)``; the arrays themselves when the body never turns (a
+    defined movement without a turn of its root), so nothing changes for them.
+    A person who turns round is still raising a hand in front of them, stepping
+    forwards, holding a hand out to their own side.
+    """
+    root = int(np.nonzero(np.asarray(body.parents) < 0)[0][0])
+    fwd = R.rotate(orientations[:, root], np.array([0.0, 0.0, 1.0]))
+    flat = np.hypot(fwd[:, 0], fwd[:, 2]) > 1e-6
+    yaw = np.where(flat, np.arctan2(fwd[:, 0], np.where(flat, fwd[:, 2], 1.0)), 0.0)
+    if not np.any(yaw):
+        return local, orientations, positions, yaw
+    if not flat.all():  # no heading there: the last one before (the first one after, at the start)
+        k = np.maximum.accumulate(np.where(flat, np.arange(yaw.size), -1))
+        yaw = yaw[np.where(k >= 0, k, int(np.argmax(flat)) if flat.any() else 0)] if flat.any() else np.zeros_like(yaw)
+    yaw = np.unwrap(yaw)
+    if times is not None and yaw.size > 2:
+        from scipy.ndimage import uniform_filter1d  # noqa: PLC0415
+
+        dt = float(np.median(np.diff(times)))
+        width = int(round(FACING_SECONDS / dt)) if dt > 0 else 1
+        if width > 1:
+            yaw = uniform_filter1d(yaw, width, mode="nearest")
+    back = np.zeros((yaw.size, 4))
+    back[:, 0], back[:, 2] = np.cos(-0.5 * yaw), np.sin(-0.5 * yaw)  # (T, 4): the turn about +y undone
+    glo = R.qmul(back[:, None, :], orientations)
+    loc = np.array(local, copy=True)
+    loc[:, root] = glo[:, root]
+    base = positions[:, root:root + 1]
+    pos = base + R.rotate(back[:, None, :], positions - base)
+    return loc, glo, pos, yaw
+
+
 class Features:
     """Joint orientations and positions of one movement on one body at sample times.
 
@@ -116,6 +164,10 @@ class Features:
         The body's rest height in metres (:attr:`motive.body.Body.height`).
     weights : ndarray, shape ``(T,)``
         The time each sample stands for (seconds, summing to the duration).
+    yaw : ndarray, shape ``(T,)``
+        The root's heading about ``+y`` (radians) that :meth:`from_trajectory` took out: the body frame
+        turns with the way the body faces (``+z`` straight ahead however it has turned), and the root's
+        own position keeps its travel; detectors of travel turn velocities by it.
     """
 
     def __init__(self, times: Array, body: Body, movement: SuperMovement | None,
@@ -143,6 +195,7 @@ class Features:
         else:
             self.weights = np.ones(1)
         self.duration = float(t[-1] - t[0]) if t.size else 0.0
+        self.yaw = np.zeros(t.size)
 
     def __len__(self) -> int:
         return int(self.times.size)
@@ -158,8 +211,14 @@ class Features:
         body = traj.body
         mv = traj.movement if movement is None else movement
         loc, glo, pos = traj.local, traj.orientations, traj.positions
-        return cls(traj.times, body, mv, lambda i: loc[:, i], global_fn=lambda i: glo[:, i],
-                   position_fn=lambda i: pos[:, i], captured=captured)
+        yaw = None
+        if glo.shape[0]:
+            loc, glo, pos, yaw = facing_ahead(body, loc, glo, pos, traj.times)
+        out = cls(traj.times, body, mv, lambda i: loc[:, i], global_fn=lambda i: glo[:, i],
+                  position_fn=lambda i: pos[:, i], captured=captured)
+        if yaw is not None:
+            out.yaw = yaw
+        return out
 
     @classmethod
     def concatenate(cls, parts: "list[Features]") -> "Features":
@@ -189,6 +248,7 @@ class Features:
                   lambda i: cat(lambda f: f.local(i), 4), global_fn=lambda i: cat(lambda f: f.orientation(i), 4),
                   position_fn=lambda i: cat(lambda f: f.position(i), 3), captured=parts[0].captured)
         out.starts = np.cumsum([0] + sizes[:-1]).astype(np.int64)
+        out.yaw = np.concatenate([f.yaw for f in parts])
         return out
 
     def split(self, x: Array) -> list[Array]:
