@@ -190,3 +190,16 @@ def test_a_body_that_faces_another_way_makes_the_same_gesture(rec, label, kw):
         init = _turned(g.initial, g.body, angle)
         got = [n.split(" ")[0] for n in rec.classify(g.movement, init, g.body, explain=False).names]
         assert got == ahead, (label, angle)
+
+
+def test_a_recording_made_facing_another_way_spots_the_same_gestures():
+    """Spotting reads the same body frame: a whole recording turned half round finds the same spans."""
+    from motive import find
+    from motive.generate import recording
+
+    r = recording(4, minutes=1.0, gestures=6)
+    ahead = [(s.name, round(s.start, 3), round(s.end, 3)) for s in find(r.movement, body=r.body, initial=r.initial)]
+    assert ahead
+    turned = _turned(r.initial, r.body, math.pi)
+    got = [(s.name, round(s.start, 3), round(s.end, 3)) for s in find(r.movement, body=r.body, initial=turned)]
+    assert got == ahead
