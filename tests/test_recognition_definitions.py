@@ -203,3 +203,22 @@ def test_a_recording_made_facing_another_way_spots_the_same_gestures():
     turned = _turned(r.initial, r.body, math.pi)
     got = [(s.name, round(s.start, 3), round(s.end, 3)) for s in find(r.movement, body=r.body, initial=turned)]
     assert got == ahead
+
+
+def test_a_manner_ranks_its_class_up_but_not_over_a_class_that_outranks_it(rec):
+    """``raise_right_hand_slowly`` (a speed, no events of its own) comes before the raise it refines and after
+    a beckon, whose held hand is also a slow raise; an automatic adverb likewise."""
+    slow = rec.classify(_library_movement("raise_right_hand_slow"), explain=False).names
+    assert slow[0].split(" ")[0] == "raise_right_hand_slowly" and "raise_right_hand" in slow
+    for seed in range(4):
+        g = generate("beckon", np.random.default_rng(seed), speed=0.5)
+        names = _names(rec, g)
+        assert names[0] == "beckon", names
+        if "raise_right_hand_slowly" in names:
+            assert names.index("raise_right_hand_slowly") > names.index("beckon")
+
+
+def _library_movement(name: str):
+    from motive.notation import read_paths
+
+    return read_paths([LIBRARY_DIR]).get("movement", name).movement

@@ -112,9 +112,11 @@ class Match:
         Seconds: the span of the derivation.
     base, adverb, depth
         The class the name is built on, the adverb, the depth in ``refines``.
-    specificity : int
+    specificity : float
         How much of the movement the class explains: the events its
-        derivation uses, and more than any class it refines.
+        derivation uses, and more than any class it refines (a whole step
+        more with events of its own, half of one for a manner alone: a
+        speed class or an automatic adverb).
     outcomes : list of Outcome
         The class's criteria.
     symbol : dict or None
@@ -137,7 +139,7 @@ class Match:
     missing: list[str] = field(default_factory=list)
     failed_refines: list[str] = field(default_factory=list)
     suppressed_by: str | None = None
-    specificity: int = 0
+    specificity: float = 0
     near: bool = True
     core_end: float | None = None
 
@@ -712,7 +714,11 @@ class Recogniser:
                 ok = ok and all(o.held for o in m.outcomes)
                 self.timings.criteria += time.perf_counter() - s
             m.probability, m.evidence = prob, ev
-            m.specificity = max([m.specificity] + [memo[r].specificity + 1 for r in c.refines])
+            # a refinement ranks above what it refines; one with events of its own (both hands over one) by a
+            # whole step, a manner alone (a speed, no symbol) by half of one, so that it stays below every class
+            # that already outranks its base (a beckon over the slow raise its held hand also is)
+            step = 1 if c.symbol else 0.5
+            m.specificity = max([m.specificity] + [memo[r].specificity + step for r in c.refines])
             m.held = ok and not failed
             return m
 
@@ -756,7 +762,7 @@ class Recogniser:
             if m.held and any(not memo[r].held for r in self.classes[n].refines if r in memo):
                 m.held = False
                 m.failed_refines = [r for r in self.classes[n].refines if not memo[r].held]
-        _rank_explainers(memo, self.detectors.explains)
+        _rank_explainers(memo, self.detectors.explains, self.classes, sorted(names, key=self._depth_of))
         extra = self._qualify(memo, names, f) if any(memo[n].held for n in names) else []
         matches = sorted([memo[n] for n in names if memo[n].held] + extra, key=Match.rank_key)
         misses: list[Match] = []
@@ -789,7 +795,7 @@ class Recogniser:
                 o = c2.outcome(f)
                 if o.held:
                     extra.append(Match(f"{n} {adv}", True, m.probability, m.evidence, m.start, m.end, n, adv,
-                                       m.depth + 1, [*m.outcomes, o], m.symbol, specificity=m.specificity + 1))
+                                       m.depth + 1, [*m.outcomes, o], m.symbol, specificity=m.specificity + 0.5))
         return extra
 
     def _class_joints(self, name: str) -> list[str]:
@@ -905,18 +911,33 @@ class Recogniser:
         return out
 
 
-def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> None:
+def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]], classes: Any = None,
+                     order: list[str] | None = None) -> None:
     """A holding class that explains another holding one over overlapping times (``[explains]``: both
     hands waving explain one hand waving, however many swings that hand made) is at least as specific
-    as it plus one, so that it ranks first. In place, on ``memo``'s matches."""
-    for a, inner in explains.items():
-        m = memo.get(a)
-        if m is None or not m.held:
-            continue
-        for b in inner:
-            k = memo.get(b)
-            if k is not None and k.held and (k.start is None or m.start is None or _overlap(m, k) > 0):
-                m.specificity = max(m.specificity, k.specificity + 1)
+    as it plus one, so that it ranks first; a refinement (with ``classes``, over ``order``: shallow classes
+    first) stays above what it refines, by the step :meth:`Recogniser._decide` gave it (one with events of
+    its own, half for a manner alone), as the two rules raise each other, to a fixed point. In place, on
+    ``memo``'s matches."""
+    for _ in range(1 + len(memo)):  # each round only raises; a cycle of explains and refines stops at the cap
+        changed = False
+        for a, inner in explains.items():
+            m = memo.get(a)
+            if m is None or not m.held:
+                continue
+            for b in inner:
+                k = memo.get(b)
+                if k is not None and k.held and (k.start is None or m.start is None or _overlap(m, k) > 0):
+                    if k.specificity + 1 > m.specificity:
+                        m.specificity, changed = k.specificity + 1, True
+        for n in (order or []) if classes is not None else []:
+            c, m = classes[n], memo[n]
+            step = 1 if c.symbol else 0.5
+            top = max([m.specificity] + [memo[r].specificity + step for r in c.refines if r in memo])
+            if top > m.specificity:
+                m.specificity, changed = top, True
+        if not changed:
+            return
 
 
 def _skips_an_exit(d: Derivation, stream: list[Event]) -> bool:
