@@ -104,3 +104,121 @@ def test_guiding_is_directed_to_the_side_and_pointing_ahead(rec, seed):
         assert guide and guide[0] == f"guide_{side}_hand", guide
         point = _names(rec, generate(f"point_{side}", np.random.default_rng(seed), height="chest"))
         assert point and point[0] in (f"point_{side}", "point") and f"guide_{side}_hand" not in point, point
+
+
+def test_quadrature_is_a_turn_of_the_other_component_in_the_middle_half():
+    from motive.recognition.detectors import _in_quadrature
+
+    tp = np.array([0, 8, 16, 24])
+    # a loop: the other component turns half-way through each swing; a line: it turns with this one
+    assert _in_quadrature(tp, np.array([4, 12, 20])).tolist() == [True, True, True]
+    assert _in_quadrature(tp, np.array([0, 8, 16, 24])).tolist() == [False, False, False]
+    assert _in_quadrature(tp, np.array([1, 15])).tolist() == [False, False, False]
+    assert _in_quadrature(tp, np.zeros(0, dtype=np.int64)).tolist() == [False, False, False]
+    assert _in_quadrature(tp, np.array([2, 14, 18])).tolist() == [True, True, True]
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_arm_circles_of_any_width_go_round_and_pendulum_swings_do_not(rec, seed):
+    """An arm circle's sideways and forward components turn a quarter of a turn apart, for narrow and wide
+    cones alike (15-60 degrees, the library's arm_circles_any); the arm swing of walking and running and a
+    slash move both components together, so they are no circle however large."""
+    from motive.notation import read_paths
+
+    circles = read_paths([LIBRARY_DIR]).get("movement", "arm_circles_any").movement.members(8, seed=seed)
+    for m in circles:
+        assert "circle_right_arm" in [n.split(" ")[0] for n in rec.classify(m, explain=False).names], m
+    from motive.generate import build_spec, suite_specs
+
+    # the style suite's own variation (amplitude, speed, jitter, fidgets, bodies) of each
+    for spec in suite_specs(n=24, seed=seed, labels=("run_arm_swing", "walk_arm_swing", "slash", "scratch_head")):
+        g = build_spec(spec)
+        assert "circle_right_arm" not in _names(rec, g), g.params
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_bow_carries_the_head_down_without_a_nod(rec, seed):
+    """A nod is the head tipping on the trunk: a bow tips the head with the trunk and is no nod, and a nod
+    (the library's 10-35 degrees, any pace) is one."""
+    from motive.notation import read_paths
+
+    doc = read_paths([LIBRARY_DIR])
+    for m in doc.get("movement", "bow").movement.members(6, seed=seed):
+        names = [n.split(" ")[0] for n in rec.classify(m, explain=False).names]
+        assert "bow" in names and "nod" not in names, (m, names)
+    for m in doc.get("movement", "nod").movement.members(6, seed=seed):
+        assert "nod" in [n.split(" ")[0] for n in rec.classify(m, explain=False).names], m
+
+
+def test_relative_to_is_the_difference_without_opposition():
+    from motive.recognition.detectors import load_detectors
+
+    from motive.recognition.detectors import _detector
+
+    with pytest.raises(ValueError, match="not both"):
+        _detector("x", {"kind": "swing", "segment": ["neck", "head"], "minus": ["spine", "neck"],
+                        "relative_to": ["spine", "neck"]}, {}, "test")
+    d = _detector("x", {"kind": "swing", "segment": ["neck", "head"], "relative_to": ["spine", "neck"]}, {}, "test")
+    assert d.minus == ("spine", "neck") and not d.opposed
+    shipped = load_detectors()
+    assert shipped["arms_pendulum"].opposed and shipped["head_dip"].minus == ("spine", "neck")
+
+
+def _turned(initial, body, angle: float):
+    """``initial`` with the whole body turned ``angle`` radians about the vertical (at the root)."""
+    from motive import rotation as R
+    from motive.body import Pose
+    from motive.generate import body_named
+
+    b = body_named(body) if isinstance(body, str) else body
+    root = b.joints[int(np.nonzero(np.asarray(b.parents) < 0)[0][0])]
+    q = dict(initial.orientations) if initial is not None else {}
+    q[root] = tuple(R.qmul(R.quat(angle, [0.0, 1.0, 0.0]), np.asarray(q.get(root, (1.0, 0.0, 0.0, 0.0)))))
+    return Pose(q, "turned")
+
+
+@pytest.mark.parametrize("label,kw", [("wave_right_hand", {"joint": "wrist"}), ("wave_left_hand", {"joint": "elbow"}),
+                                      ("guide_right_hand", {}), ("point_left", {}), ("beckon", {}),
+                                      ("raise_right_hand", {}), ("walk_backwards", {}), ("walk_arm_swing", {})])
+def test_a_body_that_faces_another_way_makes_the_same_gesture(rec, label, kw):
+    """The body frame turns with the way the body faces: a performer turned round (in a long recording, a
+    capture whose first frame faced elsewhere) waves side to side, guides to their own side and steps back."""
+    g = generate(label, np.random.default_rng(3), speed=1.0, amplitude=1.0, **kw)
+    ahead = _names(rec, g)
+    assert label in ahead
+    for angle in (math.pi / 2, math.pi, -2.0):
+        init = _turned(g.initial, g.body, angle)
+        got = [n.split(" ")[0] for n in rec.classify(g.movement, init, g.body, explain=False).names]
+        assert got == ahead, (label, angle)
+
+
+def test_a_recording_made_facing_another_way_spots_the_same_gestures():
+    """Spotting reads the same body frame: a whole recording turned half round finds the same spans."""
+    from motive import find
+    from motive.generate import recording
+
+    r = recording(4, minutes=1.0, gestures=6)
+    ahead = [(s.name, round(s.start, 3), round(s.end, 3)) for s in find(r.movement, body=r.body, initial=r.initial)]
+    assert ahead
+    turned = _turned(r.initial, r.body, math.pi)
+    got = [(s.name, round(s.start, 3), round(s.end, 3)) for s in find(r.movement, body=r.body, initial=turned)]
+    assert got == ahead
+
+
+def test_a_manner_ranks_its_class_up_but_not_over_a_class_that_outranks_it(rec):
+    """``raise_right_hand_slowly`` (a speed, no events of its own) comes before the raise it refines and after
+    a beckon, whose held hand is also a slow raise; an automatic adverb likewise."""
+    slow = rec.classify(_library_movement("raise_right_hand_slow"), explain=False).names
+    assert slow[0].split(" ")[0] == "raise_right_hand_slowly" and "raise_right_hand" in slow
+    for seed in range(4):
+        g = generate("beckon", np.random.default_rng(seed), speed=0.5)
+        names = _names(rec, g)
+        assert names[0] == "beckon", names
+        if "raise_right_hand_slowly" in names:
+            assert names.index("raise_right_hand_slowly") > names.index("beckon")
+
+
+def _library_movement(name: str):
+    from motive.notation import read_paths
+
+    return read_paths([LIBRARY_DIR]).get("movement", name).movement
