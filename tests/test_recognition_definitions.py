@@ -104,3 +104,35 @@ def test_guiding_is_directed_to_the_side_and_pointing_ahead(rec, seed):
         assert guide and guide[0] == f"guide_{side}_hand", guide
         point = _names(rec, generate(f"point_{side}", np.random.default_rng(seed), height="chest"))
         assert point and point[0] in (f"point_{side}", "point") and f"guide_{side}_hand" not in point, point
+
+
+def test_a_rhythm_of_small_swings_counts_and_uneven_ones_do_not():
+    """Three or more swings that keep one pace and one size are a rhythm (each counts in full); a run whose
+    sizes or paces differ by more than RHYTHM_SPREAD, or that has fewer swings, is not."""
+    from motive.recognition.detectors import RHYTHM_SPREAD, _rhythmic
+
+    amp = np.array([5.0, 4.5, 5.2, 4.8])
+    dur = np.array([0.42, 0.43, 0.42, 0.44])
+    cand = np.full(4, 0.6)
+    assert _rhythmic(amp, dur, cand, 3).all()
+    assert not _rhythmic(amp[:2], dur[:2], cand[:2], 3).any()          # two swings: no rhythm
+    uneven = np.array([5.0, 5.0 * RHYTHM_SPREAD * 1.1, 5.0, 5.0 * RHYTHM_SPREAD * 1.1])
+    assert not _rhythmic(uneven, dur, cand, 3).any()                   # sizes differ
+    jerky = np.array([0.2, 0.45, 0.2, 0.45])
+    assert not _rhythmic(amp, jerky, cand, 3).any()                    # paces differ
+    assert not _rhythmic(amp, dur, np.array([0.6, 0.6, 0.0, 0.6]), 3).any()  # one of them no swing at all
+    assert _rhythmic(amp, dur, cand, 0).sum() == 0                     # rhythm off
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_tired_wave_is_a_wave_and_a_held_raise_is_not(rec, seed):
+    """A tired wave sways the forearm and hand 5-10 degrees, steadily: a wave (its swings a rhythm, and
+    each compared with the hand's bob against that movement's own floor). A raise held still with a
+    tremor, and standing at rest, make no wave."""
+    for side in ("right", "left"):
+        g = generate(f"wave_{side}_hand", np.random.default_rng(seed), joint="tired", height="shoulder", speed=1.0)
+        got = _names(rec, g)
+        assert got and got[0] == f"wave_{side}_hand", (g.params["swings"], got)
+    for label in ("raise_right_hand", "rest"):
+        got = _names(rec, generate(label, np.random.default_rng(seed), speed=0.4))
+        assert not any(n.startswith("wave") for n in got), (label, got)

@@ -42,8 +42,14 @@ its events are the grammar's terminals. Two kinds:
     With ``rival = NAME`` (another angle swing detector of the same segment,
     in another plane) a swing made where the rival's gate holds too counts
     only when it is at least as large as the rival's signal moves between
-    the same turning points: the larger movement decides (a wave's sideways
-    swing against a beckon's curl).
+    the same turning points, each measured against its own floor: the larger
+    movement decides (a wave's sideways swing against a beckon's curl).
+    With ``rhythm = N``, N or more consecutive swings that keep one pace and
+    one size (durations and amplitudes within a factor
+    :data:`RHYTHM_SPREAD` of each other) count in full even where each is
+    only a candidate: a deliberate movement repeated steadily (a tired wave
+    of 5 degrees) is surer than any one swing of it, while a held limb's
+    tremor does not keep a pace and a size.
 
 Sided detectors (``sided = true``) are written once with ``{side}`` (and
 ``{other}``, ``{out}`` = the axis pointing away from the body on that side:
@@ -157,7 +163,11 @@ class Detector:
         ends count as turning points; the axis angles are measured from.
     rival : str or None
         Swing detectors: another angle swing detector of the same segment; a swing counts only
-        when it is at least as large as the rival's signal moves over the same time.
+        when it is at least as large as the rival's signal moves over the same time, each measured against
+        its own detector's floor.
+    rhythm : int
+        Swing detectors: when at least this many consecutive swings (0: never) keep one pace and one size
+        (:data:`RHYTHM_SPREAD`), their candidates count in full (see :func:`_rhythmic`).
     joints : tuple of str
         The joints whose motion times the onset of a state.
     """
@@ -178,6 +188,7 @@ class Detector:
     reference: tuple[float, float, float] | None = None
     minus: tuple[str, str] | None = None
     rival: str | None = None
+    rhythm: int = 0
 
     @property
     def tokens(self) -> tuple[str, ...]:
@@ -279,7 +290,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
              "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot",
-             "min_travel", "minus", "rival"}
+             "min_travel", "minus", "rival", "rhythm"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
@@ -303,6 +314,9 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         rel = float(d.get("relative", 0.35))
         if not (floor > 0 and 0 <= rel < 1):
             raise ValueError(f"{where}: floor must be > 0 and relative in [0, 1)")
+        rhythm = d.get("rhythm", 0)
+        if not (isinstance(rhythm, int) and not isinstance(rhythm, bool) and (rhythm == 0 or rhythm >= 3)):
+            raise ValueError(f"{where}: rhythm must be 0 (none) or a count of swings >= 3, got {rhythm!r}")
         rival = d.get("rival")
         if rival is not None and (not isinstance(rival, str) or d.get("measure", "angle") != "angle"):
             raise ValueError(f"{where}: rival must name another angle swing detector, got {rival!r}")
@@ -317,7 +331,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
                         d.get("during"), floor, rel, joints=(seg[0], seg[1], *(minus or ())), measure=measure,
                         ends=bool(d.get("ends", False)),
                         reference=_vec(d["reference"], f"{where}: reference") if "reference" in d else None,
-                        minus=(minus[0], minus[1]) if minus is not None else None, rival=rival)
+                        minus=(minus[0], minus[1]) if minus is not None else None, rival=rival, rhythm=rhythm)
     if kind == "travel":
         j = d.get("joint")
         sp = d.get("min_speed")
@@ -689,6 +703,25 @@ def _opposed(d: Detector, f: Features, idx: NDArray[np.int64]) -> NDArray[np.boo
     return (da * db < 0) & (np.minimum(np.abs(da), np.abs(db)) >= OPPOSED_SHARE * total)
 
 
+#: Largest ratio between the durations, and between the amplitudes, of the swings of one rhythm.
+RHYTHM_SPREAD = 1.5
+
+
+def _rhythmic(amp: Array, dur: Array, conf: Array, count: int) -> NDArray[np.bool_]:
+    """Which swings ``(K,)`` belong to a rhythm: a run of at least ``count`` consecutive swings, each at
+    least a candidate (``conf >= 0.5``), in which every duration and every amplitude is within a factor
+    :data:`RHYTHM_SPREAD` of every other (one pace and one size)."""
+    K = amp.size
+    if count < 3 or K < count:
+        return np.zeros(K, dtype=bool)
+    # windows of `count` consecutive swings; a swing is rhythmic when some window holding it is
+    w = np.lib.stride_tricks.sliding_window_view
+    A, D, C = w(amp, count), w(dur, count), w(conf, count)
+    ok = ((A.max(axis=1) <= RHYTHM_SPREAD * A.min(axis=1)) & (D.max(axis=1) <= RHYTHM_SPREAD * D.min(axis=1))
+          & (C.min(axis=1) >= 0.5))
+    return np.convolve(ok.astype(np.int64), np.ones(count, dtype=np.int64)) > 0
+
+
 def _ranges(x: Array, tp: NDArray[np.int64]) -> Array:
     """``max - min`` of ``x`` ``(T,)`` between each pair of consecutive indices ``tp`` (inclusive), ``(K - 1,)``."""
     lo, hi = int(tp[0]), int(tp[-1])
@@ -707,8 +740,10 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
 
     With ``rival`` (``d.rival``'s detector; its gate ``rival_gate``, ``(T,)``, ``None``: always), a swing
     throughout which the rival's gate also holds counts only when it is at least as large as the rival's
-    signal moves over the same time (its range, degrees, between the swing's turning points): where both
-    movements could be made, the larger of the two decides what the segment is doing."""
+    signal moves over the same time (its range, degrees, between the swing's turning points), each in
+    units of its own detector's floor: where both movements could be made, the larger of the two, against
+    what that plane moves by incidentally, decides what the segment is doing. With ``d.rhythm``, the
+    candidates of a rhythm (:func:`_rhythmic`) count in full."""
     t = f.times
     if t.size < 3:
         return []
@@ -742,7 +777,9 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
             if rival_gate is not None:  # the rival's gate held from each swing's start to its end
                 out_of = np.concatenate([[0], np.cumsum(~rival_gate[a:b])])
                 contest = out_of[tp[1:] + 1] == out_of[tp[:-1]]
-            conf = np.where(contest & (amp < _ranges(r_sig[a:b], tp)), 0.0, conf)
+            conf = np.where(contest & (amp / d.floor < _ranges(r_sig[a:b], tp) / rival.floor), 0.0, conf)
+        if d.rhythm:
+            conf = np.where(_rhythmic(amp, np.diff(t[a + tp]), conf, d.rhythm), 1.0, conf)
         for k in np.nonzero(conf >= 0.5)[0].tolist():
             out.append(Event(d.name, float(t[a + tp[k]]), float(t[a + tp[k + 1]]), float(conf[k]), d.name,
                              float(amp[k])))
