@@ -136,3 +136,30 @@ def test_a_tired_wave_is_a_wave_and_a_held_raise_is_not(rec, seed):
     for label in ("raise_right_hand", "rest"):
         got = _names(rec, generate(label, np.random.default_rng(seed), speed=0.4))
         assert not any(n.startswith("wave") for n in got), (label, got)
+
+
+def test_a_hand_raised_out_to_the_side_with_the_forearm_up_is_a_raise(rec):
+    """At shoulder height a hand carried out to the side with the forearm level is guiding; out to the side
+    with the forearm pointing up (the wrist well above the elbow) it is raised. Generated raises held out
+    to the side with the forearm up are raises, and guides at chest and shoulder height stay guides."""
+    from motive.generate import build_spec, suite_specs
+
+    seen, raised = 0, 0
+    for spec in suite_specs(n=150, labels=("raise_right_hand",)):
+        if spec.fixed.get("height") != "shoulder":
+            continue
+        g = build_spec(spec)
+        tr = rec.trajectory(g.movement, g.initial, g.body)
+        f = Features.from_trajectory(tr, None, captured=True)
+        k = int(np.searchsorted(f.times, 0.5 * sum(g.params["hold_window"])))
+        w, s, e = (f.positions_t(f"right_{j}")[k] / f.height for j in ("wrist", "shoulder", "elbow"))
+        if -(w - s)[0] > (w - s)[2] and (w - e)[1] > 0.08 and abs((w - s)[1]) < 0.04:
+            seen += 1
+            got = _names(rec, g)
+            raised += bool(got and got[0].startswith("raise_right_hand"))
+    # (a few such raises are also out of hand_up_front's reach: the wrist less than 0.14 h ahead)
+    assert seen >= 5 and raised >= 0.8 * seen, (seen, raised)
+    for seed in range(4):
+        for height in ("chest", "shoulder"):
+            got = _names(rec, generate("guide_right_hand", np.random.default_rng(seed), height=height))
+            assert got and got[0] == "guide_right_hand", (seed, height, got)
