@@ -178,3 +178,19 @@ def test_pointing_up_high_is_a_point_and_a_hand_raised_overhead_is_not(rec, body
             got = _names(rec, g)  # (a raise's hand tilting on the way up and down can make it a wave: not a point)
             assert f"raise_{side}_hand" in got and not got[0].startswith("point"), (seed, side, got)
 
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_point_or_a_guide_is_held_and_an_arm_passing_through_is_not(rec, seed):
+    """Pointing and guiding hold the arm still in the pose (at any pace, however briefly a quick point is
+    held); a hand raised overhead, or brought to the head, passes through those poses on the way up and
+    down, even slowly, without coming to rest in them."""
+    for speed in (0.35, 1.0, 2.8):
+        for label, det in (("point_right", "right_arm_ahead"), ("guide_right_hand", "right_hand_out_at_chest")):
+            ev = _events(rec, generate(label, np.random.default_rng(seed), speed=speed, height="chest"))
+            assert _count(ev, det) >= 1, (label, speed, [str(e) for e in ev if det in e.token])
+    for label, extra in (("raise_right_hand", {"height": "overhead"}), ("scratch_head", {"side": "right"})):
+        ev = _events(rec, generate(label, np.random.default_rng(seed), speed=0.4, **extra))
+        for det in ("right_arm_ahead", "right_hand_out_at_chest"):
+            held = [e for e in ev if e.token == det and e.end < ev[-1].end - 0.1]
+            assert not held, (label, [str(e) for e in held])

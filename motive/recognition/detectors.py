@@ -11,7 +11,10 @@ its events are the grammar's terminals. Two kinds:
     ``NAME+`` (entered, when the run begins after the first sample; it starts
     where the joints involved began to move towards the state), ``NAME``
     (held, when the run lasts at least ``min_seconds`` or reaches the end:
-    the last pose is held after a movement ends) and ``NAME-`` (left, when
+    the last pose is held after a movement ends; with ``still``, only a run
+    in which the joints come to rest, slower than that, body heights per
+    second, for half of ``min_seconds``: a pose held, not one the limb
+    passes through) and ``NAME-`` (left, when
     the run ends before the last sample; it ends where the joints came to
     rest).
 ``travel`` / ``step`` / ``stride``
@@ -165,6 +168,9 @@ class Detector:
         Swing detectors: another angle swing detector of the same segment; a swing counts only
         when it is at least as large as the rival's signal moves over the same time, each measured against
         its own detector's floor.
+    still : float
+        State detectors: when > 0, a run counts as held only when its joints come to rest in it, slower
+        than this (body heights per second) for half of ``min_seconds`` (a pose held, not passed through).
     rhythm : int
         Swing detectors: when at least this many consecutive swings (0: never) keep one pace and one size
         (:data:`RHYTHM_SPREAD`), their candidates count in full (see :func:`_rhythmic`).
@@ -189,6 +195,7 @@ class Detector:
     minus: tuple[str, str] | None = None
     rival: str | None = None
     rhythm: int = 0
+    still: float = 0.0
 
     @property
     def tokens(self) -> tuple[str, ...]:
@@ -290,7 +297,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
              "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot",
-             "min_travel", "minus", "rival", "rhythm"}
+             "min_travel", "minus", "rival", "rhythm", "still"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
@@ -305,7 +312,10 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         ms = float(d.get("min_seconds", 0.0))
         if not (math.isfinite(ms) and ms >= 0):
             raise ValueError(f"{where}: min_seconds must be >= 0, got {d.get('min_seconds')!r}")
-        return Detector(name, "state", desc, crit, ms, joints=tuple(sorted(_criterion_joints(crit))))
+        still = d.get("still", 0.0)
+        if isinstance(still, bool) or not isinstance(still, (int, float)) or not (math.isfinite(still) and still >= 0):
+            raise ValueError(f"{where}: still must be a speed >= 0 (body heights per second), got {still!r}")
+        return Detector(name, "state", desc, crit, ms, joints=tuple(sorted(_criterion_joints(crit))), still=float(still))
     if kind == "swing":
         seg = d.get("segment")
         if not (isinstance(seg, list) and len(seg) == 2 and all(isinstance(s, str) for s in seg)):
@@ -593,6 +603,8 @@ def state_events(d: Detector, f: Features, assume_entry: float | None = None) ->
         elif assume_entry is not None:
             out.append(Event(d.name + "+", float(t[0]), float(t[0]), float(assume_entry), d.name))
         dur = (math.inf if b == T else float(edges[b] - edges[a]))
+        if d.still > 0 and b < T and _longest_quiet(speed[a:b] < d.still, edges[a:b + 1]) < 0.5 * d.min_seconds - 1e-9:
+            dur = 0.0  # passed through, never at rest in it
         if dur >= d.min_seconds - 1e-9:
             out.append(Event(d.name, float(edges[a]), float(t[-1] if b == T else edges[b]), 1.0, d.name,
                              float(edges[b] - edges[a]) if b < T else float(t[-1] - edges[a])))
@@ -601,6 +613,12 @@ def state_events(d: Detector, f: Features, assume_entry: float | None = None) ->
             out.append(Event(d.name + "-", float(edges[b]), float(max(t[e], edges[b])), 1.0, d.name))
         prev_end = b
     return out
+
+
+def _longest_quiet(quiet: NDArray[np.bool_], edges: Array) -> float:
+    """Seconds of the longest run of ``quiet`` samples ``(n,)`` (sample ``k`` lasting ``edges[k]`` to ``edges[k + 1]``)."""
+    a, b = _runs(quiet)
+    return float(np.max(edges[b] - edges[a])) if a.size else 0.0
 
 
 def _smooth(x: Array, width: int) -> Array:
