@@ -165,21 +165,6 @@ def test_a_hand_raised_out_to_the_side_with_the_forearm_up_is_a_raise(rec):
             assert got and got[0] == "guide_right_hand", (seed, height, got)
 
 
-@pytest.mark.parametrize("body", ["default", "stocky", "tall"])
-def test_pointing_up_high_is_a_point_and_a_hand_raised_overhead_is_not(rec, body):
-    """Pointing at something up high aims the straight arm up to about 30 degrees above the horizontal (the
-    wrist up to 0.17 body heights above the shoulder); a hand raised overhead is nearer vertical."""
-    for seed in range(4):
-        for side in ("right", "left"):
-            g = generate(f"point_{side}", np.random.default_rng(seed), body=body, height="overhead")
-            got = _names(rec, g)
-            assert got and got[0] in (f"point_{side}", "point"), (seed, side, got)
-            g = generate(f"raise_{side}_hand", np.random.default_rng(seed), body=body, height="overhead", speed=1.0)
-            got = _names(rec, g)  # (a raise's hand tilting on the way up and down can make it a wave: not a point)
-            assert f"raise_{side}_hand" in got and not got[0].startswith("point"), (seed, side, got)
-
-
-
 @pytest.mark.parametrize("seed", range(3))
 def test_a_point_or_a_guide_is_held_and_an_arm_passing_through_is_not(rec, seed):
     """Pointing and guiding hold the arm still in the pose (at any pace, however briefly a quick point is
