@@ -222,3 +222,78 @@ def _library_movement(name: str):
     from motive.notation import read_paths
 
     return read_paths([LIBRARY_DIR]).get("movement", name).movement
+
+
+def test_a_rhythm_of_small_swings_counts_and_uneven_ones_do_not():
+    """Three or more swings that keep one pace and one size are a rhythm (each counts in full); a run whose
+    sizes or paces differ by more than RHYTHM_SPREAD, or that has fewer swings, is not."""
+    from motive.recognition.detectors import RHYTHM_SPREAD, _rhythmic
+
+    amp = np.array([5.0, 4.5, 5.2, 4.8])
+    dur = np.array([0.42, 0.43, 0.42, 0.44])
+    cand = np.full(4, 0.6)
+    assert _rhythmic(amp, dur, cand, 3).all()
+    assert not _rhythmic(amp[:2], dur[:2], cand[:2], 3).any()          # two swings: no rhythm
+    uneven = np.array([5.0, 5.0 * RHYTHM_SPREAD * 1.1, 5.0, 5.0 * RHYTHM_SPREAD * 1.1])
+    assert not _rhythmic(uneven, dur, cand, 3).any()                   # sizes differ
+    jerky = np.array([0.2, 0.45, 0.2, 0.45])
+    assert not _rhythmic(amp, jerky, cand, 3).any()                    # paces differ
+    assert not _rhythmic(amp, dur, np.array([0.6, 0.6, 0.0, 0.6]), 3).any()  # one of them no swing at all
+    assert _rhythmic(amp, dur, cand, 0).sum() == 0                     # rhythm off
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_tired_wave_is_a_wave_and_a_held_raise_is_not(rec, seed):
+    """A tired wave sways the forearm and hand 5-10 degrees, steadily: a wave (its swings a rhythm, and
+    each compared with the hand's bob against that movement's own floor). A raise held still with a
+    tremor, and standing at rest, make no wave."""
+    for side in ("right", "left"):
+        g = generate(f"wave_{side}_hand", np.random.default_rng(seed), joint="tired", height="shoulder", speed=1.0)
+        got = _names(rec, g)
+        assert got and got[0] == f"wave_{side}_hand", (g.params["swings"], got)
+    for label in ("raise_right_hand", "rest"):
+        got = _names(rec, generate(label, np.random.default_rng(seed), speed=0.4))
+        assert not any(n.startswith("wave") for n in got), (label, got)
+
+
+def test_a_hand_raised_out_to_the_side_with_the_forearm_up_is_a_raise(rec):
+    """At shoulder height a hand carried out to the side with the forearm level is guiding; out to the side
+    with the forearm pointing up (the wrist well above the elbow) it is raised. Generated raises held out
+    to the side with the forearm up are raises, and guides at chest and shoulder height stay guides."""
+    from motive.generate import build_spec, suite_specs
+
+    seen, raised = 0, 0
+    for spec in suite_specs(n=150, labels=("raise_right_hand",)):
+        if spec.fixed.get("height") != "shoulder":
+            continue
+        g = build_spec(spec)
+        tr = rec.trajectory(g.movement, g.initial, g.body)
+        f = Features.from_trajectory(tr, None, captured=True)
+        k = int(np.searchsorted(f.times, 0.5 * sum(g.params["hold_window"])))
+        w, s, e = (f.positions_t(f"right_{j}")[k] / f.height for j in ("wrist", "shoulder", "elbow"))
+        if -(w - s)[0] > (w - s)[2] and (w - e)[1] > 0.08 and abs((w - s)[1]) < 0.04:
+            seen += 1
+            got = _names(rec, g)
+            raised += bool(got and got[0].startswith("raise_right_hand"))
+    # (a few such raises are also out of hand_up_front's reach: the wrist less than 0.14 h ahead)
+    assert seen >= 5 and raised >= 0.8 * seen, (seen, raised)
+    for seed in range(4):
+        for height in ("chest", "shoulder"):
+            got = _names(rec, generate("guide_right_hand", np.random.default_rng(seed), height=height))
+            assert got and got[0] == "guide_right_hand", (seed, height, got)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_point_or_a_guide_is_held_and_an_arm_passing_through_is_not(rec, seed):
+    """Pointing and guiding hold the arm still in the pose (at any pace, however briefly a quick point is
+    held); a hand raised overhead, or brought to the head, passes through those poses on the way up and
+    down, even slowly, without coming to rest in them."""
+    for speed in (0.35, 1.0, 2.8):
+        for label, det in (("point_right", "right_arm_ahead"), ("guide_right_hand", "right_hand_out_at_chest")):
+            ev = _events(rec, generate(label, np.random.default_rng(seed), speed=speed, height="chest"))
+            assert _count(ev, det) >= 1, (label, speed, [str(e) for e in ev if det in e.token])
+    for label, extra in (("raise_right_hand", {"height": "overhead"}), ("scratch_head", {"side": "right"})):
+        ev = _events(rec, generate(label, np.random.default_rng(seed), speed=0.4, **extra))
+        for det in ("right_arm_ahead", "right_hand_out_at_chest"):
+            held = [e for e in ev if e.token == det and e.end < ev[-1].end - 0.1]
+            assert not held, (label, [str(e) for e in held])

@@ -11,7 +11,10 @@ its events are the grammar's terminals. Two kinds:
     ``NAME+`` (entered, when the run begins after the first sample; it starts
     where the joints involved began to move towards the state), ``NAME``
     (held, when the run lasts at least ``min_seconds`` or reaches the end:
-    the last pose is held after a movement ends) and ``NAME-`` (left, when
+    the last pose is held after a movement ends; with ``still``, only a run
+    in which the joints come to rest, slower than that, body heights per
+    second, for half of ``min_seconds``: a pose held, not one the limb
+    passes through) and ``NAME-`` (left, when
     the run ends before the last sample; it ends where the joints came to
     rest).
 ``travel`` / ``step`` / ``stride``
@@ -45,14 +48,20 @@ its events are the grammar's terminals. Two kinds:
     With ``rival = NAME`` (another angle swing detector of the same segment,
     in another plane) a swing made where the rival's gate holds too counts
     only when it is at least as large as the rival's signal moves between
-    the same turning points: the larger movement decides (a wave's sideways
-    swing against a beckon's curl).
+    the same turning points, each measured against its own floor: the larger
+    movement decides (a wave's sideways swing against a beckon's curl).
     With ``quadrature = NAME`` (another angle swing detector of the same
     segment, in a perpendicular plane) a swing counts only when the other
     swing turns in the middle half of it: the two components a quarter of a
     turn apart, as when the limb goes round a loop (an arm circle), not back
     and forth along a line, where both turn together (a pendulum swing of
     the arm, a slash).
+    With ``rhythm = N``, N or more consecutive swings that keep one pace and
+    one size (durations and amplitudes within a factor
+    :data:`RHYTHM_SPREAD` of each other) count in full even where each is
+    only a candidate: a deliberate movement repeated steadily (a tired wave
+    of 5 degrees) is surer than any one swing of it, while a held limb's
+    tremor does not keep a pace and a size.
 
 Sided detectors (``sided = true``) are written once with ``{side}`` (and
 ``{other}``, ``{out}`` = the axis pointing away from the body on that side:
@@ -166,10 +175,17 @@ class Detector:
         ends count as turning points; the axis angles are measured from.
     rival : str or None
         Swing detectors: another angle swing detector of the same segment; a swing counts only
-        when it is at least as large as the rival's signal moves over the same time.
+        when it is at least as large as the rival's signal moves over the same time, each measured against
+        its own detector's floor.
     quadrature : str or None
         Swing detectors: another angle swing detector of the same segment; a swing counts only
         when that one turns in the middle half of it (a loop, not a line).
+    still : float
+        State detectors: when > 0, a run counts as held only when its joints come to rest in it, slower
+        than this (body heights per second) for half of ``min_seconds`` (a pose held, not passed through).
+    rhythm : int
+        Swing detectors: when at least this many consecutive swings (0: never) keep one pace and one size
+        (:data:`RHYTHM_SPREAD`), their candidates count in full (see :func:`_rhythmic`).
     joints : tuple of str
         The joints whose motion times the onset of a state.
     """
@@ -194,6 +210,8 @@ class Detector:
     opposed: bool = True
     rival: str | None = None
     quadrature: str | None = None
+    rhythm: int = 0
+    still: float = 0.0
 
     @property
     def tokens(self) -> tuple[str, ...]:
@@ -298,7 +316,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
              "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot",
-             "min_travel", "minus", "relative_to", "rival", "quadrature"}
+             "min_travel", "minus", "relative_to", "rival", "quadrature", "rhythm", "still"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
@@ -313,7 +331,10 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         ms = float(d.get("min_seconds", 0.0))
         if not (math.isfinite(ms) and ms >= 0):
             raise ValueError(f"{where}: min_seconds must be >= 0, got {d.get('min_seconds')!r}")
-        return Detector(name, "state", desc, crit, ms, joints=tuple(sorted(_criterion_joints(crit))))
+        still = d.get("still", 0.0)
+        if isinstance(still, bool) or not isinstance(still, (int, float)) or not (math.isfinite(still) and still >= 0):
+            raise ValueError(f"{where}: still must be a speed >= 0 (body heights per second), got {still!r}")
+        return Detector(name, "state", desc, crit, ms, joints=tuple(sorted(_criterion_joints(crit))), still=float(still))
     if kind == "swing":
         seg = d.get("segment")
         if not (isinstance(seg, list) and len(seg) == 2 and all(isinstance(s, str) for s in seg)):
@@ -322,6 +343,9 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         rel = float(d.get("relative", 0.35))
         if not (floor > 0 and 0 <= rel < 1):
             raise ValueError(f"{where}: floor must be > 0 and relative in [0, 1)")
+        rhythm = d.get("rhythm", 0)
+        if not (isinstance(rhythm, int) and not isinstance(rhythm, bool) and (rhythm == 0 or rhythm >= 3)):
+            raise ValueError(f"{where}: rhythm must be 0 (none) or a count of swings >= 3, got {rhythm!r}")
         rival, quad = d.get("rival"), d.get("quadrature")
         for key, other in (("rival", rival), ("quadrature", quad)):
             if other is not None and (not isinstance(other, str) or d.get("measure", "angle") != "angle"):
@@ -341,7 +365,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
                         ends=bool(d.get("ends", False)),
                         reference=_vec(d["reference"], f"{where}: reference") if "reference" in d else None,
                         minus=(minus[0], minus[1]) if minus is not None else None, opposed=key == "minus",
-                        rival=rival, quadrature=quad)
+                        rival=rival, quadrature=quad, rhythm=rhythm)
     if kind == "travel":
         j = d.get("joint")
         sp = d.get("min_speed")
@@ -619,6 +643,8 @@ def state_events(d: Detector, f: Features, assume_entry: float | None = None) ->
         elif assume_entry is not None:
             out.append(Event(d.name + "+", float(t[0]), float(t[0]), float(assume_entry), d.name))
         dur = (math.inf if b == T else float(edges[b] - edges[a]))
+        if d.still > 0 and b < T and _longest_quiet(speed[a:b] < d.still, edges[a:b + 1]) < 0.5 * d.min_seconds - 1e-9:
+            dur = 0.0  # passed through, never at rest in it
         if dur >= d.min_seconds - 1e-9:
             out.append(Event(d.name, float(edges[a]), float(t[-1] if b == T else edges[b]), 1.0, d.name,
                              float(edges[b] - edges[a]) if b < T else float(t[-1] - edges[a])))
@@ -627,6 +653,12 @@ def state_events(d: Detector, f: Features, assume_entry: float | None = None) ->
             out.append(Event(d.name + "-", float(edges[b]), float(max(t[e], edges[b])), 1.0, d.name))
         prev_end = b
     return out
+
+
+def _longest_quiet(quiet: NDArray[np.bool_], edges: Array) -> float:
+    """Seconds of the longest run of ``quiet`` samples ``(n,)`` (sample ``k`` lasting ``edges[k]`` to ``edges[k + 1]``)."""
+    a, b = _runs(quiet)
+    return float(np.max(edges[b] - edges[a])) if a.size else 0.0
 
 
 def _smooth(x: Array, width: int) -> Array:
@@ -729,6 +761,25 @@ def _opposed(d: Detector, f: Features, idx: NDArray[np.int64]) -> NDArray[np.boo
     return (da * db < 0) & (np.minimum(np.abs(da), np.abs(db)) >= OPPOSED_SHARE * total)
 
 
+#: Largest ratio between the durations, and between the amplitudes, of the swings of one rhythm.
+RHYTHM_SPREAD = 1.5
+
+
+def _rhythmic(amp: Array, dur: Array, conf: Array, count: int) -> NDArray[np.bool_]:
+    """Which swings ``(K,)`` belong to a rhythm: a run of at least ``count`` consecutive swings, each at
+    least a candidate (``conf >= 0.5``), in which every duration and every amplitude is within a factor
+    :data:`RHYTHM_SPREAD` of every other (one pace and one size)."""
+    K = amp.size
+    if count < 3 or K < count:
+        return np.zeros(K, dtype=bool)
+    # windows of `count` consecutive swings; a swing is rhythmic when some window holding it is
+    w = np.lib.stride_tricks.sliding_window_view
+    A, D, C = w(amp, count), w(dur, count), w(conf, count)
+    ok = ((A.max(axis=1) <= RHYTHM_SPREAD * A.min(axis=1)) & (D.max(axis=1) <= RHYTHM_SPREAD * D.min(axis=1))
+          & (C.min(axis=1) >= 0.5))
+    return np.convolve(ok.astype(np.int64), np.ones(count, dtype=np.int64)) > 0
+
+
 def _ranges(x: Array, tp: NDArray[np.int64]) -> Array:
     """``max - min`` of ``x`` ``(T,)`` between each pair of consecutive indices ``tp`` (inclusive), ``(K - 1,)``."""
     lo, hi = int(tp[0]), int(tp[-1])
@@ -774,8 +825,10 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
 
     With ``rival`` (``d.rival``'s detector; its gate ``rival_gate``, ``(T,)``, ``None``: always), a swing
     throughout which the rival's gate also holds counts only when it is at least as large as the rival's
-    signal moves over the same time (its range, degrees, between the swing's turning points): where both
-    movements could be made, the larger of the two decides what the segment is doing.
+    signal moves over the same time (its range, degrees, between the swing's turning points), each in
+    units of its own detector's floor: where both movements could be made, the larger of the two, against
+    what that plane moves by incidentally, decides what the segment is doing. With ``d.rhythm``, the
+    candidates of a rhythm (:func:`_rhythmic`) count in full.
 
     With ``quad`` (``d.quadrature``'s detector) a swing counts only when ``quad``'s own turning points (found
     in the same stretch, with its own floor and relative hysteresis) put one in the swing's middle half."""
@@ -804,7 +857,9 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
             if rival_gate is not None:  # the rival's gate held from each swing's start to its end
                 out_of = np.concatenate([[0], np.cumsum(~rival_gate[a:b])])
                 contest = out_of[tp[1:] + 1] == out_of[tp[:-1]]
-            conf = np.where(contest & (amp < _ranges(r_sig[a:b], tp)), 0.0, conf)
+            conf = np.where(contest & (amp / d.floor < _ranges(r_sig[a:b], tp) / rival.floor), 0.0, conf)
+        if d.rhythm:
+            conf = np.where(_rhythmic(amp, np.diff(t[a + tp]), conf, d.rhythm), 1.0, conf)
         if quad is not None:
             conf = np.where(_in_quadrature(tp, _swing_turns(quad, q_sig[a:b])[0]), conf, 0.0)
         for k in np.nonzero(conf >= 0.5)[0].tolist():
