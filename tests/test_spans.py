@@ -13,6 +13,11 @@ sys.path.insert(0, str(ROOT / "scripts"))
 
 from _scripts import load_script as _load  # noqa: E402
 
+from motive.notation import read_paths  # noqa: E402
+from motive.recognition import Recogniser  # noqa: E402
+from motive.recognition.classes import LIBRARY_DIR  # noqa: E402
+from motive.recognition.recogniser import _Occurrence  # noqa: E402
+
 
 evaluate_spans = _load("evaluate_spans")
 
@@ -68,3 +73,94 @@ def test_spotting_does_not_regress(spotted):
 def test_gestures_are_spotted_in_a_recording(spotted):
     rows, rep = spotted
     assert rep["precision"] >= 0.95 and rep["recall"] >= 0.95, [r["found"] for r in rows]
+
+
+# -- how find decides between overlapping occurrences ----------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def rec() -> Recogniser:
+    return Recogniser(LIBRARY_DIR)
+
+
+def _movement(name):
+    doc = read_paths([ROOT / "library"])
+    return next(e.movement for e in doc.movements if e.name == name)
+
+
+def test_find_keeps_the_mutual_rival_classify_keeps(rec):
+    """A raise that ends with the arm straight ahead is a raise to classify (its hand stays up after the
+    arm's point state has begun); find used to drop both the raise and the point there."""
+    mv = _movement("raise_right_hand_high")
+    assert rec.classify(mv, explain=False).names[0].split(" ")[0] == "raise_right_hand"
+    for names in (["raise_right_hand"], ["raise_right_hand", "point_right"], None):
+        spans = [s for s in rec.find(mv, names) if s.name in ("raise_right_hand", "point_right", "point")]
+        assert [s.name for s in spans] == ["raise_right_hand"], (names, spans)
+
+
+def test_a_refinement_not_asked_for_leaves_the_general_class(rec):
+    """Both hands raised are each hand raised (classify holds all three): asked for one hand's raise
+    alone, find reports it; asked for both, the both-hands raise is the one report."""
+    mv = _movement("raise_both_hands_high")
+    held = set(rec.classify(mv, explain=False).names)
+    assert {"raise_both_hands", "raise_right_hand"} <= held
+    assert [s.name for s in rec.find(mv, ["raise_right_hand"])] == ["raise_right_hand"]
+    assert [s.name for s in rec.find(mv, ["raise_right_hand", "raise_both_hands"])] == ["raise_both_hands"]
+
+
+def test_the_classes_that_decide_are_closed_under_suppression_and_refinement(rec):
+    inv = rec._involved(["raise_both_hands"])
+    assert {"raise_right_hand", "raise_left_hand"} <= inv  # what it refines
+    assert {"clap", "boxing_guard", "punch"} <= inv  # what suppresses it
+    assert {"point_right", "guide_right_hand"} <= inv  # what suppresses what it refines
+    assert {"guide_right_hand", "reach_forward"} <= rec._involved(["point_right"])  # and in turn
+    assert "wave_right_hand" not in inv  # explainers take part only when asked for
+
+
+def _o(name, a, b, core=None, p=0.5):
+    return _Occurrence(name, a, b, b if core is None else core, p)
+
+
+def test_of_two_mutual_rivals_the_one_whose_state_lasts_later_stays(rec):
+    raise_, point = _o("raise_right_hand", 1.0, 4.0, core=3.5), _o("point_right", 1.2, 3.9, core=3.8)
+    both = ["raise_right_hand", "point_right"]
+    assert [s.name for s in rec._resolve([raise_, point], both, both)] == ["point_right"]
+    raise_ = _o("raise_right_hand", 1.0, 4.0, core=3.9)
+    assert [s.name for s in rec._resolve([raise_, point], both, both)] == ["raise_right_hand"]
+    assert [s.name for s in rec._resolve([raise_, point], ["raise_right_hand"], both)] == ["raise_right_hand"]
+    # a point over less than half of the raise's time does not suppress it
+    short = _o("point_right", 3.3, 4.0, core=4.0)
+    assert [s.name for s in rec._resolve([raise_, short], both, both)] == ["raise_right_hand", "point_right"]
+
+
+def test_a_suppressed_occurrence_suppresses_nothing_but_its_winner_takes_its_time(rec):
+    """A punch that wins over a boxing guard: the guard held the raise, the punch suppresses raises."""
+    guard, punch = _o("boxing_guard", 10.0, 11.5), _o("punch", 10.5, 11.3)
+    raise_ = _o("raise_right_hand", 10.0, 11.9)
+    names = ["raise_right_hand", "boxing_guard", "punch"]
+    assert [s.name for s in rec._resolve([guard, punch, raise_], ["raise_right_hand"], names)] == []
+    # a guide that a head scratch wins over no longer suppresses the point it held (a scratch suppresses
+    # no point)
+    guide, scratch, point = _o("guide_right_hand", 0.0, 3.0), _o("scratch_head", 0.5, 2.5), _o("point_right", 0.2, 2.8)
+    names = ["guide_right_hand", "scratch_head", "point_right"]
+    assert [s.name for s in rec._resolve([guide, point], ["point_right"], names)] == []
+    assert [s.name for s in rec._resolve([guide, scratch, point], ["point_right"], names)] == ["point_right"]
+
+
+def test_a_general_occurrence_goes_with_its_suppressed_refinement(rec):
+    """A clap holds both hands up in front: not a both-hands raise (clap suppresses it), nor a one-hand one."""
+    clap = _o("clap", 3.3, 7.3)
+    both = _o("raise_both_hands", 3.33, 7.45, core=6.84)
+    right, left = _o("raise_right_hand", 3.33, 7.45, core=6.84), _o("raise_left_hand", 3.33, 7.45, core=6.84)
+    names = ["clap", "raise_both_hands", "raise_right_hand", "raise_left_hand"]
+    gestures = ["raise_both_hands", "raise_right_hand", "raise_left_hand"]
+    assert rec._resolve([clap, both, right, left], gestures, names) == []
+    # without the clap: the both-hands raise is the one report, or each hand when it is not asked for
+    assert [s.name for s in rec._resolve([both, right, left], gestures, names)] == ["raise_both_hands"]
+    assert sorted(s.name for s in rec._resolve([both, right, left], gestures[1:], names)) == ["raise_left_hand", "raise_right_hand"]
+
+
+def test_a_refinement_holds_only_over_what_it_refines(rec):
+    names = ["raise_both_hands", "raise_right_hand", "raise_left_hand"]
+    both, right = _o("raise_both_hands", 3.0, 6.0), _o("raise_right_hand", 3.1, 6.0)
+    assert [s.name for s in rec._resolve([both, right], ["raise_both_hands"], names)] == []  # no left-hand raise

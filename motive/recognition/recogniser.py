@@ -723,30 +723,7 @@ class Recogniser:
         # (over half the loser's time); of two classes that suppress each other, the one whose
         # state lasts later (the movement goes on in it; then the more probable) stays
         held = [memo[n] for n in names if memo[n].held]
-        sup = self.detectors.suppresses
-
-        def beats(k: Match, m: Match) -> bool:
-            if m.name not in sup.get(k.name, ()) or k.start is None:
-                return False
-            if m.start is not None and _overlap(k, m) < 0.5 * max(1e-9, m.end - m.start):
-                return False
-            if k.name in sup.get(m.name, ()):  # mutual: the one the movement goes on in (its state lasts later) wins
-                ck = k.core_end if k.core_end is not None else -1.0
-                cm = m.core_end if m.core_end is not None else -1.0
-                return (round(ck, 3), k.probability, m.name) > (round(cm, 3), m.probability, k.name)
-            return True
-
-        # a class is dropped when a class that is not dropped beats it (iterated to a fixed point)
-        dropped: dict[str, str] = {}
-        for _ in range(len(held) + 1):
-            now = {}
-            for m in held:
-                by = next((k for k in held if k is not m and k.name not in dropped and beats(k, m)), None)
-                if by is not None:
-                    now[m.name] = by.name
-            if now == dropped:
-                break
-            dropped = now
+        dropped = {held[i].name: held[j].name for i, j in _suppressed(held, self.detectors.suppresses).items()}
         for n, by in dropped.items():
             memo[n].held = False
             memo[n].suppressed_by = by
@@ -821,13 +798,27 @@ class Recogniser:
         """Every occurrence of every class (or of ``names``) in a recording, in time order.
 
         Each class's symbol is parsed over every span of its events; the
-        occurrences that hold (evidence at least :data:`HOLD`) are taken best
-        first without overlapping one another. An occurrence is dropped when
-        a class that refines it, or suppresses it, has an occurrence over
-        most of its time, or when another class asked for explains it
-        (``[explains]`` in ``detectors.toml``: a raise inside a wave is the
-        wave). Classes without
-        a symbol of their own (adverbs) are not spotted.
+        occurrences that hold (evidence at least :data:`HOLD`) are taken
+        fewest errors first without overlapping one another. The classes
+        asked for take part with what they refine and what suppresses them
+        (the closure). Then, "over" meaning over half an occurrence's time:
+
+        * a refinement's occurrence holds only over one of what it refines;
+        * suppression decides as :meth:`classify` does (one rule): an
+          occurrence goes when one of a class that suppresses it is over
+          it, and of two classes that suppress each other the one whose
+          state lasts later stays (a raise that ends with the arm straight
+          ahead is a raise, a point held after a raise is a point); an
+          occurrence that went suppresses nothing, but its winner takes its
+          time (what the winner suppresses goes over the loser's time too),
+          and a general class's occurrence goes with a suppressed refinement
+          over it (the same events, explained by the suppressor);
+        * one occurrence, one report: an occurrence goes when a class asked
+          for that refines it or explains it (``[explains]`` in
+          ``detectors.toml``: a raise inside a wave is the wave) is over it;
+          a refinement that was not asked for takes nothing away.
+
+        Classes without a symbol of their own (adverbs) are not spotted.
         """
         traj = self.trajectory(x, initial, body)
         f, events = self.events(traj)
@@ -835,13 +826,9 @@ class Recogniser:
         for n in want:
             if n not in self.classes.classes:
                 raise ValueError(f"find: no class {n!r}; known: {', '.join(sorted(self.classes.classes))}")
-        # every class that could refine or suppress a wanted one takes part, to drop what it explains better
-        involved = set(want)
-        for c in self.classes:
-            if set(c.refines) & involved or set(self.detectors.suppresses.get(c.name, ())) & involved:
-                involved.add(c.name)
-        spans: dict[str, list[Span]] = {}
-        cache: dict[str, list[Span]] = {}
+        involved = self._involved(want)
+        occ: list[_Occurrence] = []
+        cache: dict[str, list[_Occurrence]] = {}
         for n in sorted(involved, key=self._depth_of):
             c = self.classes[n]
             if not c.symbol:
@@ -851,37 +838,94 @@ class Recogniser:
                 got = cache[c.symbol] = self._spot(c.symbol, events)
             if c.criteria:
                 # the moment criteria, on the stretch the occurrence covers
-                got = [s for s in got if all(cr.outcome(Features.from_trajectory(_sliced(traj, s.start, s.end), None,
+                got = [o for o in got if all(cr.outcome(Features.from_trajectory(_sliced(traj, o.start, o.end), None,
                                                                                  captured=True)).held
                                              for cr in c.criteria)]
-            spans[n] = [replace(s, name=n) for s in got]
-        # refinements hold only where what they refine holds
-        for n in sorted(spans, key=self._depth_of):
-            for r in self.classes[n].refines:
-                if r in spans:
-                    spans[n] = [s for s in spans[n] if any(_ov(s, p) >= 0.5 * (s.end - s.start) for p in spans[r])]
-        drop: dict[str, set[int]] = {n: set() for n in spans}
-        for n, ss in spans.items():
-            beaters = [c.name for c in self.classes if n in c.refines and c.name in spans]
-            beaters += [a for a, losers in self.detectors.suppresses.items() if n in losers and a in spans]
-            beaters += [a for a, inner in self.detectors.explains.items() if n in inner and a in spans and a in want]
-            for k, s in enumerate(ss):
-                if any(_ov(s, p) >= 0.5 * max(1e-9, s.end - s.start) for b in beaters for p in spans[b]):
-                    drop[n].add(k)
-        out = [s for n in want if n in spans for k, s in enumerate(spans[n]) if k not in drop[n]]
+            occ += [replace(o, name=n) for o in got]
+        return self._resolve(occ, want, {n for n in involved if self.classes[n].symbol})
+
+    def _resolve(self, occ: list["_Occurrence"], want: Iterable[str], spotted: Iterable[str]) -> list[Span]:
+        """The spans :meth:`find` reports of the classes ``want`` among the occurrences ``occ`` of the
+        classes ``spotted`` (see there)."""
+        asked, seen = set(want), set(spotted) | {o.name for o in occ}
+        by_name: dict[str, list[int]] = {}
+        for i, o in enumerate(occ):
+            by_name.setdefault(o.name, []).append(i)
+
+        def over_half(i: int, names: Iterable[str], among: set[int] | None = None) -> list[int]:
+            """The occurrences of ``names`` (of ``among``, when given) over half of occurrence ``i``'s time."""
+            s = occ[i]
+            return [j for n in names for j in by_name.get(n, ()) if j != i and (among is None or j in among)
+                    and _overlap(occ[j], s) >= 0.5 * max(1e-9, s.end - s.start)]
+
+        def over_half_of(i: int, names: Iterable[str], among: set[int]) -> list[int]:
+            """The occurrences of ``names`` among ``among`` that occurrence ``i`` covers over half of."""
+            s = occ[i]
+            return [j for n in names for j in by_name.get(n, ()) if j != i and j in among
+                    and _overlap(occ[j], s) >= 0.5 * max(1e-9, occ[j].end - occ[j].start)]
+
+        # a refinement holds only where what it refines holds
+        alive = set(range(len(occ)))
+        for n in sorted(by_name, key=self._depth_of):
+            for i in by_name[n]:
+                if any(r in seen and not over_half(i, [r], alive) for r in self.classes[n].refines):
+                    alive.discard(i)
+        # suppression, the decision classify makes: an occurrence that a class suppressing it has over
+        # half its time is dropped; of two that suppress each other, the one whose state lasts later
+        # stays; a dropped occurrence suppresses nothing
+        sup = self.detectors.suppresses
+        live = sorted(alive)
+        pos = {i: k for k, i in enumerate(live)}
+        rivals = [[pos[j] for j in over_half(i, [a for a, losers in sup.items() if occ[i].name in losers], alive)]
+                  for i in live]
+        lost = {live[k]: live[j] for k, j in _suppressed([occ[i] for i in live], sup, rivals).items()}
+        # the winner explains the loser's events: what the winner's class suppresses goes over the loser's
+        # time too (a punch that wins over a boxing guard takes the raise the guard held)
+        alive -= set(lost)
+        alive -= {j for i, w in lost.items() for j in over_half_of(i, sup.get(occ[w].name, ()), alive)}
+        # and a general class's occurrence goes with a suppressed refinement's over most of its time: the
+        # refinement read the same events, and the suppressor explains them (a clap's two hands held up
+        # in front are neither a both-hands raise nor a one-hand raise)
+        for i in sorted(alive):
+            if over_half(i, [c.name for c in self.classes if occ[i].name in c.refines], set(lost)):
+                alive.discard(i)
+        # one occurrence, one report: a class asked for that refines or explains another, over most of its time
+        out = []
+        for i in sorted(alive):
+            n = occ[i].name
+            if n not in asked:
+                continue
+            over = [c.name for c in self.classes if n in c.refines and c.name in asked]
+            over += [a for a, inner in self.detectors.explains.items() if n in inner and a in asked]
+            if not over_half(i, over, alive):
+                out.append(occ[i].span())
         return sorted(out, key=lambda s: (s.start, s.end, s.name))
 
-    def _spot(self, symbol: str, events: list[Event]) -> list[Span]:
+    def _involved(self, want: Iterable[str]) -> set[str]:
+        """The classes whose occurrences decide those of ``want``: what each refines, and what suppresses
+        each (closed under both: a class suppressed in its turn suppresses nothing)."""
+        out, todo = set(), list(want)
+        sup = self.detectors.suppresses
+        while todo:
+            n = todo.pop()
+            if n in out:
+                continue
+            out.add(n)
+            todo += [r for r in self.classes[n].refines if r in self.classes.classes]
+            todo += [a for a, losers in sup.items() if n in losers and a in self.classes.classes]
+        return out
+
+    def _spot(self, symbol: str, events: list[Event]) -> list["_Occurrence"]:
         stream = self._stream(symbol, events)
-        chosen: list[tuple[float, float, float]] = []
+        chosen: list[_Occurrence] = []
         for d in _fewest_errors_first(self._occurrences(symbol, stream)):
             if _skips_an_exit(d, stream) or _has_a_gap(d, stream):
                 continue
             a, b = self._times(d, stream)
-            if any(not (b <= x0 or a >= x1) for x0, x1, _ in chosen):
+            if any(not (b <= o.start or a >= o.end) for o in chosen):
                 continue
-            chosen.append((a, b, d.score))
-        return [Span(symbol, a, b, p) for a, b, p in sorted(chosen)]
+            chosen.append(_Occurrence(symbol, a, b, self._core_end(d, stream), d.score))
+        return sorted(chosen, key=lambda o: o.start)
 
     # -- open movements -----------------------------------------------------------------------
     def classify_open(self, movement: SuperMovement, initial: Pose | None = None, body: Body | None = None, *,
@@ -903,6 +947,58 @@ class Recogniser:
         order = {"always": 0, "sometimes": 1, "never": 2}
         out.sort(key=lambda v: (order[v.verdict], -v.members_in, v.name))
         return out
+
+
+@dataclass(frozen=True)
+class _Occurrence:
+    """A class's occurrence while :meth:`Recogniser.find` decides: its times, when its last state ends
+    (``core_end``, as :attr:`Match.core_end`) and its probability."""
+
+    name: str
+    start: float
+    end: float
+    core_end: float
+    probability: float
+
+    def span(self) -> Span:
+        return Span(self.name, self.start, self.end, self.probability)
+
+
+def _beats(k: Any, m: Any, sup: dict[str, tuple[str, ...]]) -> bool:
+    """Whether ``k`` suppresses ``m`` (each a :class:`Match` or an occurrence: ``name``, ``start``, ``end``,
+    ``core_end``, ``probability``): ``k``'s class suppresses ``m``'s and their times overlap over half of
+    ``m``'s; of two classes that suppress each other, the one whose state lasts later (the movement goes
+    on in it), then the more probable."""
+    if m.name not in sup.get(k.name, ()) or k.start is None:
+        return False
+    if m.start is not None and _overlap(k, m) < 0.5 * max(1e-9, m.end - m.start):
+        return False
+    if k.name in sup.get(m.name, ()):  # mutual: the one the movement goes on in (its state lasts later) wins
+        ck = k.core_end if k.core_end is not None else -1.0
+        cm = m.core_end if m.core_end is not None else -1.0
+        return (round(ck, 3), k.probability, m.name) > (round(cm, 3), m.probability, k.name)
+    return True
+
+
+def _suppressed(items: Sequence[Any], sup: dict[str, tuple[str, ...]],
+                rivals: Sequence[Sequence[int]] | None = None) -> dict[int, int]:
+    """Which of ``items`` are suppressed, and by which (indices): an item is dropped when an item that
+    is not dropped beats it (:func:`_beats`), iterated to a fixed point. ``rivals[i]``: the items that
+    may beat item ``i`` (default all)."""
+    n = len(items)
+    cand = [[j for j in (range(n) if rivals is None else rivals[i]) if j != i and _beats(items[j], items[i], sup)]
+            for i in range(n)]
+    dropped: dict[int, int] = {}
+    for _ in range(n + 1):
+        now = {}
+        for i in range(n):
+            by = next((j for j in cand[i] if j not in dropped), None)
+            if by is not None:
+                now[i] = by
+        if now == dropped:
+            break
+        dropped = now
+    return dropped
 
 
 def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> None:
@@ -961,14 +1057,11 @@ def _captured(traj: Trajectory) -> bool:
     return mv is None or not getattr(mv, "tracks", ())
 
 
-def _overlap(a: Match, b: Match) -> float:
+def _overlap(a: Any, b: Any) -> float:
+    """Seconds two matches, spans or occurrences share (0 when either has no time)."""
     if a.start is None or b.start is None:
         return 0.0
     return max(0.0, min(a.end, b.end) - max(a.start, b.start))  # type: ignore[type-var]
-
-
-def _ov(a: Span, b: Span) -> float:
-    return max(0.0, min(a.end, b.end) - max(a.start, b.start))
 
 
 def _attr(step: Step, attr: str) -> Any:
