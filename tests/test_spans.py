@@ -6,6 +6,8 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts"))
@@ -164,3 +166,33 @@ def test_a_refinement_holds_only_over_what_it_refines(rec):
     names = ["raise_both_hands", "raise_right_hand", "raise_left_hand"]
     both, right = _o("raise_both_hands", 3.0, 6.0), _o("raise_right_hand", 3.1, 6.0)
     assert [s.name for s in rec._resolve([both, right], ["raise_both_hands"], names)] == []  # no left-hand raise
+
+
+_RIVALS = ["raise_right_hand", "raise_left_hand", "raise_both_hands", "point_right", "guide_right_hand",
+           "boxing_guard", "punch", "clap", "scratch_head"]
+
+
+def _occurrence_lists():
+    one = st.tuples(st.sampled_from(_RIVALS), st.integers(0, 20), st.integers(1, 8), st.integers(0, 8),
+                    st.integers(1, 9))
+
+    def build(xs):
+        out = []
+        for n, a, d, c, p in xs:  # one class's occurrences do not overlap, as _spot chooses them
+            o = _o(n, a * 0.5, (a + d) * 0.5, core=(a + d * c / 8) * 0.5, p=p / 10)
+            if not any(q.name == n and min(q.end, o.end) > max(q.start, o.start) for q in out):
+                out.append(o)
+        return out
+
+    return st.lists(one, max_size=10).map(build)
+
+
+@settings(max_examples=150, deadline=None)
+@given(_occurrence_lists(), st.randoms(use_true_random=False), st.lists(st.sampled_from(_RIVALS), min_size=1, max_size=4))
+def test_the_decision_does_not_depend_on_the_order_of_the_occurrences(rec, occ, rnd, asked):
+    shuffled = list(occ)
+    rnd.shuffle(shuffled)
+    got = rec._resolve(occ, asked, _RIVALS)
+    assert got == rec._resolve(shuffled, asked, _RIVALS)
+    assert all(s.name in asked for s in got) and len(got) <= len(occ)
+    assert got == sorted(got, key=lambda s: (s.start, s.end, s.name))

@@ -874,20 +874,26 @@ class Recogniser:
         # half its time is dropped; of two that suppress each other, the one whose state lasts later
         # stays; a dropped occurrence suppresses nothing
         sup = self.detectors.suppresses
+        suppressors = {n: [a for a, losers in sup.items() if n in losers] for n in by_name}
         live = sorted(alive)
         pos = {i: k for k, i in enumerate(live)}
-        rivals = [[pos[j] for j in over_half(i, [a for a, losers in sup.items() if occ[i].name in losers], alive)]
-                  for i in live]
-        lost = {live[k]: live[j] for k, j in _suppressed([occ[i] for i in live], sup, rivals).items()}
-        # the winner explains the loser's events: what the winner's class suppresses goes over the loser's
+        rivals = [[pos[j] for j in over_half(i, suppressors[occ[i].name], alive)] for i in live]
+        lost = {live[k] for k in _suppressed([occ[i] for i in live], sup, rivals)}
+        alive -= lost
+        # the winners explain a loser's events: what a winner's class suppresses goes over the loser's
         # time too (a punch that wins over a boxing guard takes the raise the guard held)
-        alive -= set(lost)
-        alive -= {j for i, w in lost.items() for j in over_half_of(i, sup.get(occ[w].name, ()), alive)}
+        taken: set[int] = set()
+        for i in lost:
+            for w in over_half(i, suppressors[occ[i].name], alive):
+                if _beats(occ[w], occ[i], sup):
+                    taken.update(over_half_of(i, sup.get(occ[w].name, ()), alive))
+        alive -= taken
         # and a general class's occurrence goes with a suppressed refinement's over most of its time: the
         # refinement read the same events, and the suppressor explains them (a clap's two hands held up
         # in front are neither a both-hands raise nor a one-hand raise)
+        gone = lost | taken
         for i in sorted(alive):
-            if over_half(i, [c.name for c in self.classes if occ[i].name in c.refines], set(lost)):
+            if over_half(i, [c.name for c in self.classes if occ[i].name in c.refines], gone):
                 alive.discard(i)
         # one occurrence, one report: a class asked for that refines or explains another, over most of its time
         out = []
