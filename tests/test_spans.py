@@ -196,3 +196,25 @@ def test_the_decision_does_not_depend_on_the_order_of_the_occurrences(rec, occ, 
     assert got == rec._resolve(shuffled, asked, _RIVALS)
     assert all(s.name in asked for s in got) and len(got) <= len(occ)
     assert got == sorted(got, key=lambda s: (s.start, s.end, s.name))
+
+
+def _events(*items):
+    from motive.recognition.detectors import Event
+
+    return sorted((Event(t, a, b, 1.0, t.rstrip("+-")) for t, a, b in items), key=lambda e: e.order)
+
+
+def test_the_other_sides_simultaneous_events_are_no_fidget(rec):
+    """Both fists come up together, then the left one jabs: the punch is the whole of it, from the fists
+    coming up, not the jab alone (the right fist's events, interleaved with the left's, are not fidgets)."""
+    ev = _events(("right_fist_up_front+", 0.0, 0.44), ("left_fist_up_front+", 0.0, 0.44),
+                 ("left_fist_up_front", 0.44, 2.34), ("right_fist_up_front", 0.44, 2.36),
+                 ("left_arm_thrust", 0.98, 1.25), ("left_arm_ahead+", 0.98, 1.21), ("left_arm_thrust", 1.25, 1.68))
+    got = rec._spot("PUNCH", ev)
+    assert len(got) == 1 and got[0].start == 0.0, got
+    # the other fist coming up otherwise (later, and held briefly) is still a fidget: the clean jab wins
+    ev = _events(("left_fist_up_front+", 0.0, 0.44), ("right_fist_up_front+", 0.2, 0.44),
+                 ("left_fist_up_front", 0.44, 2.34), ("right_fist_up_front", 0.44, 0.9),
+                 ("left_arm_thrust", 0.98, 1.25), ("left_arm_ahead+", 0.98, 1.21), ("left_arm_thrust", 1.25, 1.68))
+    got = rec._spot("PUNCH", ev)
+    assert len(got) == 1 and got[0].start == 0.98, got

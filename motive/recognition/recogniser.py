@@ -548,7 +548,7 @@ class Recogniser:
         holds = {stream[k].token: stream[k].end for k in used
                  if stream[k].token == stream[k].detector and not stream[k].token.endswith(("+", "-"))}
         for e in stream[max(used) + 1:]:
-            if e.token.endswith("-") and abs(holds.get(e.token[:-1], -1e9) - e.start) < 0.05:
+            if e.token.endswith("-") and abs(holds.get(e.token[:-1], -1e9) - e.start) < SAME_MOMENT:
                 end = max(end, e.end)
         return start, end
 
@@ -924,7 +924,7 @@ class Recogniser:
     def _spot(self, symbol: str, events: list[Event]) -> list["_Occurrence"]:
         stream = self._stream(symbol, events)
         chosen: list[_Occurrence] = []
-        for d in _fewest_errors_first(self._occurrences(symbol, stream)):
+        for d in _fewest_errors_first(self._occurrences(symbol, stream), stream):
             if _skips_an_exit(d, stream) or _has_a_gap(d, stream):
                 continue
             a, b = self._times(d, stream)
@@ -1032,6 +1032,19 @@ def _skips_an_exit(d: Derivation, stream: list[Event]) -> bool:
     return any(stream[k].token.endswith("-") and stream[k].token[:-1] in held for k in ins)
 
 
+#: Seconds within which two events' starts (or ends) are one moment: an exit that follows a hold, the
+#: two sides' events of a movement made with both at once.
+SAME_MOMENT = 0.05
+
+
+def _other_side(token: str) -> str:
+    """``token`` of the other side's limb (``right_`` and ``left_`` swapped), or ``token``."""
+    for a, b in (("right_", "left_"), ("left_", "right_")):
+        if token.startswith(a):
+            return b + token[len(a):]
+    return token
+
+
 #: Longest stillness (seconds) between the events of one occurrence in a recording: nothing detected,
 #: no state held. A gesture's events abut (an exit ends where the limb came to rest, an entry starts
 #: where it began to move, a held pose is an event); seconds of nothing between two are two gestures.
@@ -1049,12 +1062,29 @@ def _has_a_gap(d: Derivation, stream: list[Event], gap: float = MAX_GAP) -> bool
     return False
 
 
-def _fewest_errors_first(occ: list[Derivation]) -> list[Derivation]:
+def _fewest_errors_first(occ: list[Derivation], stream: list[Event]) -> list[Derivation]:
     """The holding derivations of ``occ``, those with the fewest tolerated errors (insertions and
     deletions) first, then the longest: in a long recording, one gesture parsed cleanly is a better
-    occurrence than two neighbours joined by a derivation that skips the events between them."""
+    occurrence than two neighbours joined by a derivation that skips the events between them.
+
+    An insertion that is the other side's same event at the same moment as an event the derivation
+    uses (both fists come up together, and the punch's rule follows the fist that jabs) is not
+    counted: the stream has to interleave the two sides' simultaneous events, so a derivation that
+    follows one side steps over the other's, and that is no fidget."""
     hold = [d for d in occ if d.log_evidence >= math.log(HOLD) - 1e-12]
-    return sorted(hold, key=lambda d: (sum(len(x) for x in d.errors()), -(d.end - d.start), -d.logp))
+
+    def errors(d: Derivation) -> int:
+        ins, dele = d.errors()
+        used = [stream[k] for k in d.events()] if ins else []
+
+        def mirrored(e: Event) -> bool:
+            other = _other_side(e.token)
+            return other != e.token and any(u.token == other and abs(u.start - e.start) < SAME_MOMENT
+                                            and abs(u.end - e.end) < SAME_MOMENT for u in used)
+
+        return len(dele) + sum(1 for k in ins if not mirrored(stream[k]))
+
+    return sorted(hold, key=lambda d: (errors(d), -(d.end - d.start), -d.logp))
 
 
 def _captured(traj: Trajectory) -> bool:
