@@ -297,3 +297,13 @@ def test_a_point_or_a_guide_is_held_and_an_arm_passing_through_is_not(rec, seed)
         for det in ("right_arm_ahead", "right_hand_out_at_chest"):
             held = [e for e in ev if e.token == det and e.end < ev[-1].end - 0.1]
             assert not held, (label, [str(e) for e in held])
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_beckoning_hand_held_up_is_not_also_a_raise(rec, seed):
+    """Beckoning holds the hand up in front while it curls: that hold is the beckon's, as a guide's or a
+    drink's is theirs, so where the beckon holds, no raise of either hand is reported over it."""
+    for height in ("chest", "shoulder", "overhead"):
+        names = _names(rec, generate("beckon", np.random.default_rng(seed), height=height, speed=1.0))
+        if "beckon" in names:
+            assert not {"raise_right_hand", "raise_left_hand", "raise_hand"} & set(names), (height, names)
