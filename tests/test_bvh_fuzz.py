@@ -196,8 +196,11 @@ def _max_rss() -> int:
 _RSS_AT_START = _max_rss()
 
 
-def run_case(data: bytes, *, trace_memory: bool = False) -> BVH | BVHError:
-    """fuzz_target on one input: a BVH or a BVHError naming the file, within 2 s and 1 GB.
+def run_case(data: bytes, *, trace_memory: bool = False, seconds: float = 2.0) -> BVH | BVHError:
+    """fuzz_target on one input: a BVH or a BVHError naming the file, within ``seconds`` and 1 GB.
+
+    The time bound guards against work that grows faster than the input (a
+    quadratic parse of a 300 KB file takes minutes), not a speed figure.
 
     Memory: the process's peak RSS must stay within 1 GB of what it was when
     this module was imported (free); ``trace_memory`` also measures the
@@ -209,7 +212,7 @@ def run_case(data: bytes, *, trace_memory: bool = False) -> BVH | BVHError:
     except BVHError as e:
         out = e
     elapsed = time.perf_counter() - t0
-    assert elapsed < 2.0, f"{elapsed:.2f} s for {len(data)} bytes"
+    assert elapsed < seconds, f"{elapsed:.2f} s for {len(data)} bytes"
     assert _max_rss() - _RSS_AT_START < 2**30, f"peak RSS grew by {(_max_rss() - _RSS_AT_START) / 2**20:.0f} MB"
     if trace_memory:
         tracemalloc.start()
@@ -255,6 +258,6 @@ def test_deep_chain_within_limits() -> None:
     text = ("HIERARCHY\n" + "".join(f"{'ROOT' if i == 0 else 'JOINT'} j\n{{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n" for i in range(n))
             + "}\n" * n + "MOTION\nFrames: 2\nFrame Time: 0.1\n" + " ".join(["0.5"] * n) + "\n" + " ".join(["1"] * n) + "\n")
     assert len(text) < 2**20
-    out = run_case(text.encode())
+    out = run_case(text.encode(), seconds=10.0)  # ~0.5 s idle; 3.4 s was seen on a loaded 2-core machine
     assert isinstance(out, BVH) and out.n_joints == n
     assert len(format_bvh(out)) < 5 * len(text)  # indentation is capped: the text is not quadratic in the depth
