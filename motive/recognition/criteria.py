@@ -648,6 +648,14 @@ def relation_checks(relations: Sequence["Relation"], f: Features) -> None:
         plan.refs = list(relations)  # type: ignore[attr-defined]  # keeps the ids valid
     if len(plan.keys) < 2 or all(("raw", k) in f.cache for k in plan.keys):
         return
+    _relation_rows(plan, f)
+
+
+def _relation_rows(plan: _RelationPlan, f: Features) -> tuple[Array, NDArray[np.bool_]]:
+    """Margins and states ``(relations, T)`` of ``plan``'s relations on ``f`` (those ``f``'s cache already
+    holds taken from it), the checks put into the cache."""
+    cache = f.cache
+    have = [cache.get(("raw", k)) for k in plan.keys]
     V = np.empty((len(plan.keys), len(f)))
     for (a, b), rows in plan.pairs.items():
         d = f.positions_t(a) - f.positions_t(b)                               # (T, 3), as Relation._evaluate
@@ -655,9 +663,17 @@ def relation_checks(relations: Sequence["Relation"], f: Features) -> None:
             V[k] = (np.linalg.norm(d, axis=-1) if along is None else d @ along) / f.height
     M = np.minimum(V - plan.lo, plan.hi - V)   # exactly v - min or max - v when a bound is absent
     S = schmitt_rows(M, plan.hyst, getattr(f, "starts", None))
-    cache = f.cache
     for k, key in enumerate(plan.keys):
-        cache.setdefault(("raw", key), Check(M[k], S[k], V[k], "h"))
+        c = have[k]
+        if c is None:
+            cache[("raw", key)] = Check(M[k], S[k], V[k], "h")
+        else:  # what the cache holds is what the criterion answers
+            M[k], S[k] = c.margin, c.state
+    return M, S
+
+
+#: Leaves :class:`StatePlan` evaluates by their own formula and puts through one :func:`schmitt_rows`.
+_PLAIN_LEAVES: tuple[type, ...] = (JointAngle, OrientationNear, SegmentDirection, Relation)
 
 
 class StatePlan:
@@ -667,10 +683,12 @@ class StatePlan:
     :func:`motive.recognition.detectors.per_sample`) are flattened into
     distinct nodes in post-order; :meth:`states` fills a ``(nodes, samples)``
     matrix of states and one of margins: the relations together
-    (:func:`relation_checks`), any other leaf by its own :meth:`Criterion.evaluate`,
-    then each ``all``, ``any`` and ``not`` from its parts' rows by the same
+    (:func:`relation_checks`), the other leaves each by its own
+    :meth:`Criterion._evaluate` and their hysteresis together (:func:`schmitt_rows`),
+    then the ``all``, ``any`` and ``not`` nodes level by level (every node of a
+    kind whose parts are all known, as one array operation over its rows) by the same
     formulas as :meth:`AllOf._raw_check`, :meth:`AnyOf._evaluate` and
-    :meth:`Not._evaluate` (with :func:`schmitt` where those apply hysteresis).
+    :meth:`Not._evaluate` (with :func:`schmitt_rows` where those apply hysteresis).
     """
 
     def __init__(self, roots: Sequence[Criterion]):
@@ -678,6 +696,28 @@ class StatePlan:
         self._row: dict[str, int] = {}
         self.roots = [self._add(c) for c in roots]
         self.relations = [c for kind, c, _ in self.nodes if kind == "relation"]
+        self._rel_rows = np.array([r for r, (kind, _, _) in enumerate(self.nodes) if kind == "relation"], dtype=np.intp)
+        self._rel_plan = _RelationPlan(self.relations)  # distinct keys already, all in the body frame
+        leaves = [(r, c) for r, (kind, c, _) in enumerate(self.nodes) if kind == "leaf"]
+        self._plain = [(r, c, _key(c)) for r, c in leaves if type(c) in _PLAIN_LEAVES and c.when is None]
+        self._plain_rows = np.array([r for r, _, _ in self._plain], dtype=np.intp)
+        self._plain_hyst = np.array([c.hysteresis for _, c, _ in self._plain], dtype=np.float64)
+        self._other = [(r, c) for r, c in leaves if not (type(c) in _PLAIN_LEAVES and c.when is None)]
+        # the combinations level by level (a node's level: one more than its deepest part's)
+        level = [0] * len(self.nodes)
+        groups: dict[tuple[int, str], list[int]] = {}
+        for r, (kind, c, kids) in enumerate(self.nodes):
+            if kids:
+                level[r] = 1 + max(level[k] for k in kids)
+                groups.setdefault((level[r], kind), []).append(r)
+        self._steps = []
+        for (_, kind), rows in sorted(groups.items()):
+            kids = [self.nodes[r][2] for r in rows]
+            flat = np.array([k for ks in kids for k in ks], dtype=np.intp)
+            offsets = np.cumsum([0] + [len(ks) for ks in kids[:-1]]).astype(np.intp)
+            sizes = np.array([len(ks) for ks in kids], dtype=np.int64)[:, None]
+            hyst = np.array([self.nodes[r][1].hysteresis for r in rows], dtype=np.float64)
+            self._steps.append((kind, np.array(rows, dtype=np.intp), flat, offsets, sizes, hyst))
 
     def _add(self, c: Criterion) -> int:
         k = _key(c)
@@ -698,31 +738,55 @@ class StatePlan:
 
     def states(self, f: Features) -> list[NDArray[np.bool_]]:
         """The state ``(T,)`` of each root, in order."""
-        relation_checks(self.relations, f)
         starts = getattr(f, "starts", None)
         T = len(f)
         S = np.empty((len(self.nodes), T), dtype=bool)
         M = np.empty((len(self.nodes), T))
-        for r, (kind, c, kids) in enumerate(self.nodes):
+        if self.relations:
+            M[self._rel_rows], S[self._rel_rows] = _relation_rows(self._rel_plan, f)
+        if self._plain:
+            cache = f.cache
+            have = [cache.get(("raw", k)) for _, _, k in self._plain]
+            vals = []
+            for (r, c, _), chk in zip(self._plain, have):
+                if chk is None:
+                    margin, value, unit = c._evaluate(f)   # as Criterion._raw_check
+                    if np.ndim(margin) != 1 or len(margin) != T:
+                        margin = np.broadcast_to(np.asarray(margin, dtype=np.float64), (T,))
+                    if np.ndim(value) != 1 or len(value) != T:
+                        value = np.broadcast_to(np.asarray(value, dtype=np.float64), (T,))
+                    vals.append((value, unit))
+                    M[r] = margin
+                else:
+                    vals.append(None)
+                    M[r] = chk.margin
+            P = M[self._plain_rows]
+            S[self._plain_rows] = schmitt_rows(P, self._plain_hyst, starts)
+            for (r, c, key), chk, v in zip(self._plain, have, vals):
+                if chk is None:
+                    cache[("raw", key)] = Check(M[r], S[r], v[0], v[1])
+                else:
+                    S[r] = chk.state
+        for r, c in self._other:
+            chk = c.evaluate(f)
+            S[r] = chk.state
+            M[r] = chk.margin
+        for kind, rows, flat, offsets, sizes, hyst in self._steps:
             if kind == "all":
-                sub = S[list(kids)]
-                st = np.logical_and.reduce(sub, axis=0)
-                S[r] = st
-                M[r] = np.where(st, 0.0, np.sum(sub, axis=0).astype(np.float64) - len(kids))
+                G = S[flat]
+                st = np.logical_and.reduceat(G, offsets, axis=0)
+                count = np.add.reduceat(G, offsets, axis=0, dtype=np.int64).astype(np.float64)
+                S[rows] = st
+                M[rows] = np.where(st, 0.0, count - sizes)
             elif kind == "any":
-                ks = list(kids)
-                m = np.max(np.where(S[ks], np.maximum(M[ks], 0.0), np.minimum(M[ks], -1e-12)), axis=0)
-                M[r] = m
-                S[r] = schmitt(m, c.hysteresis, starts)
-            elif kind == "not":
-                k = kids[0]
-                m = np.where(S[k], -np.maximum(M[k], 1e-12), np.maximum(-M[k], 0.0))
-                M[r] = m
-                S[r] = schmitt(m, c.hysteresis, starts)
-            else:
-                chk = c.evaluate(f)
-                S[r] = chk.state
-                M[r] = chk.margin
+                m = np.maximum.reduceat(np.where(S[flat], np.maximum(M[flat], 0.0), np.minimum(M[flat], -1e-12)),
+                                        offsets, axis=0)
+                M[rows] = m
+                S[rows] = schmitt_rows(m, hyst, starts)
+            else:  # not
+                m = np.where(S[flat], -np.maximum(M[flat], 1e-12), np.maximum(-M[flat], 0.0))
+                M[rows] = m
+                S[rows] = schmitt_rows(m, hyst, starts)
         return [S[r] for r in self.roots]
 
 
