@@ -568,7 +568,9 @@ def state_events(d: Detector, f: Features, assume_entry: float | None = None) ->
     if a_s.size == 0:
         return []
     speed = _speed(f, d.joints)
-    edges = np.concatenate([[t[0]], 0.5 * (t[1:] + t[:-1]), [t[-1]]])
+    edges = f.cache.get("sample-edges")
+    if edges is None:
+        edges = f.cache["sample-edges"] = np.concatenate([[t[0]], 0.5 * (t[1:] + t[:-1]), [t[-1]]])
     out: list[Event] = []
     prev_end = 0
     for k, (a, b) in enumerate(zip(a_s.tolist(), b_s.tolist())):
@@ -589,10 +591,18 @@ def state_events(d: Detector, f: Features, assume_entry: float | None = None) ->
     return out
 
 
+#: The moving-average kernels of :func:`_smooth` by width.
+_KERNELS: dict[int, Array] = {}
+
+
 def _smooth(x: Array, width: int) -> Array:
     if width <= 1 or x.size < 3:
         return x
-    k = np.ones(width) / width
+    k = _KERNELS.get(width)
+    if k is None:
+        if len(_KERNELS) > 64:
+            _KERNELS.clear()
+        k = _KERNELS[width] = np.ones(width) / width
     pad = width // 2
     xp = np.concatenate([np.full(pad, x[0]), x, np.full(width - 1 - pad, x[-1])])
     return np.convolve(xp, k, mode="valid")
@@ -607,7 +617,8 @@ def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int
     """
     from scipy.signal import find_peaks  # noqa: PLC0415
 
-    if s.size < 3 or hyst <= 0:
+    if s.size < 3 or hyst <= 0 or float(s.max()) - float(s.min()) < hyst:
+        # (no extremum is more prominent than the signal's range, and the ends need that range too)
         return np.zeros(0, dtype=np.int64)
     hi, _ = find_peaks(s, prominence=hyst)
     lo, _ = find_peaks(-s, prominence=hyst)
@@ -654,6 +665,10 @@ def swing_signal(d: Detector, f: Features) -> Array:
     horizontal); with ``measure = "length"`` the segment's length in body heights; with
     ``minus`` the difference of the two segments' angles.
     """
+    key = ("swing-signal", d.name)
+    s = f.cache.get(key)
+    if s is not None:
+        return s
     a, b = d.segment
     u = f.positions_t(b) - f.positions_t(a)
     n = np.linalg.norm(u, axis=-1)
@@ -668,6 +683,7 @@ def swing_signal(d: Detector, f: Features) -> Array:
     if t.size > 2:
         dt = _dt(f)
         s = _smooth(s, max(1, int(round(0.08 / max(dt, 1e-6)))))
+    f.cache[key] = s
     return s
 
 
@@ -814,12 +830,18 @@ def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | No
             dets.append(d)
             for f, st in zip(group, whole.split(state)):
                 f.cache.setdefault(("detector-state", d.name), st)
-        if whole.starts is not None and all(len(f) >= 2 for f in group):
-            # the joints' speeds, which time the states' onsets and offsets
-            for j in sorted({j for d in dets for j in d.joints}):
-                v = np.linalg.norm(gradient_parts(whole.positions_t(j), whole.times, whole.starts), axis=-1) / whole.height
-                for f, x in zip(group, whole.split(v)):
-                    f.cache.setdefault(("joint-speed", j), x)
+        joints = sorted({j for d in detectors if d.kind != "swing" and (need is None or d.name in need)
+                         for j in d.joints})
+        if joints and all(len(f) >= 2 for f in group):
+            # the joints' speeds, which time the states' onsets and offsets: all joints at once, as
+            # :func:`_speed` takes them one by one (a column each of one gradient)
+            N = len(whole)
+            P = np.stack([whole.positions_t(j) for j in joints], axis=1).reshape(N, 3 * len(joints))
+            starts = whole.starts if whole.starts is not None else np.zeros(1, dtype=np.int64)
+            V = np.linalg.norm(gradient_parts(P, whole.times, starts).reshape(N, len(joints), 3), axis=-1) / whole.height
+            for f, x in zip(group, whole.split(V)):
+                for k, j in enumerate(joints):
+                    f.cache.setdefault(("joint-speed", j), x[:, k])
     return [detect(f, detectors, names, assume_entry=assume_entry) for f in fs]
 
 
