@@ -440,10 +440,10 @@ class JointAngle(Criterion):
                 f"[{self.lo:.3f}, {self.hi:.3f}] rad")
 
     def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
-        a = np.asarray(self.axis)
         if self.measure == "twist":
-            v = twist_angle(f.frame_orientation(self.joint, self.frame), a)
+            v = twist_angle(f.frame_orientation(self.joint, self.frame), self.axis)
         else:
+            a = np.asarray(self.axis)
             d = f.direction(self.joint)
             if self.frame == "parent":
                 p = f.body.parent(self.joint)
@@ -798,13 +798,19 @@ def schmitt_rows(margin: Array, hysteresis: Array, starts: NDArray[np.int64] | N
         return on
     h = np.asarray(hysteresis, dtype=np.float64)[:, None]
     decisive = on | ~(m >= -h)
-    idx = np.where(decisive, np.arange(m.shape[1]), -1)
+    R_, T = m.shape
+    idx = np.where(decisive, np.arange(T), -1)
     np.maximum.accumulate(idx, axis=1, out=idx)
-    first = np.zeros(m.shape[1], dtype=np.int64)
     if starts is not None and len(starts) > 1:
+        first = np.zeros(T, dtype=np.int64)
         first[starts[1:]] = np.diff(starts)
         np.cumsum(first, out=first)
-    st = np.take_along_axis(on, np.maximum(idx, 0), axis=1) & (idx >= first)
+        ok = idx >= first
+    else:
+        ok = idx >= 0
+    # each sample's state is its row's at the last decisive sample (an index before the row's start,
+    # where there is none yet, is masked by ok)
+    st = on.ravel()[idx + (np.arange(R_) * T)[:, None]] & ok
     return np.where(h > 0.0, st, on)
 
 

@@ -249,7 +249,7 @@ class DetectorSet:
         self.explains = {k: tuple(v) for k, v in (explains or {}).items()}
         self.source = source
         #: What :func:`detect_many` works out once per set of detectors asked for.
-        self.plans: dict[frozenset | None, tuple[list[Detector], Any]] = {}
+        self.plans: dict[Any, Any] = {}
         for d in self.detectors.values():
             if d.kind == "swing" and d.during is not None and d.during not in self.detectors:
                 raise ValueError(f"{source}: detector {d.name}: during {d.during!r} names no detector")
@@ -557,6 +557,15 @@ def stride_state(d: Detector, f: Features) -> NDArray[np.bool_]:
     return st
 
 
+def _state_runs(d: Detector, f: Features) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """:func:`run_bounds` of :func:`state_of` (kept: a state is also the gate of swings)."""
+    key = ("detector-runs", d.name)
+    r = f.cache.get(key)
+    if r is None:
+        r = f.cache[key] = _runs(state_of(d, f))
+    return r
+
+
 def state_events(d: Detector, f: Features, assume_entry: float | None = None) -> list[Event]:
     """Events of a state detector on ``f`` (see the module docstring)."""
     st = state_of(d, f)
@@ -564,7 +573,7 @@ def state_events(d: Detector, f: Features, assume_entry: float | None = None) ->
     T = t.size
     if T == 0:
         return []
-    a_s, b_s = _runs(st)
+    a_s, b_s = _state_runs(d, f)
     if a_s.size == 0:
         return []
     speed = _speed(f, d.joints)
@@ -604,8 +613,24 @@ def _smooth(x: Array, width: int) -> Array:
             _KERNELS.clear()
         k = _KERNELS[width] = np.ones(width) / width
     pad = width // 2
-    xp = np.concatenate([np.full(pad, x[0]), x, np.full(width - 1 - pad, x[-1])])
+    xp = np.empty(x.size + width - 1)   # x, its first value repeated before it and its last after
+    xp[:pad] = x[0]
+    xp[pad:pad + x.size] = x
+    xp[pad + x.size:] = x[-1]
     return np.convolve(xp, k, mode="valid")
+
+
+_FIND_PEAKS: Any = None
+
+
+def _find_peaks() -> Any:
+    """``scipy.signal.find_peaks``, imported on first use (scipy.signal takes a while to import)."""
+    global _FIND_PEAKS
+    if _FIND_PEAKS is None:
+        from scipy.signal import find_peaks  # noqa: PLC0415
+
+        _FIND_PEAKS = find_peaks
+    return _FIND_PEAKS
 
 
 def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int64]:
@@ -615,11 +640,10 @@ def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int
     at least ``hyst`` away from them): for a wave the arrival into the
     stretch is not a swing, for a nod the dip from the start is.
     """
-    from scipy.signal import find_peaks  # noqa: PLC0415
-
     if s.size < 3 or hyst <= 0 or float(s.max()) - float(s.min()) < hyst:
         # (no extremum is more prominent than the signal's range, and the ends need that range too)
         return np.zeros(0, dtype=np.int64)
+    find_peaks = _find_peaks()
     hi, _ = find_peaks(s, prominence=hyst)
     lo, _ = find_peaks(-s, prominence=hyst)
     idx = np.concatenate([hi, lo])
@@ -646,14 +670,24 @@ def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int
     return np.array(head + idx.tolist() + tail, dtype=np.int64)
 
 
+def _axes(d: Detector) -> tuple[Array, Array | None]:
+    """``d.along`` and ``d.reference`` as arrays (made once per detector)."""
+    v = d.__dict__.get("_axes")
+    if v is None:
+        v = (np.asarray(d.along), None if d.reference is None else np.asarray(d.reference))
+        object.__setattr__(d, "_axes", v)
+    return v
+
+
 def _segment_angle(d: Detector, u: Array, n: Array) -> Array:
     """Degrees ``(T,)`` of segment vectors ``u`` ``(T, 3)`` (lengths ``n``) towards ``d.along``: from
     ``d.reference`` in their plane when given (monotone over half a turn, for swings that pass the
     horizontal), else ``asin(u . along / n)``."""
-    if d.reference is not None:
-        return np.degrees(np.arctan2(u @ np.asarray(d.along), u @ np.asarray(d.reference)))
-    c = (u @ np.asarray(d.along)) / np.where(n < 1e-12, 1.0, n)
-    return np.degrees(np.arcsin(np.clip(c, -1.0, 1.0)))
+    along, reference = _axes(d)
+    if reference is not None:
+        return np.degrees(np.arctan2(u @ along, u @ reference))
+    c = (u @ along) / np.where(n < 1e-12, 1.0, n)
+    return np.degrees(np.arcsin(np.minimum(np.maximum(c, -1.0), 1.0)))   # (np.clip's values)
 
 
 def swing_signal(d: Detector, f: Features) -> Array:
@@ -718,18 +752,21 @@ def _ranges(x: Array, tp: NDArray[np.int64]) -> Array:
 
 
 def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival: Detector | None = None,
-                 rival_gate: NDArray[np.bool_] | None = None) -> list[Event]:
+                 rival_gate: NDArray[np.bool_] | None = None, *,
+                 gate_runs: tuple[NDArray[np.int64], NDArray[np.int64]] | None = None) -> list[Event]:
     """Swing events of ``d`` on ``f`` within the samples where ``gate`` holds (see the module docstring).
 
     With ``rival`` (``d.rival``'s detector; its gate ``rival_gate``, ``(T,)``, ``None``: always), a swing
     throughout which the rival's gate also holds counts only when it is at least as large as the rival's
     signal moves over the same time (its range, degrees, between the swing's turning points): where both
-    movements could be made, the larger of the two decides what the segment is doing."""
+    movements could be made, the larger of the two decides what the segment is doing. ``gate_runs``:
+    :func:`run_bounds` of ``gate``, when known."""
     t = f.times
     if t.size < 3:
         return []
-    st = np.ones(t.size, dtype=bool) if gate is None else gate
-    runs = [(int(a), int(b)) for a, b in zip(*_runs(st)) if b - a >= 3]
+    if gate_runs is None:
+        gate_runs = _runs(np.ones(t.size, dtype=bool) if gate is None else gate)
+    runs = [(int(a), int(b)) for a, b in zip(*gate_runs) if b - a >= 3]
     if not runs:
         return []
     s = swing_signal(d, f)
@@ -781,11 +818,15 @@ def _needed(detectors: DetectorSet, names: set[str] | None) -> set[str] | None:
     """``names`` and the gates their swing detectors need (``None``: all)."""
     if names is None:
         return None
-    need = set(names)
-    for n in list(need):
-        d = detectors.detectors.get(n)
-        if d is not None and d.during:
-            need.add(d.during)
+    key = ("needed", frozenset(names))
+    need = detectors.plans.get(key)  # type: ignore[assignment]
+    if need is None:
+        need = set(names)
+        for n in list(need):
+            d = detectors.detectors.get(n)
+            if d is not None and d.during:
+                need.add(d.during)
+        need = detectors.plans[key] = frozenset(need)  # type: ignore[index,assignment]
     return need
 
 
@@ -869,5 +910,6 @@ def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None, *
             gate = state_of(detectors[d.during], f) if d.during is not None else None
             rival = detectors[d.rival] if d.rival is not None else None
             rival_gate = state_of(detectors[rival.during], f) if rival is not None and rival.during is not None else None
-            out[d.name] = swing_events(d, f, gate, rival, rival_gate)
+            out[d.name] = swing_events(d, f, gate, rival, rival_gate,
+                                       gate_runs=_state_runs(detectors[d.during], f) if d.during is not None else None)
     return out

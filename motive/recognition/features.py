@@ -51,6 +51,10 @@ qmul_t = R.qmul
 rotate_t = R.rotate
 
 
+#: Unit axes of :func:`twist_angle` by the tuple they were given as.
+_UNIT: dict[tuple, Array] = {}
+
+
 def twist_angle(q: ArrayLike, axis: ArrayLike) -> Array:
     """Signed angle in ``(-pi, pi]`` of the twist of ``q`` about the unit ``axis`` (radians).
 
@@ -66,8 +70,12 @@ def twist_angle(q: ArrayLike, axis: ArrayLike) -> Array:
     axis : array, shape ``(3,)``
     """
     q = np.asarray(q, dtype=np.float64)
-    a = np.asarray(axis, dtype=np.float64)
-    a = a / np.linalg.norm(a)
+    a = _UNIT.get(axis) if isinstance(axis, tuple) else None
+    if a is None:
+        a = np.asarray(axis, dtype=np.float64)
+        a = a / np.linalg.norm(a)
+        if isinstance(axis, tuple) and len(_UNIT) < 256:
+            _UNIT[axis] = a
     s = q[..., 1:] @ a
     w = q[..., 0]
     sign = np.where(w < 0.0, -1.0, 1.0)

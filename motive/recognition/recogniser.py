@@ -431,6 +431,7 @@ class Recogniser:
         self._qualified = {(r, c.adverb) for c in self.classes for r in c.refines if c.adverb}
         self._needed = {e[:-1] if e[-1] in "+-" else e for e in self.grammar.terminals}
         self._adverbs: dict[tuple[str, str], Any] = {}
+        self._joints_of: dict[str, list[str]] = {}
         #: Parses by (symbol, tokens, confidences, least evidence): see :meth:`_occurrences`.
         self._parses: dict[tuple, tuple[Derivation, ...]] = {}
 
@@ -794,6 +795,12 @@ class Recogniser:
 
     def _class_joints(self, name: str) -> list[str]:
         """The sided limb joints of a class (from its symbol's detectors and criteria, and what it refines)."""
+        got = self._joints_of.get(name)
+        if got is None:
+            got = self._joints_of[name] = self._find_class_joints(name)
+        return list(got)
+
+    def _find_class_joints(self, name: str) -> list[str]:
         c = self.classes[name]
         out: set[str] = set()
         stack = [c]
