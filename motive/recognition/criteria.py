@@ -685,8 +685,8 @@ class StatePlan:
     matrix of states and one of margins: the relations together
     (:func:`relation_checks`), the other leaves each by its own
     :meth:`Criterion._evaluate` and their hysteresis together (:func:`schmitt_rows`),
-    then the ``all``, ``any`` and ``not`` nodes level by level (every node of a
-    kind whose parts are all known, as one array operation over its rows) by the same
+    then the ``all``, ``any`` and ``not`` nodes level by level (the nodes of a
+    kind with as many parts whose parts are all known, as one array operation over their rows) by the same
     formulas as :meth:`AllOf._raw_check`, :meth:`AnyOf._evaluate` and
     :meth:`Not._evaluate` (with :func:`schmitt_rows` where those apply hysteresis).
     """
@@ -703,21 +703,19 @@ class StatePlan:
         self._plain_rows = np.array([r for r, _, _ in self._plain], dtype=np.intp)
         self._plain_hyst = np.array([c.hysteresis for _, c, _ in self._plain], dtype=np.float64)
         self._other = [(r, c) for r, c in leaves if not (type(c) in _PLAIN_LEAVES and c.when is None)]
-        # the combinations level by level (a node's level: one more than its deepest part's)
+        # the combinations level by level (a node's level: one more than its deepest part's), the nodes
+        # of a level grouped by kind and number of parts
         level = [0] * len(self.nodes)
-        groups: dict[tuple[int, str], list[int]] = {}
+        groups: dict[tuple[int, str, int], list[int]] = {}
         for r, (kind, c, kids) in enumerate(self.nodes):
             if kids:
                 level[r] = 1 + max(level[k] for k in kids)
-                groups.setdefault((level[r], kind), []).append(r)
+                groups.setdefault((level[r], kind, len(kids)), []).append(r)
         self._steps = []
-        for (_, kind), rows in sorted(groups.items()):
-            kids = [self.nodes[r][2] for r in rows]
-            flat = np.array([k for ks in kids for k in ks], dtype=np.intp)
-            offsets = np.cumsum([0] + [len(ks) for ks in kids[:-1]]).astype(np.intp)
-            sizes = np.array([len(ks) for ks in kids], dtype=np.int64)[:, None]
+        for (_, kind, k), rows in sorted(groups.items()):
+            flat = np.array([x for r in rows for x in self.nodes[r][2]], dtype=np.intp)
             hyst = np.array([self.nodes[r][1].hysteresis for r in rows], dtype=np.float64)
-            self._steps.append((kind, np.array(rows, dtype=np.intp), flat, offsets, sizes, hyst))
+            self._steps.append((kind, np.array(rows, dtype=np.intp), flat, k, hyst))
 
     def _add(self, c: Criterion) -> int:
         k = _key(c)
@@ -760,8 +758,10 @@ class StatePlan:
                 else:
                     vals.append(None)
                     M[r] = chk.margin
-            P = M[self._plain_rows]
-            S[self._plain_rows] = schmitt_rows(P, self._plain_hyst, starts)
+            per = max(1, _PIECE // max(T, 1))
+            for i in range(0, len(self._plain), per):
+                rows = self._plain_rows[i:i + per]
+                S[rows] = schmitt_rows(M[rows], self._plain_hyst[i:i + per], starts)
             for (r, c, key), chk, v in zip(self._plain, have, vals):
                 if chk is None:
                     cache[("raw", key)] = Check(M[r], S[r], v[0], v[1])
@@ -771,23 +771,37 @@ class StatePlan:
             chk = c.evaluate(f)
             S[r] = chk.state
             M[r] = chk.margin
-        for kind, rows, flat, offsets, sizes, hyst in self._steps:
-            if kind == "all":
-                G = S[flat]
-                st = np.logical_and.reduceat(G, offsets, axis=0)
-                count = np.add.reduceat(G, offsets, axis=0, dtype=np.int64).astype(np.float64)
-                S[rows] = st
-                M[rows] = np.where(st, 0.0, count - sizes)
-            elif kind == "any":
-                m = np.maximum.reduceat(np.where(S[flat], np.maximum(M[flat], 0.0), np.minimum(M[flat], -1e-12)),
-                                        offsets, axis=0)
-                M[rows] = m
-                S[rows] = schmitt_rows(m, hyst, starts)
-            else:  # not
-                m = np.where(S[flat], -np.maximum(M[flat], 1e-12), np.maximum(-M[flat], 0.0))
-                M[rows] = m
-                S[rows] = schmitt_rows(m, hyst, starts)
+        per = max(1, _PIECE // max(T, 1))
+        for kind, rows, flat, k, hyst in self._steps:
+            for i in range(0, rows.size, per):
+                _combine(kind, rows[i:i + per], flat[i * k:(i + per) * k], k, hyst[i:i + per], S, M, starts)
         return [S[r] for r in self.roots]
+
+
+#: Most elements (rows times samples) :class:`StatePlan` works on at once: bounds its temporaries
+#: (a long recording's rows one or a few at a time, a short movement's all together).
+_PIECE = 1 << 17
+
+
+def _combine(kind: str, rows: NDArray[np.intp], flat: NDArray[np.intp], k: int, hyst: Array,
+             S: NDArray[np.bool_], M: Array, starts: NDArray[np.int64] | None) -> None:
+    """The ``all``, ``any`` or ``not`` nodes ``rows`` of :class:`StatePlan`, ``k`` parts each, from their
+    parts' rows ``flat`` (each node's ``k`` in turn), into ``S`` and ``M``."""
+    n, T = rows.size, S.shape[1]
+    if kind == "all":
+        G = S[flat].reshape(n, k, T)
+        st = np.logical_and.reduce(G, axis=1)
+        S[rows] = st
+        M[rows] = np.where(st, 0.0, np.sum(G, axis=1).astype(np.float64) - k)
+    elif kind == "any":
+        W = np.where(S[flat], np.maximum(M[flat], 0.0), np.minimum(M[flat], -1e-12)).reshape(n, k, T)
+        m = np.max(W, axis=1)
+        M[rows] = m
+        S[rows] = schmitt_rows(m, hyst, starts)
+    else:  # not
+        m = np.where(S[flat], -np.maximum(M[flat], 1e-12), np.maximum(-M[flat], 0.0))
+        M[rows] = m
+        S[rows] = schmitt_rows(m, hyst, starts)
 
 
 def schmitt_rows(margin: Array, hysteresis: Array, starts: NDArray[np.int64] | None = None) -> NDArray[np.bool_]:

@@ -843,6 +843,8 @@ def _prepare(f: Features, detectors: DetectorSet, need: set[str] | None) -> list
 
 #: Most samples :func:`detect_many` lays end to end at once (bounds the memory of a batch's states).
 BATCH_SAMPLES = 200_000
+#: Most elements (joints times coordinates times samples) of the joints' speeds worked out at once.
+_PIECE = 1 << 17
 
 
 def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | None = None, *,
@@ -877,12 +879,15 @@ def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | No
             # the joints' speeds, which time the states' onsets and offsets: all joints at once, as
             # :func:`_speed` takes them one by one (a column each of one gradient)
             N = len(whole)
-            P = np.stack([whole.positions_t(j) for j in joints], axis=1).reshape(N, 3 * len(joints))
             starts = whole.starts if whole.starts is not None else np.zeros(1, dtype=np.int64)
-            V = np.linalg.norm(gradient_parts(P, whole.times, starts).reshape(N, len(joints), 3), axis=-1) / whole.height
-            for f, x in zip(group, whole.split(V)):
-                for k, j in enumerate(joints):
-                    f.cache.setdefault(("joint-speed", j), x[:, k])
+            per = max(1, _PIECE // (3 * N))  # joints at once (a long recording's one at a time)
+            for i in range(0, len(joints), per):
+                js = joints[i:i + per]
+                P = np.stack([whole.positions_t(j) for j in js], axis=1).reshape(N, 3 * len(js))
+                V = np.linalg.norm(gradient_parts(P, whole.times, starts).reshape(N, len(js), 3), axis=-1) / whole.height
+                for f, x in zip(group, whole.split(V)):
+                    for k, j in enumerate(js):
+                        f.cache.setdefault(("joint-speed", j), x[:, k])
     return [detect(f, detectors, names, assume_entry=assume_entry) for f in fs]
 
 
