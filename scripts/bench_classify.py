@@ -79,7 +79,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--many", action="store_true", help="classify_many on the whole list instead of one at a time")
     ap.add_argument("--spot", type=float, metavar="MINUTES", help="time find() on a recording this long (120 Hz)")
     ap.add_argument("--repeat", type=int, default=1, help="runs; the best is reported")
+    ap.add_argument("--cpu", action="store_true",
+                    help="time in CPU seconds of this process (time.process_time), steadier on a shared machine")
     args = ap.parse_args(argv)
+    clock = time.process_time if args.cpu else time.perf_counter
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg()) if hasattr(os, "getloadavg") else "n/a"
     if args.spot:
         traj = recording(args.spot)
@@ -88,13 +91,13 @@ def main(argv: list[str] | None = None) -> int:
         for _ in range(max(1, args.repeat)):
             t0 = time.perf_counter()
             base = sample(traj.movement, traj.body, times=traj.times[: min(len(traj.times), 1000)])  # warm
-            t1 = time.perf_counter()
+            t1 = clock()
             spans = rec.find(traj)
-            t2 = time.perf_counter()
+            t2 = clock()
             if best is None or t2 - t1 < best[0]:
                 best = (t2 - t1, len(spans))
         print(f"spotting a {args.spot:g}-minute recording ({len(traj.times):,} samples at 120 Hz, every class): "
-              f"{best[0]:.2f} s, {best[1]} occurrences (load average {load})")
+              f"{best[0]:.2f} s{' of CPU' if args.cpu else ''}, {best[1]} occurrences (load average {load})")
         return 0
     work = movements(args.n, args.seed)
     body = default_body()
@@ -103,29 +106,31 @@ def main(argv: list[str] | None = None) -> int:
         rec = Recogniser(LIBRARY_DIR)
         rec.classify(work[0][0], work[0][1], explain=False)  # warm the code paths
         rec.timings.reset()
-        t0 = time.perf_counter()
+        t0 = clock()
         for mv, pose in work:
             rec.trajectory(mv, pose, body)
-        base = time.perf_counter() - t0
+        base = clock() - t0
         hits = 0
-        t0 = time.perf_counter()
+        t0 = clock()
         if args.many:
             for r in rec.classify_many([w[0] for w in work], [w[1] for w in work], explain=False):
                 hits += bool(r.matches)
         else:
             for mv, pose in work:
                 hits += bool(rec.classify(mv, pose, explain=False).matches)
-        wall = time.perf_counter() - t0
+        wall = clock() - t0
         tm = rec.timings
         if best is None or wall < best[0]:
             best = (wall, base, tm.sampling, tm.events, tm.parsing, tm.criteria, hits, len(rec.classes))
     wall, base, sampling, events, parsing, criteria, hits, n_classes = best
     print(f"{len(work)} movements x {n_classes} classes in {wall:.2f} s: {len(work) / wall:,.0f} movements/s "
-          f"({hits} with at least one class; {'classify_many' if args.many else 'one at a time'}; load average {load})")
+          f"({hits} with at least one class; {'classify_many' if args.many else 'one at a time'}; {'CPU' if args.cpu else 'wall'} time; load average {load})")
     print(f"baseline, sampling the same movements alone: {len(work) / base:,.0f} movements/s; "
           f"recognition costs {wall / base:.1f}x the sampling")
+    # (the stages are timed on the wall clock: with --cpu their shares are of their own sum)
+    whole = (sampling + events + parsing) if args.cpu else wall
     for name, v in (("sampling", sampling), ("events", events), ("parse+decide", parsing)):
-        print(f"  {name:13s} {v:7.3f} s  {100 * v / wall:5.1f}%")
+        print(f"  {name:13s} {v:7.3f} s  {100 * v / whole:5.1f}%")
     return 0
 
 
