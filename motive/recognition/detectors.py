@@ -283,7 +283,7 @@ class DetectorSet:
         self.explains = {k: tuple(v) for k, v in (explains or {}).items()}
         self.source = source
         #: What :func:`detect_many` works out once per set of detectors asked for.
-        self.plans: dict[frozenset | None, tuple[list[Detector], Any]] = {}
+        self.plans: dict[Any, Any] = {}
         for d in self.detectors.values():
             if d.kind == "swing" and d.during is not None and d.during not in self.detectors:
                 raise ValueError(f"{source}: detector {d.name}: during {d.during!r} names no detector")
@@ -621,6 +621,15 @@ def stride_state(d: Detector, f: Features) -> NDArray[np.bool_]:
     return st
 
 
+def _state_runs(d: Detector, f: Features) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """:func:`run_bounds` of :func:`state_of` (kept: a state is also the gate of swings)."""
+    key = ("detector-runs", d.name)
+    r = f.cache.get(key)
+    if r is None:
+        r = f.cache[key] = _runs(state_of(d, f))
+    return r
+
+
 def state_events(d: Detector, f: Features, assume_entry: float | None = None) -> list[Event]:
     """Events of a state detector on ``f`` (see the module docstring)."""
     st = state_of(d, f)
@@ -628,11 +637,13 @@ def state_events(d: Detector, f: Features, assume_entry: float | None = None) ->
     T = t.size
     if T == 0:
         return []
-    a_s, b_s = _runs(st)
+    a_s, b_s = _state_runs(d, f)
     if a_s.size == 0:
         return []
     speed = _speed(f, d.joints)
-    edges = np.concatenate([[t[0]], 0.5 * (t[1:] + t[:-1]), [t[-1]]])
+    edges = f.cache.get("sample-edges")
+    if edges is None:
+        edges = f.cache["sample-edges"] = np.concatenate([[t[0]], 0.5 * (t[1:] + t[:-1]), [t[-1]]])
     out: list[Event] = []
     prev_end = 0
     for k, (a, b) in enumerate(zip(a_s.tolist(), b_s.tolist())):
@@ -661,13 +672,37 @@ def _longest_quiet(quiet: NDArray[np.bool_], edges: Array) -> float:
     return float(np.max(edges[b] - edges[a])) if a.size else 0.0
 
 
+#: The moving-average kernels of :func:`_smooth` by width.
+_KERNELS: dict[int, Array] = {}
+
+
 def _smooth(x: Array, width: int) -> Array:
     if width <= 1 or x.size < 3:
         return x
-    k = np.ones(width) / width
+    k = _KERNELS.get(width)
+    if k is None:
+        if len(_KERNELS) > 64:
+            _KERNELS.clear()
+        k = _KERNELS[width] = np.ones(width) / width
     pad = width // 2
-    xp = np.concatenate([np.full(pad, x[0]), x, np.full(width - 1 - pad, x[-1])])
+    xp = np.empty(x.size + width - 1)   # x, its first value repeated before it and its last after
+    xp[:pad] = x[0]
+    xp[pad:pad + x.size] = x
+    xp[pad + x.size:] = x[-1]
     return np.convolve(xp, k, mode="valid")
+
+
+_FIND_PEAKS: Any = None
+
+
+def _find_peaks() -> Any:
+    """``scipy.signal.find_peaks``, imported on first use (scipy.signal takes a while to import)."""
+    global _FIND_PEAKS
+    if _FIND_PEAKS is None:
+        from scipy.signal import find_peaks  # noqa: PLC0415
+
+        _FIND_PEAKS = find_peaks
+    return _FIND_PEAKS
 
 
 def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int64]:
@@ -677,10 +712,10 @@ def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int
     at least ``hyst`` away from them): for a wave the arrival into the
     stretch is not a swing, for a nod the dip from the start is.
     """
-    from scipy.signal import find_peaks  # noqa: PLC0415
-
-    if s.size < 3 or hyst <= 0:
+    if s.size < 3 or hyst <= 0 or float(s.max()) - float(s.min()) < hyst:
+        # (no extremum is more prominent than the signal's range, and the ends need that range too)
         return np.zeros(0, dtype=np.int64)
+    find_peaks = _find_peaks()
     hi, _ = find_peaks(s, prominence=hyst)
     lo, _ = find_peaks(-s, prominence=hyst)
     idx = np.concatenate([hi, lo])
@@ -707,14 +742,24 @@ def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int
     return np.array(head + idx.tolist() + tail, dtype=np.int64)
 
 
+def _axes(d: Detector) -> tuple[Array, Array | None]:
+    """``d.along`` and ``d.reference`` as arrays (made once per detector)."""
+    v = d.__dict__.get("_axes")
+    if v is None:
+        v = (np.asarray(d.along), None if d.reference is None else np.asarray(d.reference))
+        object.__setattr__(d, "_axes", v)
+    return v
+
+
 def _segment_angle(d: Detector, u: Array, n: Array) -> Array:
     """Degrees ``(T,)`` of segment vectors ``u`` ``(T, 3)`` (lengths ``n``) towards ``d.along``: from
     ``d.reference`` in their plane when given (monotone over half a turn, for swings that pass the
     horizontal), else ``asin(u . along / n)``."""
-    if d.reference is not None:
-        return np.degrees(np.arctan2(u @ np.asarray(d.along), u @ np.asarray(d.reference)))
-    c = (u @ np.asarray(d.along)) / np.where(n < 1e-12, 1.0, n)
-    return np.degrees(np.arcsin(np.clip(c, -1.0, 1.0)))
+    along, reference = _axes(d)
+    if reference is not None:
+        return np.degrees(np.arctan2(u @ along, u @ reference))
+    c = (u @ along) / np.where(n < 1e-12, 1.0, n)
+    return np.degrees(np.arcsin(np.minimum(np.maximum(c, -1.0), 1.0)))   # (np.clip's values)
 
 
 def swing_signal(d: Detector, f: Features) -> Array:
@@ -726,6 +771,10 @@ def swing_signal(d: Detector, f: Features) -> Array:
     horizontal); with ``measure = "length"`` the segment's length in body heights; with
     ``minus`` the difference of the two segments' angles.
     """
+    key = ("swing-signal", d.name)
+    s = f.cache.get(key)
+    if s is not None:
+        return s
     a, b = d.segment
     u = f.positions_t(b) - f.positions_t(a)
     n = np.linalg.norm(u, axis=-1)
@@ -740,6 +789,7 @@ def swing_signal(d: Detector, f: Features) -> Array:
     if t.size > 2:
         dt = _dt(f)
         s = _smooth(s, max(1, int(round(0.08 / max(dt, 1e-6)))))
+    f.cache[key] = s
     return s
 
 
@@ -820,7 +870,8 @@ def _in_quadrature(tp: NDArray[np.int64], other: NDArray[np.int64]) -> NDArray[n
 
 
 def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival: Detector | None = None,
-                 rival_gate: NDArray[np.bool_] | None = None, quad: Detector | None = None) -> list[Event]:
+                 rival_gate: NDArray[np.bool_] | None = None, quad: Detector | None = None, *,
+                 gate_runs: tuple[NDArray[np.int64], NDArray[np.int64]] | None = None) -> list[Event]:
     """Swing events of ``d`` on ``f`` within the samples where ``gate`` holds (see the module docstring).
 
     With ``rival`` (``d.rival``'s detector; its gate ``rival_gate``, ``(T,)``, ``None``: always), a swing
@@ -831,12 +882,14 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
     candidates of a rhythm (:func:`_rhythmic`) count in full.
 
     With ``quad`` (``d.quadrature``'s detector) a swing counts only when ``quad``'s own turning points (found
-    in the same stretch, with its own floor and relative hysteresis) put one in the swing's middle half."""
+    in the same stretch, with its own floor and relative hysteresis) put one in the swing's middle half. ``gate_runs``:
+    :func:`run_bounds` of ``gate``, when known."""
     t = f.times
     if t.size < 3:
         return []
-    st = np.ones(t.size, dtype=bool) if gate is None else gate
-    runs = [(int(a), int(b)) for a, b in zip(*_runs(st)) if b - a >= 3]
+    if gate_runs is None:
+        gate_runs = _runs(np.ones(t.size, dtype=bool) if gate is None else gate)
+    runs = [(int(a), int(b)) for a, b in zip(*gate_runs) if b - a >= 3]
     if not runs:
         return []
     s = swing_signal(d, f)
@@ -884,11 +937,15 @@ def _needed(detectors: DetectorSet, names: set[str] | None) -> set[str] | None:
     """``names`` and the gates their swing detectors need (``None``: all)."""
     if names is None:
         return None
-    need = set(names)
-    for n in list(need):
-        d = detectors.detectors.get(n)
-        if d is not None and d.during:
-            need.add(d.during)
+    key = ("needed", frozenset(names))
+    need = detectors.plans.get(key)  # type: ignore[assignment]
+    if need is None:
+        need = set(names)
+        for n in list(need):
+            d = detectors.detectors.get(n)
+            if d is not None and d.during:
+                need.add(d.during)
+        need = detectors.plans[key] = frozenset(need)  # type: ignore[index,assignment]
     return need
 
 
@@ -905,6 +962,8 @@ def _prepare(f: Features, detectors: DetectorSet, need: set[str] | None) -> list
 
 #: Most samples :func:`detect_many` lays end to end at once (bounds the memory of a batch's states).
 BATCH_SAMPLES = 200_000
+#: Most elements (joints times coordinates times samples) of the joints' speeds worked out at once.
+_PIECE = 1 << 17
 
 
 def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | None = None, *,
@@ -933,12 +992,21 @@ def detect_many(fs: list[Features], detectors: DetectorSet, names: set[str] | No
             dets.append(d)
             for f, st in zip(group, whole.split(state)):
                 f.cache.setdefault(("detector-state", d.name), st)
-        if whole.starts is not None and all(len(f) >= 2 for f in group):
-            # the joints' speeds, which time the states' onsets and offsets
-            for j in sorted({j for d in dets for j in d.joints}):
-                v = np.linalg.norm(gradient_parts(whole.positions_t(j), whole.times, whole.starts), axis=-1) / whole.height
-                for f, x in zip(group, whole.split(v)):
-                    f.cache.setdefault(("joint-speed", j), x)
+        joints = sorted({j for d in detectors if d.kind != "swing" and (need is None or d.name in need)
+                         for j in d.joints})
+        if joints and all(len(f) >= 2 for f in group):
+            # the joints' speeds, which time the states' onsets and offsets: all joints at once, as
+            # :func:`_speed` takes them one by one (a column each of one gradient)
+            N = len(whole)
+            starts = whole.starts if whole.starts is not None else np.zeros(1, dtype=np.int64)
+            per = max(1, _PIECE // (3 * N))  # joints at once (a long recording's one at a time)
+            for i in range(0, len(joints), per):
+                js = joints[i:i + per]
+                P = np.stack([whole.positions_t(j) for j in js], axis=1).reshape(N, 3 * len(js))
+                V = np.linalg.norm(gradient_parts(P, whole.times, starts).reshape(N, len(js), 3), axis=-1) / whole.height
+                for f, x in zip(group, whole.split(V)):
+                    for k, j in enumerate(js):
+                        f.cache.setdefault(("joint-speed", j), x[:, k])
     return [detect(f, detectors, names, assume_entry=assume_entry) for f in fs]
 
 
@@ -967,5 +1035,6 @@ def detect(f: Features, detectors: DetectorSet, names: set[str] | None = None, *
             rival = detectors[d.rival] if d.rival is not None else None
             rival_gate = state_of(detectors[rival.during], f) if rival is not None and rival.during is not None else None
             quad = detectors[d.quadrature] if d.quadrature is not None else None
-            out[d.name] = swing_events(d, f, gate, rival, rival_gate, quad)
+            out[d.name] = swing_events(d, f, gate, rival, rival_gate, quad,
+                                       gate_runs=_state_runs(detectors[d.during], f) if d.during is not None else None)
     return out
