@@ -112,3 +112,26 @@ def test_speed_and_oscillation():
     osc = Oscillation("right_wrist", "right_shoulder", "x", 2, 0.03, during=Relation("right_wrist", "right_shoulder", min=0.0))
     assert osc.outcome(f).held and osc.count(f)[0] >= 3
     assert not osc.outcome(sample_features(_raise(), default_body())).held
+
+
+def test_a_body_turned_at_the_root_is_sampled_in_the_frame_that_turns_with_it():
+    """sample_features (the lazy sampler) and from_trajectory give a turned body the same body frame: the
+    hand raised in front stays in front (+z) of the body however the root faces."""
+    b = default_body()
+    ahead = sample_features(_raise(1.5), b)
+    turned = sample_features(_raise(1.5), b, Pose({"hip": (math.pi / 2, axis(0, 1, 0))}))
+    np.testing.assert_allclose(turned.yaw, math.pi / 2)
+    for j in ("right_wrist", "left_wrist", "head"):
+        np.testing.assert_allclose(turned.positions_t(j), ahead.positions_t(j), atol=1e-9)
+
+
+def test_a_state_plan_evaluates_a_relation_with_its_own_when_as_that_criterion_does():
+    from motive.recognition.criteria import StatePlan
+
+    f = sample_features(_raise(), default_body(), samples=60)
+    plain = Relation("right_wrist", "right_shoulder", min=0.04)
+    timed = Relation("right_wrist", "right_shoulder", min=0.04, when="some")
+    got = StatePlan([plain, timed]).states(f)
+    np.testing.assert_array_equal(got[0], plain.evaluate(f).state)
+    np.testing.assert_array_equal(got[1], timed.evaluate(f).state)
+    assert not np.array_equal(got[0], got[1])  # the timed one is constant over the samples

@@ -151,9 +151,7 @@ def test_a_bow_carries_the_head_down_without_a_nod(rec, seed):
 
 
 def test_relative_to_is_the_difference_without_opposition():
-    from motive.recognition.detectors import load_detectors
-
-    from motive.recognition.detectors import _detector
+    from motive.recognition.detectors import _detector, load_detectors
 
     with pytest.raises(ValueError, match="not both"):
         _detector("x", {"kind": "swing", "segment": ["neck", "head"], "minus": ["spine", "neck"],
@@ -206,16 +204,31 @@ def test_a_recording_made_facing_another_way_spots_the_same_gestures():
 
 
 def test_a_manner_ranks_its_class_up_but_not_over_a_class_that_outranks_it(rec):
-    """``raise_right_hand_slowly`` (a speed, no events of its own) comes before the raise it refines and after
-    a beckon, whose held hand is also a slow raise; an automatic adverb likewise."""
+    """``raise_right_hand_slowly`` (a speed, no events of its own) comes before the raise it refines, but only
+    half a step: a class that already outranks the raise by a step stays before it; a refinement with
+    events of its own (both hands over one) gets a whole step, also through the explains rule."""
+    from types import SimpleNamespace
+
+    from motive.recognition.recogniser import Match, _rank_explainers
+
     slow = rec.classify(_library_movement("raise_right_hand_slow"), explain=False).names
     assert slow[0].split(" ")[0] == "raise_right_hand_slowly" and "raise_right_hand" in slow
-    for seed in range(4):
-        g = generate("beckon", np.random.default_rng(seed), speed=0.5)
-        names = _names(rec, g)
-        assert names[0] == "beckon", names
-        if "raise_right_hand_slowly" in names:
-            assert names.index("raise_right_hand_slowly") > names.index("beckon")
+    classes = {"raise": SimpleNamespace(symbol="RAISE", refines=()),
+               "raise_slowly": SimpleNamespace(symbol=None, refines=("raise",)),
+               "both": SimpleNamespace(symbol="BOTH", refines=("raise",)),
+               "beckon": SimpleNamespace(symbol="BECKON", refines=()),
+               "inner": SimpleNamespace(symbol="INNER", refines=())}
+    memo = {n: Match(n, True, start=0.0, end=1.0) for n in classes}
+    memo["raise"].specificity, memo["beckon"].specificity, memo["inner"].specificity = 3, 4, 4
+    # the raise explains another class: it rises to 5, and its refinements with it
+    _rank_explainers(memo, {"raise": ("inner",)}, classes, ["raise", "beckon", "inner", "raise_slowly", "both"])
+    assert memo["raise"].specificity == 5
+    assert memo["raise_slowly"].specificity == 5.5 and memo["both"].specificity == 6
+    memo2 = {n: Match(n, True, start=0.0, end=1.0) for n in classes}
+    memo2["raise"].specificity, memo2["beckon"].specificity = 3, 4
+    _rank_explainers(memo2, {}, classes, ["raise", "beckon", "inner", "raise_slowly", "both"])
+    order = [m.name for m in sorted(memo2.values(), key=Match.rank_key)]
+    assert order.index("beckon") < order.index("raise_slowly") < order.index("raise")
 
 
 def _library_movement(name: str):
@@ -307,3 +320,13 @@ def test_a_beckoning_hand_held_up_is_not_also_a_raise(rec, seed):
         names = _names(rec, generate("beckon", np.random.default_rng(seed), height=height, speed=1.0))
         if "beckon" in names:
             assert not {"raise_right_hand", "raise_left_hand", "raise_hand"} & set(names), (height, names)
+
+
+def test_a_key_of_one_kind_of_detector_is_refused_on_another():
+    from motive.recognition.detectors import _detector
+
+    with pytest.raises(ValueError, match="still is for state detectors, not travel"):
+        _detector("x", {"kind": "travel", "joint": "hip", "min_speed": 0.1, "still": 0.2}, {}, "f")
+    with pytest.raises(ValueError, match="quadrature, rhythm are for swing detectors, not state"):
+        _detector("x", {"when": {"kind": "angle", "joint": "neck", "axis": "x", "lo": 0.1, "hi": 1.0},
+                        "quadrature": "y", "rhythm": 3}, {}, "f")

@@ -683,7 +683,7 @@ class StatePlan:
     :func:`motive.recognition.detectors.per_sample`) are flattened into
     distinct nodes in post-order; :meth:`states` fills a ``(nodes, samples)``
     matrix of states and one of margins: the relations together
-    (:func:`relation_checks`), the other leaves each by its own
+    (:func:`_relation_rows`), the other leaves each by its own
     :meth:`Criterion._evaluate` and their hysteresis together (:func:`schmitt_rows`),
     then the ``all``, ``any`` and ``not`` nodes level by level (the nodes of a
     kind with as many parts whose parts are all known, as one array operation over their rows) by the same
@@ -729,7 +729,8 @@ class StatePlan:
         elif isinstance(c, Not):
             kind, kids = "not", (self._add(c.of),)
         else:
-            kind, kids = ("relation" if isinstance(c, Relation) and c.frame == "body" else "leaf"), ()
+            # a relation with ``when`` is a leaf that evaluates itself (its state is not the per-sample check)
+            kind, kids = ("relation" if isinstance(c, Relation) and c.frame == "body" and c.when is None else "leaf"), ()
         row = self._row[k] = len(self.nodes)
         self.nodes.append((kind, c, kids))
         return row

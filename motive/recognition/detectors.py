@@ -11,10 +11,10 @@ its events are the grammar's terminals. Two kinds:
     ``NAME+`` (entered, when the run begins after the first sample; it starts
     where the joints involved began to move towards the state), ``NAME``
     (held, when the run lasts at least ``min_seconds`` or reaches the end:
-    the last pose is held after a movement ends; with ``still``, only a run
-    in which the joints come to rest, slower than that, body heights per
-    second, for half of ``min_seconds``: a pose held, not one the limb
-    passes through) and ``NAME-`` (left, when
+    the last pose is held after a movement ends; with ``still``, a run that
+    ends before the last sample only when the joints come to rest in it,
+    slower than that, body heights per second, for half of ``min_seconds``:
+    a pose held, not one the limb passes through) and ``NAME-`` (left, when
     the run ends before the last sample; it ends where the joints came to
     rest).
 ``travel`` / ``step`` / ``stride``
@@ -181,8 +181,12 @@ class Detector:
         Swing detectors: another angle swing detector of the same segment; a swing counts only
         when that one turns in the middle half of it (a loop, not a line).
     still : float
-        State detectors: when > 0, a run counts as held only when its joints come to rest in it, slower
-        than this (body heights per second) for half of ``min_seconds`` (a pose held, not passed through).
+        State detectors: when > 0, a run that ends before the last sample counts as held only when its
+        joints come to rest in it, slower than this (body heights per second) for half of ``min_seconds``
+        (a pose held, not passed through; a run to the end is the pose the movement ends in).
+    minus, opposed
+        Swing detectors: a second segment whose angle is subtracted (``minus`` and ``relative_to`` in the
+        file), and whether each swing must then be made by both in opposition (``minus``) or not (``relative_to``).
     rhythm : int
         Swing detectors: when at least this many consecutive swings (0: never) keep one pace and one size
         (:data:`RHYTHM_SPREAD`), their candidates count in full (see :func:`_rhythmic`).
@@ -320,6 +324,12 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
+    only = {"still": "state", "quadrature": "swing", "rhythm": "swing", "relative_to": "swing", "minus": "swing",
+            "rival": "swing"}
+    wrong = sorted(k for k, kd in only.items() if k in d and kind != kd)
+    if wrong:
+        raise ValueError(f"{where}: {', '.join(wrong)} {'is' if len(wrong) == 1 else 'are'} for "
+                         f"{' and '.join(sorted({only[k] for k in wrong}))} detectors, not {kind}")
     desc = str(d.get("description", ""))
     if kind == "state":
         if "when" not in d:
@@ -578,7 +588,10 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
             # the velocity along ``along`` of the way the body faces at each moment (:func:`_heading`)
             p = f.positions_t(d.segment[0])
             dt = _dt(f)
-            v = _heading(f, np.gradient(p, t, axis=0)) @ np.asarray(d.along) / f.height
+            v = np.gradient(p, t, axis=0)
+            if f.body.index(d.segment[0]) == int(np.nonzero(np.asarray(f.body.parents) < 0)[0][0]):
+                v = _heading(f, v)  # the root keeps its travel in world axes; the other joints turn with the body
+            v = v @ np.asarray(d.along) / f.height
             v = _smooth(v, max(1, int(round(0.5 / max(dt, 1e-6)))))
             st = v >= d.floor
     else:
@@ -632,7 +645,6 @@ def _state_runs(d: Detector, f: Features) -> tuple[NDArray[np.int64], NDArray[np
 
 def state_events(d: Detector, f: Features, assume_entry: float | None = None) -> list[Event]:
     """Events of a state detector on ``f`` (see the module docstring)."""
-    st = state_of(d, f)
     t = f.times
     T = t.size
     if T == 0:
@@ -769,7 +781,7 @@ def swing_signal(d: Detector, f: Features) -> Array:
     a ``reference`` axis ``atan2(u . along, u . reference)`` (the angle from
     that axis, monotone over half a turn, for swings that pass the
     horizontal); with ``measure = "length"`` the segment's length in body heights; with
-    ``minus`` the difference of the two segments' angles.
+    ``minus`` (or ``relative_to``) the difference of the two segments' angles.
     """
     key = ("swing-signal", d.name)
     s = f.cache.get(key)

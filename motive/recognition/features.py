@@ -14,7 +14,8 @@ Two sources:
   a criterion asks for them, from the chain above it, with constant (not
   moving) joints kept as single quaternions. The equations are those of
   :mod:`motive.kinematics` (Eq. 2.2-2.5 of the reference); the tests check
-  both agree.
+  both agree. A movement whose root turns or starts turned goes through
+  :meth:`Features.from_trajectory`, so that the frame turns with the body.
 * :meth:`Features.from_trajectory` wraps an already sampled
   :class:`motive.kinematics.Trajectory` (e.g. captured motion).
 
@@ -123,8 +124,8 @@ def facing_ahead(body: Body, local: Array, orientations: Array, positions: Array
     points straight up or down), averaged over :data:`FACING_SECONDS` around the sample
     (with ``times``), is taken out of every orientation and of every position about the
     root's, which keeps its travel. Returns the three arrays and
-    the heading ``(T,)``; the arrays themselves when the body never turns (a
-    defined movement without a turn of its root), so nothing changes for them.
+    the heading ``(T,)``; the arrays themselves when the heading is 0 throughout
+    (a defined movement without a turn of its root), so nothing changes for them.
     A person who turns round is still raising a hand in front of them, stepping
     forwards, holding a hand out to their own side.
     """
@@ -505,12 +506,15 @@ def sample_features(movement: SuperMovement, body: Body | None = None, initial: 
     else:
         q0 = R.check_quaternion(initial, name="initial")
     t = sample_times(movement, samples) if times is None else np.sort(np.asarray(times, dtype=np.float64).ravel())
-    if any(getattr(s.movement, "path", None) is not None for _, _, s in movement.steps()):
-        # curved paths (cones, waypoints): the core sampler knows them
+    tracks = {body.index(j): seq for j, seq in movement.tracks if seq}
+    root = int(np.nonzero(np.asarray(body.parents) < 0)[0][0])
+    turned = root in tracks or (q0 is not None and not np.allclose(q0[root], R.identity()))
+    if turned or any(getattr(s.movement, "path", None) is not None for _, _, s in movement.steps()):
+        # curved paths (cones, waypoints): the core sampler knows them; a root that turns or starts turned:
+        # the frame turns with the body (facing_ahead, in from_trajectory)
         from ..kinematics import sample  # noqa: PLC0415
 
         return Features.from_trajectory(sample(movement, body, times=t, initial=initial), movement, captured=False)
-    tracks = {body.index(j): seq for j, seq in movement.tracks if seq}
     ident = R.identity()
 
     def local_fn(i: int) -> Array:

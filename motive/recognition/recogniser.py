@@ -717,7 +717,7 @@ class Recogniser:
             m.probability, m.evidence = prob, ev
             # a refinement ranks above what it refines; one with events of its own (both hands over one) by a
             # whole step, a manner alone (a speed, no symbol) by half of one, so that it stays below every class
-            # that already outranks its base (a beckon over the slow raise its held hand also is)
+            # that already outranks its base
             step = 1 if c.symbol else 0.5
             m.specificity = max([m.specificity] + [memo[r].specificity + step for r in c.refines])
             m.held = ok and not failed
@@ -816,7 +816,7 @@ class Recogniser:
         asked for take part with what they refine and what suppresses them
         (the closure). Then, "over" meaning over half an occurrence's time:
 
-        * a refinement's occurrence holds only over one of what it refines;
+        * a refinement's occurrence holds only over an occurrence of each class it refines;
         * suppression decides as :meth:`classify` does (one rule): an
           occurrence goes when one of a class that suppresses it is over
           it, and of two classes that suppress each other the one whose
