@@ -295,8 +295,12 @@ class EventParser:
                         continue
                     right = complete[m].get(j)
                     last = j == m + 1
-                    if right:
-                        for (p, d), (a_lp, a_ev, kids) in items.items():
+                    if not right and not last:
+                        continue
+                    tok = tokens[m] if last else None
+                    for (p, d), (a_lp, a_ev, kids) in items.items():
+                        # the item's next symbol: a completed constituent m..j, else the event at m
+                        if right:
                             want = nts[p][d]
                             if want is not None and want in right:
                                 r = right[want]
@@ -306,25 +310,14 @@ class EventParser:
                                     old = get((p, d + 1))
                                     if old is None or lpv > old[0]:
                                         act[(p, d + 1)] = (lpv, lev, kids + (("rule", r),))
-                            elif last and terms[p][d] == tokens[m]:
-                                lev = a_ev + lconf[m]
-                                if lev >= floor:
-                                    lpv = a_lp + lconf[m]
-                                    old = get((p, d + 1))
-                                    if old is None or lpv > old[0]:
-                                        act[(p, d + 1)] = (lpv, lev, kids + (("event", m),))
-                    elif last:
-                        tok = tokens[m]
-                        for (p, d), (a_lp, a_ev, kids) in items.items():
-                            if terms[p][d] == tok:
-                                lev = a_ev + lconf[m]
-                                if lev >= floor:
-                                    lpv = a_lp + lconf[m]
-                                    old = get((p, d + 1))
-                                    if old is None or lpv > old[0]:
-                                        act[(p, d + 1)] = (lpv, lev, kids + (("event", m),))
-                    else:
-                        continue
+                                continue
+                        if last and terms[p][d] == tok:
+                            lev = a_ev + lconf[m]
+                            if lev >= floor:
+                                lpv = a_lp + lconf[m]
+                                old = get((p, d + 1))
+                                if old is None or lpv > old[0]:
+                                    act[(p, d + 1)] = (lpv, lev, kids + (("event", m),))
                     # insertion: skip the event at m (only inside a constituent, and j == m + 1;
                     # every active item is inside its rule)
                     if l_ins is not None and last:
