@@ -87,7 +87,7 @@ from numpy.typing import NDArray
 
 from .criteria import AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear, Relation, SegmentDirection, _vec, \
     StatePlan, criterion_from_dict, run_bounds
-from .features import Features
+from .features import Features, ahead
 from .grammar import GRAMMAR_DIR
 
 __all__ = ["Detector", "DetectorSet", "Event", "load_detectors", "detect", "detect_many", "per_sample", "DETECTORS_FILE"]
@@ -585,12 +585,12 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
         if t.size < 3:
             st = np.zeros(t.size, dtype=bool)
         else:
-            # the velocity along ``along`` of the way the body faces at each moment (:func:`_heading`)
+            # the velocity along ``along`` of the way the body faces at each moment (features.ahead)
             p = f.positions_t(d.segment[0])
             dt = _dt(f)
             v = np.gradient(p, t, axis=0)
-            if f.body.index(d.segment[0]) == int(np.nonzero(np.asarray(f.body.parents) < 0)[0][0]):
-                v = _heading(f, v)  # the root keeps its travel in world axes; the other joints turn with the body
+            if d.segment[0] == f.body.root:
+                v = ahead(v, f.yaw)  # the root keeps its travel in world axes; the other joints turn with the body
             v = v @ np.asarray(d.along) / f.height
             v = _smooth(v, max(1, int(round(0.5 / max(dt, 1e-6)))))
             st = v >= d.floor
@@ -598,19 +598,6 @@ def state_of(d: Detector, f: Features) -> NDArray[np.bool_]:
         st = np.asarray(d.when.evaluate(f).state, dtype=bool)  # type: ignore[union-attr]
     f.cache[key] = st
     return st
-
-
-def _heading(f: Features, v: Array) -> Array:
-    """World-aligned vectors ``v`` (``(T, 3)``: the root's velocity, which :func:`~motive.recognition.features.facing_ahead`
-    leaves as travelled) in the frame of the way the body faces at each sample (``f.yaw``), so that ``+z`` is
-    ahead of the body however it has turned (a walker who turns round still walks forwards)."""
-    if not np.any(f.yaw):
-        return v
-    c, s_ = np.cos(f.yaw), np.sin(f.yaw)
-    out = np.array(v, dtype=float, copy=True)
-    out[:, 0] = c * v[:, 0] - s_ * v[:, 2]
-    out[:, 2] = s_ * v[:, 0] + c * v[:, 2]
-    return out
 
 
 def stride_state(d: Detector, f: Features) -> NDArray[np.bool_]:
@@ -870,6 +857,16 @@ def _swing_turns(d: Detector, seg: Array) -> tuple[NDArray[np.int64], float]:
     return tp, hyst
 
 
+def _stretch_turns(d: Detector, f: Features, a: int, b: int) -> tuple[NDArray[np.int64], float]:
+    """:func:`_swing_turns` of ``d``'s signal over samples ``a:b`` of ``f``, kept in ``f.cache``: a detector and
+    its ``quadrature`` partner each need the other's turning points over the same stretch."""
+    key = ("swing-turns", d.name, a, b)
+    got = f.cache.get(key)
+    if got is None:
+        got = f.cache[key] = _swing_turns(d, swing_signal(d, f)[a:b])
+    return got
+
+
 def _in_quadrature(tp: NDArray[np.int64], other: NDArray[np.int64]) -> NDArray[np.bool_]:
     """For each swing between turning points ``tp[k]`` and ``tp[k + 1]``: whether a turning point of the other
     component (``other``, sorted sample indices) falls in the swing's middle half."""
@@ -906,11 +903,10 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
         return []
     s = swing_signal(d, f)
     r_sig = swing_signal(rival, f) if rival is not None else s
-    q_sig = swing_signal(quad, f) if quad is not None else s
     out: list[Event] = []
     for a, b in runs:
         seg = s[a:b]
-        tp, hyst = _swing_turns(d, seg)
+        tp, hyst = _stretch_turns(d, f, a, b) if quad is not None else _swing_turns(d, seg)
         if tp.size < 2:
             continue
         amp = np.abs(np.diff(seg[tp]))
@@ -926,7 +922,7 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
         if d.rhythm:
             conf = np.where(_rhythmic(amp, np.diff(t[a + tp]), conf, d.rhythm), 1.0, conf)
         if quad is not None:
-            conf = np.where(_in_quadrature(tp, _swing_turns(quad, q_sig[a:b])[0]), conf, 0.0)
+            conf = np.where(_in_quadrature(tp, _stretch_turns(quad, f, a, b)[0]), conf, 0.0)
         for k in np.nonzero(conf >= 0.5)[0].tolist():
             out.append(Event(d.name, float(t[a + tp[k]]), float(t[a + tp[k + 1]]), float(conf[k]), d.name,
                              float(amp[k])))

@@ -129,7 +129,7 @@ def facing_ahead(body: Body, local: Array, orientations: Array, positions: Array
     A person who turns round is still raising a hand in front of them, stepping
     forwards, holding a hand out to their own side.
     """
-    root = int(np.nonzero(np.asarray(body.parents) < 0)[0][0])
+    root = body.index(body.root)
     fwd = R.rotate(orientations[:, root], np.array([0.0, 0.0, 1.0]))
     flat = np.hypot(fwd[:, 0], fwd[:, 2]) > 1e-6
     yaw = np.where(flat, np.arctan2(fwd[:, 0], np.where(flat, fwd[:, 2], 1.0)), 0.0)
@@ -137,7 +137,7 @@ def facing_ahead(body: Body, local: Array, orientations: Array, positions: Array
         return local, orientations, positions, yaw
     if not flat.all():  # no heading there: the last one before (the first one after, at the start)
         k = np.maximum.accumulate(np.where(flat, np.arange(yaw.size), -1))
-        yaw = yaw[np.where(k >= 0, k, int(np.argmax(flat)) if flat.any() else 0)] if flat.any() else np.zeros_like(yaw)
+        yaw = yaw[np.where(k >= 0, k, int(np.argmax(flat)))]  # (some heading exists: yaw is not all 0)
     yaw = np.unwrap(yaw)
     if times is not None and yaw.size > 2:
         from scipy.ndimage import uniform_filter1d  # noqa: PLC0415
@@ -146,14 +146,26 @@ def facing_ahead(body: Body, local: Array, orientations: Array, positions: Array
         width = int(round(FACING_SECONDS / dt)) if dt > 0 else 1
         if width > 1:
             yaw = uniform_filter1d(yaw, width, mode="nearest")
-    back = np.zeros((yaw.size, 4))
-    back[:, 0], back[:, 2] = np.cos(-0.5 * yaw), np.sin(-0.5 * yaw)  # (T, 4): the turn about +y undone
+    back = _turn_undone(yaw)
     glo = R.qmul(back[:, None, :], orientations)
     loc = np.array(local, copy=True)
     loc[:, root] = glo[:, root]
     base = positions[:, root:root + 1]
     pos = base + R.rotate(back[:, None, :], positions - base)
     return loc, glo, pos, yaw
+
+
+def _turn_undone(yaw: Array) -> Array:
+    """Quaternions ``(T, 4)`` that undo a turn of ``yaw`` radians ``(T,)`` about ``+y``."""
+    back = np.zeros((yaw.size, 4))
+    back[:, 0], back[:, 2] = np.cos(-0.5 * yaw), np.sin(-0.5 * yaw)
+    return back
+
+
+def ahead(v: Array, yaw: Array) -> Array:
+    """World-aligned vectors ``v`` ``(T, 3)`` in the frame of a body whose heading is ``yaw`` ``(T,)``
+    (:attr:`Features.yaw`): ``+z`` ahead of the body however it has turned; ``v`` itself when ``yaw`` is 0."""
+    return R.rotate(_turn_undone(yaw), v) if np.any(yaw) else v
 
 
 class Features:
@@ -507,7 +519,7 @@ def sample_features(movement: SuperMovement, body: Body | None = None, initial: 
         q0 = R.check_quaternion(initial, name="initial")
     t = sample_times(movement, samples) if times is None else np.sort(np.asarray(times, dtype=np.float64).ravel())
     tracks = {body.index(j): seq for j, seq in movement.tracks if seq}
-    root = int(np.nonzero(np.asarray(body.parents) < 0)[0][0])
+    root = body.index(body.root)
     turned = root in tracks or (q0 is not None and not np.allclose(q0[root], R.identity()))
     if turned or any(getattr(s.movement, "path", None) is not None for _, _, s in movement.steps()):
         # curved paths (cones, waypoints): the core sampler knows them; a root that turns or starts turned:
