@@ -715,11 +715,6 @@ class Recogniser:
                 ok = ok and all(o.held for o in m.outcomes)
                 self.timings.criteria += time.perf_counter() - s
             m.probability, m.evidence = prob, ev
-            # a refinement ranks above what it refines; one with events of its own (both hands over one) by a
-            # whole step, a manner alone (a speed, no symbol) by half of one, so that it stays below every class
-            # that already outranks its base
-            step = 1 if c.symbol else 0.5
-            m.specificity = max([m.specificity] + [memo[r].specificity + step for r in c.refines])
             m.held = ok and not failed
             return m
 
@@ -740,7 +735,8 @@ class Recogniser:
             if m.held and any(not memo[r].held for r in self.classes[n].refines if r in memo):
                 m.held = False
                 m.failed_refines = [r for r in self.classes[n].refines if not memo[r].held]
-        _rank_explainers(memo, self.detectors.explains, self.classes, sorted(names, key=self._depth_of))
+        # (every class checked, the ones asked for and what they refine, shallow classes first)
+        _rank_explainers(memo, self.detectors.explains, self.classes, sorted(memo, key=self._depth_of))
         extra = self._qualify(memo, names, f) if any(memo[n].held for n in names) else []
         matches = sorted([memo[n] for n in names if memo[n].held] + extra, key=Match.rank_key)
         misses: list[Match] = []
@@ -1020,14 +1016,14 @@ def _suppressed(items: Sequence[Any], sup: dict[str, tuple[str, ...]],
     return dropped
 
 
-def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]], classes: Any = None,
-                     order: list[str] | None = None) -> None:
+def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]], classes: Any,
+                     order: list[str]) -> None:
     """A holding class that explains another holding one over overlapping times (``[explains]``: both
     hands waving explain one hand waving, however many swings that hand made) is at least as specific
     as it plus one, so that it ranks first; a refinement (with ``classes``, over ``order``: shallow classes
-    first) stays above what it refines, by the step :meth:`Recogniser._decide` gave it (one with events of
-    its own, half for a manner alone), as the two rules raise each other, to a fixed point. In place, on
-    ``memo``'s matches."""
+    first) ranks above what it refines, by a whole step when it has events of its own (both hands over one)
+    and half of one for a manner alone (a speed, no symbol), so that it stays below every class that already
+    outranks its base; the two rules raise each other, to a fixed point. In place, on ``memo``'s matches."""
     for _ in range(1 + len(memo)):  # each round only raises; a cycle of explains and refines stops at the cap
         changed = False
         for a, inner in explains.items():
@@ -1039,7 +1035,7 @@ def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]
                 if k is not None and k.held and (k.start is None or m.start is None or _overlap(m, k) > 0):
                     if k.specificity + 1 > m.specificity:
                         m.specificity, changed = k.specificity + 1, True
-        for n in (order or []) if classes is not None else []:
+        for n in order:
             c, m = classes[n], memo[n]
             step = 1 if c.symbol else 0.5
             top = max([m.specificity] + [memo[r].specificity + step for r in c.refines if r in memo])
