@@ -66,14 +66,19 @@ def test_view_of_a_capture_is_announced_by_its_name(display):
     assert "playing movement" not in p.stderr
 
 
+def _wait_until_playing(p: subprocess.Popen, seconds: float) -> None:
+    """Read ``p``'s stderr until the view says it is playing (its loop runs), at most ``seconds``."""
+    deadline = time.monotonic() + seconds
+    line = ""
+    while "playing" not in line and time.monotonic() < deadline:
+        line = p.stderr.readline()
+
+
 def test_view_exits_cleanly_on_sigterm(display):
     p = subprocess.Popen([sys.executable, "-m", "motive.cli", "view", "flagging_wave"], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True, env=env_for(display))
     try:
-        deadline = time.monotonic() + 30
-        line = ""
-        while "playing" not in line and time.monotonic() < deadline:  # wait until the loop runs
-            line = p.stderr.readline()
+        _wait_until_playing(p, 30)
         time.sleep(0.5)
         p.send_signal(signal.SIGTERM)
         out, err = p.communicate(timeout=20)
@@ -142,10 +147,7 @@ def _counts_while_playing(display: str, argv: list[str], tmp_path: Path, grabs: 
                          text=True, env=env)
     counts = []
     try:
-        deadline = time.monotonic() + 60
-        line = ""
-        while "playing" not in line and time.monotonic() < deadline:  # wait until the loop runs
-            line = p.stderr.readline()
+        _wait_until_playing(p, 60)
         time.sleep(0.8)
         for _ in range(grabs):
             if p.poll() is not None:
