@@ -330,3 +330,32 @@ def test_a_key_of_one_kind_of_detector_is_refused_on_another():
     with pytest.raises(ValueError, match="quadrature, rhythm are for swing detectors, not state"):
         _detector("x", {"when": {"kind": "angle", "joint": "neck", "axis": "x", "lo": 0.1, "hi": 1.0},
                         "quadrature": "y", "rhythm": 3}, {}, "f")
+
+
+@pytest.mark.parametrize("body", ["default", "stocky", "tall"])
+def test_a_straight_arm_is_a_point_up_to_25_degrees_above_level_and_a_raise_from_30(rec, body):
+    """The library's border between pointing (library/gestures.toml: the shoulder 60-110 degrees, the elbow
+    bent up to 10: the hand at most 25 degrees above level) and raising (library/raise.toml: a straight arm
+    from 120 degrees, 30 above), measured as an angle so that it is the same for every arm length: an arm
+    held still aimed high at something is a point on every body, one a little higher is a raise."""
+    from motive import linear, quat, simple, super_movement
+    from motive.generate import body_named
+
+    b = body_named(body)
+
+    def held(shoulder_deg: float, elbow_deg: float, side_deg: float = 0.0) -> list[str]:
+        axis = (-math.cos(math.radians(side_deg)), 0.0, -math.sin(math.radians(side_deg)))
+        m = super_movement({
+            "right_shoulder": [simple(quat(math.radians(shoulder_deg), axis), linear(), 0.8),
+                               simple(quat(0.0, (1.0, 0.0, 0.0)), linear(), 1.5)],
+            "right_elbow": [simple(quat(math.radians(elbow_deg), (-1.0, 0.0, 0.0)), linear(), 0.8)]})
+        return [n.split(" ")[0] for n in rec.classify(m, None, b, explain=False).names]
+
+    for shoulder, elbow in ((60, 0), (90, 5), (105, 0), (110, 10)):
+        got = held(shoulder, elbow)
+        assert got and got[0] == "point_right", (body, shoulder, elbow, got)
+        assert "raise_right_hand" not in got, (body, shoulder, elbow, got)
+    for shoulder in (120, 135):
+        got = held(shoulder, 0)
+        assert got and got[0] == "raise_right_hand", (body, shoulder, got)
+        assert "point_right" not in got, (body, shoulder, got)
