@@ -102,9 +102,19 @@ def bench_clips(folder: Path, limit: int | None) -> str:
     files = sorted(folder.glob("*.bvh"))[:limit]
     if not files:
         return f"no .bvh clips in {folder}"
+    from motive.mocap import bvh_parse
+
     stages = {"read": 0.0, "retarget": 0.0, "fk": 0.0}
+    cached = 0.0
+    anew = 0.0  # the same reads with the hierarchy parsed again for every clip (the baseline of its cache)
     frames = 0
     for f in files:
+        bvh_parse._HIERARCHIES.clear()
+        t0 = time.perf_counter()
+        read_bvh(f, strict=False)
+        anew += time.perf_counter() - t0
+        if f == files[0]:
+            anew = 0.0  # the first clip parses its hierarchy in both
         t0 = time.perf_counter()
         b = read_bvh(f, strict=False)
         t1 = time.perf_counter()
@@ -113,14 +123,17 @@ def bench_clips(folder: Path, limit: int | None) -> str:
         r.positions()
         t3 = time.perf_counter()
         stages["read"] += t1 - t0
+        cached += (t1 - t0) if f != files[0] else 0.0
         stages["retarget"] += t2 - t1
         stages["fk"] += t3 - t2
         frames += b.n_frames
     n = len(files)
     total = sum(stages.values())
     parts = ", ".join(f"{k} {v / n * 1e3:.2f} ms" for k, v in stages.items())
+    ratio = f"; read with the hierarchy parsed anew for every clip {anew / max(1, n - 1) * 1e3:.2f} ms, the cached " \
+            f"reads {cached / anew:.2f}x of that" if n > 1 and anew > 0 else ""
     return (f"{n} clips of {folder.name} ({frames / n:.0f} frames each on average): {total / n * 1e3:.2f} ms per clip "
-            f"({parts}), {n / total:.0f} clips/s on one core")
+            f"({parts}), {n / total:.0f} clips/s on one core{ratio}")
 
 
 def jobs_pybvh(path: Path, out: Path) -> dict[str, Callable[[], object]] | None:

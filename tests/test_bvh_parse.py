@@ -371,3 +371,34 @@ def test_read_bvh_with_a_byte_order_mark_reads_the_rows_from_the_right_byte(tmp_
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", BVHWarning)
         assert read_bvh(p, encoding=encoding, strict=False).motion[:, 0].tolist() == [10.0, 20.0]
+
+
+def test_read_bvh_parses_a_repeated_hierarchy_once_with_the_same_results(tmp_path: Path,
+                                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    """Clips of one skeleton repeat the same hierarchy: read_bvh parses it once and reuses the joints, with
+    the same result as parsing each file's text (other motion, other errors); a hierarchy that merely begins
+    the same, or has a joint named MOTION, is parsed anew."""
+    from motive.mocap import bvh_parse
+
+    monkeypatch.setattr(bvh_parse, "_HIERARCHIES", {})
+    other = SIMPLE.replace("0 90 0 10 20 30 1 2 3", "5 5 5 1 2 3 4 5 6")
+    texts = (SIMPLE, other, SIMPLE)
+    wants = [parse_bvh(text) for text in texts]
+    parsed = []
+    real = bvh_parse._parse_hierarchy
+    monkeypatch.setattr(bvh_parse, "_parse_hierarchy", lambda lx: parsed.append(1) or real(lx))
+    for text, want in zip(texts, wants):
+        assert read_bvh(write(tmp_path, text)) == want
+    assert len(parsed) == 1
+    # the same hierarchy with a broken motion header: the error names the file's own line
+    with pytest.raises(BVHError, match=r"t.bvh:17:9: found .two.") as err:
+        read_bvh(write(tmp_path, SIMPLE.replace("Frames: 2", "Frames: two")))
+    with pytest.raises(BVHError) as want:
+        parse_bvh(SIMPLE.replace("Frames: 2", "Frames: two"), source=str(tmp_path / "t.bvh"))
+    assert str(err.value) == str(want.value)
+    moved = SIMPLE.replace("OFFSET 0 5 0", "OFFSET 0 6 0")  # a different hierarchy
+    assert read_bvh(write(tmp_path, moved)).joints[1].end_site.tolist() == [0, 6, 0]
+    named = SIMPLE.replace("JOINT Spine", "JOINT MOTION")  # the first MOTION word is a joint's name
+    for _ in range(2):
+        assert read_bvh(write(tmp_path, named)) == parse_bvh(named)
+    assert read_bvh(write(tmp_path, named)).names == ("Hips", "MOTION")

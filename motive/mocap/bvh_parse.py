@@ -23,6 +23,7 @@ import io
 import math
 import os
 import re
+import threading
 import warnings
 from collections.abc import Iterator
 from typing import BinaryIO
@@ -71,11 +72,14 @@ class _Tok:
 class _Lexer:
     """Whitespace tokens of the header with 1-based line and column."""
 
-    def __init__(self, text: str, source: str) -> None:
+    def __init__(self, text: str, source: str, start: int = 0) -> None:
+        """Tokens of ``text`` from offset ``start`` on (lines and columns still count from its beginning)."""
         self.text = text
         self.source = source
-        self._it: Iterator[re.Match[str]] = _TOKEN.finditer(text)
+        self._it: Iterator[re.Match[str]] = _TOKEN.finditer(text, start)
         self._peeked: _Tok | None = None
+        #: The end offset of the last token :meth:`next` returned (None before the first).
+        self.position: int | None = None
 
     @property
     def eof_line(self) -> int:
@@ -100,6 +104,7 @@ class _Lexer:
                 raise BVHError(f"unexpected end of file; expected {expected}", source=self.source, line=self.eof_line)
         else:
             self._peeked = None
+        self.position = t.end
         return t
 
     def error(self, tok: _Tok, expected: str) -> BVHError:
@@ -525,15 +530,17 @@ def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: Position
         return None
     if "\r" in text and text.count("\r") != text.count("\r\n"):  # lone CRs: line numbers change
         return None
-    lx = _Lexer(text, source)  # a CR before LF is a space to it, as to numpy's reader
+    joints, lx = _cached_hierarchy(text, source)
     try:
-        nodes = _parse_hierarchy(lx)
+        if joints is None:
+            lx = _Lexer(text, source)  # a CR before LF is a space to it, as to numpy's reader
+            joints = _joints(_parse_hierarchy(lx))
+            _remember_hierarchy(text, lx, joints)
         n_frames, _, frame_time, end = _motion_header(lx)
     except BVHError:
         return None
     if end >= len(text) or not text[end].isspace():  # the frame time may go on after the bytes read
         return None
-    joints = _joints(nodes)
     # the byte offset of the rows (a byte-order mark that decoding dropped counts: encode puts it back)
     start = len(text[:end].encode(encoding))
     fh.seek(start)
@@ -545,6 +552,41 @@ def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: Position
         return _bvh(joints, frame_time, motion, position_mode, scale)  # refuses nan, inf and values > 1e12
     except BVHError:  # read whole: the token reader names the line and column
         return None
+
+
+#: Hierarchies already parsed by :func:`_read_rows`: the header's text up to and including its MOTION
+#: keyword -> the joints (immutable: frozen offsets). A corpus of clips of one skeleton repeats the same
+#: hierarchy in every file; parsing it token by token was a sixth of reading a short clip.
+_HIERARCHIES: dict[str, tuple[BVHJoint, ...]] = {}
+_HIERARCHIES_KEPT = 16
+_HIERARCHIES_LOCK = threading.Lock()
+#: The first MOTION word (a joint may be named so: then the text up to it was never a key, see below).
+_MOTION_WORD = re.compile(r"(?<!\S)MOTION(?!\S)", re.IGNORECASE)
+
+
+def _cached_hierarchy(text: str, source: str) -> tuple[tuple[BVHJoint, ...] | None, _Lexer | None]:
+    """The joints of ``text``'s hierarchy if that exact hierarchy was parsed before, and a lexer placed
+    after its MOTION keyword; ``(None, None)`` otherwise. A key is a text that the parser read to its end
+    and whose last token was the MOTION keyword; the same text parses the same way in any file, so a hit
+    is exactly what parsing would give."""
+    m = _MOTION_WORD.search(text)
+    if m is None:
+        return None, None
+    joints = _HIERARCHIES.get(text[:m.end()])
+    if joints is None:
+        return None, None
+    return joints, _Lexer(text, source, m.end())
+
+
+def _remember_hierarchy(text: str, lx: _Lexer, joints: tuple[BVHJoint, ...]) -> None:
+    """Keep the joints just parsed under the text up to the MOTION keyword the lexer stopped after."""
+    key_end = lx.position
+    if key_end is None:
+        return
+    with _HIERARCHIES_LOCK:  # readers on several threads (motive batch, Dask) share it
+        while len(_HIERARCHIES) >= _HIERARCHIES_KEPT:
+            _HIERARCHIES.pop(next(iter(_HIERARCHIES)))
+        _HIERARCHIES[text[:key_end]] = joints
 
 
 def decode_bvh(data: bytes, encoding: str = "utf-8") -> str:
