@@ -200,18 +200,21 @@ def run_case(data: bytes, *, trace_memory: bool = False, seconds: float = 2.0) -
     """fuzz_target on one input: a BVH or a BVHError naming the file, within ``seconds`` and 1 GB.
 
     The time bound guards against work that grows faster than the input (a
-    quadratic parse of a 300 KB file takes minutes), not a speed figure.
+    quadratic parse of a 300 KB file takes minutes), not a speed figure: it
+    is this process's CPU time, which other work on a loaded machine does
+    not stretch (the wall clock did: 2.07 s for an 8.9 KB case at a load of 6
+    on 2 cores).
 
     Memory: the process's peak RSS must stay within 1 GB of what it was when
     this module was imported (free); ``trace_memory`` also measures the
     case's own peak with tracemalloc (slow for Python objects, so not timed).
     """
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     try:
         out: BVH | BVHError = fuzz_target(data, "case.bvh")
     except BVHError as e:
         out = e
-    elapsed = time.perf_counter() - t0
+    elapsed = time.process_time() - t0
     assert elapsed < seconds, f"{elapsed:.2f} s for {len(data)} bytes"
     assert _max_rss() - _RSS_AT_START < 2**30, f"peak RSS grew by {(_max_rss() - _RSS_AT_START) / 2**20:.0f} MB"
     if trace_memory:
