@@ -231,6 +231,36 @@ def test_a_manner_ranks_its_class_up_but_not_over_a_class_that_outranks_it(rec):
     assert order.index("beckon") < order.index("raise_slowly") < order.index("raise")
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_the_speed_of_a_wave_is_the_waves_not_the_raises_it_explains(rec, seed):
+    """A wave is a raise and then swings: the arm's speed over the movement is the waving's (brisk, and long
+    when the swings go on), so the raise it explains takes no speed of its own (``raise_right_hand_slowly``,
+    ``raise_right_hand quickly``); the wave keeps its own, and ``--near-misses`` says why the raise's went.
+    A raise alone, or one explained by a class without swings of its own (the reference's ``raise_hand`` by
+    ``raise_right_hand``), keeps its speed."""
+    taken = 0
+    for speed in (0.4, 1.0, 2.5):
+        g = generate("wave_right_hand", np.random.default_rng(seed), speed=speed, joint="elbow")
+        r = rec.classify(g.movement, g.initial, g.body, explain=False, near_misses=True)
+        names = list(r.names)
+        if "wave_right_hand" not in names:
+            continue
+        assert "raise_right_hand" in names, names
+        manners = [n for n in names if n.startswith("raise_right_hand") and n != "raise_right_hand"]
+        assert not manners, (speed, names)
+        for m in r.near_misses:
+            if m.name == "raise_right_hand_slowly" and all(o.held for o in m.outcomes):  # its speed held
+                assert m.reasons() == ["its speed is that of wave_right_hand, which explains raise_right_hand"]
+                taken += 1
+    assert taken, "no slow wave had a raise_right_hand_slowly to take"
+    slow = rec.classify(_library_movement("raise_right_hand_slow"), explain=False).names
+    assert "raise_right_hand_slowly" in slow, slow
+    from motive import scale_time
+
+    high_slow = rec.classify(scale_time(_library_movement("raise_right_hand_high"), 4.0), explain=False).names
+    assert "raise_hand slowly" in high_slow and "raise_right_hand_slowly" in high_slow, high_slow
+
+
 def _library_movement(name: str):
     from motive.notation import read_paths
 

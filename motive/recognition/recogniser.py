@@ -139,6 +139,11 @@ class Match:
     missing: list[str] = field(default_factory=list)
     failed_refines: list[str] = field(default_factory=list)
     suppressed_by: str | None = None
+    #: A manner (a speed refinement) of a class that another holding class explains over the same time:
+    #: ``"EXPLAINER, which explains CLASS"``, the class whose movement the speed was measured on.
+    manner_of: str | None = None
+    #: How many of the derivation's events are swings (an oscillation: waving, nodding, a jab).
+    swings: int = 0
     specificity: float = 0
     near: bool = True
     core_end: float | None = None
@@ -166,6 +171,8 @@ class Match:
         out.extend(f"refines {r}, which does not hold" for r in self.failed_refines)
         if self.suppressed_by:
             out.append(f"{self.suppressed_by} explains the same events better")
+        if self.manner_of:
+            out.append(f"its speed is that of {self.manner_of}")
         return out
 
     def to_dict(self, explain: bool = True) -> dict[str, Any]:
@@ -210,6 +217,8 @@ class Match:
             out.append(f"    - refines {r}, which does not hold")
         if self.suppressed_by:
             out.append(f"    - {self.suppressed_by} explains the same events better")
+        if self.manner_of:
+            out.append(f"    - its speed is that of {self.manner_of}, which explains {self.base_refined}")
         return out
 
 
@@ -439,6 +448,11 @@ class Recogniser:
 
     def __repr__(self) -> str:
         return f"Recogniser({len(self.classes)} classes, {len(self.detectors)} detectors)"
+
+    def _is_swing(self, detector: str) -> bool:
+        """Whether the detector of that name is a swing detector (events of oscillation)."""
+        d = self.detectors.detectors.get(detector)
+        return d is not None and d.kind == "swing"
 
     def _depth_of(self, name: str) -> int:
         d = self._depth.get(name)
@@ -696,6 +710,7 @@ class Recogniser:
                     m.start, m.end = fd.start, fd.end
                     m.core_end = self._core_end(d, fd.stream)
                     m.specificity = len(d.events())
+                    m.swings = sum(self._is_swing(fd.stream[k].detector) for k in d.events())
                     if explain or near_misses or not ok:
                         m.missing = self._describe(d, fd.stream, ok)
                     if explain:
@@ -735,9 +750,23 @@ class Recogniser:
             if m.held and any(not memo[r].held for r in self.classes[n].refines if r in memo):
                 m.held = False
                 m.failed_refines = [r for r in self.classes[n].refines if not memo[r].held]
+        # a manner (a speed, no events of its own) of a class that a holding class with swings of its own
+        # explains is that class's: the speed is measured on the limb over the whole movement, and the
+        # swings are movement of the limb the explained class does not make (a raise in a wave: the waving
+        # is quick and long, not the raising); the explainer carries its own manner. (A class explained by
+        # one that only adds the other hand, or by the same events, keeps its manner: the reference's
+        # "raise hand slowly".)
+        explained = _explained(memo, self.detectors.explains)
+        for n in sorted(names, key=self._depth_of):
+            m, c = memo[n], self.classes[n]
+            if m.held and c.adverb and not c.symbol:
+                by = next((explained[r] for r in c.refines if r in explained), None)
+                if by is not None:
+                    m.held, m.manner_of = False, by
         # (every class checked, the ones asked for and what they refine, shallow classes first)
         _rank_explainers(memo, self.detectors.explains, self.classes, sorted(memo, key=self._depth_of))
-        extra = self._qualify(memo, names, f) if any(memo[n].held for n in names) else []
+        extra = self._qualify(memo, [n for n in names if n not in explained], f) \
+            if any(memo[n].held for n in names) else []
         matches = sorted([memo[n] for n in names if memo[n].held] + extra, key=Match.rank_key)
         misses: list[Match] = []
         if near_misses:
@@ -745,7 +774,8 @@ class Recogniser:
                 m = memo[n]
                 if m.held or m.failed_refines:
                     continue
-                failing = len([o for o in m.outcomes if not o.held]) + len(m.missing) + (1 if m.suppressed_by else 0)
+                failing = len([o for o in m.outcomes if not o.held]) + len(m.missing) + (1 if m.suppressed_by else 0) \
+                    + (1 if m.manner_of else 0)
                 if m.near and 0 < failing <= 2:
                     misses.append(m)
             misses.sort(key=Match.rank_key)
@@ -1014,6 +1044,23 @@ def _suppressed(items: Sequence[Any], sup: dict[str, tuple[str, ...]],
             break
         dropped = now
     return dropped
+
+
+def _explained(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> dict[str, str]:
+    """Holding classes that another holding class explains over overlapping times (``[explains]``) with
+    more swings in its derivation -> ``"EXPLAINER, which explains CLASS"`` (the first such explainer in
+    the table's order)."""
+    out: dict[str, str] = {}
+    for a, inner in explains.items():
+        m = memo.get(a)
+        if m is None or not m.held:
+            continue
+        for b in inner:
+            k = memo.get(b)
+            if b not in out and k is not None and k.held and m.swings > k.swings \
+                    and (k.start is None or m.start is None or _overlap(m, k) > 0):
+                out[b] = f"{a}, which explains {b}"
+    return out
 
 
 def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]], classes: Any,
