@@ -49,9 +49,10 @@ def test_view_plays_for_a_second_and_closes(display):
     import json
 
     info = json.loads(p.stdout)
-    # it played (frames were drawn) for the second asked; how many depends on the machine's load (8 were seen
-    # on a loaded 2-core machine, 60 idle): scripts/bench_view.py measures the frame rate
-    assert info["frames"] >= 3 and 0.9 <= info["seconds"] < 3
+    # it played (more than the first frame was drawn) for the second asked; how many depends on the machine's
+    # load (60 idle; 8 and once 2 on a 2-core machine at a load of 6-8, where software rendering shares the
+    # cores with the rest): scripts/bench_view.py measures the frame rate
+    assert info["frames"] >= 2 and 0.9 <= info["seconds"] < 3
 
 
 CMU = Path(__file__).resolve().parents[2] / "shared" / "data" / "bvh-samples" / "cmu_01_01.bvh"
