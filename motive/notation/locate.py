@@ -11,11 +11,25 @@ needs to skip strings and comments correctly.
 
 from __future__ import annotations
 
+import re
+from bisect import bisect_left
 from typing import Sequence, Union
 
 __all__ = ["Locator"]
 
 Key = Union[str, int]
+
+
+#: Runs the scanner skips in one step: blanks and comments (with or without line breaks), a bare key,
+#: the rest of a scalar value.
+_BLANKS = re.compile(r"(?:[ \t\r]+|#[^\n]*)*")
+_BLANKS_NL = re.compile(r"(?:[ \t\r\n]+|#[^\n]*)*")
+_BARE_KEY = re.compile(r"[\w-]+")
+_SCALAR = re.compile(r"[^,\]}\n#]*")
+#: The body of a basic string up to its closing quote(s): escapes taken as the character they escape.
+_BASIC = re.compile(r'(?:[^"\\]|\\.)*', re.DOTALL)
+_BASIC_ML = re.compile(r'(?:[^"\\]|\\.|"(?!""))*', re.DOTALL)
+_ESCAPE = re.compile(r"\\(.?)", re.DOTALL)
 
 
 class Locator:
@@ -25,7 +39,7 @@ class Locator:
         self.text = text
         self.lines: dict[tuple[Key, ...], int] = {}
         self._i = 0
-        self._line = 1
+        self._newlines = [m.start() for m in re.finditer("\n", text)]
         self._arrays: dict[tuple[Key, ...], int] = {}
         try:
             self._scan()
@@ -47,51 +61,33 @@ class Locator:
         j = self._i + k
         return self.text[j] if j < len(self.text) else ""
 
-    def _advance(self, n: int = 1) -> None:
-        for _ in range(n):
-            if self._i < len(self.text) and self.text[self._i] == "\n":
-                self._line += 1
-            self._i += 1
-
     def _record(self, path: tuple[Key, ...]) -> None:
-        self.lines.setdefault(path, self._line)
+        if path not in self.lines:  # the line of the cursor: 1 + the line breaks before it
+            self.lines[path] = bisect_left(self._newlines, self._i) + 1
 
     def _skip_ws(self, newlines: bool) -> None:
-        while self._i < len(self.text):
-            c = self._peek()
-            if c in " \t\r" or (newlines and c == "\n"):
-                self._advance()
-            elif c == "#":
-                while self._i < len(self.text) and self._peek() != "\n":
-                    self._advance()
-            else:
-                return
+        self._i = (_BLANKS_NL if newlines else _BLANKS).match(self.text, self._i).end()
 
     def _string(self) -> str:
         """Consume a string at the cursor and return its (roughly unescaped) content."""
-        q = self._peek()
-        triple = self.text.startswith(q * 3, self._i)
-        if triple:
-            self._advance(3)
-            end = q * 3
+        text, i = self.text, self._i
+        q = text[i]
+        triple = text.startswith(q * 3, i)
+        i += 3 if triple else 1
+        if q == "'":  # a literal string: no escapes
+            end = text.find(q * 3 if triple else q, i)
+            body_end = len(text) if end < 0 else end
+            out = text[i:body_end]
+            i = len(text) if end < 0 else end + (3 if triple else 1)
         else:
-            self._advance()
-            end = q
-        out = []
-        while self._i < len(self.text):
-            if q == '"' and self._peek() == "\\":
-                out.append(self._peek(1))
-                self._advance(2)
-                continue
-            if self.text.startswith(end, self._i):
-                self._advance(len(end))
-                if triple:  # up to two extra quotes may close a multi-line string
-                    while self._peek() == q:
-                        self._advance()
-                return "".join(out)
-            out.append(self._peek())
-            self._advance()
-        return "".join(out)
+            body_end = (_BASIC_ML if triple else _BASIC).match(text, i).end()
+            out = _ESCAPE.sub(lambda m: m.group(1), text[i:body_end])
+            i = body_end + (3 if triple else 1)
+        if triple:  # up to two extra quotes may close a multi-line string
+            while i < len(text) and text[i] == q:
+                i += 1
+        self._i = min(i, len(text))
+        return out
 
     def _key(self) -> list[str]:
         """Consume a (dotted) key and return its parts."""
@@ -99,18 +95,17 @@ class Locator:
         while True:
             self._skip_ws(False)
             c = self._peek()
-            if c in "\"'":
+            if c in "\"'" and c:
                 parts.append(self._string())
             else:
-                start = self._i
-                while self._peek() and (self._peek().isalnum() or self._peek() in "_-"):
-                    self._advance()
-                if self._i == start:
+                m = _BARE_KEY.match(self.text, self._i)
+                if m is None:
                     raise ValueError("expected a key")
-                parts.append(self.text[start:self._i])
+                parts.append(m.group())
+                self._i = m.end()
             self._skip_ws(False)
             if self._peek() == ".":
-                self._advance()
+                self._i += 1
                 continue
             return parts
 
@@ -123,10 +118,10 @@ class Locator:
                 return
             if c == "[":
                 array = self._peek(1) == "["
-                self._advance(2 if array else 1)
-                head = tuple(self._key())
+                self._i += 2 if array else 1
+                head = self._resolve(tuple(self._key()))
                 self._skip_ws(False)
-                self._advance(2 if array else 1)
+                self._i += 2 if array else 1
                 if array:
                     n = self._arrays.get(head, 0)
                     self._arrays[head] = n + 1
@@ -139,43 +134,56 @@ class Locator:
             path = current + tuple(self._key())
             self._record(path)
             self._skip_ws(False)
-            self._advance()  # '='
+            self._i += 1  # '='
             self._value(path)
+
+    def _resolve(self, head: tuple[Key, ...]) -> tuple[Key, ...]:
+        """A header's key path with the element index after each array of tables it passes through:
+        ``[a.b.c]`` after ``[[a.b]]`` is in the last ``a.b`` element, ``("a", "b", n, "c")``."""
+        out: tuple[Key, ...] = ()
+        for k, part in enumerate(head):
+            out += (part,)
+            if k < len(head) - 1 and out in self._arrays:
+                out += (self._arrays[out] - 1,)
+        return out
 
     def _value(self, path: tuple[Key, ...]) -> None:
         self._skip_ws(False)
         c = self._peek()
-        if c in "\"'":
+        if c and c in "\"'":
             self._string()
         elif c == "[":
-            self._advance()
+            self._i += 1
             idx = 0
             while True:
                 self._skip_ws(True)
+                if self._i >= len(self.text):
+                    raise IndexError("unclosed array")
                 if self._peek() == "]":
-                    self._advance()
+                    self._i += 1
                     return
                 if self._peek() == ",":
-                    self._advance()
+                    self._i += 1
                     continue
                 self._record(path + (idx,))
                 self._value(path + (idx,))
                 idx += 1
         elif c == "{":
-            self._advance()
+            self._i += 1
             while True:
                 self._skip_ws(False)
+                if self._i >= len(self.text):
+                    raise IndexError("unclosed inline table")
                 if self._peek() == "}":
-                    self._advance()
+                    self._i += 1
                     return
                 if self._peek() == ",":
-                    self._advance()
+                    self._i += 1
                     continue
                 sub = path + tuple(self._key())
                 self._record(sub)
                 self._skip_ws(False)
-                self._advance()  # '='
+                self._i += 1  # '='
                 self._value(sub)
         else:
-            while self._peek() and self._peek() not in ",]}\n#":
-                self._advance()
+            self._i = _SCALAR.match(self.text, self._i).end()
