@@ -166,13 +166,18 @@ class Source:
 
 def class_source(paths: list[str] | None, src: Source) -> Any:
     """What to read classes from: ``paths`` (``--classes``), else ``src``'s database when it defines classes,
-    else the shipped files."""
+    else the shipped files (the classes of the document ``src`` has already read, when it has: the library
+    is read once per command)."""
     if paths:
         return [Path(p) for p in paths]
     if src.lib is not None and any(c.criteria or c.symbol for c in src.lib.entries("class")):
         return src.lib
     from ..resources import LIBRARY_DIR  # noqa: PLC0415
 
+    if src.doc is not None:
+        from ..recognition.classes import classes_from_document  # noqa: PLC0415
+
+        return classes_from_document(src.doc, str(LIBRARY_DIR))
     return LIBRARY_DIR
 
 
@@ -186,8 +191,8 @@ def recogniser(args: argparse.Namespace, src: Source) -> Any:
     from ..notation import NotationError  # noqa: PLC0415
     from ..recognition import Recogniser  # noqa: PLC0415
 
-    classes = class_source(getattr(args, "classes", None), src)
     try:
+        classes = class_source(getattr(args, "classes", None), src)
         return Recogniser(classes, max_samples=getattr(args, "max_samples", MAX_SAMPLES))
     except (NotationError, ValueError, OSError) as exc:
         raise CommandError(f"cannot read the classes: {str(exc).splitlines()[0]}") from None
