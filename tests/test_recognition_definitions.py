@@ -330,3 +330,15 @@ def test_a_key_of_one_kind_of_detector_is_refused_on_another():
     with pytest.raises(ValueError, match="quadrature, rhythm are for swing detectors, not state"):
         _detector("x", {"when": {"kind": "angle", "joint": "neck", "axis": "x", "lo": 0.1, "hi": 1.0},
                         "quadrature": "y", "rhythm": 3}, {}, "f")
+
+
+@pytest.mark.parametrize("label, seed", [("slash", 26), ("scratch_head", 30)])
+def test_a_hard_negative_takes_a_gesture_it_runs_into_without_a_rest(rec, label, seed):
+    """A slash wound up twice whose first stroke stops in front of the body, not across it, holds a point
+    at the end of that stroke; a head scratched four times holds the hand up as it arrives. The point and
+    the raise share time with the hard negative (the arm went on into it without coming to rest), so they
+    are its movement, not gestures of their own, though it covers less than half of their time."""
+    g = generate(label, np.random.default_rng(seed))
+    names = _names(rec, g)
+    assert names[0] == label, names
+    assert not {"raise_right_hand", "raise_left_hand", "point_right", "point_left"} & set(names), names

@@ -721,8 +721,8 @@ class Recogniser:
         names = list(only) if only is not None else list(self.classes.classes)
         for n in names:
             check(n)
-        # suppression: a holding class wins over the classes it suppresses when their times overlap
-        # (over half the loser's time); of two classes that suppress each other, the one whose
+        # suppression (_beats): a holding class wins over the classes it suppresses when their times
+        # overlap; of two classes that suppress each other, one over half the other's time, the one whose
         # state lasts later (the movement goes on in it; then the more probable) stays
         held = [memo[n] for n in names if memo[n].held]
         dropped = {held[i].name: held[j].name for i, j in _suppressed(held, self.detectors.suppresses).items()}
@@ -813,9 +813,11 @@ class Recogniser:
         (the closure). Then, "over" meaning over half an occurrence's time:
 
         * a refinement's occurrence holds only over an occurrence of each class it refines;
-        * suppression decides as :meth:`classify` does (one rule): an
-          occurrence goes when one of a class that suppresses it is over
-          it, and of two classes that suppress each other the one whose
+        * suppression decides as :meth:`classify` does (one rule,
+          :func:`_beats`): an occurrence goes when one of a class that
+          suppresses it shares time with it (the limb went on from one into
+          the other without coming to rest: one movement), and of two
+          classes that suppress each other, one over the other, the one whose
           state lasts later stays (a raise that ends with the arm straight
           ahead is a raise, a point held after a raise is a point); an
           occurrence that went suppresses nothing, but its winner takes its
@@ -867,6 +869,11 @@ class Recogniser:
             return [j for n in names for j in by_name.get(n, ()) if j != i and (among is None or j in among)
                     and _overlap(occ[j], s) >= 0.5 * max(1e-9, s.end - s.start)]
 
+        def sharing(i: int, names: Iterable[str], among: set[int]) -> list[int]:
+            """The occurrences of ``names`` among ``among`` that share some of occurrence ``i``'s time (those
+            that may suppress it: :func:`_beats` decides)."""
+            return [j for n in names for j in by_name.get(n, ()) if j != i and j in among and _overlap(occ[j], occ[i]) > 0]
+
         def over_half_of(i: int, names: Iterable[str], among: set[int]) -> list[int]:
             """The occurrences of ``names`` among ``among`` that occurrence ``i`` covers over half of."""
             s = occ[i]
@@ -879,21 +886,21 @@ class Recogniser:
             for i in by_name[n]:
                 if any(r in seen and not over_half(i, [r], alive) for r in self.classes[n].refines):
                     alive.discard(i)
-        # suppression, the decision classify makes: an occurrence that a class suppressing it has over
-        # half its time is dropped; of two that suppress each other, the one whose state lasts later
-        # stays; a dropped occurrence suppresses nothing
+        # suppression, the decision classify makes (_beats): an occurrence that a class suppressing it
+        # shares time with is dropped (over half its time, for two classes that suppress each other: then
+        # the one whose state lasts later stays); a dropped occurrence suppresses nothing
         sup = self.detectors.suppresses
         suppressors = {n: [a for a, losers in sup.items() if n in losers] for n in by_name}
         live = sorted(alive)
         pos = {i: k for k, i in enumerate(live)}
-        rivals = [[pos[j] for j in over_half(i, suppressors[occ[i].name], alive)] for i in live]
+        rivals = [[pos[j] for j in sharing(i, suppressors[occ[i].name], alive)] for i in live]
         lost = {live[k] for k in _suppressed([occ[i] for i in live], sup, rivals)}
         alive -= lost
         # the winners explain a loser's events: what a winner's class suppresses goes over the loser's
         # time too (a punch that wins over a boxing guard takes the raise the guard held)
         taken: set[int] = set()
         for i in lost:
-            for w in over_half(i, suppressors[occ[i].name], alive):
+            for w in sharing(i, suppressors[occ[i].name], alive):
                 if _beats(occ[w], occ[i], sup):
                     taken.update(over_half_of(i, sup.get(occ[w].name, ()), alive))
         alive -= taken
@@ -981,14 +988,23 @@ class _Occurrence:
 
 def _beats(k: Any, m: Any, sup: dict[str, tuple[str, ...]]) -> bool:
     """Whether ``k`` suppresses ``m`` (each a :class:`Match` or an occurrence: ``name``, ``start``, ``end``,
-    ``core_end``, ``probability``): ``k``'s class suppresses ``m``'s and their times overlap over half of
-    ``m``'s; of two classes that suppress each other, the one whose state lasts later (the movement goes
-    on in it), then the more probable."""
+    ``core_end``, ``probability``): ``k``'s class suppresses ``m``'s and their times overlap.
+
+    A class that ``m``'s does not suppress in turn (a hard negative over the gesture its events resemble)
+    wins over any time they share: an occurrence runs from where the limb began to move to where it
+    came to rest, so two that share time are one movement, the second begun before the limb came to rest
+    after the first (a slash wound up twice, the first stroke stopping short of the body, is not a raise
+    and then a slash). Of two classes that suppress each other (a raise and a point, which one arm
+    passes through on the way to the other), ``k`` must cover over half of ``m``'s time, and then the one
+    whose state lasts later (the movement goes on in it), then the more probable, wins."""
     if m.name not in sup.get(k.name, ()) or k.start is None:
         return False
-    if m.start is not None and _overlap(k, m) < 0.5 * max(1e-9, m.end - m.start):
-        return False
-    if k.name in sup.get(m.name, ()):  # mutual: the one the movement goes on in (its state lasts later) wins
+    mutual = k.name in sup.get(m.name, ())
+    if m.start is not None:
+        share = _overlap(k, m)
+        if share <= 0 or (mutual and share < 0.5 * max(1e-9, m.end - m.start)):
+            return False
+    if mutual:  # the one the movement goes on in (its state lasts later) wins
         ck = k.core_end if k.core_end is not None else -1.0
         cm = m.core_end if m.core_end is not None else -1.0
         return (round(ck, 3), k.probability, m.name) > (round(cm, 3), m.probability, k.name)
