@@ -334,10 +334,11 @@ def test_a_key_of_one_kind_of_detector_is_refused_on_another():
 
 @pytest.mark.parametrize("label, seed", [("slash", 26), ("scratch_head", 30)])
 def test_a_hard_negative_takes_a_gesture_it_runs_into_without_a_rest(rec, label, seed):
-    """A slash wound up twice whose first stroke stops in front of the body, not across it, holds a point
-    at the end of that stroke; a head scratched four times holds the hand up as it arrives. The point and
-    the raise share time with the hard negative (the arm went on into it without coming to rest), so they
-    are its movement, not gestures of their own, though it covers less than half of their time."""
+    """A small slash wound up twice (seed 26) holds its arm out ahead after the first stroke: a point,
+    begun before the slash ended and going on after it; a head scratched four times (seed 30) raises the
+    hand as it leaves the head: a raise, begun before the scratch ended. Each is staggered with the hard
+    negative (the arm went on from one into the other without coming to rest), so it is the hard
+    negative's movement, not a gesture of its own, though the hard negative covers less than half of it."""
     g = generate(label, np.random.default_rng(seed))
     names = _names(rec, g)
     assert names[0] == label, names

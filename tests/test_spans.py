@@ -135,17 +135,24 @@ def test_of_two_mutual_rivals_the_one_whose_state_lasts_later_stays(rec):
     assert [s.name for s in rec._resolve([raise_, short], both, both)] == ["raise_right_hand", "point_right"]
 
 
-def test_a_hard_negative_that_shares_time_with_a_gesture_is_one_movement_with_it(rec):
+def test_a_hard_negative_staggered_with_a_gesture_is_one_movement_with_it(rec):
     """A slash wound up twice whose first stroke stops short of the body (recording 14): the first
-    wind-up reads as a raise whose return to rest the second wind-up begins before it ends. The two share
-    time, so they are one movement, the slash's; a raise that comes to rest before the slash begins, or
-    only touches it, stays."""
+    wind-up reads as a raise whose return to rest the second wind-up begins before it ends. The two are
+    staggered (one begun while the other went on, going on after it ended), so they are one movement,
+    the slash's; a raise that comes to rest before the slash begins, or only touches it, stays, and so
+    does a gesture that holds a short hard negative inside its time (a wave's hand that goes to the head
+    at its end)."""
     names = ["raise_right_hand", "slash"]
     raise_ = _o("raise_right_hand", 23.88, 25.08)
     for slash, kept in ((_o("slash", 24.90, 27.19), []), (_o("slash", 25.08, 27.19), ["raise_right_hand"]),
                         (_o("slash", 26.0, 28.0), ["raise_right_hand"])):
         assert [s.name for s in rec._resolve([raise_, slash], ["raise_right_hand"], names)] == kept, slash
         assert [s.name for s in rec._resolve([raise_, slash], names, names)] == kept + ["slash"], slash
+    wave, scratch = _o("wave_right_hand", 0.0, 14.9, core=14.9), _o("scratch_head", 11.2, 14.9)
+    names = ["wave_right_hand", "scratch_head"]
+    assert [s.name for s in rec._resolve([wave, scratch], names, names)] == ["wave_right_hand", "scratch_head"]
+    inside = _o("scratch_head", 11.2, 13.0)
+    assert [s.name for s in rec._resolve([wave, inside], names, names)] == ["wave_right_hand", "scratch_head"]
 
 
 def test_a_suppressed_occurrence_suppresses_nothing_but_its_winner_takes_its_time(rec):

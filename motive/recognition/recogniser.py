@@ -721,9 +721,11 @@ class Recogniser:
         names = list(only) if only is not None else list(self.classes.classes)
         for n in names:
             check(n)
-        # suppression (_beats): a holding class wins over the classes it suppresses when their times
-        # overlap; of two classes that suppress each other, one over half the other's time, the one whose
-        # state lasts later (the movement goes on in it; then the more probable) stays
+        # suppression (_beats): a holding class wins over the classes it suppresses when it covers over
+        # half the loser's time or the two are staggered (one begun while the other went on, going on
+        # after it ended: one movement); of two classes that suppress each other, one over half the
+        # other's time, the one whose state lasts later (the movement goes on in it; then the more
+        # probable) stays
         held = [memo[n] for n in names if memo[n].held]
         dropped = {held[i].name: held[j].name for i, j in _suppressed(held, self.detectors.suppresses).items()}
         for n, by in dropped.items():
@@ -815,8 +817,9 @@ class Recogniser:
         * a refinement's occurrence holds only over an occurrence of each class it refines;
         * suppression decides as :meth:`classify` does (one rule,
           :func:`_beats`): an occurrence goes when one of a class that
-          suppresses it shares time with it (the limb went on from one into
-          the other without coming to rest: one movement), and of two
+          suppresses it is over it, or staggered with it (one begun while the
+          other went on, and going on after it ended: the limb went on from
+          one into the other without coming to rest, one movement), and of two
           classes that suppress each other, one over the other, the one whose
           state lasts later stays (a raise that ends with the arm straight
           ahead is a raise, a point held after a raise is a point); an
@@ -886,8 +889,8 @@ class Recogniser:
             for i in by_name[n]:
                 if any(r in seen and not over_half(i, [r], alive) for r in self.classes[n].refines):
                     alive.discard(i)
-        # suppression, the decision classify makes (_beats): an occurrence that a class suppressing it
-        # shares time with is dropped (over half its time, for two classes that suppress each other: then
+        # suppression, the decision classify makes (_beats): an occurrence that one of a class suppressing
+        # it is over, or staggered with, is dropped (over it, for two classes that suppress each other: then
         # the one whose state lasts later stays); a dropped occurrence suppresses nothing
         sup = self.detectors.suppresses
         suppressors = {n: [a for a, losers in sup.items() if n in losers] for n in by_name}
@@ -990,20 +993,31 @@ def _beats(k: Any, m: Any, sup: dict[str, tuple[str, ...]]) -> bool:
     """Whether ``k`` suppresses ``m`` (each a :class:`Match` or an occurrence: ``name``, ``start``, ``end``,
     ``core_end``, ``probability``): ``k``'s class suppresses ``m``'s and their times overlap.
 
-    A class that ``m``'s does not suppress in turn (a hard negative over the gesture its events resemble)
-    wins over any time they share: an occurrence runs from where the limb began to move to where it
-    came to rest, so two that share time are one movement, the second begun before the limb came to rest
-    after the first (a slash wound up twice, the first stroke stopping short of the body, is not a raise
-    and then a slash). Of two classes that suppress each other (a raise and a point, which one arm
-    passes through on the way to the other), ``k`` must cover over half of ``m``'s time, and then the one
-    whose state lasts later (the movement goes on in it), then the more probable, wins."""
+    ``k`` must cover over half of ``m``'s time, or, when ``m``'s class does not suppress ``k``'s in turn
+    (a hard negative over the gesture its events resemble), the two must be staggered: one begun while
+    the other was going on and going on after it ended. An occurrence runs from where the limb began to
+    move to where it came to rest, so the limb went on from one into the other without coming to rest:
+    one movement, the hard negative's (a slash wound up twice, the first stroke stopping short of the
+    body, is not a raise and then a slash; a slash whose hand stays ahead after the stroke is not a
+    point). A hard negative inside a gesture's time (a hand that goes to the head while still raised at
+    the end of a wave) takes it only when it covers over half its time. Of two
+    classes that suppress each other (a raise and a point, which one arm passes through on the way to
+    the other), the one whose state lasts later (the movement goes on in it), then the more probable,
+    wins."""
     if m.name not in sup.get(k.name, ()) or k.start is None:
         return False
     mutual = k.name in sup.get(m.name, ())
     if m.start is not None:
         share = _overlap(k, m)
-        if share <= 0 or (mutual and share < 0.5 * max(1e-9, m.end - m.start)):
+        if share <= 0:
             return False
+        if share < 0.5 * max(1e-9, m.end - m.start):
+            # under half: only a class m's does not suppress, one of the two begun while the other went
+            # on and going on after it ended (neither holds the other)
+            staggered = ((k.start > m.start + SAME_MOMENT and k.end > m.end + SAME_MOMENT)
+                         or (k.start < m.start - SAME_MOMENT and k.end < m.end - SAME_MOMENT))
+            if mutual or not staggered:
+                return False
     if mutual:  # the one the movement goes on in (its state lasts later) wins
         ck = k.core_end if k.core_end is not None else -1.0
         cm = m.core_end if m.core_end is not None else -1.0
