@@ -389,3 +389,16 @@ def test_a_straight_arm_is_a_point_up_to_25_degrees_above_level_and_a_raise_from
         got = held(shoulder, 0)
         assert got and got[0] == "raise_right_hand", (body, shoulder, got)
         assert "point_right" not in got, (body, shoulder, got)
+
+
+@pytest.mark.parametrize("label, seed", [("slash", 26), ("scratch_head", 30)])
+def test_a_hard_negative_takes_a_gesture_it_runs_into_without_a_rest(rec, label, seed):
+    """A small slash wound up twice (seed 26) holds its arm out ahead after the first stroke: a point,
+    begun before the slash ended and going on after it; a head scratched four times (seed 30) raises the
+    hand as it leaves the head: a raise, begun before the scratch ended. Each is staggered with the hard
+    negative (the arm went on from one into the other without coming to rest), so it is the hard
+    negative's movement, not a gesture of its own, though the hard negative covers less than half of it."""
+    g = generate(label, np.random.default_rng(seed))
+    names = _names(rec, g)
+    assert names[0] == label, names
+    assert not {"raise_right_hand", "raise_left_hand", "point_right", "point_left"} & set(names), names
