@@ -330,3 +330,39 @@ def test_a_key_of_one_kind_of_detector_is_refused_on_another():
     with pytest.raises(ValueError, match="quadrature, rhythm are for swing detectors, not state"):
         _detector("x", {"when": {"kind": "angle", "joint": "neck", "axis": "x", "lo": 0.1, "hi": 1.0},
                         "quadrature": "y", "rhythm": 3}, {}, "f")
+
+
+def test_a_raise_whose_hand_tilts_on_the_way_up_and_down_is_not_a_wave(rec):
+    """As the arm rises into a raise the hand turns from hanging to up, and it may tilt sideways on the way
+    in and again on the way out: two "swings" around a hold. Made while the hand turns up or down by more
+    (each against its own floor), they are the arm carrying the hand, not a wave: no generated raise at
+    shoulder height or overhead, at a slow or moderate pace (where the tilts are largest), is a wave, and
+    without the contest outside the hand's beckoning position the same raises do make swings."""
+    import dataclasses
+
+    from motive.generate import build_spec, suite_specs
+    from motive.recognition.detectors import DetectorSet, detect
+
+    specs = [s for s in suite_specs(n=150, labels=("raise_right_hand", "raise_left_hand", "raise_both_hands"))
+             if s.fixed.get("height") in ("shoulder", "overhead") and s.fixed["speed"] < 1.0]
+    assert len(specs) >= 40
+    plain = DetectorSet({d.name: dataclasses.replace(d, rival_everywhere=False) for d in rec.detectors})
+    tilted = 0
+    for spec in specs:
+        g = build_spec(spec)
+        got = _names(rec, g)
+        assert not (got and got[0].startswith("wave")), (spec.label, spec.index, got)
+        f = Features.from_trajectory(rec.trajectory(g.movement, g.initial, g.body), None, captured=True)
+        ev = detect(f, plain, {"right_hand_swing", "left_hand_swing"})
+        tilted += max(len(ev["right_hand_swing"]), len(ev["left_hand_swing"])) >= 2
+    assert tilted >= 3, tilted   # the contest is what tells them apart
+
+
+def test_rival_everywhere_needs_a_rival():
+    from motive.recognition.detectors import _detector
+
+    with pytest.raises(ValueError, match="rival_everywhere"):
+        _detector("x", {"kind": "swing", "segment": ["right_wrist", "right_hand"], "rival_everywhere": True}, {}, "f")
+    with pytest.raises(ValueError, match="rival_everywhere is for swing detectors"):
+        _detector("x", {"when": {"kind": "angle", "joint": "neck", "axis": "x", "lo": 0.1, "hi": 1.0},
+                        "rival_everywhere": True}, {}, "f")

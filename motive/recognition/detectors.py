@@ -49,7 +49,11 @@ its events are the grammar's terminals. Two kinds:
     in another plane) a swing made where the rival's gate holds too counts
     only when it is at least as large as the rival's signal moves between
     the same turning points, each measured against its own floor: the larger
-    movement decides (a wave's sideways swing against a beckon's curl).
+    movement decides (a wave's sideways swing against a beckon's curl). With
+    ``rival_everywhere = true`` the contest is held outside the rival's gate
+    too, against a rival movement at least the rival's floor: a hand that
+    tilts sideways while it turns up or down by more, as the arm rising into
+    a raise or lowering from it carries it, is not swinging.
     With ``quadrature = NAME`` (another angle swing detector of the same
     segment, in a perpendicular plane) a swing counts only when the other
     swing turns in the middle half of it: the two components a quarter of a
@@ -176,7 +180,11 @@ class Detector:
     rival : str or None
         Swing detectors: another angle swing detector of the same segment; a swing counts only
         when it is at least as large as the rival's signal moves over the same time, each measured against
-        its own detector's floor.
+        its own detector's floor (where the rival's gate holds throughout the swing).
+    rival_everywhere : bool
+        Swing detectors with a rival: the contest is also held where the rival's gate does not hold, when
+        the rival's signal moves by at least its floor over the swing (the segment carried through the
+        other plane by the limb as a whole, not a gesture in it).
     quadrature : str or None
         Swing detectors: another angle swing detector of the same segment; a swing counts only
         when that one turns in the middle half of it (a loop, not a line).
@@ -213,6 +221,7 @@ class Detector:
     #: difference alone counts (``relative_to``).
     opposed: bool = True
     rival: str | None = None
+    rival_everywhere: bool = False
     quadrature: str | None = None
     rhythm: int = 0
     still: float = 0.0
@@ -320,12 +329,12 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
     kind = d.get("kind", "state")
     known = {"kind", "description", "sided", "when", "min_seconds", "segment", "along", "during", "floor",
              "relative", "measure", "joint", "min_speed", "ends", "reference", "other", "lift", "hip", "foot",
-             "min_travel", "minus", "relative_to", "rival", "quadrature", "rhythm", "still"}
+             "min_travel", "minus", "relative_to", "rival", "rival_everywhere", "quadrature", "rhythm", "still"}
     extra = sorted(set(d) - known)
     if extra:
         raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
     only = {"still": "state", "quadrature": "swing", "rhythm": "swing", "relative_to": "swing", "minus": "swing",
-            "rival": "swing"}
+            "rival": "swing", "rival_everywhere": "swing"}
     wrong = sorted(k for k, kd in only.items() if k in d and kind != kd)
     if wrong:
         raise ValueError(f"{where}: {', '.join(wrong)} {'is' if len(wrong) == 1 else 'are'} for "
@@ -360,6 +369,9 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         for key, other in (("rival", rival), ("quadrature", quad)):
             if other is not None and (not isinstance(other, str) or d.get("measure", "angle") != "angle"):
                 raise ValueError(f"{where}: {key} must name another angle swing detector, got {other!r}")
+        everywhere = d.get("rival_everywhere", False)
+        if not isinstance(everywhere, bool) or (everywhere and rival is None):
+            raise ValueError(f"{where}: rival_everywhere must be true or false, with a rival, got {everywhere!r}")
         measure = d.get("measure", "angle")
         if measure not in ("angle", "length"):
             raise ValueError(f"{where}: measure must be 'angle' or 'length', got {measure!r}")
@@ -375,7 +387,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
                         ends=bool(d.get("ends", False)),
                         reference=_vec(d["reference"], f"{where}: reference") if "reference" in d else None,
                         minus=(minus[0], minus[1]) if minus is not None else None, opposed=key == "minus",
-                        rival=rival, quadrature=quad, rhythm=rhythm)
+                        rival=rival, rival_everywhere=everywhere, quadrature=quad, rhythm=rhythm)
     if kind == "travel":
         j = d.get("joint")
         sp = d.get("min_speed")
@@ -887,7 +899,9 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
     throughout which the rival's gate also holds counts only when it is at least as large as the rival's
     signal moves over the same time (its range, degrees, between the swing's turning points), each in
     units of its own detector's floor: where both movements could be made, the larger of the two, against
-    what that plane moves by incidentally, decides what the segment is doing. With ``d.rhythm``, the
+    what that plane moves by incidentally, decides what the segment is doing. With ``d.rival_everywhere``
+    the same holds for a swing outside the rival's gate when the rival's signal moves by at least its floor
+    over it (below that floor, that plane's incidental movement). With ``d.rhythm``, the
     candidates of a rhythm (:func:`_rhythmic`) count in full.
 
     With ``quad`` (``d.quadrature``'s detector) a swing counts only when ``quad``'s own turning points (found
@@ -918,7 +932,11 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
             if rival_gate is not None:  # the rival's gate held from each swing's start to its end
                 out_of = np.concatenate([[0], np.cumsum(~rival_gate[a:b])])
                 contest = out_of[tp[1:] + 1] == out_of[tp[:-1]]
-            conf = np.where(contest & (amp / d.floor < _ranges(r_sig[a:b], tp) / rival.floor), 0.0, conf)
+            r_range = _ranges(r_sig[a:b], tp)
+            lost = amp / d.floor < r_range / rival.floor
+            if d.rival_everywhere:  # outside the rival's gate: only to a movement of the rival's own size
+                contest = contest | (r_range >= rival.floor)
+            conf = np.where(contest & lost, 0.0, conf)
         if d.rhythm:
             conf = np.where(_rhythmic(amp, np.diff(t[a + tp]), conf, d.rhythm), 1.0, conf)
         if quad is not None:
