@@ -366,3 +366,31 @@ def test_rival_everywhere_needs_a_rival():
     with pytest.raises(ValueError, match="rival_everywhere is for swing detectors"):
         _detector("x", {"when": {"kind": "angle", "joint": "neck", "axis": "x", "lo": 0.1, "hi": 1.0},
                         "rival_everywhere": True}, {}, "f")
+
+
+def test_a_two_handed_raise_with_one_hand_lower_is_both_hands_raised(rec):
+    """In a quick two-handed raise one hand may pass above the shoulder while the other stops up in front of
+    the chest: both hands are raised, though no one state holds both. One hand raised while the other hangs
+    is not."""
+    from motive.generate import build_spec, suite_specs
+    from motive.recognition.detectors import state_of
+
+    mixed = 0
+    for spec in suite_specs(n=150, labels=("raise_right_hand", "raise_left_hand", "raise_both_hands")):
+        if spec.label != "raise_both_hands" or spec.fixed.get("height") != "shoulder":
+            continue
+        g = build_spec(spec)
+        f = Features.from_trajectory(rec.trajectory(g.movement, g.initial, g.body), None, captured=True)
+        k = int(np.searchsorted(f.times, 0.5 * sum(g.params["hold_window"])))
+        up = {s: bool(state_of(rec.detectors[f"{s}_hand_up"], f)[k]) for s in ("right", "left")}
+        front = {s: bool(state_of(rec.detectors[f"{s}_hand_up_front"], f)[k]) for s in ("right", "left")}
+        if up["right"] != up["left"] and all(up[s] or front[s] for s in up):
+            mixed += 1
+            got = _names(rec, g)
+            assert got and got[0] == "raise_both_hands", (spec.index, got)
+    assert mixed >= 1
+    for seed in range(3):
+        for label in ("raise_right_hand", "raise_left_hand"):
+            for height in ("shoulder", "overhead"):
+                g = generate(label, np.random.default_rng(seed), height=height)
+                assert _count(_events(rec, g), "both_hands_up") == 0, (label, height, seed)
