@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from motive.generate import generate
+from motive.generate.gestures import GESTURES as GESTURE_LABELS
 from motive.recognition import Recogniser
 from motive.recognition.classes import LIBRARY_DIR
 from motive.recognition.criteria import _vec
@@ -394,3 +395,29 @@ def test_a_two_handed_raise_with_one_hand_lower_is_both_hands_raised(rec):
             for height in ("shoulder", "overhead"):
                 g = generate(label, np.random.default_rng(seed), height=height)
                 assert _count(_events(rec, g), "both_hands_up") == 0, (label, height, seed)
+
+
+def test_an_arm_held_out_level_at_shoulder_height_is_raised_enough_to_wave(rec):
+    """A straight arm held out about level at shoulder height may droop a little at the wrist (below the
+    elbow): it is raised enough to wave, so a both-hands wave one of whose arms sweeps held out level is a
+    both-hands wave. An arm held still in that pose (a point, a guide) makes no wave."""
+    from motive.generate import build_spec, suite_specs
+    from motive.recognition.detectors import state_of
+
+    level = 0
+    for spec in suite_specs(n=300, labels=GESTURE_LABELS)[250:300]:
+        g = build_spec(spec)
+        f = Features.from_trajectory(rec.trajectory(g.movement, g.initial, g.body), None, captured=True)
+        k = int(np.searchsorted(f.times, 0.5 * sum(g.params["swing_window"])))
+        for side in ("right", "left"):
+            w, s, e = (f.positions_t(f"{side}_{j}")[k] / f.height for j in ("wrist", "shoulder", "elbow"))
+            if -0.05 < (w - s)[1] < 0.0 and -0.03 < (w - e)[1] < 0.0:
+                level += 1
+                assert state_of(rec.detectors[f"{side}_hand_raised"], f)[k], (spec.index, side)
+                got = _names(rec, g)
+                assert got and got[0] == "wave_both_hands", (spec.index, side, got)
+    assert level >= 2, level
+    for seed in range(4):
+        for label in ("point_right", "guide_right_hand"):
+            got = _names(rec, generate(label, np.random.default_rng(seed), height="shoulder"))
+            assert not any(n.startswith("wave") for n in got), (label, seed, got)
