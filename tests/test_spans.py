@@ -65,7 +65,7 @@ def spotted():
 
 
 def test_spotting_does_not_regress(spotted):
-    """What spotting reaches today on recordings 0 and 1 (precision 0.90, recall 0.90): a floor against regressions."""
+    """What spotting reaches today on recordings 0 and 1 (precision 0.93, recall 0.93): a floor against regressions."""
     rows, rep = spotted
     assert rep["precision"] >= 0.82 and rep["recall"] >= 0.85, [r["found"] for r in rows]
 
