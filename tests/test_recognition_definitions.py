@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from motive.generate import generate
+from motive.generate.gestures import GESTURES as GESTURE_LABELS
 from motive.recognition import Recogniser
 from motive.recognition.classes import LIBRARY_DIR
 from motive.recognition.criteria import _vec
@@ -402,3 +403,93 @@ def test_a_hard_negative_takes_a_gesture_it_runs_into_without_a_rest(rec, label,
     names = _names(rec, g)
     assert names[0] == label, names
     assert not {"raise_right_hand", "raise_left_hand", "point_right", "point_left"} & set(names), names
+
+
+def test_a_raise_whose_hand_tilts_on_the_way_up_and_down_is_not_a_wave(rec):
+    """As the arm rises into a raise the hand turns from hanging to up, and it may tilt sideways on the way
+    in and again on the way out: two "swings" around a hold. Made while the hand turns up or down by more
+    (each against its own floor), they are the arm carrying the hand, not a wave: no generated raise at
+    shoulder height or overhead, at a slow or moderate pace (where the tilts are largest), is a wave, and
+    without the contest outside the hand's beckoning position the same raises do make swings."""
+    import dataclasses
+
+    from motive.generate import build_spec, suite_specs
+    from motive.recognition.detectors import DetectorSet, detect
+
+    specs = [s for s in suite_specs(n=150, labels=("raise_right_hand", "raise_left_hand", "raise_both_hands"))
+             if s.fixed.get("height") in ("shoulder", "overhead") and s.fixed["speed"] < 1.0]
+    assert len(specs) >= 40
+    plain = DetectorSet({d.name: dataclasses.replace(d, rival_everywhere=False) for d in rec.detectors})
+    tilted = 0
+    for spec in specs:
+        g = build_spec(spec)
+        got = _names(rec, g)
+        assert not (got and got[0].startswith("wave")), (spec.label, spec.index, got)
+        f = Features.from_trajectory(rec.trajectory(g.movement, g.initial, g.body), None, captured=True)
+        ev = detect(f, plain, {"right_hand_swing", "left_hand_swing"})
+        tilted += max(len(ev["right_hand_swing"]), len(ev["left_hand_swing"])) >= 2
+    assert tilted >= 3, tilted   # the contest is what tells them apart
+
+
+def test_rival_everywhere_needs_a_rival():
+    from motive.recognition.detectors import _detector
+
+    with pytest.raises(ValueError, match="rival_everywhere"):
+        _detector("x", {"kind": "swing", "segment": ["right_wrist", "right_hand"], "rival_everywhere": True}, {}, "f")
+    with pytest.raises(ValueError, match="rival_everywhere is for swing detectors"):
+        _detector("x", {"when": {"kind": "angle", "joint": "neck", "axis": "x", "lo": 0.1, "hi": 1.0},
+                        "rival_everywhere": True}, {}, "f")
+
+
+def test_a_two_handed_raise_with_one_hand_lower_is_both_hands_raised(rec):
+    """In a quick two-handed raise one hand may pass above the shoulder while the other stops up in front of
+    the chest: both hands are raised, though no one state holds both. One hand raised while the other hangs
+    is not."""
+    from motive.generate import build_spec, suite_specs
+    from motive.recognition.detectors import state_of
+
+    mixed = 0
+    for spec in suite_specs(n=150, labels=("raise_right_hand", "raise_left_hand", "raise_both_hands")):
+        if spec.label != "raise_both_hands" or spec.fixed.get("height") != "shoulder":
+            continue
+        g = build_spec(spec)
+        f = Features.from_trajectory(rec.trajectory(g.movement, g.initial, g.body), None, captured=True)
+        k = int(np.searchsorted(f.times, 0.5 * sum(g.params["hold_window"])))
+        up = {s: bool(state_of(rec.detectors[f"{s}_hand_up"], f)[k]) for s in ("right", "left")}
+        front = {s: bool(state_of(rec.detectors[f"{s}_hand_up_front"], f)[k]) for s in ("right", "left")}
+        if up["right"] != up["left"] and all(up[s] or front[s] for s in up):
+            mixed += 1
+            got = _names(rec, g)
+            assert got and got[0] == "raise_both_hands", (spec.index, got)
+    assert mixed >= 1
+    for seed in range(3):
+        for label in ("raise_right_hand", "raise_left_hand"):
+            for height in ("shoulder", "overhead"):
+                g = generate(label, np.random.default_rng(seed), height=height)
+                assert _count(_events(rec, g), "both_hands_up") == 0, (label, height, seed)
+
+
+def test_an_arm_held_out_level_at_shoulder_height_is_raised_enough_to_wave(rec):
+    """A straight arm held out about level at shoulder height may droop a little at the wrist (below the
+    elbow): it is raised enough to wave, so a both-hands wave one of whose arms sweeps held out level is a
+    both-hands wave. An arm held still in that pose (a point, a guide) makes no wave."""
+    from motive.generate import build_spec, suite_specs
+    from motive.recognition.detectors import state_of
+
+    level = 0
+    for spec in suite_specs(n=300, labels=GESTURE_LABELS)[250:300]:
+        g = build_spec(spec)
+        f = Features.from_trajectory(rec.trajectory(g.movement, g.initial, g.body), None, captured=True)
+        k = int(np.searchsorted(f.times, 0.5 * sum(g.params["swing_window"])))
+        for side in ("right", "left"):
+            w, s, e = (f.positions_t(f"{side}_{j}")[k] / f.height for j in ("wrist", "shoulder", "elbow"))
+            if -0.05 < (w - s)[1] < 0.0 and -0.03 < (w - e)[1] < 0.0:
+                level += 1
+                assert state_of(rec.detectors[f"{side}_hand_raised"], f)[k], (spec.index, side)
+                got = _names(rec, g)
+                assert got and got[0] == "wave_both_hands", (spec.index, side, got)
+    assert level >= 2, level
+    for seed in range(4):
+        for label in ("point_right", "guide_right_hand"):
+            got = _names(rec, generate(label, np.random.default_rng(seed), height="shoulder"))
+            assert not any(n.startswith("wave") for n in got), (label, seed, got)
