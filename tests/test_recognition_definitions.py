@@ -78,6 +78,19 @@ def test_clapping_hands_meet_without_passing_through_each_other(rec):
     assert _count(guard, "hands_meet+") == 0
 
 
+def test_a_small_clap_whose_hands_stay_within_meeting_distance_is_a_clap(rec):
+    """The smallest polite claps part the fingertips by only a few centimetres, never beyond the distance at
+    which the hands meet: the hands meet once and then open and close, again and again, and that is a clap
+    (not a both-hands wave or a boxing guard). Fists held in guard, bobbing, and standing at rest are not."""
+    first = [_names(rec, generate("clap", np.random.default_rng(seed), amplitude=amp, speed=1.0))
+             for seed in range(6) for amp in (0.3, 0.35)]
+    assert sum(bool(n) and n[0] == "clap" for n in first) >= 10, first
+    for label in ("boxing_guard", "rest"):
+        for seed in range(3):
+            got = _names(rec, generate(label, np.random.default_rng(seed), speed=1.0))
+            assert "clap" not in got, (label, seed, got)
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_a_jab_straightens_the_arm_and_a_wave_does_not(rec, seed):
     """A punch is a fist thrust out to a straight arm; an elbow wave at shoulder height swings the forearm
