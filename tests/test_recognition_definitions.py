@@ -102,6 +102,26 @@ def test_a_jab_straightens_the_arm_and_a_wave_does_not(rec, seed):
     assert "punch" not in wave and "wave_right_hand" in wave, wave
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_a_jab_landing_palm_down_straightens_the_arm(rec, seed):
+    """A jab turns the fist palm down as the arm straightens: the elbow's bend is where the forearm points,
+    which that roll does not change, so every jab reaches a straight arm, slow or fast, at chest or shoulder
+    height, and the punch is what the movement is (not the two fists raised as a both-hands wave, nor a
+    guard). An elbow wave's forearm swings bent and never straightens as it swings (the arm may pass straight
+    on its way up and down), so it is no punch."""
+    for speed, height in ((0.5, "shoulder"), (1.0, "chest"), (2.5, "shoulder")):
+        g = generate("punch", np.random.default_rng(seed), speed=speed, height=height, cycles=2)
+        ev = _events(rec, g)
+        assert sum(_count(ev, f"{s}_arm_straight+") for s in ("right", "left")) >= 2, (speed, height)
+        got = _names(rec, g)
+        assert got and got[0] == "punch", (speed, height, got)
+    wave = generate("wave_right_hand", np.random.default_rng(seed), joint="elbow", height="shoulder", speed=1.0)
+    ev = [e for e in _events(rec, wave) if e.token == "right_arm_straight+"]
+    swings = [e for e in _events(rec, wave) if e.token == "right_hand_swing"]
+    assert swings and not [e for e in ev if swings[0].start < e.start < swings[-1].end], [str(e) for e in ev]
+    assert "punch" not in _names(rec, wave)
+
+
 def test_diagonal_axes_are_unit_and_halfway():
     for name, want in (("x-z", (1, 0, -1)), ("-x-z", (-1, 0, -1)), ("x+z", (1, 0, 1)), ("-x+z", (-1, 0, 1))):
         v = np.asarray(_vec(name, "test"))
