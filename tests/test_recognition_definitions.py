@@ -122,6 +122,22 @@ def test_a_jab_landing_palm_down_straightens_the_arm(rec, seed):
     assert "punch" not in _names(rec, wave)
 
 
+@pytest.mark.parametrize("speed", [0.6, 1.0, 1.8])
+def test_a_slash_struck_again_and_again_is_one_slash(rec, speed):
+    """Each stroke of a slash is wound up anew, the hand high and out, and the hand tilts as it goes up: the
+    slash's derivation covers every stroke, so a second wind-up is not a raise or a wave of its own."""
+    for seed in range(8):
+        g = generate("slash", np.random.default_rng(seed), speed=speed, cycles=2)
+        r = rec.classify(g.movement, g.initial, g.body, explain=False)
+        assert r.names and r.names[0].split(" ")[0] == "slash", (seed, r.names)
+        side = g.params["side"]
+        ups = [e for e in r.events if e.token == f"{side}_hand_up+"]
+        across = [e for e in r.events if e.token == f"{side}_hand_across+"]
+        m = next(m for m in r.matches if m.name == "slash")
+        # from the first wind-up to the last stroke across the body
+        assert len(ups) >= 2 and m.start <= ups[0].end and m.end >= across[-1].end - 1e-9, (seed, m)
+
+
 def test_diagonal_axes_are_unit_and_halfway():
     for name, want in (("x-z", (1, 0, -1)), ("-x-z", (-1, 0, -1)), ("x+z", (1, 0, 1)), ("-x+z", (-1, 0, 1))):
         v = np.asarray(_vec(name, "test"))
