@@ -138,6 +138,24 @@ def test_a_slash_struck_again_and_again_is_one_slash(rec, speed):
         assert len(ups) >= 2 and m.start <= ups[0].end and m.end >= across[-1].end - 1e-9, (seed, m)
 
 
+def test_a_hand_at_the_side_of_the_head_is_not_at_the_mouth(rec):
+    """Scratching the head puts the hand on its top or side, beside the head, at the temple or over the ear;
+    drinking holds it in front of the face, below the eyes. Neither is the other (on the style suite's
+    scratches and drinks), and the arm's way down from the head, which passes through a raise's pose, is
+    the scratch's return, not a raise."""
+    from motive.generate import build_spec, suite_specs
+
+    wrong = []
+    for spec in suite_specs(n=80, labels=("scratch_head", "drink")):
+        g = build_spec(spec)
+        got = _names(rec, g)
+        other = {"scratch_head": "drink", "drink": "scratch_head"}[spec.label]
+        if not (got and got[0] == spec.label and other not in got
+                and not {"raise_right_hand", "raise_left_hand", "raise_hand"} & set(got)):
+            wrong.append((spec.label, spec.index, got))
+    assert not wrong, wrong
+
+
 def test_diagonal_axes_are_unit_and_halfway():
     for name, want in (("x-z", (1, 0, -1)), ("-x-z", (-1, 0, -1)), ("x+z", (1, 0, 1)), ("-x+z", (-1, 0, 1))):
         v = np.asarray(_vec(name, "test"))
