@@ -209,12 +209,12 @@ def test_the_other_sides_simultaneous_events_are_no_fidget(rec):
     coming up, not the jab alone (the right fist's events, interleaved with the left's, are not fidgets)."""
     ev = _events(("right_fist_up_front+", 0.0, 0.44), ("left_fist_up_front+", 0.0, 0.44),
                  ("left_fist_up_front", 0.44, 2.34), ("right_fist_up_front", 0.44, 2.36),
-                 ("left_arm_thrust", 0.98, 1.25), ("left_arm_ahead+", 0.98, 1.21), ("left_arm_thrust", 1.25, 1.68))
+                 ("left_arm_thrust", 0.98, 1.25), ("left_arm_straight+", 0.98, 1.21), ("left_arm_thrust", 1.25, 1.68))
     got = rec._spot("PUNCH", ev)
     assert len(got) == 1 and got[0].start == 0.0, got
     # the other fist coming up otherwise (later, and held briefly) is still a fidget: the clean jab wins
     ev = _events(("left_fist_up_front+", 0.0, 0.44), ("right_fist_up_front+", 0.2, 0.44),
                  ("left_fist_up_front", 0.44, 2.34), ("right_fist_up_front", 0.44, 0.9),
-                 ("left_arm_thrust", 0.98, 1.25), ("left_arm_ahead+", 0.98, 1.21), ("left_arm_thrust", 1.25, 1.68))
+                 ("left_arm_thrust", 0.98, 1.25), ("left_arm_straight+", 0.98, 1.21), ("left_arm_thrust", 1.25, 1.68))
     got = rec._spot("PUNCH", ev)
     assert len(got) == 1 and got[0].start == 0.98, got
