@@ -79,6 +79,19 @@ def test_clapping_hands_meet_without_passing_through_each_other(rec):
     assert _count(guard, "hands_meet+") == 0
 
 
+def test_a_small_clap_whose_hands_stay_within_meeting_distance_is_a_clap(rec):
+    """The smallest polite claps part the fingertips by only a few centimetres, never beyond the distance at
+    which the hands meet: the hands meet once and then open and close, again and again, and that is a clap
+    (not a both-hands wave or a boxing guard). Fists held in guard, bobbing, and standing at rest are not."""
+    first = [_names(rec, generate("clap", np.random.default_rng(seed), amplitude=amp, speed=1.0))
+             for seed in range(6) for amp in (0.3, 0.35)]
+    assert sum(bool(n) and n[0] == "clap" for n in first) >= 10, first
+    for label in ("boxing_guard", "rest"):
+        for seed in range(3):
+            got = _names(rec, generate(label, np.random.default_rng(seed), speed=1.0))
+            assert "clap" not in got, (label, seed, got)
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_a_jab_straightens_the_arm_and_a_wave_does_not(rec, seed):
     """A punch is a fist thrust out to a straight arm; an elbow wave at shoulder height swings the forearm
@@ -88,6 +101,60 @@ def test_a_jab_straightens_the_arm_and_a_wave_does_not(rec, seed):
     wave = _names(rec, generate("wave_right_hand", np.random.default_rng(seed), joint="elbow", height="shoulder",
                                 amplitude=1.4, speed=0.8))
     assert "punch" not in wave and "wave_right_hand" in wave, wave
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_jab_landing_palm_down_straightens_the_arm(rec, seed):
+    """A jab turns the fist palm down as the arm straightens: the elbow's bend is where the forearm points,
+    which that roll does not change, so every jab reaches a straight arm, slow or fast, at chest or shoulder
+    height, and the punch is what the movement is (not the two fists raised as a both-hands wave, nor a
+    guard). An elbow wave's forearm swings bent and never straightens as it swings (the arm may pass straight
+    on its way up and down), so it is no punch."""
+    for speed, height in ((0.5, "shoulder"), (1.0, "chest"), (2.5, "shoulder")):
+        g = generate("punch", np.random.default_rng(seed), speed=speed, height=height, cycles=2)
+        ev = _events(rec, g)
+        assert sum(_count(ev, f"{s}_arm_straight+") for s in ("right", "left")) >= 2, (speed, height)
+        got = _names(rec, g)
+        assert got and got[0] == "punch", (speed, height, got)
+    wave = generate("wave_right_hand", np.random.default_rng(seed), joint="elbow", height="shoulder", speed=1.0)
+    ev = [e for e in _events(rec, wave) if e.token == "right_arm_straight+"]
+    swings = [e for e in _events(rec, wave) if e.token == "right_hand_swing"]
+    assert swings and not [e for e in ev if swings[0].start < e.start < swings[-1].end], [str(e) for e in ev]
+    assert "punch" not in _names(rec, wave)
+
+
+@pytest.mark.parametrize("speed", [0.6, 1.0, 1.8])
+def test_a_slash_struck_again_and_again_is_one_slash(rec, speed):
+    """Each stroke of a slash is wound up anew, the hand high and out, and the hand tilts as it goes up: the
+    slash's derivation covers every stroke, so a second wind-up is not a raise or a wave of its own."""
+    for seed in range(8):
+        g = generate("slash", np.random.default_rng(seed), speed=speed, cycles=2)
+        r = rec.classify(g.movement, g.initial, g.body, explain=False)
+        assert r.names and r.names[0].split(" ")[0] == "slash", (seed, r.names)
+        side = g.params["side"]
+        ups = [e for e in r.events if e.token == f"{side}_hand_up+"]
+        across = [e for e in r.events if e.token == f"{side}_hand_across+"]
+        m = next(m for m in r.matches if m.name == "slash")
+        # from the first wind-up to the last stroke across the body
+        assert len(ups) >= 2 and m.start <= ups[0].end and m.end >= across[-1].end - 1e-9, (seed, m)
+
+
+def test_a_hand_at_the_side_of_the_head_is_not_at_the_mouth(rec):
+    """Scratching the head puts the hand on its top or side, beside the head, at the temple or over the ear;
+    drinking holds it in front of the face, below the eyes. Neither is the other (on the style suite's
+    scratches and drinks), and the arm's way down from the head, which passes through a raise's pose, is
+    the scratch's return, not a raise."""
+    from motive.generate import build_spec, suite_specs
+
+    wrong = []
+    for spec in suite_specs(n=80, labels=("scratch_head", "drink")):
+        g = build_spec(spec)
+        got = _names(rec, g)
+        other = {"scratch_head": "drink", "drink": "scratch_head"}[spec.label]
+        if not (got and got[0] == spec.label and other not in got
+                and not {"raise_right_hand", "raise_left_hand", "raise_hand"} & set(got)):
+            wrong.append((spec.label, spec.index, got))
+    assert not wrong, wrong
 
 
 def test_diagonal_axes_are_unit_and_halfway():
