@@ -65,16 +65,25 @@ def spotted():
 
 
 def test_spotting_does_not_regress(spotted):
-    """What spotting reaches today on recordings 0 and 1 (precision 0.93, recall 0.93): a floor against regressions."""
+    """What spotting reaches today on recordings 0 and 1 (precision 0.93, recall 0.93: 28 of 30, and 2 false
+    spans): a floor against regressions that runs first and fast."""
     rows, rep = spotted
     assert rep["precision"] >= 0.82 and rep["recall"] >= 0.85, [r["found"] for r in rows]
 
 
-@pytest.mark.xfail(strict=True, reason="issue 11's spotting floor (precision and recall 0.95) is not reached yet; "
-                                       "scripts/evaluate_spans.py measures it; when this passes, drop the mark")
-def test_gestures_are_spotted_in_a_recording(spotted):
-    rows, rep = spotted
-    assert rep["precision"] >= 0.95 and rep["recall"] >= 0.95, [r["found"] for r in rows]
+@pytest.fixture(scope="module")
+def spotted_all():
+    """The 20 recordings of issue 11's acceptance (``scripts/evaluate_spans.py``'s default), spotted here."""
+    rows = [evaluate_spans.run_one(i) for i in range(20)]
+    assert not [r["error"] for r in rows if r["error"]]
+    return rows, evaluate_spans.report(rows, 0.3, 1.0, 1)
+
+
+def test_gestures_are_spotted_in_recordings_at_the_issues_floor(spotted_all):
+    """Issue 11: precision and recall at least 0.95 over the 20 generated recordings (0.966 and 0.960
+    measured), starts and ends within 0.3 s."""
+    rows, rep = spotted_all
+    assert rep["precision"] >= 0.95 and rep["recall"] >= 0.95, (rep["precision"], rep["recall"])
 
 
 # -- how find decides between overlapping occurrences ----------------------------------------------
