@@ -36,7 +36,7 @@ import math
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any, Iterable, Iterator, Sequence
 
 import numpy as np
 from nltk.grammar import PCFG, CFG, Nonterminal, ProbabilisticProduction
@@ -1076,20 +1076,27 @@ def _suppressed(items: Sequence[Any], sup: dict[str, tuple[str, ...]],
     return dropped
 
 
-def _explained(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> dict[str, str]:
-    """Holding classes that another holding class explains over overlapping times (``[explains]``) with
-    more swings in its derivation -> ``"EXPLAINER, which explains CLASS"`` (the first such explainer in
-    the table's order)."""
-    out: dict[str, str] = {}
+def _explaining(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> Iterator[tuple[Match, Match]]:
+    """``(explainer, explained)`` for every holding class that explains another holding one over
+    overlapping times (``[explains]``), in the table's order."""
     for a, inner in explains.items():
         m = memo.get(a)
         if m is None or not m.held:
             continue
         for b in inner:
             k = memo.get(b)
-            if b not in out and k is not None and k.held and m.swings > k.swings \
-                    and (k.start is None or m.start is None or _overlap(m, k) > 0):
-                out[b] = f"{a}, which explains {b}"
+            if k is not None and k.held and (k.start is None or m.start is None or _overlap(m, k) > 0):
+                yield m, k
+
+
+def _explained(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> dict[str, str]:
+    """Holding classes that another holding class explains over overlapping times (``[explains]``) with
+    more swings in its derivation -> ``"EXPLAINER, which explains CLASS"`` (the first such explainer in
+    the table's order)."""
+    out: dict[str, str] = {}
+    for m, k in _explaining(memo, explains):
+        if k.name not in out and m.swings > k.swings:
+            out[k.name] = f"{m.name}, which explains {k.name}"
     return out
 
 
@@ -1103,15 +1110,9 @@ def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]
     outranks its base; the two rules raise each other, to a fixed point. In place, on ``memo``'s matches."""
     for _ in range(1 + len(memo)):  # each round only raises; a cycle of explains and refines stops at the cap
         changed = False
-        for a, inner in explains.items():
-            m = memo.get(a)
-            if m is None or not m.held:
-                continue
-            for b in inner:
-                k = memo.get(b)
-                if k is not None and k.held and (k.start is None or m.start is None or _overlap(m, k) > 0):
-                    if k.specificity + 1 > m.specificity:
-                        m.specificity, changed = k.specificity + 1, True
+        for m, k in _explaining(memo, explains):
+            if k.specificity + 1 > m.specificity:
+                m.specificity, changed = k.specificity + 1, True
         for n in order:
             c, m = classes[n], memo[n]
             step = 1 if c.symbol else 0.5
