@@ -109,12 +109,13 @@ def bench_clips(folder: Path, limit: int | None) -> str:
     anew = 0.0  # the same reads with the hierarchy parsed again for every clip (the baseline of its cache)
     frames = 0
     for f in files:
+        f.read_bytes()  # both reads below find the file in memory: the ratio is the parsing's, not the disk's
         bvh_parse._HIERARCHIES.clear()
         t0 = time.perf_counter()
         read_bvh(f, strict=False)
         anew += time.perf_counter() - t0
         if f == files[0]:
-            anew = 0.0  # the first clip parses its hierarchy in both
+            anew = 0.0  # (the first clip's cached read is timed against nothing: both leave it out)
         t0 = time.perf_counter()
         b = read_bvh(f, strict=False)
         t1 = time.perf_counter()

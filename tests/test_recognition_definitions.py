@@ -319,6 +319,7 @@ def test_the_speed_of_a_wave_is_the_waves_not_the_raises_it_explains(rec, seed):
         for m in r.near_misses:
             if m.name == "raise_right_hand_slowly" and all(o.held for o in m.outcomes):  # its speed held
                 assert m.reasons() == ["its speed is that of wave_right_hand, which explains raise_right_hand"]
+                assert "    - its speed is that of wave_right_hand, which explains raise_right_hand" in m.lines()
                 taken += 1
     assert taken, "no slow wave had a raise_right_hand_slowly to take"
     slow = rec.classify(_library_movement("raise_right_hand_slow"), explain=False).names

@@ -581,7 +581,8 @@ def _cached_hierarchy(text: str, source: str) -> tuple[tuple[BVHJoint, ...] | No
 def _remember_hierarchy(text: str, lx: _Lexer, joints: tuple[BVHJoint, ...]) -> None:
     """Keep the joints just parsed under the text up to the MOTION keyword the lexer stopped after."""
     key_end = lx.position
-    if key_end is None:
+    m = _MOTION_WORD.search(text)
+    if key_end is None or m is None or m.end() != key_end:  # a joint named MOTION: never looked up, not kept
         return
     with _HIERARCHIES_LOCK:  # readers on several threads (motive batch, Dask) share it
         while len(_HIERARCHIES) >= _HIERARCHIES_KEPT:

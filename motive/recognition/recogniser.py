@@ -218,7 +218,7 @@ class Match:
         if self.suppressed_by:
             out.append(f"    - {self.suppressed_by} explains the same events better")
         if self.manner_of:
-            out.append(f"    - its speed is that of {self.manner_of}, which explains {self.base_refined}")
+            out.append(f"    - its speed is that of {self.manner_of}")
         return out
 
 
