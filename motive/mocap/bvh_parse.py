@@ -530,12 +530,14 @@ def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: Position
         return None
     if "\r" in text and text.count("\r") != text.count("\r\n"):  # lone CRs: line numbers change
         return None
-    joints, lx = _cached_hierarchy(text, source)
+    motion = _MOTION_WORD.search(text)
+    motion_end = motion.end() if motion is not None else None
+    joints, lx = _cached_hierarchy(text, source, motion_end)
     try:
         if joints is None:
             lx = _Lexer(text, source)  # a CR before LF is a space to it, as to numpy's reader
             joints = _joints(_parse_hierarchy(lx))
-            _remember_hierarchy(text, lx, joints)
+            _remember_hierarchy(text, lx, joints, motion_end)
         n_frames, _, frame_time, end = _motion_header(lx)
     except BVHError:
         return None
@@ -564,25 +566,26 @@ _HIERARCHIES_LOCK = threading.Lock()
 _MOTION_WORD = re.compile(r"(?<!\S)MOTION(?!\S)", re.IGNORECASE)
 
 
-def _cached_hierarchy(text: str, source: str) -> tuple[tuple[BVHJoint, ...] | None, _Lexer | None]:
+def _cached_hierarchy(text: str, source: str,
+                      motion_end: int | None) -> tuple[tuple[BVHJoint, ...] | None, _Lexer | None]:
     """The joints of ``text``'s hierarchy if that exact hierarchy was parsed before, and a lexer placed
-    after its MOTION keyword; ``(None, None)`` otherwise. A key is a text that the parser read to its end
-    and whose last token was the MOTION keyword; the same text parses the same way in any file, so a hit
-    is exactly what parsing would give."""
-    m = _MOTION_WORD.search(text)
-    if m is None:
+    after its MOTION keyword; ``(None, None)`` otherwise. ``motion_end``: where ``text``'s first MOTION
+    word (:data:`_MOTION_WORD`) ends, ``None`` without one. A key is a text that the parser read to its
+    end and whose last token was the MOTION keyword; the same text parses the same way in any file, so a
+    hit is exactly what parsing would give."""
+    if motion_end is None:
         return None, None
-    joints = _HIERARCHIES.get(text[:m.end()])
+    joints = _HIERARCHIES.get(text[:motion_end])
     if joints is None:
         return None, None
-    return joints, _Lexer(text, source, m.end())
+    return joints, _Lexer(text, source, motion_end)
 
 
-def _remember_hierarchy(text: str, lx: _Lexer, joints: tuple[BVHJoint, ...]) -> None:
-    """Keep the joints just parsed under the text up to the MOTION keyword the lexer stopped after."""
+def _remember_hierarchy(text: str, lx: _Lexer, joints: tuple[BVHJoint, ...], motion_end: int | None) -> None:
+    """Keep the joints just parsed under the text up to the MOTION keyword the lexer stopped after
+    (``motion_end`` as for :func:`_cached_hierarchy`)."""
     key_end = lx.position
-    m = _MOTION_WORD.search(text)
-    if key_end is None or m is None or m.end() != key_end:  # a joint named MOTION: never looked up, not kept
+    if key_end is None or motion_end != key_end:  # a joint named MOTION: never looked up, not kept
         return
     with _HIERARCHIES_LOCK:  # readers on several threads (motive batch, Dask) share it
         while len(_HIERARCHIES) >= _HIERARCHIES_KEPT:
