@@ -66,7 +66,14 @@ STRINGS = ['"free"', '""', '"' + "x" * 1000 + '"', '"../x"', '"\\u0000"', '"righ
            '"nope"', '"-x"', '"linear"', '"simple"', '"super"', "'''\n'''", '"\\ud800"', '"a\\nb"']
 #: Bytes that matter to the formats.
 SPECIAL = b"\x00[]{}\"'\n=#.,:-\r\t\\"
-OPS = ("flip", "truncate", "delete_line", "duplicate_line", "swap_lines", "number", "nest", "insert", "string", "key")
+OPS = ("flip", "truncate", "delete_line", "duplicate_line", "swap_lines", "number", "nest", "insert", "string", "key",
+       "frame_time", "one_line", "long_name")
+#: Frame times a BVH file's ``Frame Time:`` may be replaced by: zero, subnormal, tiny, negative, huge, not a number.
+FRAME_TIMES = ["0", "0.0", "-0.0", "1e-12", "1e-9", "5e-324", "1e-300", "-0.0333", "1e308", "nan", "inf", "1e-4", "0.0001"]
+#: Name lengths around the store's column limits (200 for names, 500 for sources, 1,000 for joint lists) and far past them.
+NAME_LENGTHS = [199, 200, 201, 499, 500, 501, 1000, 1001, 20000]
+#: Characters a name may be given that look like a line break or space to Python's str methods.
+ODD_NAME_CHARS = ["\n", "\u0085", "\u2028", "\u2029", "\u0000", "\t", "\u202e"]
 
 _NUMBER = re.compile(rb"(?<![A-Za-z_0-9.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?![A-Za-z_0-9])")
 _STRING = re.compile(rb'"[^"\n]*"')
@@ -134,6 +141,35 @@ def _apply(op: str, data: bytes, draw: Callable[[int, int], int], kind: str) -> 
         if len(hits) > 1:
             a, b = hits[draw(0, len(hits) - 1)], hits[draw(0, len(hits) - 1)]
             return data[: a.start(1)] + b.group(1) + data[a.end(1):]
+    if op == "frame_time" and kind == "bvh":
+        value = FRAME_TIMES[draw(0, len(FRAME_TIMES) - 1)].encode()
+        return re.sub(rb"Frame Time:[^\n]*", b"Frame Time: " + value, data, count=1)
+    if op == "one_line" and kind == "bvh":  # the motion rows (all, or from a random one on) joined onto one line
+        head, sep, motion = data.partition(b"Frame Time:")
+        rows = motion.split(b"\n")
+        if sep and len(rows) > 2:
+            k = draw(1, len(rows) - 1)
+            return head + sep + b"\n".join(rows[:k]) + b"\n" + b" ".join(rows[k:])
+    if op == "long_name":
+        size = NAME_LENGTHS[draw(0, len(NAME_LENGTHS) - 1)]
+        if kind == "bvh":  # a joint's name made long, odd, or the same as another joint's
+            names = list(re.finditer(rb"(?:ROOT|JOINT)[ \t]+([^\s{]+)", data))
+            if names:
+                m = names[draw(0, len(names) - 1)]
+                how = draw(0, 2)
+                new = (b"J" * size if how == 0 else m.group(1) + ODD_NAME_CHARS[draw(0, len(ODD_NAME_CHARS) - 1)].encode().decode("unicode_escape").encode()
+                       if how == 1 else names[draw(0, len(names) - 1)].group(1))
+                return data[: m.start(1)] + new + data[m.end(1):]
+        else:  # an entry's name, description or a string made long or odd
+            hits = list(re.finditer(rb'^\[(\w+)\.([A-Za-z_0-9]+)\]', data, re.M)) if draw(0, 1) else list(_STRING.finditer(data))
+            if hits:
+                m = hits[draw(0, len(hits) - 1)]
+                odd = ODD_NAME_CHARS[draw(0, len(ODD_NAME_CHARS) - 1)]
+                if m.re is _STRING:
+                    new = b'"' + (b"x" * size if draw(0, 1) else b"x" + odd.encode() + b"y") + b'"'
+                    return data[: m.start()] + new + data[m.end():]
+                new = b"n" * size if draw(0, 1) else b'"n' + odd.encode() + b'm"'
+                return data[: m.start(2)] + new + data[m.end(2):]
     if op == "key" and kind == "bvh":
         if draw(0, 2) == 0:  # a frame count the data does not back
             count = (b"0", b"1000000000000", b"200000000", b"99999999999999999999", b"-1", b"1e308")[draw(0, 5)]
@@ -243,7 +279,42 @@ def check_bvh(data: bytes, path: Path, strict: bool) -> str:
             return "motive error"
     if not np.all(np.isfinite(pos)):
         raise Finding("non-finite positions from forward kinematics")
-    return "read"
+    names = [j.name for j in bvh.joints]
+    if len(set(names)) != len(names):
+        raise Finding("duplicate joint names accepted")
+    return _recognise_bvh(bvh, path)
+
+
+#: Frames up to which a read BVH case is also retargeted and classified (what ``motive classify FILE.bvh`` does).
+RECOGNISE_FRAMES = 400
+
+
+def _recognise_bvh(bvh, path: Path) -> str:
+    """Retarget a read clip that maps onto the default body and classify it; a motive error is an outcome."""
+    from motive import classify  # noqa: PLC0415
+    from motive.mocap import BVHError, IncompleteMappingError, trajectory_from_bvh  # noqa: PLC0415
+
+    if not 2 <= len(bvh.motion) <= RECOGNISE_FRAMES:
+        return "read"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            tr = trajectory_from_bvh(bvh)
+        except (BVHError, IncompleteMappingError, MovementError, BodyError) as exc:
+            if str(path) not in str(exc) and not isinstance(exc, IncompleteMappingError):
+                raise Finding(f"{type(exc).__name__} without the file name: {exc}") from exc
+            return "read, not retargeted"
+        except ValueError as exc:
+            if "skeleton" in str(exc) or "mapping" in str(exc):  # no preset matches the joint names
+                return "read, not retargeted"
+            raise
+        try:
+            classify(tr, explain=False)
+        except (BVHError, MovementError, BodyError) as exc:
+            if str(path) not in str(exc) and "frame time" not in str(exc):
+                raise Finding(f"classify: {type(exc).__name__} without the file name: {exc}") from exc
+            return "classify refused"
+    return "classified"
 
 
 # ---------------------------------------------------------------------------
