@@ -6,6 +6,12 @@ callable ``func(args) -> int | None``. This module only assembles them, runs
 the chosen one and turns errors into a one-line message (a traceback only with
 ``--debug``).
 
+What the command prints about an error is one ``motive: ...`` line
+(:func:`message_lines`): its text with every control character escaped
+(:func:`motive._text.escape`) and at most :data:`MAX_MESSAGE` characters long;
+only a library file's problems take one line each. A command-line argument
+that is not UTF-8 text is refused, by position, before any command runs.
+
 Every subcommand accepts ``--json`` (machine-readable output on stdout) and
 ``--debug``, before or after the subcommand's name. Help texts are printed as
 plain text (reStructuredText markup in descriptions is removed).
@@ -20,9 +26,19 @@ import pkgutil
 import re
 import sys
 import warnings
-from typing import Any, Sequence
+from typing import Any, NoReturn, Sequence
 
-__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "warn"]
+from ._text import MAX_QUOTED, cut_middle, escape
+
+__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "warn", "message_lines", "MAX_MESSAGE"]
+
+#: Longest line the command prints about an error or warning, in characters
+#: (after escaping): 2,000. motive's own messages stay well below it (a body's
+#: whole joint list and a few hundred characters of path and remedy); text past
+#: it comes from a value the input supplied (a megabyte-long name or a database
+#: driver's statement dump) and is cut in the middle, keeping the start, which
+#: names the file, and the end, which gives the remedy.
+MAX_MESSAGE = 2000
 
 
 class CommandError(Exception):
@@ -68,11 +84,20 @@ class _PlainFormatter(argparse.HelpFormatter):
 
 
 class _Parser(argparse.ArgumentParser):
-    """``ArgumentParser`` with plain help; subcommand parsers inherit it through ``add_subparsers``."""
+    """``ArgumentParser`` with plain help; subcommand parsers inherit it through ``add_subparsers``.
+
+    Its usage errors quote the arguments escaped, on one line (``unrecognized
+    arguments: x\\nfake line``).
+    """
 
     def __init__(self, *args: Any, **kwargs: Any):
         kwargs.setdefault("formatter_class", _PlainFormatter)
         super().__init__(*args, **kwargs)
+
+    def error(self, message: str) -> NoReturn:
+        """Usage and ``PROG: error: MESSAGE`` on stderr, the message one escaped line; exit status 2."""
+        self.print_usage(sys.stderr)
+        self.exit(2, f"{self.prog}: error: {cut_middle(escape(message), MAX_MESSAGE)}\n")
 
 
 def emit(args: argparse.Namespace, data: Any, text: str | None = None) -> None:
@@ -90,12 +115,15 @@ _warned: set[str] = set()  # the warnings this run has printed
 def warn(message: str) -> None:
     """Print ``motive: warning: <message>`` on stderr, on one line, once per run.
 
+    Control characters in ``message`` are escaped, runs of spaces become one
+    and the line is cut to :data:`MAX_MESSAGE` characters.
+
     The one way a command warns: motive's own Python warnings (a lenient
     BVH read's :class:`~motive.mocap.BVHWarning`) that reach :func:`main` come
     here too, so the same note is not printed twice, nor as a Python warning
     with a file name and line of motive's source.
     """
-    line = " ".join(str(message).split())
+    line = cut_middle(" ".join(escape(str(message)).split()), MAX_MESSAGE)
     if line not in _warned:
         _warned.add(line)
         print(f"motive: warning: {line}", file=sys.stderr)
@@ -166,15 +194,87 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _text_of(exc: BaseException) -> str:
+    try:
+        return str(exc) or type(exc).__name__
+    except Exception:  # an exception whose __str__ fails: its class names it
+        return type(exc).__name__
+
+
+def _problem_lines(exc: BaseException, text: str) -> list[str] | None:
+    """The lines of a library file's problems ``exc`` carries, or ``None``.
+
+    A :class:`~motive.notation.NotationError` (anything with a ``problems``
+    list) is one line per problem; so is a :class:`CommandError` raised from
+    one whose text ends with the problems' text (``"2 problems, nothing
+    loaded:\\n" + str(error)``), after its own first line.
+    """
+    for found in (exc, exc.__cause__, exc.__context__):
+        problems = getattr(found, "problems", None)
+        if found is None or not isinstance(problems, list) or not problems:
+            continue
+        joined = _text_of(found)
+        if found is exc:
+            head = ""
+        elif text.endswith(joined):
+            head = text[: len(text) - len(joined)].rstrip("\n")
+        else:
+            continue
+        return ([head] if head else []) + [_text_of(p) for p in problems]
+    return None
+
+
+def message_lines(exc: BaseException) -> list[str]:
+    """What the command prints about ``exc``: escaped lines of at most :data:`MAX_MESSAGE` characters.
+
+    One line for every exception, with its text's control characters
+    (line breaks included) written as escapes (:func:`motive._text.escape`);
+    only a library file's problems (:func:`_problem_lines`) take one line
+    each. A text longer than :data:`MAX_MESSAGE` is cut in the middle.
+    """
+    text = _text_of(exc)
+    lines = _problem_lines(exc, text) or [text]
+    return [cut_middle(escape(line), MAX_MESSAGE) for line in lines]
+
+
+_NOT_UTF8 = re.compile("[\ud800-\udfff]")  # what Python makes of bytes that are not UTF-8 in sys.argv
+
+
+def _non_utf8_argument(argv: Sequence[str]) -> str | None:
+    """The one-line refusal of the first argument that is not UTF-8 text (a lone surrogate in it), or ``None``."""
+    for i, arg in enumerate(argv, 1):
+        if isinstance(arg, str) and _NOT_UTF8.search(arg):
+            try:  # the bytes as given: \xff, not the surrogate \udcff standing for it
+                shown = arg.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+            except UnicodeEncodeError:  # a surrogate no byte stands for (given from Python)
+                shown = arg
+            quoted = cut_middle(escape(shown), MAX_QUOTED)
+            return (f"command-line argument {i} ('{quoted}') is not UTF-8 text; motive reads names, paths and values "
+                    "as UTF-8: rename the file or give the name in UTF-8")
+    return None
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if not getattr(args, "func", None):
-        parser.print_usage(sys.stderr)
-        print("motive: name a command; 'motive --help' lists them", file=sys.stderr)
+    """Run the ``motive`` command on ``argv`` (default ``sys.argv[1:]``); the exit status.
+
+    Every error is printed as one ``motive: ...`` line on stderr
+    (:func:`message_lines`), with status 1 (a :class:`CommandError`'s ``code``)
+    or 2 for a usage error; ``--debug`` raises it instead, with its traceback.
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    refused = _non_utf8_argument(argv)
+    if refused:
+        print(f"motive: {refused}", file=sys.stderr)
         return 2
+    args: argparse.Namespace | None = None
     _warned.clear()
     try:
+        parser = build_parser()
+        args = parser.parse_args(argv)  # a usage error exits with status 2 (SystemExit passes)
+        if not getattr(args, "func", None):
+            parser.print_usage(sys.stderr)
+            print("motive: name a command; 'motive --help' lists them", file=sys.stderr)
+            return 2
         with warnings.catch_warnings():
             if not getattr(args, "debug", False):  # numpy's "overflow encountered in ..." would print above the one-line error
                 warnings.filterwarnings("ignore", message=r".*encountered in ", category=RuntimeWarning)
@@ -187,13 +287,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:
         return 0
     except Exception as exc:  # one line unless --debug
-        if getattr(args, "debug", False):
+        if getattr(args, "debug", False) if args is not None else "--debug" in argv:
             raise
         code = getattr(exc, "code", 1) if isinstance(exc, CommandError) else 1
-        msg = str(exc) or type(exc).__name__
-        print(f"motive: {msg.splitlines()[0] if len(msg.splitlines()) == 1 else msg}", file=sys.stderr)
+        print("motive: " + "\n".join(message_lines(exc)), file=sys.stderr)
         return code
-
 
 if __name__ == "__main__":  # pragma: no cover
     # ``python -m motive.cli``: run the motive.cli the commands import, not this second copy of it

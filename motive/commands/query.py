@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ..cli import CommandError, emit
 from ._dbopts import db_options, open_library
+from ._limits import MAX_OPTION_INT, bounded_int
 from .list import describe
 
 
@@ -21,7 +22,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     g = p.add_mutually_exclusive_group()
     g.add_argument("--open", dest="is_open", action="store_const", const=True, help="open movements only")
     g.add_argument("--closed", dest="is_open", action="store_const", const=False, help="closed movements only")
-    p.add_argument("--limit", type=int, metavar="N", help="at most N results")
+    p.add_argument("--limit", type=bounded_int(1, MAX_OPTION_INT), metavar="N",
+                   help=f"at most N results (1 to {MAX_OPTION_INT:,})")
     p.add_argument("--classes", nargs="?", const="", metavar="CLASS", help="list classes (or CLASS) with their exemplars")
     p.add_argument("--admits", metavar="NAME|FILE", help="stored movements and classes that admit this closed movement")
     p.add_argument("--feasible-for", metavar="BODY", help="which stored movements BODY (a stored body, with its joint limits) "
@@ -45,8 +47,6 @@ def _movement_arg(lib, spec: str):
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.limit is not None and args.limit <= 0:
-        raise CommandError(f"--limit must be > 0, got {args.limit}")
     with open_library(args) as lib:
         if args.feasible_for:
             from ..store.feasibility import feasibility

@@ -76,7 +76,9 @@ class BVHError(ValueError):
     Attributes
     ----------
     message, source, line, column
-        As given; ``str(err)`` is ``"source:line:column: message"``.
+        As given; ``str(err)`` is ``"source:line:column: message"`` on one
+        line: control characters in the source or message (a joint name with a
+        line break) are escaped by :func:`motive._text.escape`.
     """
 
     def __init__(
@@ -96,7 +98,9 @@ class BVHError(ValueError):
             where += f":{line}"
             if column is not None:
                 where += f":{column}"
-        super().__init__(f"{where}: {message}")
+        from .._text import escape  # noqa: PLC0415
+
+        super().__init__(escape(f"{where}: {message}"))
 
 
 def _frozen_array(a: ArrayLike, shape: tuple[int | None, ...], what: str) -> Array:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable
 
-from .._text import brief
+from .._text import brief, escape
 
 __all__ = ["Problem", "NotationError", "brief"]
 
@@ -35,15 +35,21 @@ class Problem:
     message: str
 
     def __str__(self) -> str:
+        """``file:line: where: key: message``, on one line: control characters are escaped (:func:`motive._text.escape`).
+
+        A key, name or file name holding a line break shows it as ``\\n``, so
+        it can neither split the problem nor fake a problem line of its own.
+        """
         loc = f"{self.file}:{self.line}" if self.line else self.file
         parts = [loc] + [p for p in (self.where, self.key) if p] + [self.message]
-        return ": ".join(parts)
+        return escape(": ".join(parts))
 
 
 class NotationError(ValueError):
     """Library text could not be read; :attr:`problems` lists every problem found.
 
-    ``str(error)`` has one line per problem.
+    ``str(error)`` has one line per problem (each problem is one line:
+    :meth:`Problem.__str__` escapes the control characters in it).
     """
 
     def __init__(self, problems: Iterable[Problem]):
