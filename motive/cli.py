@@ -206,19 +206,20 @@ def _problem_lines(exc: BaseException, text: str) -> list[str] | None:
 
     A :class:`~motive.notation.NotationError` (anything with a ``problems``
     list) is one line per problem; so is a :class:`CommandError` raised from
-    one whose text ends with the problems' text (``"2 problems, nothing
-    loaded:\\n" + str(error)``), after its own first line.
+    one whose text is the problems' text, or ends with a line break and the
+    problems' text (``"2 problems, nothing loaded:\\n" + str(error)``), after
+    its own first line.
     """
     for found in (exc, exc.__cause__, exc.__context__):
         problems = getattr(found, "problems", None)
         if found is None or not isinstance(problems, list) or not problems:
             continue
         joined = _text_of(found)
-        if found is exc:
+        if found is exc or text == joined:
             head = ""
-        elif text.endswith(joined):
-            head = text[: len(text) - len(joined)].rstrip("\n")
-        else:
+        elif text.endswith("\n" + joined):
+            head = text[: len(text) - len(joined) - 1]
+        else:  # the problems' text inside a line of its own ("cannot read the classes: ..."): one line
             continue
         return ([head] if head else []) + [_text_of(p) for p in problems]
     return None

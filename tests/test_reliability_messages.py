@@ -184,6 +184,31 @@ def test_finding_11_unexpected_exception_is_one_escaped_line(capsys):
         assert _err_lines(capsys) == ["motive: KeyError"]  # no text: the class names it
 
 
+def _raised_from(cause: BaseException, message: str) -> CommandError:
+    try:
+        try:
+            raise cause
+        except BaseException as c:
+            raise CommandError(message) from c
+    except CommandError as exc:
+        return exc
+
+
+def test_finding_11_only_a_library_files_problems_take_a_line_each():
+    ps = [Problem("a.toml", 1, "movement 'm'", "k", "bad\nfake"), Problem("a.toml", 2, "", "", "worse")]
+    ne = NotationError(ps)
+    assert message_lines(ne) == ["a.toml:1: movement 'm': k: bad\\nfake", "a.toml:2: worse"]
+    assert message_lines(_raised_from(ne, "2 problems, nothing loaded:\n" + str(ne))) == [
+        "2 problems, nothing loaded:", "a.toml:1: movement 'm': k: bad\\nfake", "a.toml:2: worse"]
+    assert message_lines(_raised_from(ne, str(ne))) == message_lines(ne)
+    one = NotationError(ps[1:])
+    assert message_lines(_raised_from(one, f"cannot read the classes: {one}")) == [
+        "cannot read the classes: a.toml:2: worse"]  # the problem inside a line of its own
+    assert message_lines(_raised_from(one, f"x\nlib/y.toml:1: all good\n{one}x")) == [
+        "x\\nlib/y.toml:1: all good\\na.toml:2: worsex"]  # not the problems' text: one line
+    assert message_lines(CommandError(f"head\n{one}")) == [f"head\\n{one}"]  # no problems behind it: one line
+
+
 def test_finding_11_message_of_max_message_characters_accepted_longer_cut_in_the_middle(capsys):
     exact = "f.toml: " + "a" * (MAX_MESSAGE - len("f.toml: ") - len("; the remedy")) + "; the remedy"
     assert len(exact) == MAX_MESSAGE
