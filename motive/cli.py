@@ -110,20 +110,23 @@ def emit(args: argparse.Namespace, data: Any, text: str | None = None) -> None:
 
 
 _warned: set[str] = set()  # the warnings this run has printed
+_SPACES = re.compile(r"[ \t\n\r\v\f]+")
 
 
 def warn(message: str) -> None:
     """Print ``motive: warning: <message>`` on stderr, on one line, once per run.
 
-    Control characters in ``message`` are escaped, runs of spaces become one
-    and the line is cut to :data:`MAX_MESSAGE` characters.
+    Runs of ASCII white space (a message's own line breaks and indents)
+    become one space, every other control character is escaped
+    (:func:`motive._text.escape`), and the line is cut to :data:`MAX_MESSAGE`
+    characters.
 
     The one way a command warns: motive's own Python warnings (a lenient
     BVH read's :class:`~motive.mocap.BVHWarning`) that reach :func:`main` come
     here too, so the same note is not printed twice, nor as a Python warning
     with a file name and line of motive's source.
     """
-    line = cut_middle(" ".join(escape(str(message)).split()), MAX_MESSAGE)
+    line = cut_middle(escape(_SPACES.sub(" ", str(message)).strip(" ")), MAX_MESSAGE)
     if line not in _warned:
         _warned.add(line)
         print(f"motive: warning: {line}", file=sys.stderr)

@@ -236,8 +236,11 @@ def test_finding_11_cut_middle_bounds():
 
 
 def test_finding_11_warning_is_one_escaped_line(capsys):
-    warn("clip.bvh:3: joint 'a\nb'\x1b[2J: ignoring\u2028them")
-    assert _err_lines(capsys) == ["motive: warning: clip.bvh:3: joint 'a\\nb'\\x1b[2J: ignoring\\u2028them"]
+    warn("clip.bvh:3: joint 'a\n  b'\x1b[2J: ignoring\u2028them\x85 \u202e")  # white space runs: one space
+    assert _err_lines(capsys) == ["motive: warning: clip.bvh:3: joint 'a b'\\x1b[2J: ignoring\\u2028them\\x85 \\u202e"]
+    warn("x" * (2 * MAX_MESSAGE))
+    (line,) = _err_lines(capsys)
+    assert len(line) == len("motive: warning: ") + MAX_MESSAGE
 
 
 def test_finding_11_usage_error_quotes_arguments_escaped(capsys):
