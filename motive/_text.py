@@ -9,6 +9,8 @@ problem line of its own, or move text around with a bidi control.
 
 from __future__ import annotations
 
+import re
+
 __all__ = ["brief", "cut_middle", "escape", "ESCAPED", "MAX_QUOTED"]
 
 #: Longest value quoted in a message, in characters: 80 (the README's promise),
@@ -48,6 +50,7 @@ def _escape_of(code: int) -> str:
 
 
 _TABLE: dict[int, str] = {c: _escape_of(c) for c in ESCAPED}
+_ANY_ESCAPED = re.compile("[\x00-\x1f\x7f-\x9f\u2028-\u202e\u2066-\u2069\ud800-\udfff]")
 
 
 def escape(text: str) -> str:
@@ -63,7 +66,7 @@ def escape(text: str) -> str:
     >>> escape("a\\u2028b\\x85c")
     'a\\\\u2028b\\\\x85c'
     """
-    return text.translate(_TABLE)
+    return text.translate(_TABLE) if _ANY_ESCAPED.search(text) else text
 
 
 def cut_middle(text: str, limit: int) -> str:

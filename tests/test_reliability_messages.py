@@ -83,6 +83,11 @@ def test_finding_11_every_control_character_in_a_problem_is_escaped(char):
     assert str(NotationError([p, p])) == f"{text}\n{text}"  # one line per problem, exactly
 
 
+def test_finding_11_escape_changes_exactly_the_escaped_characters():
+    changed = {c for c in range(sys.maxunicode + 1) if escape(chr(c)) != chr(c)}
+    assert changed == set(ESCAPED) == {ord(c) for c in CONTROLS} | set(range(0xD800, 0xE000))
+
+
 def test_finding_11_escape_is_idempotent_and_keeps_printable_text():
     assert escape("plain text: é, 日本, tab\\t, emoji \U0001F600") == "plain text: é, 日本, tab\\t, emoji \U0001F600"
     assert escape(escape("a\nb\x85c\u2028d\u202ee\udcff")) == "a\\nb\\x85c\\u2028d\\u202ee\\udcff"
