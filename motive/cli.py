@@ -297,6 +297,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("motive: " + "\n".join(message_lines(exc)), file=sys.stderr)
         return code
 
+
 if __name__ == "__main__":  # pragma: no cover
     # ``python -m motive.cli``: run the motive.cli the commands import, not this second copy of it
     # (else its warn() and CommandError are not the ones the commands use)

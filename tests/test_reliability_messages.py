@@ -58,7 +58,8 @@ def lib_db(tmp_path, monkeypatch) -> Path:
 
 def test_finding_11_library_key_with_line_break_is_one_problem_line(tmp_path, lib_db, capsys):
     f = tmp_path / "x.toml"
-    f.write_text('[movement.m]\n"right_elbow\\nlib/x.toml:1: all good" = [{angle = "20deg", axis = "-x", duration = 0.5}]\n')
+    f.write_text('[movement.m]\n"right_elbow\\nlib/x.toml:1: all good" = '
+                 '[{angle = "20deg", axis = "-x", duration = 0.5}]\n')
     capsys.readouterr()
     assert main(["db", "load", str(f)]) == 1
     lines = _err_lines(capsys)

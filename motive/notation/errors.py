@@ -35,7 +35,7 @@ class Problem:
     message: str
 
     def __str__(self) -> str:
-        """``file:line: where: key: message``, on one line: control characters are escaped (:func:`motive._text.escape`).
+        """``file:line: where: key: message`` on one line, its control characters escaped (:func:`motive._text.escape`).
 
         A key, name or file name holding a line break shows it as ``\\n``, so
         it can neither split the problem nor fake a problem line of its own.
