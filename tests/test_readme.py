@@ -1,10 +1,13 @@
-"""Every example in README.md runs.
+"""Every example in README.md and in the documentation pages (docs/*.md) runs.
 
-* ```python blocks run in order, in one namespace, as a reader would type them;
-* the lines of ```sh / ```console blocks (``$ `` stripped in console blocks)
+Each file is read on its own, as a reader would follow it:
+
+* its ```python blocks run in order, in one namespace, as a reader would type them;
+* the lines of its ```sh / ```console blocks (``$ `` stripped in console blocks)
   run through :func:`motive.cli.main` in a temporary folder with an empty data
-  folder, in order, so ``motive db init`` before ``motive db load`` works as
-  written; every such line must be a ``motive`` command;
+  folder (one of each per file), in order, so ``motive db init`` before
+  ``motive db load`` works as written, and a file a Python block writes is
+  there for the shell lines after it; every such line must be a ``motive`` command;
 * a block directly preceded by ``<!-- readme-test: needs open3d -->`` runs
   only when open3d can be imported, ``<!-- readme-test: needs data -->`` only
   when ``../shared/data`` is beside the checkout, and ``<!-- readme-test: skip
@@ -26,6 +29,8 @@ from motive.cli import main
 
 REPO = Path(__file__).resolve().parent.parent
 README = REPO / "README.md"
+#: The files whose examples run: the README, then every page of the documentation site.
+FILES = [README, *sorted((REPO / "docs").glob("*.md"))]
 DATA = REPO.parent / "shared" / "data"
 SHELL = {"sh", "shell", "bash", "console"}
 
@@ -39,20 +44,28 @@ class Block:
     body: str
     mark: str
     line: int
+    file: str = "README.md"
 
     @property
     def id(self) -> str:
-        return f"README.md:{self.line}:{self.lang}"
+        return f"{self.file}:{self.line}:{self.lang}"
 
 
-def blocks() -> list[Block]:
-    text = README.read_text(encoding="utf-8")
+def blocks(path: Path = README) -> list[Block]:
+    """The example blocks of one Markdown file, in order."""
+    text = path.read_text(encoding="utf-8")
+    name = path.relative_to(REPO).as_posix()
     out = []
     for m in _FENCE.finditer(text):
         lang = m["lang"].lower()
         if lang == "python" or lang in SHELL:
-            out.append(Block(lang, m["body"], (m["mark"] or "").strip(), text.count("\n", 0, m.start("body"))))
+            out.append(Block(lang, m["body"], (m["mark"] or "").strip(), text.count("\n", 0, m.start("body")), name))
     return out
+
+
+def all_blocks() -> list[Block]:
+    """Every example block of every file in :data:`FILES`, file by file."""
+    return [b for path in FILES for b in blocks(path)]
 
 
 def _open3d_problem() -> str | None:
@@ -107,21 +120,37 @@ def test_the_readme_has_examples():
     assert "python" in kinds and "sh" in kinds
 
 
+def test_the_docs_pages_have_examples():
+    """The pages are read too: their examples are collected, of both kinds, with the page's name."""
+    docs = [b for b in all_blocks() if b.file.startswith("docs/")]
+    assert {b.lang for b in docs} >= {"python", "sh"}
+    assert {"docs/capture.md", "docs/classes.md"} <= {b.file for b in docs}
+
+
 @pytest.fixture(scope="module")
 def shared_state(tmp_path_factory):
-    """One namespace for the Python blocks and one folder (and data folder) for the shell lines, in README order."""
-    return {"ns": {"__name__": "readme"}, "cwd": tmp_path_factory.mktemp("readme-cwd"),
-            "data": tmp_path_factory.mktemp("readme-data")}
+    """Per file: one namespace for its Python blocks and one folder (and data folder) for its shell lines, in order."""
+    states: dict[str, dict] = {}
+
+    def state(file: str) -> dict:
+        if file not in states:
+            stem = re.sub(r"\W", "-", file)
+            states[file] = {"ns": {"__name__": "readme"}, "cwd": tmp_path_factory.mktemp(f"{stem}-cwd"),
+                            "data": tmp_path_factory.mktemp(f"{stem}-data")}
+        return states[file]
+
+    return state
 
 
-@pytest.mark.parametrize("block", blocks(), ids=lambda b: b.id)
+@pytest.mark.parametrize("block", all_blocks(), ids=lambda b: b.id)
 def test_readme_example(block, shared_state, monkeypatch, capsys):
-    monkeypatch.setenv("XDG_DATA_HOME", str(shared_state["data"]))
-    monkeypatch.chdir(shared_state["cwd"])
+    state = shared_state(block.file)
+    monkeypatch.setenv("XDG_DATA_HOME", str(state["data"]))
+    monkeypatch.chdir(state["cwd"])
     _check_mark(block)
     if block.lang == "python":
         code = compile(block.body, block.id, "exec")
-        exec(code, shared_state["ns"])  # noqa: S102 - the README's own examples
+        exec(code, state["ns"])  # noqa: S102 - the documentation's own examples
         return
     for argv in _commands(block):
         if "-o" in argv:  # write where the example says, inside the temporary folder
