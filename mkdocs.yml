@@ -36,7 +36,7 @@ markdown_extensions:
       permalink: true
   - pymdownx.superfences
   - pymdownx.snippets:
-      base_path: ["."]
+      base_path: [!relative $config_dir]   # the repository, wherever mkdocs runs from
       check_paths: true
 
 plugins:
