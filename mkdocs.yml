@@ -13,6 +13,9 @@ theme:
     - navigation.sections
     - content.code.copy
 
+extra_css:
+  - stylesheets/extra.css
+
 nav:
   - Home: index.md
   - Conventions: conventions.md
