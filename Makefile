@@ -25,9 +25,11 @@ $(STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[view,plot]'
 	touch $@
 
+# The suite builds the documentation site too (tests/test_docs.py), so the
+# test install takes the docs extra.
 $(TEST_STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[view,plot,test]'
-	touch $@ $(STAMP)
+	$(PY) -m pip install --quiet -e '.[view,plot,test,docs]'
+	touch $@ $(STAMP) $(DOCS_STAMP)
 
 $(DOCS_STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[docs]'
