@@ -1,4 +1,5 @@
-"""Captured motion: BVH reading, writing and forward kinematics; retargeting
+"""Captured motion: BVH reading, writing and forward kinematics; 3D keypoint files
+(:func:`read_keypoints`, :mod:`~motive.mocap.keypoints`); retargeting
 captures onto motive bodies, fitting them with simple movements, and writing
 sampled movements as BVH.
 
@@ -29,9 +30,19 @@ from .bvh import (
 from .capture import Capture, capture_from_bvh, load_capture, load_trajectory, trajectory_from_bvh
 from .export import euler_zxy, export_bvh, movement_to_bvh, trajectory_to_bvh
 from .fuzz import fuzz_target
+from .keypoints import (
+    KeypointError,
+    KeypointTrajectory,
+    KeypointWarning,
+    Keypoints,
+    keypoint_kind,
+    read_keypoint_positions,
+    read_keypoints,
+    trajectory_from_keypoints,
+)
 from .fit import Fit, FitReport, fit_error, fit_tracks
-from .presets import PRESETS, SkeletonMapping, detect_skeleton, load_mapping, mapping_from_dict, preset, resolve_mapping
-from .retarget import IncompleteMappingError, Retargeted, required_joints, retarget_bvh
+from .presets import KEYPOINT_PRESETS, PRESETS, KeypointPreset, SkeletonMapping, detect_skeleton, load_mapping, mapping_from_dict, preset, resolve_mapping
+from .retarget import IncompleteMappingError, Retargeted, required_joints, retarget_bvh, retarget_positions
 
 __all__ = [
     "BVH",
@@ -74,4 +85,15 @@ __all__ = [
     "euler_zxy",
     "fuzz_target",
     "decode_bvh",
+    "retarget_positions",
+    "read_keypoints",
+    "read_keypoint_positions",
+    "trajectory_from_keypoints",
+    "keypoint_kind",
+    "Keypoints",
+    "KeypointTrajectory",
+    "KeypointError",
+    "KeypointWarning",
+    "KeypointPreset",
+    "KEYPOINT_PRESETS",
 ]

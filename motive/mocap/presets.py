@@ -38,7 +38,8 @@ from typing import Mapping
 
 from .bvh_types import BVH
 
-__all__ = ["SkeletonMapping", "PRESETS", "preset", "detect_skeleton", "load_mapping", "mapping_from_dict", "resolve_mapping"]
+__all__ = ["SkeletonMapping", "PRESETS", "preset", "detect_skeleton", "load_mapping", "mapping_from_dict", "resolve_mapping",
+           "KeypointPreset", "KEYPOINT_PRESETS"]
 
 
 @dataclass(frozen=True)
@@ -245,3 +246,107 @@ def resolve_mapping(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | Skel
             raise ValueError(f"{text}: no such mapping file")
         return load_mapping(text)
     raise ValueError(f"unknown skeleton {text!r}: give a preset ({', '.join(PRESETS)}) or a .toml/.json mapping file")
+
+
+# --------------------------------------------------------------------------------------------------------------
+# 3D keypoint skeletons (joint positions only; read by :mod:`motive.mocap.keypoints`)
+
+
+@dataclass(frozen=True)
+class KeypointPreset:
+    """A skeleton of 3D keypoints: its point names in file order, and how they map onto motive joints.
+
+    Parameters
+    ----------
+    name : str
+        ``kinect-v1``, ``kinect-v2``, ``mediapipe-pose``, ``coco-17``, ``h36m-17``.
+    names : tuple of str
+        The points in the order a headerless file (``.npy``, a whitespace
+        table) gives them; a CSV header names them (``<name>X``, ``<name>_y``...).
+    mapping : SkeletonMapping
+        Motive joint -> point name (the points of ``names`` and ``derived``).
+    derived : mapping of str to tuple of str
+        Points made as the mean of others (a hip centre for skeletons that
+        only have the two hips), added after ``names``.
+    rate : float
+        Frames per second assumed when a file gives no times and no rate.
+    """
+
+    name: str
+    names: tuple[str, ...]
+    mapping: SkeletonMapping
+    derived: Mapping[str, tuple[str, ...]]
+    rate: float = 30.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "derived", dict(self.derived))
+
+
+def _kp(name: str, names: str, joints: dict[str, str], derived: dict[str, tuple[str, ...]] | None = None,
+        rate: float = 30.0) -> KeypointPreset:
+    return KeypointPreset(name, tuple(names.split()), SkeletonMapping(name, _sided({k: (v,) for k, v in joints.items()}), scale=1.0,
+                                                                     up="y"),
+                          derived or {}, rate)
+
+
+#: Kinect for Windows SDK 1.x (``NUI_SKELETON_POSITION_INDEX`` order): 20 points, metres, camera space
+#: (right-handed, ``y`` up, ``z`` away from the camera, the subject facing it); left/right the subject's own.
+KINECT_V1 = _kp("kinect-v1", "HipCenter Spine ShoulderCenter Head ShoulderLeft ElbowLeft WristLeft HandLeft "
+                "ShoulderRight ElbowRight WristRight HandRight HipLeft KneeLeft AnkleLeft FootLeft HipRight KneeRight "
+                "AnkleRight FootRight", {
+                    "hip": "HipCenter", "spine": "Spine", "neck": "ShoulderCenter", "head": "Head",
+                    "{side}_shoulder": "Shoulder{s}", "{side}_elbow": "Elbow{s}", "{side}_wrist": "Wrist{s}",
+                    "{side}_hand": "Hand{s}", "{side}_hip": "Hip{s}", "{side}_knee": "Knee{s}",
+                    "{side}_ankle": "Ankle{s}", "{side}_toe": "Foot{s}"})
+
+#: Kinect for Windows SDK 2.0 (``JointType`` order): 25 points, metres, camera space as for v1.
+KINECT_V2 = _kp("kinect-v2", "SpineBase SpineMid Neck Head ShoulderLeft ElbowLeft WristLeft HandLeft ShoulderRight "
+                "ElbowRight WristRight HandRight HipLeft KneeLeft AnkleLeft FootLeft HipRight KneeRight AnkleRight "
+                "FootRight SpineShoulder HandTipLeft ThumbLeft HandTipRight ThumbRight", {
+                    "hip": "SpineBase", "spine": "SpineMid", "neck": "SpineShoulder", "head": "Head",
+                    "{side}_shoulder": "Shoulder{s}", "{side}_elbow": "Elbow{s}", "{side}_wrist": "Wrist{s}",
+                    "{side}_hand": "Hand{s}", "{side}_hip": "Hip{s}", "{side}_knee": "Knee{s}",
+                    "{side}_ankle": "Ankle{s}", "{side}_toe": "Foot{s}"})
+
+#: MediaPipe Pose world landmarks: 33 points, metres, origin between the hips, ``x`` the image's right, ``y``
+#: down, ``z`` away from the camera (right-handed); left/right the subject's own. Hip centre, spine, neck,
+#: head and hands are derived (means of the hips, shoulders, ears, index and pinky points).
+MEDIAPIPE_POSE = _kp("mediapipe-pose", "nose left_eye_inner left_eye left_eye_outer right_eye_inner right_eye "
+                     "right_eye_outer left_ear right_ear mouth_left mouth_right left_shoulder right_shoulder left_elbow "
+                     "right_elbow left_wrist right_wrist left_pinky right_pinky left_index right_index left_thumb "
+                     "right_thumb left_hip right_hip left_knee right_knee left_ankle right_ankle left_heel right_heel "
+                     "left_foot_index right_foot_index", {
+                         "hip": "mid_hip", "spine": "mid_spine", "neck": "mid_shoulder", "head": "mid_ear",
+                         "{side}_shoulder": "{side}_shoulder", "{side}_elbow": "{side}_elbow",
+                         "{side}_wrist": "{side}_wrist", "{side}_hand": "{side}_mid_hand", "{side}_hip": "{side}_hip",
+                         "{side}_knee": "{side}_knee", "{side}_ankle": "{side}_ankle",
+                         "{side}_toe": "{side}_foot_index"},
+                     {"mid_hip": ("left_hip", "right_hip"), "mid_shoulder": ("left_shoulder", "right_shoulder"),
+                      "mid_spine": ("left_hip", "right_hip", "left_shoulder", "right_shoulder"),
+                      "mid_ear": ("left_ear", "right_ear"), "left_mid_hand": ("left_index", "left_pinky"),
+                      "right_mid_hand": ("right_index", "right_pinky")})
+
+#: COCO's 17 keypoints lifted to 3D (e.g. by a 2D-to-3D lifter): metres, any right-handed axes; left/right the
+#: subject's own. Hip centre, spine, neck and head are derived; no hand or toe points (wrists and ankles are
+#: carried rigidly, their orientation unknown).
+COCO_17 = _kp("coco-17", "nose left_eye right_eye left_ear right_ear left_shoulder right_shoulder left_elbow "
+              "right_elbow left_wrist right_wrist left_hip right_hip left_knee right_knee left_ankle right_ankle", {
+                  "hip": "mid_hip", "spine": "mid_spine", "neck": "mid_shoulder", "head": "mid_ear",
+                  "{side}_shoulder": "{side}_shoulder", "{side}_elbow": "{side}_elbow", "{side}_wrist": "{side}_wrist",
+                  "{side}_hip": "{side}_hip", "{side}_knee": "{side}_knee", "{side}_ankle": "{side}_ankle"},
+              {"mid_hip": ("left_hip", "right_hip"), "mid_shoulder": ("left_shoulder", "right_shoulder"),
+               "mid_spine": ("left_hip", "right_hip", "left_shoulder", "right_shoulder"),
+               "mid_ear": ("left_ear", "right_ear")})
+
+#: Human3.6M's 17 joints as 3D pose lifters give them (VideoPose3D order): metres, any right-handed axes
+#: (the dataset's world frame has ``z`` up; camera space has ``y`` down); left/right the subject's own.
+#: No hand or toe points.
+H36M_17 = _kp("h36m-17", "Hip RHip RKnee RFoot LHip LKnee LFoot Spine Thorax Nose Head LShoulder LElbow LWrist "
+              "RShoulder RElbow RWrist", {
+                  "hip": "Hip", "spine": "Spine", "neck": "Thorax", "head": "Head",
+                  "{side}_shoulder": "{S}Shoulder", "{side}_elbow": "{S}Elbow", "{side}_wrist": "{S}Wrist",
+                  "{side}_hip": "{S}Hip", "{side}_knee": "{S}Knee", "{side}_ankle": "{S}Foot"})
+
+#: The keypoint presets by name.
+KEYPOINT_PRESETS: dict[str, KeypointPreset] = {p.name: p for p in (KINECT_V1, KINECT_V2, MEDIAPIPE_POSE, COCO_17,
+                                                                    H36M_17)}

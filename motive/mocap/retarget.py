@@ -62,7 +62,8 @@ from .bvh_fk import forward_kinematics as bvh_fk
 from .bvh_types import BVH
 from .presets import PRESETS, SkeletonMapping, resolve_mapping
 
-__all__ = ["Retargeted", "IncompleteMappingError", "required_joints", "retarget_bvh", "swing", "wahba"]
+__all__ = ["Retargeted", "IncompleteMappingError", "required_joints", "retarget_bvh", "retarget_positions", "swing",
+           "wahba"]
 
 Array = NDArray[np.float64]
 
@@ -100,6 +101,20 @@ class Retargeted:
     unmapped : tuple of str
         Joints of :func:`required_joints` the mapping left out (only with
         ``partial=True``; empty otherwise). They are carried rigidly.
+    unknown_twist : tuple of str
+        Joints whose turn about their own segment the capture does not give
+        (body order). Empty for a BVH, whose joints carry orientations. For
+        joint positions (:func:`retarget_positions`): a joint whose segment
+        ends a chain (a wrist aimed at a hand point with no finger points, an
+        ankle at a toe point) has a known direction but an unknown twist, so
+        the palm's and the sole's facing are unknown; a joint with no mapped
+        child point at all (a wrist without a hand point) has an unknown
+        orientation and is carried rigidly by its parent. Their values in
+        ``local`` are the shortest swing from the reference frame (or the
+        parent's orientation), a placeholder, not a measurement.
+    dropped_frames : int
+        Frames of the file left out because the skeleton was lost in them
+        (joint positions only; 0 for a BVH).
     """
 
     body: Body
@@ -113,6 +128,8 @@ class Retargeted:
     capture_names: tuple[str, ...]
     facing_deg: float
     unmapped: tuple[str, ...] = ()
+    unknown_twist: tuple[str, ...] = ()
+    dropped_frames: int = 0
 
     @property
     def frame_time(self) -> float:
@@ -315,6 +332,26 @@ def retarget_bvh(
     if not 0 <= t0 < F:
         raise ValueError(f"reference_frame {reference_frame} outside the capture's {F} frames")
     G, P = bvh_fk(bvh)
+    return _retarget(G, P, bvh.parents, bvh.names, mapping, found, unmapped, body, np.arange(F) * bvh.frame_time,
+                     face_forward=face_forward, t0=t0)
+
+
+def _retarget(G: Array | None, P: Array, cparents: NDArray[np.intp], names: tuple[str, ...], mapping: SkeletonMapping,
+              found: Mapping[str, int], unmapped: tuple[str, ...], body: Body, times: Array, *, face_forward: bool,
+              t0: int, median_lengths: bool = False) -> Retargeted:
+    """The retargeting itself (module docs), from the capture's global orientations ``G`` ``(F, Jc, 4)`` and
+    positions ``P`` ``(F, Jc, 3)`` in its own axes and units.
+
+    ``G=None``: positions only (:func:`retarget_positions`): capture orientations are taken as the identity, so
+    an aiming joint's twist is its reference frame's carried by the shortest swing, a joint with no mapped child
+    is carried rigidly, and both are listed in :attr:`Retargeted.unknown_twist`. ``median_lengths``: the capture's
+    segment lengths (body size) are the median over frames rather than the reference frame's.
+    """
+    F = P.shape[0]
+    positions_only = G is None
+    if G is None:
+        G = np.zeros(P.shape[:2] + (4,))
+        G[..., 0] = 1.0
     W = R.identity() if mapping.up == "y" else R.quat(-np.pi / 2, np.array([1.0, 0.0, 0.0]))
     P = R.rotate(W, P)
     facing = 0.0
@@ -336,13 +373,15 @@ def retarget_bvh(
     J = len(body)
     rest_dirs = _unit(body.offsets)
     parents = np.asarray(body.parents, dtype=np.intp)
-    cparents = bvh.parents
     eps = 1e-9 * max(1.0, float(np.abs(P[t0]).max()))
     cap = np.array([found.get(j, -1) for j in body.joints], dtype=np.intp)  # capture joint per body joint
     # capture length at the reference frame of every body segment whose ends are both mapped (else 0)
     both = (parents >= 0) & (cap >= 0) & (cap[np.maximum(parents, 0)] >= 0)
     seg = np.zeros(J)
-    seg[both] = np.linalg.norm(P[t0, cap[both]] - P[t0, cap[parents[both]]], axis=-1)
+    if median_lengths:  # a depth camera's bone lengths wobble frame to frame: the recording's median skeleton
+        seg[both] = np.median(np.linalg.norm(P[:, cap[both]] - P[:, cap[parents[both]]], axis=-1), axis=0)
+    else:
+        seg[both] = np.linalg.norm(P[t0, cap[both]] - P[t0, cap[parents[both]]], axis=-1)
     has_rest = np.linalg.norm(body.offsets, axis=-1) > 0
     kids_of: list[list[int]] = [[] for _ in range(J)]
     for k in range(1, J):
@@ -365,6 +404,9 @@ def retarget_bvh(
             solve.append((ji, kids))
         elif kids:
             kind[ji], child[ji] = AIM, kids[0]
+        elif positions_only:  # no orientation to follow: carried by its parent, its orientation unknown
+            kind[ji] = RIGID
+            fitted.pop()
         else:
             kind[ji] = FOLLOW
     O = np.empty((F, J, 4))
@@ -438,20 +480,104 @@ def retarget_bvh(
     keep = seg > 0
     size = float(np.linalg.norm(body.offsets[keep], axis=-1).sum() / seg[keep].sum()) if np.any(keep) else 1.0
     root = body.root_position + size * (P[:, found[body.root]] - P[t0, found[body.root]])
-    times = np.arange(F) * bvh.frame_time
+    unknown: tuple[str, ...] = ()
+    if positions_only:
+        mapped_kids = [[k for k in kids_of[ji] if cap[k] >= 0] for ji in range(J)]
+        ends = {ji for ji in aim if not any(cap[g] >= 0 for g in kids_of[child[ji]])}
+        lost = {ji for ji in range(J) if cap[ji] >= 0 and kids_of[ji] and not mapped_kids[ji]}
+        unknown = tuple(body.joints[ji] for ji in sorted(ends | lost))
     return Retargeted(
         body=body,
-        times=times,
+        times=np.asarray(times, dtype=np.float64),
         local=local,
         root_positions=root,
-        mapping={k: bvh.names[v] for k, v in found.items()},
+        mapping={k: names[v] for k, v in found.items()},
         skeleton=mapping.name,
         fitted_joints=tuple(fitted),
         capture_positions=P * mapping.scale,
-        capture_names=bvh.names,
+        capture_names=tuple(names),
         facing_deg=float(np.degrees(facing)),
         unmapped=unmapped,
+        unknown_twist=unknown,
     )
+
+
+class _Names:
+    """What a mapping reads of a capture: its joint names (a BVH's ``names``)."""
+
+    def __init__(self, names: tuple[str, ...]) -> None:
+        self.names = tuple(names)
+        self.n_joints = len(self.names)
+
+
+def retarget_positions(
+    positions: Array,
+    names: "tuple[str, ...] | list[str]",
+    times: Array,
+    mapping: SkeletonMapping,
+    body: Body | None = None,
+    *,
+    face_forward: bool = True,
+    reference_frame: int = 0,
+    partial: bool = False,
+    dropped_frames: int = 0,
+) -> Retargeted:
+    """Carry captured joint *positions* (3D keypoints) onto a motive body, as :func:`retarget_bvh` does a BVH.
+
+    The same method (module docs) with the capture's orientations unknown: a
+    joint's direction comes from its mapped child points; body size from the
+    recording's median skeleton (bone lengths wobble frame to frame on a depth
+    camera); twist that positions cannot give is listed in
+    :attr:`Retargeted.unknown_twist`.
+
+    Parameters
+    ----------
+    positions : ndarray, shape ``(F, Jc, 3)``
+        Finite positions in the capture's units (``mapping.scale`` metres each)
+        and axes (``mapping.up`` up, right-handed).
+    names : sequence of str, length ``Jc``
+        The capture's joint names, which ``mapping`` maps.
+    times : ndarray, shape ``(F,)``
+        Seconds, regular, from 0.
+    mapping : SkeletonMapping
+    body : Body, optional
+        Default :func:`motive.body.default_body`.
+    face_forward, reference_frame, partial
+        As :func:`retarget_bvh`.
+    dropped_frames : int
+        Recorded in the result (:attr:`Retargeted.dropped_frames`).
+
+    Returns
+    -------
+    Retargeted
+
+    Raises
+    ------
+    IncompleteMappingError, ValueError
+        As :func:`retarget_bvh`.
+    """
+    body = default_body() if body is None else body
+    P = np.asarray(positions, dtype=np.float64)
+    named = _Names(tuple(names))
+    if P.ndim != 3 or P.shape[2] != 3 or P.shape[1] != named.n_joints:
+        raise ValueError(f"joint positions must have shape (frames, {named.n_joints}, 3), got {P.shape}")
+    F = P.shape[0]
+    if F == 0:
+        raise ValueError("the capture has no frames to retarget")
+    found = {k: v for k, v in mapping._resolve(named.names).items() if k in body}
+    if body.root not in found:
+        want = mapping.joints.get(body.root, ("?",))
+        raise ValueError(f"skeleton {mapping.name!r}: the capture has no joint {want[0]!r} for the body's base "
+                         f"{body.root!r}")
+    unmapped = _check_coverage(named, mapping, found, body, partial)  # type: ignore[arg-type]
+    t0 = int(reference_frame)
+    if not 0 <= t0 < F:
+        raise ValueError(f"reference_frame {reference_frame} outside the capture's {F} frames")
+    r = _retarget(None, P, np.full(named.n_joints, -1, dtype=np.intp), named.names, mapping, found, unmapped, body,
+                  np.asarray(times, dtype=np.float64), face_forward=face_forward, t0=t0, median_lengths=True)
+    from dataclasses import replace  # noqa: PLC0415
+
+    return replace(r, dropped_frames=int(dropped_frames))
 
 
 def _bend_cues(body: Body, cap: NDArray[np.intp], kids_of: list[list[int]], P: Array, t0: int,

@@ -1,0 +1,796 @@
+"""3D keypoint files (joint positions, no rotations) as captures: :func:`read_keypoints`.
+
+Formats (chosen by suffix, then content; :func:`keypoint_kind`)
+------------------------------------------------------------------
+``.csv``
+    A header naming each point's ``x``/``y``/``z`` columns (``HipCenterX``,
+    ``hip_center_x``, ``Hip Center.X``: the point's name, then the axis
+    letter, case and separators ignored), and an optional time column
+    (``time``, ``timestamp``, ``t``, ``seconds``; in milliseconds when its
+    name says ``ms``, e.g. ``time_ms``, ``Timestamp (ms)``). Columns that
+    name no point's axis are ignored. Delimiter ``,``, ``;`` or tab (the
+    one the header uses most). An empty cell or ``nan`` is a lost point.
+``.txt`` (whitespace tables with a declared layout)
+    The first line may declare it, ``# layout: NAME``; otherwise it is told
+    from the numbers per line (4: ``msr-action3d``; 61 with integer frame
+    numbers first: ``utkinect``). Layouts:
+
+    * ``msr-action3d``: one point a line, ``x y z confidence``, 20 lines a
+      frame in MSR Action3D's order (left shoulder, right shoulder, neck,
+      spine, left hip, right hip, hip centre, left/right elbow, wrist, hand,
+      knee, ankle, foot, head); Kinect v1 points; 15 frames a second.
+    * ``utkinect``: one frame a line, the video frame number (30 Hz) then 20
+      points ``x y z`` in the Kinect SDK's order (``kinect-v1``). A row that
+      repeats the previous frame number is the same video frame: it is
+      dropped (counted with the lost frames).
+    * ``rows``: one frame a line, the skeleton's points ``x y z`` in its order.
+    * ``time-rows``: as ``rows`` after a time in seconds.
+``.npy`` / ``.npz``
+    An array of shape ``(T, J, 3)`` in the skeleton's point order
+    (``np.load`` with ``allow_pickle=False``, always); an ``.npz`` holds it as
+    ``positions`` (or as its only array), optionally with ``times`` ``(T,)``
+    seconds and ``joints`` ``(J,)`` point names.
+
+Skeletons: the presets of :data:`motive.mocap.presets.KEYPOINT_PRESETS`
+(``kinect-v1``, ``kinect-v2``, ``mediapipe-pose``, ``coco-17``, ``h36m-17``)
+or a user mapping file as :func:`~motive.mocap.presets.load_mapping` reads
+(motive joint -> point name), with a ``points`` list giving the order of a
+file without a header.
+
+Time: frames whose skeleton was lost (every point zero, or any point the
+mapping uses NaN) are dropped and counted (a :class:`KeypointWarning`, and
+:attr:`KeypointTrajectory.dropped_frames`); the rest are resampled (linear
+interpolation) onto a regular grid from 0 at ``rate`` Hz, by default the
+file's median rate. Time stamps that do not strictly increase, or a step
+below :data:`MIN_FRAME_TIME`, are refused naming the row; ``rate=`` (``--rate
+HZ``) ignores the file's times and takes its frames ``1/rate`` apart. A file
+without times is taken at its layout's rate (MSR Action3D 15 Hz) or its
+skeleton's (:attr:`~motive.mocap.presets.KeypointPreset.rate`, 30 Hz).
+
+Axes: every preset is right-handed. The vertical is taken from the
+recording's own median torso (hip centre to neck), not from the camera's
+``y``: a depth camera looks down on its subject by 6-20 degrees. The facing
+and the body's size are handled as :func:`~motive.mocap.retarget.retarget_positions`
+does (the pelvis faces ``+z`` at the first frame; size from the median
+skeleton). What positions cannot give (a hand's twist without finger points,
+so the palm's direction) is listed in :attr:`KeypointTrajectory.unknown_twist`.
+
+Every bad file is one :class:`KeypointError` naming the file and the line
+(row) and column or point at fault, with the remedy where there is one.
+"""
+
+from __future__ import annotations
+
+import csv
+import difflib
+import json
+import math
+import os
+import re
+import tomllib
+import warnings
+import zipfile
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Iterable, Mapping
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..body import MAX_LENGTH, Body, default_body
+from ..kinematics import Trajectory, forward_kinematics
+from ..movement import SuperMovement
+from .presets import KEYPOINT_PRESETS, KeypointPreset, SkeletonMapping, mapping_from_dict
+from .retarget import IncompleteMappingError, Retargeted, required_joints, retarget_positions
+
+__all__ = ["KeypointError", "KeypointWarning", "KeypointTrajectory", "Keypoints", "read_keypoints",
+           "read_keypoint_positions", "keypoint_kind", "trajectory_from_keypoints", "KEYPOINT_SUFFIXES",
+           "LAYOUTS", "MIN_FRAME_TIME", "MAX_JOINT_FRAMES", "MAX_COORDINATE"]
+
+Array = NDArray[np.float64]
+
+#: Smallest time step accepted, seconds (1e-4 s: above 10 kHz no body capture samples; a smaller step is a
+#: unit mistake or a corrupt time column). The BVH reader's minimum frame time has the same meaning.
+MIN_FRAME_TIME = 1e-4
+
+#: Most frames x points a file may hold, before and after resampling (2,000,000: 100,000 frames of a
+#: 20-point Kinect skeleton, 1.9 hours at 15 Hz; about 50 MB of positions and 200 MB at the peak of
+#: retargeting onto the 20-joint default body), so memory stays bounded whatever the file or ``rate`` says.
+MAX_JOINT_FRAMES = 2_000_000
+
+#: Largest coordinate or time magnitude accepted (10^6, as :data:`motive.body.MAX_LENGTH`: metres or seconds).
+MAX_COORDINATE = MAX_LENGTH
+
+#: Suffixes read as keypoint files (lower case).
+KEYPOINT_SUFFIXES = (".csv", ".txt", ".npy", ".npz")
+
+#: MSR Action3D's point order, in ``kinect-v1`` names.
+MSR_ORDER = ("ShoulderLeft", "ShoulderRight", "ShoulderCenter", "Spine", "HipLeft", "HipRight", "HipCenter",
+             "ElbowLeft", "ElbowRight", "WristLeft", "WristRight", "HandLeft", "HandRight", "KneeLeft", "KneeRight",
+             "AnkleLeft", "AnkleRight", "FootLeft", "FootRight", "Head")
+
+#: Whitespace-table layouts (see the module docs).
+LAYOUTS = ("msr-action3d", "utkinect", "rows", "time-rows")
+
+_TIME_NAMES = {"time", "timestamp", "t", "seconds", "sec", "times", "time_s", "timestamp_s", "ts"}
+_AXIS = re.compile(r"^(.*?)[\s_.:\-\[(]*([xyz])[\])]?$", re.IGNORECASE)
+
+
+class KeypointError(ValueError):
+    """A keypoint file that cannot be read: one line naming the file, and the line (row) and column at fault."""
+
+
+class KeypointWarning(UserWarning):
+    """A note on a keypoint file read (frames dropped where the skeleton was lost)."""
+
+
+@dataclass(frozen=True, eq=False)
+class KeypointTrajectory(Trajectory):
+    """A :class:`~motive.kinematics.Trajectory` read from joint positions, with what positions could not say.
+
+    Attributes
+    ----------
+    unknown_twist : tuple of str
+        Body joints whose turn about their own segment (or whole orientation)
+        the points do not give (:attr:`~motive.mocap.retarget.Retargeted.unknown_twist`):
+        their orientations in the trajectory are placeholders, not measurements.
+    dropped_frames : int
+        Frames of the file left out because the skeleton was lost in them.
+    retargeted : Retargeted or None
+        The retargeting's details (mapping, facing, capture positions).
+    """
+
+    unknown_twist: tuple[str, ...] = ()
+    dropped_frames: int = 0
+    retargeted: Retargeted | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class Keypoints:
+    """A keypoint file's points, on a regular grid: what :func:`read_keypoint_positions` returns.
+
+    Attributes
+    ----------
+    names : tuple of str
+        Point names (the skeleton's, then its derived points).
+    positions : ndarray, shape ``(T, J, 3)``
+        Finite, levelled (``+y`` up), in the skeleton's units.
+    times : ndarray, shape ``(T,)``
+        Seconds from 0, regular.
+    mapping : SkeletonMapping
+    rate : float
+        Frames per second of ``times``.
+    dropped_frames : int
+    frames_read : int
+        Frames (rows) the file held.
+    """
+
+    names: tuple[str, ...]
+    positions: Array
+    times: Array
+    mapping: SkeletonMapping
+    rate: float
+    dropped_frames: int
+    frames_read: int
+
+
+def _norm(name: str) -> str:
+    return re.sub(r"[^0-9a-z]", "", name.lower())
+
+
+def _cut(text: object) -> str:
+    s = str(text)
+    return s if len(s) <= 80 else s[:77] + "..."
+
+
+def keypoint_kind(path: str | os.PathLike[str]) -> str | None:
+    """``"bvh"``, ``"keypoints"`` or ``None`` for a path: the one place the file kind is decided.
+
+    By suffix (``.bvh``; :data:`KEYPOINT_SUFFIXES`); a ``.txt`` or ``.csv``
+    that exists and begins ``HIERARCHY`` is a BVH.
+    """
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix == ".bvh":
+        return "bvh"
+    if suffix not in KEYPOINT_SUFFIXES:
+        return None
+    if suffix in (".txt", ".csv") and p.is_file():
+        try:
+            with open(p, "rb") as fh:
+                if fh.read(64).lstrip().upper().startswith(b"HIERARCHY"):
+                    return "bvh"
+        except OSError:
+            pass
+    return "keypoints"
+
+
+# ------------------------------------------------------------------------------------------------ skeletons
+
+@dataclass(frozen=True)
+class _Skeleton:
+    name: str
+    names: tuple[str, ...] | None  # file order of a headerless file (None: unknown)
+    mapping: SkeletonMapping
+    derived: Mapping[str, tuple[str, ...]]
+    rate: float
+
+
+def _skeleton(path: Path, skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | KeypointPreset | None") -> _Skeleton | None:
+    """The skeleton a ``--skeleton`` value names (``None``: to be detected from the file)."""
+    if skeleton is None:
+        return None
+    if isinstance(skeleton, KeypointPreset):
+        return _Skeleton(skeleton.name, skeleton.names, skeleton.mapping, skeleton.derived, skeleton.rate)
+    if isinstance(skeleton, SkeletonMapping):
+        return _Skeleton(skeleton.name, None, skeleton, {}, 30.0)
+    if isinstance(skeleton, Mapping):
+        data = dict(skeleton)
+        points = data.pop("points", None)
+        return _user(path, data, points, "user")
+    text = os.fspath(skeleton)
+    if text.lower() in KEYPOINT_PRESETS:
+        return _skeleton(path, KEYPOINT_PRESETS[text.lower()])
+    mp = Path(text)
+    if mp.suffix.lower() in (".toml", ".json"):
+        if not mp.is_file():
+            raise KeypointError(f"{mp}: no such mapping file")
+        try:
+            raw = mp.read_text(encoding="utf-8")
+            data = json.loads(raw) if mp.suffix.lower() == ".json" else tomllib.loads(raw)
+        except (OSError, UnicodeDecodeError, ValueError, tomllib.TOMLDecodeError) as exc:
+            raise KeypointError(f"{mp}: not a valid mapping: {_cut(str(exc).splitlines()[0] if str(exc) else exc)}") from None
+        if not isinstance(data, dict):
+            raise KeypointError(f"{mp}: a mapping must be a table of motive joint -> point name")
+        points = data.pop("points", None)
+        return _user(mp, data, points, mp.stem)
+    close = difflib.get_close_matches(text.lower(), list(KEYPOINT_PRESETS), n=1)
+    hint = f"did you mean {close[0]!r}? " if close else ""
+    raise KeypointError(f"{path}: unknown skeleton {_cut(text)!r} for a keypoint file: {hint}give a preset "
+                        f"({', '.join(KEYPOINT_PRESETS)}) or a .toml/.json mapping file")
+
+
+def _user(where: Path, data: dict, points: object, default_name: str) -> _Skeleton:
+    data.setdefault("scale", 1.0)  # keypoints are metres unless the mapping says otherwise
+    try:
+        m = mapping_from_dict(data, default_name=default_name)
+    except ValueError as exc:
+        raise KeypointError(f"{where}: {_cut(exc)}") from None
+    names = None
+    if points is not None:
+        if not isinstance(points, (list, tuple)) or not all(isinstance(p, str) for p in points) or not points:
+            raise KeypointError(f"{where}: 'points' must be a list of point names (the order of a file without a header)")
+        names = tuple(points)
+    return _Skeleton(m.name, names, replace(m, up="y"), {}, 30.0)
+
+
+def _detect(path: Path, names: Iterable[str]) -> _Skeleton:
+    """The preset whose point names a header uses most."""
+    have = {_norm(n) for n in names}
+    scores = {k: sum(_norm(n) in have for n in p.names) for k, p in KEYPOINT_PRESETS.items()}
+    best = max(scores, key=lambda k: scores[k])
+    p = KEYPOINT_PRESETS[best]
+    if scores[best] < 6 or _norm(p.names[0]) not in have and best in ("kinect-v1", "kinect-v2", "h36m-17"):
+        shown = ", ".join(list(names)[:6])
+        raise KeypointError(f"{path}: line 1: cannot tell the skeleton of the points {_cut(shown)}...: give "
+                            f"--skeleton ({', '.join(KEYPOINT_PRESETS)}) or a mapping file")
+    return _skeleton(path, p)
+
+
+def _by_count(path: Path, n_points: int, what: str) -> _Skeleton:
+    """The preset with ``n_points`` points, for a file without names."""
+    fits = [p for p in KEYPOINT_PRESETS.values() if len(p.names) == n_points]
+    if len(fits) == 1:
+        return _skeleton(path, fits[0])
+    sizes = ", ".join(f"{k} {len(p.names)}" for k, p in KEYPOINT_PRESETS.items())
+    which = " or ".join(p.name for p in fits) if fits else "no preset"
+    raise KeypointError(f"{path}: {what} {n_points} points, which fits {which}: give --skeleton "
+                        f"(points per preset: {sizes})")
+
+
+# ------------------------------------------------------------------------------------------------ raw reading
+
+@dataclass
+class _Raw:
+    positions: Array  # (N, J, 3), NaN where lost
+    names: tuple[str, ...] | None
+    times: Array | None  # (N,) seconds, as the file says
+    rows: list[int] | NDArray[np.intp]  # file line (1-based) or index (0-based, ``row_word``) of each frame
+    row_word: str = "line"
+    skeleton: _Skeleton | None = None
+    rate: float | None = None
+    repeats: int = 0
+
+
+def _check_cells(path: Path, n: int) -> None:
+    if n > MAX_JOINT_FRAMES:
+        raise KeypointError(f"{path}: more than {MAX_JOINT_FRAMES:,} frames x points (MAX_JOINT_FRAMES); "
+                            "split the recording")
+
+
+def _numbers(path: Path, cells: list[str], line: int, columns: list[str] | None, offset: int = 0) -> Array:
+    """Cells as finite floats (an empty cell or ``nan``: NaN); one :class:`KeypointError` naming line and column."""
+    try:
+        a = np.array(cells, dtype=np.float64)
+    except ValueError:
+        a = np.empty(len(cells))
+        for i, c in enumerate(cells):
+            c = c.strip()
+            try:
+                a[i] = float(c) if c else math.nan
+            except ValueError:
+                col = f"column {columns[i]!r}" if columns else f"column {i + 1 + offset}"
+                raise KeypointError(f"{path}: line {line}, {col}: not a number: {_cut(c)!r}") from None
+    bad = np.isinf(a) | (np.abs(np.nan_to_num(a)) > MAX_COORDINATE)
+    if np.any(bad):
+        i = int(np.flatnonzero(bad)[0])
+        col = f"column {columns[i]!r}" if columns else f"column {i + 1 + offset}"
+        raise KeypointError(f"{path}: line {line}, {col}: {_cut(cells[i].strip())} is not a finite number within "
+                            f"+-{MAX_COORDINATE:g}")
+    return a
+
+
+def _read_csv(path: Path, text: str) -> _Raw:
+    lines = text.splitlines()
+    if not lines or not lines[0].strip():
+        raise KeypointError(f"{path}: empty file" if not text.strip() else f"{path}: line 1: no header (the first "
+                            "line must name the columns: Timestamp,HipCenterX,HipCenterY,HipCenterZ,...)")
+    first = lines[0]
+    delim = max(",;\t", key=first.count)
+    reader = csv.reader(lines, delimiter=delim)
+    try:
+        header = [h.strip().lstrip("\ufeff") for h in next(reader)]
+        points: dict[str, dict[str, int]] = {}
+        shown: dict[str, str] = {}
+        time_col, time_ms = None, False
+        for i, h in enumerate(header):
+            low = h.lower()
+            key = re.sub(r"[\s\-.]*[\[(]?\s*(ms|msec|milliseconds?)\s*[\])]?$", "", low).strip("_ ")
+            is_ms = key != low.strip("_ ") or low.endswith("_ms")
+            key = key.removesuffix("_ms")
+            if key in _TIME_NAMES or low in _TIME_NAMES:
+                if time_col is not None:
+                    raise KeypointError(f"{path}: line 1: two time columns, {header[time_col]!r} and {h!r}")
+                time_col, time_ms = i, is_ms
+                continue
+            m = _AXIS.match(h)
+            if m and m.group(1).strip():
+                base = _norm(m.group(1))
+                if not base:
+                    continue
+                axis = m.group(2).lower()
+                if axis in points.setdefault(base, {}):
+                    raise KeypointError(f"{path}: line 1: column {h!r} repeats point {m.group(1)!r}'s {axis}")
+                points[base][axis] = i
+                shown.setdefault(base, m.group(1).strip())
+        complete = {b: c for b, c in points.items() if len(c) == 3}
+        if not complete:
+            raise KeypointError(f"{path}: line 1: no point columns (a header names each point's x, y and z: "
+                                "HipCenterX,HipCenterY,HipCenterZ,...)")
+        order = list(complete)
+        cols = np.array([[complete[b][a] for a in "xyz"] for b in order], dtype=np.intp)
+        rows_pos: list[Array] = []
+        rows_t: list[float] = []
+        line_of: list[int] = []
+        width = len(header)
+        per = len(order)
+        for row in reader:
+            if not row or not any(c.strip() for c in row):
+                continue
+            ln = reader.line_num
+            if len(row) != width:
+                raise KeypointError(f"{path}: line {ln}: {len(row)} cells, the header names {width}")
+            _check_cells(path, (len(rows_pos) + 1) * per)
+            vals = _numbers(path, [row[c] for c in cols.ravel()], ln, [header[c] for c in cols.ravel()])
+            rows_pos.append(vals.reshape(per, 3))
+            if time_col is not None:
+                t = _numbers(path, [row[time_col]], ln, [header[time_col]])[0]
+                if math.isnan(t):
+                    raise KeypointError(f"{path}: line {ln}, column {header[time_col]!r}: no time; give --rate HZ "
+                                        "to ignore the file's times")
+                rows_t.append(t)
+            line_of.append(ln)
+    except csv.Error as exc:
+        raise KeypointError(f"{path}: line {reader.line_num}: {_cut(exc)}") from None
+    if not rows_pos:
+        raise KeypointError(f"{path}: no frames after the header")
+    times = None
+    if time_col is not None:
+        times = np.array(rows_t)
+        if not time_ms and "ms" not in header[time_col].lower() and len(times) > 1:
+            steps = np.diff(times)
+            if np.all(steps > 0) and float(np.median(steps)) >= 1.0:  # a step of a second or more: milliseconds
+                time_ms = True
+        if time_ms:
+            times = times / 1000.0
+    return _Raw(np.stack(rows_pos), tuple(shown[b] for b in order), times, line_of)
+
+
+def _read_table(path: Path, text: str) -> _Raw:
+    layout = None
+    data: list[tuple[int, list[str]]] = []
+    for ln, line in enumerate(text.splitlines(), 1):
+        s = line.strip()
+        if not s:
+            continue
+        if s.startswith("#"):
+            m = re.match(r"#\s*layout\s*[:=]\s*(\S+)", s, re.IGNORECASE)
+            if m and not data and layout is None:
+                layout = m.group(1).lower()
+                if layout not in LAYOUTS:
+                    raise KeypointError(f"{path}: line {ln}: unknown layout {_cut(m.group(1))!r}; layouts: "
+                                        f"{', '.join(LAYOUTS)}")
+            continue
+        data.append((ln, s.split()))
+        if len(data) * 3 > 3 * MAX_JOINT_FRAMES + 3:
+            _check_cells(path, MAX_JOINT_FRAMES + 1)
+    if not data:
+        raise KeypointError(f"{path}: empty file (no numbers)")
+    counts = {len(c) for _, c in data}
+    if layout is None:
+        n = len(data[0][1])
+        if counts == {4}:
+            layout = "msr-action3d"
+        elif counts == {61} and re.fullmatch(r"\d+", data[0][1][0]):
+            layout = "utkinect"
+        else:
+            raise KeypointError(f"{path}: line 1: cannot tell the table's layout ({n} numbers on line "
+                                f"{data[0][0]}): declare it on the first line, '# layout: NAME' "
+                                f"({', '.join(LAYOUTS)})")
+    if layout == "msr-action3d":
+        for ln, c in data:
+            if len(c) != 4:
+                raise KeypointError(f"{path}: line {ln}: {len(c)} numbers, the msr-action3d layout has 4 a line "
+                                    "(x y z confidence)")
+        if len(data) % len(MSR_ORDER):
+            raise KeypointError(f"{path}: line {data[-1][0]}: {len(data)} point lines, not a whole number of "
+                                f"{len(MSR_ORDER)}-point frames (msr-action3d layout)")
+        _check_cells(path, len(data))
+        vals = np.stack([_numbers(path, c[:3], ln, None) for ln, c in data])
+        k = KEYPOINT_PRESETS["kinect-v1"]
+        pos = vals.reshape(-1, len(MSR_ORDER), 3)[:, [MSR_ORDER.index(n) for n in k.names]]
+        return _Raw(pos, k.names, None, [data[i][0] for i in range(0, len(data), len(MSR_ORDER))],
+                    skeleton=_skeleton(path, k), rate=15.0)
+    timed = layout in ("utkinect", "time-rows")
+    width = data[0][1]
+    for ln, c in data:
+        if len(c) != len(width):
+            raise KeypointError(f"{path}: line {ln}: {len(c)} numbers, line {data[0][0]} has {len(width)}")
+    per = len(width) - (1 if timed else 0)
+    if per <= 0 or per % 3:
+        raise KeypointError(f"{path}: line {data[0][0]}: {len(width)} numbers: the {layout} layout needs "
+                            f"{'a time then ' if timed else ''}x y z for each point")
+    _check_cells(path, len(data) * (per // 3))
+    vals = np.stack([_numbers(path, c, ln, None) for ln, c in data])
+    lines = [ln for ln, _ in data]
+    times = None
+    if timed:
+        times = vals[:, 0]
+        if np.any(np.isnan(times)):
+            i = int(np.flatnonzero(np.isnan(times))[0])
+            raise KeypointError(f"{path}: line {lines[i]}, column 1: no time; give --rate HZ to ignore the file's times")
+        vals = vals[:, 1:]
+    pos = vals.reshape(len(data), per // 3, 3)
+    if layout == "utkinect":
+        if per // 3 != 20:
+            raise KeypointError(f"{path}: line {data[0][0]}: {per // 3} points, the utkinect layout has 20")
+        assert times is not None
+        repeat = np.concatenate([[False], np.diff(times) == 0])
+        keep = ~repeat
+        k = KEYPOINT_PRESETS["kinect-v1"]
+        return _Raw(pos[keep], k.names, times[keep] / 30.0, [ln for ln, r in zip(lines, keep) if r],
+                    skeleton=_skeleton(path, k), repeats=int(repeat.sum()))
+    return _Raw(pos, None, times, lines)
+
+
+def _npy_header(path: Path, fh) -> tuple[tuple[int, ...], np.dtype]:  # type: ignore[no-untyped-def]
+    fmt = np.lib.format
+    try:
+        version = fmt.read_magic(fh)
+        shape, _, dtype = fmt.read_array_header_1_0(fh) if version == (1, 0) else fmt.read_array_header_2_0(fh)
+    except (ValueError, OSError, EOFError, SyntaxError, TypeError) as exc:
+        raise KeypointError(f"{path}: not a .npy array: {_cut(exc)}") from None
+    return tuple(int(x) for x in shape), dtype
+
+
+def _read_npy(path: Path) -> _Raw:
+    names = None
+    times = None
+    try:
+        if path.suffix.lower() == ".npy":
+            with open(path, "rb") as fh:
+                shape, dtype = _npy_header(path, fh)
+            key = None
+            headers = {None: (shape, dtype)}
+        else:
+            with zipfile.ZipFile(path) as zf:
+                members = [m for m in zf.namelist() if m.endswith(".npy")]
+                headers = {}
+                for m in members:
+                    with zf.open(m) as fh:
+                        headers[m[:-4]] = _npy_header(path, fh)
+            arrays = [k for k, (s, _) in headers.items() if len(s) == 3]
+            key = "positions" if "positions" in headers else (arrays[0] if len(arrays) == 1 else None)
+            if key is None:
+                raise KeypointError(f"{path}: no 'positions' array (T, J, 3) among {', '.join(map(str, headers)) or 'none'}")
+            shape, dtype = headers[key]
+    except (zipfile.BadZipFile, OSError) as exc:
+        raise KeypointError(f"{path}: not a .npz archive: {_cut(exc)}") from None
+    if len(shape) != 3 or shape[2] != 3:
+        raise KeypointError(f"{path}: positions of shape {shape}; the shape must be (frames, points, 3)")
+    if dtype.kind not in "fiu":
+        raise KeypointError(f"{path}: positions of dtype {dtype}; numbers are needed")
+    _check_cells(path, shape[0] * shape[1])
+    if shape[0] == 0 or shape[1] == 0:
+        raise KeypointError(f"{path}: no frames (shape {shape})")
+    try:
+        with np.load(path, allow_pickle=False) as loaded:
+            arr = loaded if key is None else loaded[key]
+            if key is not None:
+                if "times" in headers:
+                    ts, tdt = headers["times"]
+                    if ts != (shape[0],) or tdt.kind not in "fiu":
+                        raise KeypointError(f"{path}: 'times' of shape {ts} and dtype {tdt}; ({shape[0]},) numbers needed")
+                    times = np.asarray(loaded["times"], dtype=np.float64)
+                if "joints" in headers:
+                    js, jdt = headers["joints"]
+                    if js != (shape[1],) or jdt.kind != "U":
+                        raise KeypointError(f"{path}: 'joints' of shape {js} and dtype {jdt}; ({shape[1]},) names needed")
+                    names = tuple(str(x) for x in loaded["joints"])
+            pos = np.asarray(arr, dtype=np.float64)
+    except KeypointError:
+        raise
+    except (ValueError, OSError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+        raise KeypointError(f"{path}: cannot read the array: {_cut(str(exc).splitlines()[0] if str(exc) else exc)}") from None
+    if pos.shape != shape:
+        raise KeypointError(f"{path}: positions of shape {pos.shape}; expected {shape}")
+    bad = np.isinf(pos) | (np.abs(np.nan_to_num(pos)) > MAX_COORDINATE)
+    if np.any(bad):
+        f, j, a = (int(x) for x in np.argwhere(bad)[0])
+        raise KeypointError(f"{path}: frame {f}, point {j}, {'xyz'[a]}: {pos[f, j, a]!r} is not a finite number "
+                            f"within +-{MAX_COORDINATE:g}")
+    if times is not None:
+        badt = ~np.isfinite(times) | (np.abs(np.nan_to_num(times)) > MAX_COORDINATE)
+        if np.any(badt):
+            raise KeypointError(f"{path}: times[{int(np.flatnonzero(badt)[0])}]: not a finite number within "
+                                f"+-{MAX_COORDINATE:g}")
+    return _Raw(pos, names, times, np.arange(shape[0]), row_word="frame")
+
+
+def _read_raw(path: Path) -> _Raw:
+    suffix = path.suffix.lower()
+    if not path.is_file():
+        raise KeypointError(f"{path}: no such file")
+    if suffix in (".npy", ".npz"):
+        return _read_npy(path)
+    size = path.stat().st_size
+    limit = 64 * (3 * MAX_JOINT_FRAMES + MAX_JOINT_FRAMES)  # 64 characters a number at most, times and all
+    if size > limit:
+        raise KeypointError(f"{path}: {size:,} bytes, more than a file of {MAX_JOINT_FRAMES:,} frames x points "
+                            "(MAX_JOINT_FRAMES) can hold; split the recording")
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = path.read_bytes()[: exc.start].count(b"\n") + 1
+        raise KeypointError(f"{path}: line {line}: not UTF-8 text") from None
+    if "\x00" in text:
+        line = text[: text.index("\x00")].count("\n") + 1
+        raise KeypointError(f"{path}: line {line}: a NUL character: not a text table")
+    if not text.strip():
+        raise KeypointError(f"{path}: empty file")
+    if suffix == ".csv":
+        return _read_csv(path, text)
+    return _read_table(path, text)
+
+
+# ------------------------------------------------------------------------------------------------ assembling
+
+def _needed(sk: _Skeleton, body: Body, partial: bool) -> list[tuple[str, str]]:
+    """``(motive joint, point)`` pairs the file must have: every mapped joint :func:`required_joints` lists."""
+    req = set(required_joints(body))
+    out = []
+    for j, cands in sk.mapping.joints.items():
+        if j in req and not partial:
+            out.append((j, cands[0]))
+    return out
+
+
+def _assemble(path: Path, raw: _Raw, sk: _Skeleton, body: Body, partial: bool) -> tuple[tuple[str, ...], Array]:
+    """The file's points named and completed with the skeleton's derived points, ``(names, (N, J, 3))``."""
+    J = raw.positions.shape[1]
+    if raw.names is not None:
+        names = raw.names
+    elif sk.names is not None:
+        if len(sk.names) != J:
+            raise KeypointError(f"{path}: {J} points a frame, skeleton {sk.name!r} has {len(sk.names)}; give the "
+                                "matching --skeleton")
+        names = sk.names
+    else:
+        raise KeypointError(f"{path}: the file does not name its points and the mapping {sk.name!r} has no "
+                            "'points' list giving their order")
+    index = {}
+    for i, n in enumerate(names):
+        index.setdefault(_norm(n), i)
+    pos = raw.positions
+    extra_names, extra = [], []
+    for d, src in sk.derived.items():
+        if all(_norm(s) in index for s in src):
+            extra_names.append(d)
+            extra.append(pos[:, [index[_norm(s)] for s in src]].mean(axis=1))
+    if extra:
+        pos = np.concatenate([pos, np.stack(extra, axis=1)], axis=1)
+        names = tuple(names) + tuple(extra_names)
+        for i, n in enumerate(extra_names, J):
+            index.setdefault(_norm(n), i)
+    missing = []
+    for j, point in _needed(sk, body, partial):
+        if not any(_norm(c) in index for c in sk.mapping.joints[j]):
+            missing.append((j, point))
+    if missing:
+        j, point = missing[0]
+        src = sk.derived.get(point)
+        want = src if src else (point,)
+        absent = [w for w in want if _norm(w) not in index]
+        close = difflib.get_close_matches(absent[0], list(names), n=1, cutoff=0.6)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        where = f"{path}: line 1: no columns " if raw.row_word == "line" and raw.names is not None else f"{path}: no "
+        cols = f" ({absent[0]}X, {absent[0]}Y, {absent[0]}Z)" if raw.names is not None and raw.row_word == "line" else ""
+        more = f" (and {len(missing) - 1} more joints)" if len(missing) > 1 else ""
+        raise KeypointError(f"{where}point {absent[0]!r}{cols} for motive joint {j!r} of skeleton {sk.name!r}{more}"
+                            f"{hint}; give the right --skeleton or a mapping (--partial carries missing joints rigidly)")
+    return tuple(names), pos
+
+
+def _level(pos: Array, names: tuple[str, ...], mapping: SkeletonMapping) -> Array:
+    """Positions turned so that the recording's median torso (base joint to neck) points along ``+y``."""
+    from .retarget import swing  # noqa: PLC0415
+    from .. import rotation as R  # noqa: PLC0415
+
+    index = {_norm(n): i for i, n in enumerate(names)}
+
+    def point(joint: str) -> int | None:
+        return next((index[_norm(c)] for c in mapping.joints.get(joint, ()) if _norm(c) in index), None)
+
+    lo = point("hip")
+    hi = next((p for p in (point("neck"), point("head"), point("spine")) if p is not None), None)
+    if lo is None or hi is None:
+        return pos
+    d = pos[:, hi] - pos[:, lo]
+    n = np.linalg.norm(d, axis=-1)
+    ok = n > 1e-9
+    if not np.any(ok):
+        return pos
+    up = np.median(d[ok] / n[ok, None], axis=0)
+    if np.linalg.norm(up) < 1e-9:
+        return pos
+    q = swing(up / np.linalg.norm(up), np.array([0.0, 1.0, 0.0]))
+    return R.rotate(q, pos)
+
+
+def read_keypoint_positions(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | KeypointPreset | None" = None,
+                            rate: float | None = None, *, body: Body | None = None, partial: bool = False) -> Keypoints:
+    """A keypoint file's points, levelled and resampled onto a regular grid (module docs), not yet retargeted.
+
+    Emits one :class:`KeypointWarning` when frames were dropped. Raises
+    :class:`KeypointError` (one line naming the file and row) for every bad file.
+    """
+    p = Path(path)
+    body = default_body() if body is None else body
+    if rate is not None:
+        if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not math.isfinite(rate) or rate <= 0:
+            raise KeypointError(f"{p}: rate must be a positive number of frames per second, got {_cut(rate)!r}")
+        if 1.0 / rate < MIN_FRAME_TIME:
+            raise KeypointError(f"{p}: rate {rate:g} Hz is above {1 / MIN_FRAME_TIME:g} Hz (a frame time below "
+                                f"MIN_FRAME_TIME, {MIN_FRAME_TIME:g} s)")
+    raw = _read_raw(p)
+    sk = _skeleton(p, skeleton)
+    if raw.skeleton is not None:
+        if sk is not None and sk.name != raw.skeleton.name and not (sk.names is None and raw.names is not None):
+            raise KeypointError(f"{p}: this layout holds {raw.skeleton.name} points; --skeleton {sk.name} does not fit")
+        sk = sk or raw.skeleton
+    if sk is None:
+        sk = _detect(p, raw.names) if raw.names is not None else _by_count(p, raw.positions.shape[1], "frames of")
+    names, pos = _assemble(p, raw, sk, body, partial)
+    N = pos.shape[0]
+    used = sorted({i for cands in sk.mapping.joints.values() for c in cands[:1]
+                   for i, n in enumerate(names) if _norm(n) == _norm(c)})
+    u = pos[:, used]
+    lost = np.any(np.isnan(u), axis=(1, 2)) | np.all(np.nan_to_num(u) == 0.0, axis=(1, 2))
+    word = raw.row_word
+    rows = np.asarray(raw.rows)
+    # the times each frame was taken at
+    if rate is not None:
+        t = np.arange(N) / float(rate)
+        grid_rate = float(rate)
+    elif raw.times is not None:
+        t = raw.times
+        steps = np.diff(t)
+        bad = np.flatnonzero(~(steps >= MIN_FRAME_TIME))
+        if len(bad):
+            i = int(bad[0]) + 1
+            why = ("does not increase" if steps[i - 1] <= 0 else
+                   f"is only {steps[i - 1]:.3g} s after the previous (less than MIN_FRAME_TIME, {MIN_FRAME_TIME:g} s)")
+            raise KeypointError(f"{p}: {word} {rows[i]}: time {t[i]:.6g} s {why}; times must strictly increase: give "
+                                "--rate HZ (rate=) to ignore the file's times")
+        grid_rate = 1.0 / float(np.median(steps)) if len(steps) else sk.rate
+    else:
+        grid_rate = raw.rate or sk.rate
+        t = np.arange(N) / grid_rate
+    keep = ~lost
+    if not np.any(keep):
+        raise KeypointError(f"{p}: no frame holds a skeleton: all {N} frames are lost (every point zero or NaN)")
+    dropped = int(np.sum(lost)) + raw.repeats
+    if dropped:
+        repeats = f", {raw.repeats} repeating a frame number" if raw.repeats else ""
+        warnings.warn(KeypointWarning(f"{p}: dropped {dropped} of {N + raw.repeats} frames where the skeleton was "
+                                      f"lost (every point zero or NaN){repeats}"), stacklevel=2)
+    tk, pk = t[keep], pos[keep]
+    duration = float(tk[-1] - tk[0])
+    n = int(math.floor(duration * grid_rate + 1e-6)) + 1
+    _check_cells(p, n * pos.shape[1])
+    grid = np.arange(n) / grid_rate
+    if len(tk) == 1:
+        out = pk[:1].copy()
+        grid = np.zeros(1)
+    else:
+        x = tk - tk[0]
+        i = np.clip(np.searchsorted(x, grid, side="right") - 1, 0, len(x) - 2)
+        w = np.clip((grid - x[i]) / (x[i + 1] - x[i]), 0.0, 1.0)[:, None, None]
+        out = pk[i] * (1.0 - w) + pk[i + 1] * w
+    out = np.nan_to_num(out)  # points the mapping does not use may be NaN: zero them
+    out = _level(out, names, sk.mapping)
+    return Keypoints(names, out, grid, replace(sk.mapping, up="y"), grid_rate, dropped, N + raw.repeats)
+
+
+def trajectory_from_keypoints(kp: Keypoints, body: Body | None = None, *, face_forward: bool = True,
+                              partial: bool = False, path: str | os.PathLike[str] = "") -> KeypointTrajectory:
+    """Keypoints already read, retargeted onto ``body`` (default body) as a trajectory, without fitting."""
+    try:
+        r = retarget_positions(kp.positions, kp.names, kp.times, kp.mapping, body, face_forward=face_forward,
+                               partial=partial, dropped_frames=kp.dropped_frames)
+    except IncompleteMappingError as exc:
+        raise KeypointError(f"{path}: {str(exc).replace('partial=True, --partial', '--partial')}") from None
+    except ValueError as exc:
+        raise KeypointError(f"{path}: {exc}") from None
+    g, pos = forward_kinematics(r.body, r.local, r.root_positions)
+    return KeypointTrajectory(r.times, r.body.joints, r.local, g, pos, r.body, SuperMovement(()),
+                              unknown_twist=r.unknown_twist, dropped_frames=r.dropped_frames, retargeted=r)
+
+
+def read_keypoints(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | KeypointPreset | None" = None,
+                   rate: float | None = None, body: Body | None = None, *, face_forward: bool = True,
+                   partial: bool = False) -> KeypointTrajectory:
+    """Read a 3D keypoint file and retarget it onto ``body`` as a trajectory, without fitting.
+
+    What :func:`~motive.mocap.load_trajectory` returns for a BVH, with the
+    points' limits on it (:class:`KeypointTrajectory`).
+
+    Parameters
+    ----------
+    path : str or PathLike
+        A ``.csv``, ``.txt``, ``.npy`` or ``.npz`` file (module docs).
+    skeleton : str, path, mapping or preset, optional
+        ``kinect-v1``, ``kinect-v2``, ``mediapipe-pose``, ``coco-17``,
+        ``h36m-17``, or a mapping file / dict; default: detected from the
+        header's names, the layout, or the number of points.
+    rate : float, optional
+        Frames per second: the file's frames are taken ``1/rate`` apart and
+        its times ignored. Default: the file's times, resampled at their
+        median rate.
+    body : Body, optional
+        Default :func:`motive.body.default_body`.
+    face_forward, partial
+        As :func:`~motive.mocap.retarget.retarget_positions`.
+
+    Returns
+    -------
+    KeypointTrajectory
+
+    Raises
+    ------
+    KeypointError
+        One line naming the file and the line, column or point at fault.
+    """
+    body = default_body() if body is None else body
+    kp = read_keypoint_positions(path, skeleton, rate, body=body, partial=partial)
+    return trajectory_from_keypoints(kp, body, face_forward=face_forward, partial=partial, path=path)
