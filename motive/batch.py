@@ -208,7 +208,7 @@ def run_job(job: Job) -> dict[str, Any]:
 
         o = job.options
         # strict unless options["lenient"], as every command reads a .bvh; options["partial"] as retarget_bvh
-        reading = {"strict": not o.get("lenient"), "partial": bool(o.get("partial"))}
+        reading = {"strict": not o.get("lenient"), "partial": bool(o.get("partial")), "rate": o.get("rate")}
         if job.task == "classify":  # from the trajectory, without fitting
             result: dict[str, Any] = classify_capture(load_trajectory(job.path, o.get("skeleton"), **reading),
                                                       o.get("classes"), bool(o.get("spans")))

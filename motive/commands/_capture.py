@@ -1,4 +1,5 @@
-"""A ``.bvh`` file on the command line: one way to read it, map it and report its problems.
+"""A capture on the command line (a ``.bvh``, or a 3D keypoint file: ``.csv``, ``.txt``, ``.npy``, ``.npz``):
+one way to tell its kind (:func:`capture_kind`), read it, map it and report its problems.
 
 Every command that reads a capture (``import``, ``export-bvh``, the viewing
 commands through :mod:`._resolve`, ``classify`` and ``find``) takes
@@ -15,7 +16,57 @@ from typing import Any
 
 from ..cli import CommandError, warn
 
-__all__ = ["add_capture_arguments", "capture_error", "read_capture", "read_trajectory"]
+__all__ = ["add_capture_arguments", "capture_error", "capture_kind", "rate_of", "read_capture", "read_keypoint_file",
+           "read_trajectory"]
+
+
+def capture_kind(path: Path | str) -> str | None:
+    """``"bvh"``, ``"keypoints"`` or ``None`` (not a capture): the one place a command tells a capture by suffix and
+    content (:func:`motive.mocap.keypoints.keypoint_kind`)."""
+    from ..mocap.keypoints import keypoint_kind  # noqa: PLC0415
+
+    return keypoint_kind(path)
+
+
+def rate_of(args: argparse.Namespace | None) -> float | None:
+    """``--rate HZ`` as a number (``None`` when not given); a value that is not a positive number is one line."""
+    text = getattr(args, "rate_hz", None)
+    if text is None:
+        return None
+    try:
+        rate = float(text)
+    except ValueError:
+        raise CommandError(f"--rate: not a number: {str(text)[:80]!r}") from None
+    if not (rate > 0) or rate == float("inf"):
+        raise CommandError(f"--rate must be a positive number of frames per second, got {str(text)[:80]}")
+    return rate
+
+
+def read_keypoint_file(path: Path | str, args: argparse.Namespace | None = None) -> Any:
+    """A 3D keypoint file as a :class:`~motive.mocap.keypoints.KeypointTrajectory` on the default body.
+
+    ``--skeleton``, ``--rate`` and ``--partial`` from ``args``. Frames dropped
+    where the skeleton was lost are one ``motive: warning:`` line; every bad
+    file is one :class:`CommandError` line naming the file and row.
+    """
+    import warnings  # noqa: PLC0415
+
+    from ..mocap.keypoints import KeypointError, KeypointWarning, read_keypoints  # noqa: PLC0415
+
+    rate = rate_of(args)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", KeypointWarning)
+        try:
+            traj = read_keypoints(path, getattr(args, "skeleton", None), rate,
+                                  partial=getattr(args, "partial", False))
+        except KeypointError as exc:
+            raise capture_error(path, exc) from None
+    for w in caught:
+        if issubclass(w.category, KeypointWarning):
+            warn(" ".join(str(w.message).split()))
+        else:  # not ours: pass it on unchanged
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return traj
 
 
 def capture_error(path: Path | str, exc: Exception) -> CommandError:
@@ -61,11 +112,23 @@ def read_capture(path: Path, lenient: bool = False) -> tuple[Any, list[str]]:
     return bvh, notes
 
 
-def add_capture_arguments(p: argparse.ArgumentParser, prefix: str = "for a .bvh capture: ") -> None:
-    """``--skeleton``, ``--lenient`` and ``--partial``: how a command reads and maps a ``.bvh`` file."""
+def add_capture_arguments(p: argparse.ArgumentParser, prefix: str = "for a .bvh capture: ", *,
+                          rate: bool | str = True) -> None:
+    """``--skeleton``, ``--rate``, ``--lenient`` and ``--partial``: how a command reads and maps a capture.
+
+    ``rate``: ``False`` leaves ``--rate`` out (a command with its own); a
+    string is its help (a command whose ``--rate`` also means something else).
+    ``--rate`` is kept as text in ``args.rate_hz``; :func:`rate_of` reads it.
+    """
     p.add_argument("--skeleton", metavar="PRESET|MAPPING", default=None,
-                   help=f"{prefix}bandai, cmu, mixamo, or a .toml/.json file mapping motive joints to capture joints "
-                        "(default: detect)")
+                   help=f"{prefix}bandai, cmu, mixamo (.bvh), kinect-v1, kinect-v2, mediapipe-pose, coco-17, h36m-17 "
+                        "(3D keypoint files: .csv, .txt, .npy, .npz), or a .toml/.json file mapping motive joints to "
+                        "capture joints (default: detect)")
+    if rate:
+        p.add_argument("--rate", dest="rate_hz", metavar="HZ", default=None,
+                       help=rate if isinstance(rate, str) else
+                       "for a 3D keypoint file: its frames are HZ per second, ignoring the file's times "
+                       "(default: the file's times, resampled at their median rate)")
     p.add_argument("--lenient", action="store_true",
                    help=f"{prefix}read a file whose frame count disagrees with its data: take the complete frames it "
                         "holds, with a one-line warning (default: refuse it)")
@@ -75,7 +138,7 @@ def add_capture_arguments(p: argparse.ArgumentParser, prefix: str = "for a .bvh 
 
 
 def read_trajectory(path: Path | str, args: argparse.Namespace | None = None, bvh: Any = None) -> Any:
-    """A ``.bvh`` file as a :class:`~motive.kinematics.Trajectory` on the default body, without fitting.
+    """A ``.bvh`` (or 3D keypoint) file as a :class:`~motive.kinematics.Trajectory` on the default body, without fitting.
 
     What the recogniser reads (fitting simple movements is for import and
     storage). ``args`` supplies ``--skeleton``, ``--lenient`` and ``--partial``
@@ -84,7 +147,12 @@ def read_trajectory(path: Path | str, args: argparse.Namespace | None = None, bv
     again). Errors are one-line :class:`CommandError` s.
     """
     from ..mocap import trajectory_from_bvh  # noqa: PLC0415
+    from ..mocap.keypoints import KeypointTrajectory  # noqa: PLC0415
 
+    if isinstance(bvh, KeypointTrajectory):  # a keypoint file already read
+        return bvh
+    if bvh is None and capture_kind(path) == "keypoints":
+        return read_keypoint_file(path, args)
     if bvh is None:
         bvh, _ = read_capture(Path(path), getattr(args, "lenient", False))
     try:

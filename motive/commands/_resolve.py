@@ -29,7 +29,7 @@ from typing import Any, Callable
 
 from ..body import Body, Pose, default_body
 from ..cli import CommandError
-from ._capture import add_capture_arguments, capture_error, read_capture
+from ._capture import add_capture_arguments, capture_error, capture_kind, read_capture, read_keypoint_file
 from ._limits import add_max_samples, limit_error
 from ._source import entry_parts, read_toml
 
@@ -123,6 +123,14 @@ def _from_bvh(path: Path, args: argparse.Namespace) -> Resolved:
     """
     from ..mocap.retarget import retarget_bvh  # noqa: PLC0415
 
+    if capture_kind(path) == "keypoints":  # 3D keypoints: the trajectory read once, kept in ``bvh`` for the recogniser
+        if not path.is_file():
+            raise CommandError(f"{path}: no such file")
+        kt = read_keypoint_file(path, args)
+        ret = kt.retargeted
+        orientations, positions = ret.positions(in_place=True)
+        traj = CapturedTrajectory(ret.body, ret.times, orientations, positions)
+        return Resolved(path.stem, ret.body, None, "bvh", None, lambda rate: traj, kt)
     bvh, _ = read_capture(path, getattr(args, "lenient", False))
     try:
         ret = retarget_bvh(bvh, getattr(args, "skeleton", None), partial=getattr(args, "partial", False))
@@ -250,14 +258,15 @@ def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
     text = str(name_or_path)
     path = Path(text)
     initial = getattr(args, "initial", None)
-    if path.suffix.lower() == ".bvh":
+    if capture_kind(path):
         if initial is not None:
             raise CommandError(f"{path}: captured motion starts from its own first frame; --initial is for defined movements")
         return _from_bvh(path, args)
     if path.suffix.lower() == ".toml":
         resolved = _from_toml(path, args)
     elif path.suffix and path.exists():
-        raise CommandError(f"{path}: cannot show a {path.suffix} file; give a movement name, a .toml or a .bvh file")
+        raise CommandError(f"{path}: cannot show a {path.suffix} file; give a movement name, a .toml, a .bvh or a "
+                           "3D keypoint file (.csv, .txt, .npy, .npz)")
     else:
         lookup = _Lookup(args, example=text in EXAMPLES)
         entry = lookup.entry(text, "movement")
@@ -274,7 +283,8 @@ def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
     return resolved
 
 
-def add_movement_arguments(p: argparse.ArgumentParser, samples: str = "samples of a defined movement") -> None:
+def add_movement_arguments(p: argparse.ArgumentParser, samples: str = "samples of a defined movement", *,
+                           rate: bool | str = True) -> None:
     """The ``NAME|FILE`` argument and the options every viewing command takes.
 
     ``--initial POSE``, ``--db URL``, ``--max-samples N`` and, for a ``.bvh``
@@ -292,4 +302,4 @@ def add_movement_arguments(p: argparse.ArgumentParser, samples: str = "samples o
                    help="start from this pose (a library pose, a .toml file with one pose, or rest) instead of the movement's own")
     p.add_argument("--db", metavar="URL", default=None, help=DB_HELP)
     add_max_samples(p, samples)
-    add_capture_arguments(p)
+    add_capture_arguments(p, rate=rate)

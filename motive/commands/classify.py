@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any, Iterator
 
 from ..cli import CommandError, emit
-from ._capture import add_capture_arguments
+from ._capture import add_capture_arguments, capture_kind
 from ._limits import add_max_samples, limit_error
 from ._source import Source, read_toml, recogniser
 
@@ -93,7 +93,7 @@ def _inputs(args: argparse.Namespace, src: Source) -> Iterator[tuple[str, str, A
     initial = src.pose(args.initial) if args.initial else None
     for text in args.inputs:
         path = Path(text)
-        if path.suffix.lower() == ".bvh":
+        if capture_kind(path):  # a .bvh or a 3D keypoint file
             refuse_for_capture(path, args)
             yield text, "capture", path
             continue
@@ -108,7 +108,8 @@ def _inputs(args: argparse.Namespace, src: Source) -> Iterator[tuple[str, str, A
             if text in ("salute", "flagging_wave", "listing_3_2"):
                 found = (getattr(examples, text)(), None, None)
             else:
-                raise CommandError(f"no movement named {text!r} (give a library movement, a .toml or a .bvh file)")
+                raise CommandError(f"no movement named {text!r} (give a library movement, a .toml, a .bvh or a 3D "
+                                   "keypoint file)")
         mv, pose, body = found
         if isinstance(mv, SimpleMovement):
             raise CommandError(f"{text!r} is a simple movement (no joint): classify a super movement that applies it")
@@ -123,10 +124,14 @@ def _classify_one(clf: Any, name: str, kind: str, payload: Any, args: argparse.N
         if not payload.exists():
             raise CommandError(f"{payload}: no such file")
         traj = read_trajectory(payload, args)
+        source: dict = {"source": "bvh"}
+        if capture_kind(payload) == "keypoints":  # what the points could not say, and the frames lost
+            source = {"source": "keypoints", "dropped_frames": traj.dropped_frames,
+                      "unknown_twist": list(traj.unknown_twist)}
         if args.spans:
-            return {"input": name, "source": "bvh", "spans": [s.to_dict() for s in clf.find(traj)]}
+            return {"input": name, **source, "spans": [s.to_dict() for s in clf.find(traj)]}
         r = clf.classify(traj, explain=explain, near_misses=args.near_misses)
-        return {"input": name, "source": "bvh", **_result_dict(r, explain), "_result": r}
+        return {"input": name, **source, **_result_dict(r, explain), "_result": r}
     mv, pose, body = payload
     if getattr(args, "body_override", None) is not None:
         body = args.body_override

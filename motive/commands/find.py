@@ -24,7 +24,7 @@ from typing import Any
 
 from ..cli import CommandError, emit, warn
 
-from ._capture import add_capture_arguments
+from ._capture import add_capture_arguments, capture_kind
 from ._limits import add_max_samples, limit_error
 from ._source import Source, recogniser
 
@@ -54,7 +54,7 @@ def spans_of(rec: Any, names: list[str] | None, target: str, args: argparse.Name
     from .classify import toml_movements  # noqa: PLC0415
 
     path = Path(target)
-    if path.suffix.lower() == ".bvh":
+    if capture_kind(path):  # a .bvh or a 3D keypoint file
         from ._capture import read_trajectory  # noqa: PLC0415
 
         if not path.is_file():
@@ -73,7 +73,8 @@ def spans_of(rec: Any, names: list[str] | None, target: str, args: argparse.Name
     else:
         found = src.movement(target)
         if found is None:
-            raise CommandError(f"find: {target!r} is neither a .bvh file, a .toml file nor a library movement")
+            raise CommandError(f"find: {target!r} is neither a .bvh or 3D keypoint file, a .toml file nor a library "
+                               "movement")
         inputs = [(target, *found)]
     out = []
     for name, mv, pose, body in inputs:

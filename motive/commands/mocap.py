@@ -5,9 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Any
 
 from ..cli import CommandError, emit
-from ._capture import add_capture_arguments, capture_error, read_capture
+from ._capture import add_capture_arguments, capture_error, capture_kind, rate_of, read_capture
 from ._dbopts import db_options, open_library
 from ._limits import add_max_samples
 
@@ -18,7 +19,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         description="Read BVH files, carry them onto the default body (rest-pose alignment, facing +z, metres) and "
                     "fit every joint's track with simple movements within --tolerance degrees RMS. Prints the "
                     "error per joint; --store adds each fitted movement and its initial pose to the library.")
-    p.add_argument("files", nargs="+", metavar="FILE.bvh")
+    p.add_argument("files", nargs="+", metavar="FILE",
+                   help="a .bvh capture or a 3D keypoint file (.csv, .txt, .npy, .npz)")
     add_capture_arguments(p, "")
     p.add_argument("--tolerance", type=float, default=5.0, metavar="DEG", help="RMS error per joint to fit within (default 5)")
     p.add_argument("--max-steps", type=int, default=None, metavar="N", help="at most N simple movements per joint")
@@ -37,7 +39,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     e.add_argument("-o", "--output", required=True, metavar="FILE", help="the .bvh file to write")
     e.add_argument("--rate", type=float, default=30.0, metavar="HZ", help="frames per second (default 30)")
     e.add_argument("--scale", type=float, default=1.0, help="file units per metre (100 for centimetres; default 1)")
-    add_capture_arguments(e, "for a .bvh NAME: ")
+    add_capture_arguments(e, "for a .bvh NAME: ", rate=False)
     add_max_samples(e, "frames of a defined movement")
     e.set_defaults(func=run_export)
 
@@ -48,6 +50,27 @@ def _names(files: list[Path], name: str | None) -> list[str]:
     if len(files) == 1:
         return [name]
     return [f"{name}_{f.stem}" for f in files]
+
+
+def _import_keypoints(f: Path, args: argparse.Namespace, notes: dict) -> Any:
+    """A 3D keypoint file read, retargeted and fitted for ``motive import``; its warnings noted under ``f``."""
+    import warnings  # noqa: PLC0415
+
+    from ..cli import warn  # noqa: PLC0415
+    from ..mocap import KeypointError, KeypointWarning, capture_from_keypoints  # noqa: PLC0415
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", KeypointWarning)
+        try:
+            c = capture_from_keypoints(f, args.skeleton, tolerance_deg=args.tolerance, rate=rate_of(args), name=f.stem,
+                                       face_forward=not args.keep_facing, max_steps=args.max_steps,
+                                       min_duration=args.min_duration, partial=args.partial)
+        except KeypointError as exc:
+            raise capture_error(f, exc) from None
+    notes[f] = [" ".join(str(w.message).split()) for w in caught if issubclass(w.category, KeypointWarning)]
+    for line in notes[f]:
+        warn(line)
+    return c
 
 
 def run_import(args: argparse.Namespace) -> int:
@@ -67,6 +90,10 @@ def run_import(args: argparse.Namespace) -> int:
                disable=len(files) < 2 or not sys.stderr.isatty())
     notes: dict[Path, list[str]] = {}
     for f, n in bar:
+        if capture_kind(f) == "keypoints":  # 3D keypoints: --skeleton and --rate; a dropped-frames note is a warning
+            c = _import_keypoints(f, args, notes)
+            captures.append((f, n, c))
+            continue
         bvh, notes[f] = read_capture(f, args.lenient)
         try:
             c = capture_from_bvh(bvh, args.skeleton, tolerance_deg=args.tolerance, name=f.stem,

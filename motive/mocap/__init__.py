@@ -27,7 +27,7 @@ from .bvh import (
     read_bvh,
     write_bvh,
 )
-from .capture import Capture, capture_from_bvh, load_capture, load_trajectory, trajectory_from_bvh
+from .capture import Capture, capture_from_bvh, capture_from_keypoints, load_capture, load_trajectory, trajectory_from_bvh
 from .export import euler_zxy, export_bvh, movement_to_bvh, trajectory_to_bvh
 from .fuzz import fuzz_target
 from .keypoints import (
@@ -86,6 +86,7 @@ __all__ = [
     "fuzz_target",
     "decode_bvh",
     "retarget_positions",
+    "capture_from_keypoints",
     "read_keypoints",
     "read_keypoint_positions",
     "trajectory_from_keypoints",

@@ -1,6 +1,8 @@
 """One call from a BVH file to motive values: :func:`load_capture`.
 
-``load_capture`` reads the file, retargets it onto a body
+``load_capture`` reads the file (a BVH, or a 3D keypoint file:
+:mod:`motive.mocap.keypoints`, told apart by
+:func:`~motive.mocap.keypoints.keypoint_kind`), retargets it onto a body
 (:func:`~motive.mocap.retarget.retarget_bvh`), fits the tracks with simple
 movements (:func:`~motive.mocap.fit.fit_tracks`) and returns everything a
 viewer or a classifier needs as a :class:`Capture`.
@@ -19,10 +21,12 @@ from ..movement import SuperMovement
 from .bvh_parse import read_bvh
 from .bvh_types import BVH
 from .fit import FitReport, fit_tracks
+from .keypoints import keypoint_kind, read_keypoints
 from .presets import SkeletonMapping
 from .retarget import Retargeted, retarget_bvh
 
-__all__ = ["Capture", "load_capture", "capture_from_bvh", "load_trajectory", "trajectory_from_bvh"]
+__all__ = ["Capture", "load_capture", "capture_from_bvh", "capture_from_keypoints", "load_trajectory",
+           "trajectory_from_bvh"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,9 +69,13 @@ class Capture:
     def to_dict(self) -> dict:
         """Summary as plain data: name, skeleton, mapping, frames and the fit report."""
         r = self.retargeted
-        return {"name": self.name, "skeleton": r.skeleton, "frames": len(r.times), "frame_time": r.frame_time,
-                "duration": float(r.times[-1]) if len(r.times) else 0.0, "facing_deg": r.facing_deg,
-                "mapping": r.mapping, "unmapped": list(r.unmapped), "fit": self.report.to_dict()}
+        d = {"name": self.name, "skeleton": r.skeleton, "frames": len(r.times), "frame_time": r.frame_time,
+             "duration": float(r.times[-1]) if len(r.times) else 0.0, "facing_deg": r.facing_deg,
+             "mapping": r.mapping, "unmapped": list(r.unmapped), "fit": self.report.to_dict()}
+        if r.unknown_twist or r.dropped_frames:  # joint positions: what they could not say, and the frames lost
+            d["unknown_twist"] = list(r.unknown_twist)
+            d["dropped_frames"] = r.dropped_frames
+        return d
 
 
 def capture_from_bvh(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
@@ -102,13 +110,34 @@ def trajectory_from_bvh(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | 
 
 
 def load_trajectory(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
-                    body: Body | None = None, *, strict: bool = False, **options) -> Trajectory:
-    """Read a BVH file and retarget it onto ``body`` as a trajectory, without fitting.
+                    body: Body | None = None, *, strict: bool = False, rate: float | None = None, **options) -> Trajectory:
+    """Read a BVH or 3D keypoint file and retarget it onto ``body`` as a trajectory, without fitting.
 
-    ``strict`` as in :func:`load_capture`; ``options``: ``face_forward``,
-    ``partial`` (:func:`trajectory_from_bvh`).
+    ``strict`` as in :func:`load_capture` (BVH only); ``rate`` (keypoint files
+    only: :func:`~motive.mocap.keypoints.read_keypoints`); ``options``:
+    ``face_forward``, ``partial`` (:func:`trajectory_from_bvh`).
     """
+    if keypoint_kind(path) == "keypoints":
+        return read_keypoints(path, skeleton, rate, body, **options)
     return trajectory_from_bvh(read_bvh(Path(path), strict=strict), skeleton, body, **options)
+
+
+def capture_from_keypoints(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
+                           body: Body | None = None, tolerance_deg: float = 5.0, *, rate: float | None = None,
+                           name: str = "", face_forward: bool = True, max_steps: int | None = None,
+                           min_duration: float = 0.0, report: bool = True, partial: bool = False) -> Capture:
+    """:func:`load_capture` for a 3D keypoint file (:func:`~motive.mocap.keypoints.read_keypoints`).
+
+    The fitted movement cannot know what the points do not give: the joints of
+    :attr:`~motive.mocap.retarget.Retargeted.unknown_twist` keep their placeholder twist.
+    """
+    t = read_keypoints(path, skeleton, rate, body, face_forward=face_forward, partial=partial)
+    r = t.retargeted
+    assert r is not None
+    ft = r.frame_time if r.frame_time > 0 else 1.0 / 30.0
+    fit = fit_tracks(r.local, r.fitted_joints, ft, r.body, tolerance_deg=tolerance_deg, max_steps=max_steps,
+                     min_duration=min_duration, name=name, report=report)
+    return Capture(r.body, fit.movement, fit.initial, fit.report, _trajectory(r, fit.movement), r, name)
 
 
 def load_capture(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
@@ -118,7 +147,9 @@ def load_capture(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str]
     Parameters
     ----------
     path : str or PathLike
-        A ``.bvh`` file.
+        A ``.bvh`` file, or a 3D keypoint file (``.csv``, ``.txt``, ``.npy``,
+        ``.npz``: :func:`~motive.mocap.keypoints.read_keypoints`, which takes
+        ``rate=`` among the options).
     skeleton : str, path, mapping or SkeletonMapping, optional
         Preset name (``bandai``, ``cmu``, ``mixamo``), mapping file or dict;
         default: detected from the joint names.
@@ -143,5 +174,8 @@ def load_capture(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str]
     Capture
     """
     p = Path(path)
+    if keypoint_kind(p) == "keypoints":
+        return capture_from_keypoints(p, skeleton, body, tolerance_deg, name=p.stem, **options)
+    options.pop("rate", None)
     bvh = read_bvh(p, strict=strict)
     return capture_from_bvh(bvh, skeleton, body, tolerance_deg, name=p.stem, **options)

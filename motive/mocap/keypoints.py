@@ -721,9 +721,11 @@ def read_keypoint_positions(path: str | os.PathLike[str], skeleton: "str | os.Pa
         raise KeypointError(f"{p}: no frame holds a skeleton: all {N} frames are lost (every point zero or NaN)")
     dropped = int(np.sum(lost)) + raw.repeats
     if dropped:
-        repeats = f", {raw.repeats} repeating a frame number" if raw.repeats else ""
-        warnings.warn(KeypointWarning(f"{p}: dropped {dropped} of {N + raw.repeats} frames where the skeleton was "
-                                      f"lost (every point zero or NaN){repeats}"), stacklevel=2)
+        parts = [f"{int(np.sum(lost))} where the skeleton was lost (every point zero or NaN)"] if np.any(lost) else []
+        if raw.repeats:
+            parts.append(f"{raw.repeats} repeating the previous row's frame number")
+        warnings.warn(KeypointWarning(f"{p}: dropped {dropped} of {N + raw.repeats} frames: {', '.join(parts)}"),
+                      stacklevel=2)
     tk, pk = t[keep], pos[keep]
     duration = float(tk[-1] - tk[0])
     n = int(math.floor(duration * grid_rate + 1e-6)) + 1
