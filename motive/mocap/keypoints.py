@@ -524,9 +524,10 @@ def _read_npy(path: Path) -> _Raw:
     if shape[0] == 0 or shape[1] == 0:
         raise KeypointError(f"{path}: no frames (shape {shape})")
     try:
-        with np.load(path, allow_pickle=False) as loaded:
-            arr = loaded if key is None else loaded[key]
-            if key is not None:
+        if key is None:
+            pos = np.asarray(np.load(path, allow_pickle=False), dtype=np.float64)
+        else:
+            with np.load(path, allow_pickle=False) as loaded:
                 if "times" in headers:
                     ts, tdt = headers["times"]
                     if ts != (shape[0],) or tdt.kind not in "fiu":
@@ -537,7 +538,7 @@ def _read_npy(path: Path) -> _Raw:
                     if js != (shape[1],) or jdt.kind != "U":
                         raise KeypointError(f"{path}: 'joints' of shape {js} and dtype {jdt}; ({shape[1]},) names needed")
                     names = tuple(str(x) for x in loaded["joints"])
-            pos = np.asarray(arr, dtype=np.float64)
+                pos = np.asarray(loaded[key], dtype=np.float64)
     except KeypointError:
         raise
     except (ValueError, OSError, EOFError, zipfile.BadZipFile, KeyError) as exc:
@@ -705,7 +706,7 @@ def read_keypoint_positions(path: str | os.PathLike[str], skeleton: "str | os.Pa
     elif raw.times is not None:
         t = raw.times
         steps = np.diff(t)
-        bad = np.flatnonzero(~(steps >= MIN_FRAME_TIME))
+        bad = np.flatnonzero(~(steps >= MIN_FRAME_TIME * (1.0 - 1e-9)))  # round-off of a time column in decimals
         if len(bad):
             i = int(bad[0]) + 1
             why = ("does not increase" if steps[i - 1] <= 0 else

@@ -1,0 +1,553 @@
+"""3D keypoint files as captures (issue 20, point 1; issue 23's time-stamp check): formats, presets, time, errors."""
+
+from __future__ import annotations
+
+import os
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from motive import axis, linear, quat, simple, super_movement
+from motive import rotation as R
+from motive.body import default_body
+from motive.kinematics import sample
+from motive.mocap import (
+    KEYPOINT_PRESETS,
+    KeypointError,
+    KeypointTrajectory,
+    KeypointWarning,
+    load_capture,
+    load_trajectory,
+    read_keypoint_positions,
+    read_keypoints,
+    retarget_bvh,
+)
+from motive.mocap.keypoints import MAX_JOINT_FRAMES, MIN_FRAME_TIME, MSR_ORDER
+from motive.resources import LIBRARY_DIR
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = Path(os.environ["MOTIVE_SHARED_DATA"]) if os.environ.get("MOTIVE_SHARED_DATA") else ROOT.parent / "shared" / "data"
+BODY = default_body()
+K1 = KEYPOINT_PRESETS["kinect-v1"]
+
+#: kinect-v1 point -> motive joint (the preset's own mapping, inverted)
+K1_JOINT = {v[0]: k for k, v in K1.mapping.joints.items()}
+
+
+def _raise(angle: float = 2.8) -> np.ndarray:
+    """The default body raising its right arm forward and up, sampled at 30 Hz: ``(times, positions (T, J, 3))``."""
+    mv = super_movement({"right_shoulder": [simple(quat(angle, axis(-1, 0, 0)), linear(), 1.5)]})
+    times = np.arange(0.0, 3.0, 1 / 30)
+    return times, sample(mv, BODY, times).positions
+
+
+TIMES, TRUTH = _raise()
+
+
+def camera(p: np.ndarray, tilt_deg: float = 15.0) -> np.ndarray:
+    """Body-frame positions as a Kinect sees them: the subject facing the camera (``-z``), 2.5 m away, the
+    camera looking down by ``tilt_deg`` (right-handed, ``y`` up, ``z`` away from the camera)."""
+    c = p.copy()
+    c[..., 0] *= -1.0
+    c[..., 2] *= -1.0
+    c = R.rotate(R.quat(np.radians(tilt_deg), np.array([1.0, 0.0, 0.0])), c)
+    return c + np.array([0.1, -0.3, 2.5])
+
+
+def kinect_points(p: np.ndarray = TRUTH) -> np.ndarray:
+    """``(T, 20, 3)`` in kinect-v1 order, camera space."""
+    c = camera(p)
+    return c[:, [BODY.index(K1_JOINT[n]) for n in K1.names]]
+
+
+def write_csv(path: Path, pts: np.ndarray, times: np.ndarray | None = TIMES, time_name: str = "Timestamp",
+              scale: float = 1000.0, names: tuple[str, ...] = K1.names) -> Path:
+    head = ([time_name] if times is not None else []) + [f"{n}{a}" for n in names for a in "XYZ"]
+    lines = [",".join(head)]
+    for i in range(len(pts)):
+        cells = ([f"{times[i] * scale:.6f}"] if times is not None else []) + [f"{x:.6f}" for x in pts[i].ravel()]
+        lines.append(",".join(cells))
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _err(traj, truth: np.ndarray = TRUTH) -> float:
+    """Largest distance of a joint from the truth (both with the base at the same place at frame 0)."""
+    a = traj.positions - traj.positions[:1, :1]
+    b = truth[: len(a)] - truth[:1, :1]
+    return float(np.abs(a - b).max())
+
+
+@pytest.fixture(scope="module")
+def rec():
+    from motive.recognition import Recogniser
+
+    return Recogniser(LIBRARY_DIR)
+
+
+# -------------------------------------------------------------------------- formats
+
+def test_kinect_v1_csv_raise_classifies_back_as_the_raise(tmp_path, rec) -> None:
+    f = write_csv(tmp_path / "raise.csv", kinect_points())
+    traj = read_keypoints(f, "kinect-v1")
+    assert isinstance(traj, KeypointTrajectory)
+    assert len(traj.times) == len(TIMES) and np.allclose(np.diff(traj.times), 1 / 30, atol=1e-6)
+    assert _err(traj) < 0.01  # the camera's tilt and facing undone
+    assert str(rec.classify(traj)).split(",")[0].strip() == "raise_right_hand"
+
+
+def test_csv_detects_the_skeleton_and_reads_seconds_or_milliseconds(tmp_path) -> None:
+    ms = read_keypoints(write_csv(tmp_path / "ms.csv", kinect_points(), time_name="time_ms"))
+    s = read_keypoints(write_csv(tmp_path / "s.csv", kinect_points(), time_name="time", scale=1.0))
+    bare = read_keypoints(write_csv(tmp_path / "none.csv", kinect_points(), times=None))  # 30 Hz by default
+    for t in (ms, s, bare):
+        assert t.retargeted.skeleton == "kinect-v1"
+        assert np.allclose(t.times, TIMES, atol=1e-6)
+        assert _err(t) < 0.01
+
+
+def test_csv_column_spellings_and_extra_columns(tmp_path) -> None:
+    pts = kinect_points()
+    names = [f"{n.lower()}_{a}" for n in K1.names for a in "xyz"]
+    lines = [";".join(["frame", "t", *names, "quality"])]
+    for i in range(len(pts)):
+        lines.append(";".join([str(i), f"{TIMES[i]:.6f}", *(f"{x:.6f}" for x in pts[i].ravel()), "1"]))
+    f = tmp_path / "semi.csv"
+    f.write_text("\n".join(lines))
+    assert _err(read_keypoints(f)) < 0.01
+
+
+@pytest.mark.parametrize("layout", ["rows", "time-rows"])
+def test_whitespace_tables_with_a_declared_layout(tmp_path, layout) -> None:
+    pts = kinect_points()
+    rows = [(f"{TIMES[i]:.6f} " if layout == "time-rows" else "") + " ".join(f"{x:.6f}" for x in pts[i].ravel())
+            for i in range(len(pts))]
+    f = tmp_path / "t.txt"
+    f.write_text(f"# layout: {layout}\n" + "\n".join(rows))
+    t = read_keypoints(f, "kinect-v1")
+    assert _err(t) < 0.01 and np.allclose(t.times, TIMES, atol=1e-6)
+
+
+def test_msr_action3d_layout_joint_order_and_rate(tmp_path) -> None:
+    pts = kinect_points()
+    order = [K1.names.index(n) for n in MSR_ORDER]
+    lines = [" ".join(f"{x:.6f}" for x in pts[i, j]) + " 1.000000" for i in range(len(pts)) for j in order]
+    f = tmp_path / "a01_s01_e01_skeleton3D.txt"
+    f.write_text("\n".join(lines))
+    t = read_keypoints(f)
+    assert np.allclose(np.diff(t.times), 1 / 15)  # the layout's 15 Hz
+    # at 15 Hz the same frames span twice the time: compare positions frame by frame
+    a = t.positions - t.positions[:1, :1]
+    assert np.abs(a - (TRUTH - TRUTH[:1, :1])).max() < 0.01
+
+
+def test_utkinect_layout_frame_numbers_and_repeats(tmp_path) -> None:
+    pts = kinect_points()
+    frames = 2 * np.arange(len(pts)) + 100  # video frames at 30 Hz, every other one
+    lines = [f"{frames[i]} " + " ".join(f"{x:.6f}" for x in pts[i].ravel()) for i in range(len(pts))]
+    lines.insert(11, lines[10])  # a repeated frame number: the same video frame
+    f = tmp_path / "joints_s01_e01.txt"
+    f.write_text("\n".join(lines))
+    with pytest.warns(KeypointWarning, match="1 repeating"):
+        t = read_keypoints(f)
+    assert t.dropped_frames == 1
+    assert np.allclose(np.diff(t.times), 2 / 30)
+    a = t.positions - t.positions[:1, :1]
+    assert np.abs(a - (TRUTH - TRUTH[:1, :1])).max() < 0.01
+
+
+def test_npy_and_npz_arrays(tmp_path) -> None:
+    pts = kinect_points()
+    np.save(tmp_path / "a.npy", pts)
+    np.savez(tmp_path / "b.npz", positions=pts, times=TIMES, joints=np.array(K1.names))
+    np.savez(tmp_path / "c.npz", pts)
+    for name in ("a.npy", "b.npz", "c.npz"):
+        t = read_keypoints(tmp_path / name)
+        assert t.retargeted.skeleton == "kinect-v1" and _err(t) < 0.01, name
+
+
+def test_load_trajectory_and_load_capture_take_keypoint_files(tmp_path) -> None:
+    f = write_csv(tmp_path / "raise.csv", kinect_points())
+    t = load_trajectory(f, "kinect-v1")
+    assert isinstance(t, KeypointTrajectory) and _err(t) < 0.01
+    c = load_capture(f, report=False)
+    assert c.retargeted.skeleton == "kinect-v1"
+    assert c.report.frames == len(TIMES)
+    assert c.to_dict()["unknown_twist"] == list(c.retargeted.unknown_twist)
+
+
+# -------------------------------------------------------------------------- presets
+
+
+def _synthetic(preset: str) -> np.ndarray:
+    """Points of ``preset`` from the default body's sampled positions (camera space)."""
+    p = KEYPOINT_PRESETS[preset]
+    c = camera(TRUTH)
+    j = {k: c[:, BODY.index(k)] for k in BODY.joints}
+    side = camera(np.tile(np.array([1.0, 0.0, 0.0]), (len(TRUTH), 1))) - camera(np.zeros((len(TRUTH), 3)))
+    out = {}
+    inv = {v[0]: k for k, v in p.mapping.joints.items()}
+    for n in p.names:
+        if n in inv:
+            out[n] = j[inv[n]]
+    for n in p.names:  # points the mapping reaches only through derived points, or not at all
+        if n in out:
+            continue
+        ln = n.lower()
+        s = 1.0 if ln.startswith(("left", "l")) and not ln.startswith("lower") else -1.0
+        if "hip" in ln:
+            out[n] = j[("left" if s > 0 else "right") + "_hip"]
+        elif "shoulder" in ln:
+            out[n] = j[("left" if s > 0 else "right") + "_shoulder"]
+        elif "ear" in ln or "eye" in ln or "mouth" in ln:
+            out[n] = j["head"] + s * 0.07 * side
+        elif "pinky" in ln or "index" in ln and "foot" not in ln or "thumb" in ln or "tip" in ln:
+            hand = ("left" if s > 0 else "right") + "_hand"
+            out[n] = j[hand] + (0.02 if "index" in ln else -0.02) * side
+        elif "heel" in ln:
+            out[n] = j[("left" if s > 0 else "right") + "_ankle"]
+        else:  # nose, neck (kinect-v2's, above the shoulders' centre)
+            out[n] = j["head"]
+    assert set(out) == set(p.names), set(p.names) - set(out)
+    return np.stack([out[n] for n in p.names], axis=1)
+
+
+@pytest.mark.parametrize("preset", list(KEYPOINT_PRESETS))
+def test_each_preset_reads_a_raise_back(tmp_path, rec, preset) -> None:
+    pts = _synthetic(preset)
+    f = write_csv(tmp_path / f"{preset}.csv", pts, names=KEYPOINT_PRESETS[preset].names)
+    t = read_keypoints(f, preset)
+    j = BODY.index
+    rw, head = t.positions[:, j("right_wrist")], t.positions[:, j("head")]
+    assert rw[-1, 1] > head[-1, 1]  # the right hand ends above the head
+    assert rw[-1, 2] > t.positions[-1, j("right_shoulder"), 2] - 0.05  # in front, not behind
+    assert t.positions[-1, j("left_wrist"), 1] < t.positions[-1, j("left_shoulder"), 1] - 0.3  # the left stays down
+    assert "raise_right_hand" in str(rec.classify(t)), preset
+    np.save(tmp_path / f"{preset}.npy", pts)
+    if len([p for p in KEYPOINT_PRESETS.values() if len(p.names) == len(KEYPOINT_PRESETS[preset].names)]) == 1:
+        assert read_keypoints(tmp_path / f"{preset}.npy").retargeted.skeleton == preset
+    else:  # 17 points: coco-17 or h36m-17, the file cannot say
+        with pytest.raises(KeypointError, match="give --skeleton"):
+            read_keypoints(tmp_path / f"{preset}.npy")
+        assert _err(read_keypoints(tmp_path / f"{preset}.npy", preset)) < 0.5
+
+
+def test_unknown_twist_is_marked_not_invented(tmp_path) -> None:
+    k = read_keypoints(write_csv(tmp_path / "k.csv", kinect_points()))
+    assert set(k.unknown_twist) == {"right_wrist", "left_wrist", "right_ankle", "left_ankle"}
+    assert k.retargeted.unknown_twist == k.unknown_twist
+    coco = read_keypoints(write_csv(tmp_path / "c.csv", _synthetic("coco-17"), names=KEYPOINT_PRESETS["coco-17"].names),
+                          "coco-17")
+    assert {"right_wrist", "left_wrist", "right_ankle", "left_ankle"} <= set(coco.unknown_twist)
+    # a wrist with no hand point is carried by its forearm: identity local orientation, a placeholder
+    assert np.allclose(np.abs(coco.local[:, BODY.index("right_wrist"), 0]), 1.0)
+
+
+def test_bvh_retargeting_has_no_unknown_twist() -> None:
+    from test_mocap_synth import capture_bvh, example_motion
+
+    from test_mocap_synth import BANDAI_NAMES
+
+    tr, _ = example_motion()
+    root = np.tile(BODY.root_position, (len(tr.times), 1))
+    r = retarget_bvh(capture_bvh(tr.local, root, BANDAI_NAMES))
+    assert r.unknown_twist == () and r.dropped_frames == 0
+
+
+def test_user_mapping_file_with_point_order(tmp_path) -> None:
+    pts = kinect_points()
+    names = [f"p{i}" for i in range(20)]
+    m = tmp_path / "m.toml"
+    lines = ['name = "mine"', f"points = {names!r}".replace("'", '"'), "[joints]"]
+    lines += [f'{K1_JOINT[n]} = "p{i}"' for i, n in enumerate(K1.names)]
+    m.write_text("\n".join(lines))
+    np.save(tmp_path / "a.npy", pts)
+    t = read_keypoints(tmp_path / "a.npy", m)
+    assert t.retargeted.skeleton == "mine" and _err(t) < 0.01
+    with pytest.raises(KeypointError, match="no such mapping file"):
+        read_keypoints(tmp_path / "a.npy", tmp_path / "missing.toml")
+
+
+# -------------------------------------------------------------------------- time
+
+
+def test_irregular_times_are_resampled_at_the_median_rate(tmp_path) -> None:
+    rng = np.random.default_rng(3)
+    t = TIMES + rng.uniform(-0.008, 0.008, len(TIMES))
+    t[0] = 0.0
+    t = np.sort(t)
+    # the points at the irregular times: the truth sampled there
+    mv = super_movement({"right_shoulder": [simple(quat(2.8, axis(-1, 0, 0)), linear(), 1.5)]})
+    truth_t = sample(mv, BODY, t).positions
+    f = write_csv(tmp_path / "irr.csv", kinect_points(truth_t), times=t, time_name="time", scale=1.0)
+    kp = read_keypoint_positions(f)
+    assert kp.rate == pytest.approx(1.0 / np.median(np.diff(t)), rel=1e-4)
+    assert np.allclose(np.diff(kp.times), 1.0 / kp.rate)
+    traj = read_keypoints(f)
+    regular = sample(mv, BODY, traj.times).positions
+    assert _err(traj, regular) < 0.02
+
+
+def test_lost_frames_are_dropped_and_counted(tmp_path) -> None:
+    pts = kinect_points()
+    pts[10] = 0.0  # the tracker lost the skeleton: all zeros
+    pts[20:23] = np.nan  # or NaN
+    pts[40, 3] = np.nan  # one point lost: the frame cannot be used either
+    f = write_csv(tmp_path / "lost.csv", pts)
+    f.write_text(f.read_text().replace("nan", ""))  # an empty cell is a lost point too
+    with pytest.warns(KeypointWarning, match=r"dropped 5 of 90 frames: 5 where the skeleton was lost"):
+        t = read_keypoints(f)
+    assert t.dropped_frames == 5 and t.retargeted.dropped_frames == 5
+    assert len(t.times) == len(TIMES)  # the gaps interpolated on the regular grid
+    assert _err(t) < 0.03
+
+
+def test_finding_issue23_non_increasing_times_refused_with_row_and_remedy(tmp_path) -> None:
+    t = TIMES.copy()
+    t[30] = t[29]
+    f = write_csv(tmp_path / "same.csv", kinect_points(), times=t)
+    with pytest.raises(KeypointError, match=r"same\.csv: line 32: time .* does not increase.*--rate HZ"):
+        read_keypoints(f)
+    t[30] = t[28]
+    with pytest.raises(KeypointError, match="line 32"):
+        read_keypoints(write_csv(tmp_path / "back.csv", kinect_points(), times=t))
+    assert len(read_keypoints(f, rate=30).times) == len(TIMES)  # --rate ignores the file's times
+
+
+def test_finding_issue23_min_frame_time_1e_4_accepted_below_refused(tmp_path) -> None:
+    assert MIN_FRAME_TIME == 1e-4
+    pts = kinect_points()[:20]
+    ok = write_csv(tmp_path / "ok.csv", pts, times=np.arange(20) * MIN_FRAME_TIME, time_name="time", scale=1.0)
+    assert len(read_keypoint_positions(ok).times) == 20
+    bad_t = np.arange(20) * MIN_FRAME_TIME
+    bad_t[5:] -= 0.2 * MIN_FRAME_TIME
+    bad = write_csv(tmp_path / "bad.csv", pts, times=bad_t, time_name="time", scale=1.0)
+    with pytest.raises(KeypointError, match=r"bad\.csv: line 7: .*less than MIN_FRAME_TIME.*--rate HZ"):
+        read_keypoint_positions(bad)
+    with pytest.raises(KeypointError, match="above 10000 Hz"):
+        read_keypoint_positions(ok, rate=1.2 / MIN_FRAME_TIME)
+    assert len(read_keypoint_positions(ok, rate=1.0 / MIN_FRAME_TIME).times) == 20
+
+
+# -------------------------------------------------------------------------- limits
+
+
+def test_max_joint_frames_at_the_limit_accepted_over_refused(tmp_path) -> None:
+    assert MAX_JOINT_FRAMES == 2_000_000
+    frames = MAX_JOINT_FRAMES // 20
+    pts = np.tile(kinect_points()[:1], (frames, 1, 1))
+    np.save(tmp_path / "at.npy", pts)
+    kp = read_keypoint_positions(tmp_path / "at.npy", rate=30)
+    assert kp.positions.shape == (frames, 22 - 2, 3)
+    del pts, kp
+    # over: refused from the header, before the data are read (the file holds none)
+    head = tmp_path / "over.npy"
+    with open(head, "wb") as fh:
+        np.lib.format.write_array_header_1_0(fh, {"descr": "<f8", "fortran_order": False, "shape": (frames + 1, 20, 3)})
+    with pytest.raises(KeypointError, match="MAX_JOINT_FRAMES"):
+        read_keypoint_positions(head)
+
+
+def test_resampled_grid_over_the_limit_refused(tmp_path) -> None:
+    pts = kinect_points()[:4]
+    f = write_csv(tmp_path / "far.csv", pts, times=np.array([0.0, 1e-3, 2e-3, 1e5]), time_name="time", scale=1.0)
+    with pytest.raises(KeypointError, match="MAX_JOINT_FRAMES"):
+        read_keypoint_positions(f)
+
+
+# -------------------------------------------------------------------------- errors
+
+
+@pytest.mark.parametrize("text, match", [
+    ("", "empty file"),
+    ("Timestamp,HipCenterX,HipCenterY,HipCenterZ\n", "no frames after the header"),
+    ("a,b,c\n1,2,3\n", "no point columns"),
+])
+def test_empty_and_headerless_csv(tmp_path, text, match) -> None:
+    f = tmp_path / "e.csv"
+    f.write_text(text)
+    with pytest.raises(KeypointError, match=match):
+        read_keypoints(f)
+
+
+def test_missing_joint_column_named_with_did_you_mean(tmp_path) -> None:
+    names = tuple("ShoulderLft" if n == "ShoulderLeft" else n for n in K1.names)
+    f = write_csv(tmp_path / "typo.csv", kinect_points(), names=names)
+    with pytest.raises(KeypointError, match=r"typo\.csv: line 1: no columns point 'ShoulderLeft' \(ShoulderLeftX.*"
+                                            r"left_shoulder.*did you mean 'ShoulderLft'\?"):
+        read_keypoints(f, "kinect-v1")
+
+
+def test_non_numeric_cell_names_line_and_column(tmp_path) -> None:
+    f = write_csv(tmp_path / "x.csv", kinect_points())
+    lines = f.read_text().splitlines()
+    cells = lines[5].split(",")
+    cells[7] = "oops"
+    lines[5] = ",".join(cells)
+    f.write_text("\n".join(lines))
+    with pytest.raises(KeypointError, match=r"x\.csv: line 6, column 'ShoulderCenterX': not a number: 'oops'"):
+        read_keypoints(f)
+    cells[7] = "inf"
+    lines[5] = ",".join(cells)
+    f.write_text("\n".join(lines))
+    with pytest.raises(KeypointError, match=r"line 6, column 'ShoulderCenterX': inf is not a finite number"):
+        read_keypoints(f)
+
+
+def test_row_with_the_wrong_number_of_cells(tmp_path) -> None:
+    f = write_csv(tmp_path / "w.csv", kinect_points())
+    lines = f.read_text().splitlines()
+    lines[3] += ",1"
+    f.write_text("\n".join(lines))
+    with pytest.raises(KeypointError, match=r"line 4: 62 cells, the header names 61"):
+        read_keypoints(f)
+
+
+def test_nan_only_recording_refused(tmp_path) -> None:
+    np.save(tmp_path / "n.npy", np.full((10, 20, 3), np.nan))
+    with pytest.raises(KeypointError, match="all 10 frames are lost"):
+        read_keypoints(tmp_path / "n.npy")
+
+
+@pytest.mark.parametrize("arr, match", [
+    (np.zeros((10, 20, 2)), r"shape \(10, 20, 2\).*\(frames, points, 3\)"),
+    (np.zeros((10, 60)), "shape"),
+    (np.zeros((0, 20, 3)), "no frames"),
+    (np.array([[["a", "b", "c"]] * 20] * 3), "numbers are needed"),
+])
+def test_wrong_shapes_and_dtypes(tmp_path, arr, match) -> None:
+    np.save(tmp_path / "s.npy", arr)
+    with pytest.raises(KeypointError, match=match):
+        read_keypoints(tmp_path / "s.npy")
+
+
+def test_object_arrays_are_never_unpickled(tmp_path) -> None:
+    obj = np.empty((2, 20, 3), dtype=object)
+    obj[...] = 1.0
+    np.save(tmp_path / "o.npy", obj, allow_pickle=True)
+    with pytest.raises(KeypointError, match="dtype object"):
+        read_keypoints(tmp_path / "o.npy")
+    np.savez(tmp_path / "o.npz", positions=obj)
+    with pytest.raises(KeypointError, match="o.npz"):
+        read_keypoints(tmp_path / "o.npz")
+
+
+def test_unknown_skeleton_and_layout(tmp_path) -> None:
+    f = write_csv(tmp_path / "k.csv", kinect_points())
+    with pytest.raises(KeypointError, match="did you mean 'kinect-v1'"):
+        read_keypoints(f, "kinectv1")
+    g = tmp_path / "t.txt"
+    g.write_text("# layout: columns\n1 2 3\n")
+    with pytest.raises(KeypointError, match=r"t\.txt: line 1: unknown layout 'columns'"):
+        read_keypoints(g)
+    g.write_text("1 2 3 4 5\n")
+    with pytest.raises(KeypointError, match="declare it"):
+        read_keypoints(g)
+
+
+def test_not_utf8_text_and_bad_archive(tmp_path) -> None:
+    f = tmp_path / "b.csv"
+    f.write_bytes(b"Timestamp,HipCenterX\n\xff\xfe\n")
+    with pytest.raises(KeypointError, match="line 2: not UTF-8"):
+        read_keypoints(f)
+    z = tmp_path / "z.npz"
+    z.write_bytes(b"PK\x03\x04 not really")
+    with pytest.raises(KeypointError, match="z.npz"):
+        read_keypoints(z)
+
+
+# -------------------------------------------------------------------------- fuzz
+
+
+def _small_csv() -> str:
+    pts = kinect_points()[::6]
+    head = ["Timestamp"] + [f"{n}{a}" for n in K1.names for a in "XYZ"]
+    rows = [",".join([f"{TIMES[::6][i] * 1000:.1f}", *(f"{x:.4f}" for x in pts[i].ravel())]) for i in range(len(pts))]
+    return "\n".join([",".join(head), *rows]) + "\n"
+
+
+SMALL = _small_csv()
+
+
+@st.composite
+def _mutated(draw) -> bytes:
+    data = bytearray(SMALL.encode())
+    lines = SMALL.splitlines(keepends=True)
+    kind = draw(st.sampled_from(["flip", "truncate", "delete", "duplicate", "swap", "cell", "number"]))
+    if kind == "flip":
+        for _ in range(draw(st.integers(1, 8))):
+            i = draw(st.integers(0, len(data) - 1))
+            data[i] = draw(st.integers(0, 255))
+        return bytes(data)
+    if kind == "truncate":
+        return bytes(data[: draw(st.integers(0, len(data)))])
+    i = draw(st.integers(0, len(lines) - 1))
+    if kind == "delete":
+        del lines[i]
+    elif kind == "duplicate":
+        lines.insert(i, lines[i])
+    elif kind == "swap":
+        j = draw(st.integers(0, len(lines) - 1))
+        lines[i], lines[j] = lines[j], lines[i]
+    else:
+        cells = lines[i].rstrip("\n").split(",")
+        c = draw(st.integers(0, len(cells) - 1))
+        cells[c] = draw(st.sampled_from(["", "nan", "inf", "-1e308", "1e400", "x", "0", "1e6", "1e7", "\"", "1,2"])
+                        if kind == "cell" else st.floats(allow_nan=True, allow_infinity=True).map(repr))
+        lines[i] = ",".join(cells) + "\n"
+    return "".join(lines).encode()
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(_mutated())
+def test_fuzz_mutated_csv_ends_in_a_motive_error_or_a_correct_result(tmp_path, data) -> None:
+    f = tmp_path / "fuzz.csv"
+    f.write_bytes(data)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no numpy warning may escape
+        warnings.simplefilter("ignore", KeypointWarning)
+        try:
+            t = read_keypoints(f)
+        except KeypointError as exc:
+            msg = str(exc)
+            assert msg.startswith(str(f)) and "\n" not in msg
+            return
+    assert isinstance(t, KeypointTrajectory)
+    assert np.all(np.isfinite(t.positions)) and np.all(np.isfinite(t.local))
+    assert len(t.times) >= 1 and np.all(np.diff(t.times) > 0)
+
+
+# -------------------------------------------------------------------------- the shared data
+
+
+def _real(pattern: str, n: int) -> list[Path]:
+    folder = DATA / pattern.split("/")[0]
+    if not folder.is_dir():
+        pytest.skip(f"{folder} not present")
+    return sorted(folder.glob(pattern.split("/")[1]))[:n]
+
+
+def test_real_msr_action3d_and_utkinect_clips_read_and_classify(rec) -> None:
+    clips = _real("msr-action3d/a0[1-5]_s01_e01_skeleton3D.txt", 5) + _real("utkinect/joints_s0[12]_e01.txt", 2)
+    assert clips
+    for f in clips:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", KeypointWarning)
+            t = read_keypoints(f)
+        assert t.retargeted.skeleton == "kinect-v1"
+        assert abs(abs(t.retargeted.facing_deg) - 180) < 60, f  # the subject faces the camera
+        j = BODY.index
+        assert np.median(t.positions[:, j("head"), 1] - t.positions[:, j("hip"), 1]) > 0.5, f  # upright
+        rec.classify(t)
+
+
+def test_real_msr_all_zero_clip_refused_in_one_line() -> None:
+    f = DATA / "msr-action3d" / "a13_s09_e02_skeleton3D.txt"
+    if not f.is_file():
+        pytest.skip(f"{f} not present")
+    with pytest.raises(KeypointError, match=r"a13_s09_e02_skeleton3D\.txt: no frame holds a skeleton"):
+        read_keypoints(f)
