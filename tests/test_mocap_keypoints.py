@@ -254,7 +254,7 @@ def test_bvh_retargeting_has_no_unknown_twist() -> None:
 
     tr, _ = example_motion()
     root = np.tile(BODY.root_position, (len(tr.times), 1))
-    r = retarget_bvh(capture_bvh(tr.local, root, BANDAI_NAMES))
+    r = retarget_bvh(capture_bvh(tr.orientations, root, BANDAI_NAMES))
     assert r.unknown_twist == () and r.dropped_frames == 0
 
 

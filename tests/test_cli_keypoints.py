@@ -1,0 +1,130 @@
+"""3D keypoint files on the command line: ``classify``, ``find``, ``import``, ``plot``, ``batch`` with
+``--skeleton PRESET|MAPPING`` and ``--rate HZ``; every bad file is one ``motive:`` line."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_mocap_keypoints import TIMES, kinect_points, write_csv
+
+from motive.cli import main
+
+
+@pytest.fixture()
+def raise_csv(tmp_path: Path) -> Path:
+    """A right-hand raise in the Kinect SDK's column naming (``Timestamp`` in ms, ``HipCenterX``...)."""
+    return write_csv(tmp_path / "raise.csv", kinect_points())
+
+
+def _one_error_line(capsys) -> str:
+    err = capsys.readouterr().err
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("motive: "), err
+    assert "Traceback" not in err
+    return lines[0]
+
+
+def test_classify_kinect_sdk_csv_with_skeleton_kinect_v1(raise_csv, capsys) -> None:
+    assert raise_csv.read_text().startswith("Timestamp,HipCenterX,HipCenterY,HipCenterZ,SpineX")
+    assert main(["classify", str(raise_csv), "--skeleton", "kinect-v1"]) == 0
+    out = capsys.readouterr().out
+    assert out.split(":", 1)[1].strip().startswith("raise_right_hand"), out
+
+
+def test_classify_json_says_keypoints_dropped_frames_and_unknown_twist(tmp_path, capsys) -> None:
+    pts = kinect_points()
+    pts[5] = 0.0
+    f = write_csv(tmp_path / "lost.csv", pts)
+    assert main(["classify", str(f), "--json"]) == 0
+    cap = capsys.readouterr()
+    data = json.loads(cap.out)
+    assert data["source"] == "keypoints" and data["dropped_frames"] == 1
+    assert set(data["unknown_twist"]) == {"right_wrist", "left_wrist", "right_ankle", "left_ankle"}
+    assert data["matches"][0]["class"] == "raise_right_hand"
+    warns = [ln for ln in cap.err.splitlines() if ln.strip()]
+    assert warns == [f"motive: warning: {f}: dropped 1 of {len(TIMES)} frames: 1 where the skeleton was lost "
+                     "(every point zero or NaN)"]
+
+
+def test_non_increasing_times_one_line_with_the_remedy_then_rate_reads_it(tmp_path, capsys) -> None:
+    t = TIMES.copy()
+    t[40] = t[38]
+    f = write_csv(tmp_path / "back.csv", kinect_points(), times=t)
+    assert main(["classify", str(f)]) == 1
+    line = _one_error_line(capsys)
+    assert f"{f}: line 42: time" in line and "does not increase" in line and "--rate HZ" in line
+    assert main(["classify", str(f), "--rate", "30"]) == 0
+    assert "raise_right_hand" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("rate, match", [("abc", "--rate: not a number: 'abc'"), ("-3", "positive"),
+                                         ("0", "positive"), ("inf", "positive"), ("20000", "above 10000 Hz")])
+def test_bad_rate_is_one_line(raise_csv, capsys, rate, match) -> None:
+    assert main(["classify", str(raise_csv), "--rate", rate]) == 1
+    assert match in _one_error_line(capsys)
+
+
+@pytest.mark.parametrize("text, match", [
+    ("", "empty file"),
+    ("Timestamp,HipCenterX,HipCenterY\n0,1,2\n", "no point columns"),
+    ("Timestamp,HipCenterX,HipCenterY,HipCenterZ\n0,1,x,2\n", "line 2, column 'HipCenterY': not a number: 'x'"),
+])
+def test_bad_csv_is_one_line_naming_the_file(tmp_path, capsys, text, match) -> None:
+    f = tmp_path / "bad.csv"
+    f.write_text(text)
+    assert main(["classify", str(f)]) == 1
+    line = _one_error_line(capsys)
+    assert line.startswith(f"motive: {f}: ") and match in line
+
+
+def test_missing_joint_column_names_it_with_did_you_mean(tmp_path, capsys) -> None:
+    from test_mocap_keypoints import K1
+
+    names = tuple("ElbowRigth" if n == "ElbowRight" else n for n in K1.names)
+    f = write_csv(tmp_path / "typo.csv", kinect_points(), names=names)
+    assert main(["classify", str(f), "--skeleton", "kinect-v1"]) == 1
+    line = _one_error_line(capsys)
+    assert "no columns point 'ElbowRight' (ElbowRightX" in line and "did you mean 'ElbowRigth'?" in line
+
+
+def test_find_spans_in_a_keypoint_file(raise_csv, capsys) -> None:
+    assert main(["find", "raise_right_hand", str(raise_csv), "--skeleton", "kinect-v1"]) == 0
+    assert "raise_right_hand" in capsys.readouterr().out
+
+
+def test_import_fits_a_keypoint_file(raise_csv, capsys) -> None:
+    assert main(["import", str(raise_csv), "--skeleton", "kinect-v1", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)["captures"][0]
+    assert d["skeleton"] == "kinect-v1" and d["frames"] == len(TIMES) and d["fit"]["ok"]
+    assert "right_wrist" in d["unknown_twist"] and d["dropped_frames"] == 0
+
+
+def test_plot_a_keypoint_file(raise_csv, tmp_path, capsys) -> None:
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "p.png"
+    assert main(["plot", str(raise_csv), "-o", str(out)]) == 0
+    assert out.stat().st_size > 0
+
+
+def test_batch_classify_keypoint_files(raise_csv, tmp_path, capsys) -> None:
+    bad = tmp_path / "empty.csv"
+    bad.write_text("")
+    out = tmp_path / "r.jsonl"
+    main(["batch", "classify", str(raise_csv), str(bad), "--jsonl", str(out), "--workers", "1", "--rate", "30"])
+    rows = {Path(r["file"]).name: r for r in map(json.loads, out.read_text().splitlines())}
+    assert rows["raise.csv"]["ok"], rows["raise.csv"]
+    assert "raise_right_hand" in json.dumps(rows["raise.csv"]["result"])
+    assert not rows["empty.csv"]["ok"] and rows["empty.csv"]["error"].endswith("empty.csv: empty file")
+
+
+def test_npy_with_user_mapping_on_the_command_line(tmp_path, capsys) -> None:
+    from test_mocap_keypoints import K1, K1_JOINT
+
+    np.save(tmp_path / "a.npy", kinect_points())
+    m = tmp_path / "m.json"
+    m.write_text(json.dumps({"name": "mine", "points": list(K1.names), "joints": {K1_JOINT[n]: n for n in K1.names}}))
+    assert main(["classify", str(tmp_path / "a.npy"), "--skeleton", str(m)]) == 0
+    assert "raise_right_hand" in capsys.readouterr().out
