@@ -451,7 +451,7 @@ def test_unknown_skeleton_and_layout(tmp_path) -> None:
 
 def test_not_utf8_text_and_bad_archive(tmp_path) -> None:
     f = tmp_path / "b.csv"
-    f.write_bytes(b"Timestamp,HipCenterX\n\xff\xfe\n")
+    f.write_bytes(b"Timestamp,HipCenterX,HipCenterY,HipCenterZ\n\xff\xfe\n")
     with pytest.raises(KeypointError, match="line 2: not UTF-8"):
         read_keypoints(f)
     z = tmp_path / "z.npz"

@@ -72,7 +72,7 @@ import warnings
 import zipfile
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Iterable, Mapping
+from typing import Iterable, Iterator, Mapping
 
 import numpy as np
 from numpy.typing import NDArray
@@ -330,157 +330,193 @@ def _numbers(path: Path, cells: list[str], line: int, columns: list[str] | None,
     return a
 
 
-def _read_csv(path: Path, text: str) -> _Raw:
-    lines = text.splitlines()
-    if not lines or not lines[0].strip():
-        raise KeypointError(f"{path}: empty file" if not text.strip() else f"{path}: line 1: no header (the first "
-                            "line must name the columns: Timestamp,HipCenterX,HipCenterY,HipCenterZ,...)")
-    first = lines[0]
+class _Rows:
+    """A growing ``(n, width)`` float buffer (capacity doubling): a text file's numbers without a Python
+    object per cell."""
+
+    def __init__(self, width: int) -> None:
+        self.a = np.empty((64, width))
+        self.n = 0
+
+    def add(self, row: Array) -> None:
+        if self.n == len(self.a):
+            self.a = np.concatenate([self.a, np.empty_like(self.a)])
+        self.a[self.n] = row
+        self.n += 1
+
+    def done(self) -> Array:
+        return self.a[: self.n]
+
+
+def _lines(path: Path) -> Iterator[tuple[int, str]]:
+    """``(line number, text)`` of a text file, streamed; not UTF-8 or a NUL is one :class:`KeypointError`."""
+    with open(path, "rb") as fh:
+        for ln, raw in enumerate(fh, 1):
+            if b"\x00" in raw:
+                raise KeypointError(f"{path}: line {ln}: a NUL character: not a text table")
+            try:
+                line = raw.decode("utf-8-sig" if ln == 1 else "utf-8")
+            except UnicodeDecodeError:
+                raise KeypointError(f"{path}: line {ln}: not UTF-8 text") from None
+            yield ln, line
+
+
+def _read_csv(path: Path) -> _Raw:
+    lines = _lines(path)
+    ln, first = 0, ""
+    for ln, first in lines:
+        if first.strip():
+            break
+    if not first.strip():
+        raise KeypointError(f"{path}: empty file")
     delim = max(",;\t", key=first.count)
-    reader = csv.reader(lines, delimiter=delim)
-    try:
-        header = [h.strip().lstrip("\ufeff") for h in next(reader)]
-        points: dict[str, dict[str, int]] = {}
-        shown: dict[str, str] = {}
-        time_col, time_ms = None, False
-        for i, h in enumerate(header):
-            low = h.lower()
-            key = re.sub(r"[\s\-.]*[\[(]?\s*(ms|msec|milliseconds?)\s*[\])]?$", "", low).strip("_ ")
-            is_ms = key != low.strip("_ ") or low.endswith("_ms")
-            key = key.removesuffix("_ms")
-            if key in _TIME_NAMES or low in _TIME_NAMES:
-                if time_col is not None:
-                    raise KeypointError(f"{path}: line 1: two time columns, {header[time_col]!r} and {h!r}")
-                time_col, time_ms = i, is_ms
-                continue
-            m = _AXIS.match(h)
-            if m and m.group(1).strip():
-                base = _norm(m.group(1))
-                if not base:
-                    continue
-                axis = m.group(2).lower()
-                if axis in points.setdefault(base, {}):
-                    raise KeypointError(f"{path}: line 1: column {h!r} repeats point {m.group(1)!r}'s {axis}")
-                points[base][axis] = i
-                shown.setdefault(base, m.group(1).strip())
-        complete = {b: c for b, c in points.items() if len(c) == 3}
-        if not complete:
-            raise KeypointError(f"{path}: line 1: no point columns (a header names each point's x, y and z: "
-                                "HipCenterX,HipCenterY,HipCenterZ,...)")
-        order = list(complete)
-        cols = np.array([[complete[b][a] for a in "xyz"] for b in order], dtype=np.intp)
-        rows_pos: list[Array] = []
-        rows_t: list[float] = []
-        line_of: list[int] = []
-        width = len(header)
-        per = len(order)
-        for row in reader:
-            if not row or not any(c.strip() for c in row):
-                continue
-            ln = reader.line_num
-            if len(row) != width:
-                raise KeypointError(f"{path}: line {ln}: {len(row)} cells, the header names {width}")
-            _check_cells(path, (len(rows_pos) + 1) * per)
-            vals = _numbers(path, [row[c] for c in cols.ravel()], ln, [header[c] for c in cols.ravel()])
-            rows_pos.append(vals.reshape(per, 3))
+    header = [h.strip().lstrip("\ufeff") for h in next(csv.reader([first], delimiter=delim), [])]
+    hl = ln
+    points: dict[str, dict[str, int]] = {}
+    shown: dict[str, str] = {}
+    time_col, time_ms = None, False
+    for i, h in enumerate(header):
+        low = h.lower()
+        key = re.sub(r"[\s\-.]*[\[(]?\s*(ms|msec|milliseconds?)\s*[\])]?$", "", low).strip("_ ")
+        is_ms = key != low.strip("_ ") or low.endswith("_ms")
+        key = key.removesuffix("_ms")
+        if key in _TIME_NAMES or low in _TIME_NAMES:
             if time_col is not None:
-                t = _numbers(path, [row[time_col]], ln, [header[time_col]])[0]
-                if math.isnan(t):
-                    raise KeypointError(f"{path}: line {ln}, column {header[time_col]!r}: no time; give --rate HZ "
-                                        "to ignore the file's times")
-                rows_t.append(t)
-            line_of.append(ln)
-    except csv.Error as exc:
-        raise KeypointError(f"{path}: line {reader.line_num}: {_cut(exc)}") from None
-    if not rows_pos:
+                raise KeypointError(f"{path}: line {hl}: two time columns, {header[time_col]!r} and {_cut(h)!r}")
+            time_col, time_ms = i, is_ms
+            continue
+        m = _AXIS.match(h)
+        if m and m.group(1).strip():
+            base = _norm(m.group(1))
+            if not base:
+                continue
+            axis = m.group(2).lower()
+            if axis in points.setdefault(base, {}):
+                raise KeypointError(f"{path}: line {hl}: column {_cut(h)!r} repeats point {_cut(m.group(1))!r}'s {axis}")
+            points[base][axis] = i
+            shown.setdefault(base, m.group(1).strip())
+    complete = {b: c for b, c in points.items() if len(c) == 3}
+    if not complete:
+        raise KeypointError(f"{path}: line {hl}: no point columns (a header names each point's x, y and z: "
+                            "Timestamp,HipCenterX,HipCenterY,HipCenterZ,...)")
+    order = list(complete)
+    per = len(order)
+    _check_cells(path, per)
+    cols = [complete[b][a] for b in order for a in "xyz"] + ([time_col] if time_col is not None else [])
+    names = [header[c] for c in cols]
+    width = len(header)
+    buf = _Rows(len(cols))
+    line_of: list[int] = []
+
+    def rows() -> Iterator[tuple[int, list[str]]]:
+        for n, text in lines:
+            if not text.strip():
+                continue
+            try:
+                row = next(csv.reader([text], delimiter=delim))
+            except csv.Error as exc:
+                raise KeypointError(f"{path}: line {n}: {_cut(exc)}") from None
+            yield n, row
+
+    for n, row in rows():
+        if len(row) != width:
+            raise KeypointError(f"{path}: line {n}: {len(row)} cells, the header names {width}")
+        _check_cells(path, (buf.n + 1) * per)
+        vals = _numbers(path, [row[c] for c in cols], n, names)
+        if time_col is not None and math.isnan(vals[-1]):
+            raise KeypointError(f"{path}: line {n}, column {header[time_col]!r}: no time; give --rate HZ to ignore "
+                                "the file's times")
+        buf.add(vals)
+        line_of.append(n)
+    if not buf.n:
         raise KeypointError(f"{path}: no frames after the header")
+    data = buf.done()
     times = None
     if time_col is not None:
-        times = np.array(rows_t)
-        if not time_ms and "ms" not in header[time_col].lower() and len(times) > 1:
+        times = data[:, -1].copy()
+        if not time_ms and len(times) > 1:
             steps = np.diff(times)
             if np.all(steps > 0) and float(np.median(steps)) >= 1.0:  # a step of a second or more: milliseconds
                 time_ms = True
         if time_ms:
             times = times / 1000.0
-    return _Raw(np.stack(rows_pos), tuple(shown[b] for b in order), times, line_of)
+    pos = data[:, : 3 * per].reshape(-1, per, 3)
+    return _Raw(pos, tuple(shown[b] for b in order), times, line_of)
 
 
-def _read_table(path: Path, text: str) -> _Raw:
+def _read_table(path: Path) -> _Raw:
     layout = None
-    data: list[tuple[int, list[str]]] = []
-    for ln, line in enumerate(text.splitlines(), 1):
+    buf: _Rows | None = None
+    first_ln, width = 0, 0
+    line_of: list[int] = []
+    for ln, line in _lines(path):
         s = line.strip()
         if not s:
             continue
         if s.startswith("#"):
             m = re.match(r"#\s*layout\s*[:=]\s*(\S+)", s, re.IGNORECASE)
-            if m and not data and layout is None:
+            if m and buf is None and layout is None:
                 layout = m.group(1).lower()
                 if layout not in LAYOUTS:
                     raise KeypointError(f"{path}: line {ln}: unknown layout {_cut(m.group(1))!r}; layouts: "
                                         f"{', '.join(LAYOUTS)}")
             continue
-        data.append((ln, s.split()))
-        if len(data) * 3 > 3 * MAX_JOINT_FRAMES + 3:
-            _check_cells(path, MAX_JOINT_FRAMES + 1)
-    if not data:
-        raise KeypointError(f"{path}: empty file (no numbers)")
-    counts = {len(c) for _, c in data}
-    if layout is None:
-        n = len(data[0][1])
-        if counts == {4}:
-            layout = "msr-action3d"
-        elif counts == {61} and re.fullmatch(r"\d+", data[0][1][0]):
-            layout = "utkinect"
-        else:
-            raise KeypointError(f"{path}: line 1: cannot tell the table's layout ({n} numbers on line "
-                                f"{data[0][0]}): declare it on the first line, '# layout: NAME' "
-                                f"({', '.join(LAYOUTS)})")
-    if layout == "msr-action3d":
-        for ln, c in data:
-            if len(c) != 4:
-                raise KeypointError(f"{path}: line {ln}: {len(c)} numbers, the msr-action3d layout has 4 a line "
+        cells = s.split()
+        if buf is None:  # the first line of numbers fixes the width (and, undeclared, the layout)
+            first_ln, width = ln, len(cells)
+            if layout is None:
+                if width == 4:
+                    layout = "msr-action3d"
+                elif width == 61 and re.fullmatch(r"\d+", cells[0]):
+                    layout = "utkinect"
+                else:
+                    raise KeypointError(f"{path}: line {ln}: cannot tell the table's layout ({width} numbers a line): "
+                                        f"declare it on the first line, '# layout: NAME' ({', '.join(LAYOUTS)})")
+            if layout == "msr-action3d" and width != 4:
+                raise KeypointError(f"{path}: line {ln}: {width} numbers, the msr-action3d layout has 4 a line "
                                     "(x y z confidence)")
-        if len(data) % len(MSR_ORDER):
-            raise KeypointError(f"{path}: line {data[-1][0]}: {len(data)} point lines, not a whole number of "
-                                f"{len(MSR_ORDER)}-point frames (msr-action3d layout)")
-        _check_cells(path, len(data))
-        vals = np.stack([_numbers(path, c[:3], ln, None) for ln, c in data])
+            timed = layout in ("utkinect", "time-rows")
+            per = width - (1 if timed else 0)
+            if per <= 0 or per % 3 and layout != "msr-action3d":
+                raise KeypointError(f"{path}: line {ln}: {width} numbers: the {layout} layout needs "
+                                    f"{'a time then ' if timed else ''}x y z for each point")
+            if layout == "utkinect" and per != 60:
+                raise KeypointError(f"{path}: line {ln}: {per // 3} points, the utkinect layout has 20")
+            buf = _Rows(width)
+        if len(cells) != width:
+            raise KeypointError(f"{path}: line {ln}: {len(cells)} numbers, line {first_ln} has {width}")
+        _check_cells(path, (buf.n + 1) * (1 if layout == "msr-action3d" else max(1, (width - 1) // 3)))
+        buf.add(_numbers(path, cells, ln, None))
+        line_of.append(ln)
+    if buf is None:
+        raise KeypointError(f"{path}: empty file (no numbers)")
+    vals = buf.done()
+    if layout == "msr-action3d":
+        J = len(MSR_ORDER)
+        if len(vals) % J:
+            raise KeypointError(f"{path}: line {line_of[-1]}: {len(vals)} point lines, not a whole number of "
+                                f"{J}-point frames (msr-action3d layout)")
         k = KEYPOINT_PRESETS["kinect-v1"]
-        pos = vals.reshape(-1, len(MSR_ORDER), 3)[:, [MSR_ORDER.index(n) for n in k.names]]
-        return _Raw(pos, k.names, None, [data[i][0] for i in range(0, len(data), len(MSR_ORDER))],
-                    skeleton=_skeleton(path, k), rate=15.0)
+        pos = vals[:, :3].reshape(-1, J, 3)[:, [MSR_ORDER.index(n) for n in k.names]]
+        return _Raw(pos, k.names, None, line_of[::J], skeleton=_skeleton(path, k), rate=15.0)
     timed = layout in ("utkinect", "time-rows")
-    width = data[0][1]
-    for ln, c in data:
-        if len(c) != len(width):
-            raise KeypointError(f"{path}: line {ln}: {len(c)} numbers, line {data[0][0]} has {len(width)}")
-    per = len(width) - (1 if timed else 0)
-    if per <= 0 or per % 3:
-        raise KeypointError(f"{path}: line {data[0][0]}: {len(width)} numbers: the {layout} layout needs "
-                            f"{'a time then ' if timed else ''}x y z for each point")
-    _check_cells(path, len(data) * (per // 3))
-    vals = np.stack([_numbers(path, c, ln, None) for ln, c in data])
-    lines = [ln for ln, _ in data]
     times = None
     if timed:
-        times = vals[:, 0]
+        times = vals[:, 0].copy()
         if np.any(np.isnan(times)):
             i = int(np.flatnonzero(np.isnan(times))[0])
-            raise KeypointError(f"{path}: line {lines[i]}, column 1: no time; give --rate HZ to ignore the file's times")
+            raise KeypointError(f"{path}: line {line_of[i]}, column 1: no time; give --rate HZ to ignore the file's "
+                                "times")
         vals = vals[:, 1:]
-    pos = vals.reshape(len(data), per // 3, 3)
+    pos = vals.reshape(len(vals), -1, 3)
     if layout == "utkinect":
-        if per // 3 != 20:
-            raise KeypointError(f"{path}: line {data[0][0]}: {per // 3} points, the utkinect layout has 20")
         assert times is not None
         repeat = np.concatenate([[False], np.diff(times) == 0])
         keep = ~repeat
         k = KEYPOINT_PRESETS["kinect-v1"]
-        return _Raw(pos[keep], k.names, times[keep] / 30.0, [ln for ln, r in zip(lines, keep) if r],
+        return _Raw(pos[keep], k.names, times[keep] / 30.0, [ln for ln, r in zip(line_of, keep) if r],
                     skeleton=_skeleton(path, k), repeats=int(repeat.sum()))
-    return _Raw(pos, None, times, lines)
+    return _Raw(pos, None, times, line_of)
 
 
 def _npy_header(path: Path, fh) -> tuple[tuple[int, ...], np.dtype]:  # type: ignore[no-untyped-def]
@@ -564,24 +600,9 @@ def _read_raw(path: Path) -> _Raw:
         raise KeypointError(f"{path}: no such file")
     if suffix in (".npy", ".npz"):
         return _read_npy(path)
-    size = path.stat().st_size
-    limit = 64 * (3 * MAX_JOINT_FRAMES + MAX_JOINT_FRAMES)  # 64 characters a number at most, times and all
-    if size > limit:
-        raise KeypointError(f"{path}: {size:,} bytes, more than a file of {MAX_JOINT_FRAMES:,} frames x points "
-                            "(MAX_JOINT_FRAMES) can hold; split the recording")
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = path.read_bytes()[: exc.start].count(b"\n") + 1
-        raise KeypointError(f"{path}: line {line}: not UTF-8 text") from None
-    if "\x00" in text:
-        line = text[: text.index("\x00")].count("\n") + 1
-        raise KeypointError(f"{path}: line {line}: a NUL character: not a text table")
-    if not text.strip():
-        raise KeypointError(f"{path}: empty file")
     if suffix == ".csv":
-        return _read_csv(path, text)
-    return _read_table(path, text)
+        return _read_csv(path)
+    return _read_table(path)
 
 
 # ------------------------------------------------------------------------------------------------ assembling
