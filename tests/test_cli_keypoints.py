@@ -128,3 +128,28 @@ def test_npy_with_user_mapping_on_the_command_line(tmp_path, capsys) -> None:
     m.write_text(json.dumps({"name": "mine", "points": list(K1.names), "joints": {K1_JOINT[n]: n for n in K1.names}}))
     assert main(["classify", str(tmp_path / "a.npy"), "--skeleton", str(m)]) == 0
     assert "raise_right_hand" in capsys.readouterr().out
+
+
+def test_view_and_render_resolve_a_keypoint_file(raise_csv) -> None:
+    """What ``view`` and ``render`` play (their window and renderer need open3d, absent here): the file read once,
+    in place, with the trajectory kept for ``--matches`` / ``--spans``."""
+    import argparse
+
+    from motive.commands._capture import read_trajectory
+    from motive.commands._resolve import resolve_movement
+
+    args = argparse.Namespace(skeleton="kinect-v1", rate_hz=None, partial=False, lenient=False, initial=None)
+    r = resolve_movement(str(raise_csv), args)
+    assert r.source == "bvh" and r.movement is None
+    t = r.trajectory(30.0)
+    assert t.positions.shape == (len(TIMES), 20, 3)
+    assert np.allclose(t.positions[:, 0], t.positions[0, 0])  # played in place
+    assert read_trajectory(raise_csv, args, r.bvh) is r.bvh  # not read again
+
+
+def test_export_bvh_of_a_keypoint_file_classifies_the_same(raise_csv, tmp_path, capsys) -> None:
+    out = tmp_path / "o.bvh"
+    assert main(["export-bvh", str(raise_csv), "-o", str(out)]) == 0
+    assert "3D keypoints, skeleton kinect-v1" in capsys.readouterr().out
+    assert main(["classify", str(out)]) == 0
+    assert capsys.readouterr().out.split(":", 1)[1].strip().startswith("raise_right_hand")

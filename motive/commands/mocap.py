@@ -167,6 +167,15 @@ def run_export(args: argparse.Namespace) -> int:
             raise capture_error(src, exc) from exc
         bvh = trajectory_to_bvh(r.body, r.local, r.frame_time or 1.0 / args.rate, r.root_positions, scale=args.scale)
         label = f"{src.stem} (capture, skeleton {r.skeleton})"
+    elif capture_kind(args.name) == "keypoints":  # 3D keypoints: retargeted, at the file's own times
+        from ._capture import read_keypoint_file  # noqa: PLC0415
+
+        src = Path(args.name)
+        if not src.is_file():
+            raise CommandError(f"{src}: no such file")
+        r = read_keypoint_file(src, args).retargeted
+        bvh = trajectory_to_bvh(r.body, r.local, r.frame_time or 1.0 / args.rate, r.root_positions, scale=args.scale)
+        label = f"{src.stem} (3D keypoints, skeleton {r.skeleton})"
     else:
         res = resolve_movement(args.name, args)
         try:

@@ -7,7 +7,9 @@ Formats (chosen by suffix, then content; :func:`keypoint_kind`)
     ``hip_center_x``, ``Hip Center.X``: the point's name, then the axis
     letter, case and separators ignored), and an optional time column
     (``time``, ``timestamp``, ``t``, ``seconds``; in milliseconds when its
-    name says ``ms``, e.g. ``time_ms``, ``Timestamp (ms)``). Columns that
+    name says ``ms``, e.g. ``time_ms``, ``Timestamp (ms)``, or when its
+    median step is a second or more, as the Kinect SDK's millisecond
+    ``Timestamp`` at 30 Hz is; seconds otherwise). Columns that
     name no point's axis are ignored. Delimiter ``,``, ``;`` or tab (the
     one the header uses most). An empty cell or ``nan`` is a lost point.
 ``.txt`` (whitespace tables with a declared layout)

@@ -24,6 +24,50 @@ A user mapping is a dict or a TOML/JSON file, either flat
 (``right_elbow = "LowerArm_R"``) or under a ``[joints]`` table, optionally
 with ``name``, ``scale`` (metres per file unit) and ``up`` (``"y"`` or
 ``"z"``, the capture's up axis).
+
+Keypoint presets (:data:`KEYPOINT_PRESETS`, for 3D keypoint files: :mod:`motive.mocap.keypoints`)
+------------------------------------------------------------------------------------------------
+Joint positions only, no rotations. Every one is right-handed; left and
+right are the subject's own; the reader takes the vertical from the
+recording's median torso, so the camera's tilt and up axis do not matter.
+Points in file order (the order of a file without a header):
+
+``kinect-v1`` (Kinect for Windows SDK 1.x, ``NUI_SKELETON_POSITION_INDEX``; 20 points; metres; camera space, ``y`` up, ``z`` away from the camera)
+    HipCenter Spine ShoulderCenter Head ShoulderLeft ElbowLeft WristLeft
+    HandLeft ShoulderRight ElbowRight WristRight HandRight HipLeft KneeLeft
+    AnkleLeft FootLeft HipRight KneeRight AnkleRight FootRight.
+    hip = HipCenter, spine = Spine, neck = ShoulderCenter, toe = Foot.
+``kinect-v2`` (SDK 2.0, ``JointType``; 25 points; metres; camera space as v1)
+    SpineBase SpineMid Neck Head ShoulderLeft ElbowLeft WristLeft HandLeft
+    ShoulderRight ElbowRight WristRight HandRight HipLeft KneeLeft AnkleLeft
+    FootLeft HipRight KneeRight AnkleRight FootRight SpineShoulder
+    HandTipLeft ThumbLeft HandTipRight ThumbRight.
+    hip = SpineBase, spine = SpineMid, neck = SpineShoulder (where the
+    shoulders join; Kinect's Neck is above it and unused).
+``mediapipe-pose`` (MediaPipe Pose world landmarks; 33 points; metres, origin between the hips, ``x`` the image's right, ``y`` down, ``z`` away from the camera)
+    nose left_eye_inner left_eye left_eye_outer right_eye_inner right_eye
+    right_eye_outer left_ear right_ear mouth_left mouth_right left_shoulder
+    right_shoulder left_elbow right_elbow left_wrist right_wrist left_pinky
+    right_pinky left_index right_index left_thumb right_thumb left_hip
+    right_hip left_knee right_knee left_ankle right_ankle left_heel
+    right_heel left_foot_index right_foot_index.
+    Derived: hip = mean of the hips, neck = mean of the shoulders, spine =
+    mean of both, head = mean of the ears, hand = mean of index and pinky;
+    toe = foot_index.
+``coco-17`` (COCO keypoints lifted to 3D; 17 points; metres; any right-handed axes)
+    nose left_eye right_eye left_ear right_ear left_shoulder right_shoulder
+    left_elbow right_elbow left_wrist right_wrist left_hip right_hip
+    left_knee right_knee left_ankle right_ankle.
+    Derived hip, spine, neck, head as for MediaPipe; no hand or toe points
+    (wrists and ankles carried rigidly, their orientation unknown).
+``h36m-17`` (Human3.6M's 17 joints as 3D lifters give them, VideoPose3D order; metres; any right-handed axes: the dataset's world has ``z`` up, camera space ``y`` down)
+    Hip RHip RKnee RFoot LHip LKnee LFoot Spine Thorax Nose Head LShoulder
+    LElbow LWrist RShoulder RElbow RWrist.
+    neck = Thorax, ankle = Foot; no hand or toe points.
+
+A user mapping for keypoints is the same file format, mapping motive joints
+to point names, with an optional ``points`` list giving the order of a file
+without a header; its ``scale`` defaults to 1 (metres).
 """
 
 from __future__ import annotations
