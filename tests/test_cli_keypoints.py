@@ -153,3 +153,20 @@ def test_export_bvh_of_a_keypoint_file_classifies_the_same(raise_csv, tmp_path, 
     assert "3D keypoints, skeleton kinect-v1" in capsys.readouterr().out
     assert main(["classify", str(out)]) == 0
     assert capsys.readouterr().out.split(":", 1)[1].strip().startswith("raise_right_hand")
+
+
+def test_capture_kind_one_place_by_suffix_and_content(tmp_path, raise_csv, capsys) -> None:
+    from test_mocap_synth import BANDAI_NAMES, capture_bvh, example_motion
+
+    from motive.body import default_body
+    from motive.commands._capture import capture_kind
+    from motive.mocap import write_bvh
+
+    tr, _ = example_motion()
+    root = np.tile(default_body().root_position, (len(tr.times), 1))
+    bvh_txt = write_bvh(capture_bvh(tr.orientations, root, BANDAI_NAMES), tmp_path / "clip.txt")
+    assert capture_kind(bvh_txt) == "bvh"  # a .txt that holds a BVH is read as one
+    assert capture_kind(raise_csv) == "keypoints" and capture_kind(tmp_path / "x.npz") == "keypoints"
+    assert capture_kind(tmp_path / "x.toml") is None
+    assert main(["classify", str(bvh_txt)]) == 0
+    assert capsys.readouterr().out.startswith(f"{bvh_txt}: ")
