@@ -551,3 +551,53 @@ def test_real_msr_all_zero_clip_refused_in_one_line() -> None:
         pytest.skip(f"{f} not present")
     with pytest.raises(KeypointError, match=r"a13_s09_e02_skeleton3D\.txt: no frame holds a skeleton"):
         read_keypoints(f)
+
+
+def test_reading_is_not_quadratic_in_the_frames(tmp_path) -> None:
+    """CPU time of reading 4x the frames stays far below 16x (a generous bound: linear would be 4x)."""
+    import time
+
+    pts = kinect_points()
+    cost = []
+    for reps in (10, 40):
+        p = np.tile(pts, (reps, 1, 1))
+        f = write_csv(tmp_path / f"big{reps}.csv", p, times=np.arange(len(p)) / 30)
+        t = time.process_time()
+        kp = read_keypoint_positions(f)
+        cost.append(time.process_time() - t)
+        assert len(kp.times) == len(p)
+    assert cost[1] < 12 * cost[0] + 0.5, cost
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.sampled_from(["rows", "time-rows", "msr-action3d", "utkinect", None]),
+       st.lists(st.tuples(st.integers(0, 40), st.sampled_from(["", "x", "nan", "1e9", "0", "-", "1 2"])), max_size=4),
+       st.integers(0, 200))
+def test_fuzz_whitespace_tables_end_in_a_motive_error_or_a_result(tmp_path, layout, edits, cut) -> None:
+    pts = kinect_points()[::10]
+    rng = np.arange(len(pts))
+    if layout == "msr-action3d":
+        order = [K1.names.index(n) for n in MSR_ORDER]
+        rows = [" ".join(f"{x:.4f}" for x in pts[i, j]) + " 1" for i in rng for j in order]
+    elif layout == "utkinect":
+        rows = [f"{2 * i} " + " ".join(f"{x:.4f}" for x in pts[i].ravel()) for i in rng]
+    else:
+        rows = [(f"{i / 3:.4f} " if layout == "time-rows" else "") + " ".join(f"{x:.4f}" for x in pts[i].ravel())
+                for i in rng]
+    for line, text in edits:
+        if rows:
+            cells = rows[line % len(rows)].split()
+            cells[line % len(cells)] = text
+            rows[line % len(rows)] = " ".join(cells)
+    rows = rows[: max(0, len(rows) - cut)] if cut < len(rows) else rows
+    f = tmp_path / "fuzz.txt"
+    f.write_text((f"# layout: {layout}\n" if layout else "") + "\n".join(rows))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        warnings.simplefilter("ignore", KeypointWarning)
+        try:
+            t = read_keypoints(f, "kinect-v1")
+        except KeypointError as exc:
+            assert str(exc).startswith(str(f)) and "\n" not in str(exc)
+            return
+    assert np.all(np.isfinite(t.positions)) and np.all(np.diff(t.times) > 0)
