@@ -601,3 +601,14 @@ def test_fuzz_whitespace_tables_end_in_a_motive_error_or_a_result(tmp_path, layo
             assert str(exc).startswith(str(f)) and "\n" not in str(exc)
             return
     assert np.all(np.isfinite(t.positions)) and np.all(np.diff(t.times) > 0)
+
+
+@pytest.mark.parametrize("name, want", [("salute", "salute"), ("flagging_wave", "wave_both_hands")])
+def test_reference_examples_as_kinect_points_classify_as_sampled(tmp_path, rec, name, want) -> None:
+    from motive import examples
+
+    tr = sample(getattr(examples, name)(), BODY, rate=30)
+    pts = camera(tr.positions)[:, [BODY.index(K1_JOINT[n]) for n in K1.names]]
+    t = read_keypoints(write_csv(tmp_path / f"{name}.csv", pts, times=tr.times))
+    assert str(rec.classify(tr)).split(",")[0].split()[0] == want
+    assert str(rec.classify(t)).split(",")[0].split()[0] == want
