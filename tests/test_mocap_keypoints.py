@@ -30,7 +30,7 @@ from motive.mocap.keypoints import MAX_JOINT_FRAMES, MIN_FRAME_TIME, MSR_ORDER
 from motive.resources import LIBRARY_DIR
 
 ROOT = Path(__file__).resolve().parents[1]
-DATA = Path(os.environ["MOTIVE_SHARED_DATA"]) if os.environ.get("MOTIVE_SHARED_DATA") else ROOT.parent / "shared" / "data"
+DATA = Path(os.environ.get("MOTIVE_SHARED_DATA") or ROOT.parent / "shared" / "data")
 BODY = default_body()
 K1 = KEYPOINT_PRESETS["kinect-v1"]
 

@@ -138,7 +138,7 @@ def add_capture_arguments(p: argparse.ArgumentParser, prefix: str = "for a .bvh 
 
 
 def read_trajectory(path: Path | str, args: argparse.Namespace | None = None, bvh: Any = None) -> Any:
-    """A ``.bvh`` (or 3D keypoint) file as a :class:`~motive.kinematics.Trajectory` on the default body, without fitting.
+    """A ``.bvh`` (or 3D keypoint) file as a :class:`~motive.kinematics.Trajectory` on the default body, not fitted.
 
     What the recogniser reads (fitting simple movements is for import and
     storage). ``args`` supplies ``--skeleton``, ``--lenient`` and ``--partial``

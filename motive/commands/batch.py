@@ -23,7 +23,9 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                        description=__doc__.split("\n\n")[1] if __doc__ else None)
     bsub = p.add_subparsers(dest="batch_command", metavar="TASK")
     run = argparse.ArgumentParser(add_help=False)
-    run.add_argument("inputs", nargs="+", metavar="DIR", help="folder searched recursively for *.bvh (or a .bvh or 3D keypoint file: .csv, .txt, .npy, .npz)")
+    run.add_argument("inputs", nargs="+", metavar="DIR",
+                     help="folder searched recursively for *.bvh (or a .bvh or 3D keypoint file: .csv, .txt, "
+                          ".npy, .npz)")
     run.add_argument("--jsonl", metavar="OUT", default=None, help="append one JSON object per clip to OUT (resumes from it)")
     run.add_argument("--store", action="store_true", help="write results to the library database (--db; resumes from it)")
     run.add_argument("--workers", type=int, default=None, metavar="N", help="local worker processes (default: the cores)")

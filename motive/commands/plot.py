@@ -16,11 +16,13 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         parents=[common],
         help="plot joint angles and wrist/hand heights of a movement over time",
         description="Plot a movement: joint angles from rest, wrist and hand heights, and its simple movements as spans "
-                    "(matplotlib, the plot extra). A .bvh or 3D keypoint capture is fitted with simple movements first, as motive import does.",
+                    "(matplotlib, the plot extra). A .bvh or 3D keypoint capture is fitted with simple movements "
+                    "first, as motive import does.",
     )
     add_movement_arguments(p, "samples (a defined movement at --rate)",
-                           rate="samples per second of a defined movement (default 60); for a 3D keypoint file, its "
-                                "frames per second, ignoring the file's times (default: its times at their median rate)")
+                           rate="samples per second of a defined movement (default 60); for a 3D keypoint file, "
+                                "its frames per second, ignoring the file's times (default: its times at their "
+                                "median rate)")
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="image file (.png, .svg or .pdf)")
     p.set_defaults(func=run)
 

@@ -27,7 +27,14 @@ from .bvh import (
     read_bvh,
     write_bvh,
 )
-from .capture import Capture, capture_from_bvh, capture_from_keypoints, load_capture, load_trajectory, trajectory_from_bvh
+from .capture import (
+    Capture,
+    capture_from_bvh,
+    capture_from_keypoints,
+    load_capture,
+    load_trajectory,
+    trajectory_from_bvh,
+)
 from .export import euler_zxy, export_bvh, movement_to_bvh, trajectory_to_bvh
 from .fuzz import fuzz_target
 from .keypoints import (
@@ -41,7 +48,17 @@ from .keypoints import (
     trajectory_from_keypoints,
 )
 from .fit import Fit, FitReport, fit_error, fit_tracks
-from .presets import KEYPOINT_PRESETS, PRESETS, KeypointPreset, SkeletonMapping, detect_skeleton, load_mapping, mapping_from_dict, preset, resolve_mapping
+from .presets import (
+    KEYPOINT_PRESETS,
+    PRESETS,
+    KeypointPreset,
+    SkeletonMapping,
+    detect_skeleton,
+    load_mapping,
+    mapping_from_dict,
+    preset,
+    resolve_mapping,
+)
 from .retarget import IncompleteMappingError, Retargeted, required_joints, retarget_bvh, retarget_positions
 
 __all__ = [

@@ -110,7 +110,8 @@ def trajectory_from_bvh(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | 
 
 
 def load_trajectory(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
-                    body: Body | None = None, *, strict: bool = False, rate: float | None = None, **options) -> Trajectory:
+                    body: Body | None = None, *, strict: bool = False, rate: float | None = None,
+                    **options) -> Trajectory:
     """Read a BVH or 3D keypoint file and retarget it onto ``body`` as a trajectory, without fitting.
 
     ``strict`` as in :func:`load_capture` (BVH only); ``rate`` (keypoint files
@@ -122,7 +123,8 @@ def load_trajectory(path: str | os.PathLike[str], skeleton: "str | os.PathLike[s
     return trajectory_from_bvh(read_bvh(Path(path), strict=strict), skeleton, body, **options)
 
 
-def capture_from_keypoints(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
+def capture_from_keypoints(path: str | os.PathLike[str],
+                           skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | None" = None,
                            body: Body | None = None, tolerance_deg: float = 5.0, *, rate: float | None = None,
                            name: str = "", face_forward: bool = True, max_steps: int | None = None,
                            min_duration: float = 0.0, report: bool = True, partial: bool = False) -> Capture:

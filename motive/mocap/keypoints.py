@@ -74,7 +74,7 @@ import warnings
 import zipfile
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Iterable, Iterator, Mapping
+from typing import Iterable, Iterator, Mapping, Union
 
 import numpy as np
 from numpy.typing import NDArray
@@ -218,7 +218,11 @@ class _Skeleton:
     rate: float
 
 
-def _skeleton(path: Path, skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | KeypointPreset | None") -> _Skeleton | None:
+#: What ``skeleton=`` takes: a preset name, a mapping file, a dict, a mapping or a preset, or ``None`` (detect).
+SkeletonArg = Union[str, "os.PathLike[str]", Mapping, SkeletonMapping, KeypointPreset, None]
+
+
+def _skeleton(path: Path, skeleton: SkeletonArg) -> _Skeleton | None:
     """The skeleton a ``--skeleton`` value names (``None``: to be detected from the file)."""
     if skeleton is None:
         return None
@@ -241,7 +245,8 @@ def _skeleton(path: Path, skeleton: "str | os.PathLike[str] | Mapping | Skeleton
             raw = mp.read_text(encoding="utf-8")
             data = json.loads(raw) if mp.suffix.lower() == ".json" else tomllib.loads(raw)
         except (OSError, UnicodeDecodeError, ValueError, tomllib.TOMLDecodeError) as exc:
-            raise KeypointError(f"{mp}: not a valid mapping: {_cut(str(exc).splitlines()[0] if str(exc) else exc)}") from None
+            first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise KeypointError(f"{mp}: not a valid mapping: {_cut(first)}") from None
         if not isinstance(data, dict):
             raise KeypointError(f"{mp}: a mapping must be a table of motive joint -> point name")
         points = data.pop("points", None)
@@ -261,7 +266,8 @@ def _user(where: Path, data: dict, points: object, default_name: str) -> _Skelet
     names = None
     if points is not None:
         if not isinstance(points, (list, tuple)) or not all(isinstance(p, str) for p in points) or not points:
-            raise KeypointError(f"{where}: 'points' must be a list of point names (the order of a file without a header)")
+            raise KeypointError(f"{where}: 'points' must be a list of point names (the order of a file without "
+                                "a header)")
         names = tuple(points)
     return _Skeleton(m.name, names, replace(m, up="y"), {}, 30.0)
 
@@ -394,7 +400,8 @@ def _read_csv(path: Path) -> _Raw:
                 continue
             axis = m.group(2).lower()
             if axis in points.setdefault(base, {}):
-                raise KeypointError(f"{path}: line {hl}: column {_cut(h)!r} repeats point {_cut(m.group(1))!r}'s {axis}")
+                raise KeypointError(f"{path}: line {hl}: column {_cut(h)!r} repeats point "
+                                    f"{_cut(m.group(1))!r}'s {axis}")
             points[base][axis] = i
             shown.setdefault(base, m.group(1).strip())
     complete = {b: c for b, c in points.items() if len(c) == 3}
@@ -550,7 +557,8 @@ def _read_npy(path: Path) -> _Raw:
             arrays = [k for k, (s, _) in headers.items() if len(s) == 3]
             key = "positions" if "positions" in headers else (arrays[0] if len(arrays) == 1 else None)
             if key is None:
-                raise KeypointError(f"{path}: no 'positions' array (T, J, 3) among {', '.join(map(str, headers)) or 'none'}")
+                among = ", ".join(map(str, headers)) or "none"
+                raise KeypointError(f"{path}: no 'positions' array (T, J, 3) among {_cut(among)}")
             shape, dtype = headers[key]
     except (zipfile.BadZipFile, OSError) as exc:
         raise KeypointError(f"{path}: not a .npz archive: {_cut(exc)}") from None
@@ -569,18 +577,21 @@ def _read_npy(path: Path) -> _Raw:
                 if "times" in headers:
                     ts, tdt = headers["times"]
                     if ts != (shape[0],) or tdt.kind not in "fiu":
-                        raise KeypointError(f"{path}: 'times' of shape {ts} and dtype {tdt}; ({shape[0]},) numbers needed")
+                        raise KeypointError(f"{path}: 'times' of shape {ts} and dtype {tdt}; ({shape[0]},) "
+                                            "numbers needed")
                     times = np.asarray(loaded["times"], dtype=np.float64)
                 if "joints" in headers:
                     js, jdt = headers["joints"]
                     if js != (shape[1],) or jdt.kind != "U":
-                        raise KeypointError(f"{path}: 'joints' of shape {js} and dtype {jdt}; ({shape[1]},) names needed")
+                        raise KeypointError(f"{path}: 'joints' of shape {js} and dtype {jdt}; ({shape[1]},) "
+                                            "names needed")
                     names = tuple(str(x) for x in loaded["joints"])
                 pos = np.asarray(loaded[key], dtype=np.float64)
     except KeypointError:
         raise
     except (ValueError, OSError, EOFError, zipfile.BadZipFile, KeyError) as exc:
-        raise KeypointError(f"{path}: cannot read the array: {_cut(str(exc).splitlines()[0] if str(exc) else exc)}") from None
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise KeypointError(f"{path}: cannot read the array: {_cut(first)}") from None
     if pos.shape != shape:
         raise KeypointError(f"{path}: positions of shape {pos.shape}; expected {shape}")
     bad = np.isinf(pos) | (np.abs(np.nan_to_num(pos)) > MAX_COORDINATE)
@@ -658,10 +669,12 @@ def _assemble(path: Path, raw: _Raw, sk: _Skeleton, body: Body, partial: bool) -
         close = difflib.get_close_matches(absent[0], list(names), n=1, cutoff=0.6)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         where = f"{path}: line 1: no columns " if raw.row_word == "line" and raw.names is not None else f"{path}: no "
-        cols = f" ({absent[0]}X, {absent[0]}Y, {absent[0]}Z)" if raw.names is not None and raw.row_word == "line" else ""
+        header = raw.names is not None and raw.row_word == "line"
+        cols = f" ({absent[0]}X, {absent[0]}Y, {absent[0]}Z)" if header else ""
         more = f" (and {len(missing) - 1} more joints)" if len(missing) > 1 else ""
         raise KeypointError(f"{where}point {absent[0]!r}{cols} for motive joint {j!r} of skeleton {sk.name!r}{more}"
-                            f"{hint}; give the right --skeleton or a mapping (--partial carries missing joints rigidly)")
+                            f"{hint}; give the right --skeleton or a mapping (--partial carries missing joints "
+                            "rigidly)")
     return tuple(names), pos
 
 
@@ -691,8 +704,8 @@ def _level(pos: Array, names: tuple[str, ...], mapping: SkeletonMapping) -> Arra
     return R.rotate(q, pos)
 
 
-def read_keypoint_positions(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | KeypointPreset | None" = None,
-                            rate: float | None = None, *, body: Body | None = None, partial: bool = False) -> Keypoints:
+def read_keypoint_positions(path: str | os.PathLike[str], skeleton: SkeletonArg = None, rate: float | None = None, *,
+                            body: Body | None = None, partial: bool = False) -> Keypoints:
     """A keypoint file's points, levelled and resampled onto a regular grid (module docs), not yet retargeted.
 
     Emits one :class:`KeypointWarning` when frames were dropped. Raises
@@ -783,9 +796,8 @@ def trajectory_from_keypoints(kp: Keypoints, body: Body | None = None, *, face_f
                               unknown_twist=r.unknown_twist, dropped_frames=r.dropped_frames, retargeted=r)
 
 
-def read_keypoints(path: str | os.PathLike[str], skeleton: "str | os.PathLike[str] | Mapping | SkeletonMapping | KeypointPreset | None" = None,
-                   rate: float | None = None, body: Body | None = None, *, face_forward: bool = True,
-                   partial: bool = False) -> KeypointTrajectory:
+def read_keypoints(path: str | os.PathLike[str], skeleton: SkeletonArg = None, rate: float | None = None,
+                   body: Body | None = None, *, face_forward: bool = True, partial: bool = False) -> KeypointTrajectory:
     """Read a 3D keypoint file and retarget it onto ``body`` as a trajectory, without fitting.
 
     What :func:`~motive.mocap.load_trajectory` returns for a BVH, with the

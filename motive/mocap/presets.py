@@ -32,19 +32,24 @@ right are the subject's own; the reader takes the vertical from the
 recording's median torso, so the camera's tilt and up axis do not matter.
 Points in file order (the order of a file without a header):
 
-``kinect-v1`` (Kinect for Windows SDK 1.x, ``NUI_SKELETON_POSITION_INDEX``; 20 points; metres; camera space, ``y`` up, ``z`` away from the camera)
+``kinect-v1``
+    Kinect for Windows SDK 1.x (``NUI_SKELETON_POSITION_INDEX`` order), 20
+    points, metres, camera space (``y`` up, ``z`` away from the camera):
     HipCenter Spine ShoulderCenter Head ShoulderLeft ElbowLeft WristLeft
     HandLeft ShoulderRight ElbowRight WristRight HandRight HipLeft KneeLeft
     AnkleLeft FootLeft HipRight KneeRight AnkleRight FootRight.
     hip = HipCenter, spine = Spine, neck = ShoulderCenter, toe = Foot.
-``kinect-v2`` (SDK 2.0, ``JointType``; 25 points; metres; camera space as v1)
+``kinect-v2``
+    SDK 2.0 (``JointType`` order), 25 points, metres, camera space as v1:
     SpineBase SpineMid Neck Head ShoulderLeft ElbowLeft WristLeft HandLeft
     ShoulderRight ElbowRight WristRight HandRight HipLeft KneeLeft AnkleLeft
     FootLeft HipRight KneeRight AnkleRight FootRight SpineShoulder
     HandTipLeft ThumbLeft HandTipRight ThumbRight.
     hip = SpineBase, spine = SpineMid, neck = SpineShoulder (where the
     shoulders join; Kinect's Neck is above it and unused).
-``mediapipe-pose`` (MediaPipe Pose world landmarks; 33 points; metres, origin between the hips, ``x`` the image's right, ``y`` down, ``z`` away from the camera)
+``mediapipe-pose``
+    MediaPipe Pose world landmarks, 33 points, metres, origin between the
+    hips, ``x`` the image's right, ``y`` down, ``z`` away from the camera:
     nose left_eye_inner left_eye left_eye_outer right_eye_inner right_eye
     right_eye_outer left_ear right_ear mouth_left mouth_right left_shoulder
     right_shoulder left_elbow right_elbow left_wrist right_wrist left_pinky
@@ -54,13 +59,17 @@ Points in file order (the order of a file without a header):
     Derived: hip = mean of the hips, neck = mean of the shoulders, spine =
     mean of both, head = mean of the ears, hand = mean of index and pinky;
     toe = foot_index.
-``coco-17`` (COCO keypoints lifted to 3D; 17 points; metres; any right-handed axes)
+``coco-17``
+    COCO's keypoints lifted to 3D, 17 points, metres, any right-handed axes:
     nose left_eye right_eye left_ear right_ear left_shoulder right_shoulder
     left_elbow right_elbow left_wrist right_wrist left_hip right_hip
     left_knee right_knee left_ankle right_ankle.
     Derived hip, spine, neck, head as for MediaPipe; no hand or toe points
     (wrists and ankles carried rigidly, their orientation unknown).
-``h36m-17`` (Human3.6M's 17 joints as 3D lifters give them, VideoPose3D order; metres; any right-handed axes: the dataset's world has ``z`` up, camera space ``y`` down)
+``h36m-17``
+    Human3.6M's 17 joints as 3D lifters give them (VideoPose3D order),
+    metres, any right-handed axes (the dataset's world has ``z`` up, camera
+    space ``y`` down):
     Hip RHip RKnee RFoot LHip LKnee LFoot Spine Thorax Nose Head LShoulder
     LElbow LWrist RShoulder RElbow RWrist.
     neck = Thorax, ankle = Foot; no hand or toe points.
@@ -82,8 +91,8 @@ from typing import Mapping
 
 from .bvh_types import BVH
 
-__all__ = ["SkeletonMapping", "PRESETS", "preset", "detect_skeleton", "load_mapping", "mapping_from_dict", "resolve_mapping",
-           "KeypointPreset", "KEYPOINT_PRESETS"]
+__all__ = ["SkeletonMapping", "PRESETS", "preset", "detect_skeleton", "load_mapping", "mapping_from_dict",
+           "resolve_mapping", "KeypointPreset", "KEYPOINT_PRESETS"]
 
 
 @dataclass(frozen=True)
@@ -328,9 +337,8 @@ class KeypointPreset:
 
 def _kp(name: str, names: str, joints: dict[str, str], derived: dict[str, tuple[str, ...]] | None = None,
         rate: float = 30.0) -> KeypointPreset:
-    return KeypointPreset(name, tuple(names.split()), SkeletonMapping(name, _sided({k: (v,) for k, v in joints.items()}), scale=1.0,
-                                                                     up="y"),
-                          derived or {}, rate)
+    mapping = SkeletonMapping(name, _sided({k: (v,) for k, v in joints.items()}), scale=1.0, up="y")
+    return KeypointPreset(name, tuple(names.split()), mapping, derived or {}, rate)
 
 
 #: Kinect for Windows SDK 1.x (``NUI_SKELETON_POSITION_INDEX`` order): 20 points, metres, camera space
@@ -356,10 +364,10 @@ KINECT_V2 = _kp("kinect-v2", "SpineBase SpineMid Neck Head ShoulderLeft ElbowLef
 #: down, ``z`` away from the camera (right-handed); left/right the subject's own. Hip centre, spine, neck,
 #: head and hands are derived (means of the hips, shoulders, ears, index and pinky points).
 MEDIAPIPE_POSE = _kp("mediapipe-pose", "nose left_eye_inner left_eye left_eye_outer right_eye_inner right_eye "
-                     "right_eye_outer left_ear right_ear mouth_left mouth_right left_shoulder right_shoulder left_elbow "
-                     "right_elbow left_wrist right_wrist left_pinky right_pinky left_index right_index left_thumb "
-                     "right_thumb left_hip right_hip left_knee right_knee left_ankle right_ankle left_heel right_heel "
-                     "left_foot_index right_foot_index", {
+                     "right_eye_outer left_ear right_ear mouth_left mouth_right left_shoulder right_shoulder "
+                     "left_elbow right_elbow left_wrist right_wrist left_pinky right_pinky left_index right_index "
+                     "left_thumb right_thumb left_hip right_hip left_knee right_knee left_ankle right_ankle "
+                     "left_heel right_heel left_foot_index right_foot_index", {
                          "hip": "mid_hip", "spine": "mid_spine", "neck": "mid_shoulder", "head": "mid_ear",
                          "{side}_shoulder": "{side}_shoulder", "{side}_elbow": "{side}_elbow",
                          "{side}_wrist": "{side}_wrist", "{side}_hand": "{side}_mid_hand", "{side}_hip": "{side}_hip",
