@@ -170,3 +170,13 @@ def test_capture_kind_one_place_by_suffix_and_content(tmp_path, raise_csv, capsy
     assert capture_kind(tmp_path / "x.toml") is None
     assert main(["classify", str(bvh_txt)]) == 0
     assert capsys.readouterr().out.startswith(f"{bvh_txt}: ")
+
+
+def test_render_a_keypoint_file_with_its_matches(raise_csv, tmp_path, capsys) -> None:
+    try:
+        import open3d  # noqa: F401
+    except Exception:  # noqa: BLE001 - missing, or a system library it needs is missing
+        pytest.skip("open3d does not import here")
+    out = tmp_path / "m.png"
+    assert main(["render", str(raise_csv), "--matches", "-o", str(out), "--size", "160x120"]) == 0
+    assert out.stat().st_size > 0 and "raise still" in capsys.readouterr().out
