@@ -125,7 +125,9 @@ def test_duration_1e_310_refused():
 
 def test_500_nested_brackets_name_file_and_line():
     text = "# comment\n\n[movement.m]\nneck = " + "[" * 500 + "]" * 500 + "\n"
-    assert _problem(text) == f"lib/f.toml:4: arrays and tables nested more than {MAX_NESTING} deep (a library file needs far fewer)"
+    # issue 23 finding 1: the depth is checked before tomllib reads the text, and names the key as
+    # a nesting just over the limit does (test_nesting_just_over_the_limit_names_line)
+    assert _problem(text) == f"lib/f.toml:4: movement.m.neck ...: arrays and tables nested more than {MAX_NESTING} deep (a library file needs far fewer)"
 
 
 def test_nesting_just_over_the_limit_names_line():

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import difflib
 import os
+import re
 import tomllib
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
@@ -32,7 +33,10 @@ __all__ = ["read_text", "read_file", "read_paths", "collect_paths", "library_fil
 FORMAT_VERSION = 1
 
 #: How deeply arrays and tables may nest in a library file (the deepest the
-#: format needs, a combined interpolation inside a step, is about 8).
+#: format needs, a combined interpolation inside a step, is about 8), and so
+#: how many dotted parts a key or table header may have. Checked on the text
+#: before ``tomllib`` reads it (:func:`_shape_problem`): ``tomllib`` is
+#: quadratic in the parts of one key.
 MAX_NESTING = 32
 
 #: Longest message of one problem, in characters.
@@ -438,9 +442,179 @@ def _nesting_line(text: str, limit: int = MAX_NESTING) -> int:
     return 0
 
 
+# ---------------------------------------------------------------------------
+# the shape of the text, checked before tomllib reads it
+
+#: Blanks and comments, without and with line breaks.
+_S_BLANKS = re.compile(r"(?:[ \t\r]++|#[^\n]*+)*+")
+_S_BLANKS_NL = re.compile(r"(?:[ \t\r\n]++|#[^\n]*+)*+")
+#: One key part (bare, basic or literal string) and the blanks around it.
+_S_KEY_PART = re.compile(r"""[ \t]*+(?:([A-Za-z0-9_-]++)|"((?:[^"\\\n]++|\\.)*+)"|'([^'\n]*+)')[ \t]*+""")
+#: A scalar value (number, boolean, date) up to what ends it.
+_S_SCALAR = re.compile(r"[^,\[\]{}\n#\"']*+")
+#: Scalar elements of an array, each with its comma, and the line breaks and comments between them:
+#: a long array of numbers is passed over in one match.
+_S_ARRAY_RUN = re.compile(r"(?:[^,\[\]{}\n#\"']*+,|[ \t\r\n]++|#[^\n]*+)*+")
+#: The rest of a string after its opening quote(s), closing quote(s) included. (The possessive
+#: quantifiers, ``*+`` and ``++``, never give back what they matched: no match backtracks.)
+_S_STRINGS = {
+    '"""': re.compile(r'(?:[^"\\]++|\\.|"(?!""))*+"""', re.DOTALL),
+    "'''": re.compile(r"(?:[^']++|'(?!''))*+'''"),
+    '"': re.compile(r'(?:[^"\\\n]++|\\.)*+"'),
+    "'": re.compile(r"[^'\n]*+'"),
+}
+_DEEP = "arrays and tables nested more than {limit} deep (a library file needs far fewer)"
+_LONG_KEY = "a key of more than {limit} dotted parts (a library file needs far fewer)"
+
+
+def _s_key(text: str, at: int, limit: int) -> tuple[list[str] | None, int]:
+    """The parts of the (dotted) key at ``at``, at most ``limit + 1`` read, and the position after them;
+    ``None`` when no key starts there."""
+    parts: list[str] = []
+    while True:
+        m = _S_KEY_PART.match(text, at)
+        if m is None:
+            return None, at
+        parts.append(next(g for g in m.groups() if g is not None))
+        at = m.end()
+        if len(parts) > limit or not text.startswith(".", at):
+            return parts, at
+        at += 1
+
+
+def _s_line_after(text: str, at: int) -> int:
+    j = text.find("\n", at)
+    return len(text) if j < 0 else j + 1
+
+
+def _shape_problem(text: str, limit: int = MAX_NESTING) -> tuple[int, str, str] | None:
+    """``(line, key, message)`` of the first key of more than ``limit`` dotted parts or the first value
+    nested more than ``limit`` deep, or ``None``.
+
+    Depth is counted as :func:`_too_deep` counts it in the parsed data: each
+    part of a table header (and an array of tables' element), each part of
+    a key, each array and inline table. ``tomllib`` takes time and memory
+    quadratic in the parts of one key (a key, header or inline-table key of
+    20,000 parts, 40 KB of text, took 14 s and 2.4 GB; a header of 20,000
+    parts 0.3 s, ten times 5,000's), so this runs before it: one pass over
+    the text in time and memory proportional to it (each step one match of
+    a regular expression that does not backtrack far; a key is read no
+    further than ``limit + 1`` parts; no recursion). Strings and comments
+    hide brackets and dots as in TOML. On text that is not TOML it goes on
+    at the next line and leaves the error to ``tomllib``.
+    """
+    n = len(text)
+    i = 0
+    head: list[str] = []
+    head_depth = 0
+
+    def refuse(at: int, path: list[str], many: bool) -> tuple[int, str, str]:
+        return (text.count("\n", 0, min(at, n)) + 1, _key_text(path[:3]) + " ...",
+                (_LONG_KEY if many else _DEEP).format(limit=limit))
+
+    while True:
+        i = _S_BLANKS_NL.match(text, i).end()
+        if i >= n:
+            return None
+        if text[i] == "[":  # a header [a.b] or [[a.b]]
+            aot = text.startswith("[[", i)
+            parts, j = _s_key(text, i + 1 + aot, limit)
+            if parts is not None:
+                if len(parts) + aot > limit:
+                    return refuse(i, parts, len(parts) > limit)
+                head, head_depth = parts, len(parts) + aot
+            i = _s_line_after(text, i if parts is None else j)
+            continue
+        parts, j = _s_key(text, i, limit)
+        if parts is None:
+            i = _s_line_after(text, i)
+            continue
+        path = head + parts
+        if head_depth + len(parts) > limit:
+            return refuse(i, path, len(parts) > limit)
+        j = _S_BLANKS.match(text, j).end()
+        if not text.startswith("=", j):
+            i = _s_line_after(text, j)
+            continue
+        i, problem = _s_value(text, j + 1, head_depth + len(parts), path, limit)
+        if problem:
+            return refuse(i, path, problem == "many")
+        i = _s_line_after(text, i) if i < n and text[i] != "\n" else i
+
+
+def _s_value(text: str, i: int, depth: int, path: list[str], limit: int) -> tuple[int, str]:
+    """Pass over the value at ``i`` (at ``depth``); returns the position after it and ``""``, ``"deep"``
+    or ``"many"`` (a key of too many parts inside an inline table)."""
+    n = len(text)
+    stack: list[tuple[str, int]] = []  # open arrays and inline tables with their depths
+    VALUE, AFTER, KEY = 0, 1, 2
+    state, vdepth = VALUE, depth
+    while True:
+        if state == VALUE:  # a value at vdepth
+            if vdepth > limit:
+                return i, "deep"
+            top = stack[-1][0] if stack else ""
+            i = (_S_ARRAY_RUN if top == "[" else _S_BLANKS).match(text, i).end()
+            c = text[i] if i < n else ""
+            if c == "[":
+                stack.append((c, vdepth))
+                i += 1
+                vdepth += 1
+                continue
+            if c == "{":
+                stack.append((c, vdepth))
+                i += 1
+                state = KEY
+                continue
+            if c and c in "\"'":
+                q = c * 3 if text.startswith(c * 3, i) else c
+                m = _S_STRINGS[q].match(text, i + len(q))
+                if m is None:
+                    return i, ""
+                i = m.end()
+                while len(q) == 3 and i < n and text[i] == c:  # up to two more quotes end a multi-line string
+                    i += 1
+            elif c != "]" or top != "[":  # (an empty array or a trailing comma: the bracket closes it below)
+                i = _S_SCALAR.match(text, i).end()
+            state = AFTER
+        elif state == AFTER:  # a separator or a closing bracket
+            if not stack:
+                return i, ""
+            top, cdepth = stack[-1]
+            i = (_S_BLANKS_NL if top == "[" else _S_BLANKS).match(text, i).end()
+            c = text[i] if i < n else ""
+            if c == ",":
+                i += 1
+                state, vdepth = (VALUE, cdepth + 1) if top == "[" else (KEY, vdepth)
+            elif c == ("]" if top == "[" else "}"):
+                stack.pop()
+                i += 1
+            else:
+                return i, ""
+        else:  # a key in an inline table, or its end
+            cdepth = stack[-1][1]
+            i = _S_BLANKS.match(text, i).end()
+            if text.startswith("}", i):
+                state = AFTER
+                continue
+            parts, j = _s_key(text, i, limit)
+            if parts is None:
+                return i, ""
+            path.extend(parts[: max(0, 3 - len(path))])
+            if cdepth + len(parts) > limit:
+                return i, "many" if len(parts) > limit else "deep"
+            j = _S_BLANKS.match(text, j).end()
+            if not text.startswith("=", j):
+                return j, ""
+            i, vdepth, state = j + 1, cdepth + len(parts), VALUE
+
+
 def _read(text: str, file: str) -> tuple[Document, list[Problem], Locator]:
     doc = Document()
-    deep = f"arrays and tables nested more than {MAX_NESTING} deep (a library file needs far fewer)"
+    deep = _DEEP.format(limit=MAX_NESTING)
+    shape = _shape_problem(text)
+    if shape is not None:
+        return doc, [Problem(file, shape[0], "", shape[1], shape[2])], Locator("")
     try:
         data = tomllib.loads(text)
     except RecursionError:
