@@ -32,6 +32,7 @@ All values are immutable and hashable; every operation returns a new value.
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Any, Iterable, Iterator, Mapping, Sequence, Union
@@ -56,6 +57,9 @@ __all__ = [
     "super_movement",
     "cycle",
     "is_open",
+    "check_member_count",
+    "MAX_CHOICE_MEMBERS",
+    "MAX_MEMBERS",
 ]
 
 Array = NDArray[np.float64]
@@ -132,21 +136,82 @@ class Range:
         return self.lo - tol <= v <= self.hi + tol
 
 
+#: Most values one :class:`Choice` may list (1,000). A choice lists
+#: alternatives by hand (the shipped library's largest has 3); the checks
+#: that compare one choice with another (narrowing one by another in
+#: :meth:`SuperMovement.close`) take time proportional to the product of
+#: their sizes, at most a million comparisons at this size.
+MAX_CHOICE_MEMBERS = 1000
+
+#: Most members :meth:`SuperMovement.members` (and
+#: :meth:`SimpleMovement.members`) draws in one call (10,000): each is a
+#: whole movement held in memory, and the recogniser classifies every one of
+#: an open movement's members (about 40 a second: 10,000 take some four
+#: minutes; its default is 24).
+MAX_MEMBERS = 10_000
+
+
+def _same_key(v: Any) -> Any:
+    """A hashable key with ``_same_key(a) == _same_key(b)`` exactly when ``a == b`` for a Choice's values.
+
+    Numbers equal as numbers share a key (``1`` and ``1.0``, ``0.0`` and
+    ``-0.0``), containers are keyed by their items (lists apart from tuples,
+    as ``==`` keeps them), interpolation functions and paths by their plain
+    data. Numbers are keyed by their bytes, whose hash Python randomises per
+    process, so that no crafted set of values makes the dictionary slow. A
+    NaN, equal to nothing, and values of other unhashable types are keyed by
+    identity.
+    """
+    if isinstance(v, (bool, int, float, np.integer, np.floating)):
+        try:
+            f = float(v)
+        except OverflowError:
+            return ("int", int(v).to_bytes((int(v).bit_length() + 8) // 8, "little", signed=True))
+        if f != f:
+            return ("id", id(v))
+        if f == v:
+            return ("num", struct.pack("<d", f + 0.0))
+        return ("int", int(v).to_bytes((int(v).bit_length() + 8) // 8, "little", signed=True))
+    if isinstance(v, str):
+        return ("str", v)
+    if isinstance(v, (tuple, list)):
+        return ("tuple" if isinstance(v, tuple) else "list", tuple(_same_key(x) for x in v))
+    if isinstance(v, np.ndarray):
+        return ("array", v.shape, tuple(_same_key(x) for x in v.ravel().tolist()))
+    if isinstance(v, Mapping):
+        return ("map", tuple(sorted(((_same_key(k), _same_key(x)) for k, x in v.items()), key=repr)))
+    if isinstance(v, (InterpFn, Range, Choice, Free)) or hasattr(v, "to_dict"):
+        data = v.to_dict() if hasattr(v, "to_dict") else (("range", v.lo, v.hi) if isinstance(v, Range)
+                                                             else ("choice", v.values) if isinstance(v, Choice) else "free")
+        return (type(v).__name__, _same_key(data))
+    try:
+        hash(v)
+    except TypeError:
+        return ("id", id(v))
+    return ("value", v)
+
+
 @dataclass(frozen=True)
 class Choice:
-    """A finite set of admitted values (kept in the given order, duplicates removed)."""
+    """A finite set of admitted values (kept in the given order, duplicates removed).
+
+    At most :data:`MAX_CHOICE_MEMBERS` values; duplicates (``==``) are found
+    in one pass (:func:`_same_key`).
+    """
 
     values: tuple
 
     def __post_init__(self) -> None:
-        vals = tuple(self.values)
+        vals = self.values if isinstance(self.values, tuple) else tuple(self.values)
         if not vals:
             raise MovementError("Choice(): needs at least one value")
-        uniq: list = []
+        if len(vals) > MAX_CHOICE_MEMBERS:
+            raise MovementError(f"Choice: at most {MAX_CHOICE_MEMBERS:,} values (motive.movement.MAX_CHOICE_MEMBERS), "
+                                f"got {len(vals):,}")
+        uniq: dict = {}
         for v in vals:
-            if v not in uniq:
-                uniq.append(v)
-        object.__setattr__(self, "values", tuple(uniq))
+            uniq.setdefault(_same_key(v), v)
+        object.__setattr__(self, "values", tuple(uniq.values()))
 
 
 Number = Union[float, Range, Choice, Free]
@@ -450,7 +515,8 @@ class SimpleMovement:
         )
 
     def members(self, count: int, seed: int = 0) -> list["SimpleMovement"]:
-        """``count`` closed members, reproducible from ``seed``."""
+        """``count`` closed members (0 to :data:`MAX_MEMBERS`), reproducible from ``seed``."""
+        count = check_member_count(count)
         rng = np.random.default_rng(seed)
         return [self.sample_member(rng) for _ in range(count)]
 
@@ -706,8 +772,10 @@ class SuperMovement:
         attributes draw from documented defaults: angle uniform in
         ``[0, pi]``, axis uniform on the sphere, interpolation one of linear
         and the three easing presets, duration uniform in ``[0.5, 4]`` s,
-        delay uniform in ``[0, 1]`` s.
+        delay uniform in ``[0, 1]`` s. ``count`` is 0 to :data:`MAX_MEMBERS`
+        (else ``MovementError``, before any is drawn).
         """
+        count = check_member_count(count)
         rng = np.random.default_rng(seed)
         return [self.sample_member(rng) for _ in range(count)]
 
@@ -751,6 +819,15 @@ def cycle(steps: Sequence[Any], count: int) -> list[Any]:
     if not steps:
         raise MovementError("cycle: needs at least one step")
     return [steps[i % len(steps)] for i in range(count)]
+
+
+def check_member_count(count: Any, what: str = "members") -> int:
+    """``count`` as an int when it is a whole number from 0 to :data:`MAX_MEMBERS`; ``MovementError`` naming ``what`` otherwise."""
+    if isinstance(count, (bool, np.bool_)) or not isinstance(count, (int, np.integer)):
+        raise MovementError(f"{what}: expected a whole number from 0 to {MAX_MEMBERS:,}, got {brief(count)}")
+    if not 0 <= count <= MAX_MEMBERS:
+        raise MovementError(f"{what}: must be from 0 to {MAX_MEMBERS:,} (motive.movement.MAX_MEMBERS), got {int(count):,}")
+    return int(count)
 
 
 def is_open(movement: SimpleMovement | SuperMovement) -> bool:

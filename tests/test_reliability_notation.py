@@ -142,3 +142,117 @@ def test_finding_01_scan_agrees_with_the_parsed_depth(lines):
     except (tomllib.TOMLDecodeError, RecursionError):
         return
     assert (_shape_problem(text) is None) == (_too_deep(data) is None), text
+
+
+# -- 2: choices and members ---------------------------------------------------------------------
+
+from motive import FREE, Range, axis, linear, quat, simple, super_movement  # noqa: E402
+from motive.cli import main  # noqa: E402
+from motive.movement import MAX_CHOICE_MEMBERS, MAX_MEMBERS, Choice, MovementError, SimpleMovement  # noqa: E402
+from motive.recognition import classify_open  # noqa: E402
+
+
+def _choice_text(values) -> str:
+    return ("[movement.m]\nneck = [{angle = {choice = [" + ", ".join(values) + ']}, axis = "x", duration = 1}]\n')
+
+
+def test_finding_02_choice_of_max_members_accepted_one_more_refused():
+    ok = read_text(_choice_text(repr(i * 1e-3) for i in range(MAX_CHOICE_MEMBERS)), "lib/f.toml")
+    assert len(ok.movements[0].movement["neck"][0].movement.angle.values) == MAX_CHOICE_MEMBERS
+    assert _problem(_choice_text(str(i) for i in range(MAX_CHOICE_MEMBERS + 1))) == (
+        f"lib/f.toml:2: movement 'm': neck[0].angle: choice: at most {MAX_CHOICE_MEMBERS:,} values "
+        f"(motive.movement.MAX_CHOICE_MEMBERS), got {MAX_CHOICE_MEMBERS + 1:,}")
+    assert len(Choice(tuple(range(MAX_CHOICE_MEMBERS))).values) == MAX_CHOICE_MEMBERS
+    with pytest.raises(MovementError, match=r"Choice: at most 1,000 values .* got 1,001"):
+        Choice(tuple(range(MAX_CHOICE_MEMBERS + 1)))
+
+
+def test_finding_02_choice_of_100000_values_refused_in_linear_time():
+    """10,000 values took 6 s and 1,000,000 did not finish in 120 s; now refused by count, before a value
+    is checked (the time is tomllib's and the line locator's, both linear)."""
+    took, _ = _cpu(lambda: _problem(_choice_text(str(i) for i in range(100_000))))
+    assert "choice: at most 1,000 values" in _problem(_choice_text(str(i) for i in range(100_000)))
+    assert took < 15.0
+
+
+def test_finding_02_choice_dedup_is_linear_even_on_colliding_hashes():
+    """Integers that are multiples of 2**61 - 1 all have Python hash 0; the keys are bytes with a
+    randomised hash, so de-duplicating a full choice of them stays fast."""
+    vals = tuple(k * (2**61 - 1) for k in range(1, MAX_CHOICE_MEMBERS + 1))
+    took, _ = _cpu(lambda: [Choice(vals) for _ in range(20)])
+    assert Choice(vals).values == vals
+    assert took < 5.0
+
+
+def _naive(values):
+    out = []
+    for v in values:
+        if v not in out:
+            out.append(v)
+    return out
+
+
+_ITEMS = st.one_of(st.integers(-3, 3), st.sampled_from([0.0, -0.0, 1.0, 2.5, True, False, 2**53, 2.0**53, 2**53 + 1]),
+                   st.tuples(st.integers(0, 2), st.floats(0, 2, allow_nan=False)),
+                   st.lists(st.integers(0, 2), max_size=2), st.sampled_from(["x", "y"]))
+
+
+@given(st.lists(_ITEMS, min_size=1, max_size=30))
+def test_finding_02_choice_dedup_matches_equality_and_keeps_order(values):
+    """The same values, in the same order, of the same types, as the old linear search by ``==`` kept."""
+    got = list(Choice(tuple(values)).values)
+    want = _naive(values)
+    assert got == want and [type(x) for x in got] == [type(x) for x in want]
+
+
+def test_finding_02_choice_of_interpolations_and_axes_dedup():
+    from motive.timing import Table, interp
+
+    c = Choice((interp([1, 0]), interp([1.0, 0.0]), linear(), Table((0, 1), (0, 1)), Table((0.0, 1.0), (0.0, 1.0))))
+    assert c.values == (interp([1, 0]), linear(), Table((0, 1), (0, 1)))
+    assert SimpleMovement(axis=Choice(((1, 0, 0), (1.0, 0.0, 0.0), (0, 1, 0)))).axis.values == ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+
+
+def test_finding_02_members_limit_just_under_and_over():
+    m = simple((Range(0.1, 1.0), axis(1, 0, 0)), linear(), 1.0)
+    assert len(m.members(MAX_MEMBERS)) == MAX_MEMBERS
+    assert m.members(0) == []
+    for bad, shown in ((MAX_MEMBERS + 1, "10,001"), (-1, "-1"), (1_000_000, "1,000,000")):
+        with pytest.raises(MovementError, match=rf"members: must be from 0 to 10,000 \(motive.movement.MAX_MEMBERS\), got {shown}"):
+            m.members(bad)
+    with pytest.raises(MovementError, match="expected a whole number"):
+        m.members(True)
+    sup = super_movement({"neck": [m]})
+    with pytest.raises(MovementError, match="got 10,001"):
+        sup.members(MAX_MEMBERS + 1)
+    with pytest.raises(MovementError, match=r"classify_open: members: must be from 0 to 10,000 .*got -1"):
+        classify_open(sup, members=-1)
+    t0 = time.process_time()
+    with pytest.raises(MovementError, match="got 1,000,000"):
+        classify_open(sup, members=1_000_000)
+    assert time.process_time() - t0 < 1.0
+
+
+_OPEN = '[movement.m]\nkind = "super"\nright_elbow = [{angle = {range = ["30deg", "60deg"]}, axis = "-x", interp = "linear", duration = 1}]\n'
+
+
+@pytest.mark.parametrize("value", ["-1", "1000000", "10001"])
+def test_finding_02_classify_members_out_of_bounds_refused_in_one_line(value, tmp_path, capsys):
+    f = tmp_path / "open.toml"
+    f.write_text(_OPEN)
+    assert main(["classify", str(f), "--members", value]) == 1
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert err == f"motive: --members must be from 0 to 10,000 (random members per open movement), got {value}\n"
+
+
+def test_finding_02_classify_members_in_bounds_accepted(tmp_path, capsys):
+    from motive.commands.classify import check_members
+    import argparse
+
+    check_members(argparse.Namespace(members=MAX_MEMBERS))
+    check_members(argparse.Namespace(members=0))
+    f = tmp_path / "open.toml"
+    f.write_text(_OPEN)
+    assert main(["classify", str(f), "--members", "0", "--json"]) == 0
+    assert '"open": true' in capsys.readouterr().out

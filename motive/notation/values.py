@@ -29,7 +29,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from ..movement import FREE, Choice, Free, Range
+from ..movement import FREE, MAX_CHOICE_MEMBERS, Choice, Free, Range
 from ..timing import LINEAR, Ease, InterpFn, interp, interp_from_dict
 from .errors import brief
 
@@ -239,6 +239,8 @@ def parse_open(v: Any, leaf: Callable[[Any], Any], *, numeric: bool) -> Any:
         c = v["choice"]
         if not isinstance(c, list) or not c:
             raise ValueError(f"choice: expected a non-empty array, got {brief(c)}")
+        if len(c) > MAX_CHOICE_MEMBERS:  # before a value is parsed
+            raise ValueError(f"choice: at most {MAX_CHOICE_MEMBERS:,} values (motive.movement.MAX_CHOICE_MEMBERS), got {len(c):,}")
         return Choice(tuple(leaf(x) for x in c))
     return leaf(v)
 

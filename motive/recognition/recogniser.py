@@ -43,7 +43,7 @@ from nltk.grammar import PCFG, CFG, Nonterminal, ProbabilisticProduction
 
 from ..body import Body, Pose, default_body
 from ..kinematics import MAX_SAMPLES, Trajectory, check_sample_count, sample, sample_many
-from ..movement import Choice, Range, SimpleMovement, Step, SuperMovement
+from ..movement import Choice, Range, SimpleMovement, Step, SuperMovement, check_member_count
 from .classes import ADVERBS, ClassDef, load_classes
 from .criteria import Outcome
 from .detectors import DetectorSet, Event, default_detectors, detect_many
@@ -985,7 +985,11 @@ class Recogniser:
     # -- open movements -----------------------------------------------------------------------
     def classify_open(self, movement: SuperMovement, initial: Pose | None = None, body: Body | None = None, *,
                       members: int = 24, seed: int = 0) -> list[OpenVerdict]:
-        """Always / sometimes / never per class, decided on the corner members and ``members`` seeded random ones."""
+        """Always / sometimes / never per class, decided on the corner members and ``members`` seeded random ones.
+
+        ``members`` is 0 to :data:`motive.movement.MAX_MEMBERS` (``MovementError`` otherwise, before any work).
+        """
+        check_member_count(members, "classify_open: members")
         mems = open_members(movement, members, seed)
         counts: dict[str, list[int]] = {n: [] for n in self.classes.classes}
         for i, m in enumerate(mems):
@@ -1217,7 +1221,9 @@ def _pick(v: Any, where: str) -> Any:
 
 
 def open_members(movement: SuperMovement, count: int = 24, seed: int = 0) -> list[SuperMovement]:
-    """Corner members (open ranges all low, all high, all middle) then ``count`` seeded random members."""
+    """Corner members (open ranges all low, all high, all middle) then ``count`` seeded random members
+    (``count`` from 0 to :data:`motive.movement.MAX_MEMBERS`)."""
+    check_member_count(count, "open_members: count")
     if not movement.is_open:
         return [movement]
     rng = np.random.default_rng(seed)
