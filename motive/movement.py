@@ -60,6 +60,7 @@ __all__ = [
     "check_member_count",
     "MAX_CHOICE_MEMBERS",
     "MAX_MEMBERS",
+    "MAX_ANGLE",
 ]
 
 Array = NDArray[np.float64]
@@ -71,6 +72,12 @@ MIN_DURATION = 1e-3
 
 #: Most turns a cone path may make (more would overflow its angles).
 MAX_TURNS = 1e6
+
+#: Largest angle of a simple movement in size, radians (a million turns,
+#: ``2 pi MAX_TURNS``, about 6.3e6): a larger one only comes from a mistake,
+#: and ranges of angles near 1e308 overflow when a member is drawn
+#: (``hi - lo`` is infinite).
+MAX_ANGLE = 2.0 * math.pi * MAX_TURNS
 
 #: Longest duration or delay, seconds (a million seconds, about 11.6 days):
 #: larger ones are refused so that every time a movement reaches is finite.
@@ -261,7 +268,7 @@ def _number(value: object, path: str, *, positive: bool = False, minimum: float 
 
 
 def _bounds_of(v: float, path: str, positive: bool, minimum: float, signed: bool, seconds: bool, limit: float, shown: str) -> None:
-    unit = " s" if seconds else ""
+    unit = " s" if seconds else (" rad" if limit == MAX_ANGLE else "")
     if not signed:
         if positive and v <= 0:
             raise MovementError(f"{path}: must be > 0, got {shown}")
@@ -269,8 +276,8 @@ def _bounds_of(v: float, path: str, positive: bool, minimum: float, signed: bool
             note = " (1 ms)" if seconds and minimum == MIN_DURATION else ""
             raise MovementError(f"{path}: must be >= {minimum:g}{unit}{note}, got {shown}")
     if abs(v) > limit:
-        note = " (about 11.6 days)" if seconds and limit == MAX_SECONDS else ""
-        raise MovementError(f"{path}: must be at most {limit:g}{unit}{note}" + (" in size" if signed else "") + f", got {shown}")
+        note = " (about 11.6 days)" if seconds and limit == MAX_SECONDS else (" (a million turns, motive.movement.MAX_ANGLE)" if limit == MAX_ANGLE else "")
+        raise MovementError(f"{path}: must be at most {limit:g}{unit}" + (" in size" if signed else "") + f"{note}, got {shown}")
 
 
 def _digits(value: object) -> int:
@@ -378,7 +385,7 @@ class SimpleMovement:
                     raise MovementError(f"{k}: a movement with a {self.path.kind} path has no {k} (got {_show(v)})")
                 object.__setattr__(self, k, None)
         else:
-            object.__setattr__(self, "angle", _number(self.angle, "angle", signed=True))
+            object.__setattr__(self, "angle", _number(self.angle, "angle", signed=True, limit=MAX_ANGLE))
             object.__setattr__(self, "axis", _axis(self.axis, "axis"))
         object.__setattr__(self, "interp", _interp(self.interp, "interp"))
         object.__setattr__(self, "duration", _number(self.duration, "duration", positive=True, seconds=True))
@@ -467,7 +474,7 @@ class SimpleMovement:
                     raise MovementError(f"close: path {v!r} is not admitted by {self.path!r}")
                 new[k] = v
                 continue
-            checked = {"angle": lambda x: _number(x, "angle", signed=True), "axis": lambda x: _axis(x, "axis"),
+            checked = {"angle": lambda x: _number(x, "angle", signed=True, limit=MAX_ANGLE), "axis": lambda x: _axis(x, "axis"),
                        "interp": lambda x: _interp(x, "interp"), "duration": lambda x: _number(x, "duration", positive=True, seconds=True)}[k](v)
             if _is_open_value(checked):
                 new[k] = _narrow(getattr(self, k), checked, k)

@@ -14,6 +14,7 @@ library stores them. Evaluation is vectorised: ``f(u)`` takes any array.
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -39,9 +40,19 @@ __all__ = [
     "combine_interp",
     "interp_from_dict",
     "LINEAR",
+    "MIN_TABLE_SPACING",
+    "INTERP_KEYS",
 ]
 
 Array = NDArray[np.float64]
+
+#: Smallest gap between two knots ``u`` of a :class:`Table` (1e-9). A fitted
+#: table has a knot per frame at most (``1 / n`` for ``n`` frames: a billion
+#: frames is over eleven days at 1 kHz); closer knots only come from
+#: mistakes, and a gap like 1e-320 makes the slopes of the monotone cubic
+#: (``1 / gap``) and its coefficients (``1 / gap**3``) overflow, so that
+#: sampling gives NaN.
+MIN_TABLE_SPACING = 1e-9
 
 
 class Pieces:
@@ -329,6 +340,10 @@ class Table(InterpFn):
             raise ValueError(f"table: u and f need the same length >= 2, got {len(u)} and {len(f)}")
         if u[0] != 0.0 or u[-1] != 1.0 or any(b <= a for a, b in zip(u, u[1:])):
             raise ValueError("table: u must increase strictly from 0 to 1")
+        close = next((k for k in range(len(u) - 1) if u[k + 1] - u[k] < MIN_TABLE_SPACING), None)
+        if close is not None:
+            raise ValueError(f"table: knots of u must be at least {MIN_TABLE_SPACING:g} apart (motive.timing.MIN_TABLE_SPACING), "
+                             f"got u[{close}] = {u[close]!r} and u[{close + 1}] = {u[close + 1]!r}")
         if f[0] != 0.0 or f[-1] != 1.0 or any(b < a for a, b in zip(f, f[1:])):
             raise ValueError("table: f must rise monotonically from 0 to 1")
 
@@ -402,6 +417,12 @@ def _numbers(values: Any, what: str) -> Array:
         raise ValueError(f"{what}: expected a sequence of numbers, got {shown}")
     if isinstance(values, (list, tuple)) and any(isinstance(v, (bool, np.bool_)) for v in values):
         raise ValueError(f"{what}: expected numbers, not booleans, got {shown}")
+    if isinstance(values, (list, tuple)):
+        text = next((i for i, v in enumerate(values) if isinstance(v, (str, bytes, np.str_, np.bytes_))), None)
+        if text is not None:  # numpy would convert "1" to 1.0
+            raise ValueError(f"{what}[{text}]: expected a number, got {brief(values[text], 60)}")
+    if isinstance(values, np.ndarray) and values.dtype.kind not in "iuf":
+        raise ValueError(f"{what}: expected an array of numbers, got one of dtype {values.dtype}")
     try:
         arr = np.asarray(values, dtype=np.float64)
     except OverflowError:
@@ -441,31 +462,78 @@ def combine_interp(f1: InterpFn, f2: InterpFn, alpha: float = 0.5) -> Combined:
     return Combined(f1, f2, alpha)
 
 
+#: The keys of each kind of interpolation table (``kind`` besides), and those it needs.
+INTERP_KEYS: dict[str, tuple[str, ...]] = {
+    "linear": (), "profile": ("accelerations",), "ease": ("shape",), "table": ("u", "f"), "combined": ("first", "second", "alpha"),
+}
+_INTERP_NEEDS = {"profile": ("accelerations",), "table": ("u", "f"), "combined": ("first", "second")}
+
+
+def _did_you_mean(word: Any, options: Sequence[str]) -> str:
+    near = difflib.get_close_matches(word, options, n=1) if isinstance(word, str) else []
+    return f"; did you mean {near[0]!r}?" if near else ""
+
+
+def _real(v: Any, what: str) -> float:
+    """A finite number (not a boolean, not a string) as a float; ``ValueError`` naming ``what`` otherwise."""
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{what}: expected a number, got {brief(v, 60)}")
+    try:
+        x = float(v)
+    except OverflowError:
+        raise ValueError(f"{what}: must be finite, got a number beyond the float range") from None
+    if not math.isfinite(x):
+        raise ValueError(f"{what}: must be finite, got {brief(v, 60)}")
+    return x
+
+
+def _real_list(v: Any, what: str) -> tuple[float, ...]:
+    """A list of finite numbers, each checked by :func:`_real` under ``what[i]``."""
+    if isinstance(v, np.ndarray):
+        v = v.tolist() if v.dtype.kind in "iuf" else v
+    if not isinstance(v, (list, tuple)):
+        raise ValueError(f"{what}: expected an array of numbers, got {brief(v, 60)}")
+    return tuple(_real(x, f"{what}[{i}]") for i, x in enumerate(v))
+
+
 def interp_from_dict(data: Mapping[str, Any]) -> InterpFn:
     """Rebuild an interpolation function from :meth:`InterpFn.to_dict` output.
 
-    Raises ``ValueError`` naming the unknown kind or the missing key.
+    As strict as the rest of the library format: ``kind`` one of
+    :data:`INTERP_KEYS`, no other keys than the kind's (a did-you-mean names
+    the nearest), numbers that are numbers (booleans and strings refused by
+    key, ``alpha: expected a number, got true``). Raises ``ValueError``
+    naming the unknown kind, the unknown or missing key, or the bad value.
     """
     if not isinstance(data, Mapping):
-        raise ValueError(f"an interpolation function must be a table, got {data!r}")
+        raise ValueError(f"an interpolation function must be a table, got {brief(data, 60)}")
     kind = data.get("kind")
-    try:
-        if kind == "linear":
-            return LINEAR
-        if kind == "profile":
-            return interp(data["accelerations"])
-        if kind == "ease":
-            return Ease(str(data.get("shape", "in_out")))
-        if kind == "table":
-            return Table(tuple(data["u"]), tuple(data["f"]))
-        if kind == "combined":
-            return Combined(
-                interp_from_dict(data["first"]),
-                interp_from_dict(data["second"]),
-                float(data.get("alpha", 0.5)),
-            )
-    except KeyError as exc:
-        raise ValueError(f"interpolation function of kind {kind!r} lacks the key {exc.args[0]!r}") from None
-    raise ValueError(
-        f"unknown interpolation kind {kind!r}; expected linear, profile, ease, table or combined"
-    )
+    if not isinstance(kind, str) or kind not in INTERP_KEYS:
+        raise ValueError(f"unknown interpolation kind {brief(kind, 60)}; expected linear, profile, ease, table or combined"
+                         + _did_you_mean(kind, list(INTERP_KEYS)))
+    allowed = ("kind",) + INTERP_KEYS[kind]
+    for k in data:
+        if k not in allowed:
+            raise ValueError(f"unknown key {brief(k, 60)} in {'an' if kind[0] in 'aeiou' else 'a'} {kind} interpolation{_did_you_mean(k, allowed)} "
+                             f"(it has {', '.join(allowed)})")
+    for k in _INTERP_NEEDS.get(kind, ()):
+        if k not in data:
+            raise ValueError(f"interpolation function of kind {kind!r} lacks the key {k!r}")
+    if kind == "linear":
+        return LINEAR
+    if kind == "profile":
+        return interp(_real_list(data["accelerations"], "accelerations"))
+    if kind == "ease":
+        shape = data.get("shape", "in_out")
+        if not isinstance(shape, str):
+            raise ValueError(f"shape: expected one of {', '.join(repr(k) for k in sorted(_EASES))}, got {brief(shape, 60)}")
+        return Ease(shape)
+    if kind == "table":
+        return Table(_real_list(data["u"], "u"), _real_list(data["f"], "f"))
+    parts = []
+    for k in ("first", "second"):
+        try:
+            parts.append(interp_from_dict(data[k]))
+        except ValueError as exc:
+            raise ValueError(f"{k}: {exc}") from None
+    return Combined(parts[0], parts[1], _real(data.get("alpha", 0.5), "alpha"))

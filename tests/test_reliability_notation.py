@@ -256,3 +256,146 @@ def test_finding_02_classify_members_in_bounds_accepted(tmp_path, capsys):
     f.write_text(_OPEN)
     assert main(["classify", str(f), "--members", "0", "--json"]) == 0
     assert '"open": true' in capsys.readouterr().out
+
+
+# -- 8: numbers that become NaN -----------------------------------------------------------------
+
+import math  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from motive import sample  # noqa: E402
+from motive.movement import MAX_ANGLE, MAX_TURNS  # noqa: E402
+from motive.timing import MIN_TABLE_SPACING, Table, interp_from_dict  # noqa: E402
+
+
+def _step_text(**kw) -> str:
+    attrs = {"angle": "1", "axis": '"-x"', "interp": '"linear"', "duration": "1"}
+    attrs.update(kw)
+    attrs = {k: v for k, v in attrs.items() if v is not None}
+    return "[movement.m]\nkind = \"super\"\nright_shoulder = [{" + ", ".join(f"{k} = {v}" for k, v in attrs.items()) + "}]\n"
+
+
+def test_finding_08_table_knots_1e_320_apart_refused_at_load():
+    text = _step_text(interp='{kind = "table", u = [0, 1e-320, 1], f = [0, 0.5, 1]}')
+    assert _problem(text) == ("lib/f.toml:3: movement 'm': right_shoulder[0].interp: table: knots of u must be at least "
+                              "1e-09 apart (motive.timing.MIN_TABLE_SPACING), got u[0] = 0.0 and u[1] = 1e-320")
+    with pytest.raises(ValueError, match="MIN_TABLE_SPACING"):
+        interp_from_dict({"kind": "table", "u": [0.0, 0.5, 0.5 + MIN_TABLE_SPACING / 2, 1.0], "f": [0, 0.2, 0.4, 1]})
+
+
+def test_finding_08_table_knots_at_the_minimum_spacing_sample_finite():
+    t = Table((0.0, MIN_TABLE_SPACING, 1.0), (0.0, 0.5, 1.0))
+    u = np.linspace(0.0, 1.0, 1001)
+    assert np.all(np.isfinite(t(u))) and np.all(np.isfinite(t.derivative(u)))
+    doc = read_text(_step_text(interp=f'{{kind = "table", u = [0, {MIN_TABLE_SPACING!r}, 1], f = [0, 0.5, 1]}}'), "lib/f.toml")
+    tr = sample(doc.movements[0].movement, rate=40)
+    assert np.all(np.isfinite(tr.orientations)) and np.all(np.isfinite(tr.positions))
+
+
+def test_finding_08_angle_range_1e308_refused_at_load():
+    assert _problem(_step_text(angle="{range = [-1e308, 1e308]}")) == (
+        "lib/f.toml:3: movement 'm': right_shoulder[0].angle: must be at most 6.28319e+06 rad in size "
+        "(a million turns, motive.movement.MAX_ANGLE), got range [-1e+308, 1e+308]")
+    assert "MAX_ANGLE" in _problem(_step_text(angle="1e308"))
+
+
+def test_finding_08_angle_limit_just_under_and_over():
+    assert MAX_ANGLE == 2 * math.pi * MAX_TURNS
+    ok = read_text(_step_text(angle=f"{{range = [{-MAX_ANGLE!r}, {MAX_ANGLE!r}]}}"), "lib/f.toml").movements[0].movement
+    members = ok.members(5, seed=1)  # drawing from the widest range overflows nothing
+    assert all(math.isfinite(m["right_shoulder"][0].movement.angle) for m in members)
+    over = MAX_ANGLE * (1 + 1e-12)
+    assert "MAX_ANGLE" in _problem(_step_text(angle=repr(over)))
+    with pytest.raises(MovementError, match="MAX_ANGLE"):
+        simple((Range(0.0, over), (1.0, 0.0, 0.0)), linear(), 1.0)
+    with pytest.raises(MovementError, match="MAX_ANGLE"):
+        simple((FREE, (1.0, 0.0, 0.0)), linear(), 1.0).close(angle=-over)
+
+
+@pytest.mark.parametrize("kw", [
+    dict(interp='{kind = "table", u = [0, 0.5, 1], f = [0, 1e-320, 1]}'),
+    dict(interp="[1e-320, 0, 0]"),
+    dict(interp="[1e-320, 1e99, -1e99, 1e-300]"),
+    dict(interp="[1e308, -1e308, 1e308]"),
+    dict(interp='{kind = "combined", first = "linear", second = [1, 0], alpha = 1e-320}'),
+    dict(angle=None, axis=None, path='{kind = "cone", half_angle = 0.5, turns = 1e-320}'),
+    dict(angle=None, axis=None, path='{kind = "cone", half_angle = 1e-320}'),
+    dict(angle=None, axis=None, path=f'{{kind = "cone", half_angle = 0.5, turns = {MAX_TURNS!r}}}'),
+    dict(axis="[1e-320, 1e308, 0]"),
+    dict(duration="0.001", delay="1000"),
+])
+def test_finding_08_other_extreme_numbers_load_and_sample_finite(kw):
+    """Subnormal and huge values the limits let through: sampling stays finite (no NaN later)."""
+    mv = read_text(_step_text(**kw), "lib/f.toml").movements[0].movement
+    tr = sample(mv, rate=40)
+    assert np.all(np.isfinite(tr.orientations)) and np.all(np.isfinite(tr.positions))
+
+
+@pytest.mark.parametrize("kw", [
+    dict(angle="{range = [0, 6e6]}"),
+    dict(duration="{range = [0.001, 1000000]}"),
+    dict(delay="{range = [0, 1000000]}"),
+    dict(angle=None, axis=None, path='{kind = "cone", half_angle = {range = [1e-320, 3.14159]}, turns = {range = [-1e6, 1e6]}}'),
+])
+def test_finding_08_widest_open_ranges_draw_finite_members(kw):
+    mv = read_text(_step_text(**kw), "lib/f.toml").movements[0].movement
+    for m in mv.members(20, seed=3):
+        d = m.to_dict()["tracks"]["right_shoulder"][0]
+        assert all(math.isfinite(x) for x in (d["delay"], d["duration"]))
+
+
+# -- 9: interpolation tables as strict as the rest of the format --------------------------------
+
+_COMB = '{kind = "combined", first = "linear", second = [1, 0], '
+
+
+@pytest.mark.parametrize("value,message", [
+    (_COMB + "alpha = true}", "alpha: expected a number, got True"),
+    (_COMB + 'alpha = "0.25"}', "alpha: expected a number, got '0.25'"),
+    (_COMB + "alpha = [0.5]}", "alpha: expected a number, got [0.5]"),
+    ('{kind = "table", u = ["0", "1"], f = [0, 1]}', "u[0]: expected a number, got '0'"),
+    ('{kind = "table", u = [0, 1], f = [0, true]}', "f[1]: expected a number, got True"),
+    ('{kind = "table", u = 1, f = [0, 1]}', "u: expected an array of numbers, got 1"),
+    ('{kind = "profile", accelerations = ["1", "2"]}', "accelerations[0]: expected a number, got '1'"),
+    ('["1", 2]', "expected a number, got '1'"),
+    ('{kind = "linear", evil = "x"}', "unknown key 'evil' in a linear interpolation (it has kind)"),
+    (_COMB + "alpah = 0.5}", "unknown key 'alpah' in a combined interpolation; did you mean 'alpha'? (it has kind, first, second, alpha)"),
+    ('{kind = "ease", shape = "in", shpe = "out"}', "unknown key 'shpe' in an ease interpolation; did you mean 'shape'? (it has kind, shape)"),
+    ('{kind = "ease", shape = 5}', "shape: expected one of 'in', 'in_out', 'out', got 5"),
+    ('{kind = "lineer"}', "unknown interpolation kind 'lineer'; expected linear, profile, ease, table or combined; did you mean 'linear'?"),
+    ('{kind = "combined", first = {kind = "table", u = [0, "1"], f = [0, 1]}, second = "linear"}', "first: u[1]: expected a number, got '1'"),
+    ('{kind = "combined", first = "linaer", second = "linear"}', "first: unknown interpolation 'linaer'; did you mean 'linear'?"),
+    ('{kind = "combined", first = "linear", second = {kind = "linear", x = 1}}', "second: unknown key 'x' in a linear interpolation"),
+    ('{kind = "table", f = [0, 1]}', "interpolation function of kind 'table' lacks the key 'u'"),
+])
+def test_finding_09_interpolation_tables_strict(value, message):
+    msg = _problem(_step_text(interp=value))
+    assert msg.startswith(f"lib/f.toml:3: movement 'm': right_shoulder[0].interp: {message}"), msg
+    assert "\n" not in msg and "float()" not in msg
+
+
+def test_finding_09_interp_from_dict_strict_for_stored_data_too():
+    with pytest.raises(ValueError, match=r"^alpha: expected a number, got \[0.5\]$"):
+        interp_from_dict({"kind": "combined", "first": {"kind": "linear"}, "second": {"kind": "linear"}, "alpha": [0.5]})
+    with pytest.raises(ValueError, match=r"^u\[0\]: expected a number, got '0'$"):
+        interp_from_dict({"kind": "table", "u": ["0", 1], "f": [0, 1]})
+    with pytest.raises(ValueError, match="unknown key 'evil'"):
+        interp_from_dict({"kind": "linear", "evil": "x"})
+    with pytest.raises(ValueError, match=r"interp\[1\]: expected a number, got '2'"):
+        from motive import interp
+
+        interp([1, "2"])
+    with pytest.raises(ValueError, match="dtype"):
+        Table(np.array(["0", "1"]), (0.0, 1.0))
+
+
+def test_finding_09_well_formed_tables_still_load_and_round_trip():
+    from motive.notation.writer import dumps
+
+    for value in ('{kind = "linear"}', '{kind = "ease", shape = "in"}', '{kind = "ease"}',
+                  '{kind = "profile", accelerations = [10, 0, -5]}', '{kind = "table", u = [0, 0.5, 1], f = [0, 0.2, 1]}',
+                  _COMB + "alpha = 0.25}", '{kind = "combined", first = {kind = "linear"}, second = "ease_in"}'):
+        doc = read_text(_step_text(interp=value), "lib/f.toml")
+        again = read_text(dumps(doc.entries), "lib/f.toml")
+        assert again.movements[0].movement == doc.movements[0].movement

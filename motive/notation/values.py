@@ -23,6 +23,7 @@ degrees are written as ``"45deg"``).
 
 from __future__ import annotations
 
+import difflib
 import math
 import re
 from typing import Any, Callable, Mapping
@@ -147,21 +148,28 @@ def parse_interp(v: Any) -> InterpFn:
     """An interpolation function from accelerations, a name or a ``{kind = ...}`` table."""
     if isinstance(v, str):
         if v not in _NAMED_INTERPS:
-            raise ValueError(f"unknown interpolation {brief(v)}; expected {', '.join(_NAMED_INTERPS)}, an array of accelerations or a table with kind")
+            near = difflib.get_close_matches(v, list(_NAMED_INTERPS), n=1)
+            raise ValueError(f"unknown interpolation {brief(v)}; " + (f"did you mean {near[0]!r}? " if near else "")
+                             + f"expected {', '.join(_NAMED_INTERPS)}, an array of accelerations or a table with kind")
         return _NAMED_INTERPS[v]
     if isinstance(v, list):
         return interp([_plain_number(x) for x in v])
     if isinstance(v, Mapping) and "kind" in v:
-        return interp_from_dict(_interp_table(v))
+        return interp_from_dict(_interp_table(v))  # strict: unknown keys, strings and booleans for numbers refused
     raise ValueError(f"expected an interpolation (accelerations [..], \"linear\", \"ease_in_out\", ... or a table with kind), got {brief(v)}")
 
 
 def _interp_table(v: Mapping) -> dict:
     """Let the ``first``/``second`` of a combined function be written in the short forms too."""
     d = dict(v)
+    if d.get("kind") != "combined":
+        return d
     for k in ("first", "second"):
-        if k in d and not (isinstance(d[k], Mapping) and "kind" in d[k]):
-            d[k] = parse_interp(d[k]).to_dict()
+        if k in d:
+            try:
+                d[k] = parse_interp(d[k]).to_dict()
+            except ValueError as exc:
+                raise ValueError(f"{k}: {exc}") from None
     return d
 
 
