@@ -113,6 +113,19 @@ def test_finding_01_shipped_library_passes_the_scan():
         assert _shape_problem(f.read_text()) is None, f
 
 
+def test_finding_01_integer_beyond_pythons_digit_limit_names_file_and_line():
+    """Measuring other shapes found one more: tomllib let Python's ValueError for a decimal integer of
+    more than 4300 digits through (a 5 KB file, a raw Python message naming no file)."""
+    import sys
+
+    digits = sys.get_int_max_str_digits()
+    text = "[movement.m]\ndescription = \"x\"\nneck = [{angle = " + "1" * (digits + 1) + "}]\n"
+    assert _problem(text) == (f"lib/f.toml:3: an integer of more than {digits} digits "
+                              "(numbers must be finite, at most about 1.8e308)")
+    # at the limit, the number is read and refused as beyond the float range, by key
+    assert "neck[0].angle: must be finite, got an integer of about" in _problem(text.replace("1" * (digits + 1), "1" * digits))
+
+
 _BARE = st.sampled_from(["a", "b", "k1", '"q.r"', "'s'", "0"])
 
 

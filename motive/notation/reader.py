@@ -15,6 +15,7 @@ from __future__ import annotations
 import difflib
 import os
 import re
+import sys
 import tomllib
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping, Sequence
@@ -463,6 +464,8 @@ _S_STRINGS = {
     '"': re.compile(r'(?:[^"\\\n]++|\\.)*+"'),
     "'": re.compile(r"[^'\n]*+'"),
 }
+#: A run of digits longer than Python converts to an integer (``sys.get_int_max_str_digits()``).
+_LONG_INTEGER = re.compile(r"(?<![0-9_])[0-9](?:_?[0-9]){%d,}" % max(sys.get_int_max_str_digits(), 1))
 _DEEP = "arrays and tables nested more than {limit} deep (a library file needs far fewer)"
 _LONG_KEY = "a key of more than {limit} dotted parts (a library file needs far fewer)"
 
@@ -629,6 +632,11 @@ def _read(text: str, file: str) -> tuple[Document, list[Problem], Locator]:
                 pass
             msg = msg.split(" (at line ", 1)[0]
         return doc, [Problem(file, line, "", "", f"not valid TOML: {msg}")], Locator("")
+    except ValueError:  # Python's own limit on converting a decimal integer (4300 digits by default)
+        m = _LONG_INTEGER.search(text)
+        line = text.count("\n", 0, m.start()) + 1 if m else 0
+        return doc, [Problem(file, line, "", "", f"an integer of more than {sys.get_int_max_str_digits()} digits "
+                                                 "(numbers must be finite, at most about 1.8e308)")], Locator("")
     loc = Locator(text)
     path = _too_deep(data)
     if path is not None:
