@@ -412,3 +412,22 @@ def test_finding_09_well_formed_tables_still_load_and_round_trip():
         doc = read_text(_step_text(interp=value), "lib/f.toml")
         again = read_text(dumps(doc.entries), "lib/f.toml")
         assert again.movements[0].movement == doc.movements[0].movement
+
+
+# -- the campaign's inputs through the command line: one motive line each -----------------------
+
+
+@pytest.mark.parametrize("text,expected", [
+    (f"[movement.m]\n{_PARTS} = 1\n", ":2: movement.m.x ...: a key of more than 32 dotted parts"),
+    (_choice_text(str(i) for i in range(20_000)), ":2: movement 'm': neck[0].angle: choice: at most 1,000 values"),
+    (_step_text(interp='{kind = "table", u = [0, 1e-320, 1], f = [0, 0.5, 1]}'), ":3: movement 'm': right_shoulder[0].interp: table: knots of u"),
+    (_step_text(angle="{range = [-1e308, 1e308]}"), ":3: movement 'm': right_shoulder[0].angle: must be at most"),
+    (_step_text(interp='{kind = "linear", evil = "x"}'), ":3: movement 'm': right_shoulder[0].interp: unknown key 'evil'"),
+])
+def test_findings_01_02_08_09_classify_prints_one_line_naming_the_file(text, expected, tmp_path, capsys):
+    f = tmp_path / "lib.toml"
+    f.write_text(text)
+    assert main(["classify", str(f)]) == 1
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1
+    assert err.startswith(f"motive: {f}{expected}"), err
