@@ -43,6 +43,13 @@ MAX_NESTING = 32
 #: Longest message of one problem, in characters.
 MAX_MESSAGE = 400
 
+#: Largest library file read, in bytes (64 MiB). Reading is linear in the
+#: file, about 2 s per MB: a 10-minute capture fitted by ``motive import``
+#: and written by ``motive export`` is about 14 MB (24 s at 120 Hz is 580 KB),
+#: the shipped library's largest file 120 KB. A larger file is refused before
+#: any of it is read; split it (a library is any number of files).
+MAX_FILE_BYTES = 64 << 20
+
 #: Most problems reported for one file (the rest are counted).
 MAX_PROBLEMS = 100
 
@@ -612,8 +619,19 @@ def _s_value(text: str, i: int, depth: int, path: list[str], limit: int) -> tupl
             i, vdepth, state = j + 1, cdepth + len(parts), VALUE
 
 
+def _too_large(size: int) -> str | None:
+    """The problem of a library file of ``size`` bytes (or characters), or ``None`` within :data:`MAX_FILE_BYTES`."""
+    if size <= MAX_FILE_BYTES:
+        return None
+    return (f"a library file of {size:,} bytes: at most {MAX_FILE_BYTES:,} (MAX_FILE_BYTES, {MAX_FILE_BYTES >> 20} MiB) "
+            "are read; split it into several files")
+
+
 def _read(text: str, file: str) -> tuple[Document, list[Problem], Locator]:
     doc = Document()
+    large = _too_large(len(text))
+    if large is not None:
+        return doc, [Problem(file, 0, "", "", large)], Locator("")
     deep = _DEEP.format(limit=MAX_NESTING)
     shape = _shape_problem(text)
     if shape is not None:
@@ -723,6 +741,10 @@ def collect_paths(paths: Iterable[str | os.PathLike]) -> tuple[Document, list[Pr
         problems.append(Problem(", ".join(str(p) for p in paths) or "(no path)", 0, "", "", "no .toml library files found"))
     for f in files:
         try:
+            large = _too_large(f.stat().st_size)
+            if large is not None:
+                problems.append(Problem(str(f), 0, "", "", large))
+                continue
             raw = f.read_bytes()
             items.append((raw.decode("utf-8").replace("\r\n", "\n").replace("\r", "\n"), str(f)))  # newlines as read_text gives them
         except FileNotFoundError:

@@ -1,0 +1,40 @@
+"""Issue 23, "beyond the fixes": limits not covered by a finding of their own, each just under and just over.
+
+The table of every limit is ``docs/limits.md`` (``tests/test_docs.py`` checks
+each row's value against the code); the findings' own limits are tested in
+``tests/test_reliability_*.py``.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from motive.notation import NotationError, read_paths, read_text
+from motive.notation import reader
+
+SMALL = '[movement.m]\nright_elbow = [{angle = 1, axis = "x", interp = "linear", duration = 1}]\n'
+
+
+def test_library_file_over_max_file_bytes_refused_before_reading(tmp_path):
+    """A sparse file one byte over the real limit is refused by its size, naming the file and the remedy."""
+    big = tmp_path / "big.toml"
+    with open(big, "wb") as f:
+        f.truncate(reader.MAX_FILE_BYTES + 1)
+    with pytest.raises(NotationError) as ei:
+        read_paths([big])
+    (line,) = str(ei.value).splitlines()
+    assert line.startswith(f"{big}: ") and "at most 67,108,864" in line and "split it" in line
+
+
+@pytest.mark.parametrize("how", ["file", "text"])
+def test_library_file_just_under_max_file_bytes_read_just_over_refused(tmp_path, monkeypatch, how):
+    size = len(SMALL.encode())
+    monkeypatch.setattr(reader, "MAX_FILE_BYTES", size)
+    path = tmp_path / "m.toml"
+    path.write_text(SMALL)
+    read = (lambda t: read_paths([path])) if how == "file" else (lambda t: read_text(t, "m.toml"))
+    assert [e.name for e in read(SMALL).movements] == ["m"]
+    more = SMALL + "#"
+    path.write_text(more)
+    with pytest.raises(NotationError, match=f"a library file of {size + 1:,} bytes"):
+        read(more)
