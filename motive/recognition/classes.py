@@ -19,16 +19,26 @@ has no explicit refinement with that adverb: "raise_left_hand slowly".
 
 from __future__ import annotations
 
+import math
 import os
-from dataclasses import dataclass, field
+import typing
+from dataclasses import dataclass, field, fields
+from functools import lru_cache
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 from ..body import Body, Pose, default_body
 from ..movement import SuperMovement
 from .criteria import Criterion, Speed, criterion_from_dict
 
-__all__ = ["ClassDef", "ClassSet", "ADVERBS", "LIBRARY_DIR", "load_classes", "classes_from_document"]
+__all__ = ["ClassDef", "ClassSet", "ADVERBS", "LIBRARY_DIR", "MAX_REFINES_DEPTH", "load_classes", "classes_from_document",
+           "check_new_classes"]
+
+#: Longest chain of refinements a class may head, the class itself counted: 64. The shipped
+#: library's deepest chain is 3 classes; the classifier follows a chain class by class
+#: (depth, inherited criteria), so a chain of thousands (a generated mistake) is refused
+#: when the class is loaded, and an old database holding one is refused naming its class.
+MAX_REFINES_DEPTH = 64
 
 #: The shipped library (located by :mod:`motive.resources`: the checkout's or the wheel's).
 from ..resources import LIBRARY_DIR  # noqa: E402
@@ -74,9 +84,26 @@ class ClassDef:
     exemplars: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "criteria", tuple(criterion_from_dict(c) for c in self.criteria))
-        object.__setattr__(self, "refines", tuple(self.refines))
-        object.__setattr__(self, "exemplars", tuple(self.exemplars))
+        if not isinstance(self.name, str):
+            raise ValueError(f"a class name must be text, got {self.name!r:.60}")
+        for k in ("symbol", "adverb"):
+            v = getattr(self, k)
+            if v is not None and not isinstance(v, str):
+                raise ValueError(f"{k} must be text, got {v!r:.60}")
+        for k in ("refines", "exemplars"):
+            v = getattr(self, k)
+            if isinstance(v, (str, bytes)) or not isinstance(v, Sequence) or not all(isinstance(x, str) for x in v):
+                raise ValueError(f"{k} must be a list of names, got {v!r:.60}")
+            object.__setattr__(self, k, tuple(v))
+        if isinstance(self.criteria, (str, bytes, Mapping)) or not isinstance(self.criteria, Sequence):
+            raise ValueError(f"criteria must be a list of criteria, got {self.criteria!r:.60}")
+        try:
+            crit = tuple(criterion_from_dict(c) for c in self.criteria)
+        except RecursionError:
+            raise ValueError("criteria nest too deeply (all/any/not inside one another)") from None
+        for c in crit:
+            _check_values(c)
+        object.__setattr__(self, "criteria", crit)
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> "ClassDef":
@@ -84,11 +111,11 @@ class ClassDef:
         return cls(
             name=str(data["name"]),
             description=str(data.get("description", "") or ""),
-            criteria=tuple(criterion_from_dict(c) for c in data.get("criteria", ()) or ()),
+            criteria=data.get("criteria", ()) or (),
             symbol=data.get("symbol") or None,
-            refines=tuple(data.get("refines", ()) or ()),
+            refines=data.get("refines", ()) or (),
             adverb=data.get("adverb") or None,
-            exemplars=tuple(data.get("exemplars", ()) or ()),
+            exemplars=data.get("exemplars", ()) or (),
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -121,6 +148,83 @@ class ClassDef:
         return out
 
 
+@lru_cache(maxsize=None)
+def _hints(cls: type) -> dict[str, Any]:
+    """The field types of a criterion class, from its own annotations (the one statement of them)."""
+    hints = typing.get_type_hints(cls)
+    return {f.name: hints[f.name] for f in fields(cls)}
+
+
+def _is_number(v: Any) -> bool:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return False
+    try:
+        return math.isfinite(float(v))
+    except OverflowError:  # an int beyond a float
+        return False
+
+
+def _fits(v: Any, hint: Any, pending: list) -> str | None:
+    """What ``v`` should be when it is not of type ``hint`` (``None`` when it is); criteria found go to ``pending``."""
+    from .criteria import Criterion as _Criterion  # noqa: PLC0415
+
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if hint is Any:  # an axis: a name or a vector
+        if isinstance(v, str) or (isinstance(v, tuple) and all(_is_number(x) for x in v)):
+            return None
+        return "an axis name or a vector of finite numbers"
+    if origin in (typing.Union, getattr(__import__("types"), "UnionType", typing.Union)):
+        if v is None and type(None) in args:
+            return None
+        wants = [w for w in (_fits(v, a, pending) for a in args if a is not type(None)) if w]
+        return None if len(wants) < len([a for a in args if a is not type(None)]) else " or ".join(wants)
+    if origin is tuple:
+        if not isinstance(v, tuple):
+            return "a list"
+        if len(args) == 2 and args[1] is Ellipsis:
+            items = [(x, args[0]) for x in v]
+        elif len(args) != len(v):
+            return f"a list of {len(args)}"
+        else:
+            items = list(zip(v, args))
+        for x, a in items:
+            w = _fits(x, a, pending)
+            if w:
+                return f"a list, each {w}"
+        return None
+    if isinstance(hint, type) and issubclass(hint, _Criterion):
+        if isinstance(v, _Criterion):
+            pending.append(v)
+            return None
+        return "a criterion"
+    if hint is float:
+        return None if _is_number(v) else "a finite number"
+    if hint is int:
+        return None if _is_number(v) and float(v).is_integer() else "a whole number"
+    if hint is bool:
+        return None if isinstance(v, bool) else "true or false"
+    if hint is str:
+        return None if isinstance(v, str) else "text"
+    return None
+
+
+def _check_values(criterion: Any) -> None:
+    """Every parameter of ``criterion`` (and the criteria inside it) of the type its class declares, numbers finite.
+
+    What a criterion's own checks leave open (a list where a number goes, an integer
+    beyond a float) is refused here, when the class is built, instead of failing
+    every later classification. The types are the criterion classes' annotations.
+    """
+    pending = [criterion]
+    while pending:
+        c = pending.pop()
+        for name, hint in _hints(type(c)).items():
+            v = getattr(c, name)
+            want = _fits(v, hint, pending)
+            if want:
+                raise ValueError(f"{c.kind}: {name} must be {want}, got {v!r:.60}")
+
+
 @dataclass
 class ClassSet:
     """Classes by name, plus the exemplar movements they name (when known).
@@ -150,28 +254,55 @@ class ClassSet:
         except KeyError:
             raise KeyError(f"no class {name!r}; known classes: {', '.join(sorted(self.classes))}") from None
 
-    def check(self) -> list[str]:
-        """Problems: refinements of unknown classes, cycles."""
-        probs = []
-        for c in self.classes.values():
+    def problems(self) -> list[tuple[str, tuple[str, ...], str]]:
+        """``(class, classes involved, message)`` for refinements of unknown classes, cycles, and chains
+        longer than :data:`MAX_REFINES_DEPTH`. No recursion: any number of classes, any chain."""
+        probs: list[tuple[str, tuple[str, ...], str]] = []
+        classes = self.classes
+        for c in classes.values():
             for r in c.refines:
-                if r not in self.classes:
-                    probs.append(f"class {c.name!r} refines unknown class {r!r}")
-        seen: dict[str, int] = {}
-
-        def visit(n: str, stack: tuple[str, ...]) -> None:
-            if n in stack:
-                probs.append(f"classes refine each other in a cycle: {' -> '.join(stack + (n,))}")
-                return
-            if seen.get(n):
-                return
-            seen[n] = 1
-            for r in self.classes[n].refines if n in self.classes else ():
-                visit(r, stack + (n,))
-
-        for n in self.classes:
-            visit(n, ())
+                if r not in classes:
+                    probs.append((c.name, (c.name,), f"class {c.name!r} refines unknown class {r!r}"))
+        depth: dict[str, int] = {}
+        state: dict[str, int] = {}  # 1: on the path being walked, 2: done
+        for root in classes:
+            if root in state:
+                continue
+            state[root] = 1
+            path = [root]
+            stack = [iter(classes[root].refines)]
+            while stack:
+                nxt = next(stack[-1], None)
+                if nxt is None:
+                    n = path.pop()
+                    stack.pop()
+                    state[n] = 2
+                    depth[n] = 1 + max((depth.get(r, 0) for r in classes[n].refines if r in classes), default=0)
+                    if depth[n] == MAX_REFINES_DEPTH + 1:
+                        chain = [n]
+                        while len(chain) < 4:
+                            below = [r for r in classes[chain[-1]].refines if r in classes]
+                            if not below:
+                                break
+                            chain.append(max(below, key=lambda r: depth.get(r, 0)))
+                        probs.append((n, (n,), f"class {n!r} is {MAX_REFINES_DEPTH + 1} classes deep in refinements "
+                                               f"({' -> '.join(chain)} -> ...); at most {MAX_REFINES_DEPTH} classes "
+                                               "(MAX_REFINES_DEPTH) may refine one another in a line"))
+                    continue
+                if nxt not in classes or state.get(nxt) == 2:
+                    continue
+                if state.get(nxt) == 1:
+                    cyc = path[path.index(nxt):] + [nxt]
+                    probs.append((cyc[0], tuple(cyc[:-1]), f"classes refine each other in a cycle: {' -> '.join(cyc)}"))
+                    continue
+                state[nxt] = 1
+                path.append(nxt)
+                stack.append(iter(classes[nxt].refines))
         return probs
+
+    def check(self) -> list[str]:
+        """Problems: refinements of unknown classes, cycles, chains deeper than :data:`MAX_REFINES_DEPTH`."""
+        return [m for _n, _inv, m in self.problems()]
 
 
 def _as_super(mv: Any) -> SuperMovement | None:
@@ -207,6 +338,43 @@ def _checked_class(c: Any, file: str, line: int = 0) -> ClassDef:
         from ..notation import NotationError, Problem  # noqa: PLC0415
 
         raise NotationError([Problem(file or "<library>", line, f"class {c.name!r}", "criteria", str(exc)[:300])]) from None
+
+
+def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, Sequence[str]]) -> list[Any]:
+    """Problems of library classes about to be stored, as :class:`~motive.notation.Problem` s.
+
+    Each class of ``new`` (``(class entry, file, line)``) is built as the classifier
+    builds it (:func:`_checked_class`: kinds, parameters, their types), then the
+    refinements of all of them together with the ``stored`` ones they join
+    (``name -> refines``; a new class replaces a stored one of its name) are
+    checked as :meth:`ClassSet.check` does before classifying: unknown classes,
+    cycles, chains longer than :data:`MAX_REFINES_DEPTH`. A problem only among
+    stored classes is not the new file's: it is left out.
+    """
+    from ..notation import NotationError, Problem  # noqa: PLC0415
+
+    probs: list[Any] = []
+    cs = ClassSet()
+    for name, refines in stored.items():
+        try:
+            cs.classes[name] = ClassDef(name, refines=tuple(refines))
+        except (ValueError, TypeError):
+            cs.classes[name] = ClassDef(name)
+    where: dict[str, tuple[str, int]] = {}
+    for c, file, line in new:
+        where[c.name] = (file, line)
+        try:
+            cs.classes[c.name] = _checked_class(c, file, line)
+        except NotationError as exc:
+            probs += exc.problems
+            refines = [r for r in getattr(c, "refines", ()) or () if isinstance(r, str)]
+            cs.classes[c.name] = ClassDef(c.name, refines=tuple(refines))
+    for _name, involved, message in cs.problems():
+        mine = next((n for n in involved if n in where), None)
+        if mine is not None:
+            file, line = where[mine]
+            probs.append(Problem(file or "<library>", line, f"class {mine!r}", "refines", message))
+    return probs
 
 
 def _from_library(lib: Any) -> ClassSet:

@@ -28,12 +28,13 @@ Definitions are plain JSON (the entries' ``to_dict()``), never pickles.
 
 from __future__ import annotations
 
-from typing import Optional
+import re
+from typing import Any, Iterator, Mapping, Optional
 
 from sqlalchemy import Boolean, Float, ForeignKey, Index, Integer, String, Text, UniqueConstraint
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
 
-__all__ = ["SCHEMA_VERSION", "UNBOUNDED", "Base", "MetaRow", "BodyRow", "PoseRow", "MovementRow", "StepRow", "ClassRow", "ExemplarRow", "ClipRow", "LibraryFileRow"]
+__all__ = ["SCHEMA_VERSION", "UNBOUNDED", "BAD_TEXT", "column_problems", "text_problems", "Base", "MetaRow", "BodyRow", "PoseRow", "MovementRow", "StepRow", "ClassRow", "ExemplarRow", "ClipRow", "LibraryFileRow"]
 
 #: The table layout this code reads and writes. Bump it with any change, and add
 #: the Alembic revision that makes it (``motive/store/migrations/versions``).
@@ -171,3 +172,58 @@ class LibraryFileRow(Base):
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     path: Mapped[str] = mapped_column(String(500), unique=True)
     text: Mapped[str] = mapped_column(Text)
+
+
+#: Characters no text column takes, on either backend: NUL (U+0000; PostgreSQL's text and
+#: varchar refuse it) and lone surrogates (U+D800..U+DFFF; no UTF-8 encoding, so neither
+#: driver can send them). Every string of an entry is checked against it before the insert.
+BAD_TEXT = re.compile("[\x00\ud800-\udfff]")
+
+
+def _describe_bad(text: str) -> str:
+    m = BAD_TEXT.search(text)
+    assert m is not None
+    c = m.group()
+    what = "NUL (U+0000)" if c == "\x00" else f"a lone surrogate (U+{ord(c):04X})"
+    return f"contains {what} at character {m.start() + 1}, which the library database cannot store"
+
+
+def column_problems(table: Any, row: Mapping[str, Any]) -> Iterator[tuple[str, str]]:
+    """``(column, message)`` for each value of ``row`` that ``table``'s columns cannot hold on every backend.
+
+    The lengths are the columns' own (``String(200)``: ``Column.type.length``), so the
+    schema above is the one place they are stated; SQLite does not enforce them and
+    PostgreSQL does, so they are checked here for both. A string with a :data:`BAD_TEXT`
+    character is refused too.
+    """
+    for key, value in row.items():
+        if not isinstance(value, str):
+            continue
+        col = table.c.get(key)
+        length = getattr(col.type, "length", None) if col is not None else None
+        if length is not None and len(value) > length:
+            yield key, f"is {len(value)} characters long; the library stores at most {length}"
+        elif BAD_TEXT.search(value):
+            yield key, _describe_bad(value)
+
+
+def text_problems(data: Any, path: str = "") -> Iterator[tuple[str, str]]:
+    """``(key path, message)`` for each string (key or value) in plain data holding a :data:`BAD_TEXT` character.
+
+    Walks dicts and lists without recursion (the data of an entry can nest deeply).
+    """
+    stack: list[tuple[str, Any]] = [(path, data)]
+    while stack:
+        where, v = stack.pop()
+        if isinstance(v, str):
+            if BAD_TEXT.search(v):
+                yield where, _describe_bad(v)
+        elif isinstance(v, Mapping):
+            for k, x in reversed(list(v.items())):
+                sub = f"{where}.{k}" if where else str(k)
+                if isinstance(k, str) and BAD_TEXT.search(k):
+                    yield sub, "the key " + _describe_bad(k)
+                stack.append((sub, x))
+        elif isinstance(v, (list, tuple)):
+            for i in range(len(v) - 1, -1, -1):
+                stack.append((f"{where}[{i}]", v[i]))
