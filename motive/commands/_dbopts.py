@@ -8,7 +8,7 @@ from typing import Iterator
 
 from ..cli import CommandError
 
-__all__ = ["db_options", "open_library", "PROGRESS_THRESHOLD", "DB_HELP", "SHIPPED_NOTE"]
+__all__ = ["db_options", "open_library", "database_error", "PROGRESS_THRESHOLD", "DB_HELP", "SHIPPED_NOTE"]
 
 #: What ``list`` and ``show`` say (on stderr) when they read the shipped files because there is no library yet.
 SHIPPED_NOTE = "no library database yet: showing the shipped library (`motive db load --shipped` stores it)"
@@ -20,6 +20,20 @@ PROGRESS_THRESHOLD = 300
 #: The help of ``--db URL``, the same in every command.
 DB_HELP = ("SQLAlchemy URL or SQLite file of the library (default: $MOTIVE_DB, else library.db in the user data folder, "
            "$XDG_DATA_HOME/motive on Linux)")
+
+
+def database_error(where: str | None, exc: BaseException) -> str:
+    """One line for a database error at ``where`` (a URL, a file or ``None``: the default library).
+
+    It names the database (the SQLite file, or the URL with its password hidden)
+    and gives the driver's first line, never SQLAlchemy's dump of the statement.
+    """
+    from ..store.engine import describe_url, resolve_url  # noqa: PLC0415
+
+    location = describe_url(resolve_url(where))
+    orig = getattr(exc, "orig", None)
+    text = (str(orig) if orig is not None else str(exc)).strip().splitlines()
+    return f"{location}: database error: {text[0] if text else exc.__class__.__name__}"
 
 
 def db_options() -> argparse.ArgumentParser:
@@ -63,7 +77,7 @@ def open_library(args: argparse.Namespace, *, create: bool = False, shipped: boo
     lib = None
     try:
         try:
-            lib = Library(args.db, create=create)
+            lib = Library(args.db, create=create, readonly=not create)  # a reading command changes nothing
         except NotInitialisedError:
             if not (shipped and args.db is None):
                 raise
@@ -75,8 +89,7 @@ def open_library(args: argparse.Namespace, *, create: bool = False, shipped: boo
     except (LibraryError, SchemaError) as exc:
         raise CommandError(str(exc)) from exc
     except SQLAlchemyError as exc:
-        orig = getattr(exc, "orig", None)
-        raise CommandError(f"database error: {orig or exc.__class__.__name__}".splitlines()[0]) from exc
+        raise CommandError(database_error(lib.location if lib is not None else args.db, exc)) from exc
     finally:
         if lib is not None:
             lib.close()

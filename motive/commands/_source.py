@@ -43,7 +43,7 @@ def open_store(db: str | None) -> Any | None:
     from ..store.engine import MissingDriverError  # noqa: PLC0415
 
     try:
-        return Library(db)
+        return Library(db, readonly=True)  # the commands that read a library through a Source change nothing
     except NotInitialisedError as exc:
         if db is None:  # no library yet: the shipped files
             return None

@@ -83,12 +83,17 @@ def run_batch_command(args: argparse.Namespace) -> int:
                            on_result=on_result)
     except BatchError as exc:
         raise CommandError(str(exc)) from exc
-    except Exception as exc:  # the store refusing to open (schema, driver) is one line too
+    except Exception as exc:  # the store refusing to open (schema, driver, a corrupt file) is one line too
+        from sqlalchemy.exc import SQLAlchemyError
+
         from ..store import LibraryError, SchemaError
         from ..store.engine import MissingDriverError
+        from ._dbopts import database_error
 
         if isinstance(exc, (LibraryError, SchemaError, MissingDriverError)):
             raise CommandError(str(exc)) from exc
+        if isinstance(exc, SQLAlchemyError):
+            raise CommandError(database_error(resolve_url(args.db), exc)) from exc
         raise
     emit(args, report.to_dict(), str(report))
     return 1 if report.failed else 0

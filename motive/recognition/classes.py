@@ -422,7 +422,7 @@ def load_classes(source: Any = None) -> ClassSet:
     if isinstance(source, str) and "://" in source:
         from ..store import Library  # noqa: PLC0415 - the store only in a loader
 
-        with Library(source) as lib:
+        with Library(source, readonly=True) as lib:
             return _from_library(lib)
     if isinstance(source, (str, os.PathLike)):
         source = [source]
@@ -454,7 +454,7 @@ def _default_store() -> ClassSet | None:
     except Exception:  # noqa: BLE001 - no store: use the files
         return None
     try:
-        with Library(url) as lib:
+        with Library(url, readonly=True) as lib:
             cs = _from_library(lib)
     except Exception:  # noqa: BLE001 - an unreadable or uninitialised database: use the files
         return None

@@ -19,7 +19,7 @@ from sqlalchemy.engine import make_url
 
 from .._dburl import default_url, resolve_url
 
-__all__ = ["default_url", "resolve_url", "make_engine", "BUSY_TIMEOUT_MS", "WRITE_LOCK_KEY", "MissingDriverError", "is_postgres"]
+__all__ = ["default_url", "resolve_url", "describe_url", "make_engine", "BUSY_TIMEOUT_MS", "WRITE_LOCK_KEY", "MissingDriverError", "is_postgres"]
 
 #: How long (ms) an SQLite connection waits for another process's lock.
 BUSY_TIMEOUT_MS = 30_000
@@ -42,8 +42,24 @@ def is_postgres(engine_or_url: Engine | str) -> bool:
     return u.get_backend_name() == "postgresql"
 
 
-def make_engine(url: str) -> Engine:
+def describe_url(url: str) -> str:
+    """Where ``url`` points, for messages: the SQLite file, else the URL with any password hidden."""
+    try:
+        u = make_url(url)
+    except Exception:  # noqa: BLE001 - an unparsable URL: say only its scheme
+        return url.split("://", 1)[0] + "://..."
+    if u.get_backend_name() == "sqlite" and u.database and u.database != ":memory:":
+        return str(Path(u.database).expanduser())
+    return u.render_as_string(hide_password=True)
+
+
+def make_engine(url: str, *, readonly: bool = False) -> Engine:
     """An engine for ``url``.
+
+    With ``readonly`` an SQLite file is opened read-only (``file:...?mode=ro``, an
+    SQLite URI): nothing is created, the journal mode is left as it is, and a
+    library in a folder the user cannot write is still read. PostgreSQL
+    connections are the same either way (the server decides who may write).
 
     SQLite files: WAL, busy timeout, foreign keys, real transactions.
     pysqlite's own transaction handling is switched off (the SQLAlchemy
@@ -63,10 +79,22 @@ def make_engine(url: str) -> Engine:
     u = make_url(url)
     backend = u.get_backend_name()
     is_sqlite = backend == "sqlite"
-    if is_sqlite and u.database and u.database != ":memory:":
+    is_file = is_sqlite and bool(u.database) and u.database != ":memory:"
+    readonly = readonly and is_file
+    if is_file and not readonly:
         Path(u.database).expanduser().parent.mkdir(parents=True, exist_ok=True)
     kwargs: dict = {}
-    if is_sqlite:
+    if readonly:
+        import sqlite3  # noqa: PLC0415
+        from urllib.parse import quote  # noqa: PLC0415
+
+        uri = f"file:{quote(str(Path(u.database).expanduser().resolve()))}?mode=ro"
+
+        def _connect_ro() -> sqlite3.Connection:
+            return sqlite3.connect(uri, uri=True, timeout=BUSY_TIMEOUT_MS / 1000, check_same_thread=False)
+
+        kwargs["creator"] = _connect_ro
+    elif is_sqlite:
         kwargs["connect_args"] = {"timeout": BUSY_TIMEOUT_MS / 1000}
     elif backend == "postgresql":
         kwargs["isolation_level"] = "REPEATABLE READ"
@@ -85,10 +113,12 @@ def make_engine(url: str) -> Engine:
         def _on_connect(dbapi_conn, _record) -> None:  # pragma: no cover - exercised through every test
             dbapi_conn.isolation_level = None
             cur = dbapi_conn.cursor()
-            cur.execute("PRAGMA journal_mode=WAL")
+            if not readonly:  # a reader changes nothing, not even the journal mode
+                cur.execute("PRAGMA journal_mode=WAL")
             cur.execute(f"PRAGMA busy_timeout={int(BUSY_TIMEOUT_MS)}")
             cur.execute("PRAGMA foreign_keys=ON")
-            cur.execute("PRAGMA synchronous=NORMAL")
+            if not readonly:
+                cur.execute("PRAGMA synchronous=NORMAL")
             cur.close()
 
         @event.listens_for(engine, "begin")

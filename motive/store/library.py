@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator, Mapping, Sequence
@@ -25,12 +26,13 @@ from sqlalchemy.orm import Session
 
 from ..movement import Choice, Free, Range, SimpleMovement, SuperMovement
 from ..notation.entries import KINDS, BodyEntry, Document, Entry, MovementClass, MovementEntry, PoseEntry, entry_from_dict
-from ..notation.errors import NotationError
+from ..notation.errors import NotationError, Problem
 from ..notation.reader import check_references, collect_paths, library_files
 from ..notation.sources import target_below, unsafe_source
 from ..notation.writer import write_library
 from .engine import make_engine, resolve_url, writer
-from .models import UNBOUNDED, BodyRow, ClassRow, ClipRow, ExemplarRow, LibraryFileRow, MovementRow, PoseRow, StepRow
+from .models import BAD_TEXT, UNBOUNDED, column_problems, text_problems
+from .models import BodyRow, ClassRow, ClipRow, ExemplarRow, LibraryFileRow, MovementRow, PoseRow, StepRow
 from .schema import SchemaError, check_state, read_state
 from .schema import create as create_schema
 
@@ -150,6 +152,52 @@ def _rows(entry: Entry, rid: int, data: str, source: str) -> tuple[dict[str, Any
     return base, [], []
 
 
+#: Column of a row -> key of the entry it comes from (for messages).
+_ENTRY_KEY = {"joints_key": "joints", "joint": "joints", "movement": "exemplars"}
+
+
+def _shown(name: str) -> str:
+    """``name`` quoted for a message, cut to 80 characters."""
+    return repr(name) if len(name) <= 80 else repr(name[:80]) + f"... ({len(name)} characters)"
+
+
+def _entry_problems(entry: Entry, data: str, source: str) -> list[tuple[str, str]]:
+    """``(key, message)`` for each value of ``entry`` its rows cannot hold, the same on every backend.
+
+    The lengths are the columns' (:func:`~motive.store.models.column_problems`); every
+    string of the entry's data, at any depth, is checked for characters no database
+    text takes (:data:`~motive.store.models.BAD_TEXT`).
+    """
+    main, steps, exemplars = _rows(entry, 0, data, source)
+    out: list[tuple[str, str]] = []
+    for table, rows in ((_ROW[entry.kind].__table__, [main]), (StepRow.__table__, steps), (ExemplarRow.__table__, exemplars)):
+        for r in rows:
+            for col, msg in column_problems(table, {k: v for k, v in r.items() if k != "data"}):
+                if col != "source" and "characters long" not in msg:
+                    continue  # a bad character: the walk over the data below names its key
+                pair = (_ENTRY_KEY.get(col, col), msg)
+                if pair not in out:
+                    out.append(pair)
+    out += [p for p in text_problems(entry.to_dict()) if p not in out]
+    return out
+
+
+def _storable(text: str) -> str:
+    """A message or path with each character no database text takes written as its escape (``\\x00``)."""
+    return BAD_TEXT.sub(lambda m: repr(m.group())[1:-1], text)
+
+
+def _key_path(key: str) -> tuple[str | int, ...]:
+    """``"criteria[0].joint"`` -> ``("criteria", 0, "joint")`` (a locator's path)."""
+    out: list[str | int] = []
+    for part in key.split("."):
+        name, *idx = part.split("[")
+        if name:
+            out.append(name)
+        out += [int(i.rstrip("]")) for i in idx if i.rstrip("]").isdigit()]
+    return tuple(out)
+
+
 def _like(text: str) -> str:
     return "%" + text.replace("\\", "\\\\").replace("%", "\\%").replace("_", "\\_") + "%"
 
@@ -177,6 +225,12 @@ class Library:
     create : bool
         Create the tables when the database is empty (``motive db init``).
         Without it, a missing library raises :class:`NotInitialisedError`.
+    readonly : bool
+        Only read (what the reading commands do): an SQLite file is opened
+        read-only, so nothing about it changes (not its journal mode) and one in
+        a read-only folder is read; a missing or empty file is a
+        :class:`NotInitialisedError` naming it, never created. Writing methods
+        raise :class:`LibraryError`.
 
     Raises
     ------
@@ -185,15 +239,24 @@ class Library:
         motive library); it is never changed silently.
     """
 
-    def __init__(self, url: str | None = None, *, create: bool = False):
+    def __init__(self, url: str | None = None, *, create: bool = False, readonly: bool = False):
+        if create and readonly:
+            raise ValueError("a library opened read-only cannot be created")
         self.url = resolve_url(url)
+        self.readonly = readonly
+        #: ``(table, name)`` of the stored rows found corrupt so far (each warned about once).
+        self.corrupt: list[tuple[str, str]] = []
         u = make_url(self.url)
         self._sqlite_file = None
         if u.get_backend_name() == "sqlite" and u.database and u.database != ":memory:":
             self._sqlite_file = Path(u.database).expanduser()
             if not create and not self._sqlite_file.exists():
                 raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with `motive db init`, or fill it with the shipped library: `motive db load --shipped`")
-        self.engine = make_engine(self.url)
+            if readonly and not self._sqlite_file.is_file():
+                raise NotInitialisedError(f"{self._sqlite_file} is not a file; give the library database file with --db")
+            if readonly and self._sqlite_file.stat().st_size == 0:
+                raise NotInitialisedError(f"{self._sqlite_file} is empty, not a motive library; create it with `motive db init`, or fill it with the shipped library: `motive db load --shipped`")
+        self.engine = make_engine(self.url, readonly=readonly)
         self._writer = writer(self.engine)
         try:
             self._check_schema(create)
@@ -219,7 +282,35 @@ class Library:
         return Session(self.engine)
 
     def _write(self) -> Session:
+        if self.readonly:
+            raise LibraryError(f"{self.location} was opened read-only; open it without readonly to change it")
         return Session(self._writer)
+
+    def _decode(self, kind: str, name: str, data: Any, *, strict: bool) -> Entry | None:
+        """The stored entry ``kind`` ``name`` from its JSON ``data``.
+
+        A corrupt row (not JSON, or not an entry) is a :class:`LibraryError` naming
+        its table and entry when ``strict`` (the command needs that entry); else it
+        is skipped (``None``) with one warning line on stderr per row
+        (:attr:`corrupt` lists them), so that the rest of the library still works.
+        """
+        try:
+            return entry_from_dict(json.loads(data))
+        except (ValueError, TypeError, KeyError, AttributeError, IndexError, OverflowError, RecursionError) as exc:
+            reason = str(exc).splitlines()[0][:200] if str(exc) else exc.__class__.__name__
+            table = _ROW[kind].__tablename__
+            msg = (f"{self.location}: the {table} entry {_shown(name)} is corrupt ({reason}); "
+                   f"load its library file again (motive db load) to replace it")
+            if strict:
+                raise LibraryError(msg) from None
+            if (table, name) not in self.corrupt:
+                self.corrupt.append((table, name))
+                print(f"motive: warning: {msg}; skipped", file=sys.stderr)
+            return None
+
+    def _decoded(self, kind: str, rows: Iterable[tuple[str, Any]], *, strict: bool = False) -> list[Entry]:
+        """:meth:`_decode` of ``(name, data)`` rows, the corrupt ones left out (or raised when ``strict``)."""
+        return [e for e in (self._decode(kind, n, d, strict=strict) for n, d in rows) if e is not None]
 
     # -- schema ---------------------------------------------------------------
     @property
@@ -268,8 +359,11 @@ class Library:
             if missing:
                 raise LibraryError("; ".join(f"{e.kind} {e.name!r} refers to {k} {n!r}, which is not defined" for e, k, n in missing))
             bad = self._joint_problems(s, entries)
+            classes = [e for e in entries if isinstance(e, MovementClass)]
+            if classes:
+                bad += self._class_problems(s, [(c, "", 0) for c in classes])
             if bad:
-                raise LibraryError("; ".join(f"{p.where}: {p.message}" for p in bad) + "; nothing was changed")
+                raise LibraryError("; ".join(": ".join(x for x in (p.where, p.key, p.message) if x) for p in bad) + "; nothing was changed")
             return self._add(s, entries, sources or {}, on_progress)
 
     def _joint_problems(self, s: Session, entries: Sequence[Entry]) -> list:
@@ -280,8 +374,8 @@ class Library:
                 known.setdefault(k, set()).add(n)
         given = {e.name for e in entries if e.kind == "body"}
         wanted = sorted(known.get("body", set()) - given)
-        stored = {n: entry_from_dict(json.loads(d)).body
-                  for n, d in s.execute(select(BodyRow.name, BodyRow.data).where(BodyRow.name.in_(wanted)))} if wanted else {}
+        stored = {e.name: e.body for e in self._decoded("body", s.execute(select(BodyRow.name, BodyRow.data).where(BodyRow.name.in_(wanted))),
+                                                          strict=True)} if wanted else {}
         return check_references(Document(entries=list(entries)), known, stored)
 
     def load(self, paths: Iterable[str | os.PathLike], *, on_progress: Callable[[int], None] | None = None,
@@ -303,22 +397,63 @@ class Library:
                 rel[str(f)] = f.relative_to(p).as_posix() if p.is_dir() else f.name
         if on_count:
             on_count(len(doc.entries))
+        for f, r in rel.items():
+            for _col, msg in column_problems(LibraryFileRow.__table__, {"path": r}):
+                problems.append(Problem(f, 0, "", "", f"its path in the library, {_shown(r)}, {msg}; load it from a folder nearer to it"))
+        dumped: dict[tuple[str, str], str] = {}
+        for e in doc.entries:  # what the tables cannot hold, the same on every backend, before any insert
+            key = (e.kind, e.name)
+            dumped[key] = data = _dumps(e)
+            f, line = doc.sources.get(key, ("<library>", 0))
+            loc = doc.locators.get(f)
+            for k, msg in _entry_problems(e, data, rel.get(f, Path(f).name)):
+                at = (loc.line((e.kind, e.name, *_key_path(k))) if loc else 0) or line
+                problems.append(Problem(f, at, f"{e.kind} {_shown(e.name)}", k, msg))
         with self._write() as s, s.begin():
             wanted: dict[str, set[str]] = {}
             for e in doc.entries:
                 for k, n in _references(e):
                     wanted.setdefault(k, set()).add(n)
             known = {k: self._existing(s, k, sorted(ns)) for k, ns in wanted.items()}
-            stored = {n: entry_from_dict(json.loads(d)).body  # the joints of stored bodies the files name
-                      for n, d in s.execute(select(BodyRow.name, BodyRow.data).where(BodyRow.name.in_(sorted(known.get("body", ())))))}
+            given = {e.name for e in doc.entries if e.kind == "body"}  # a corrupt stored body the files replace need not be read
+            stored = {e.name: e.body for e in self._decoded(  # the joints of stored bodies the files name
+                "body", s.execute(select(BodyRow.name, BodyRow.data).where(BodyRow.name.in_(sorted(known.get("body", set()) - given)))), strict=True)}
             problems += check_references(doc, known, stored)
+            classes = [e for e in doc.entries if isinstance(e, MovementClass)]
+            if classes:
+                where = []
+                for c in classes:
+                    f, line = doc.sources.get(("class", c.name), ("<library>", 0))
+                    loc = doc.locators.get(f)
+                    where.append((c, f, (loc.line(("class", c.name, "criteria")) if loc else 0) or line))
+                problems += self._class_problems(s, where)
             if problems:
                 raise NotationError(problems)
             sources = {key: rel.get(f, Path(f).name) for key, (f, _line) in doc.sources.items()}
-            report = self._add(s, doc.entries, sources, on_progress)
+            report = self._add(s, doc.entries, sources, on_progress, dumped, checked=True)
             self._keep_texts(s, {rel[f]: doc.locators[f].text for f in rel if f in doc.locators})
         report.files = len(rel)
         return report
+
+    @staticmethod
+    def _class_problems(s: Session, new: Sequence[tuple[MovementClass, str, int]]) -> list[Problem]:
+        """Problems of classes about to be stored, checked as the classifier will build them, with the stored classes they join.
+
+        One code path with classification: :func:`motive.recognition.classes.check_new_classes`.
+        """
+        from ..recognition.classes import check_new_classes  # noqa: PLC0415 - the classifier only when classes load
+
+        names = {c.name for c, _f, _l in new}
+        stored: dict[str, list[str]] = {}
+        for name, data in s.execute(select(ClassRow.name, ClassRow.data)):
+            if name in names:
+                continue
+            try:
+                refines = json.loads(data).get("refines") or []
+            except (ValueError, AttributeError):
+                refines = []  # a corrupt row: reading it says so, a load need not
+            stored[name] = [r for r in refines if isinstance(r, str)] if isinstance(refines, list) else []
+        return check_new_classes(new, stored)
 
     @staticmethod
     def _keep_texts(s: Session, texts: Mapping[str, str]) -> None:
@@ -355,8 +490,13 @@ class Library:
         return [(e, k, n) for e in entries for k, n in _references(e) if (k, n) not in batch and n not in known.get(k, set())]
 
     def _add(self, s: Session, entries: Sequence[Entry], sources: Mapping[tuple[str, str], str],
-             on_progress: Callable[[int], None] | None, dumped: Mapping[tuple[str, str], str] | None = None) -> LoadReport:
-        """Add or replace ``entries`` inside the transaction of ``s``; ``dumped``: their JSON, made before the write lock."""
+             on_progress: Callable[[int], None] | None, dumped: Mapping[tuple[str, str], str] | None = None,
+             checked: bool = False) -> LoadReport:
+        """Add or replace ``entries`` inside the transaction of ``s``; ``dumped``: their JSON, made before the write lock.
+
+        Unless ``checked`` (:meth:`load` checked them, naming file and line), a value
+        the tables cannot hold (:func:`_entry_problems`) is a :class:`LibraryError`.
+        """
         report = LoadReport()
         seen: set[tuple[str, str]] = set()
         for e in entries:
@@ -382,7 +522,11 @@ class Library:
                 data = dumped[(kind, e.name)] if dumped and (kind, e.name) in dumped else _dumps(e)
                 src = sources.get((kind, e.name), "")
                 if src and unsafe_source(src):  # export writes DIR/source: it must stay below DIR
-                    raise LibraryError(f"{kind} {e.name!r}: source {src!r} {unsafe_source(src)}; nothing was changed")
+                    raise LibraryError(f"{kind} {_shown(e.name)}: source {_shown(src)} {unsafe_source(src)}; nothing was changed")
+                if not checked:
+                    bad = _entry_problems(e, data, src)
+                    if bad:
+                        raise LibraryError(f"{kind} {_shown(e.name)}: {bad[0][0]}: {bad[0][1]}; nothing was changed")
                 if e.name in existing:
                     oid, odata, osrc = existing[e.name]
                     if odata == data and (osrc == src or not src):
@@ -440,9 +584,9 @@ class Library:
                     raise LibraryError("; ".join(f"{e.kind} {e.name!r} refers to {k} {n!r}, which is not defined" for e, k, n in missing))
                 report = self._add(s, entries, {(e.kind, e.name): source for e in entries}, None, dumped)
             s.execute(delete(ClipRow).where(ClipRow.sha256 == sha256, ClipRow.task == task))
-            s.execute(insert(ClipRow), [{"sha256": sha256, "task": task, "path": str(path), "ok": bool(ok),
+            s.execute(insert(ClipRow), [{"sha256": sha256, "task": task, "path": _storable(str(path)), "ok": bool(ok),
                                          "result": None if result is None else json.dumps(result, separators=(",", ":")),
-                                         "error": error, "seconds": float(seconds)}])
+                                         "error": None if error is None else _storable(error), "seconds": float(seconds)}])
             return report
 
     def clips_done(self, task: str) -> set[str]:
@@ -484,8 +628,7 @@ class Library:
 
     def _users(self, s: Session, kind: str, name: str) -> list[str]:
         users = []
-        for (data,) in s.execute(select(ClassRow.data)):
-            c = MovementClass.from_dict(json.loads(data))
+        for c in self._decoded("class", s.execute(select(ClassRow.name, ClassRow.data))):
             if ("movement", name) in [(k, n) for k, n in _references(c)] and kind == "movement" or (kind == "class" and name in c.refines):
                 users.append(f"class {c.name!r}")
         if kind in ("pose", "body"):
@@ -515,7 +658,7 @@ class Library:
             for k in kinds:
                 data = s.execute(select(_ROW[_kind(k)].data).where(_ROW[k].name == name)).scalar()
                 if data is not None:
-                    out.append(entry_from_dict(json.loads(data)))
+                    out.append(self._decode(k, name, data, strict=True))  # type: ignore[arg-type]
         return out
 
     def __getitem__(self, key: str | tuple[str, str]) -> Entry:
@@ -555,7 +698,7 @@ class Library:
         with self._read() as s:
             for k in [_kind(kind)] if kind else KINDS:
                 row = _ROW[k]
-                out += [entry_from_dict(json.loads(d)) for d in s.execute(select(row.data).order_by(row.name)).scalars()]
+                out += self._decoded(k, s.execute(select(row.name, row.data).order_by(row.name)))
         return out
 
     def list(self, kind: str | None = None) -> list[Summary]:
@@ -622,17 +765,16 @@ class Library:
 
     def classes_with_exemplars(self, name: str | None = None) -> list[tuple[MovementClass, list[MovementEntry]]]:
         """Classes (or the class ``name``) with their exemplar movements, by class name."""
-        stmt = select(ClassRow.data).order_by(ClassRow.name)
+        stmt = select(ClassRow.name, ClassRow.data).order_by(ClassRow.name)
         if name is not None:
             stmt = stmt.where(ClassRow.name == name)
         with self._read() as s:
-            classes = [MovementClass.from_dict(json.loads(d)) for d in s.execute(stmt).scalars()]
+            classes: list[MovementClass] = self._decoded("class", s.execute(stmt), strict=name is not None)  # type: ignore[assignment]
             wanted = sorted({n for c in classes for n in c.exemplars})
             movs: dict[str, MovementEntry] = {}
             for chunk in _chunks(wanted, _CHUNK):
-                for d in s.execute(select(MovementRow.data).where(MovementRow.name.in_(chunk))).scalars():
-                    m = MovementEntry.from_dict(json.loads(d))
-                    movs[m.name] = m
+                for m in self._decoded("movement", s.execute(select(MovementRow.name, MovementRow.data).where(MovementRow.name.in_(chunk)))):
+                    movs[m.name] = m  # type: ignore[assignment]
         return [(c, [movs[n] for n in c.exemplars if n in movs]) for c in classes]
 
     def classes_of(self, movement: str) -> list[str]:
@@ -711,20 +853,15 @@ class Library:
             ids = list(s.execute(stmt).scalars())
             out = []
             for chunk in _chunks(ids, _CHUNK):
-                for d in s.execute(select(MovementRow.data).where(MovementRow.id.in_(chunk))).scalars():
-                    e = MovementEntry.from_dict(json.loads(d))
-                    if e.movement.admits(movement):
+                for e in self._decoded("movement", s.execute(select(MovementRow.name, MovementRow.data).where(MovementRow.id.in_(chunk)))):
+                    if e.movement.admits(movement):  # type: ignore[attr-defined]
                         out.append(e)
         return sorted(out, key=lambda e: e.name)
 
     def classes_admitting(self, movement: SimpleMovement | SuperMovement) -> list[MovementClass]:
         """Classes one of whose definitions admits the closed ``movement``."""
         names = {e.name for e in self.admitting(movement)}
-        return [c for c in (MovementClass.from_dict(json.loads(d)) for d in self._class_data()) if names & set(c.definitions)]
-
-    def _class_data(self) -> list[str]:
-        with self._read() as s:
-            return list(s.execute(select(ClassRow.data).order_by(ClassRow.name)).scalars())
+        return [c for c in self.entries("class") if names & set(c.definitions)]  # type: ignore[attr-defined]
 
     # -- export ---------------------------------------------------------------
     def export(self, folder: str | os.PathLike) -> list[Path]:
@@ -747,8 +884,9 @@ class Library:
         with self._read() as s:
             for k in KINDS:
                 row = _ROW[k]
-                for d, src in s.execute(select(row.data, row.source).order_by(row.name)):
-                    files.setdefault(src or fallback[k], []).append(entry_from_dict(json.loads(d)))
+                for n, d, src in s.execute(select(row.name, row.data, row.source).order_by(row.name)):
+                    # every entry goes to a file: a corrupt one stops the export, naming it, before anything is written
+                    files.setdefault(src or fallback[k], []).append(self._decode(k, n, d, strict=True))  # type: ignore[arg-type]
             texts = {}
             for chunk in _chunks(sorted(files), _CHUNK):
                 texts.update({path: text for path, text in s.execute(select(LibraryFileRow.path, LibraryFileRow.text).where(LibraryFileRow.path.in_(chunk)))})
