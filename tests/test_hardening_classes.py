@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import json
 import shutil
+import sqlite3
 from pathlib import Path
 
 import pytest
@@ -35,7 +37,15 @@ def test_broken_class_named_with_file_and_line_from_files(folder):
 def test_broken_class_named_from_the_store(folder, tmp_path, capsys):
     db = tmp_path / "lib.db"
     with Library(f"sqlite:///{db}", create=True) as lib:
-        lib.load([folder])
+        lib.load([LIBRARY])  # a load refuses the broken class now (issue 23, finding 6): an older motive's database holds it
+    con = sqlite3.connect(db)
+    data = json.loads(con.execute("SELECT data FROM classes ORDER BY name LIMIT 1").fetchone()[0])
+    data.update(name="broken_one", description="bad", criteria=[{"kind": "nope"}], refines=[], symbol=None, adverb=None, exemplars=[])
+    con.execute("INSERT INTO classes (id, name, description, source, data) VALUES (100000, 'broken_one', 'bad', 'classes.toml', ?)",
+                (json.dumps(data),))
+    con.commit()
+    con.close()
+    with Library(f"sqlite:///{db}") as lib:
         with pytest.raises(NotationError, match=r"\(loaded from classes.toml\): class 'broken_one': criteria: unknown criterion kind 'nope'"):
             load_classes(lib)
     assert main(["classify", "salute", "--db", str(db)]) == 1

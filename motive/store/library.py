@@ -358,12 +358,12 @@ class Library:
             missing = self._missing_references(s, entries)
             if missing:
                 raise LibraryError("; ".join(f"{e.kind} {e.name!r} refers to {k} {n!r}, which is not defined" for e, k, n in missing))
-            bad = self._joint_problems(s, entries)
+            said = [f"{p.where}: {p.message}" for p in self._joint_problems(s, entries)]
             classes = [e for e in entries if isinstance(e, MovementClass)]
             if classes:
-                bad += self._class_problems(s, [(c, "", 0) for c in classes])
-            if bad:
-                raise LibraryError("; ".join(": ".join(x for x in (p.where, p.key, p.message) if x) for p in bad) + "; nothing was changed")
+                said += [": ".join(x for x in (p.where, p.key, p.message) if x) for p in self._class_problems(s, [(c, "", 0) for c in classes])]
+            if said:
+                raise LibraryError("; ".join(said) + "; nothing was changed")
             return self._add(s, entries, sources or {}, on_progress)
 
     def _joint_problems(self, s: Session, entries: Sequence[Entry]) -> list:
