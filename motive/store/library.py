@@ -399,14 +399,14 @@ class Library:
             on_count(len(doc.entries))
         for f, r in rel.items():
             for _col, msg in column_problems(LibraryFileRow.__table__, {"path": r}):
-                problems.append(Problem(f, 0, "", "", f"its path in the library, {_shown(r)}, {msg}; load it from a folder nearer to it"))
+                problems.append(Problem(f, 0, "", "", f"its path below the folder loaded {msg}; load it from a folder nearer to it"))
         dumped: dict[tuple[str, str], str] = {}
         for e in doc.entries:  # what the tables cannot hold, the same on every backend, before any insert
             key = (e.kind, e.name)
             dumped[key] = data = _dumps(e)
             f, line = doc.sources.get(key, ("<library>", 0))
             loc = doc.locators.get(f)
-            for k, msg in _entry_problems(e, data, rel.get(f, Path(f).name)):
+            for k, msg in _entry_problems(e, data, ""):  # its source is its file's path, checked above
                 at = (loc.line((e.kind, e.name, *_key_path(k))) if loc else 0) or line
                 problems.append(Problem(f, at, f"{e.kind} {_shown(e.name)}", k, msg))
         with self._write() as s, s.begin():
