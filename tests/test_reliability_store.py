@@ -23,7 +23,8 @@ from hypothesis import strategies as st
 from _scripts import load_script
 from _store_backends import BACKENDS, execute, make_url_for, snapshot
 from motive.cli import main
-from motive.notation import NotationError, read_paths
+from motive.notation import NotationError
+from motive.notation.reader import collect_paths
 from motive.notation.entries import MovementClass, MovementEntry
 from motive.recognition import Recogniser
 from motive.recognition.classes import MAX_REFINES_DEPTH, load_classes
@@ -466,7 +467,7 @@ def test_load_of_a_mutated_file_adds_everything_or_nothing(fuzz_library, tmp_pat
         assert str(exc)
         assert snapshot(lib.url) == before
     else:  # everything the file holds is stored as the file says
-        doc = read_paths([case])
+        doc, _problems = collect_paths([case])  # the entries as read (their references are to the library)
         assert len(report.added) + len(report.replaced) + len(report.unchanged) == len(doc.entries)
         for e in doc.entries:
             assert [x.to_dict() for x in lib.find(e.name, [e.kind])] == [e.to_dict()]
