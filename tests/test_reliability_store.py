@@ -195,6 +195,11 @@ def test_finding_06_nested_criterion_parameters_checked(shipped, tmp_path, capsy
                    "class 'deep': criteria: speed: max_peak must be a finite number, got 'fast'")
 
 
+def test_finding_06_unknown_grammar_symbol_refused(shipped, tmp_path, capsys):
+    _refused_class(capsys, shipped, tmp_path, '[class.symbolic]\ndescription = "x"\nsymbol = "NOPE"\n',
+                   "class 'symbolic': symbol: the event grammar has no symbol 'NOPE'")
+
+
 def _chain(n: int, prefix: str = "c") -> str:
     return "".join(f'[class.{prefix}{i}]\ndescription = "link {i}"\ncriteria = [{{kind = "speed", max_peak = 100.0}}]\n'
                    + (f'refines = ["{prefix}{i - 1}"]\n' if i else "") for i in range(n))

@@ -348,8 +348,9 @@ def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, 
     refinements of all of them together with the ``stored`` ones they join
     (``name -> refines``; a new class replaces a stored one of its name) are
     checked as :meth:`ClassSet.check` does before classifying: unknown classes,
-    cycles, chains longer than :data:`MAX_REFINES_DEPTH`. A problem only among
-    stored classes is not the new file's: it is left out.
+    cycles, chains longer than :data:`MAX_REFINES_DEPTH`; a ``symbol`` must be one
+    of the shipped event grammar's (as the recogniser requires). A problem only
+    among stored classes is not the new file's: it is left out.
     """
     from ..notation import NotationError, Problem  # noqa: PLC0415
 
@@ -369,6 +370,17 @@ def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, 
             probs += exc.problems
             refines = [r for r in getattr(c, "refines", ()) or () if isinstance(r, str)]
             cs.classes[c.name] = ClassDef(c.name, refines=tuple(refines))
+    symbols: set[str] | None = None
+    for c, file, line in new:  # the symbol names a nonterminal of the event grammar classify parses with
+        sym = cs.classes[c.name].symbol
+        if sym:
+            if symbols is None:
+                from .recogniser import default_event_grammar  # noqa: PLC0415 - only when a class names a symbol
+
+                symbols = set(default_event_grammar().symbols)
+            if sym not in symbols:
+                probs.append(Problem(file or "<library>", line, f"class {c.name!r}", "symbol",
+                                     f"the event grammar has no symbol {sym!r}; it has {', '.join(sorted(symbols)[:12])}, ..."))
     for _name, involved, message in cs.problems():
         mine = next((n for n in involved if n in where), None)
         if mine is not None:
