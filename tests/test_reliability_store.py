@@ -328,8 +328,9 @@ def _sqlite_library(tmp_path: Path, journal: str) -> Path:
     return db
 
 
-def test_finding_07_reading_commands_change_nothing(tmp_path, capsys):
-    db = _sqlite_library(tmp_path, "delete")
+@pytest.mark.parametrize("journal", ["delete", "wal"])
+def test_finding_07_reading_commands_change_nothing(tmp_path, capsys, journal):
+    db = _sqlite_library(tmp_path, journal)
     before = _digest(db)
     for argv in (["db", "info"], ["list"], ["show", "salute"], ["query", "salute"], ["classify", "salute"],
                  ["export", str(tmp_path / "out")]):
@@ -338,7 +339,7 @@ def test_finding_07_reading_commands_change_nothing(tmp_path, capsys):
     assert _digest(db) == before
     assert sorted(p.name for p in db.parent.iterdir()) == ["lib.db"]
     con = sqlite3.connect(db)
-    assert con.execute("PRAGMA journal_mode").fetchone()[0] == "delete"
+    assert con.execute("PRAGMA journal_mode").fetchone()[0] == journal
     con.close()
 
 
@@ -383,7 +384,7 @@ def test_finding_11_batch_import_on_a_corrupt_database_is_one_line(tmp_path, cap
     rc, _out, err = run(capsys, "batch", "import", str(tmp_path / "clips"), "--store", "--db", str(db), "--workers", "1")
     assert rc == 1
     assert_one_line(err)
-    assert f"{db}: database error: file is not a database" in err and "sqlite:///" not in err
+    assert f"database error in {db}: file is not a database" in err and "sqlite:///" not in err
 
 
 def test_finding_11_database_error_hides_the_password(tmp_path, capsys):

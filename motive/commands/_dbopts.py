@@ -33,7 +33,7 @@ def database_error(where: str | None, exc: BaseException) -> str:
     location = describe_url(resolve_url(where))
     orig = getattr(exc, "orig", None)
     text = (str(orig) if orig is not None else str(exc)).strip().splitlines()
-    return f"{location}: database error: {text[0] if text else exc.__class__.__name__}"
+    return f"database error in {location}: {text[0] if text else exc.__class__.__name__}"
 
 
 def db_options() -> argparse.ArgumentParser:

@@ -12,6 +12,7 @@ after waiting for the lock they see what the previous writer committed.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from sqlalchemy import Engine, create_engine, event
@@ -42,6 +43,16 @@ def is_postgres(engine_or_url: Engine | str) -> bool:
     return u.get_backend_name() == "postgresql"
 
 
+def _is_wal(path: Path) -> bool:
+    """Whether the SQLite file at ``path`` is in WAL mode (its header's read and write versions are 2)."""
+    try:
+        with path.open("rb") as f:
+            head = f.read(20)
+    except OSError:
+        return False
+    return len(head) == 20 and head[:16] == b"SQLite format 3\x00" and head[18] == 2 and head[19] == 2
+
+
 def describe_url(url: str) -> str:
     """Where ``url`` points, for messages: the SQLite file, else the URL with any password hidden."""
     try:
@@ -56,10 +67,14 @@ def describe_url(url: str) -> str:
 def make_engine(url: str, *, readonly: bool = False) -> Engine:
     """An engine for ``url``.
 
-    With ``readonly`` an SQLite file is opened read-only (``file:...?mode=ro``, an
-    SQLite URI): nothing is created, the journal mode is left as it is, and a
-    library in a folder the user cannot write is still read. PostgreSQL
-    connections are the same either way (the server decides who may write).
+    With ``readonly`` an SQLite file is opened as an SQLite URI that never creates
+    it, and the journal mode is left as it is: ``file:...?mode=ro``, so that a
+    foreign file is refused unchanged and a library in a folder the user cannot
+    write is still read; a library already in WAL mode that the user may write
+    is opened ``mode=rw`` (nothing is written through it: :class:`~motive.store.Library`
+    refuses writes) so that closing the last reader checkpoints and removes the
+    ``-wal`` and ``-shm`` files, as before. PostgreSQL connections are the same
+    either way (the server decides who may write).
 
     SQLite files: WAL, busy timeout, foreign keys, real transactions.
     pysqlite's own transaction handling is switched off (the SQLAlchemy
@@ -88,7 +103,12 @@ def make_engine(url: str, *, readonly: bool = False) -> Engine:
         import sqlite3  # noqa: PLC0415
         from urllib.parse import quote  # noqa: PLC0415
 
-        uri = f"file:{quote(str(Path(u.database).expanduser().resolve()))}?mode=ro"
+        path = Path(u.database).expanduser().resolve()
+        # read-only (mode=ro), except a WAL library we may write: its reader opens it read-write (mode=rw never
+        # creates a file) without writing, so that closing it checkpoints and removes the -wal and -shm files
+        # as every reader of it did before, instead of leaving them beside it
+        mode = "rw" if _is_wal(path) and os.access(path, os.W_OK) and os.access(path.parent, os.W_OK) else "ro"
+        uri = f"file:{quote(str(path))}?mode={mode}"
 
         def _connect_ro() -> sqlite3.Connection:
             return sqlite3.connect(uri, uri=True, timeout=BUSY_TIMEOUT_MS / 1000, check_same_thread=False)
