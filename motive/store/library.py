@@ -297,7 +297,13 @@ class Library:
         try:
             return entry_from_dict(json.loads(data))
         except (ValueError, TypeError, KeyError, AttributeError, IndexError, OverflowError, RecursionError) as exc:
-            reason = str(exc).splitlines()[0][:200] if str(exc) else exc.__class__.__name__
+            if isinstance(exc, json.JSONDecodeError) or not isinstance(data, str):
+                reason = "its data is not JSON"
+            elif isinstance(exc, KeyError):
+                reason = f"its data has no {exc.args[0]!r}" if exc.args else "its data lacks a key"
+            else:
+                text = str(exc).splitlines()
+                reason = f"its data is not a {kind}" + (f": {text[0][:200]}" if text else "")
             table = _ROW[kind].__tablename__
             msg = (f"{self.location}: the {table} entry {_shown(name)} is corrupt ({reason}); "
                    f"load its library file again (motive db load) to replace it")
