@@ -141,7 +141,7 @@ def test_simple_movements(lib):
 def test_criteria_round_trip(lib, tmp_path):
     # a criterion the classifier builds (the store refuses any other: issue 23, finding 6)
     crit = ({"kind": "angle", "joint": "right_shoulder", "axis": [1, 0, 0], "lo": 0.785, "hi": 3.14159, "seconds": 2},)
-    c = MovementClass("raise_hand_criteria", "x", (), ("salute",), ("salute",), None, "RAISE", crit)
+    c = MovementClass("raise_hand_criteria", "x", (), ("salute",), ("salute",), None, "RAISE_RIGHT_HAND", crit)
     lib.add(c)
     assert lib.movement_class("raise_hand_criteria").criteria == crit
     out = tmp_path / "exp"
