@@ -20,6 +20,7 @@ has no explicit refinement with that adverb: "raise_left_hand slowly".
 from __future__ import annotations
 
 import math
+import numbers
 import os
 import typing
 from dataclasses import dataclass, field, fields
@@ -156,7 +157,8 @@ def _hints(cls: type) -> dict[str, Any]:
 
 
 def _is_number(v: Any) -> bool:
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
+    """A finite real number (numpy's scalars too), not a truth value."""
+    if isinstance(v, bool) or not isinstance(v, numbers.Real):
         return False
     try:
         return math.isfinite(float(v))
