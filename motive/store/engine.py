@@ -12,6 +12,7 @@ after waiting for the lock they see what the previous writer committed.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from sqlalchemy import Engine, create_engine, event
@@ -19,7 +20,7 @@ from sqlalchemy.engine import make_url
 
 from .._dburl import default_url, resolve_url
 
-__all__ = ["default_url", "resolve_url", "make_engine", "BUSY_TIMEOUT_MS", "WRITE_LOCK_KEY", "MissingDriverError", "is_postgres"]
+__all__ = ["default_url", "resolve_url", "describe_url", "make_engine", "BUSY_TIMEOUT_MS", "WRITE_LOCK_KEY", "MissingDriverError", "is_postgres"]
 
 #: How long (ms) an SQLite connection waits for another process's lock.
 BUSY_TIMEOUT_MS = 30_000
@@ -42,8 +43,38 @@ def is_postgres(engine_or_url: Engine | str) -> bool:
     return u.get_backend_name() == "postgresql"
 
 
-def make_engine(url: str) -> Engine:
+def _is_wal(path: Path) -> bool:
+    """Whether the SQLite file at ``path`` is in WAL mode (its header's read and write versions are 2)."""
+    try:
+        with path.open("rb") as f:
+            head = f.read(20)
+    except OSError:
+        return False
+    return len(head) == 20 and head[:16] == b"SQLite format 3\x00" and head[18] == 2 and head[19] == 2
+
+
+def describe_url(url: str) -> str:
+    """Where ``url`` points, for messages: the SQLite file, else the URL with any password hidden."""
+    try:
+        u = make_url(url)
+    except Exception:  # noqa: BLE001 - an unparsable URL: say only its scheme
+        return url.split("://", 1)[0] + "://..."
+    if u.get_backend_name() == "sqlite" and u.database and u.database != ":memory:":
+        return str(Path(u.database).expanduser())
+    return u.render_as_string(hide_password=True)
+
+
+def make_engine(url: str, *, readonly: bool = False) -> Engine:
     """An engine for ``url``.
+
+    With ``readonly`` an SQLite file is opened as an SQLite URI that never creates
+    it, and the journal mode is left as it is: ``file:...?mode=ro``, so that a
+    foreign file is refused unchanged and a library in a folder the user cannot
+    write is still read; a library already in WAL mode that the user may write
+    is opened ``mode=rw`` (nothing is written through it: :class:`~motive.store.Library`
+    refuses writes) so that closing the last reader checkpoints and removes the
+    ``-wal`` and ``-shm`` files, as before. PostgreSQL connections are the same
+    either way (the server decides who may write).
 
     SQLite files: WAL, busy timeout, foreign keys, real transactions.
     pysqlite's own transaction handling is switched off (the SQLAlchemy
@@ -63,10 +94,27 @@ def make_engine(url: str) -> Engine:
     u = make_url(url)
     backend = u.get_backend_name()
     is_sqlite = backend == "sqlite"
-    if is_sqlite and u.database and u.database != ":memory:":
+    is_file = is_sqlite and bool(u.database) and u.database != ":memory:"
+    readonly = readonly and is_file
+    if is_file and not readonly:
         Path(u.database).expanduser().parent.mkdir(parents=True, exist_ok=True)
     kwargs: dict = {}
-    if is_sqlite:
+    if readonly:
+        import sqlite3  # noqa: PLC0415
+        from urllib.parse import quote  # noqa: PLC0415
+
+        path = Path(u.database).expanduser().resolve()
+        # read-only (mode=ro), except a WAL library we may write: its reader opens it read-write (mode=rw never
+        # creates a file) without writing, so that closing it checkpoints and removes the -wal and -shm files
+        # as every reader of it did before, instead of leaving them beside it
+        mode = "rw" if _is_wal(path) and os.access(path, os.W_OK) and os.access(path.parent, os.W_OK) else "ro"
+        uri = f"file:{quote(str(path))}?mode={mode}"
+
+        def _connect_ro() -> sqlite3.Connection:
+            return sqlite3.connect(uri, uri=True, timeout=BUSY_TIMEOUT_MS / 1000, check_same_thread=False)
+
+        kwargs["creator"] = _connect_ro
+    elif is_sqlite:
         kwargs["connect_args"] = {"timeout": BUSY_TIMEOUT_MS / 1000}
     elif backend == "postgresql":
         kwargs["isolation_level"] = "REPEATABLE READ"
@@ -85,10 +133,12 @@ def make_engine(url: str) -> Engine:
         def _on_connect(dbapi_conn, _record) -> None:  # pragma: no cover - exercised through every test
             dbapi_conn.isolation_level = None
             cur = dbapi_conn.cursor()
-            cur.execute("PRAGMA journal_mode=WAL")
+            if not readonly:  # a reader changes nothing, not even the journal mode
+                cur.execute("PRAGMA journal_mode=WAL")
             cur.execute(f"PRAGMA busy_timeout={int(BUSY_TIMEOUT_MS)}")
             cur.execute("PRAGMA foreign_keys=ON")
-            cur.execute("PRAGMA synchronous=NORMAL")
+            if not readonly:
+                cur.execute("PRAGMA synchronous=NORMAL")
             cur.close()
 
         @event.listens_for(engine, "begin")
