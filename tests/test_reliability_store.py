@@ -352,19 +352,49 @@ def test_finding_07_writing_commands_keep_their_behaviour(tmp_path, capsys):
     con.close()
 
 
-@pytest.mark.skipif(hasattr(os, "geteuid") and os.geteuid() == 0, reason="root writes to read-only folders anyway")
-def test_finding_07_library_in_a_read_only_folder_is_read(tmp_path, capsys):
-    db = _sqlite_library(tmp_path, "wal")
+def _as_unprivileged() -> list[str] | None:
+    """A command prefix under which this process's user cannot write where its permission bits say no.
+
+    Root writes to read-only folders anyway; in a new user namespace
+    (``unshare --user``) it keeps its files but loses that privilege. ``[]``
+    when not root; ``None`` when root and no user namespace can be made.
+    """
+    if not (hasattr(os, "geteuid") and os.geteuid() == 0):
+        return []
+    import shutil
+    import subprocess
+
+    unshare = shutil.which("unshare")
+    if unshare is None:
+        return None
+    probe = subprocess.run([unshare, "--user", "true"], capture_output=True)
+    return [unshare, "--user"] if probe.returncode == 0 else None
+
+
+@pytest.mark.parametrize("journal", ["wal", "delete"])
+def test_finding_07_library_in_a_read_only_folder_is_read(tmp_path, journal):
+    import subprocess
+    import sys
+
+    prefix = _as_unprivileged()
+    if prefix is None:
+        pytest.skip("running as root with no user namespace (unshare --user): root writes to read-only folders")
+    db = _sqlite_library(tmp_path, journal)
+    before = sorted(p.name for p in db.parent.iterdir())
     os.chmod(db, 0o444)
     os.chmod(db.parent, 0o555)
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1]), "XDG_DATA_HOME": str(tmp_path / "data")}
     try:
-        rc, out, err = run(capsys, "show", "salute", "--db", str(db))
-        assert rc == 0 and "salute" in out, err
-        rc, out, err = run(capsys, "db", "info", "--db", str(db))
-        assert rc == 0, err
+        for argv in (["show", "salute"], ["db", "info"], ["classify", "salute"], ["list"]):
+            cmd = [*prefix, sys.executable, "-c", "import sys; from motive.cli import main; sys.exit(main(sys.argv[1:]))",
+                   *argv, "--db", str(db)]
+            r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=300)
+            assert r.returncode == 0, (argv, r.stderr)
+            assert "salute" in r.stdout or argv == ["db", "info"], r.stdout
     finally:
         os.chmod(db.parent, 0o755)
         os.chmod(db, 0o644)
+    assert sorted(p.name for p in db.parent.iterdir()) == before
 
 
 def test_finding_07_read_only_library_refuses_writes(tmp_path):

@@ -107,8 +107,13 @@ def make_engine(url: str, *, readonly: bool = False) -> Engine:
         # read-only (mode=ro), except a WAL library we may write: its reader opens it read-write (mode=rw never
         # creates a file) without writing, so that closing it checkpoints and removes the -wal and -shm files
         # as every reader of it did before, instead of leaving them beside it
-        mode = "rw" if _is_wal(path) and os.access(path, os.W_OK) and os.access(path.parent, os.W_OK) else "ro"
-        uri = f"file:{quote(str(path))}?mode={mode}"
+        wal = _is_wal(path)
+        mode = "rw" if wal and os.access(path, os.W_OK) and os.access(path.parent, os.W_OK) else "ro"
+        # a WAL library in a folder nobody may write, closed cleanly (no -shm file): SQLite cannot make the
+        # shared-memory file a WAL reader needs, and no writer can make the -wal file it would write through,
+        # so the file cannot change while it is read: it is opened as immutable (no locks, no -shm)
+        frozen = wal and mode == "ro" and not os.access(path.parent, os.W_OK) and not path.with_name(path.name + "-shm").exists()
+        uri = f"file:{quote(str(path))}?mode={mode}" + ("&immutable=1" if frozen else "")
 
         def _connect_ro() -> sqlite3.Connection:
             return sqlite3.connect(uri, uri=True, timeout=BUSY_TIMEOUT_MS / 1000, check_same_thread=False)
