@@ -56,8 +56,11 @@ def test_render_refuses_more_animation_frames_than_the_limit(ext, fps, frames, t
 
 
 def test_render_refuses_a_strip_of_more_frames_than_the_limit(tmp_path, capsys):
-    assert main(["render", "salute", "-o", str(tmp_path / "s.png"), "--frames", "600", "--max-samples", "500"]) == 1
-    assert "--frames 600" in _one_line_error(capsys)
+    """A 1 s movement is 61 samples at 60 Hz: within --max-samples 80, its strip of 100 frames is not."""
+    lib = tmp_path / "short.toml"
+    lib.write_text('[movement.short]\nright_elbow = [{angle = 1, axis = "-x", interp = "linear", duration = 1}]\n')
+    assert main(["render", str(lib), "-o", str(tmp_path / "s.png"), "--frames", "100", "--max-samples", "80"]) == 1
+    assert "--frames 100" in _one_line_error(capsys)
 
 
 def test_max_samples_must_be_a_whole_number(capsys):

@@ -369,11 +369,7 @@ def test_finding_11_bounded_int_accepts_exactly_its_range(n, low, width):
 #: The integer options still read with a bare ``int``: each in a file another engineer owns, to be
 #: switched to :func:`motive.commands._limits.bounded_int` there. None may be added.
 UNBOUNDED_ELSEWHERE = {
-    ("batch", "import", "--workers"), ("batch", "import", "--retries"),  # motive/commands/batch.py
-    ("batch", "classify", "--workers"), ("batch", "classify", "--retries"),
-    ("classify", "--members"), ("classify", "--seed"),  # motive/commands/classify.py
     ("import", "--max-steps"),  # motive/commands/mocap.py
-    ("render", "--frames"),  # motive/commands/render.py
 }
 
 

@@ -253,18 +253,16 @@ _OPEN = '[movement.m]\nkind = "super"\nright_elbow = [{angle = {range = ["30deg"
 def test_finding_02_classify_members_out_of_bounds_refused_in_one_line(value, tmp_path, capsys):
     f = tmp_path / "open.toml"
     f.write_text(_OPEN)
-    assert main(["classify", str(f), "--members", value]) == 1
+    with pytest.raises(SystemExit) as ei:
+        main(["classify", str(f), "--members", value])
+    assert ei.value.code == 2
     out, err = capsys.readouterr()
     assert out == ""
-    assert err == f"motive: --members must be from 0 to 10,000 (random members per open movement), got {value}\n"
+    assert err.splitlines()[-1].startswith("motive classify: error: argument --members: must be a whole number ")
+    assert "10,000" in err and repr(value) in err
 
 
 def test_finding_02_classify_members_in_bounds_accepted(tmp_path, capsys):
-    from motive.commands.classify import check_members
-    import argparse
-
-    check_members(argparse.Namespace(members=MAX_MEMBERS))
-    check_members(argparse.Namespace(members=0))
     f = tmp_path / "open.toml"
     f.write_text(_OPEN)
     assert main(["classify", str(f), "--members", "0", "--json"]) == 0

@@ -16,6 +16,16 @@ import sys
 from ..cli import CommandError, emit, needs_subcommand
 from ._capture import add_capture_arguments
 from ._dbopts import db_options
+from ._limits import bounded_int
+
+#: Most local worker processes ``--workers`` starts: 256, more than the cores
+#: of any one machine (a cluster is ``--scheduler``'s); each is a Python
+#: process of about 150 MB, so more only exhausts memory.
+MAX_WORKERS = 256
+
+#: Most resubmissions of a clip whose worker died (``--retries``): 100. A clip
+#: that kills its worker that often will kill it again.
+MAX_RETRIES = 100
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -28,11 +38,11 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                           ".npy, .npz)")
     run.add_argument("--jsonl", metavar="OUT", default=None, help="append one JSON object per clip to OUT (resumes from it)")
     run.add_argument("--store", action="store_true", help="write results to the library database (--db; resumes from it)")
-    run.add_argument("--workers", type=int, default=None, metavar="N", help="local worker processes (default: the cores)")
+    run.add_argument("--workers", type=bounded_int(1, MAX_WORKERS), default=None, metavar="N", help="local worker processes (default: the cores)")
     run.add_argument("--scheduler", metavar="ADDRESS", default=None,
                      help="run on the Dask distributed scheduler at ADDRESS (tcp://host:8786) instead of local processes")
     add_capture_arguments(run, "")
-    run.add_argument("--retries", type=int, default=1, metavar="N", help="resubmissions of a clip whose worker died (default 1)")
+    run.add_argument("--retries", type=bounded_int(0, MAX_RETRIES), default=1, metavar="N", help="resubmissions of a clip whose worker died (default 1)")
     pi = bsub.add_parser("import", parents=[common, db_options(), run], help="fit every clip into a movement and store it",
                          description="Read, retarget and fit every BVH file into a movement and its initial pose; with --store "
                                      "add both to the library (one transaction per clip, entries named after the files).")

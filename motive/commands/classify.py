@@ -25,7 +25,7 @@ from typing import Any, Iterator
 
 from ..cli import CommandError, emit
 from ._capture import add_capture_arguments, capture_kind
-from ._limits import add_max_samples, limit_error
+from ._limits import add_max_samples, bounded_int, limit_error
 from ._source import Source, read_toml, recogniser
 
 
@@ -45,9 +45,11 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--feasible", action="store_true",
                    help="exclude movements the body cannot perform: one that leaves a joint's range of motion gets no class, "
                         "and the violations are reported")
-    p.add_argument("--members", type=int, default=24, metavar="N",
-                   help="random members per open movement, 0 to 10,000 (motive.movement.MAX_MEMBERS; default 24)")
-    p.add_argument("--seed", type=int, default=0, help="seed for the members of open movements")
+    from ..movement import MAX_MEMBERS  # noqa: PLC0415
+
+    p.add_argument("--members", type=bounded_int(0, MAX_MEMBERS), default=24, metavar="N",
+                   help=f"random members per open movement, 0 to {MAX_MEMBERS:,} (motive.movement.MAX_MEMBERS; default 24)")
+    p.add_argument("--seed", type=bounded_int(0), default=0, help="seed for the members of open movements")
     add_capture_arguments(p)
     add_max_samples(p, "samples of a movement (the recogniser samples movements at 40 Hz)")
     p.set_defaults(func=run)
@@ -196,18 +198,9 @@ def _text(obj: dict, args: argparse.Namespace) -> str:
     return "\n".join(lines)
 
 
-def check_members(args: argparse.Namespace) -> None:
-    """Refuse ``--members`` outside 0 to :data:`motive.movement.MAX_MEMBERS` in one line, before any work."""
-    from ..movement import MAX_MEMBERS  # noqa: PLC0415
-
-    if not 0 <= args.members <= MAX_MEMBERS:
-        raise CommandError(f"--members must be from 0 to {MAX_MEMBERS:,} (random members per open movement), got {args.members}")
-
-
 def run(args: argparse.Namespace) -> int:
     from ..kinematics import SampleLimitError  # noqa: PLC0415
 
-    check_members(args)
     src = Source(args.db)
     try:
         args.body_override = src.body(args.body) if args.body else None

@@ -6,12 +6,18 @@ import argparse
 from pathlib import Path
 
 from ..cli import CommandError, emit
-from ._limits import check_count
+from ._limits import bounded_int, check_count
 from ._resolve import add_movement_arguments, resolve_movement
 from ._spans import add_spans_argument, captions_of, spans_for
 
 #: The rate (Hz) a defined movement is sampled at to be drawn; frames between samples are interpolated.
 RATE = 60.0
+
+#: Most frames of a ``--frames N`` strip: 100. A strip is one image, N frames
+#: side by side: 100 frames 480 pixels wide are 48,000 pixels and about 90 MB
+#: of pixels, past which an image viewer cannot show it (an animation is the
+#: GIF's or MP4's).
+MAX_STRIP_FRAMES = 100
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -54,7 +60,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--size", type=parse_size, default=None, metavar="WxH", help="image size in pixels (default 480x640 stills, 240x320 GIF, 640x480 MP4)")
     p.add_argument("--fps", type=float, default=None, metavar="N", help="animation frame rate (default 12 for GIF, 30 for MP4)")
     p.add_argument("--at", type=parse_times, default=None, metavar="SECONDS", help="time of the still, or times of a strip (comma separated)")
-    p.add_argument("--frames", type=int, default=None, metavar="N", help="a .png strip of N frames spread over the movement")
+    p.add_argument("--frames", type=bounded_int(1, MAX_STRIP_FRAMES), default=None, metavar="N",
+                   help=f"a .png strip of N frames spread over the movement (1 to {MAX_STRIP_FRAMES})")
     p.add_argument("--speed", type=float, default=1.0, help="animation speed, movement seconds per second (default 1)")
     p.add_argument("--matches", action="store_true",
                    help="render the movement beside an exemplar of each class it matches (labelled, in step)")
