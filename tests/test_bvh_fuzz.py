@@ -258,7 +258,7 @@ def test_known_bad_inputs_are_refused_with_file_and_line(data: bytes) -> None:
 def test_deep_chain_within_limits() -> None:
     """A 6,000-deep joint chain with two frames (~300 KB): pointer-doubling FK, capped indentation."""
     n = 6_000
-    text = ("HIERARCHY\n" + "".join(f"{'ROOT' if i == 0 else 'JOINT'} j\n{{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n" for i in range(n))
+    text = ("HIERARCHY\n" + "".join(f"{'ROOT' if i == 0 else 'JOINT'} j{i}\n{{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n" for i in range(n))
             + "}\n" * n + "MOTION\nFrames: 2\nFrame Time: 0.1\n" + " ".join(["0.5"] * n) + "\n" + " ".join(["1"] * n) + "\n")
     assert len(text) < 2**20
     out = run_case(text.encode(), seconds=10.0)  # ~0.5 s idle; 3.4 s was seen on a loaded 2-core machine

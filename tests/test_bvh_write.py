@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from motive.mocap import bvh_write
-from motive.mocap.bvh_types import VALUE_LIMIT
+from motive.mocap.bvh_types import MAX_FRAME_TIME, MIN_FRAME_TIME, VALUE_LIMIT
 from motive.mocap.bvh import BVH, CHANNEL_NAMES, BVHJoint, format_bvh, parse_bvh, read_bvh, write_bvh
 
 # every BVH number lies within VALUE_LIMIT (1e12); the full range inside it, subnormals included
@@ -31,6 +31,7 @@ names = st.builds(
 @st.composite
 def bvhs(draw: st.DrawFn, floats: st.SearchStrategy[float] = floats) -> BVH:
     n = draw(st.integers(1, 7))
+    unique = draw(st.lists(names, min_size=n, max_size=n, unique=True))  # joint names are unique (issue 23)
     joints = []
     for i in range(n):
         # depth-first order: the parent is on the path from the last joint up to a root
@@ -44,11 +45,11 @@ def bvhs(draw: st.DrawFn, floats: st.SearchStrategy[float] = floats) -> BVH:
         k = draw(st.integers(0, 6))
         chans = tuple(draw(st.permutations(CHANNEL_NAMES))[:k])
         end = draw(st.none() | st.lists(floats, min_size=3, max_size=3))
-        joints.append(BVHJoint(draw(names), parent, draw(st.lists(floats, min_size=3, max_size=3)), chans, end))
+        joints.append(BVHJoint(unique[i], parent, draw(st.lists(floats, min_size=3, max_size=3)), chans, end))
     C = sum(len(j.channels) for j in joints)
     F = draw(st.integers(0, 4))
     motion = draw(st.lists(floats, min_size=F * C, max_size=F * C))
-    ft = draw(st.floats(min_value=0, max_value=10, allow_nan=False))
+    ft = draw(st.floats(min_value=MIN_FRAME_TIME, max_value=MAX_FRAME_TIME))  # the frame times a BVH may have
     return BVH(tuple(joints), ft, np.array(motion, dtype=np.float64).reshape(F, C))
 
 

@@ -127,8 +127,10 @@ def run_export(args: argparse.Namespace) -> int:
     from ._limits import limit_error
     from ._resolve import resolve_movement
 
-    if not args.rate > 0:
-        raise CommandError(f"--rate must be > 0, got {args.rate}")
+    from ..mocap.bvh_types import MAX_FRAME_TIME, MIN_FRAME_TIME
+
+    if not 1.0 / MAX_FRAME_TIME <= args.rate <= 1.0 / MIN_FRAME_TIME:  # the frame times a BVH may have
+        raise CommandError(f"--rate must be from {1.0 / MAX_FRAME_TIME:g} to {1.0 / MIN_FRAME_TIME:g} Hz, got {args.rate:g}")
     if not args.scale > 0:
         raise CommandError(f"--scale must be > 0, got {args.scale}")
     if Path(args.name).suffix.lower() == ".bvh":  # a capture: retargeted onto the body, frames as captured
@@ -138,7 +140,7 @@ def run_export(args: argparse.Namespace) -> int:
             r = retarget_bvh(cap, args.skeleton, partial=args.partial)
         except ValueError as exc:
             raise capture_error(src, exc) from exc
-        bvh = trajectory_to_bvh(r.body, r.local, r.frame_time or 1.0 / args.rate, r.root_positions, scale=args.scale)
+        bvh = trajectory_to_bvh(r.body, r.local, cap.frame_time, r.root_positions, scale=args.scale)  # as captured
         label = f"{src.stem} (capture, skeleton {r.skeleton})"
     else:
         res = resolve_movement(args.name, args)

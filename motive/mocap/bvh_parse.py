@@ -31,9 +31,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .bvh_types import BVH, CHANNEL_NAMES, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, _within_limit, check_name
+from .bvh_types import (BVH, CHANNEL_NAMES, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, _within_limit, check_frame_time,
+                         check_name)
 
-__all__ = ["read_bvh", "parse_bvh", "decode_bvh", "BVHWarning"]
+__all__ = ["read_bvh", "parse_bvh", "decode_bvh", "BVHWarning", "MAX_INTEGER_DIGITS"]
+
+#: Most digits of an integer field (``Frames:``, ``CHANNELS``), checked on the text before it is converted
+#: (Python's own conversion refuses 4,301 digits with a message naming no file, and takes time quadratic
+#: in the digits): 24, as no file can back 10**24 frames (a yottabyte), so every count a file could hold is
+#: read and then compared with what the file holds (a count is never used to size anything by itself).
+MAX_INTEGER_DIGITS = 24
 
 
 class BVHWarning(UserWarning):
@@ -41,8 +48,11 @@ class BVHWarning(UserWarning):
 
 
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\Z")
-_INT = re.compile(r"\d+\Z")
-_TOKEN = re.compile(r"\S+")
+_INT = re.compile(r"[0-9]+\Z")
+#: A token: a run of anything but ASCII whitespace. Unicode spaces and line breaks (U+0085, U+00A0, U+2028...)
+#: are part of a token, never a separator, so a name is kept or refused as written, never silently cut.
+_TOKEN = re.compile(r"[^ \t\n\r\v\f]+")
+_ASCII_SPACE = " \t\n\r\v\f"
 _CHANNELS = {c.lower(): c for c in CHANNEL_NAMES}
 
 # bytes allowed in the MOTION section
@@ -112,7 +122,7 @@ class _Lexer:
 
     def keyword(self, *words: str) -> _Tok:
         t = self.next(" or ".join(words))
-        if t.text.lower() not in {w.lower() for w in words}:
+        if not t.text.isascii() or t.text.lower() not in {w.lower() for w in words}:
             raise self.error(t, " or ".join(repr(w) for w in words))
         return t
 
@@ -132,6 +142,9 @@ class _Lexer:
         t = self.next(what)
         if not _INT.match(t.text):
             raise self.error(t, what)
+        if len(t.text) > MAX_INTEGER_DIGITS:
+            raise BVHError(f"{what}: {t.text[:20]}... has {len(t.text):,} digits; at most {MAX_INTEGER_DIGITS} "
+                           "are read", source=self.source, line=t.line, column=t.col)
         return int(t.text), t
 
     def name(self, kw: _Tok) -> tuple[str, bool]:
@@ -148,7 +161,7 @@ class _Lexer:
         name = self.text[toks[0].start : toks[-1].end] if toks else ""
         if name.endswith("{") and not brace:
             name, brace = name[:-1].rstrip(), True
-        if not name or any(c in name for c in "{}"):
+        if not name or any(c in name for c in "{}"):  # (a name never starts or ends with ASCII whitespace)
             raise BVHError(
                 f"expected a joint name after {kw.text!r} on the same line, found {name!r}",
                 source=self.source,
@@ -163,14 +176,28 @@ class _Lexer:
                 line=kw.line,
                 column=toks[0].col + bad,
             )
+        for k in (0, len(name) - 1):
+            if name[k].isspace():  # a Unicode space (NBSP, U+3000...): kept, it would make a second 'Hips'
+                raise BVHError(
+                    f"joint name {name[:40]!r} {'starts' if k == 0 else 'ends'} with the space character "
+                    f"U+{ord(name[k]):04X}; names are compared exactly: remove it",
+                    source=self.source,
+                    line=kw.line,
+                    column=toks[0].col + k,
+                )
         return name, brace
 
 
-class _Node:
-    __slots__ = ("name", "parent", "offset", "channels", "end_site", "index")
+def _up(text: str) -> str:
+    """``text`` in upper case if it is ASCII; else as it is (``'motıon'.upper()`` is ``'MOTION'``: no keyword)."""
+    return text.upper() if text.isascii() else text
 
-    def __init__(self, name: str, parent: int) -> None:
-        self.name, self.parent = name, parent
+
+class _Node:
+    __slots__ = ("name", "parent", "offset", "channels", "end_site", "index", "kw")
+
+    def __init__(self, name: str, parent: int, kw: _Tok) -> None:
+        self.name, self.parent, self.kw = name, parent, kw
         self.offset: tuple[float, float, float] | None = None
         self.channels: tuple[str, ...] | None = None
         self.end_site: tuple[float, float, float] | None = None
@@ -181,12 +208,12 @@ def _offset(lx: _Lexer) -> tuple[float, float, float]:
 
 
 def _is_end_site(lx: _Lexer, t: _Tok) -> bool:
-    low = t.text.lower()
+    low = t.text.lower() if t.text.isascii() else t.text
     if low == "endsite":
         return True
     if low == "end":
         s = lx.next("'Site' after 'End'")
-        if s.text.lower() != "site":
+        if not s.text.isascii() or s.text.lower() != "site":
             raise lx.error(s, "'Site' after 'End'")
         return True
     return False
@@ -194,12 +221,21 @@ def _is_end_site(lx: _Lexer, t: _Tok) -> bool:
 
 def _parse_hierarchy(lx: _Lexer) -> list[_Node]:
     first = lx.next("'HIERARCHY'")
-    if first.text.lstrip("\ufeff").upper() != "HIERARCHY":
+    if _up(first.text.lstrip("\ufeff")) != "HIERARCHY":
         raise lx.error(first, "'HIERARCHY' at the start of the file")
     nodes: list[_Node] = []
+    first_of: dict[str, _Node] = {}
+
+    def unique(node: _Node) -> None:
+        other = first_of.setdefault(node.name, node)
+        if other is not node:
+            raise BVHError(f"joint name {node.name[:40]!r} is used twice: here and on line {other.kw.line}; "
+                           "joint names must be unique (rename one)", source=lx.source, line=node.kw.line,
+                           column=node.kw.col)
+
     while True:
         t = lx.next("'ROOT' or 'MOTION'")
-        up = t.text.upper()
+        up = _up(t.text)
         if up == "MOTION":
             if not nodes:
                 raise lx.error(t, "'ROOT' (a hierarchy needs at least one joint)")
@@ -209,13 +245,14 @@ def _parse_hierarchy(lx: _Lexer) -> list[_Node]:
         name, brace = lx.name(t)
         if not brace:
             lx.keyword("{")
-        stack: list[_Node] = [_Node(name, -1)]
+        stack: list[_Node] = [_Node(name, -1, t)]
+        unique(stack[0])
         nodes.append(stack[0])
         stack[0].index = len(nodes) - 1
         while stack:
             node = stack[-1]
             t = lx.next("OFFSET, CHANNELS, JOINT, End Site or '}'")
-            up = t.text.upper()
+            up = _up(t.text)
             if up == "OFFSET":
                 if node.offset is not None:
                     raise lx.error(t, "one OFFSET per joint")
@@ -242,7 +279,8 @@ def _parse_hierarchy(lx: _Lexer) -> list[_Node]:
                 name, brace = lx.name(t)
                 if not brace:
                     lx.keyword("{")
-                child = _Node(name, node.index)
+                child = _Node(name, node.index, t)
+                unique(child)
                 nodes.append(child)
                 child.index = len(nodes) - 1
                 stack.append(child)
@@ -264,7 +302,7 @@ def _parse_hierarchy(lx: _Lexer) -> list[_Node]:
 def _motion_header(lx: _Lexer) -> tuple[int, _Tok, float, int]:
     """Parse ``Frames: N`` and ``Frame Time: T``; return N, its token, T, end offset."""
     t = lx.next("'Frames:'")
-    low = t.text.lower()
+    low = t.text.lower() if t.text.isascii() else t.text
     if low == "frames":
         lx.keyword(":")
     elif low != "frames:":
@@ -272,15 +310,16 @@ def _motion_header(lx: _Lexer) -> tuple[int, _Tok, float, int]:
     n, nt = lx.integer("the number of frames (an integer >= 0)")
     lx.keyword("Frame")
     t = lx.next("'Time:'")
-    low = t.text.lower()
+    low = t.text.lower() if t.text.isascii() else t.text
     if low == "time":
         lx.keyword(":")
     elif low != "time:":
         raise lx.error(t, "'Time:' after 'Frame'")
     ft_tok = lx.peek()
     ft = lx.number("the frame time in seconds")
-    if ft < 0:
-        raise lx.error(ft_tok, "a frame time >= 0")  # type: ignore[arg-type]
+    why = check_frame_time(ft)  # strict or lenient: a clock that collapses or overflows is no reading
+    if why is not None:
+        raise BVHError(why, source=lx.source, line=ft_tok.line, column=ft_tok.col)  # type: ignore[union-attr]
     return n, nt, ft, ft_tok.end  # type: ignore[union-attr]
 
 
@@ -541,7 +580,7 @@ def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: Position
         n_frames, _, frame_time, end = _motion_header(lx)
     except BVHError:
         return None
-    if end >= len(text) or not text[end].isspace():  # the frame time may go on after the bytes read
+    if end >= len(text) or text[end] not in _ASCII_SPACE:  # the frame time may go on after the bytes read
         return None
     # the byte offset of the rows (a byte-order mark that decoding dropped counts: encode puts it back)
     start = len(text[:end].encode(encoding))
@@ -563,7 +602,7 @@ _HIERARCHIES: dict[str, tuple[BVHJoint, ...]] = {}
 _HIERARCHIES_KEPT = 16
 _HIERARCHIES_LOCK = threading.Lock()
 #: The first MOTION word (a joint may be named so: then the text up to it was never a key, see below).
-_MOTION_WORD = re.compile(r"(?<!\S)MOTION(?!\S)", re.IGNORECASE)
+_MOTION_WORD = re.compile(r"(?<![^ \t\n\r\v\f])MOTION(?![^ \t\n\r\v\f])", re.IGNORECASE | re.ASCII)
 
 
 def _cached_hierarchy(text: str, source: str,

@@ -18,7 +18,9 @@ Conventions
   the OFFSET instead. Components without a channel keep the OFFSET value.
 * Every number (offsets, End Sites, channel values) lies within
   :data:`VALUE_LIMIT` (``1e12``) in magnitude, so forward kinematics stays
-  finite on any hierarchy; joint names hold no control characters.
+  finite on any hierarchy; joint names hold no control characters, neither start nor end with a
+  space of any kind, and are unique (compared exactly).
+* The frame time lies from :data:`MIN_FRAME_TIME` (``1e-4`` s) to :data:`MAX_FRAME_TIME` (``60`` s).
 """
 
 from __future__ import annotations
@@ -39,7 +41,10 @@ __all__ = [
     "CHANNEL_NAMES",
     "PositionMode",
     "VALUE_LIMIT",
+    "MIN_FRAME_TIME",
+    "MAX_FRAME_TIME",
     "check_name",
+    "check_frame_time",
 ]
 
 Array = NDArray[np.float64]
@@ -59,6 +64,17 @@ CHANNEL_NAMES: tuple[str, ...] = (
 #: Largest magnitude of any BVH number (file units or degrees). Real captures
 #: stay below ``1e6``; the bound keeps sums and rotations down any hierarchy finite.
 VALUE_LIMIT = 1e12
+
+#: Shortest frame time accepted, seconds (``1e-4``: 10 kHz). The fastest capture systems record a few kHz
+#: (optical cameras at reduced resolution, inertial sensors); a shorter frame time is a corrupt or
+#: mistyped field, and a clip's clock would collapse (``Frame Time: 0`` puts every frame at t = 0;
+#: ``1e-12`` asks the recogniser for a heading window of 10**12 samples; ``5e-324`` for infinitely many).
+MIN_FRAME_TIME = 1e-4
+
+#: Longest frame time accepted, seconds (``60``: one frame a minute). Nothing that records movement is
+#: slower; a longer frame time is a corrupt field, and a clip of a few thousand frames would then last
+#: longer than motive's clock allows a movement (:data:`motive.movement.MAX_SECONDS`, 10**6 s).
+MAX_FRAME_TIME = 60.0
 
 
 class BVHError(ValueError):
@@ -129,6 +145,26 @@ def _within_limit(arr: np.ndarray) -> bool:
     if arr.size == 0:
         return True
     return bool(-VALUE_LIMIT <= arr.min() and arr.max() <= VALUE_LIMIT)
+
+
+def check_frame_time(value: float) -> str | None:
+    """Why ``value`` is not an acceptable frame time (seconds), or None when it is.
+
+    Accepted: finite, from :data:`MIN_FRAME_TIME` (``1e-4`` s, 10 kHz) to :data:`MAX_FRAME_TIME`
+    (``60`` s). The reason names the bounds and how to fix the file.
+    """
+    if not math.isfinite(value):
+        return f"frame time {value!r} is not finite"
+    if value < 0:
+        return f"frame time {value:g} s is negative; expected a frame time >= 0 (at least {MIN_FRAME_TIME:g} s)"
+    if value < MIN_FRAME_TIME:
+        return (f"frame time {value:g} s is below the minimum of {MIN_FRAME_TIME:g} s ({1 / MIN_FRAME_TIME:g} Hz, "
+                f"faster than any capture system); set 'Frame Time:' to the seconds between frames "
+                f"(e.g. 0.0333333 for 30 Hz)")
+    if value > MAX_FRAME_TIME:
+        return (f"frame time {value:g} s is above the maximum of {MAX_FRAME_TIME:g} s (one frame a minute); "
+                f"set 'Frame Time:' to the seconds between frames (e.g. 0.0333333 for 30 Hz)")
+    return None
 
 
 def check_name(name: str) -> int | None:
@@ -218,9 +254,10 @@ class BVH:
     Parameters
     ----------
     joints : tuple of BVHJoint
-        Depth-first order of the file; each parent precedes its children.
+        Depth-first order of the file; each parent precedes its children. Names are unique (compared
+        exactly, as written).
     frame_time : float
-        Seconds per frame (finite, ``>= 0``).
+        Seconds per frame, from :data:`MIN_FRAME_TIME` (``1e-4``) to :data:`MAX_FRAME_TIME` (``60``).
     motion : array, shape ``(F, C)``
         Channel values per frame in file order (degrees; file length unit).
     position_mode : {"replace", "add"}
@@ -248,8 +285,14 @@ class BVH:
                 raise BVHError(f"joint {i} {j.name!r}: parent {j.parent} must be -1 or an earlier joint")
         object.__setattr__(self, "joints", joints)
         ft = float(self.frame_time)
-        if not np.isfinite(ft) or ft < 0:
-            raise BVHError(f"frame time {self.frame_time!r}: must be finite and >= 0")
+        why = check_frame_time(ft)
+        if why is not None:
+            raise BVHError(why)
+        seen: dict[str, int] = {}
+        for i, j in enumerate(joints):
+            k = seen.setdefault(j.name, i)
+            if k != i:
+                raise BVHError(f"joint {i} {j.name[:40]!r}: the same name as joint {k}; joint names must be unique")
         object.__setattr__(self, "frame_time", ft)
         n_ch = sum(len(j.channels) for j in joints)
         m = np.asarray(self.motion, dtype=np.float64)

@@ -76,8 +76,7 @@ def capture_from_bvh(bvh: BVH, skeleton: "str | os.PathLike[str] | Mapping | Ske
                      report: bool = True, partial: bool = False) -> Capture:
     """:func:`load_capture` for a BVH already read."""
     r = retarget_bvh(bvh, skeleton, body, face_forward=face_forward, partial=partial)
-    ft = bvh.frame_time if bvh.frame_time > 0 else 1.0 / 30.0
-    fit = fit_tracks(r.local, r.fitted_joints, ft, r.body, tolerance_deg=tolerance_deg, max_steps=max_steps,
+    fit = fit_tracks(r.local, r.fitted_joints, bvh.frame_time, r.body,  # (a BVH's frame time is >= MIN_FRAME_TIME) tolerance_deg=tolerance_deg, max_steps=max_steps,
                      min_duration=min_duration, name=name, report=report)
     return Capture(r.body, fit.movement, fit.initial, fit.report, _trajectory(r, fit.movement), r, name)
 

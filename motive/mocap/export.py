@@ -30,7 +30,7 @@ from .. import rotation as R
 from ..body import Body, Pose, default_body
 from ..kinematics import MAX_SAMPLES, check_sample_count
 from ..movement import SuperMovement
-from .bvh_types import BVH, BVHJoint
+from .bvh_types import BVH, MAX_FRAME_TIME, MIN_FRAME_TIME, BVHJoint
 from .bvh_write import write_bvh
 
 __all__ = ["trajectory_to_bvh", "movement_to_bvh", "export_bvh", "euler_zxy"]
@@ -118,8 +118,8 @@ def movement_to_bvh(movement: SuperMovement, body: Body | None = None, initial: 
     from ..kinematics import sample
 
     body = default_body() if body is None else body
-    if not rate > 0:
-        raise ValueError(f"rate must be > 0, got {rate!r}")
+    if not 1.0 / MAX_FRAME_TIME <= rate <= 1.0 / MIN_FRAME_TIME:  # a BVH's frame time is bounded (bvh_types)
+        raise ValueError(f"rate must be from {1.0 / MAX_FRAME_TIME:g} to {1.0 / MIN_FRAME_TIME:g} Hz, got {rate!r}")
     span = movement.end * rate  # a Python float: overflows to inf, never raises
     count = math.ceil(span - 1e-9) + 1.0 if math.isfinite(span) else math.inf  # the last frame at or after the end
     check_sample_count(count, max_samples, f"a {movement.end:g} s movement at {rate:g} Hz")

@@ -40,7 +40,7 @@ from numpy.typing import NDArray
 
 from .. import rotation as R
 from ..body import Body, Pose
-from ..movement import SimpleMovement, Step, SuperMovement
+from ..movement import MIN_DURATION, SimpleMovement, Step, SuperMovement
 from ..timing import LINEAR, Ease, Table
 
 __all__ = ["FitReport", "Fit", "fit_tracks", "fit_error"]
@@ -445,7 +445,9 @@ def _build_tracks(Q: Array, T: int, cols: list[int], body: Body, starts: Array, 
     before = np.concatenate([[-1], finish[:-1]])
     same = np.concatenate([[False], tr[1:] == tr[:-1]])
     delay = (begin - np.where(same, before, tr * T)) * dt
-    duration = span * dt
+    # a simple movement lasts at least MIN_DURATION (1 ms): above 1 kHz a step of one or two frames is shorter,
+    # and is lengthened to it (each such step then ends less than 1 ms late; at 1 kHz and below nothing changes)
+    duration = np.maximum(span * dt, MIN_DURATION)
     per_track: dict[int, list[Step]] = {}
     th, axs = theta[E].tolist(), axis[:, E].T.tolist()
     for k in range(E.size):

@@ -143,8 +143,10 @@ def facing_ahead(body: Body, local: Array, orientations: Array, positions: Array
         from scipy.ndimage import uniform_filter1d  # noqa: PLC0415
 
         dt = float(np.median(np.diff(times)))
-        width = int(round(FACING_SECONDS / dt)) if dt > 0 else 1
-        if width > 1:
+        width = _window(FACING_SECONDS, dt)
+        if width > 2 * yaw.size + 1:  # every window holds all the samples: O(T), whatever the width
+            yaw = _whole_window_mean(yaw, width)
+        elif width > 1:
             yaw = uniform_filter1d(yaw, width, mode="nearest")
     back = _turn_undone(yaw)
     glo = R.qmul(back[:, None, :], orientations)
@@ -153,6 +155,33 @@ def facing_ahead(body: Body, local: Array, orientations: Array, positions: Array
     base = positions[:, root:root + 1]
     pos = base + R.rotate(back[:, None, :], positions - base)
     return loc, glo, pos, yaw
+
+
+#: Widths beyond this are held at it (``2**53``, the largest range of integers a float holds exactly): the
+#: window is then far longer than any series, and ``FACING_SECONDS / dt`` may be infinite for a tiny ``dt``.
+_WIDEST = 2**53
+
+
+def _window(seconds: float, dt: float) -> int:
+    """Samples in ``seconds`` at spacing ``dt`` (at least 1, at most :data:`_WIDEST`), for any ``dt``."""
+    if not dt > 0:  # 0, negative or nan
+        return 1
+    ratio = seconds / dt  # a Python float: inf for a subnormal dt, never an error
+    return max(1, int(round(min(ratio, float(_WIDEST)))))
+
+
+def _whole_window_mean(y: Array, width: int) -> Array:
+    """``uniform_filter1d(y, width, mode="nearest")`` for ``width > 2 * len(y) + 1``, in O(len(y)) memory.
+
+    Each window (``i - width // 2`` to ``i - width // 2 + width - 1``) then holds every sample once,
+    ``width // 2 - i`` copies of the first and the rest copies of the last; scipy would pad the series
+    with ``width`` values.
+    """
+    T = y.size
+    i = np.arange(T, dtype=np.float64)
+    left = float(width // 2) - i  # copies of y[0]
+    right = float(width - T) - left  # copies of y[-1]
+    return (float(np.sum(y)) + left * y[0] + right * y[-1]) / float(width)
 
 
 def _turn_undone(yaw: Array) -> Array:

@@ -1,0 +1,253 @@
+"""Issue 23, findings 3, 4, 10 and 12: frame times, one-line motion, ambiguous BVH, memory bounds.
+
+Each test is named after the finding it reproduces (the fault campaign's mutated BVH files).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tracemalloc
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from motive.mocap import BVH, BVHError, BVHJoint, BVHWarning, parse_bvh, read_bvh
+from motive.mocap.bvh_parse import MAX_INTEGER_DIGITS
+from motive.mocap.bvh_types import MAX_FRAME_TIME, MIN_FRAME_TIME
+
+ROOT = Path(__file__).resolve().parents[1]
+CMU = Path("/work/shared/data/bvh-samples/cmu_01_01.bvh")
+
+#: A small clip on the CMU skeleton (detected by its names), 40 frames of a raised right arm.
+_JOINTS = [("Hips", None), ("LHipJoint", "Hips"), ("LeftUpLeg", "LHipJoint"), ("LeftLeg", "LeftUpLeg"),
+           ("LeftFoot", "LeftLeg"), ("RHipJoint", "Hips"), ("RightUpLeg", "RHipJoint"), ("RightLeg", "RightUpLeg"),
+           ("RightFoot", "RightLeg"), ("LowerBack", "Hips"), ("Spine", "LowerBack"), ("Spine1", "Spine"),
+           ("Neck", "Spine1"), ("Neck1", "Neck"), ("Head", "Neck1"), ("LeftShoulder", "Spine1"), ("LeftArm", "LeftShoulder"),
+           ("LeftForeArm", "LeftArm"), ("LeftHand", "LeftForeArm"), ("RightShoulder", "Spine1"),
+           ("RightArm", "RightShoulder"), ("RightForeArm", "RightArm"), ("RightHand", "RightForeArm")]
+
+
+def cmu_clip(frame_time: str = "0.0333333", frames: int = 40, one_line: bool = False) -> str:
+    """The text of a small BVH clip on CMU joint names (the first 40 frames of cmu_01_01 when it is there)."""
+    text = CMU.read_text()
+    head, rest = text.split("Frame Time:", 1)
+    rows = rest.split("\n", 1)[1].splitlines()[:frames]
+    head = head.replace(head[head.index("Frames:"):], f"Frames: {frames}\n")
+    return head + f"Frame Time: {frame_time}\n" + (" ".join(rows) + "\n" if one_line else "\n".join(rows) + "\n")
+
+
+def small(frame_time: str = "0.1", frames: str = "2", names: tuple[str, str] = ("Hips", "Chest"),
+          rows: str = "0 0 0 1\n0 0 0 2\n") -> str:
+    return (f"HIERARCHY\nROOT {names[0]}\n{{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition Zposition\n"
+            f"  JOINT {names[1]}\n  {{\n    OFFSET 0 1 0\n    CHANNELS 1 Zrotation\n  }}\n}}\n"
+            f"MOTION\nFrames: {frames}\nFrame Time: {frame_time}\n{rows}")
+
+
+def motive(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "motive.cli", *args], capture_output=True, text=True, env=env,
+                          cwd=cwd, timeout=300)
+
+
+def both_ways(text: str, tmp_path: Path, **kw) -> list[BVHError]:
+    """The errors of parse_bvh and read_bvh, strict and lenient (each must raise)."""
+    f = tmp_path / "x.bvh"
+    f.write_text(text)
+    errs = []
+    for strict in (True, False):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", BVHWarning)
+            with pytest.raises(BVHError) as e1:
+                parse_bvh(text, source=str(f), strict=strict, **kw)
+            with pytest.raises(BVHError) as e2:
+                read_bvh(f, strict=strict, **kw)
+        assert str(e1.value) == str(e2.value)
+        errs += [e1.value, e2.value]
+    return errs
+
+
+# -- finding 3: a frame time of zero or almost zero ---------------------------------------------------------
+
+
+@pytest.mark.parametrize("ft", ["0", "1e-12", "1e-9", "5e-324", "1e-300", "0.00009999"])
+def test_finding_03_frame_time_below_minimum_refused_strict_and_lenient(ft: str, tmp_path: Path) -> None:
+    for e in both_ways(small(ft), tmp_path):
+        assert e.line == 14 and e.column == 13
+        assert "below the minimum of 0.0001 s" in e.message and "set 'Frame Time:'" in e.message
+
+
+def test_finding_03_frame_time_limits_just_inside_accepted(tmp_path: Path) -> None:
+    assert parse_bvh(small(repr(MIN_FRAME_TIME))).frame_time == MIN_FRAME_TIME == 1e-4
+    assert parse_bvh(small(repr(MAX_FRAME_TIME))).frame_time == MAX_FRAME_TIME == 60.0
+    f = tmp_path / "x.bvh"
+    f.write_text(small("0.0001"))
+    assert read_bvh(f).frame_time == 1e-4
+
+
+@pytest.mark.parametrize("ft", ["60.000001", "1e6", "1e12"])
+def test_finding_03_frame_time_above_maximum_refused(ft: str, tmp_path: Path) -> None:
+    for e in both_ways(small(ft), tmp_path):
+        assert e.line == 14 and "above the maximum of 60 s" in e.message
+
+
+def test_finding_03_negative_frame_time_refused_with_line() -> None:
+    with pytest.raises(BVHError, match="frame time >= 0") as e:
+        parse_bvh(small("-0.1"))
+    assert e.value.line == 14
+
+
+def test_finding_03_bvh_value_refuses_frame_time_out_of_bounds() -> None:
+    j = (BVHJoint("a", -1, [0, 0, 0]),)
+    for ft in (0.0, 1e-9, 5e-324, 61.0, float("nan")):
+        with pytest.raises(BVHError, match="frame time"):
+            BVH(j, ft)
+    assert BVH(j, 1e-4).frame_time == 1e-4
+
+
+@pytest.mark.parametrize("command, ft", [(["classify"], "0"), (["import", "--summary"], "1e-12"),
+                                         (["find", "bow"], "5e-324"), (["sample"], "1e-300"),
+                                         (["export-bvh", "-o", "out.bvh"], "0"), (["classify", "--lenient"], "1e-9")])
+def test_finding_03_every_command_refuses_tiny_frame_time_with_file_and_line(command: list[str], ft: str,
+                                                                              tmp_path: Path) -> None:
+    f = tmp_path / "clip.bvh"
+    f.write_text(small(ft))
+    p = motive(*command, str(f), cwd=tmp_path)
+    assert p.returncode != 0
+    assert p.stderr.startswith(f"motive: {f}:14:13: frame time ") and "below the minimum" in p.stderr
+    assert len(p.stderr.splitlines()) == 1 and "Traceback" not in p.stderr
+    assert not (tmp_path / "out.bvh").exists()
+
+
+@pytest.mark.skipif(not CMU.exists(), reason="needs the CMU sample")
+def test_finding_03_classify_at_the_minimum_frame_time_is_bounded(tmp_path: Path) -> None:
+    """A real clip at 10 kHz (the minimum) classifies and imports without an error or a memory blow-up."""
+    f = tmp_path / "fast.bvh"
+    f.write_text(cmu_clip("0.0001", 300))
+    p = motive("classify", str(f))
+    assert p.returncode == 0, p.stderr
+    p = motive("import", "--summary", str(f))
+    assert p.returncode == 0 and "300 frames" in p.stdout, p.stderr
+
+
+def test_finding_03_facing_window_bounded_for_any_dt() -> None:
+    """features.py's heading window: safe for any spacing, and the same as scipy's filter where both apply."""
+    from scipy.ndimage import uniform_filter1d
+
+    from motive.recognition.features import _WIDEST, _whole_window_mean, _window
+
+    assert _window(1.0, 5e-324) == _WIDEST and _window(1.0, 1e-300) == _WIDEST and _window(1.0, 1e-12) == 10**12
+    assert _window(1.0, 0.0) == 1 and _window(1.0, float("nan")) == 1 and _window(1.0, 1 / 30) == 30
+    rng = np.random.default_rng(3)
+    for T in (3, 8, 21):
+        y = rng.normal(size=T)
+        for w in range(2 * T + 2, 2 * T + 30):
+            np.testing.assert_allclose(_whole_window_mean(y, w), uniform_filter1d(y, w, mode="nearest"), atol=1e-12)
+        assert np.all(np.isfinite(_whole_window_mean(y, _WIDEST)))
+
+
+def test_finding_03_facing_ahead_with_tiny_spacing_does_not_allocate_the_window() -> None:
+    from motive.body import default_body
+    from motive.recognition.features import facing_ahead
+    from motive import rotation as R
+
+    body = default_body()
+    T, J = 50, len(body)
+    yaw = np.linspace(0.0, 2.0, T)
+    root = np.stack([np.cos(yaw / 2), np.zeros(T), np.sin(yaw / 2), np.zeros(T)], axis=1)
+    q = np.tile(np.array([1.0, 0, 0, 0]), (T, J, 1))
+    q[:, body.index(body.root)] = root
+    pos = np.zeros((T, J, 3))
+    tracemalloc.start()
+    try:
+        out = facing_ahead(body, q, q, pos, np.arange(T) * 1e-300)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 10_000_000 and np.all(np.isfinite(out[3]))
+    assert R is not None
+
+
+# -- finding 10: ambiguous BVH -----------------------------------------------------------------------------
+
+
+def test_finding_10_duplicate_joint_names_refused_with_both_lines(tmp_path: Path) -> None:
+    for e in both_ways(small(names=("Hips", "Hips")), tmp_path):
+        assert e.line == 6 and "line 2" in e.message and "'Hips' is used twice" in e.message
+
+
+def test_finding_10_duplicate_roots_refused() -> None:
+    text = small().replace("MOTION", "ROOT Chest\n{\n OFFSET 0 0 0\n}\nMOTION")
+    with pytest.raises(BVHError, match="'Chest' is used twice: here and on line 6") as e:
+        parse_bvh(text)
+    assert e.value.line == 12
+
+
+def test_finding_10_bvh_value_refuses_duplicate_names() -> None:
+    with pytest.raises(BVHError, match="the same name as joint 0"):
+        BVH((BVHJoint("a", -1, [0, 0, 0]), BVHJoint("a", 0, [0, 1, 0])), 0.1)
+
+
+@pytest.mark.parametrize("char", ["\x85", "\u2028", "\u2029", "\x1c", "\x1f"])
+def test_finding_10_unicode_line_break_after_name_refused_not_stripped(char: str, tmp_path: Path) -> None:
+    """``Hips\\x85`` was read as ``Hips``; the character is now part of the name, which refuses it."""
+    text = small(names=("Hips", "Hips" + char))
+    for e in both_ways(text, tmp_path):
+        assert e.line == 6 and "control character" in e.message
+    with pytest.raises(BVHError, match="control character"):
+        parse_bvh(small(names=("Hips", "Left" + char + "Arm")))
+
+
+@pytest.mark.parametrize("char", ["\xa0", "\u3000", "\u2003"])
+def test_finding_10_unicode_space_at_the_end_of_a_name_refused(char: str, tmp_path: Path) -> None:
+    for e in both_ways(small(names=("Hips", "Hips" + char)), tmp_path):
+        assert e.line == 6 and f"ends with the space character U+{ord(char):04X}" in e.message
+    with pytest.raises(BVHError, match="starts with the space character"):
+        parse_bvh(small(names=("Hips", char + "Chest")))
+
+
+def test_finding_10_unicode_space_inside_a_name_kept_exactly() -> None:
+    b = parse_bvh(small(names=("Hips", "Left\xa0Arm")))
+    assert b.names == ("Hips", "Left\xa0Arm")
+
+
+def test_finding_10_unicode_space_is_not_a_token_separator() -> None:
+    """``OFFSET\\xa00 1 0``: the lexer splits on ASCII whitespace only, so this is one odd token, not OFFSET."""
+    with pytest.raises(BVHError) as e:
+        parse_bvh(small().replace("OFFSET 0 1 0", "OFFSET\xa00 1 0"))
+    assert e.value.line == 8
+
+
+@pytest.mark.parametrize("word", ["MOT\u0131ON", "JO\u0131NT", "CHANNEL\u017f"])
+def test_finding_10_keywords_are_ascii_only(word: str) -> None:
+    """``'moti\u0131on'.upper() == 'MOTION'`` (dotless i): no keyword is matched through Unicode case mapping."""
+    kw = {"MOT\u0131ON": "MOTION", "JO\u0131NT": "JOINT", "CHANNEL\u017f": "CHANNELS"}[word]
+    with pytest.raises(BVHError):
+        parse_bvh(small().replace(kw, word, 1))
+
+
+@pytest.mark.parametrize("where", ["Frames", "CHANNELS"])
+def test_finding_10_integer_field_with_4301_digits_refused_by_length(where: str, tmp_path: Path) -> None:
+    digits = "1" * 4301
+    text = small(frames=digits) if where == "Frames" else small().replace("CHANNELS 1", f"CHANNELS {digits}")
+    for e in both_ways(text, tmp_path):
+        assert e.line == (13 if where == "Frames" else 9)
+        assert f"4,301 digits; at most {MAX_INTEGER_DIGITS}" in e.message
+
+
+def test_finding_10_integer_digits_limit() -> None:
+    assert MAX_INTEGER_DIGITS == 24
+    # 24 digits: read, and compared with the data (strictly refused, leniently the frames that are there)
+    with pytest.raises(BVHError, match="declares"):
+        parse_bvh(small(frames="9" * 24))
+    with pytest.warns(BVHWarning):
+        assert parse_bvh(small(frames="9" * 24), strict=False).n_frames == 2
+    assert parse_bvh(small(frames="0" * 23 + "2")).n_frames == 2
+    with pytest.raises(BVHError, match="25 digits; at most 24"):
+        parse_bvh(small(frames="0" * 24 + "2"))
+    assert parse_bvh(small().replace("CHANNELS 1", "CHANNELS " + "0" * 23 + "1")).n_channels == 4
+    with pytest.raises(BVHError, match="25 digits"):
+        parse_bvh(small().replace("CHANNELS 1", "CHANNELS " + "0" * 24 + "1"))
