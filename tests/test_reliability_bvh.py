@@ -251,3 +251,97 @@ def test_finding_10_integer_digits_limit() -> None:
     assert parse_bvh(small().replace("CHANNELS 1", "CHANNELS " + "0" * 23 + "1")).n_channels == 4
     with pytest.raises(BVHError, match="25 digits"):
         parse_bvh(small().replace("CHANNELS 1", "CHANNELS " + "0" * 24 + "1"))
+
+
+# -- finding 4: a BVH whose motion is on one line -------------------------------------------------------------
+
+
+def wide(frames: int = 3000, one_line: bool = True) -> tuple[str, np.ndarray]:
+    """A 20-joint chain of 3 rotation channels each (60 values a frame), ``frames`` rows, on one line or one a row."""
+    n = 20
+    head = ("HIERARCHY\n" + "".join(f"{'ROOT' if i == 0 else 'JOINT'} j{i}\n{{\nOFFSET 0 1 0\n"
+                                    "CHANNELS 3 Zrotation Xrotation Yrotation\n" for i in range(n))
+            + "}\n" * n + f"MOTION\nFrames: {frames}\nFrame Time: 0.0333333\n")
+    rng = np.random.default_rng(4)
+    m = np.round(rng.uniform(-90, 90, size=(frames, 3 * n)), 1)
+    rows = [" ".join(f"{v:g}" for v in r) for r in m]
+    return head + (" ".join(rows) + "\n" if one_line else "\n".join(rows) + "\n"), m
+
+
+def test_finding_04_motion_on_one_line_refused_strictly_before_allocating(tmp_path: Path) -> None:
+    text, _ = wide()
+    f = tmp_path / "one.bvh"
+    f.write_text(text)
+    assert len(text) < 1_000_000  # the campaign's 469 KB file (3,000 frames) asked numpy for 4.23 GiB
+    tracemalloc.start()
+    try:
+        with pytest.raises(BVHError, match="frame 2 starts in the middle of a line") as e:
+            read_bvh(f)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert e.value.source == str(f) and e.value.line == text[:text.index("Frame Time")].count("\n") + 2
+    assert e.value.column is not None
+    assert peak < 30 * len(text)
+    with pytest.raises(BVHError, match="frame 2 starts in the middle of a line"):
+        parse_bvh(text)
+
+
+def test_finding_04_motion_on_one_line_read_leniently_in_proportional_memory(tmp_path: Path) -> None:
+    text, m = wide()
+    f = tmp_path / "one.bvh"
+    f.write_text(text)
+    tracemalloc.start()
+    try:
+        with pytest.warns(BVHWarning, match="frame 2 starts in the middle of a line"):
+            b = read_bvh(f, strict=False)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    np.testing.assert_array_equal(b.motion, m)
+    assert peak < 30 * len(text)
+    rows, _ = wide(one_line=False)
+    assert parse_bvh(rows) == b
+
+
+def test_finding_04_first_row_long_then_right_rows_not_sized_from_the_first(tmp_path: Path) -> None:
+    """A first line of 2 frames, then rows of one: the fast path never sizes a buffer from the first line."""
+    text, m = wide(200, one_line=False)
+    lines = text.split("\n")
+    k = lines.index("Frame Time: 0.0333333") + 1
+    lines[k:k + 2] = [lines[k] + " " + lines[k + 1]]
+    bad = "\n".join(lines)
+    f = tmp_path / "x.bvh"
+    f.write_text(bad)
+    with pytest.raises(BVHError, match="frame 2 starts in the middle of a line"):
+        read_bvh(f)
+    with pytest.warns(BVHWarning):
+        np.testing.assert_array_equal(read_bvh(f, strict=False).motion, m)
+
+
+@pytest.mark.parametrize("sep", ["\x1c", "\x1f", "\x85", "\xa0"])
+def test_finding_04_fast_path_takes_no_separator_the_token_reader_refuses(sep: str, tmp_path: Path) -> None:
+    """numpy's reader splits values on U+0085, U+00A0 and \\x1c-\\x1f; read_bvh took such rows that parse_bvh refused."""
+    text = small(rows=f"0 0 0 1\n0 0{sep}0 2\n")
+    f = tmp_path / "x.bvh"
+    f.write_bytes(text.encode("latin-1"))
+    with pytest.raises(BVHError) as e1:
+        read_bvh(f)
+    with pytest.raises(BVHError) as e2:
+        parse_bvh(text, source=str(f))
+    assert e1.value.line == e2.value.line == 16
+
+
+def test_finding_04_frames_count_never_sizes_an_allocation() -> None:
+    """``Frames:`` just under MAX_INTEGER_DIGITS with a few rows: refused or read, in little memory."""
+    text = small(frames="9" * MAX_INTEGER_DIGITS)
+    tracemalloc.start()
+    try:
+        with pytest.raises(BVHError, match="declares"):
+            parse_bvh(text)
+        with pytest.warns(BVHWarning):
+            parse_bvh(text, strict=False)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 1_000_000

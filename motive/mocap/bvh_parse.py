@@ -329,22 +329,52 @@ def _locate(text: str, pos: int) -> tuple[int, int]:
     return line, col
 
 
-def _fast_motion(body: str | BinaryIO, n_frames: int, n_ch: int, size: int, *, check: bool = True) -> np.ndarray | None:
+#: The bytes numpy's reader may see in the fast path: those of :data:`_ALLOWED` and CR (of CRLF; a lone CR
+#: is an error to numpy). Its own idea of a separator is wider (U+0085, U+00A0, \x1c-\x1f split values for
+#: it): any other byte sends the rows to the token reader, which refuses it with line and column.
+_FAST_BYTES = bytes(np.flatnonzero(_ALLOWED).tolist()) + b"\r"
+#: The first run of bytes that is not ASCII whitespace (a value of the first row).
+_FIRST_VALUES = re.compile(rb"[^ \t\n\r\v\f]+")
+
+
+def _first_row_fits(data: bytes, n_ch: int) -> bool:
+    """Whether the first line holding values holds exactly ``n_ch`` of them (at most ``n_ch + 1`` are looked at).
+
+    numpy's reader sizes its buffer as that line's column count times ``max_rows``: 3,000 frames on one
+    line of a 469 KB file asked it for 4 GiB. Only lines of ``n_ch`` values may reach it.
+    """
+    m = _FIRST_VALUES.search(data)
+    if m is None:
+        return False
+    end = data.find(b"\n", m.start())
+    end = len(data) if end < 0 else end
+    count = 0
+    for _ in _FIRST_VALUES.finditer(data, m.start(), end):
+        count += 1
+        if count > n_ch:
+            return False
+    return count == n_ch
+
+
+def _fast_motion(body: bytes, n_frames: int, n_ch: int, *, check: bool = True) -> np.ndarray | None:
     """One row of ``n_ch`` finite numbers per line, ``n_frames`` rows: numpy's C reader.
 
-    ``body`` is the text after the Frame Time value, or a binary file at
-    that place, ``size`` characters or bytes long. Returns None for anything
-    else; the token-stream reader then parses the data (wrapped rows) or
-    reports exactly where and what is wrong. ``check=False`` leaves the
-    finite-and-in-range test to the caller (:class:`BVH` makes it).
+    ``body`` is the file's bytes after the Frame Time value. Returns None for
+    anything else; the token-stream reader then parses the data (wrapped
+    rows) or reports exactly where and what is wrong. ``check=False`` leaves the
+    finite-and-in-range test to the caller (:class:`BVH` makes it). Nothing is
+    allocated from a number in the file: numpy's buffer, ``n_frames + 1`` rows
+    of ``n_ch`` values, is at most four times the bytes that back it.
     """
     # a row takes at least 2 * n_ch characters (a digit and a space or line break per value), so
     # the file cannot back more frames than that; numpy allocates max_rows rows up front
-    if n_frames == 0 or n_ch == 0 or n_frames * 2 * n_ch > size + 1:
+    if n_frames == 0 or n_ch == 0 or n_frames * 2 * n_ch > len(body) + 1:
+        return None
+    if body.translate(None, _FAST_BYTES) or not _first_row_fits(body, n_ch):
         return None
     try:
         # bytes: numpy's reader splits the lines itself, in C
-        data = io.BytesIO(body.encode("ascii")) if isinstance(body, str) else body
+        data = io.BytesIO(body)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             # one row more than declared: a longer file shows, and no array grows while reading
@@ -361,14 +391,14 @@ def _parse_motion(
     text: str, start: int, n_frames: int, n_ch: int, frames_tok: _Tok, source: str, strict: bool
 ) -> np.ndarray:
     body = text[start:]
-    fast = _fast_motion(body, n_frames, n_ch, len(body))
-    if fast is not None:
-        return fast
     try:
         raw = body.encode("ascii")
     except UnicodeEncodeError as e:
         line, col = _locate(text, start + e.start)
         raise BVHError("non-ASCII character in MOTION data; expected numbers", source=source, line=line, column=col) from None
+    fast = _fast_motion(raw, n_frames, n_ch)
+    if fast is not None:
+        return fast
     b = np.frombuffer(raw, dtype=np.uint8)
     bad = np.flatnonzero(~_ALLOWED[b])
     if bad.size:
@@ -380,25 +410,44 @@ def _parse_motion(
         tok = _TOKEN.match(text, start + tstart)
         found = tok.group()[:40] if tok else body[k]
         raise BVHError(f"found {found!r} in MOTION data; expected a number", source=source, line=line, column=col)
+    del bad
     space = _SPACE[b]
-    starts = np.flatnonzero(~space & np.r_[True, space[:-1]]) if b.size else np.zeros(0, np.int64)
-    tokens = body.split()
-    n_tok = len(tokens)
-    assert n_tok == starts.size
-    try:
-        values = np.array(tokens, dtype=np.float64)
-    except ValueError:
-        for k, tk in enumerate(tokens):
-            if not _NUMBER.match(tk):
-                line, col = _locate(text, start + int(starts[k]))
-                raise BVHError(f"found {tk[:40]!r} in MOTION data; expected a number", source=source, line=line, column=col) from None
-        raise  # pragma: no cover
+    if b.size:
+        first = ~space
+        first[1:] &= space[:-1]
+        starts = np.flatnonzero(first)
+        del first
+    else:
+        starts = np.zeros(0, np.int64)
+    del space
+    n_tok = int(starts.size)
+
+    def token(k: int) -> str:
+        m = _TOKEN.match(body, int(starts[k]))
+        return m.group() if m else ""  # pragma: no cover - a start is a token's first character
+
+    # the values, converted a chunk of tokens at a time: a list of every token as a Python string costs
+    # some 60 bytes a value (1.6 GB for a 50 MB file); a chunk's list is a few MB
+    values = np.empty(n_tok)
+    for k0 in range(0, n_tok, _CHUNK_TOKENS):
+        k1 = min(k0 + _CHUNK_TOKENS, n_tok)
+        piece = body[int(starts[k0]): int(starts[k1]) if k1 < n_tok else len(body)].split()
+        try:
+            values[k0:k1] = np.array(piece, dtype=np.float64)
+        except ValueError:
+            for k, tk in enumerate(piece, k0):
+                if not _NUMBER.match(tk):
+                    line, col = _locate(text, start + int(starts[k]))
+                    raise BVHError(f"found {tk[:40]!r} in MOTION data; expected a number", source=source, line=line,
+                                   column=col) from None
+            raise  # pragma: no cover
     bad = ~(np.abs(values) <= VALUE_LIMIT)
     if bad.any():
         k = int(np.flatnonzero(bad)[0])
         line, col = _locate(text, start + int(starts[k]))
         why = "is not finite" if not np.isfinite(values[k]) else f"is out of range (magnitude at most {VALUE_LIMIT:g})"
-        raise BVHError(f"value {tokens[k][:40]!r} {why}", source=source, line=line, column=col)
+        raise BVHError(f"value {token(k)[:40]!r} {why}", source=source, line=line, column=col)
+    del bad
 
     def where(k: int) -> tuple[int, int]:
         return _locate(text, start + int(starts[k])) if k < n_tok else (text.count("\n") + 1, None)  # type: ignore[return-value]
@@ -443,10 +492,11 @@ def _parse_motion(
     values = values[: frames * n_ch]
     if frames > 1 and n_ch > 0:
         # every frame must start on a new line: a short row cannot shift the rest unnoticed
-        nl_before = np.cumsum(b == 10)
+        # (line breaks counted by searching their offsets: a running count per byte would be 8 bytes a byte)
+        breaks = np.flatnonzero(b == 10)
         row_starts = starts[n_ch : frames * n_ch : n_ch]
         prev_ends = starts[n_ch - 1 : frames * n_ch - 1 : n_ch]
-        same_line = nl_before[row_starts] == nl_before[prev_ends]
+        same_line = np.searchsorted(breaks, row_starts) == np.searchsorted(breaks, prev_ends)
         if np.any(same_line):
             k = int(np.flatnonzero(same_line)[0])
             line, col = _locate(text, start + int(row_starts[k]))
@@ -455,6 +505,11 @@ def _parse_motion(
                 raise BVHError(msg, source=source, line=line, column=col)
             warnings.warn(f"{source}:{line}:{col}: {msg}; read as one stream of values", BVHWarning, stacklevel=4)
     return values.reshape(frames, n_ch)
+
+
+#: Tokens of MOTION data converted to numbers at a time by the token reader (a list of that many strings
+#: is a few MB).
+_CHUNK_TOKENS = 1 << 16
 
 
 def parse_bvh(
@@ -584,9 +639,11 @@ def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: Position
         return None
     # the byte offset of the rows (a byte-order mark that decoding dropped counts: encode puts it back)
     start = len(text[:end].encode(encoding))
+    n_ch = sum(len(j.channels) for j in joints)
+    if n_frames == 0 or n_ch == 0 or n_frames * 2 * n_ch > os.fstat(fh.fileno()).st_size - start + 1:
+        return None  # (what _fast_motion would say, before the rows are read)
     fh.seek(start)
-    motion = _fast_motion(fh, n_frames, sum(len(j.channels) for j in joints), os.fstat(fh.fileno()).st_size - start,
-                          check=False)
+    motion = _fast_motion(fh.read(), n_frames, n_ch, check=False)
     if motion is None:
         return None
     try:
