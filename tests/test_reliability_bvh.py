@@ -345,3 +345,86 @@ def test_finding_04_frames_count_never_sizes_an_allocation() -> None:
     finally:
         tracemalloc.stop()
     assert peak < 1_000_000
+
+
+# -- finding 12: memory limits that do not limit ----------------------------------------------------------
+
+
+def test_finding_12_max_joints_just_under_accepted_and_just_over_refused() -> None:
+    from motive.mocap.bvh_types import MAX_JOINTS
+
+    assert MAX_JOINTS == 100_000
+
+    def star(n: int) -> str:
+        return ("HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\n" + "".join(f"JOINT j{i}\n{{\nOFFSET 0 0 0\n}}\n" for i in range(1, n))
+                + "}\nMOTION\nFrames: 0\nFrame Time: 0.1\n")
+
+    assert parse_bvh(star(MAX_JOINTS)).n_joints == MAX_JOINTS
+    with pytest.raises(BVHError, match="at most 100,000 joints") as e:
+        parse_bvh(star(MAX_JOINTS + 1), source="big.bvh")
+    assert e.value.source == "big.bvh" and e.value.line == 4 * MAX_JOINTS + 1
+    joints = tuple(BVHJoint(f"j{i}", -1, [0, 0, 0]) for i in range(MAX_JOINTS + 1))
+    with pytest.raises(BVHError, match="at most 100,000"):
+        BVH(joints, 0.1)
+
+
+@pytest.mark.parametrize("depth", [3, 60])  # the level loop and pointer doubling
+def test_finding_12_fk_temporaries_bounded_by_blocks_not_by_the_clip(depth: int) -> None:
+    """The pose of 2**21 joint-frames takes its result (56 bytes a joint-frame) and bounded blocks, not 4-5x that."""
+    from motive.mocap.bvh_fk import FK_BYTES_PER_JOINT_FRAME, FK_CHUNK_JOINT_FRAMES, forward_kinematics
+
+    J = 120
+    F = 2**21 // J
+    # a few chains of `depth` joints, all three rotation channels and positions on the roots
+    joints = tuple(BVHJoint(f"j{i}", -1 if i % depth == 0 else i - 1, [0, 1, 0],
+                            ("Xposition", "Yposition", "Zposition", "Zrotation", "Xrotation", "Yrotation")
+                            if i % depth == 0 else ("Zrotation", "Xrotation", "Yrotation")) for i in range(J))
+    C = sum(len(j.channels) for j in joints)
+    b = BVH(joints, 0.01, np.random.default_rng(5).uniform(-90, 90, size=(F, C)))
+    tracemalloc.start()
+    try:
+        g, p = forward_kinematics(b)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    result = FK_BYTES_PER_JOINT_FRAME * J * F
+    assert g.shape == (F, J, 4) and p.shape == (F, J, 3)
+    assert peak < result + 400 * FK_CHUNK_JOINT_FRAMES  # (before: about 5x the result)
+    # the blocks give the very same numbers as one pass over all frames
+    small_b = BVH(joints, 0.01, b.motion[:3000])
+    g1, p1 = forward_kinematics(small_b)
+    import motive.mocap.bvh_fk as fk
+
+    old = fk.FK_CHUNK_JOINT_FRAMES
+    fk.FK_CHUNK_JOINT_FRAMES = 7 * J  # blocks of 7 frames
+    try:
+        g2, p2 = forward_kinematics(small_b)
+    finally:
+        fk.FK_CHUNK_JOINT_FRAMES = old
+    np.testing.assert_array_equal(g1, g2)
+    np.testing.assert_array_equal(p1, p2)
+    np.testing.assert_array_equal(g1, g[:3000])
+
+
+_LARGEST = """
+import numpy as np
+from motive.mocap import BVH, BVHJoint, forward_kinematics
+from motive.mocap.bvh_fk import MAX_JOINT_FRAMES
+J = {J}
+F = MAX_JOINT_FRAMES // J
+ch = ("Xposition", "Yposition", "Zposition", "Zrotation", "Xrotation", "Yrotation")
+joints = tuple(BVHJoint(f"j{{i}}", {parent}, [0, 1, 0], ch) for i in range(J))
+b = BVH(joints, 0.01, np.ones((F, 6 * J)))
+g, p = forward_kinematics(b)
+print(g.shape, bool(np.isfinite(p).all()))
+"""
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="prlimit")
+def test_finding_12_largest_accepted_pose_runs_in_2_gb() -> None:
+    """MAX_JOINT_FRAMES joint-frames of 6 channels each (400 MB of motion) under a 2 GB address-space limit."""
+    code = _LARGEST.format(J=31, parent="-1 if i == 0 else i - 1")
+    p = subprocess.run(["prlimit", "--as=2147483648", sys.executable, "-c", code], capture_output=True, text=True,
+                       env=dict(os.environ, PYTHONPATH=str(ROOT)), timeout=600)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert "(270600, 31, 4) True" in p.stdout

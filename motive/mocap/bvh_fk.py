@@ -26,13 +26,27 @@ __all__ = [
     "forward_kinematics",
     "end_site_positions",
     "MAX_JOINT_FRAMES",
+    "FK_BYTES_PER_JOINT_FRAME",
+    "FK_CHUNK_JOINT_FRAMES",
 ]
 
 Array = NDArray[np.float64]
 _AXIS = {"X": 0, "Y": 1, "Z": 2}
 
-#: Largest ``frames * joints`` the pose functions compute by default (about
-#: 60 bytes of result and 200 bytes of peak memory each: 2**23 is ~1.7 GB).
+#: Bytes of the result per joint-frame: an orientation (4 doubles) and a position (3 doubles).
+FK_BYTES_PER_JOINT_FRAME = 56
+
+#: Joint-frames computed at a time (frames are independent: the poses are computed a block of frames at a
+#: time, written into the result). The temporaries of one block take at most about 300 bytes a joint-frame
+#: (the pointer-doubling rounds of a deep chain), so ``2**18`` is ~80 MB whatever the size of the clip;
+#: a block holds at least one frame (with :data:`~motive.mocap.bvh_parse.MAX_JOINTS` joints, ~30 MB).
+FK_CHUNK_JOINT_FRAMES = 2**18
+
+#: Largest ``frames * joints`` :func:`forward_kinematics` computes by default: 2**23. The memory this takes
+#: is the result, ``FK_BYTES_PER_JOINT_FRAME`` (56) bytes a joint-frame (470 MB), the blocks' temporaries
+#: (:data:`FK_CHUNK_JOINT_FRAMES`, ~80 MB) and the hierarchy's per-joint arrays (the joints are at most
+#: :data:`~motive.mocap.bvh_parse.MAX_JOINTS`, ~2 KB each as read: 200 MB): under 1 GB beside the clip's
+#: own motion (8 bytes a channel-frame), so the largest accepted clip runs in a 2 GB address space.
 #: A 1 MB file can declare a hierarchy and frames whose product is billions.
 MAX_JOINT_FRAMES = 2**23
 
@@ -146,7 +160,27 @@ class _HalfAngles:
         return _half_angle_cos_sin(self.degrees[rows], overwrite=True)
 
 
-def _local_rotation_parts(bvh: BVH) -> Array:
+class _Plan:
+    """What the pose functions derive from a hierarchy alone, worked out once for all blocks of frames.
+
+    ``rot``: :func:`_rotation_columns`; ``offsets`` ``(J, 3)``; ``parents`` ``(J,)``; ``pos_joint``,
+    ``pos_axis``, ``pos_col``: every position channel's joint, axis (0-2) and motion column;
+    ``shifted``: per joint, whether a turn of its parent moves it (an offset or a position channel).
+    """
+
+    def __init__(self, bvh: BVH) -> None:
+        self.rot = _rotation_columns(bvh)
+        self.offsets = bvh.offsets
+        self.parents = bvh.parents
+        pos = [(ji, _AXIS[c[0]], start + k) for ji, (start, j) in enumerate(zip(bvh.channel_starts, bvh.joints))
+               for k, c in enumerate(j.channels) if c.endswith("position")]
+        self.pos_joint, self.pos_axis, self.pos_col = (np.array([p[i] for p in pos], dtype=np.intp) for i in range(3))
+        has_pos = np.zeros(bvh.n_joints, dtype=bool)
+        has_pos[self.pos_joint] = True
+        self.shifted = (np.any(self.offsets != 0.0, axis=1) | has_pos).tolist()
+
+
+def _local_rotation_parts(bvh: BVH, plan: _Plan | None = None) -> Array:
     """Local rotations as component planes ``(4, J, F)``: ``w, x, y, z`` each ``(J, F)``.
 
     Joints are grouped by their rotation-channel order: one vectorised
@@ -154,7 +188,7 @@ def _local_rotation_parts(bvh: BVH) -> Array:
     """
     F, J = bvh.n_frames, bvh.n_joints
     out = np.empty((4, J, F))
-    rot = _rotation_columns(bvh)
+    rot = (plan or _Plan(bvh)).rot
     half = _HalfAngles(bvh, list(range(J)), rot)
     for axes, joints in _by_order(list(range(J)), rot).items():
         if not axes:
@@ -184,32 +218,32 @@ def local_rotations(bvh: BVH) -> Array:
     return np.ascontiguousarray(_local_rotation_parts(bvh).transpose(2, 1, 0))
 
 
-def _translations(bvh: BVH, joints: list[int], offsets: Array) -> Array:
-    """Local translations of ``joints`` as planes ``(3, n, F)``; ``(3, n, 1)`` (their OFFSETs,
-    ``offsets`` is ``(J, 3)``) when none of them has a position channel."""
-    out = offsets[joints].T[:, :, None]
-    moved = [
-        (r, _AXIS[c[0]], bvh.channel_starts[ji] + k)
-        for r, ji in enumerate(joints)
-        for k, c in enumerate(bvh.joints[ji].channels)
-        if c.endswith("position")
-    ]
-    if not moved:
+def _translations(bvh: BVH, joints: list[int], plan: _Plan) -> Array:
+    """Local translations of ``joints`` as planes ``(3, n, F)``; ``(3, n, 1)`` (their OFFSETs)
+    when none of them has a position channel."""
+    out = plan.offsets[joints].T[:, :, None]
+    if not plan.pos_joint.size:
         return out
+    row = np.full(bvh.n_joints, -1, dtype=np.intp)
+    row[joints] = np.arange(len(joints))
+    r = row[plan.pos_joint]
+    sel = r >= 0
+    if not sel.any():
+        return out
+    r, a, col = r[sel], plan.pos_axis[sel], plan.pos_col[sel]
     out = np.repeat(out, bvh.n_frames, axis=2)
-    add = bvh.position_mode == "add"
-    for r, a, col in moved:
-        if add:
-            out[a, r] += bvh.motion[:, col]
-        else:
-            out[a, r] = bvh.motion[:, col]
+    values = bvh.motion[:, col].T  # (m, F); a joint's channels are distinct: no (axis, row) twice
+    if bvh.position_mode == "add":
+        out[a, r] += values
+    else:
+        out[a, r] = values
     return out
 
 
-def _local_position_parts(bvh: BVH) -> Array:
+def _local_position_parts(bvh: BVH, plan: _Plan | None = None) -> Array:
     """Local translations as component planes ``(3, J, F)``."""
     out = np.empty((3, bvh.n_joints, bvh.n_frames))
-    out[:] = _translations(bvh, list(range(bvh.n_joints)), bvh.offsets)
+    out[:] = _translations(bvh, list(range(bvh.n_joints)), plan or _Plan(bvh))
     return out
 
 
@@ -263,15 +297,34 @@ def forward_kinematics(bvh: BVH, *, max_joint_frames: int | None = MAX_JOINT_FRA
         World position of each joint, the BVH's length unit.
     """
     _check_size(bvh, max_joint_frames)
-    parents = bvh.parents
+    plan = _Plan(bvh)
+    parents = plan.parents
     depth = _depths(parents)
     n_levels = int(depth.max(initial=-1)) + 1
-    if n_levels <= _LEVEL_LOOP_MAX:
-        gq, gp = _fk_by_levels(bvh, parents, depth)
-    else:
-        gq, gp = _fk_by_doubling(bvh, parents)
-    # frames first: (4, J, F) -> (F, J, 4), one copy of each (numpy copies a transposed view in blocks)
-    return np.ascontiguousarray(gq.transpose(2, 1, 0)), np.ascontiguousarray(gp.transpose(2, 1, 0))
+    F, J = bvh.n_frames, bvh.n_joints
+    orientations, positions = np.empty((F, J, 4)), np.empty((F, J, 3))
+    step = max(1, FK_CHUNK_JOINT_FRAMES // max(J, 1))
+    for f0 in range(0, F, step):
+        block = bvh if step >= F else _Frames(bvh, f0, min(f0 + step, F))
+        if n_levels <= _LEVEL_LOOP_MAX:
+            gq, gp = _fk_by_levels(block, parents, depth, plan)
+        else:
+            gq, gp = _fk_by_doubling(block, parents, plan)
+        # frames first: (4, J, n) -> (n, J, 4) (numpy copies a transposed view in blocks)
+        orientations[f0:f0 + step] = gq.transpose(2, 1, 0)
+        positions[f0:f0 + step] = gp.transpose(2, 1, 0)
+        del gq, gp
+    return orientations, positions
+
+
+class _Frames:
+    """Frames ``f0`` to ``f1`` of a BVH, with what the pose functions read of it (no copy, no checks)."""
+
+    def __init__(self, bvh: BVH, f0: int, f1: int) -> None:
+        self.joints, self.position_mode = bvh.joints, bvh.position_mode
+        self.channel_starts, self.n_joints = bvh.channel_starts, bvh.n_joints
+        self.motion = bvh.motion[f0:f1]
+        self.n_frames = f1 - f0
 
 
 #: Hierarchies up to this many levels are computed level by level; deeper ones
@@ -292,7 +345,8 @@ def _planes(v: Array, F: int) -> Array:
     return v if v.shape[2] == F else np.repeat(v, F, axis=2)
 
 
-def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64]) -> tuple[Array, Array]:
+def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64],
+                  plan: _Plan | None = None) -> tuple[Array, Array]:
     """Global planes ``(4, J, F)``, ``(3, J, F)``.
 
     One vectorised step per level of the hierarchy (and rotation order in
@@ -302,20 +356,18 @@ def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64]
     """
     F, J = bvh.n_frames, bvh.n_joints
     gq, gp = np.empty((4, J, F)), np.empty((3, J, F))
-    offsets = bvh.offsets
-    rot = _rotation_columns(bvh)
+    plan = plan or _Plan(bvh)  # (worked out once when the frames come in blocks)
+    rot, shifted = plan.rot, plan.shifted
     order = np.argsort(depth, kind="stable")
     half = _HalfAngles(bvh, order.tolist(), rot)
     bounds = np.searchsorted(depth[order], np.arange(int(depth.max(initial=0)) + 2)).tolist()
-    # joints a turn of the parent moves: those with a translation (helper joints often have none)
-    shifted = [bool(np.any(o != 0.0)) or any(c.endswith("position") for c in j.channels)
-               for o, j in zip(offsets, bvh.joints)]
+    # joints a turn of the parent moves (plan.shifted): those with a translation (helper joints often have none)
     for lo, hi in zip(bounds[:-1], bounds[1:]):
         level = order[lo:hi].tolist()  # ascending joint indices
         rows = _rows(level)
         pq: Array | None = None
         if not lo:  # the roots
-            gp[:, rows] = _planes(_translations(bvh, level, offsets), F)
+            gp[:, rows] = _planes(_translations(bvh, level, plan), F)
         else:  # turned and moved by the parents
             ps = parents[level]
             pq = gq[:, ps]
@@ -325,7 +377,7 @@ def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64]
             if turn:
                 moved = [level[m] for m in turn]
                 v = rotate_parts(tuple(pq[:, turn] if len(turn) < len(level) else pq),
-                                 tuple(_planes(_translations(bvh, moved, offsets), F)))
+                                 tuple(_planes(_translations(bvh, moved, plan), F)))
                 for i, vi in enumerate(v):
                     vi += gp[i, ps[turn]]
                     gp[i, _rows(moved)] = vi
@@ -342,7 +394,7 @@ def _fk_by_levels(bvh: BVH, parents: NDArray[np.int64], depth: NDArray[np.int64]
     return gq, gp
 
 
-def _fk_by_doubling(bvh: BVH, parents: NDArray[np.int64]) -> tuple[Array, Array]:
+def _fk_by_doubling(bvh: BVH, parents: NDArray[np.int64], plan: _Plan | None = None) -> tuple[Array, Array]:
     """Global planes by pointer doubling: each round composes every joint with its current ancestor.
 
     Joint ``i`` holds its transform relative to ancestor ``a[i]`` (first the
@@ -350,8 +402,9 @@ def _fk_by_doubling(bvh: BVH, parents: NDArray[np.int64]) -> tuple[Array, Array]
     and ``a[i]`` by ``a[a[i]]``, so after ``ceil(log2(depth + 1))`` rounds
     every joint is relative to the world.
     """
-    q = _local_rotation_parts(bvh)
-    p = _local_position_parts(bvh)
+    plan = plan or _Plan(bvh)
+    q = _local_rotation_parts(bvh, plan)
+    p = _local_position_parts(bvh, plan)
     anc = parents.copy()
     while True:
         live = np.flatnonzero(anc >= 0)

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .bvh_types import (BVH, CHANNEL_NAMES, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, _within_limit, check_frame_time,
+from .bvh_types import (BVH, CHANNEL_NAMES, MAX_JOINTS, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, _within_limit, check_frame_time,
                          check_name)
 
 __all__ = ["read_bvh", "parse_bvh", "decode_bvh", "BVHWarning", "MAX_INTEGER_DIGITS"]
@@ -227,6 +227,9 @@ def _parse_hierarchy(lx: _Lexer) -> list[_Node]:
     first_of: dict[str, _Node] = {}
 
     def unique(node: _Node) -> None:
+        if len(nodes) >= MAX_JOINTS:
+            raise BVHError(f"joint {len(nodes) + 1:,}: a hierarchy has at most {MAX_JOINTS:,} joints (MAX_JOINTS; "
+                           "real skeletons have a few hundred)", source=lx.source, line=node.kw.line, column=node.kw.col)
         other = first_of.setdefault(node.name, node)
         if other is not node:
             raise BVHError(f"joint name {node.name[:40]!r} is used twice: here and on line {other.kw.line}; "

@@ -43,6 +43,7 @@ __all__ = [
     "VALUE_LIMIT",
     "MIN_FRAME_TIME",
     "MAX_FRAME_TIME",
+    "MAX_JOINTS",
     "check_name",
     "check_frame_time",
 ]
@@ -75,6 +76,12 @@ MIN_FRAME_TIME = 1e-4
 #: slower; a longer frame time is a corrupt field, and a clip of a few thousand frames would then last
 #: longer than motive's clock allows a movement (:data:`motive.movement.MAX_SECONDS`, 10**6 s).
 MAX_FRAME_TIME = 60.0
+
+#: Most joints in a hierarchy: 100,000. Real skeletons have tens to a few hundred (dense face rigs about a
+#: thousand); each joint read costs about 2 KB of Python objects and arrays (name, offsets, channels), so
+#: the bound keeps a hierarchy under ~200 MB, and the largest one can still be posed for 83 frames within
+#: :data:`~motive.mocap.bvh_fk.MAX_JOINT_FRAMES`.
+MAX_JOINTS = 100_000
 
 
 class BVHError(ValueError):
@@ -278,6 +285,8 @@ class BVH:
         joints = tuple(self.joints)
         if not joints:
             raise BVHError("a BVH needs at least one joint")
+        if len(joints) > MAX_JOINTS:
+            raise BVHError(f"{len(joints):,} joints: at most {MAX_JOINTS:,} (MAX_JOINTS)")
         for i, j in enumerate(joints):
             if not isinstance(j, BVHJoint):
                 raise BVHError(f"joint {i}: expected a BVHJoint, got {type(j).__name__}")
