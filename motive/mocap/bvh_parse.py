@@ -10,11 +10,20 @@ What is accepted: keywords in any letter case (``End Site``, ``END SITE``,
 ROOTs; joint names running to the end of the line (``:`` and spaces kept), with
 ``{`` optionally on the name's line; LF, CRLF or lone CR line ends, tabs;
 numbers such as ``.0083333``, ``-.2E1``, ``3e+00``; ``Frames: 0``; leaf joints
-without an End Site. Rejected with a :class:`BVHError` naming file, line and
-column: anything else, including ``nan``/``inf``, numbers beyond
+without an End Site. Tokens are separated by ASCII whitespace only, and
+keywords are matched in ASCII letters only. Rejected with a :class:`BVHError`
+naming file, line and column, strictly and leniently alike: anything else,
+including ``nan``/``inf``, numbers beyond
 :data:`~motive.mocap.bvh_types.VALUE_LIMIT` (``1e12``) in magnitude, control
-characters (NUL, tabs...) in joint names, and a frame count the file's data
-does not back (with no channels, a frame is an empty row and must be there).
+characters (NUL, tabs, U+0085, U+2028...) in joint names, a name that starts or
+ends with a Unicode space (U+00A0...), two joints of the same name (the error
+names both lines), more than :data:`~motive.mocap.bvh_types.MAX_JOINTS`
+(100,000) joints, an integer of more than :data:`MAX_INTEGER_DIGITS` (24) digits,
+a frame time outside :data:`~motive.mocap.bvh_types.MIN_FRAME_TIME` (``1e-4`` s)
+to :data:`~motive.mocap.bvh_types.MAX_FRAME_TIME` (``60`` s), and a frame count
+the file's data does not back (with no channels, a frame is an empty row and
+must be there). Nothing is allocated from a number in the file alone: arrays
+are sized by the data that is there.
 """
 
 from __future__ import annotations
@@ -551,7 +560,9 @@ def parse_bvh(
     Raises
     ------
     BVHError
-        On malformed input, naming line, column and what was expected.
+        On malformed input, naming line, column and what was expected (see the
+        module docs): among others, duplicate joint names (with the line of the
+        first), and a frame time outside ``1e-4`` to ``60`` s, whatever ``strict``.
     """
     if not isinstance(text, str):
         raise TypeError(f"parse_bvh expects str, got {type(text).__name__}")
@@ -591,8 +602,9 @@ def read_bvh(
     Bytes that are not valid ``encoding`` fall back to Latin-1 (names only;
     numbers are ASCII). Lengths are in the file's unit times ``scale``.
 
-    The header is read first and the rows of numbers are handed to numpy's
-    reader straight from the file; a file that is not one row of ``C``
+    Joint names must be unique and the frame time from ``1e-4`` to ``60`` s, as
+    for :func:`parse_bvh` (strict or not). The header is read first and the rows
+    of numbers are handed to numpy's reader; a file that is not one row of ``C``
     finite numbers per frame, ``F`` rows (or whose header is not in the first
     64 KiB) is then read whole and parsed as :func:`parse_bvh` does, with
     the same result and the same errors.
