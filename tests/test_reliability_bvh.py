@@ -108,7 +108,7 @@ def test_finding_03_bvh_value_refuses_frame_time_out_of_bounds() -> None:
     assert BVH(j, 1e-4).frame_time == 1e-4
 
 
-@pytest.mark.parametrize("command, ft", [(["classify"], "0"), (["import", "--summary"], "1e-12"),
+@pytest.mark.parametrize("command, ft", [(["classify"], "1e-12"), (["import", "--summary"], "0"),
                                          (["find", "bow"], "5e-324"), (["sample"], "1e-300"),
                                          (["export-bvh", "-o", "out.bvh"], "0"), (["classify", "--lenient"], "1e-9")])
 def test_finding_03_every_command_refuses_tiny_frame_time_with_file_and_line(command: list[str], ft: str,
@@ -120,6 +120,18 @@ def test_finding_03_every_command_refuses_tiny_frame_time_with_file_and_line(com
     assert p.stderr.startswith(f"motive: {f}:14:13: frame time ") and "below the minimum" in p.stderr
     assert len(p.stderr.splitlines()) == 1 and "Traceback" not in p.stderr
     assert not (tmp_path / "out.bvh").exists()
+
+
+@pytest.mark.skipif(not CMU.exists(), reason="needs the CMU sample")
+def test_finding_03_real_clip_frame_time_1e_9_refused_by_classify(tmp_path: Path) -> None:
+    """The campaign's MemoryError: a real clip at 1e-9 s a frame asked features.py for a 10**9-sample window."""
+    f = tmp_path / "clip.bvh"
+    text = cmu_clip("1e-9", 100)
+    f.write_text(text)
+    line = text[:text.index("Frame Time:")].count("\n") + 1
+    p = motive("classify", str(f))
+    assert p.returncode == 1 and p.stderr.startswith(f"motive: {f}:{line}:13: frame time 1e-09 s is below the minimum")
+    assert len(p.stderr.splitlines()) == 1
 
 
 @pytest.mark.skipif(not CMU.exists(), reason="needs the CMU sample")
@@ -428,3 +440,28 @@ def test_finding_12_largest_accepted_pose_runs_in_2_gb() -> None:
                        env=dict(os.environ, PYTHONPATH=str(ROOT)), timeout=600)
     assert p.returncode == 0, p.stderr[-2000:]
     assert "(270600, 31, 4) True" in p.stdout
+
+
+def test_finding_03_export_rate_limits_follow_the_frame_time_limits() -> None:
+    """``export-bvh --rate`` / ``movement_to_bvh(rate=)``: from 1/MAX_FRAME_TIME to 1/MIN_FRAME_TIME Hz."""
+    from motive import axis, interp, quat, simple, super_movement
+    from motive.mocap import movement_to_bvh
+
+    m = super_movement({"neck": [simple(quat(0.5, axis(1, 0, 0)), interp([0, 1]), 0.01)]})
+    assert movement_to_bvh(m, rate=1.0 / MIN_FRAME_TIME).frame_time == pytest.approx(MIN_FRAME_TIME)
+    assert movement_to_bvh(m, rate=1.0 / MAX_FRAME_TIME).frame_time == pytest.approx(MAX_FRAME_TIME)
+    for rate in (1.0 / MIN_FRAME_TIME * 1.001, 1.0 / MAX_FRAME_TIME * 0.999, 0.0):
+        with pytest.raises(ValueError, match="rate must be from 0.0166667 to 10000 Hz"):
+            movement_to_bvh(m, rate=rate)
+
+
+def test_finding_03_export_bvh_command_refuses_rate_beyond_limits(tmp_path: Path) -> None:
+    p = motive("export-bvh", "salute", "--rate", "20000", "-o", str(tmp_path / "s.bvh"))
+    assert p.returncode != 0 and p.stderr == "motive: --rate must be from 0.0166667 to 10000 Hz, got 20000\n"
+
+
+def test_finding_03_facing_window_cap() -> None:
+    from motive.recognition.features import _WIDEST, _window
+
+    assert _window(float(2**52), 1.0) == 2**52  # just under the cap: as computed
+    assert _window(float(2**53 + 2**12), 1.0) == _WIDEST == 2**53  # just over: held at it

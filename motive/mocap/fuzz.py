@@ -9,7 +9,8 @@ file meets in motive and checks the result. The contract it checks:
   anything found in the text, the line (and column where there is one);
 * what is read (strictly, or leniently when strict reading refuses it) is
   consistent: finite numbers within :data:`~motive.mocap.bvh_types.VALUE_LIMIT`,
-  one column per channel, parents before children, finite forward
+  one column per channel, parents before children, unique joint names, a
+  frame time within the stated bounds, finite forward
   kinematics, and an exact write/read round trip.
 
 Any other exception, or an :class:`AssertionError` raised here, is a bug.
@@ -25,7 +26,7 @@ import numpy as np
 
 from .bvh_fk import forward_kinematics
 from .bvh_parse import decode_bvh, parse_bvh
-from .bvh_types import BVH, VALUE_LIMIT, BVHError
+from .bvh_types import BVH, MAX_FRAME_TIME, MIN_FRAME_TIME, VALUE_LIMIT, BVHError
 from .bvh_write import format_bvh
 
 __all__ = ["fuzz_target", "FUZZ_JOINT_FRAMES"]
@@ -84,6 +85,8 @@ def fuzz_target(data: bytes, name: str = "<fuzz>") -> BVH:
     _check(b.motion.shape == (b.n_frames, sum(len(j.channels) for j in b.joints)), "motion shape")
     _check(bool(np.all(np.abs(b.motion) <= VALUE_LIMIT)), "motion values out of range")
     _check(all(0 <= j.parent + 1 <= i for i, j in enumerate(b.joints)), "parents")
+    _check(len(set(b.names)) == b.n_joints, "joint names not unique")
+    _check(MIN_FRAME_TIME <= b.frame_time <= MAX_FRAME_TIME, "frame time out of bounds")
     try:
         g, p = forward_kinematics(b, max_joint_frames=FUZZ_JOINT_FRAMES)
     except BVHError as e:  # the size limit is about the whole file: no line to name
