@@ -465,3 +465,13 @@ def test_finding_03_facing_window_cap() -> None:
 
     assert _window(float(2**52), 1.0) == 2**52  # just under the cap: as computed
     assert _window(float(2**53 + 2**12), 1.0) == _WIDEST == 2**53  # just over: held at it
+
+
+@pytest.mark.parametrize("where", ["OFFSET", "Frames", "Frame Time"])
+def test_finding_10_non_ascii_digits_are_not_numbers(where: str) -> None:
+    """``float('\\u0661')`` is 1.0 and ``int('\\u0662')`` is 2: numbers in a BVH are ASCII digits only."""
+    text = {"OFFSET": small().replace("OFFSET 0 1 0", "OFFSET 0 \u0661 0"),
+            "Frames": small(frames="\u0662"), "Frame Time": small("0.\u0661")}[where]
+    with pytest.raises(BVHError, match="found") as e:
+        parse_bvh(text)
+    assert e.value.line == {"OFFSET": 8, "Frames": 13, "Frame Time": 14}[where]

@@ -56,7 +56,7 @@ class BVHWarning(UserWarning):
     """A BVH file was read leniently (``strict=False``) and something was off."""
 
 
-_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\Z")
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z")  # ASCII digits: float() takes "\u0661"
 _INT = re.compile(r"[0-9]+\Z")
 #: A token: a run of anything but ASCII whitespace. Unicode spaces and line breaks (U+0085, U+00A0, U+2028...)
 #: are part of a token, never a separator, so a name is kept or refused as written, never silently cut.
