@@ -475,3 +475,17 @@ def test_finding_10_non_ascii_digits_are_not_numbers(where: str) -> None:
     with pytest.raises(BVHError, match="found") as e:
         parse_bvh(text)
     assert e.value.line == {"OFFSET": 8, "Frames": 13, "Frame Time": 14}[where]
+
+
+def test_finding_12_local_poses_bounded_like_forward_kinematics() -> None:
+    from motive.mocap import local_positions, local_rotations
+    from motive.mocap.bvh_fk import MAX_JOINT_FRAMES
+
+    joints = (BVHJoint("a", -1, [0, 0, 0], ("Zrotation",)), BVHJoint("b", 0, [0, 1, 0]))
+    over = BVH(joints, 0.1, np.zeros((MAX_JOINT_FRAMES // 2 + 1, 1)))
+    for f in (local_rotations, local_positions):
+        with pytest.raises(BVHError, match="joint-frames exceed the limit"):
+            f(over)
+        assert f(over, max_joint_frames=None).shape[:2] == (MAX_JOINT_FRAMES // 2 + 1, 2)
+    under = BVH(joints, 0.1, np.zeros((MAX_JOINT_FRAMES // 2, 1)))
+    assert local_rotations(under).shape == (MAX_JOINT_FRAMES // 2, 2, 4)

@@ -9,7 +9,10 @@ placed in the world frame. Lengths stay in the BVH's unit.
 
 Everything is computed on component planes: ``w, x, y, z`` each ``(J, F)``
 (joints by frames), vectorised over frames and over the joints of one level
-of the hierarchy, never a Python loop per frame.
+of the hierarchy, never a Python loop per frame. :func:`forward_kinematics`
+works through the frames in blocks of :data:`FK_CHUNK_JOINT_FRAMES`
+joint-frames, so its memory is its result plus a bounded amount; every pose
+function refuses more than :data:`MAX_JOINT_FRAMES` joint-frames by default.
 """
 
 from __future__ import annotations
@@ -201,12 +204,14 @@ def _local_rotation_parts(bvh: BVH, plan: _Plan | None = None) -> Array:
     return out
 
 
-def local_rotations(bvh: BVH) -> Array:
+def local_rotations(bvh: BVH, *, max_joint_frames: int | None = MAX_JOINT_FRAMES) -> Array:
     """Local rotation of every joint in every frame.
 
     Parameters
     ----------
     bvh : BVH
+    max_joint_frames : int or None
+        As for :func:`forward_kinematics` (default :data:`MAX_JOINT_FRAMES`).
 
     Returns
     -------
@@ -215,6 +220,7 @@ def local_rotations(bvh: BVH) -> Array:
         rotation channels. For channels ``Zrotation Xrotation Yrotation`` with
         angles ``(a, b, c)`` degrees the result is ``qz(a) * qx(b) * qy(c)``.
     """
+    _check_size(bvh, max_joint_frames)
     return np.ascontiguousarray(_local_rotation_parts(bvh).transpose(2, 1, 0))
 
 
@@ -247,7 +253,7 @@ def _local_position_parts(bvh: BVH, plan: _Plan | None = None) -> Array:
     return out
 
 
-def local_positions(bvh: BVH) -> Array:
+def local_positions(bvh: BVH, *, max_joint_frames: int | None = MAX_JOINT_FRAMES) -> Array:
     """Local translation of every joint from its parent in every frame.
 
     Parameters
@@ -257,12 +263,15 @@ def local_positions(bvh: BVH) -> Array:
         OFFSET: ``"replace"`` (the channel value is the component) or
         ``"add"`` (offset plus channel). Components without a channel keep the
         OFFSET.
+    max_joint_frames : int or None
+        As for :func:`forward_kinematics` (default :data:`MAX_JOINT_FRAMES`).
 
     Returns
     -------
     ndarray, shape ``(F, J, 3)``
         In the BVH's length unit.
     """
+    _check_size(bvh, max_joint_frames)
     return np.ascontiguousarray(_local_position_parts(bvh).transpose(2, 1, 0))
 
 
