@@ -82,16 +82,19 @@ def test_finding_03_frame_time_below_minimum_refused_strict_and_lenient(ft: str,
 
 def test_finding_03_frame_time_limits_just_inside_accepted(tmp_path: Path) -> None:
     assert parse_bvh(small(repr(MIN_FRAME_TIME))).frame_time == MIN_FRAME_TIME == 1e-4
-    assert parse_bvh(small(repr(MAX_FRAME_TIME))).frame_time == MAX_FRAME_TIME == 60.0
+    assert parse_bvh(small(repr(MAX_FRAME_TIME))).frame_time == MAX_FRAME_TIME == 1e6
+    from motive.movement import MAX_SECONDS
+
+    assert MAX_FRAME_TIME == MAX_SECONDS
     f = tmp_path / "x.bvh"
     f.write_text(small("0.0001"))
     assert read_bvh(f).frame_time == 1e-4
 
 
-@pytest.mark.parametrize("ft", ["60.000001", "1e6", "1e12"])
+@pytest.mark.parametrize("ft", ["1000000.1", "1e7", "1e12"])
 def test_finding_03_frame_time_above_maximum_refused(ft: str, tmp_path: Path) -> None:
     for e in both_ways(small(ft), tmp_path):
-        assert e.line == 14 and "above the maximum of 60 s" in e.message
+        assert e.line == 14 and "above the maximum of 1e+06 s" in e.message
 
 
 def test_finding_03_negative_frame_time_refused_with_line() -> None:
@@ -102,7 +105,7 @@ def test_finding_03_negative_frame_time_refused_with_line() -> None:
 
 def test_finding_03_bvh_value_refuses_frame_time_out_of_bounds() -> None:
     j = (BVHJoint("a", -1, [0, 0, 0]),)
-    for ft in (0.0, 1e-9, 5e-324, 61.0, float("nan")):
+    for ft in (0.0, 1e-9, 5e-324, 1.1e6, float("nan")):
         with pytest.raises(BVHError, match="frame time"):
             BVH(j, ft)
     assert BVH(j, 1e-4).frame_time == 1e-4
@@ -450,14 +453,16 @@ def test_finding_03_export_rate_limits_follow_the_frame_time_limits() -> None:
     m = super_movement({"neck": [simple(quat(0.5, axis(1, 0, 0)), interp([0, 1]), 0.01)]})
     assert movement_to_bvh(m, rate=1.0 / MIN_FRAME_TIME).frame_time == pytest.approx(MIN_FRAME_TIME)
     assert movement_to_bvh(m, rate=1.0 / MAX_FRAME_TIME).frame_time == pytest.approx(MAX_FRAME_TIME)
-    for rate in (1.0 / MIN_FRAME_TIME * 1.001, 1.0 / MAX_FRAME_TIME * 0.999, 0.0):
-        with pytest.raises(ValueError, match="rate must be from 0.0166667 to 10000 Hz"):
+    for rate in (1.0 / MIN_FRAME_TIME * 1.001, 1.0 / MAX_FRAME_TIME * 0.999):
+        with pytest.raises(ValueError, match="rate must be from 1e-06 to 10000 Hz"):
             movement_to_bvh(m, rate=rate)
 
 
 def test_finding_03_export_bvh_command_refuses_rate_beyond_limits(tmp_path: Path) -> None:
     p = motive("export-bvh", "salute", "--rate", "20000", "-o", str(tmp_path / "s.bvh"))
-    assert p.returncode != 0 and p.stderr == "motive: --rate must be from 0.0166667 to 10000 Hz, got 20000\n"
+    assert p.returncode != 0 and p.stderr == ("motive: --rate must be from 1e-06 to 10000 Hz (a BVH's frame time "
+                                              "is from 0.0001 to 1e+06 s), got 20000\n")
+    assert not (tmp_path / "s.bvh").exists()
 
 
 def test_finding_03_facing_window_cap() -> None:

@@ -129,8 +129,10 @@ def run_export(args: argparse.Namespace) -> int:
 
     from ..mocap.bvh_types import MAX_FRAME_TIME, MIN_FRAME_TIME
 
-    if not 1.0 / MAX_FRAME_TIME <= args.rate <= 1.0 / MIN_FRAME_TIME:  # the frame times a BVH may have
-        raise CommandError(f"--rate must be from {1.0 / MAX_FRAME_TIME:g} to {1.0 / MIN_FRAME_TIME:g} Hz, got {args.rate:g}")
+    if not args.rate > 0:
+        raise CommandError(f"--rate must be > 0, got {args.rate}")
+    # the frame times a BVH may have (checked by movement_to_bvh after the frame count, which names --max-samples)
+    rate_ok = 1.0 / MAX_FRAME_TIME <= args.rate <= 1.0 / MIN_FRAME_TIME
     if not args.scale > 0:
         raise CommandError(f"--scale must be > 0, got {args.scale}")
     if Path(args.name).suffix.lower() == ".bvh":  # a capture: retargeted onto the body, frames as captured
@@ -149,6 +151,12 @@ def run_export(args: argparse.Namespace) -> int:
                                   max_samples=args.max_samples)
         except SampleLimitError as exc:
             raise limit_error(f"{res.name}: {exc.what}", exc, "frames", "give a lower --rate") from None
+        except ValueError:
+            if rate_ok:
+                raise
+            raise CommandError(f"--rate must be from {1.0 / MAX_FRAME_TIME:g} to {1.0 / MIN_FRAME_TIME:g} Hz "
+                               f"(a BVH's frame time is from {MIN_FRAME_TIME:g} to {MAX_FRAME_TIME:g} s), "
+                               f"got {args.rate:g}") from None
         label = f"{res.name} ({res.source})"
     out = Path(args.output)
     if out.parent and not out.parent.exists():

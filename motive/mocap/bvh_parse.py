@@ -20,7 +20,7 @@ ends with a Unicode space (U+00A0...), two joints of the same name (the error
 names both lines), more than :data:`~motive.mocap.bvh_types.MAX_JOINTS`
 (100,000) joints, an integer of more than :data:`MAX_INTEGER_DIGITS` (24) digits,
 a frame time outside :data:`~motive.mocap.bvh_types.MIN_FRAME_TIME` (``1e-4`` s)
-to :data:`~motive.mocap.bvh_types.MAX_FRAME_TIME` (``60`` s), and a frame count
+to :data:`~motive.mocap.bvh_types.MAX_FRAME_TIME` (``1e6`` s), and a frame count
 the file's data does not back (with no channels, a frame is an empty row and
 must be there). Nothing is allocated from a number in the file alone: arrays
 are sized by the data that is there.
@@ -562,7 +562,7 @@ def parse_bvh(
     BVHError
         On malformed input, naming line, column and what was expected (see the
         module docs): among others, duplicate joint names (with the line of the
-        first), and a frame time outside ``1e-4`` to ``60`` s, whatever ``strict``.
+        first), and a frame time outside ``1e-4`` to ``1e6`` s, whatever ``strict``.
     """
     if not isinstance(text, str):
         raise TypeError(f"parse_bvh expects str, got {type(text).__name__}")
@@ -602,7 +602,7 @@ def read_bvh(
     Bytes that are not valid ``encoding`` fall back to Latin-1 (names only;
     numbers are ASCII). Lengths are in the file's unit times ``scale``.
 
-    Joint names must be unique and the frame time from ``1e-4`` to ``60`` s, as
+    Joint names must be unique and the frame time from ``1e-4`` to ``1e6`` s, as
     for :func:`parse_bvh` (strict or not). The header is read first and the rows
     of numbers are handed to numpy's reader; a file that is not one row of ``C``
     finite numbers per frame, ``F`` rows (or whose header is not in the first

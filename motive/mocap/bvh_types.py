@@ -20,7 +20,7 @@ Conventions
   :data:`VALUE_LIMIT` (``1e12``) in magnitude, so forward kinematics stays
   finite on any hierarchy; joint names hold no control characters, neither start nor end with a
   space of any kind, and are unique (compared exactly).
-* The frame time lies from :data:`MIN_FRAME_TIME` (``1e-4`` s) to :data:`MAX_FRAME_TIME` (``60`` s).
+* The frame time lies from :data:`MIN_FRAME_TIME` (``1e-4`` s) to :data:`MAX_FRAME_TIME` (``1e6`` s).
 """
 
 from __future__ import annotations
@@ -72,10 +72,10 @@ VALUE_LIMIT = 1e12
 #: ``1e-12`` asks the recogniser for a heading window of 10**12 samples; ``5e-324`` for infinitely many).
 MIN_FRAME_TIME = 1e-4
 
-#: Longest frame time accepted, seconds (``60``: one frame a minute). Nothing that records movement is
-#: slower; a longer frame time is a corrupt field, and a clip of a few thousand frames would then last
-#: longer than motive's clock allows a movement (:data:`motive.movement.MAX_SECONDS`, 10**6 s).
-MAX_FRAME_TIME = 60.0
+#: Longest frame time accepted, seconds (``1e6``, about 11.6 days): motive's longest duration
+#: (:data:`motive.movement.MAX_SECONDS`). One frame interval longer than any movement motive can sample is a
+#: corrupt field (``Frame Time: 1e12`` read as a rate of 10**-12 Hz, and gave durations of 10**14 s).
+MAX_FRAME_TIME = 1e6
 
 #: Most joints in a hierarchy: 100,000. Real skeletons have tens to a few hundred (dense face rigs about a
 #: thousand); each joint read costs about 2 KB of Python objects and arrays (name, offsets, channels), so
@@ -158,7 +158,7 @@ def check_frame_time(value: float) -> str | None:
     """Why ``value`` is not an acceptable frame time (seconds), or None when it is.
 
     Accepted: finite, from :data:`MIN_FRAME_TIME` (``1e-4`` s, 10 kHz) to :data:`MAX_FRAME_TIME`
-    (``60`` s). The reason names the bounds and how to fix the file.
+    (``1e6`` s). The reason names the bounds and how to fix the file.
     """
     if not math.isfinite(value):
         return f"frame time {value!r} is not finite"
@@ -169,7 +169,7 @@ def check_frame_time(value: float) -> str | None:
                 f"faster than any capture system); set 'Frame Time:' to the seconds between frames "
                 f"(e.g. 0.0333333 for 30 Hz)")
     if value > MAX_FRAME_TIME:
-        return (f"frame time {value:g} s is above the maximum of {MAX_FRAME_TIME:g} s (one frame a minute); "
+        return (f"frame time {value:g} s is above the maximum of {MAX_FRAME_TIME:g} s (motive's longest duration); "
                 f"set 'Frame Time:' to the seconds between frames (e.g. 0.0333333 for 30 Hz)")
     return None
 
@@ -264,7 +264,7 @@ class BVH:
         Depth-first order of the file; each parent precedes its children. Names are unique (compared
         exactly, as written).
     frame_time : float
-        Seconds per frame, from :data:`MIN_FRAME_TIME` (``1e-4``) to :data:`MAX_FRAME_TIME` (``60``).
+        Seconds per frame, from :data:`MIN_FRAME_TIME` (``1e-4``) to :data:`MAX_FRAME_TIME` (``1e6``).
     motion : array, shape ``(F, C)``
         Channel values per frame in file order (degrees; file length unit).
     position_mode : {"replace", "add"}

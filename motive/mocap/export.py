@@ -118,11 +118,13 @@ def movement_to_bvh(movement: SuperMovement, body: Body | None = None, initial: 
     from ..kinematics import sample
 
     body = default_body() if body is None else body
-    if not 1.0 / MAX_FRAME_TIME <= rate <= 1.0 / MIN_FRAME_TIME:  # a BVH's frame time is bounded (bvh_types)
-        raise ValueError(f"rate must be from {1.0 / MAX_FRAME_TIME:g} to {1.0 / MIN_FRAME_TIME:g} Hz, got {rate!r}")
+    if not rate > 0:
+        raise ValueError(f"rate must be > 0, got {rate!r}")
     span = movement.end * rate  # a Python float: overflows to inf, never raises
     count = math.ceil(span - 1e-9) + 1.0 if math.isfinite(span) else math.inf  # the last frame at or after the end
     check_sample_count(count, max_samples, f"a {movement.end:g} s movement at {rate:g} Hz")
+    if not 1.0 / MAX_FRAME_TIME <= rate <= 1.0 / MIN_FRAME_TIME:  # a BVH's frame time is bounded (bvh_types)
+        raise ValueError(f"rate must be from {1.0 / MAX_FRAME_TIME:g} to {1.0 / MIN_FRAME_TIME:g} Hz, got {rate!r}")
     tr = sample(movement, body, times=np.arange(int(count)) / rate, initial=initial, max_samples=max_samples)
     return trajectory_to_bvh(body, tr.local, 1.0 / rate, scale=scale)
 
