@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from motive.mocap import BVH, BVHError, BVHJoint, BVHWarning, parse_bvh, read_bvh
 from motive.mocap.bvh_parse import MAX_INTEGER_DIGITS
@@ -167,7 +169,6 @@ def test_finding_03_facing_window_bounded_for_any_dt() -> None:
 def test_finding_03_facing_ahead_with_tiny_spacing_does_not_allocate_the_window() -> None:
     from motive.body import default_body
     from motive.recognition.features import facing_ahead
-    from motive import rotation as R
 
     body = default_body()
     T, J = 50, len(body)
@@ -183,7 +184,6 @@ def test_finding_03_facing_ahead_with_tiny_spacing_does_not_allocate_the_window(
     finally:
         tracemalloc.stop()
     assert peak < 10_000_000 and np.all(np.isfinite(out[3]))
-    assert R is not None
 
 
 # -- finding 10: ambiguous BVH -----------------------------------------------------------------------------
@@ -494,3 +494,15 @@ def test_finding_12_local_poses_bounded_like_forward_kinematics() -> None:
         assert f(over, max_joint_frames=None).shape[:2] == (MAX_JOINT_FRAMES // 2 + 1, 2)
     under = BVH(joints, 0.1, np.zeros((MAX_JOINT_FRAMES // 2, 1)))
     assert local_rotations(under).shape == (MAX_JOINT_FRAMES // 2, 2, 4)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(min_value=0.0, max_value=1e12, allow_subnormal=True))
+def test_finding_03_any_frame_time_read_within_bounds_or_refused_at_its_line(ft: float) -> None:
+    text = small(repr(ft))
+    if MIN_FRAME_TIME <= ft <= MAX_FRAME_TIME:
+        assert parse_bvh(text).frame_time == ft
+    else:
+        with pytest.raises(BVHError, match="frame time") as e:
+            parse_bvh(text, strict=False)
+        assert (e.value.line, e.value.column) == (14, 13)
