@@ -42,13 +42,13 @@ FK_BYTES_PER_JOINT_FRAME = 56
 #: Joint-frames computed at a time (frames are independent: the poses are computed a block of frames at a
 #: time, written into the result). The temporaries of one block take at most about 300 bytes a joint-frame
 #: (the pointer-doubling rounds of a deep chain), so ``2**18`` is ~80 MB whatever the size of the clip;
-#: a block holds at least one frame (with :data:`~motive.mocap.bvh_parse.MAX_JOINTS` joints, ~30 MB).
+#: a block holds at least one frame (with :data:`~motive.mocap.bvh_types.MAX_JOINTS` joints, ~30 MB).
 FK_CHUNK_JOINT_FRAMES = 2**18
 
 #: Largest ``frames * joints`` :func:`forward_kinematics` computes by default: 2**23. The memory this takes
 #: is the result, ``FK_BYTES_PER_JOINT_FRAME`` (56) bytes a joint-frame (470 MB), the blocks' temporaries
 #: (:data:`FK_CHUNK_JOINT_FRAMES`, ~80 MB) and the hierarchy's per-joint arrays (the joints are at most
-#: :data:`~motive.mocap.bvh_parse.MAX_JOINTS`, ~2 KB each as read: 200 MB): under 1 GB beside the clip's
+#: :data:`~motive.mocap.bvh_types.MAX_JOINTS`, ~2 KB each as read: 200 MB): under 1 GB beside the clip's
 #: own motion (8 bytes a channel-frame), so the largest accepted clip runs in a 2 GB address space.
 #: A 1 MB file can declare a hierarchy and frames whose product is billions.
 MAX_JOINT_FRAMES = 2**23

@@ -40,8 +40,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .bvh_types import (BVH, CHANNEL_NAMES, MAX_JOINTS, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, _within_limit, check_frame_time,
-                         check_name)
+from .bvh_types import (BVH, CHANNEL_NAMES, MAX_JOINTS, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, _within_limit,
+                         check_frame_time, check_name)
 
 __all__ = ["read_bvh", "parse_bvh", "decode_bvh", "BVHWarning", "MAX_INTEGER_DIGITS"]
 
@@ -56,7 +56,8 @@ class BVHWarning(UserWarning):
     """A BVH file was read leniently (``strict=False``) and something was off."""
 
 
-_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z")  # ASCII digits: float() takes "\u0661"
+# ASCII digits only: float() and int() take "\u0661" (ARABIC-INDIC DIGIT ONE) as 1
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z")
 _INT = re.compile(r"[0-9]+\Z")
 #: A token: a run of anything but ASCII whitespace. Unicode spaces and line breaks (U+0085, U+00A0, U+2028...)
 #: are part of a token, never a separator, so a name is kept or refused as written, never silently cut.
