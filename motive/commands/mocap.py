@@ -154,8 +154,12 @@ def run_export(args: argparse.Namespace) -> int:
     from ._limits import limit_error
     from ._resolve import resolve_movement
 
+    from ..mocap.bvh_types import MAX_FRAME_TIME, MIN_FRAME_TIME
+
     if not args.rate > 0:
         raise CommandError(f"--rate must be > 0, got {args.rate}")
+    # the frame times a BVH may have (checked by movement_to_bvh after the frame count, which names --max-samples)
+    rate_ok = 1.0 / MAX_FRAME_TIME <= args.rate <= 1.0 / MIN_FRAME_TIME
     if not args.scale > 0:
         raise CommandError(f"--scale must be > 0, got {args.scale}")
     if Path(args.name).suffix.lower() == ".bvh":  # a capture: retargeted onto the body, frames as captured
@@ -165,7 +169,7 @@ def run_export(args: argparse.Namespace) -> int:
             r = retarget_bvh(cap, args.skeleton, partial=args.partial)
         except ValueError as exc:
             raise capture_error(src, exc) from exc
-        bvh = trajectory_to_bvh(r.body, r.local, r.frame_time or 1.0 / args.rate, r.root_positions, scale=args.scale)
+        bvh = trajectory_to_bvh(r.body, r.local, cap.frame_time, r.root_positions, scale=args.scale)  # as captured
         label = f"{src.stem} (capture, skeleton {r.skeleton})"
     elif capture_kind(args.name) == "keypoints":  # 3D keypoints: retargeted, at the file's own times
         from ._capture import read_keypoint_file  # noqa: PLC0415
@@ -183,6 +187,12 @@ def run_export(args: argparse.Namespace) -> int:
                                   max_samples=args.max_samples)
         except SampleLimitError as exc:
             raise limit_error(f"{res.name}: {exc.what}", exc, "frames", "give a lower --rate") from None
+        except ValueError:
+            if rate_ok:
+                raise
+            raise CommandError(f"--rate must be from {1.0 / MAX_FRAME_TIME:g} to {1.0 / MIN_FRAME_TIME:g} Hz "
+                               f"(a BVH's frame time is from {MIN_FRAME_TIME:g} to {MAX_FRAME_TIME:g} s), "
+                               f"got {args.rate:g}") from None
         label = f"{res.name} ({res.source})"
     out = Path(args.output)
     if out.parent and not out.parent.exists():

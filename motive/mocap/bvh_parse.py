@@ -10,11 +10,20 @@ What is accepted: keywords in any letter case (``End Site``, ``END SITE``,
 ROOTs; joint names running to the end of the line (``:`` and spaces kept), with
 ``{`` optionally on the name's line; LF, CRLF or lone CR line ends, tabs;
 numbers such as ``.0083333``, ``-.2E1``, ``3e+00``; ``Frames: 0``; leaf joints
-without an End Site. Rejected with a :class:`BVHError` naming file, line and
-column: anything else, including ``nan``/``inf``, numbers beyond
+without an End Site. Tokens are separated by ASCII whitespace only, and
+keywords are matched in ASCII letters only. Rejected with a :class:`BVHError`
+naming file, line and column, strictly and leniently alike: anything else,
+including ``nan``/``inf``, numbers beyond
 :data:`~motive.mocap.bvh_types.VALUE_LIMIT` (``1e12``) in magnitude, control
-characters (NUL, tabs...) in joint names, and a frame count the file's data
-does not back (with no channels, a frame is an empty row and must be there).
+characters (NUL, tabs, U+0085, U+2028...) in joint names, a name that starts or
+ends with a Unicode space (U+00A0...), two joints of the same name (the error
+names both lines), more than :data:`~motive.mocap.bvh_types.MAX_JOINTS`
+(100,000) joints, an integer of more than :data:`MAX_INTEGER_DIGITS` (24) digits,
+a frame time outside :data:`~motive.mocap.bvh_types.MIN_FRAME_TIME` (``1e-4`` s)
+to :data:`~motive.mocap.bvh_types.MAX_FRAME_TIME` (``1e6`` s), and a frame count
+the file's data does not back (with no channels, a frame is an empty row and
+must be there). Nothing is allocated from a number in the file alone: arrays
+are sized by the data that is there.
 """
 
 from __future__ import annotations
@@ -31,18 +40,29 @@ from pathlib import Path
 
 import numpy as np
 
-from .bvh_types import BVH, CHANNEL_NAMES, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, _within_limit, check_name
+from .bvh_types import (BVH, CHANNEL_NAMES, MAX_JOINTS, VALUE_LIMIT, BVHError, BVHJoint, PositionMode, _within_limit,
+                         check_frame_time, check_name)
 
-__all__ = ["read_bvh", "parse_bvh", "decode_bvh", "BVHWarning"]
+__all__ = ["read_bvh", "parse_bvh", "decode_bvh", "BVHWarning", "MAX_INTEGER_DIGITS"]
+
+#: Most digits of an integer field (``Frames:``, ``CHANNELS``), checked on the text before it is converted
+#: (Python's own conversion refuses 4,301 digits with a message naming no file, and takes time quadratic
+#: in the digits): 24, as no file can back 10**24 frames (a yottabyte), so every count a file could hold is
+#: read and then compared with what the file holds (a count is never used to size anything by itself).
+MAX_INTEGER_DIGITS = 24
 
 
 class BVHWarning(UserWarning):
     """A BVH file was read leniently (``strict=False``) and something was off."""
 
 
-_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\Z")
-_INT = re.compile(r"\d+\Z")
-_TOKEN = re.compile(r"\S+")
+# ASCII digits only: float() and int() take "\u0661" (ARABIC-INDIC DIGIT ONE) as 1
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z")
+_INT = re.compile(r"[0-9]+\Z")
+#: A token: a run of anything but ASCII whitespace. Unicode spaces and line breaks (U+0085, U+00A0, U+2028...)
+#: are part of a token, never a separator, so a name is kept or refused as written, never silently cut.
+_TOKEN = re.compile(r"[^ \t\n\r\v\f]+")
+_ASCII_SPACE = " \t\n\r\v\f"
 _CHANNELS = {c.lower(): c for c in CHANNEL_NAMES}
 
 # bytes allowed in the MOTION section
@@ -112,7 +132,7 @@ class _Lexer:
 
     def keyword(self, *words: str) -> _Tok:
         t = self.next(" or ".join(words))
-        if t.text.lower() not in {w.lower() for w in words}:
+        if not t.text.isascii() or t.text.lower() not in {w.lower() for w in words}:
             raise self.error(t, " or ".join(repr(w) for w in words))
         return t
 
@@ -132,6 +152,9 @@ class _Lexer:
         t = self.next(what)
         if not _INT.match(t.text):
             raise self.error(t, what)
+        if len(t.text) > MAX_INTEGER_DIGITS:
+            raise BVHError(f"{what}: {t.text[:20]}... has {len(t.text):,} digits; at most {MAX_INTEGER_DIGITS} "
+                           "are read", source=self.source, line=t.line, column=t.col)
         return int(t.text), t
 
     def name(self, kw: _Tok) -> tuple[str, bool]:
@@ -148,7 +171,7 @@ class _Lexer:
         name = self.text[toks[0].start : toks[-1].end] if toks else ""
         if name.endswith("{") and not brace:
             name, brace = name[:-1].rstrip(), True
-        if not name or any(c in name for c in "{}"):
+        if not name or any(c in name for c in "{}"):  # (a name never starts or ends with ASCII whitespace)
             raise BVHError(
                 f"expected a joint name after {kw.text!r} on the same line, found {name!r}",
                 source=self.source,
@@ -163,14 +186,28 @@ class _Lexer:
                 line=kw.line,
                 column=toks[0].col + bad,
             )
+        for k in (0, len(name) - 1):
+            if name[k].isspace():  # a Unicode space (NBSP, U+3000...): kept, it would make a second 'Hips'
+                raise BVHError(
+                    f"joint name {name[:40]!r} {'starts' if k == 0 else 'ends'} with the space character "
+                    f"U+{ord(name[k]):04X}; names are compared exactly: remove it",
+                    source=self.source,
+                    line=kw.line,
+                    column=toks[0].col + k,
+                )
         return name, brace
 
 
-class _Node:
-    __slots__ = ("name", "parent", "offset", "channels", "end_site", "index")
+def _up(text: str) -> str:
+    """``text`` in upper case if it is ASCII; else as it is (``'motıon'.upper()`` is ``'MOTION'``: no keyword)."""
+    return text.upper() if text.isascii() else text
 
-    def __init__(self, name: str, parent: int) -> None:
-        self.name, self.parent = name, parent
+
+class _Node:
+    __slots__ = ("name", "parent", "offset", "channels", "end_site", "index", "kw")
+
+    def __init__(self, name: str, parent: int, kw: _Tok) -> None:
+        self.name, self.parent, self.kw = name, parent, kw
         self.offset: tuple[float, float, float] | None = None
         self.channels: tuple[str, ...] | None = None
         self.end_site: tuple[float, float, float] | None = None
@@ -181,12 +218,12 @@ def _offset(lx: _Lexer) -> tuple[float, float, float]:
 
 
 def _is_end_site(lx: _Lexer, t: _Tok) -> bool:
-    low = t.text.lower()
+    low = t.text.lower() if t.text.isascii() else t.text
     if low == "endsite":
         return True
     if low == "end":
         s = lx.next("'Site' after 'End'")
-        if s.text.lower() != "site":
+        if not s.text.isascii() or s.text.lower() != "site":
             raise lx.error(s, "'Site' after 'End'")
         return True
     return False
@@ -194,12 +231,24 @@ def _is_end_site(lx: _Lexer, t: _Tok) -> bool:
 
 def _parse_hierarchy(lx: _Lexer) -> list[_Node]:
     first = lx.next("'HIERARCHY'")
-    if first.text.lstrip("\ufeff").upper() != "HIERARCHY":
+    if _up(first.text.lstrip("\ufeff")) != "HIERARCHY":
         raise lx.error(first, "'HIERARCHY' at the start of the file")
     nodes: list[_Node] = []
+    first_of: dict[str, _Node] = {}
+
+    def unique(node: _Node) -> None:
+        if len(nodes) >= MAX_JOINTS:
+            raise BVHError(f"joint {len(nodes) + 1:,}: a hierarchy has at most {MAX_JOINTS:,} joints (MAX_JOINTS; "
+                           "real skeletons have a few hundred)", source=lx.source, line=node.kw.line, column=node.kw.col)
+        other = first_of.setdefault(node.name, node)
+        if other is not node:
+            raise BVHError(f"joint name {node.name[:40]!r} is used twice: here and on line {other.kw.line}; "
+                           "joint names must be unique (rename one)", source=lx.source, line=node.kw.line,
+                           column=node.kw.col)
+
     while True:
         t = lx.next("'ROOT' or 'MOTION'")
-        up = t.text.upper()
+        up = _up(t.text)
         if up == "MOTION":
             if not nodes:
                 raise lx.error(t, "'ROOT' (a hierarchy needs at least one joint)")
@@ -209,13 +258,14 @@ def _parse_hierarchy(lx: _Lexer) -> list[_Node]:
         name, brace = lx.name(t)
         if not brace:
             lx.keyword("{")
-        stack: list[_Node] = [_Node(name, -1)]
+        stack: list[_Node] = [_Node(name, -1, t)]
+        unique(stack[0])
         nodes.append(stack[0])
         stack[0].index = len(nodes) - 1
         while stack:
             node = stack[-1]
             t = lx.next("OFFSET, CHANNELS, JOINT, End Site or '}'")
-            up = t.text.upper()
+            up = _up(t.text)
             if up == "OFFSET":
                 if node.offset is not None:
                     raise lx.error(t, "one OFFSET per joint")
@@ -242,7 +292,8 @@ def _parse_hierarchy(lx: _Lexer) -> list[_Node]:
                 name, brace = lx.name(t)
                 if not brace:
                     lx.keyword("{")
-                child = _Node(name, node.index)
+                child = _Node(name, node.index, t)
+                unique(child)
                 nodes.append(child)
                 child.index = len(nodes) - 1
                 stack.append(child)
@@ -264,7 +315,7 @@ def _parse_hierarchy(lx: _Lexer) -> list[_Node]:
 def _motion_header(lx: _Lexer) -> tuple[int, _Tok, float, int]:
     """Parse ``Frames: N`` and ``Frame Time: T``; return N, its token, T, end offset."""
     t = lx.next("'Frames:'")
-    low = t.text.lower()
+    low = t.text.lower() if t.text.isascii() else t.text
     if low == "frames":
         lx.keyword(":")
     elif low != "frames:":
@@ -272,15 +323,16 @@ def _motion_header(lx: _Lexer) -> tuple[int, _Tok, float, int]:
     n, nt = lx.integer("the number of frames (an integer >= 0)")
     lx.keyword("Frame")
     t = lx.next("'Time:'")
-    low = t.text.lower()
+    low = t.text.lower() if t.text.isascii() else t.text
     if low == "time":
         lx.keyword(":")
     elif low != "time:":
         raise lx.error(t, "'Time:' after 'Frame'")
     ft_tok = lx.peek()
     ft = lx.number("the frame time in seconds")
-    if ft < 0:
-        raise lx.error(ft_tok, "a frame time >= 0")  # type: ignore[arg-type]
+    why = check_frame_time(ft)  # strict or lenient: a clock that collapses or overflows is no reading
+    if why is not None:
+        raise BVHError(why, source=lx.source, line=ft_tok.line, column=ft_tok.col)  # type: ignore[union-attr]
     return n, nt, ft, ft_tok.end  # type: ignore[union-attr]
 
 
@@ -290,22 +342,52 @@ def _locate(text: str, pos: int) -> tuple[int, int]:
     return line, col
 
 
-def _fast_motion(body: str | BinaryIO, n_frames: int, n_ch: int, size: int, *, check: bool = True) -> np.ndarray | None:
+#: The bytes numpy's reader may see in the fast path: those of :data:`_ALLOWED` and CR (of CRLF; a lone CR
+#: is an error to numpy). Its own idea of a separator is wider (U+0085, U+00A0, \x1c-\x1f split values for
+#: it): any other byte sends the rows to the token reader, which refuses it with line and column.
+_FAST_BYTES = bytes(np.flatnonzero(_ALLOWED).tolist()) + b"\r"
+#: The first run of bytes that is not ASCII whitespace (a value of the first row).
+_FIRST_VALUES = re.compile(rb"[^ \t\n\r\v\f]+")
+
+
+def _first_row_fits(data: bytes, n_ch: int) -> bool:
+    """Whether the first line holding values holds exactly ``n_ch`` of them (at most ``n_ch + 1`` are looked at).
+
+    numpy's reader sizes its buffer as that line's column count times ``max_rows``: 3,000 frames on one
+    line of a 469 KB file asked it for 4 GiB. Only lines of ``n_ch`` values may reach it.
+    """
+    m = _FIRST_VALUES.search(data)
+    if m is None:
+        return False
+    end = data.find(b"\n", m.start())
+    end = len(data) if end < 0 else end
+    count = 0
+    for _ in _FIRST_VALUES.finditer(data, m.start(), end):
+        count += 1
+        if count > n_ch:
+            return False
+    return count == n_ch
+
+
+def _fast_motion(body: bytes, n_frames: int, n_ch: int, *, check: bool = True) -> np.ndarray | None:
     """One row of ``n_ch`` finite numbers per line, ``n_frames`` rows: numpy's C reader.
 
-    ``body`` is the text after the Frame Time value, or a binary file at
-    that place, ``size`` characters or bytes long. Returns None for anything
-    else; the token-stream reader then parses the data (wrapped rows) or
-    reports exactly where and what is wrong. ``check=False`` leaves the
-    finite-and-in-range test to the caller (:class:`BVH` makes it).
+    ``body`` is the file's bytes after the Frame Time value. Returns None for
+    anything else; the token-stream reader then parses the data (wrapped
+    rows) or reports exactly where and what is wrong. ``check=False`` leaves the
+    finite-and-in-range test to the caller (:class:`BVH` makes it). Nothing is
+    allocated from a number in the file: numpy's buffer, ``n_frames + 1`` rows
+    of ``n_ch`` values, is at most four times the bytes that back it.
     """
     # a row takes at least 2 * n_ch characters (a digit and a space or line break per value), so
     # the file cannot back more frames than that; numpy allocates max_rows rows up front
-    if n_frames == 0 or n_ch == 0 or n_frames * 2 * n_ch > size + 1:
+    if n_frames == 0 or n_ch == 0 or n_frames * 2 * n_ch > len(body) + 1:
+        return None
+    if body.translate(None, _FAST_BYTES) or not _first_row_fits(body, n_ch):
         return None
     try:
         # bytes: numpy's reader splits the lines itself, in C
-        data = io.BytesIO(body.encode("ascii")) if isinstance(body, str) else body
+        data = io.BytesIO(body)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             # one row more than declared: a longer file shows, and no array grows while reading
@@ -322,14 +404,14 @@ def _parse_motion(
     text: str, start: int, n_frames: int, n_ch: int, frames_tok: _Tok, source: str, strict: bool
 ) -> np.ndarray:
     body = text[start:]
-    fast = _fast_motion(body, n_frames, n_ch, len(body))
-    if fast is not None:
-        return fast
     try:
         raw = body.encode("ascii")
     except UnicodeEncodeError as e:
         line, col = _locate(text, start + e.start)
         raise BVHError("non-ASCII character in MOTION data; expected numbers", source=source, line=line, column=col) from None
+    fast = _fast_motion(raw, n_frames, n_ch)
+    if fast is not None:
+        return fast
     b = np.frombuffer(raw, dtype=np.uint8)
     bad = np.flatnonzero(~_ALLOWED[b])
     if bad.size:
@@ -341,25 +423,44 @@ def _parse_motion(
         tok = _TOKEN.match(text, start + tstart)
         found = tok.group()[:40] if tok else body[k]
         raise BVHError(f"found {found!r} in MOTION data; expected a number", source=source, line=line, column=col)
+    del bad
     space = _SPACE[b]
-    starts = np.flatnonzero(~space & np.r_[True, space[:-1]]) if b.size else np.zeros(0, np.int64)
-    tokens = body.split()
-    n_tok = len(tokens)
-    assert n_tok == starts.size
-    try:
-        values = np.array(tokens, dtype=np.float64)
-    except ValueError:
-        for k, tk in enumerate(tokens):
-            if not _NUMBER.match(tk):
-                line, col = _locate(text, start + int(starts[k]))
-                raise BVHError(f"found {tk[:40]!r} in MOTION data; expected a number", source=source, line=line, column=col) from None
-        raise  # pragma: no cover
+    if b.size:
+        first = ~space
+        first[1:] &= space[:-1]
+        starts = np.flatnonzero(first)
+        del first
+    else:
+        starts = np.zeros(0, np.int64)
+    del space
+    n_tok = int(starts.size)
+
+    def token(k: int) -> str:
+        m = _TOKEN.match(body, int(starts[k]))
+        return m.group() if m else ""  # pragma: no cover - a start is a token's first character
+
+    # the values, converted a chunk of tokens at a time: a list of every token as a Python string costs
+    # some 60 bytes a value (1.6 GB for a 50 MB file); a chunk's list is a few MB
+    values = np.empty(n_tok)
+    for k0 in range(0, n_tok, _CHUNK_TOKENS):
+        k1 = min(k0 + _CHUNK_TOKENS, n_tok)
+        piece = body[int(starts[k0]): int(starts[k1]) if k1 < n_tok else len(body)].split()
+        try:
+            values[k0:k1] = np.array(piece, dtype=np.float64)
+        except ValueError:
+            for k, tk in enumerate(piece, k0):
+                if not _NUMBER.match(tk):
+                    line, col = _locate(text, start + int(starts[k]))
+                    raise BVHError(f"found {tk[:40]!r} in MOTION data; expected a number", source=source, line=line,
+                                   column=col) from None
+            raise  # pragma: no cover
     bad = ~(np.abs(values) <= VALUE_LIMIT)
     if bad.any():
         k = int(np.flatnonzero(bad)[0])
         line, col = _locate(text, start + int(starts[k]))
         why = "is not finite" if not np.isfinite(values[k]) else f"is out of range (magnitude at most {VALUE_LIMIT:g})"
-        raise BVHError(f"value {tokens[k][:40]!r} {why}", source=source, line=line, column=col)
+        raise BVHError(f"value {token(k)[:40]!r} {why}", source=source, line=line, column=col)
+    del bad
 
     def where(k: int) -> tuple[int, int]:
         return _locate(text, start + int(starts[k])) if k < n_tok else (text.count("\n") + 1, None)  # type: ignore[return-value]
@@ -404,10 +505,11 @@ def _parse_motion(
     values = values[: frames * n_ch]
     if frames > 1 and n_ch > 0:
         # every frame must start on a new line: a short row cannot shift the rest unnoticed
-        nl_before = np.cumsum(b == 10)
+        # (line breaks counted by searching their offsets: a running count per byte would be 8 bytes a byte)
+        breaks = np.flatnonzero(b == 10)
         row_starts = starts[n_ch : frames * n_ch : n_ch]
         prev_ends = starts[n_ch - 1 : frames * n_ch - 1 : n_ch]
-        same_line = nl_before[row_starts] == nl_before[prev_ends]
+        same_line = np.searchsorted(breaks, row_starts) == np.searchsorted(breaks, prev_ends)
         if np.any(same_line):
             k = int(np.flatnonzero(same_line)[0])
             line, col = _locate(text, start + int(row_starts[k]))
@@ -416,6 +518,11 @@ def _parse_motion(
                 raise BVHError(msg, source=source, line=line, column=col)
             warnings.warn(f"{source}:{line}:{col}: {msg}; read as one stream of values", BVHWarning, stacklevel=4)
     return values.reshape(frames, n_ch)
+
+
+#: Tokens of MOTION data converted to numbers at a time by the token reader (a list of that many strings
+#: is a few MB).
+_CHUNK_TOKENS = 1 << 16
 
 
 def parse_bvh(
@@ -454,7 +561,9 @@ def parse_bvh(
     Raises
     ------
     BVHError
-        On malformed input, naming line, column and what was expected.
+        On malformed input, naming line, column and what was expected (see the
+        module docs): among others, duplicate joint names (with the line of the
+        first), and a frame time outside ``1e-4`` to ``1e6`` s, whatever ``strict``.
     """
     if not isinstance(text, str):
         raise TypeError(f"parse_bvh expects str, got {type(text).__name__}")
@@ -494,8 +603,9 @@ def read_bvh(
     Bytes that are not valid ``encoding`` fall back to Latin-1 (names only;
     numbers are ASCII). Lengths are in the file's unit times ``scale``.
 
-    The header is read first and the rows of numbers are handed to numpy's
-    reader straight from the file; a file that is not one row of ``C``
+    Joint names must be unique and the frame time from ``1e-4`` to ``1e6`` s, as
+    for :func:`parse_bvh` (strict or not). The header is read first and the rows
+    of numbers are handed to numpy's reader; a file that is not one row of ``C``
     finite numbers per frame, ``F`` rows (or whose header is not in the first
     64 KiB) is then read whole and parsed as :func:`parse_bvh` does, with
     the same result and the same errors.
@@ -541,13 +651,15 @@ def _read_rows(fh: BinaryIO, source: str, encoding: str, position_mode: Position
         n_frames, _, frame_time, end = _motion_header(lx)
     except BVHError:
         return None
-    if end >= len(text) or not text[end].isspace():  # the frame time may go on after the bytes read
+    if end >= len(text) or text[end] not in _ASCII_SPACE:  # the frame time may go on after the bytes read
         return None
     # the byte offset of the rows (a byte-order mark that decoding dropped counts: encode puts it back)
     start = len(text[:end].encode(encoding))
+    n_ch = sum(len(j.channels) for j in joints)
+    if n_frames == 0 or n_ch == 0 or n_frames * 2 * n_ch > os.fstat(fh.fileno()).st_size - start + 1:
+        return None  # (what _fast_motion would say, before the rows are read)
     fh.seek(start)
-    motion = _fast_motion(fh, n_frames, sum(len(j.channels) for j in joints), os.fstat(fh.fileno()).st_size - start,
-                          check=False)
+    motion = _fast_motion(fh.read(), n_frames, n_ch, check=False)
     if motion is None:
         return None
     try:
@@ -563,7 +675,7 @@ _HIERARCHIES: dict[str, tuple[BVHJoint, ...]] = {}
 _HIERARCHIES_KEPT = 16
 _HIERARCHIES_LOCK = threading.Lock()
 #: The first MOTION word (a joint may be named so: then the text up to it was never a key, see below).
-_MOTION_WORD = re.compile(r"(?<!\S)MOTION(?!\S)", re.IGNORECASE)
+_MOTION_WORD = re.compile(r"(?<![^ \t\n\r\v\f])MOTION(?![^ \t\n\r\v\f])", re.IGNORECASE | re.ASCII)
 
 
 def _cached_hierarchy(text: str, source: str,
