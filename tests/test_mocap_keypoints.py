@@ -26,7 +26,7 @@ from motive.mocap import (
     read_keypoints,
     retarget_bvh,
 )
-from motive.mocap.keypoints import MAX_JOINT_FRAMES, MIN_FRAME_TIME, MSR_ORDER
+from motive.mocap.keypoints import MAX_POINT_FRAMES, MIN_FRAME_TIME, MSR_ORDER
 from motive.resources import LIBRARY_DIR
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -337,8 +337,8 @@ def test_finding_issue23_min_frame_time_1e_4_accepted_below_refused(tmp_path) ->
 
 
 def test_max_joint_frames_at_the_limit_accepted_over_refused(tmp_path) -> None:
-    assert MAX_JOINT_FRAMES == 2_000_000
-    frames = MAX_JOINT_FRAMES // 20
+    assert MAX_POINT_FRAMES == 2_000_000
+    frames = MAX_POINT_FRAMES // 20
     pts = np.tile(kinect_points()[:1], (frames, 1, 1))
     np.save(tmp_path / "at.npy", pts)
     kp = read_keypoint_positions(tmp_path / "at.npy", rate=30)
@@ -348,14 +348,14 @@ def test_max_joint_frames_at_the_limit_accepted_over_refused(tmp_path) -> None:
     head = tmp_path / "over.npy"
     with open(head, "wb") as fh:
         np.lib.format.write_array_header_1_0(fh, {"descr": "<f8", "fortran_order": False, "shape": (frames + 1, 20, 3)})
-    with pytest.raises(KeypointError, match="MAX_JOINT_FRAMES"):
+    with pytest.raises(KeypointError, match="MAX_POINT_FRAMES"):
         read_keypoint_positions(head)
 
 
 def test_resampled_grid_over_the_limit_refused(tmp_path) -> None:
     pts = kinect_points()[:4]
     f = write_csv(tmp_path / "far.csv", pts, times=np.array([0.0, 1e-3, 2e-3, 1e5]), time_name="time", scale=1.0)
-    with pytest.raises(KeypointError, match="MAX_JOINT_FRAMES"):
+    with pytest.raises(KeypointError, match="MAX_POINT_FRAMES"):
         read_keypoint_positions(f)
 
 

@@ -366,11 +366,9 @@ def test_finding_11_bounded_int_accepts_exactly_its_range(n, low, width):
             read(str(n))
 
 
-#: The integer options still read with a bare ``int``: each in a file another engineer owns, to be
-#: switched to :func:`motive.commands._limits.bounded_int` there. None may be added.
-UNBOUNDED_ELSEWHERE = {
-    ("import", "--max-steps"),  # motive/commands/mocap.py
-}
+#: The integer options still read with a bare ``int``: none; every one takes
+#: :func:`motive.commands._limits.bounded_int`, and none may be added.
+UNBOUNDED_ELSEWHERE: set[tuple[str, ...]] = set()
 
 
 def _parsers(parser: argparse.ArgumentParser, path=()):

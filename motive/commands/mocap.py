@@ -10,7 +10,7 @@ from typing import Any
 from ..cli import CommandError, emit
 from ._capture import add_capture_arguments, capture_error, capture_kind, rate_of, read_capture
 from ._dbopts import db_options, open_library
-from ._limits import add_max_samples
+from ._limits import add_max_samples, bounded_int
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -23,7 +23,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                    help="a .bvh capture or a 3D keypoint file (.csv, .txt, .npy, .npz)")
     add_capture_arguments(p, "")
     p.add_argument("--tolerance", type=float, default=5.0, metavar="DEG", help="RMS error per joint to fit within (default 5)")
-    p.add_argument("--max-steps", type=int, default=None, metavar="N", help="at most N simple movements per joint")
+    p.add_argument("--max-steps", type=bounded_int(1), default=None, metavar="N", help="at most N simple movements per joint")
     p.add_argument("--min-duration", type=float, default=0.0, metavar="S", help="shortest simple movement, seconds")
     p.add_argument("--keep-facing", action="store_true", help="do not turn the capture to face +z")
     p.add_argument("--name", default=None, help="movement name (with several files: a prefix); default the file's stem")

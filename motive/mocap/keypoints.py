@@ -82,23 +82,20 @@ from numpy.typing import NDArray
 from ..body import MAX_LENGTH, Body, default_body
 from ..kinematics import Trajectory, forward_kinematics
 from ..movement import SuperMovement
+from .bvh_types import MIN_FRAME_TIME  # the smallest time step of any capture, BVH or keypoints
 from .presets import KEYPOINT_PRESETS, KeypointPreset, SkeletonMapping, mapping_from_dict
 from .retarget import IncompleteMappingError, Retargeted, required_joints, retarget_positions
 
 __all__ = ["KeypointError", "KeypointWarning", "KeypointTrajectory", "Keypoints", "read_keypoints",
            "read_keypoint_positions", "keypoint_kind", "trajectory_from_keypoints", "KEYPOINT_SUFFIXES",
-           "LAYOUTS", "MIN_FRAME_TIME", "MAX_JOINT_FRAMES", "MAX_COORDINATE"]
+           "LAYOUTS", "MIN_FRAME_TIME", "MAX_POINT_FRAMES", "MAX_COORDINATE"]
 
 Array = NDArray[np.float64]
-
-#: Smallest time step accepted, seconds (1e-4 s: above 10 kHz no body capture samples; a smaller step is a
-#: unit mistake or a corrupt time column). The BVH reader's minimum frame time has the same meaning.
-MIN_FRAME_TIME = 1e-4
 
 #: Most frames x points a file may hold, before and after resampling (2,000,000: 100,000 frames of a
 #: 20-point Kinect skeleton, 1.9 hours at 15 Hz; about 50 MB of positions and 200 MB at the peak of
 #: retargeting onto the 20-joint default body), so memory stays bounded whatever the file or ``rate`` says.
-MAX_JOINT_FRAMES = 2_000_000
+MAX_POINT_FRAMES = 2_000_000
 
 #: Largest coordinate or time magnitude accepted (10^6, as :data:`motive.body.MAX_LENGTH`: metres or seconds).
 MAX_COORDINATE = MAX_LENGTH
@@ -311,8 +308,8 @@ class _Raw:
 
 
 def _check_cells(path: Path, n: int) -> None:
-    if n > MAX_JOINT_FRAMES:
-        raise KeypointError(f"{path}: more than {MAX_JOINT_FRAMES:,} frames x points (MAX_JOINT_FRAMES); "
+    if n > MAX_POINT_FRAMES:
+        raise KeypointError(f"{path}: more than {MAX_POINT_FRAMES:,} frames x points (MAX_POINT_FRAMES); "
                             "split the recording")
 
 
