@@ -7,19 +7,27 @@ nesting, odd strings, inserted bytes) and reads it through the public API:
 * ``library``: :func:`motive.notation.read_paths` on the file (references to
   the other shipped files count as known), then every closed movement it
   defines is sampled on its body, every class is built for the classifier,
-  and the entries are written back and read again (the same entries);
+  and the entries are written back and read again (the same entries); then
+  the file is loaded into an SQLite library that holds the shipped one (as
+  ``motive db load``): a refused load must leave every row as it was, and
+  the classifier must build from the library either way (``--no-store``
+  skips this);
 * ``bvh``: :func:`motive.mocap.read_bvh` (strict or lenient), then
-  :func:`motive.mocap.forward_kinematics`.
+  :func:`motive.mocap.forward_kinematics`; a short clip that maps onto the
+  default body is retargeted and classified, as ``motive classify FILE.bvh``;
+* ``keypoints``: :func:`motive.mocap.read_keypoints` on a mutated Kinect CSV,
+  a whitespace table or a ``.npy`` array (and the first frames of MSR
+  Action3D and UTKinect clips when the data is there), then classified.
 
 A case passes when it ends in a motive error (NotationError, MovementError,
-BodyError, BVHError) whose problems name the file, or in a correct result
+BodyError, BVHError, KeypointError) whose problems name the file, or in a correct result
 (finite positions, an exact round trip), within 2 s and 1 GB (peak traced
 by ``tracemalloc``). Anything else is a finding: its input is saved to
 ``--out`` so it can be replayed with ``--replay FILE``.
 
 Usage::
 
-    python scripts/fuzz.py --cases 5000 --seed 1 --kind all
+    python scripts/fuzz.py --cases 5000 --seed 1 --kind all   # library|bvh|keypoints|all
     python scripts/fuzz.py --replay fuzz-findings/library-17.toml
 
 Times are wall clock and noisy on a loaded machine; the report prints the
@@ -170,6 +178,28 @@ def _apply(op: str, data: bytes, draw: Callable[[int, int], int], kind: str) -> 
                     return data[: m.start()] + new + data[m.end():]
                 new = b"n" * size if draw(0, 1) else b'"n' + odd.encode() + b'm"'
                 return data[: m.start(2)] + new + data[m.end(2):]
+    if op == "frame_time" and kind == "keypoints":  # a time cell made equal to, before or just after the last
+        rows = data.split(b"\n")
+        timed = [i for i, r in enumerate(rows[1:], 1) if r[:1].isdigit() and b"," in r]
+        if len(timed) > 1:
+            k = timed[draw(1, len(timed) - 1)]
+            prev = float(rows[k - 1].split(b",")[0]) if rows[k - 1][:1].isdigit() else 0.0
+            new = (prev, prev - 1.0, prev + 1e-9, prev + 1e-4, -prev, 1e308, float("nan"))[draw(0, 6)]
+            rows[k] = repr(new).encode() + rows[k][rows[k].find(b","):]
+            return b"\n".join(rows)
+    if op == "one_line" and kind == "keypoints":  # rows (from a random one on) joined onto one line
+        rows = data.split(b"\n")
+        if len(rows) > 2:
+            k = draw(1, len(rows) - 1)
+            return b"\n".join(rows[:k]) + b"\n" + b" ".join(rows[k:])
+    if op == "long_name" and kind == "keypoints":  # a header's column name made long or odd
+        head, sep, rest = data.partition(b"\n")
+        cols = head.split(b",")
+        if sep and len(cols) > 1:
+            c = draw(0, len(cols) - 1)
+            odd = ODD_NAME_CHARS[draw(0, len(ODD_NAME_CHARS) - 1)].encode().decode("unicode_escape").encode("utf-8", "surrogatepass")
+            cols[c] = (b"X" * NAME_LENGTHS[draw(0, len(NAME_LENGTHS) - 1)]) if draw(0, 1) else cols[c][:-1] + odd + cols[c][-1:]
+            return b",".join(cols) + sep + rest
     if op == "key" and kind == "bvh":
         if draw(0, 2) == 0:  # a frame count the data does not back
             count = (b"0", b"1000000000000", b"200000000", b"99999999999999999999", b"-1", b"1e308")[draw(0, 5)]
@@ -190,10 +220,12 @@ class Finding(Exception):
 
 @dataclass
 class Library:
-    """The shipped library files: seeds, and the names each file may refer to."""
+    """The shipped library files: seeds, and the names each file may refer to; ``store``, an SQLite library
+    holding them that mutated files are loaded into (``None``: no store step)."""
 
     files: dict[str, bytes]
     known: dict[str, set[str]]
+    store: object = None
 
     @classmethod
     def load(cls) -> "Library":
@@ -248,6 +280,42 @@ def check_library(data: bytes, path: Path, lib: Library) -> str:
     back = read_text(text, "<written>", check_refs=False)
     if [e.to_dict() for e in back.entries] != [e.to_dict() for e in entries]:
         raise Finding("written entries read back different")
+    if lib.store is not None:
+        outcome += ", " + _load_into_store(path, lib.store)
+    return outcome
+
+
+def _dump(store) -> list[str]:
+    """Every row of an SQLite library, as SQL text (what a refused load must leave unchanged)."""
+    import sqlite3  # noqa: PLC0415
+
+    con = sqlite3.connect(store.url.split("///", 1)[1])
+    try:
+        return list(con.iterdump())
+    finally:
+        con.close()
+
+
+def _load_into_store(path: Path, store) -> str:
+    """``db load`` of one file: all or nothing, and the classifier still builds from the library."""
+    from motive.recognition import Recogniser  # noqa: PLC0415
+    from motive.recognition.classes import load_classes  # noqa: PLC0415
+    from motive.store import LibraryError  # noqa: PLC0415
+
+    before = _dump(store)
+    try:
+        store.load([path])
+        outcome = "stored"
+    except (NotationError, LibraryError) as exc:
+        if str(path) not in str(exc):
+            raise Finding(f"refused load does not name the file: {str(exc)[:200]!r}") from exc
+        if _dump(store) != before:
+            raise Finding("a refused load changed the database")
+        outcome = "store refused"
+    try:
+        Recogniser(load_classes(store))
+    except (NotationError, LibraryError) as exc:
+        raise Finding(f"classes of the library no longer build after the load: {str(exc)[:200]}") from exc
     return outcome
 
 
@@ -317,8 +385,66 @@ def _recognise_bvh(bvh, path: Path) -> str:
     return "classified"
 
 
+def check_keypoints(data: bytes, path: Path) -> str:
+    """Read one mutated keypoint file and classify it; returns the outcome, raises :class:`Finding`."""
+    from motive import classify  # noqa: PLC0415
+    from motive.mocap.keypoints import KeypointError, read_keypoints  # noqa: PLC0415
+
+    path.write_bytes(data)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # lost frames and resampling warn; the outcome is what counts
+        try:
+            tr = read_keypoints(path)
+        except KeypointError as exc:
+            msg = str(exc)
+            if not msg.startswith(str(path)) or "\n" in msg:
+                raise Finding(f"KeypointError not one line naming the file: {msg[:200]!r}") from exc
+            return "KeypointError"
+        if not (np.all(np.isfinite(tr.positions)) and np.all(np.isfinite(tr.local))):
+            raise Finding("non-finite positions or orientations from a keypoint file")
+        if len(tr.times) > 1 and not np.all(np.diff(tr.times) > 0):
+            raise Finding("times that do not increase")
+        if len(tr.times) > RECOGNISE_FRAMES:
+            return "read"
+        try:
+            classify(tr, explain=False)
+        except (MovementError, BodyError) as exc:
+            raise Finding(f"classify: {type(exc).__name__}: {exc}") from exc
+    return "classified"
+
+
 # ---------------------------------------------------------------------------
 # seeds
+
+
+def keypoint_seeds() -> dict[str, bytes]:
+    """Small valid keypoint files: a Kinect v1 CSV (times in ms), the same points as a whitespace table and as
+    ``.npy``, and the first frames of an MSR Action3D and a UTKinect clip when the data is there."""
+    import io  # noqa: PLC0415
+
+    from motive import axis, linear, quat, sample, simple, super_movement  # noqa: PLC0415
+    from motive.mocap.presets import KEYPOINT_PRESETS  # noqa: PLC0415
+
+    k1 = KEYPOINT_PRESETS["kinect-v1"]
+    body = default_body()
+    joint_of = {v[0]: k for k, v in k1.mapping.joints.items()}
+    mv = super_movement({"right_shoulder": [simple(quat(2.8, axis(-1, 0, 0)), linear(), 1.0)],
+                         "left_elbow": [simple(quat(1.2, axis(-1, 0, 0)), linear(), 0.8)]})
+    times = np.arange(0.0, 1.5, 1 / 15)
+    pos = sample(mv, body, times).positions
+    pts = pos[:, [body.index(joint_of[n]) if n in joint_of else 0 for n in k1.names]]
+    head = ",".join(["Timestamp"] + [f"{n}{a}" for n in k1.names for a in "XYZ"])
+    rows = [",".join([f"{t * 1000:.1f}", *(f"{x:.4f}" for x in p.ravel())]) for t, p in zip(times, pts)]
+    buf = io.BytesIO()
+    np.save(buf, pts, allow_pickle=False)
+    seeds = {"kinect.csv": ("\n".join([head, *rows]) + "\n").encode(),
+             "rows.txt": ("# layout: rows\n" + "\n".join(" ".join(f"{x:.4f}" for x in p.ravel()) for p in pts) + "\n").encode(),
+             "kinect.npy": buf.getvalue()}
+    for folder, pattern, lines in (("msr-action3d", "a01_s01_e01_skeleton3D.txt", 20 * 30), ("utkinect", "joints_s01_e01.txt", 30)):
+        f = DATA / folder / pattern
+        if f.exists():
+            seeds[f"{folder}.txt"] = b"\n".join(f.read_bytes().splitlines()[:lines]) + b"\n"
+    return seeds
 
 
 def bvh_seeds() -> dict[str, bytes]:
@@ -382,13 +508,15 @@ class Report:
 def run_case(kind: str, name: str, data: bytes, ops: list[str], tmp: Path, lib: Library | None, strict: bool,
              report: Report, trace: bool) -> bytes | None:
     """Run and record one case; returns its input when it is a finding."""
-    path = tmp / (("case.toml" if kind == "library" else "case.bvh"))
+    path = tmp / ("case" + _suffix(kind, name))
     if trace:
         tracemalloc.start()
     t0 = time.perf_counter()
     try:
         if kind == "library":
             outcome = check_library(data, path, lib)  # type: ignore[arg-type]
+        elif kind == "keypoints":
+            outcome = check_keypoints(data, path)
         else:
             outcome = check_bvh(data, path, strict)
         problem = ""
@@ -414,14 +542,22 @@ def run_case(kind: str, name: str, data: bytes, ops: list[str], tmp: Path, lib: 
     return None
 
 
+def _suffix(kind: str, name: str) -> str:
+    """The file suffix a case of ``kind`` made from seed ``name`` is written with."""
+    return {"library": ".toml", "bvh": ".bvh"}.get(kind) or Path(name).suffix
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--cases", type=int, default=2000, help="number of cases (default 2000)")
     ap.add_argument("--seed", type=int, default=0, help="random seed (default 0); the same seed gives the same cases")
-    ap.add_argument("--kind", choices=("library", "bvh", "all"), default="all", help="what to fuzz (default all: alternate)")
+    ap.add_argument("--kind", choices=("library", "bvh", "keypoints", "all"), default="all",
+                    help="what to fuzz (default all: take turns)")
     ap.add_argument("--out", type=Path, default=Path("fuzz-findings"), help="folder for the inputs of findings (default fuzz-findings/)")
     ap.add_argument("--no-memory", action="store_true", help="do not trace memory (faster; no 1 GB check)")
-    ap.add_argument("--replay", type=Path, default=None, help="run one saved input (.toml or .bvh) and print its outcome")
+    ap.add_argument("--no-store", action="store_true", help="do not load library cases into an SQLite library")
+    ap.add_argument("--replay", type=Path, default=None,
+                    help="run one saved input (.toml, .bvh, or a keypoint .csv/.txt/.npy) and print its outcome")
     ap.add_argument("--address-limit", type=int, default=3072, metavar="MiB",
                     help="cap this process's address space (default 3072 MiB), so that a case that allocates far "
                          "beyond the 1 GB limit fails with MemoryError (reported) instead of exhausting the machine; 0: no cap")
@@ -437,27 +573,38 @@ def main(argv: list[str] | None = None) -> int:
     from tqdm import tqdm  # noqa: PLC0415
 
     lib = Library.load()
+    store_dir = tempfile.TemporaryDirectory(prefix="motive-fuzz-store-")
+    if not args.no_store and args.kind in ("library", "all"):
+        from motive.store import Library as Store  # noqa: PLC0415
+
+        lib.store = Store(f"sqlite:///{Path(store_dir.name) / 'library.db'}", create=True)
+        lib.store.load([LIBRARY])  # type: ignore[attr-defined]
+    from motive.recognition import default_recogniser  # noqa: PLC0415 - built once here, not in the first case's time
+
+    default_recogniser()
     bseeds = bvh_seeds()
+    kseeds = keypoint_seeds()
     report = Report()
     with tempfile.TemporaryDirectory(prefix="motive-fuzz-") as td:
         tmp = Path(td)
         if args.replay is not None:
-            kind = "bvh" if args.replay.suffix.lower() == ".bvh" else "library"
+            suffix = args.replay.suffix.lower()
+            kind = {".bvh": "bvh", ".toml": "library"}.get(suffix, "keypoints")
             run_case(kind, args.replay.name, args.replay.read_bytes(), ["replay"], tmp, lib, True, report, not args.no_memory)
             print(report.outcomes.most_common(1)[0][0], *(f[3] for f in report.findings))
             return 1 if report.findings else 0
         rng = random.Random(args.seed)
-        kinds = ("library", "bvh") if args.kind == "all" else (args.kind,)
+        kinds = ("library", "bvh", "keypoints") if args.kind == "all" else (args.kind,)
         t0 = time.perf_counter()
         for i in tqdm(range(args.cases), desc="fuzz", unit="case", file=sys.stderr):
             kind = kinds[i % len(kinds)]
-            seeds = lib.files if kind == "library" else bseeds
+            seeds = {"library": lib.files, "bvh": bseeds, "keypoints": kseeds}[kind]
             name = sorted(seeds)[rng.randrange(len(seeds))]
             data, ops = mutate(seeds[name], rng.randint, kind)
             bad = run_case(kind, name, data, ops, tmp, lib, rng.random() < 0.7, report, not args.no_memory)
             if bad is not None:
                 args.out.mkdir(parents=True, exist_ok=True)
-                (args.out / f"{kind}-{i}{'.toml' if kind == 'library' else '.bvh'}").write_bytes(bad)
+                (args.out / f"{kind}-{i}{_suffix(kind, name)}").write_bytes(bad)
         wall = time.perf_counter() - t0
     print(f"\n{report.cases} cases in {wall:.0f} s (seed {args.seed}, kind {args.kind}); outcomes:")
     for k, v in sorted(report.outcomes.items()):

@@ -69,6 +69,7 @@ import json
 import math
 import os
 import re
+import tokenize
 import tomllib
 import warnings
 import zipfile
@@ -530,7 +531,8 @@ def _npy_header(path: Path, fh) -> tuple[tuple[int, ...], np.dtype]:  # type: ig
     try:
         version = fmt.read_magic(fh)
         shape, _, dtype = fmt.read_array_header_1_0(fh) if version == (1, 0) else fmt.read_array_header_2_0(fh)
-    except (ValueError, OSError, EOFError, SyntaxError, TypeError) as exc:
+    except (ValueError, OSError, EOFError, SyntaxError, TypeError, RecursionError, tokenize.TokenError) as exc:
+        # numpy reads an old-style header with the tokenize module: a cut header ends in its TokenError
         raise KeypointError(f"{path}: not a .npy array: {_cut(exc)}") from None
     return tuple(int(x) for x in shape), dtype
 
