@@ -38,3 +38,24 @@ def test_library_file_just_under_max_file_bytes_read_just_over_refused(tmp_path,
     path.write_text(more)
     with pytest.raises(NotationError, match=f"a library file of {size + 1:,} bytes"):
         read(more)
+
+
+def test_fuzz_finding_npy_header_cut_mid_tuple_is_a_keypoint_error(tmp_path):
+    """scripts/fuzz.py --kind keypoints (seed 7): a .npy header whose shape tuple is cut off. numpy reads such
+    a header with the tokenize module, whose TokenError escaped as a Python message naming no file."""
+    import io
+
+    import numpy as np
+
+    from motive.mocap.keypoints import KeypointError, read_keypoints
+
+    buf = io.BytesIO()
+    np.save(buf, np.zeros((23, 20, 3)), allow_pickle=False)
+    data = buf.getvalue()
+    cut = data.index(b"20,") + 3
+    f = tmp_path / "cut.npy"
+    f.write_bytes(data[:cut] + b"X" * 60 + data[cut + 60:])
+    with pytest.raises(KeypointError) as ei:
+        read_keypoints(f)
+    (line,) = str(ei.value).splitlines()
+    assert line.startswith(f"{f}: not a .npy array")
