@@ -306,7 +306,7 @@ def test_lost_frames_are_dropped_and_counted(tmp_path) -> None:
     assert _err(t) < 0.03
 
 
-def test_finding_issue23_non_increasing_times_refused_with_row_and_remedy(tmp_path) -> None:
+def test_finding_03_keypoint_times_not_increasing_refused_with_row_and_remedy(tmp_path) -> None:
     t = TIMES.copy()
     t[30] = t[29]
     f = write_csv(tmp_path / "same.csv", kinect_points(), times=t)
@@ -318,7 +318,7 @@ def test_finding_issue23_non_increasing_times_refused_with_row_and_remedy(tmp_pa
     assert len(read_keypoints(f, rate=30).times) == len(TIMES)  # --rate ignores the file's times
 
 
-def test_finding_issue23_min_frame_time_1e_4_accepted_below_refused(tmp_path) -> None:
+def test_finding_03_keypoint_min_frame_time_1e_4_accepted_below_refused(tmp_path) -> None:
     assert MIN_FRAME_TIME == 1e-4
     pts = kinect_points()[:20]
     ok = write_csv(tmp_path / "ok.csv", pts, times=np.arange(20) * MIN_FRAME_TIME, time_name="time", scale=1.0)
