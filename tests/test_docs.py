@@ -148,9 +148,13 @@ def _value_in_code(name: str) -> float:
     m = re.fullmatch(r"`([\w.]+)\.(\w+)` \(its `(\w+)` argument\)", name)
     if m:
         return inspect.signature(getattr(importlib.import_module(m[1]), m[2])).parameters[m[3]].default
+    m = re.fullmatch(r"`([\w.]+)\.(\w+)\.(\w+)` \(column length\)", name)
+    if m:  # a store column's length, stated where the schema states it (``String(200)``)
+        return getattr(importlib.import_module(m[1]), m[2]).__table__.c[m[3]].type.length
     m = re.fullmatch(r"`([\w.]+)\.([A-Z_]+)`", name)
     assert m, f"limits.md: cannot read the constant {name!r}"
-    return getattr(importlib.import_module(m[1]), m[2])
+    value = getattr(importlib.import_module(m[1]), m[2])
+    return value.pattern if isinstance(value, re.Pattern) else value  # a character class: its pattern
 
 
 def test_issue22_limits_table_has_rows():
@@ -160,6 +164,23 @@ def test_issue22_limits_table_has_rows():
 @pytest.mark.parametrize("name,value", _limit_rows(), ids=[r[0].strip("`") for r in _limit_rows()])
 def test_issue22_limits_table_states_the_codes_value(name, value):
     assert _value_in_code(name) == ast.literal_eval(value), f"limits.md says {name} = {value}"
+
+
+def test_issue23_every_store_column_length_has_a_row():
+    """Each length of a text column of the entry tables (what ``column_problems`` checks values against) is stated.
+
+    ``motive_meta`` and ``clips`` are left out: motive alone writes their keys (a
+    schema key, a SHA-256 digest, a task name), never a library file's text.
+    """
+    from sqlalchemy import String
+
+    from motive.store import models
+
+    internal = {models.MetaRow.__tablename__, models.ClipRow.__tablename__}
+    lengths = {col.type.length for table in models.Base.metadata.tables.values() if table.name not in internal
+               for col in table.columns if isinstance(col.type, String) and col.type.length is not None}
+    stated = {int(_value_in_code(n)) for n, _ in _limit_rows() if n.endswith("(column length)")}
+    assert lengths and lengths == stated, f"column lengths {sorted(lengths)}, limits.md states {sorted(stated)}"
 
 
 def test_issue22_every_limit_named_on_the_page_has_a_row():
