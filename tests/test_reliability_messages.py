@@ -345,7 +345,8 @@ def test_finding_11_bounded_int_reads_only_whole_numbers_in_linear_time():
         with pytest.raises(argparse.ArgumentTypeError, match=r"^must be a whole number .*, got '"):
             read(bad)
     t0 = time.process_time()
-    for text in ("9" * 1_000_000, "-" + "9" * 1_000_000, "9" * 1_000_000 + "x"):
+    for text in ("9" * 1_000_000, "-" + "9" * 1_000_000, "9" * 1_000_000 + "x", "0" * 1_000_000 + "x",
+                 " " * 1_000_000 + "x", "0" * 1_000_000 + " " * 1_000_000 + "x"):
         with pytest.raises(argparse.ArgumentTypeError) as ei:
             read(text)
         assert len(str(ei.value)) < 200  # the value is quoted cut

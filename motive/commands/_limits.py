@@ -34,7 +34,8 @@ MAX_OPTION_INT = 10**9
 #: holds. The option exists to raise the default, not to lift every bound.
 MAX_SAMPLES_OPTION = 10**7
 
-_WHOLE = re.compile(r"\s*([+-]?)0*([0-9]+)\s*", re.ASCII)
+# possessive: a failed match (a run of zeros then a letter) is refused without backtracking, in linear time
+_WHOLE = re.compile(r"\s*+([+-]?)([0-9]++)\s*+", re.ASCII)
 
 
 def bounded_int(low: int, high: int = MAX_OPTION_INT) -> Callable[[str], int]:
@@ -61,6 +62,7 @@ def bounded_int(low: int, high: int = MAX_OPTION_INT) -> Callable[[str], int]:
         if m is None:
             raise argparse.ArgumentTypeError(f"must be a whole number from {low:,} to {high:,}, got {shown}")
         sign, number = m.groups()
+        number = number.lstrip("0") or "0"
         n = None if len(number) > digits else int(sign + number)
         if n is not None and n < low or n is None and sign == "-":
             raise argparse.ArgumentTypeError(f"must be a whole number >= {low:,}, got {shown} (at most {high:,})")
