@@ -23,7 +23,7 @@ def test_library_file_over_max_file_bytes_refused_before_reading(tmp_path):
     with pytest.raises(NotationError) as ei:
         read_paths([big])
     (line,) = str(ei.value).splitlines()
-    assert line.startswith(f"{big}: ") and "at most 67,108,864" in line and "split it" in line
+    assert line.startswith(f"{big}: a library file of more than 67,108,864 bytes: at most 67,108,864") and "split it" in line
 
 
 @pytest.mark.parametrize("how", ["file", "text"])
@@ -36,7 +36,8 @@ def test_library_file_just_under_max_file_bytes_read_just_over_refused(tmp_path,
     assert [e.name for e in read(SMALL).movements] == ["m"]
     more = SMALL + "#"
     path.write_text(more)
-    with pytest.raises(NotationError, match=f"a library file of {size + 1:,} bytes"):
+    said = f"more than {size:,}" if how == "file" else f"{size + 1:,}"  # a file is read only to one byte past
+    with pytest.raises(NotationError, match=f"a library file of {said} bytes"):
         read(more)
 
 
@@ -59,3 +60,36 @@ def test_fuzz_finding_npy_header_cut_mid_tuple_is_a_keypoint_error(tmp_path):
         read_keypoints(f)
     (line,) = str(ei.value).splitlines()
     assert line.startswith(f"{f}: not a .npy array")
+
+
+def test_library_file_from_a_pipe_is_read_to_the_limit_only(tmp_path):
+    """A named pipe reports size 0: the reader takes at most one byte past the limit, never the whole stream."""
+    import os
+    import threading
+
+    fifo = tmp_path / "pipe.toml"
+    os.mkfifo(fifo)
+    size = reader.MAX_FILE_BYTES + (1 << 20)
+
+    def feed() -> None:
+        try:
+            with open(fifo, "wb") as f:
+                chunk = b"#" * (1 << 20)
+                for _ in range(size >> 20):
+                    f.write(chunk)
+        except BrokenPipeError:  # the reader stopped at the limit and closed its end
+            pass
+
+    t = threading.Thread(target=feed, daemon=True)
+    t.start()
+    with pytest.raises(NotationError, match="a library file of more than 67,108,864 bytes"):
+        read_paths([fifo])
+    t.join(10)
+
+
+def test_library_text_counted_in_utf8_bytes(monkeypatch):
+    """read_text counts bytes as a file's read does: 10 two-byte characters are 20 bytes."""
+    monkeypatch.setattr(reader, "MAX_FILE_BYTES", len(SMALL.encode()) + 19)
+    read_text(SMALL + "#" + "é" * 9, "m.toml")
+    with pytest.raises(NotationError, match="a library file of"):
+        read_text(SMALL + "#" + "é" * 10, "m.toml")

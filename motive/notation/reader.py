@@ -619,17 +619,23 @@ def _s_value(text: str, i: int, depth: int, path: list[str], limit: int) -> tupl
             i, vdepth, state = j + 1, cdepth + len(parts), VALUE
 
 
-def _too_large(size: int) -> str | None:
-    """The problem of a library file of ``size`` bytes (or characters), or ``None`` within :data:`MAX_FILE_BYTES`."""
+def _too_large(size: int, *, more: bool = False) -> str | None:
+    """The problem of a library file of ``size`` bytes (``more``: at least that many), or ``None`` within
+    :data:`MAX_FILE_BYTES`."""
     if size <= MAX_FILE_BYTES:
         return None
-    return (f"a library file of {size:,} bytes: at most {MAX_FILE_BYTES:,} (MAX_FILE_BYTES, {MAX_FILE_BYTES >> 20} MiB) "
-            "are read; split it into several files")
+    return (f"a library file of {'more than ' + format(MAX_FILE_BYTES, ',') if more else format(size, ',')} bytes: "
+            f"at most {MAX_FILE_BYTES:,} (MAX_FILE_BYTES, {MAX_FILE_BYTES >> 20} MiB) are read; split it into several files")
+
+
+def _text_bytes(text: str) -> int:
+    """The UTF-8 size of ``text`` in bytes, encoding it only when its length leaves the limit in doubt."""
+    return len(text) if len(text) > MAX_FILE_BYTES or 4 * len(text) <= MAX_FILE_BYTES else len(text.encode("utf-8", "surrogatepass"))
 
 
 def _read(text: str, file: str) -> tuple[Document, list[Problem], Locator]:
     doc = Document()
-    large = _too_large(len(text))
+    large = _too_large(_text_bytes(text))
     if large is not None:
         return doc, [Problem(file, 0, "", "", large)], Locator("")
     deep = _DEEP.format(limit=MAX_NESTING)
@@ -741,11 +747,12 @@ def collect_paths(paths: Iterable[str | os.PathLike]) -> tuple[Document, list[Pr
         problems.append(Problem(", ".join(str(p) for p in paths) or "(no path)", 0, "", "", "no .toml library files found"))
     for f in files:
         try:
-            large = _too_large(f.stat().st_size)
+            with f.open("rb") as fh:  # at most one byte past the limit: a pipe or a growing file has no size to trust
+                raw = fh.read(MAX_FILE_BYTES + 1)
+            large = _too_large(len(raw), more=len(raw) > MAX_FILE_BYTES)
             if large is not None:
                 problems.append(Problem(str(f), 0, "", "", large))
                 continue
-            raw = f.read_bytes()
             items.append((raw.decode("utf-8").replace("\r\n", "\n").replace("\r", "\n"), str(f)))  # newlines as read_text gives them
         except FileNotFoundError:
             problems.append(Problem(str(f), 0, "", "", "no such file"))
