@@ -112,7 +112,10 @@ def make_engine(url: str, *, readonly: bool = False) -> Engine:
         # a WAL library in a folder nobody may write, closed cleanly (no -shm file): SQLite cannot make the
         # shared-memory file a WAL reader needs, and no writer can make the -wal file it would write through,
         # so the file cannot change while it is read: it is opened as immutable (no locks, no -shm)
-        frozen = wal and mode == "ro" and not os.access(path.parent, os.W_OK) and not path.with_name(path.name + "-shm").exists()
+        # (a -wal file left with frames in it holds committed changes that immutable would ignore: not frozen)
+        log = path.with_name(path.name + "-wal")
+        frozen = (wal and mode == "ro" and not os.access(path.parent, os.W_OK)
+                  and not path.with_name(path.name + "-shm").exists() and (not log.exists() or log.stat().st_size == 0))
         uri = f"file:{quote(str(path))}?mode={mode}" + ("&immutable=1" if frozen else "")
 
         def _connect_ro() -> sqlite3.Connection:
