@@ -225,6 +225,16 @@ def test_finding_06_chain_through_stored_classes_refused(shipped, tmp_path, caps
                    'criteria = [{kind = "speed", max_peak = 100.0}]\n', "class 'one_more': refines:")
 
 
+def test_finding_06_chain_lengthened_below_a_stored_chain_refused(shipped, tmp_path, capsys):
+    """A stored chain of MAX_REFINES_DEPTH whose bottom class a new file makes refine a new one: the stored top
+    would be too deep, so the file is refused (it loaded, and then every classify failed)."""
+    loads(capsys, shipped, write(tmp_path, "base.toml", _chain(MAX_REFINES_DEPTH, "s")))
+    _refused_class(capsys, shipped, tmp_path, '[class.s0]\ndescription = "x"\nrefines = ["under"]\n'
+                   'criteria = [{kind = "speed", max_peak = 100.0}]\n\n[class.under]\ndescription = "y"\n'
+                   'criteria = [{kind = "speed", max_peak = 100.0}]\n',
+                   f"class 's0': refines: class 's{MAX_REFINES_DEPTH - 1}' is {MAX_REFINES_DEPTH + 1} classes deep")
+
+
 def test_finding_06_cycle_refused_at_load(shipped, tmp_path, capsys):
     loads(capsys, shipped, write(tmp_path, "base.toml", _chain(2, "k")))
     # k0 replaced to refine k1, which refines the stored k0: a cycle through the library

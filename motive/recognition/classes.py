@@ -383,11 +383,23 @@ def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, 
             if sym not in symbols:
                 probs.append(Problem(file or "<library>", line, f"class {c.name!r}", "symbol",
                                      f"the event grammar has no symbol {sym!r}; it has {', '.join(sorted(symbols)[:12])}, ..."))
+    # a refinement problem the stored classes alone do not have is the new file's, whichever class it names
+    # (a new class under a stored chain of MAX_REFINES_DEPTH makes the stored top of it too deep)
+    alone = ClassSet()
+    for name, refines in stored.items():
+        alone.classes[name] = ClassDef(name, refines=tuple(r for r in refines if isinstance(r, str)))
+    before = {message for _n, _i, message in alone.problems()}
     for _name, involved, message in cs.problems():
+        if message in before:
+            continue
         mine = next((n for n in involved if n in where), None)
-        if mine is not None:
-            file, line = where[mine]
-            probs.append(Problem(file or "<library>", line, f"class {mine!r}", "refines", message))
+        if mine is None and where:  # a stored class made too deep by new ones below it: said at the first new class
+            mine = next(iter(where))
+            message += f" (with the classes this file defines, e.g. {mine!r})"
+        if mine is None:
+            continue
+        file, line = where[mine]
+        probs.append(Problem(file or "<library>", line, f"class {mine!r}", "refines", message))
     return probs
 
 
