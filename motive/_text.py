@@ -50,7 +50,7 @@ def _escape_of(code: int) -> str:
 
 
 _TABLE: dict[int, str] = {c: _escape_of(c) for c in ESCAPED}
-_ANY_ESCAPED = re.compile("[\x00-\x1f\x7f-\x9f\u2028-\u202e\u2066-\u2069\ud800-\udfff]")
+_ANY_ESCAPED = re.compile("[" + "".join(re.escape(chr(c)) for c in sorted(ESCAPED)) + "]")  # the same set, to search
 
 
 def escape(text: str) -> str:

@@ -8,7 +8,7 @@ the chosen one and turns errors into a one-line message (a traceback only with
 
 What the command prints about an error is one ``motive: ...`` line
 (:func:`message_lines`): its text with every control character escaped
-(:func:`motive._text.escape`) and at most :data:`MAX_MESSAGE` characters long;
+(:func:`motive._text.escape`) and at most :data:`MAX_LINE` characters long;
 only a library file's problems take one line each. A command-line argument
 that is not UTF-8 text is refused, by position, before any command runs.
 
@@ -30,7 +30,7 @@ from typing import Any, NoReturn, Sequence
 
 from ._text import MAX_QUOTED, cut_middle, escape
 
-__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "warn", "message_lines", "MAX_MESSAGE"]
+__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "warn", "message_lines", "MAX_LINE"]
 
 #: Longest line the command prints about an error or warning, in characters
 #: (after escaping): 2,000. motive's own messages stay well below it (a body's
@@ -38,7 +38,7 @@ __all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "
 #: it comes from a value the input supplied (a megabyte-long name or a database
 #: driver's statement dump) and is cut in the middle, keeping the start, which
 #: names the file, and the end, which gives the remedy.
-MAX_MESSAGE = 2000
+MAX_LINE = 2000
 
 
 class CommandError(Exception):
@@ -97,7 +97,7 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
         """Usage and ``PROG: error: MESSAGE`` on stderr, the message one escaped line; exit status 2."""
         self.print_usage(sys.stderr)
-        self.exit(2, f"{self.prog}: error: {cut_middle(escape(message), MAX_MESSAGE)}\n")
+        self.exit(2, f"{self.prog}: error: {cut_middle(escape(message), MAX_LINE)}\n")
 
 
 def emit(args: argparse.Namespace, data: Any, text: str | None = None) -> None:
@@ -118,7 +118,7 @@ def warn(message: str) -> None:
 
     Runs of ASCII white space (a message's own line breaks and indents)
     become one space, every other control character is escaped
-    (:func:`motive._text.escape`), and the line is cut to :data:`MAX_MESSAGE`
+    (:func:`motive._text.escape`), and the line is cut to :data:`MAX_LINE`
     characters.
 
     The one way a command warns: motive's own Python warnings (a lenient
@@ -126,7 +126,7 @@ def warn(message: str) -> None:
     here too, so the same note is not printed twice, nor as a Python warning
     with a file name and line of motive's source.
     """
-    line = cut_middle(escape(_SPACES.sub(" ", str(message)).strip(" ")), MAX_MESSAGE)
+    line = cut_middle(escape(_SPACES.sub(" ", str(message)).strip(" ")), MAX_LINE)
     if line not in _warned:
         _warned.add(line)
         print(f"motive: warning: {line}", file=sys.stderr)
@@ -229,16 +229,16 @@ def _problem_lines(exc: BaseException, text: str) -> list[str] | None:
 
 
 def message_lines(exc: BaseException) -> list[str]:
-    """What the command prints about ``exc``: escaped lines of at most :data:`MAX_MESSAGE` characters.
+    """What the command prints about ``exc``: escaped lines of at most :data:`MAX_LINE` characters.
 
     One line for every exception, with its text's control characters
     (line breaks included) written as escapes (:func:`motive._text.escape`);
     only a library file's problems (:func:`_problem_lines`) take one line
-    each. A text longer than :data:`MAX_MESSAGE` is cut in the middle.
+    each. A text longer than :data:`MAX_LINE` is cut in the middle.
     """
     text = _text_of(exc)
     lines = _problem_lines(exc, text) or [text]
-    return [cut_middle(escape(line), MAX_MESSAGE) for line in lines]
+    return [cut_middle(escape(line), MAX_LINE) for line in lines]
 
 
 _NOT_UTF8 = re.compile("[\ud800-\udfff]")  # what Python makes of bytes that are not UTF-8 in sys.argv

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 import motive.cli as cli
 from motive._text import ESCAPED, MAX_QUOTED, cut_middle, escape
-from motive.cli import MAX_MESSAGE, CommandError, build_parser, main, message_lines, warn
+from motive.cli import MAX_LINE, CommandError, build_parser, main, message_lines, warn
 from motive.commands._limits import MAX_OPTION_INT, MAX_SAMPLES_OPTION, bounded_int
 from motive.mocap import BVHError
 from motive.notation import NotationError, Problem
@@ -106,7 +106,7 @@ def test_finding_11_any_text_in_a_problem_prints_as_one_line(text, other, line):
     assert _one_line(str(BVHError(text, source=other, line=line or None, column=3)))
     for exc in (ValueError(text), CommandError(text), NotationError([p]), RuntimeError(text + other)):
         lines = message_lines(exc)
-        assert len(lines) == 1 and _one_line(lines[0]) and len(lines[0]) <= MAX_MESSAGE
+        assert len(lines) == 1 and _one_line(lines[0]) and len(lines[0]) <= MAX_LINE
 
 
 @settings(max_examples=40, deadline=None)
@@ -167,7 +167,7 @@ def test_finding_11_bvh_joint_name_with_control_character_is_one_escaped_line(tm
     assert escape(name) in line
 
 
-# --- the top-level printer: any exception is one escaped line of at most MAX_MESSAGE characters ------
+# --- the top-level printer: any exception is one escaped line of at most MAX_LINE characters ------
 
 
 def _raising(exc: BaseException):
@@ -216,12 +216,12 @@ def test_finding_11_only_a_library_files_problems_take_a_line_each():
 
 
 def test_finding_11_message_of_max_message_characters_accepted_longer_cut_in_the_middle(capsys):
-    exact = "f.toml: " + "a" * (MAX_MESSAGE - len("f.toml: ") - len("; the remedy")) + "; the remedy"
-    assert len(exact) == MAX_MESSAGE
+    exact = "f.toml: " + "a" * (MAX_LINE - len("f.toml: ") - len("; the remedy")) + "; the remedy"
+    assert len(exact) == MAX_LINE
     assert message_lines(CommandError(exact)) == [exact]
     over = exact[:100] + "b" + exact[100:]  # one character more
     (line,) = message_lines(CommandError(over))
-    assert len(line) == MAX_MESSAGE and line.startswith("f.toml: aaa") and line.endswith("; the remedy")
+    assert len(line) == MAX_LINE and line.startswith("f.toml: aaa") and line.endswith("; the remedy")
     assert " ... " in line
     huge = "f.toml: " + "\n" * 1_000_000 + "; the remedy"  # a megabyte of line breaks: cut, one line
     with mock.patch("motive.commands.show.run", _raising(ValueError(huge))):
@@ -229,7 +229,7 @@ def test_finding_11_message_of_max_message_characters_accepted_longer_cut_in_the
         assert main(["show", "x"]) == 1
         assert time.process_time() - t0 < 10  # linear: a second at most in practice
     (line,) = _err_lines(capsys)
-    assert len(line) == len("motive: ") + MAX_MESSAGE and line.endswith("; the remedy")
+    assert len(line) == len("motive: ") + MAX_LINE and line.endswith("; the remedy")
 
 
 def test_finding_11_cut_middle_bounds():
@@ -244,9 +244,9 @@ def test_finding_11_cut_middle_bounds():
 def test_finding_11_warning_is_one_escaped_line(capsys):
     warn("clip.bvh:3: joint 'a\n  b'\x1b[2J: ignoring\u2028them\x85 \u202e")  # white space runs: one space
     assert _err_lines(capsys) == ["motive: warning: clip.bvh:3: joint 'a b'\\x1b[2J: ignoring\\u2028them\\x85 \\u202e"]
-    warn("x" * (2 * MAX_MESSAGE))
+    warn("x" * (2 * MAX_LINE))
     (line,) = _err_lines(capsys)
-    assert len(line) == len("motive: warning: ") + MAX_MESSAGE
+    assert len(line) == len("motive: warning: ") + MAX_LINE
 
 
 def test_finding_11_usage_error_quotes_arguments_escaped(capsys):

@@ -34,6 +34,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..movement import MAX_SECONDS
+
 __all__ = [
     "BVHError",
     "BVHJoint",
@@ -75,7 +77,7 @@ MIN_FRAME_TIME = 1e-4
 #: Longest frame time accepted, seconds (``1e6``, about 11.6 days): motive's longest duration
 #: (:data:`motive.movement.MAX_SECONDS`). One frame interval longer than any movement motive can sample is a
 #: corrupt field (``Frame Time: 1e12`` read as a rate of 10**-12 Hz, and gave durations of 10**14 s).
-MAX_FRAME_TIME = 1e6
+MAX_FRAME_TIME = MAX_SECONDS
 
 #: Most joints in a hierarchy: 100,000. Real skeletons have tens to a few hundred (dense face rigs about a
 #: thousand); each joint read costs about 2 KB of Python objects and arrays (name, offsets, channels), so

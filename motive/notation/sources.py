@@ -17,8 +17,10 @@ from pathlib import Path, PurePosixPath, PureWindowsPath
 
 __all__ = ["MAX_SOURCE_LENGTH", "unsafe_source", "check_source", "target_below"]
 
-#: Longest source accepted, in characters.
-MAX_SOURCE_LENGTH = 1024
+#: Longest source accepted, in characters: 500, what the store's ``source``
+#: columns hold (``motive/store/models.py`` sizes them with this constant), so
+#: a source accepted here is never refused by the store.
+MAX_SOURCE_LENGTH = 500
 
 
 def unsafe_source(source: object) -> str | None:

@@ -34,6 +34,8 @@ from typing import Any, Iterator, Mapping, Optional
 from sqlalchemy import Boolean, Float, ForeignKey, Index, Integer, String, Text, UniqueConstraint
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
 
+from ..notation.sources import MAX_SOURCE_LENGTH
+
 __all__ = ["SCHEMA_VERSION", "UNBOUNDED", "BAD_TEXT", "column_problems", "text_problems", "Base", "MetaRow", "BodyRow", "PoseRow", "MovementRow", "StepRow", "ClassRow", "ExemplarRow", "ClipRow", "LibraryFileRow"]
 
 #: The table layout this code reads and writes. Bump it with any change, and add
@@ -61,7 +63,7 @@ class BodyRow(Base):
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     name: Mapped[str] = mapped_column(String(200), unique=True)
     description: Mapped[str] = mapped_column(Text, default="")
-    source: Mapped[str] = mapped_column(String(500), default="")
+    source: Mapped[str] = mapped_column(String(MAX_SOURCE_LENGTH), default="")
     data: Mapped[str] = mapped_column(Text)
 
 
@@ -72,7 +74,7 @@ class PoseRow(Base):
     name: Mapped[str] = mapped_column(String(200), unique=True)
     description: Mapped[str] = mapped_column(Text, default="")
     body: Mapped[Optional[str]] = mapped_column(String(200))
-    source: Mapped[str] = mapped_column(String(500), default="")
+    source: Mapped[str] = mapped_column(String(MAX_SOURCE_LENGTH), default="")
     data: Mapped[str] = mapped_column(Text)
 
 
@@ -89,7 +91,7 @@ class MovementRow(Base):
     joints_key: Mapped[str] = mapped_column(String(1000))
     joint_count: Mapped[int] = mapped_column(Integer)
     step_count: Mapped[int] = mapped_column(Integer)
-    source: Mapped[str] = mapped_column(String(500), default="")
+    source: Mapped[str] = mapped_column(String(MAX_SOURCE_LENGTH), default="")
     data: Mapped[str] = mapped_column(Text)
 
     steps: Mapped[list["StepRow"]] = relationship(back_populates="movement", cascade="all, delete-orphan", passive_deletes=True)
@@ -130,7 +132,7 @@ class ClassRow(Base):
     description: Mapped[str] = mapped_column(Text, default="")
     symbol: Mapped[Optional[str]] = mapped_column(String(200))
     adverb: Mapped[Optional[str]] = mapped_column(String(200))
-    source: Mapped[str] = mapped_column(String(500), default="")
+    source: Mapped[str] = mapped_column(String(MAX_SOURCE_LENGTH), default="")
     data: Mapped[str] = mapped_column(Text)
 
     exemplars: Mapped[list["ExemplarRow"]] = relationship(back_populates="movement_class", cascade="all, delete-orphan", passive_deletes=True)
@@ -170,7 +172,7 @@ class LibraryFileRow(Base):
     __tablename__ = "library_files"
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
-    path: Mapped[str] = mapped_column(String(500), unique=True)
+    path: Mapped[str] = mapped_column(String(MAX_SOURCE_LENGTH), unique=True)
     text: Mapped[str] = mapped_column(Text)
 
 
