@@ -193,8 +193,10 @@ def test_errors(clips, tmp_path, monkeypatch, capsys):
         run_batch("classify", [clips / "more"], jsonl=tmp_path / "o.jsonl", scheduler="tcp://127.0.0.1:1", options=OPTS)
     assert main(["batch", "classify", str(clips)]) == 1
     assert "give --store, --jsonl OUT, or both" in capsys.readouterr().err
-    assert main(["batch", "classify", str(clips), "--jsonl", str(tmp_path / "x.jsonl"), "--workers", "0"]) == 1
-    assert "--workers must be >= 1" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as ei:  # a usage error, as every integer option out of its bounds
+        main(["batch", "classify", str(clips), "--jsonl", str(tmp_path / "x.jsonl"), "--workers", "0"])
+    assert ei.value.code == 2
+    assert "argument --workers: must be a whole number >= 1, got '0' (at most 256)" in capsys.readouterr().err
 
 
 def test_batch_classify_is_motive_classify_of_the_trajectory(clips, tmp_path):

@@ -66,8 +66,6 @@ def run_batch_command(args: argparse.Namespace) -> int:
     from ..batch import BatchError, run_batch
     from ..store import resolve_url
 
-    if args.workers is not None and args.workers < 1:
-        raise CommandError(f"--workers must be >= 1, got {args.workers}")
     if getattr(args, "tolerance", None) is not None and not args.tolerance > 0:
         raise CommandError(f"--tolerance must be > 0, got {args.tolerance}")
     if args.retries < 0:
