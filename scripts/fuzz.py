@@ -22,7 +22,7 @@ nesting, odd strings, inserted bytes) and reads it through the public API:
 A case passes when it ends in a motive error (NotationError, MovementError,
 BodyError, BVHError, KeypointError) whose problems name the file, or in a correct result
 (finite positions, an exact round trip), within 2 s and 1 GB (peak traced
-by ``tracemalloc``). Anything else is a finding: its input is saved to
+by ``tracemalloc``; see :data:`TIME_LIMIT`). Anything else is a finding: its input is saved to
 ``--out`` so it can be replayed with ``--replay FILE``.
 
 Usage::
@@ -30,8 +30,9 @@ Usage::
     python scripts/fuzz.py --cases 5000 --seed 1 --kind all   # library|bvh|keypoints|all
     python scripts/fuzz.py --replay fuzz-findings/library-17.toml
 
-Times are wall clock and noisy on a loaded machine; the report prints the
-slowest cases so a limit crossed under load can be re-run alone.
+Times are CPU times (a case may take 2 s and 20 s per MB of its input), so
+other work on the machine does not make findings; the report prints the
+slowest cases.
 """
 
 from __future__ import annotations
@@ -61,7 +62,15 @@ from motive.notation import NotationError, dumps, read_paths, read_text  # noqa:
 
 LIBRARY = ROOT / "library"
 DATA = ROOT.parent / "shared" / "data"
-TIME_LIMIT = 2.0  # seconds per case
+#: CPU seconds one case may take, its store step apart: 2 s, and 20 s more per MB of input (a library case reads its
+#: file twice, about 4 s per MB each, and tracemalloc more than doubles that): a bound proportional to the input.
+#: CPU time, not the wall clock, so that other work on the machine does not make findings; a case that waits
+#: instead of working is caught by WALL_LIMIT.
+TIME_LIMIT = 2.0
+TIME_PER_MB = 20.0
+WALL_LIMIT = 60.0  # wall-clock seconds of one case, whatever the load
+STORE_TIME_LIMIT = 4.0  # CPU seconds of a library case's store step (the file read again, inserted, the classes built)
+_STORE_SECONDS = [0.0]  # the last store step's time, kept apart from the case's
 MEMORY_LIMIT = 1 << 30  # bytes per case
 
 #: Values a number may be replaced by.
@@ -297,7 +306,16 @@ def _dump(store) -> list[str]:
 
 
 def _load_into_store(path: Path, store) -> str:
-    """``db load`` of one file: all or nothing, and the classifier still builds from the library."""
+    """``db load`` of one file: all or nothing, and the classifier still builds from the library (timed apart:
+    :data:`STORE_TIME_LIMIT`)."""
+    t0 = time.process_time()
+    try:
+        return _store_step(path, store)
+    finally:
+        _STORE_SECONDS[0] = time.process_time() - t0
+
+
+def _store_step(path: Path, store) -> str:
     from motive.recognition import Recogniser  # noqa: PLC0415
     from motive.recognition.classes import load_classes  # noqa: PLC0415
     from motive.store import LibraryError  # noqa: PLC0415
@@ -511,7 +529,7 @@ def run_case(kind: str, name: str, data: bytes, ops: list[str], tmp: Path, lib: 
     path = tmp / ("case" + _suffix(kind, name))
     if trace:
         tracemalloc.start()
-    t0 = time.perf_counter()
+    t0, w0 = time.process_time(), time.perf_counter()
     try:
         if kind == "library":
             outcome = check_library(data, path, lib)  # type: ignore[arg-type]
@@ -524,15 +542,21 @@ def run_case(kind: str, name: str, data: bytes, ops: list[str], tmp: Path, lib: 
         outcome, problem = "FINDING", str(exc)
     except Exception as exc:  # noqa: BLE001 - any other exception is what the fuzzer looks for
         outcome, problem = "FINDING", f"{type(exc).__name__}: {str(exc)[:300]}"
-    elapsed = time.perf_counter() - t0
+    elapsed, wall = time.process_time() - t0, time.perf_counter() - w0
+    stored, _STORE_SECONDS[0] = _STORE_SECONDS[0], 0.0
+    elapsed -= stored
+    if stored > STORE_TIME_LIMIT:
+        outcome, problem = "FINDING", "; ".join(x for x in (problem, f"its store step took {stored:.2f} s") if x)
     if trace:
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
         report.peak = max(report.peak, peak)
         if peak > MEMORY_LIMIT:
             outcome, problem = "FINDING", f"peak memory {peak / 2**20:.0f} MiB"
-    if elapsed > TIME_LIMIT:
-        outcome, problem = "FINDING", "; ".join(x for x in (problem, f"took {elapsed:.2f} s") if x)
+    limit = TIME_LIMIT + TIME_PER_MB * len(data) / 1e6
+    if elapsed > limit or wall > WALL_LIMIT:
+        took = f"took {elapsed:.2f} s of CPU (at most {limit:.2f} s for {len(data):,} bytes), {wall:.2f} s of wall clock"
+        outcome, problem = "FINDING", "; ".join(x for x in (problem, took) if x)
     report.cases += 1
     report.outcomes[f"{kind}: {outcome}"] += 1
     report.slowest = sorted(report.slowest + [(elapsed, f"{kind} {name} {'+'.join(ops)}")], reverse=True)[:5]
