@@ -326,7 +326,7 @@ def test_finding_03_keypoint_min_frame_time_1e_4_accepted_below_refused(tmp_path
     bad_t = np.arange(20) * MIN_FRAME_TIME
     bad_t[5:] -= 0.2 * MIN_FRAME_TIME
     bad = write_csv(tmp_path / "bad.csv", pts, times=bad_t, time_name="time", scale=1.0)
-    with pytest.raises(KeypointError, match=r"bad\.csv: line 7: .*less than MIN_FRAME_TIME.*--rate HZ"):
+    with pytest.raises(KeypointError, match=r"bad\.csv: line 7: .*below the minimum of 0\.0001 s.*--rate HZ"):
         read_keypoint_positions(bad)
     with pytest.raises(KeypointError, match="above 10000 Hz"):
         read_keypoint_positions(ok, rate=1.2 / MIN_FRAME_TIME)

@@ -6,12 +6,16 @@ Formats (chosen by suffix, then content; :func:`keypoint_kind`)
     A header naming each point's ``x``/``y``/``z`` columns (``HipCenterX``,
     ``hip_center_x``, ``Hip Center.X``: the point's name, then the axis
     letter, case and separators ignored), and an optional time column
-    (``time``, ``timestamp``, ``t``, ``seconds``; in milliseconds when its
-    name says ``ms``, e.g. ``time_ms``, ``Timestamp (ms)``, or when its
+    (``time``, ``timestamp``, ``t``, ``seconds``). Its unit: milliseconds
+    when its name says ``ms`` (``time_ms``, ``Timestamp (ms)``); seconds
+    when its name says seconds (``time``, ``t``, ``seconds``, ``sec``,
+    ``times``, ``time_s``, ``timestamp_s``), whatever its steps; only an
+    ambiguous name (``timestamp``, ``ts``) is read as milliseconds when its
     median step is a second or more, as the Kinect SDK's millisecond
-    ``Timestamp`` at 30 Hz is; seconds otherwise). Columns that
+    ``Timestamp`` at 30 Hz is, and as seconds otherwise. Columns that
     name no point's axis are ignored. Delimiter ``,``, ``;`` or tab (the
     one the header uses most). An empty cell or ``nan`` is a lost point.
+    A header cell is at most :data:`MAX_NAME_LENGTH` characters.
 ``.txt`` (whitespace tables with a declared layout)
     The first line may declare it, ``# layout: NAME``; otherwise it is told
     from the numbers per line (4: ``msr-action3d``; 61 with integer frame
@@ -57,6 +61,19 @@ does (the pelvis faces ``+z`` at the first frame; size from the median
 skeleton). What positions cannot give (a hand's twist without finger points,
 so the palm's direction) is listed in :attr:`KeypointTrajectory.unknown_twist`.
 
+Numbers are ASCII decimals, as in a BVH file (``1.5``, ``-2e-3``; an empty
+CSV cell or ``nan`` is a lost point); cells are split on ASCII whitespace
+only. The time column is not a coordinate: it may hold any finite value
+(Unix epoch seconds, a millisecond counter), and the recording's length
+from its first time is at most :data:`~motive.movement.MAX_SECONDS`.
+Every time step, and the frame time of the resampled grid, is checked by
+:func:`~motive.mocap.bvh_types.check_frame_time`, as a BVH frame time is.
+
+Bounds (each refused in one line before anything of its size is allocated):
+:data:`MAX_FILE_BYTES` per file, :data:`MAX_LINE_BYTES` per line,
+:data:`MAX_CELLS` cells per line, :data:`MAX_POINTS` points per frame,
+:data:`MAX_POINT_FRAMES` frames x points.
+
 Every bad file is one :class:`KeypointError` naming the file and the line
 (row) and column or point at fault, with the remedy where there is one.
 """
@@ -73,6 +90,7 @@ import tokenize
 import tomllib
 import warnings
 import zipfile
+import zlib
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Iterable, Iterator, Mapping, Union
@@ -82,14 +100,16 @@ from numpy.typing import NDArray
 
 from ..body import MAX_LENGTH, Body, default_body
 from ..kinematics import Trajectory, forward_kinematics
-from ..movement import SuperMovement
-from .bvh_types import MIN_FRAME_TIME  # the smallest time step of any capture, BVH or keypoints
+from ..movement import MAX_SECONDS, SuperMovement
+from .bvh_parse import _NUMBER  # the BVH parser's ASCII number: one rule for every capture's numbers
+from .bvh_types import MAX_FRAME_TIME, MIN_FRAME_TIME, check_frame_time  # one frame-time rule, BVH or keypoints
 from .presets import KEYPOINT_PRESETS, KeypointPreset, SkeletonMapping, mapping_from_dict
 from .retarget import IncompleteMappingError, Retargeted, required_joints, retarget_positions
 
 __all__ = ["KeypointError", "KeypointWarning", "KeypointTrajectory", "Keypoints", "read_keypoints",
            "read_keypoint_positions", "keypoint_kind", "trajectory_from_keypoints", "KEYPOINT_SUFFIXES",
-           "LAYOUTS", "MIN_FRAME_TIME", "MAX_POINT_FRAMES", "MAX_COORDINATE"]
+           "LAYOUTS", "MIN_FRAME_TIME", "MAX_POINT_FRAMES", "MAX_COORDINATE", "MAX_NAME_LENGTH", "MAX_FILE_BYTES",
+           "MAX_LINE_BYTES", "MAX_POINTS", "MAX_CELLS"]
 
 Array = NDArray[np.float64]
 
@@ -98,8 +118,33 @@ Array = NDArray[np.float64]
 #: retargeting onto the 20-joint default body), so memory stays bounded whatever the file or ``rate`` says.
 MAX_POINT_FRAMES = 2_000_000
 
-#: Largest coordinate or time magnitude accepted (10^6, as :data:`motive.body.MAX_LENGTH`: metres or seconds).
+#: Largest coordinate magnitude accepted (10^6, as :data:`motive.body.MAX_LENGTH`: metres). Not applied to
+#: times: a time column may hold epoch seconds or a millisecond counter; its span is bounded by MAX_SECONDS.
 MAX_COORDINATE = MAX_LENGTH
+
+#: Longest header cell (column name) or ``.npz`` point name, characters: 200, the store's name length
+#: (``String(200)`` in :mod:`motive.store.models`); real point names have under 30.
+MAX_NAME_LENGTH = 200
+
+#: Most points a frame: 1,000 (MediaPipe has 33, Kinect v2 25, a dense marker set a few hundred).
+MAX_POINTS = 1_000
+
+#: Most cells a line (header or row): 4,001, an ``x y z`` and a confidence column for each of
+#: :data:`MAX_POINTS` points, and a time. Checked on the header or first line before any buffer is sized.
+MAX_CELLS = 4 * MAX_POINTS + 1
+
+#: Longest line, bytes: 1 MiB, :data:`MAX_CELLS` cells of 256 bytes (a name of MAX_NAME_LENGTH characters or
+#: a number of 25, quoted, with room); a line is never read whole beyond it.
+MAX_LINE_BYTES = 1 << 20
+
+#: Largest keypoint file, bytes: 256 MiB. :data:`MAX_POINT_FRAMES` points of 3 coordinates of about 12
+#: characters are 72 MB of text, with times and separators under 100 MB; a float64 ``.npy`` of them is 48 MB.
+#: Checked on the file's size before it is read.
+MAX_FILE_BYTES = 256 << 20
+
+#: Relative round-off tolerated in a time step at :data:`MIN_FRAME_TIME` (time stamps written as decimals):
+#: a step within it of the minimum is taken as exactly the minimum, before :func:`check_frame_time`.
+_ROUND_OFF = 1e-9
 
 #: Suffixes read as keypoint files (lower case).
 KEYPOINT_SUFFIXES = (".csv", ".txt", ".npy", ".npz")
@@ -112,8 +157,57 @@ MSR_ORDER = ("ShoulderLeft", "ShoulderRight", "ShoulderCenter", "Spine", "HipLef
 #: Whitespace-table layouts (see the module docs).
 LAYOUTS = ("msr-action3d", "utkinect", "rows", "time-rows")
 
-_TIME_NAMES = {"time", "timestamp", "t", "seconds", "sec", "times", "time_s", "timestamp_s", "ts"}
-_AXIS = re.compile(r"^(.*?)[\s_.:\-\[(]*([xyz])[\])]?$", re.IGNORECASE)
+#: Time column names that say seconds (never guessed to be milliseconds).
+_SECONDS_NAMES = {"time", "t", "seconds", "sec", "secs", "times", "time_s", "timestamp_s"}
+#: Time column names that do not say their unit: milliseconds when the median step is a second or more.
+_AMBIGUOUS_TIME_NAMES = {"timestamp", "ts"}
+_TIME_NAMES = _SECONDS_NAMES | _AMBIGUOUS_TIME_NAMES
+_MS_WORDS = ("milliseconds", "millisecond", "msec", "ms")
+_AXIS_SEPARATORS = "_.:-[("
+
+_ASCII_SPACE = " \t\n\r\v\f"
+#: One number cell: the BVH parser's ASCII number (atomic: no backtracking into it) or ``nan``.
+_CELL = r"(?>" + _NUMBER.pattern.removesuffix("\\Z") + r"|[+-]?[nN][aA][nN])"
+_CELL_RE = re.compile(_CELL + r"\Z")
+#: A whitespace table's line of numbers, checked whole with one match (ASCII spaces only between cells).
+_TABLE_LINE = re.compile(r"[ \t\v\f]*+" + _CELL + r"(?:[ \t\v\f]++" + _CELL + r")*+[ \t\r\n\v\f]*+\Z")
+#: A CSV row's chosen cells joined by U+001F, checked whole with one match (a cell may be empty: lost).
+_CSV_CELLS = re.compile(r"[ \t\v\f]*+(?:" + _CELL + r")?+[ \t\r\n\v\f]*+(?:\x1f[ \t\v\f]*+(?:" + _CELL
+                        + r")?+[ \t\r\n\v\f]*+)*+\Z")
+_SPLIT = re.compile(r"[ \t\n\r\v\f]+")
+
+
+def _time_key(low: str) -> tuple[str, bool]:
+    """A lower-case header cell without its millisecond suffix, and whether it had one.
+
+    ``time (ms)``, ``timestamp[msec]``, ``t-ms``, ``time_ms``, ``timems``: ``("time", True)``. Linear in the
+    cell's length (string methods, no backtracking pattern).
+    """
+    s = low.rstrip()
+    if s.endswith((")", "]")):
+        s = s[:-1].rstrip()
+    for w in _MS_WORDS:
+        if s.endswith(w):
+            s = s[: -len(w)].rstrip()
+            if s.endswith(("(", "[")):
+                s = s[:-1]
+            i = len(s)
+            while i and (s[i - 1].isspace() or s[i - 1] in "-."):
+                i -= 1
+            return s[:i].strip("_ "), True
+    return low.strip("_ "), False
+
+
+def _axis(h: str) -> tuple[str, str] | None:
+    """``(point, axis letter)`` of a header cell naming a point's axis (``HipCenterX``, ``hip_center.x``,
+    ``Hip Center [X]``), or None. Linear in the cell's length."""
+    s = h[:-1] if h.endswith((")", "]")) else h
+    if not s or s[-1] not in "xyzXYZ":
+        return None
+    i = len(s) - 1
+    while i and (s[i - 1].isspace() or s[i - 1] in _AXIS_SEPARATORS):
+        i -= 1
+    return s[:i], s[-1].lower()
 
 
 class KeypointError(ValueError):
@@ -314,23 +408,48 @@ def _check_cells(path: Path, n: int) -> None:
                             "split the recording")
 
 
-def _numbers(path: Path, cells: list[str], line: int, columns: list[str] | None, offset: int = 0) -> Array:
-    """Cells as finite floats (an empty cell or ``nan``: NaN); one :class:`KeypointError` naming line and column."""
-    try:
-        a = np.array(cells, dtype=np.float64)
-    except ValueError:
+def _numbers(path: Path, cells: list[str], line: int, columns: list[str] | None, offset: int = 0,
+             checked: bool = False, time_index: int | None = None) -> Array:
+    """Cells as finite floats (an empty cell or ``nan``: NaN); one :class:`KeypointError` naming line and column.
+
+    ``checked``: every cell already matched the ASCII number rule (one match of the whole line). The cell
+    ``time_index`` is a time: finite, but not bounded by :data:`MAX_COORDINATE`.
+    """
+    a = None
+    if checked:
+        try:
+            a = np.array(cells, dtype=np.float64)
+        except ValueError:  # an empty cell
+            a = None
+    if a is None:
         a = np.empty(len(cells))
         for i, c in enumerate(cells):
-            c = c.strip()
+            c = c.strip(_ASCII_SPACE)
+            if not c:
+                a[i] = math.nan
+                continue
+            if _CELL_RE.match(c):
+                a[i] = float(c)
+                continue
+            col = f"column {columns[i]!r}" if columns else f"column {i + 1 + offset}"
             try:
-                a[i] = float(c) if c else math.nan
+                v = float(c)
             except ValueError:
-                col = f"column {columns[i]!r}" if columns else f"column {i + 1 + offset}"
-                raise KeypointError(f"{path}: line {line}, {col}: not a number: {_cut(c)!r}") from None
-    bad = np.isinf(a) | (np.abs(np.nan_to_num(a)) > MAX_COORDINATE)
+                v = 0.0
+            if math.isinf(v) and c.strip("+-").lower() in ("inf", "infinity"):
+                raise KeypointError(f"{path}: line {line}, {col}: {_cut(c)} is not a finite number within "
+                                    f"+-{MAX_COORDINATE:g}")
+            raise KeypointError(f"{path}: line {line}, {col}: not a number: {_cut(c)!r} (ASCII decimals, as "
+                                "'-1.25e-3', or an empty cell or nan for a lost point)")
+    mag = np.abs(np.nan_to_num(a, posinf=np.inf, neginf=np.inf))
+    if time_index is not None:
+        mag[time_index] = 0.0 if math.isfinite(a[time_index]) or math.isnan(a[time_index]) else np.inf
+    bad = np.isinf(a) | (mag > MAX_COORDINATE)
     if np.any(bad):
         i = int(np.flatnonzero(bad)[0])
         col = f"column {columns[i]!r}" if columns else f"column {i + 1 + offset}"
+        if i == time_index:
+            raise KeypointError(f"{path}: line {line}, {col}: time {_cut(cells[i].strip())} is not a finite number")
         raise KeypointError(f"{path}: line {line}, {col}: {_cut(cells[i].strip())} is not a finite number within "
                             f"+-{MAX_COORDINATE:g}")
     return a
@@ -357,7 +476,15 @@ class _Rows:
 def _lines(path: Path) -> Iterator[tuple[int, str]]:
     """``(line number, text)`` of a text file, streamed; not UTF-8 or a NUL is one :class:`KeypointError`."""
     with open(path, "rb") as fh:
-        for ln, raw in enumerate(fh, 1):
+        ln = 0
+        while True:
+            raw = fh.readline(MAX_LINE_BYTES + 1)
+            if not raw:
+                return
+            ln += 1
+            if len(raw) > MAX_LINE_BYTES:
+                raise KeypointError(f"{path}: line {ln}: longer than {MAX_LINE_BYTES:,} bytes (MAX_LINE_BYTES): not "
+                                    "a keypoint table")
             if b"\x00" in raw:
                 raise KeypointError(f"{path}: line {ln}: a NUL character: not a text table")
             try:
@@ -376,32 +503,41 @@ def _read_csv(path: Path) -> _Raw:
     if not first.strip():
         raise KeypointError(f"{path}: empty file")
     delim = max(",;\t", key=first.count)
-    header = [h.strip().lstrip("\ufeff") for h in next(csv.reader([first], delimiter=delim), [])]
     hl = ln
+    if first.count(delim) + 1 > MAX_CELLS:
+        raise KeypointError(f"{path}: line {hl}: {first.count(delim) + 1:,} header cells, more than {MAX_CELLS:,} "
+                            f"(MAX_CELLS: {MAX_POINTS:,} points of x, y, z and a confidence, and a time)")
+    try:
+        header = [h.strip().lstrip("\ufeff") for h in next(csv.reader([first], delimiter=delim), [])]
+    except csv.Error as exc:
+        raise KeypointError(f"{path}: line {hl}: not a CSV header: {_cut(exc)}") from None
+    for i, h in enumerate(header):
+        if len(h) > MAX_NAME_LENGTH:
+            raise KeypointError(f"{path}: line {hl}, column {i + 1}: a column name of {len(h):,} characters, more "
+                                f"than {MAX_NAME_LENGTH} (MAX_NAME_LENGTH)")
     points: dict[str, dict[str, int]] = {}
     shown: dict[str, str] = {}
-    time_col, time_ms = None, False
+    time_col, time_ms, time_guess = None, False, False
     for i, h in enumerate(header):
         low = h.lower()
-        key = re.sub(r"[\s\-.]*[\[(]?\s*(ms|msec|milliseconds?)\s*[\])]?$", "", low).strip("_ ")
-        is_ms = key != low.strip("_ ") or low.endswith("_ms")
-        key = key.removesuffix("_ms")
+        key, is_ms = _time_key(low)
         if key in _TIME_NAMES or low in _TIME_NAMES:
             if time_col is not None:
                 raise KeypointError(f"{path}: line {hl}: two time columns, {header[time_col]!r} and {_cut(h)!r}")
             time_col, time_ms = i, is_ms
+            time_guess = not is_ms and key in _AMBIGUOUS_TIME_NAMES and low not in _SECONDS_NAMES
             continue
-        m = _AXIS.match(h)
-        if m and m.group(1).strip():
-            base = _norm(m.group(1))
+        m = _axis(h)
+        if m and m[0].strip():
+            base = _norm(m[0])
             if not base:
                 continue
-            axis = m.group(2).lower()
+            axis = m[1]
             if axis in points.setdefault(base, {}):
                 raise KeypointError(f"{path}: line {hl}: column {_cut(h)!r} repeats point "
-                                    f"{_cut(m.group(1))!r}'s {axis}")
+                                    f"{_cut(m[0])!r}'s {axis}")
             points[base][axis] = i
-            shown.setdefault(base, m.group(1).strip())
+            shown.setdefault(base, m[0].strip())
     complete = {b: c for b, c in points.items() if len(c) == 3}
     if not complete:
         raise KeypointError(f"{path}: line {hl}: no point columns (a header names each point's x, y and z: "
@@ -409,6 +545,8 @@ def _read_csv(path: Path) -> _Raw:
     order = list(complete)
     per = len(order)
     _check_cells(path, per)
+    if per > MAX_POINTS:
+        raise KeypointError(f"{path}: line {hl}: {per:,} points a frame, more than {MAX_POINTS:,} (MAX_POINTS)")
     cols = [complete[b][a] for b in order for a in "xyz"] + ([time_col] if time_col is not None else [])
     names = [header[c] for c in cols]
     width = len(header)
@@ -429,7 +567,9 @@ def _read_csv(path: Path) -> _Raw:
         if len(row) != width:
             raise KeypointError(f"{path}: line {n}: {len(row)} cells, the header names {width}")
         _check_cells(path, (buf.n + 1) * per)
-        vals = _numbers(path, [row[c] for c in cols], n, names)
+        cells = [row[c] for c in cols]
+        ok = _CSV_CELLS.match("\x1f".join(cells)) is not None
+        vals = _numbers(path, cells, n, names, checked=ok, time_index=3 * per if time_col is not None else None)
         if time_col is not None and math.isnan(vals[-1]):
             raise KeypointError(f"{path}: line {n}, column {header[time_col]!r}: no time; give --rate HZ to ignore "
                                 "the file's times")
@@ -441,7 +581,7 @@ def _read_csv(path: Path) -> _Raw:
     times = None
     if time_col is not None:
         times = data[:, -1].copy()
-        if not time_ms and len(times) > 1:
+        if time_guess and len(times) > 1:  # a name that does not say its unit
             steps = np.diff(times)
             if np.all(steps > 0) and float(np.median(steps)) >= 1.0:  # a step of a second or more: milliseconds
                 time_ms = True
@@ -454,27 +594,31 @@ def _read_csv(path: Path) -> _Raw:
 def _read_table(path: Path) -> _Raw:
     layout = None
     buf: _Rows | None = None
-    first_ln, width = 0, 0
+    first_ln, width, points_a_line, timed = 0, 0, 1, False
     line_of: list[int] = []
     for ln, line in _lines(path):
-        s = line.strip()
+        s = line.strip(_ASCII_SPACE)
         if not s:
             continue
         if s.startswith("#"):
-            m = re.match(r"#\s*layout\s*[:=]\s*(\S+)", s, re.IGNORECASE)
+            m = re.match(r"#[ \t]*+layout[ \t]*+[:=][ \t]*+([^ \t\n\r\v\f]+)", s, re.IGNORECASE)
             if m and buf is None and layout is None:
                 layout = m.group(1).lower()
                 if layout not in LAYOUTS:
                     raise KeypointError(f"{path}: line {ln}: unknown layout {_cut(m.group(1))!r}; layouts: "
                                         f"{', '.join(LAYOUTS)}")
             continue
-        cells = s.split()
+        ok = _TABLE_LINE.match(s) is not None
+        cells = s.split() if ok else _SPLIT.split(s)  # ASCII only when ok: str.split is ASCII splitting
         if buf is None:  # the first line of numbers fixes the width (and, undeclared, the layout)
             first_ln, width = ln, len(cells)
+            if width > MAX_CELLS:
+                raise KeypointError(f"{path}: line {ln}: {width:,} numbers, more than {MAX_CELLS:,} (MAX_CELLS: "
+                                    f"{MAX_POINTS:,} points of x, y, z and a confidence, and a time)")
             if layout is None:
                 if width == 4:
                     layout = "msr-action3d"
-                elif width == 61 and re.fullmatch(r"\d+", cells[0]):
+                elif width == 61 and re.fullmatch(r"[0-9]+", cells[0]):
                     layout = "utkinect"
                 else:
                     raise KeypointError(f"{path}: line {ln}: cannot tell the table's layout ({width} numbers a line): "
@@ -489,11 +633,15 @@ def _read_table(path: Path) -> _Raw:
                                     f"{'a time then ' if timed else ''}x y z for each point")
             if layout == "utkinect" and per != 60:
                 raise KeypointError(f"{path}: line {ln}: {per // 3} points, the utkinect layout has 20")
+            if layout != "msr-action3d" and per // 3 > MAX_POINTS:
+                raise KeypointError(f"{path}: line {ln}: {per // 3:,} points a frame, more than {MAX_POINTS:,} "
+                                    "(MAX_POINTS)")
+            points_a_line = 1 if layout == "msr-action3d" else per // 3
             buf = _Rows(width)
         if len(cells) != width:
             raise KeypointError(f"{path}: line {ln}: {len(cells)} numbers, line {first_ln} has {width}")
-        _check_cells(path, (buf.n + 1) * (1 if layout == "msr-action3d" else max(1, (width - 1) // 3)))
-        buf.add(_numbers(path, cells, ln, None))
+        _check_cells(path, (buf.n + 1) * points_a_line)
+        buf.add(_numbers(path, cells, ln, None, checked=ok, time_index=0 if timed else None))
         line_of.append(ln)
     if buf is None:
         raise KeypointError(f"{path}: empty file (no numbers)")
@@ -559,8 +707,11 @@ def _read_npy(path: Path) -> _Raw:
                 among = ", ".join(map(str, headers)) or "none"
                 raise KeypointError(f"{path}: no 'positions' array (T, J, 3) among {_cut(among)}")
             shape, dtype = headers[key]
-    except (zipfile.BadZipFile, OSError) as exc:
-        raise KeypointError(f"{path}: not a .npz archive: {_cut(exc)}") from None
+    except (zipfile.BadZipFile, OSError, zlib.error, NotImplementedError, RuntimeError, EOFError, ValueError) as exc:
+        # zlib.error: corrupt deflate data; NotImplementedError: an unsupported compression method;
+        # RuntimeError: an encrypted member ("password required")
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise KeypointError(f"{path}: not a readable .npz archive: {_cut(first)}") from None
     if len(shape) != 3 or shape[2] != 3:
         raise KeypointError(f"{path}: positions of shape {shape}; the shape must be (frames, points, 3)")
     if dtype.kind not in "fiu":
@@ -575,7 +726,7 @@ def _read_npy(path: Path) -> _Raw:
             with np.load(path, allow_pickle=False) as loaded:
                 if "times" in headers:
                     ts, tdt = headers["times"]
-                    if ts != (shape[0],) or tdt.kind not in "fiu":
+                    if ts != (shape[0],) or tdt.kind not in "fiu" or tdt.itemsize > 16:
                         raise KeypointError(f"{path}: 'times' of shape {ts} and dtype {tdt}; ({shape[0]},) "
                                             "numbers needed")
                     times = np.asarray(loaded["times"], dtype=np.float64)
@@ -584,11 +735,15 @@ def _read_npy(path: Path) -> _Raw:
                     if js != (shape[1],) or jdt.kind != "U":
                         raise KeypointError(f"{path}: 'joints' of shape {js} and dtype {jdt}; ({shape[1]},) "
                                             "names needed")
+                    if jdt.itemsize // 4 > MAX_NAME_LENGTH:  # checked before the array is read: 4 bytes a character
+                        raise KeypointError(f"{path}: 'joints' of dtype {jdt}: names of up to {jdt.itemsize // 4:,} "
+                                            f"characters, more than {MAX_NAME_LENGTH} (MAX_NAME_LENGTH)")
                     names = tuple(str(x) for x in loaded["joints"])
                 pos = np.asarray(loaded[key], dtype=np.float64)
     except KeypointError:
         raise
-    except (ValueError, OSError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+    except (ValueError, OSError, EOFError, zipfile.BadZipFile, KeyError, zlib.error, NotImplementedError,
+            RuntimeError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise KeypointError(f"{path}: cannot read the array: {_cut(first)}") from None
     if pos.shape != shape:
@@ -599,10 +754,9 @@ def _read_npy(path: Path) -> _Raw:
         raise KeypointError(f"{path}: frame {f}, point {j}, {'xyz'[a]}: {pos[f, j, a]!r} is not a finite number "
                             f"within +-{MAX_COORDINATE:g}")
     if times is not None:
-        badt = ~np.isfinite(times) | (np.abs(np.nan_to_num(times)) > MAX_COORDINATE)
+        badt = ~np.isfinite(times)  # a time is not a coordinate: any finite value (its span is checked later)
         if np.any(badt):
-            raise KeypointError(f"{path}: times[{int(np.flatnonzero(badt)[0])}]: not a finite number within "
-                                f"+-{MAX_COORDINATE:g}")
+            raise KeypointError(f"{path}: times[{int(np.flatnonzero(badt)[0])}]: not a finite number")
     return _Raw(pos, names, times, np.arange(shape[0]), row_word="frame")
 
 
@@ -610,6 +764,13 @@ def _read_raw(path: Path) -> _Raw:
     suffix = path.suffix.lower()
     if not path.is_file():
         raise KeypointError(f"{path}: no such file")
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise KeypointError(f"{path}: cannot read: {_cut(exc.strerror or exc)}") from None
+    if size > MAX_FILE_BYTES:
+        raise KeypointError(f"{path}: {size:,} bytes, more than {MAX_FILE_BYTES:,} (MAX_FILE_BYTES, 256 MiB): "
+                            "split the recording")
     if suffix in (".npy", ".npz"):
         return _read_npy(path)
     if suffix == ".csv":
@@ -703,6 +864,17 @@ def _level(pos: Array, names: tuple[str, ...], mapping: SkeletonMapping) -> Arra
     return R.rotate(q, pos)
 
 
+def _snap(steps: Array) -> Array:
+    """Time steps within :data:`_ROUND_OFF` (relative) of :data:`MIN_FRAME_TIME` set to exactly the minimum."""
+    near = np.abs(steps - MIN_FRAME_TIME) <= MIN_FRAME_TIME * _ROUND_OFF
+    return np.where(near, MIN_FRAME_TIME, steps)
+
+
+def _frame_time_reason(why: str | None) -> str:
+    """:func:`check_frame_time`'s reason without its BVH remedy (``set 'Frame Time:' ...``)."""
+    return (why or "").split("; set ")[0]
+
+
 def read_keypoint_positions(path: str | os.PathLike[str], skeleton: SkeletonArg = None, rate: float | None = None, *,
                             body: Body | None = None, partial: bool = False) -> Keypoints:
     """A keypoint file's points, levelled and resampled onto a regular grid (module docs), not yet retargeted.
@@ -715,9 +887,11 @@ def read_keypoint_positions(path: str | os.PathLike[str], skeleton: SkeletonArg 
     if rate is not None:
         if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not math.isfinite(rate) or rate <= 0:
             raise KeypointError(f"{p}: rate must be a positive number of frames per second, got {_cut(rate)!r}")
-        if 1.0 / rate < MIN_FRAME_TIME:
-            raise KeypointError(f"{p}: rate {rate:g} Hz is above {1 / MIN_FRAME_TIME:g} Hz (a frame time below "
-                                f"MIN_FRAME_TIME, {MIN_FRAME_TIME:g} s)")
+        why = check_frame_time(1.0 / rate)
+        if why is not None:
+            side = (f"above {1 / MIN_FRAME_TIME:g} Hz" if 1.0 / rate < MIN_FRAME_TIME else
+                    f"below {1 / MAX_FRAME_TIME:g} Hz")
+            raise KeypointError(f"{p}: --rate {rate:g} Hz is {side}: a {_frame_time_reason(why)}")
     raw = _read_raw(p)
     sk = _skeleton(p, skeleton)
     if raw.skeleton is not None:
@@ -736,22 +910,28 @@ def read_keypoint_positions(path: str | os.PathLike[str], skeleton: SkeletonArg 
     rows = np.asarray(raw.rows)
     # the times each frame was taken at
     if rate is not None:
-        t = np.arange(N) / float(rate)
-        grid_rate = float(rate)
+        dt = 1.0 / float(rate)
+        t = np.arange(N) * dt
     elif raw.times is not None:
         t = raw.times
-        steps = np.diff(t)
-        bad = np.flatnonzero(~(steps >= MIN_FRAME_TIME * (1.0 - 1e-9)))  # round-off of a time column in decimals
+        with np.errstate(over="ignore", invalid="ignore"):
+            steps = _snap(np.diff(t))  # inf where two finite times are further apart than a float holds
+        bad = np.flatnonzero(~((steps >= MIN_FRAME_TIME) & (steps <= MAX_FRAME_TIME)))  # check_frame_time's bounds
         if len(bad):
             i = int(bad[0]) + 1
             why = ("does not increase" if steps[i - 1] <= 0 else
-                   f"is only {steps[i - 1]:.3g} s after the previous (less than MIN_FRAME_TIME, {MIN_FRAME_TIME:g} s)")
-            raise KeypointError(f"{p}: {word} {rows[i]}: time {t[i]:.6g} s {why}; times must strictly increase: give "
-                                "--rate HZ (rate=) to ignore the file's times")
-        grid_rate = 1.0 / float(np.median(steps)) if len(steps) else sk.rate
+                   f"is {steps[i - 1]:.3g} s after the previous: a {_frame_time_reason(check_frame_time(steps[i - 1]))}")
+            raise KeypointError(f"{p}: {word} {rows[i]}: time {t[i]:.6g} s {why}; times must strictly increase "
+                                f"{MIN_FRAME_TIME:g} s to {MAX_FRAME_TIME:g} s apart: give --rate HZ (rate=) to "
+                                "ignore the file's times")
+        dt = float(_snap(np.array([np.median(steps)]))[0]) if len(steps) else 1.0 / sk.rate
     else:
-        grid_rate = raw.rate or sk.rate
-        t = np.arange(N) / grid_rate
+        dt = 1.0 / (raw.rate or sk.rate)
+        t = np.arange(N) * dt
+    why = check_frame_time(dt)  # the grid's frame time: what a BVH export of it will be checked by
+    if why is not None:
+        raise KeypointError(f"{p}: the resampled grid's {_frame_time_reason(why)}; give --rate HZ (rate=)")
+    grid_rate = 1.0 / dt
     keep = ~lost
     if not np.any(keep):
         raise KeypointError(f"{p}: no frame holds a skeleton: all {N} frames are lost (every point zero or NaN)")
@@ -764,9 +944,14 @@ def read_keypoint_positions(path: str | os.PathLike[str], skeleton: SkeletonArg 
                       stacklevel=2)
     tk, pk = t[keep], pos[keep]
     duration = float(tk[-1] - tk[0])
-    n = int(math.floor(duration * grid_rate + 1e-6)) + 1
+    if not duration <= MAX_SECONDS:  # before the grid is sized
+        given = f" at --rate {rate:g} Hz" if rate is not None else ""
+        raise KeypointError(f"{p}: the recording lasts {duration:.6g} s{given}, more than {MAX_SECONDS:g} s "
+                            "(motive.movement.MAX_SECONDS, about 11.6 days)"
+                            + ("; check --rate" if rate is not None else "; check the time column or give --rate HZ"))
+    n = int(math.floor(duration / dt + 1e-6)) + 1
     _check_cells(p, n * pos.shape[1])
-    grid = np.arange(n) / grid_rate
+    grid = np.arange(n) * dt
     if len(tk) == 1:
         out = pk[:1].copy()
         grid = np.zeros(1)
