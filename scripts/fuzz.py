@@ -418,8 +418,9 @@ def check_keypoints(data: bytes, path: Path) -> str:
 
 
 def keypoint_seeds() -> dict[str, bytes]:
-    """Small valid keypoint files: a Kinect v1 CSV (times in ms), the same points as a whitespace table and as
-    ``.npy``, and the first frames of an MSR Action3D and a UTKinect clip when the data is there."""
+    """Small valid keypoint files: a Kinect v1 CSV (times in ms), the same points as a whitespace table, as
+    ``.npy`` and as ``.npz`` (stored and deflated, with ``joints`` names and ``times``), and the first frames
+    of an MSR Action3D and a UTKinect clip when the data is there."""
     import io  # noqa: PLC0415
 
     from motive import axis, linear, quat, sample, simple, super_movement  # noqa: PLC0415
@@ -440,6 +441,11 @@ def keypoint_seeds() -> dict[str, bytes]:
     seeds = {"kinect.csv": ("\n".join([head, *rows]) + "\n").encode(),
              "rows.txt": ("# layout: rows\n" + "\n".join(" ".join(f"{x:.4f}" for x in p.ravel()) for p in pts) + "\n").encode(),
              "kinect.npy": buf.getvalue()}
+    # .npz archives with point names and times, stored and deflated (the zip layer's own errors)
+    for name, save in (("kinect.npz", np.savez), ("kinect-deflated.npz", np.savez_compressed)):
+        zbuf = io.BytesIO()
+        save(zbuf, positions=pts, joints=np.array(k1.names), times=times)
+        seeds[name] = zbuf.getvalue()
     for folder, pattern, lines in (("msr-action3d", "a01_s01_e01_skeleton3D.txt", 20 * 30), ("utkinect", "joints_s01_e01.txt", 30)):
         f = DATA / folder / pattern
         if f.exists():
