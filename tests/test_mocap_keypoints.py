@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import warnings
 from pathlib import Path
 
@@ -612,3 +613,374 @@ def test_reference_examples_as_kinect_points_classify_as_sampled(tmp_path, rec, 
     t = read_keypoints(write_csv(tmp_path / f"{name}.csv", pts, times=tr.times))
     assert str(rec.classify(tr)).split(",")[0].split()[0] == want
     assert str(rec.classify(t)).split(",")[0].split()[0] == want
+
+
+# -------------------------------------------------------------------------- review of the keypoint reader (issue 23)
+
+from motive.mocap.bvh_types import MAX_FRAME_TIME, check_frame_time  # noqa: E402
+from motive.mocap.keypoints import (  # noqa: E402
+    MAX_CELLS,
+    MAX_FILE_BYTES,
+    MAX_LINE_BYTES,
+    MAX_NAME_LENGTH,
+    MAX_POINTS,
+    _axis,
+    _time_key,
+)
+from motive.movement import MAX_SECONDS  # noqa: E402
+
+
+def _cpu(fn) -> float:
+    import time  # noqa: PLC0415
+
+    t0 = time.process_time()
+    fn()
+    return time.process_time() - t0
+
+
+def _header(extra: list[str], names: tuple[str, ...] = K1.names) -> str:
+    return ",".join(["time"] + [f"{n}{a}" for n in names for a in "XYZ"] + extra)
+
+
+def _csv_with_extra(path: Path, extra: list[str], frames: int = 10) -> Path:
+    pts = kinect_points()[:frames]
+    lines = [_header(extra)] + [",".join([f"{i / 30:.6f}"] + [f"{x:.4f}" for x in pts[i].ravel()] + ["0"] * len(extra))
+                                for i in range(frames)]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_review_01_header_matching_is_linear_in_a_name(tmp_path) -> None:
+    # the column-name matchers are string methods, linear: a million inner spaces or separators in no time
+    n = 1_000_000
+    assert _cpu(lambda: _axis("x" + " " * n + "y")) < 1.0
+    assert _cpu(lambda: _axis("a" + "_-." * n + "x")) < 1.0
+    assert _cpu(lambda: _time_key("t" + " " * n + "s")) < 1.0
+    assert _cpu(lambda: _time_key("t" + " " * n + "ms")) < 1.0
+    # and mean what the patterns meant
+    assert _axis("HipCenterX") == ("HipCenter", "x") and _axis("hip_center.y") == ("hip_center", "y")
+    assert _axis("Hip Center [Z]") == ("Hip Center", "z") and _axis("Hip") is None and _axis("x") == ("", "x")
+    for name in ("time (ms)", "timestamp[msec]", "t - ms", "time_ms", "timems", "Time Milliseconds".lower()):
+        key, ms = _time_key(name)
+        assert ms and key in ("time", "timestamp", "t"), name
+    assert _time_key("time") == ("time", False) and _time_key("time_s") == ("time_s", False)
+    # the reviewer's header cell ("x" + 800 spaces + "y") is refused at once by the name limit
+    f = tmp_path / "wide.csv"
+    f.write_text("x" + " " * 800 + "y,HipCenterX,HipCenterY,HipCenterZ\n1,0,0,0\n")
+    with pytest.raises(KeypointError, match=r"wide\.csv: line 1, column 1: a column name of 802 characters.*"
+                                            "MAX_NAME_LENGTH"):
+        read_keypoint_positions(f)
+
+
+def test_review_01_max_name_length_200_accepted_201_refused(tmp_path) -> None:
+    assert MAX_NAME_LENGTH == 200
+    ok = _csv_with_extra(tmp_path / "ok.csv", ["c" * 200])
+    assert read_keypoint_positions(ok).positions.shape[1] >= 20
+    bad = _csv_with_extra(tmp_path / "bad.csv", ["c" * 201])
+    with pytest.raises(KeypointError, match=r"bad\.csv: line 1, column 62: a column name of 201 characters"):
+        read_keypoint_positions(bad)
+
+
+def _npz(path: Path, compressed: bool = True, **arrays) -> Path:
+    (np.savez_compressed if compressed else np.savez)(path, **arrays)
+    return path
+
+
+def _patch_zip(data: bytearray, local: tuple[int, bytes] | None, central: tuple[int, bytes] | None) -> bytearray:
+    for sig, edit in ((b"PK\x03\x04", local), (b"PK\x01\x02", central)):
+        if edit is None:
+            continue
+        i = data.find(sig)
+        while i >= 0:
+            data[i + edit[0]: i + edit[0] + len(edit[1])] = edit[1]
+            i = data.find(sig, i + 4)
+    return data
+
+
+def test_review_02_npz_zip_errors_are_one_keypoint_error(tmp_path) -> None:
+    import zipfile  # noqa: PLC0415
+
+    good = _npz(tmp_path / "good.npz", positions=kinect_points()[:10])
+    raw = bytearray(good.read_bytes())
+    with zipfile.ZipFile(good) as zf:
+        info = zf.infolist()[0]
+    start = info.header_offset + 30 + len(info.filename) + len(info.extra)
+    corrupt = bytearray(raw)
+    for k in range(40):
+        corrupt[start + 5 + k] ^= 0x5A
+    cases = {"deflate.npz": corrupt,
+             "method.npz": _patch_zip(bytearray(raw), (8, (98).to_bytes(2, "little")), (10, (98).to_bytes(2, "little"))),
+             "encrypted.npz": _patch_zip(bytearray(raw), None, (8, bytes([raw[raw.find(b"PK\x01\x02") + 8] | 1])))}
+    for name, data in cases.items():
+        f = tmp_path / name
+        f.write_bytes(bytes(data))
+        with pytest.raises(KeypointError, match=rf"{name.replace('.', '[.]')}: .*(not a readable \.npz|cannot read)"):
+            read_keypoint_positions(f, "kinect-v1")
+
+
+def _member(shape: tuple[int, ...], descr: str, payload: bytes = b"") -> bytes:
+    import io  # noqa: PLC0415
+
+    buf = io.BytesIO()
+    np.lib.format.write_array_header_1_0(buf, {"descr": descr, "fortran_order": False, "shape": shape})
+    return buf.getvalue() + payload
+
+
+def test_review_02_npz_joints_names_of_200_accepted_201_refused_before_reading(tmp_path) -> None:
+    import tracemalloc  # noqa: PLC0415
+    import zipfile  # noqa: PLC0415
+
+    pts = kinect_points()[:10]
+    names = [n + "_" * (200 - len(n)) for n in K1.names]
+    ok = _npz(tmp_path / "ok.npz", positions=pts, joints=np.array(names, dtype="<U200"), times=TIMES[:10])
+    kp = read_keypoint_positions(ok, "kinect-v1")
+    assert kp.names[:20] == tuple(names)
+    bad = _npz(tmp_path / "bad.npz", positions=pts, joints=np.array(names, dtype="<U201"))
+    with pytest.raises(KeypointError, match=r"bad\.npz: 'joints' of dtype <U201.*MAX_NAME_LENGTH"):
+        read_keypoint_positions(bad, "kinect-v1")
+    # the reviewer's 400-byte archive whose names would take 37 GiB: refused from the header, in little memory
+    import io  # noqa: PLC0415
+
+    pos = io.BytesIO()
+    np.save(pos, pts)
+    huge = tmp_path / "huge.npz"
+    with zipfile.ZipFile(huge, "w") as z:
+        z.writestr("positions.npy", pos.getvalue())
+        z.writestr("joints.npy", _member((20,), "<U500000000", b"x" * 100))
+    tracemalloc.start()
+    try:
+        with pytest.raises(KeypointError, match=r"huge\.npz: 'joints' of dtype <U500000000"):
+            read_keypoint_positions(huge, "kinect-v1")
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 64 << 20
+    # times of a float kind beyond 16 bytes a number, or of a wrong shape: refused from the header
+    wrong = tmp_path / "times.npz"
+    with zipfile.ZipFile(wrong, "w") as z:
+        z.writestr("positions.npy", pos.getvalue())
+        z.writestr("times.npy", _member((10,), "<U500000000"))
+    with pytest.raises(KeypointError, match=r"times\.npz: 'times' of shape \(10,\) and dtype <U500000000"):
+        read_keypoint_positions(wrong, "kinect-v1")
+
+
+def test_review_03_csv_error_in_the_header_is_one_keypoint_error(tmp_path) -> None:
+    f = tmp_path / "field.csv"
+    f.write_text('"' + "a" * 140_000 + '",HipCenterX,HipCenterY,HipCenterZ\n1,0,0,0\n')
+    with pytest.raises(KeypointError, match=r"field\.csv: line 1: not a CSV header: field larger than field limit"):
+        read_keypoint_positions(f)
+
+
+def test_review_05_rate_frame_time_checked_as_bvh(tmp_path) -> None:
+    f = write_csv(tmp_path / "r.csv", kinect_points()[:2], times=np.array([0.0, 0.1]), time_name="time", scale=1.0)
+    for rate in (1e-300, 1e-12, 1.0 / (MAX_FRAME_TIME * (1 + 1e-9))):
+        with pytest.raises(KeypointError, match=r"r\.csv: --rate .* Hz is below 1e-06 Hz: a frame time .* above the "
+                                                r"maximum of 1e\+06 s"):
+            read_keypoint_positions(f, rate=rate)
+    # a frame time of exactly MAX_FRAME_TIME: two frames last MAX_SECONDS, accepted
+    kp = read_keypoint_positions(f, rate=1.0 / MAX_FRAME_TIME)
+    assert kp.times[-1] == MAX_FRAME_TIME and check_frame_time(float(kp.times[1] - kp.times[0])) is None
+
+
+def test_review_05_duration_max_seconds_accepted_over_refused(tmp_path) -> None:
+    assert MAX_SECONDS == 1e6
+    pts = kinect_points()[:3]
+    ok = write_csv(tmp_path / "ok.csv", pts, times=np.array([0.0, 5e5, 1e6]), time_name="time", scale=1.0)
+    assert read_keypoint_positions(ok).times[-1] == MAX_SECONDS
+    bad = write_csv(tmp_path / "bad.csv", pts, times=np.array([0.0, 5e5, 1e6 + 1]), time_name="time", scale=1.0)
+    with pytest.raises(KeypointError, match=r"bad\.csv: the recording lasts 1e\+06 s, more than 1e\+06 s .*MAX_SECONDS"):
+        read_keypoint_positions(bad)
+    # at a given rate: 3 frames 1e6 s apart last 2e6 s, refused naming --rate, before the grid is sized
+    with pytest.raises(KeypointError, match=r"ok\.csv: the recording lasts 2e\+06 s at --rate 1e-06 Hz.*check --rate"):
+        read_keypoint_positions(ok, rate=1e-6)
+    # a step above MAX_FRAME_TIME in the file's times
+    far = write_csv(tmp_path / "far.csv", pts[:2], times=np.array([0.0, 1e6 + 1]), time_name="time", scale=1.0)
+    with pytest.raises(KeypointError, match=r"far\.csv: line 3: .*above the maximum of 1e\+06 s.*--rate HZ"):
+        read_keypoint_positions(far)
+
+
+def test_review_06_large_absolute_time_stamps_accepted(tmp_path) -> None:
+    pts = kinect_points()
+    for start, name, scale in ((1_001.0, "Timestamp", 1000.0), (1.7e9, "time", 1.0), (-5e7, "time", 1.0)):
+        f = write_csv(tmp_path / "abs.csv", pts, TIMES + start, time_name=name, scale=scale)
+        kp = read_keypoint_positions(f, "kinect-v1")
+        assert len(kp.times) == len(TIMES) and abs(kp.rate - 30.0) < 1e-3, (start, kp.rate)
+    # non-finite times are still refused, naming the line and column
+    f = write_csv(tmp_path / "inf.csv", pts[:3], np.array([0.0, 1.0, 2.0]), time_name="time", scale=1.0)
+    f.write_text(f.read_text().replace("\n2.000000,", "\n1e400,"))
+    with pytest.raises(KeypointError, match=r"inf\.csv: line 4, column 'time': time 1e400 is not a finite number"):
+        read_keypoint_positions(f, "kinect-v1")
+    # a coordinate is still bounded by MAX_COORDINATE
+    lines = f.read_text().splitlines()
+    cells = lines[2].split(",")
+    cells[1] = "1e7"
+    lines[2] = ",".join(cells)
+    f.write_text("\n".join(lines) + "\n")
+    with pytest.raises(KeypointError, match=r"inf\.csv: line 3, column 'HipCenterX': 1e7 is not a finite number within"):
+        read_keypoint_positions(f, "kinect-v1")
+
+
+def test_review_06_npz_epoch_times_accepted(tmp_path) -> None:
+    f = _npz(tmp_path / "epoch.npz", positions=kinect_points(), times=TIMES + 1.7e9)
+    kp = read_keypoint_positions(f, "kinect-v1")
+    assert abs(kp.rate - 30.0) < 1e-3
+
+
+def test_review_07_min_frame_time_one_comparison_with_bvh(tmp_path) -> None:
+    pts = kinect_points()[:20]
+    T = np.arange(20) * 1e-4 * (1 - 5e-10)  # round-off below the minimum: snapped to it
+    f = tmp_path / "near.csv"
+    head = _header([])
+    f.write_text("\n".join([head] + [",".join([repr(float(T[i]))] + [f"{x:.6f}" for x in pts[i].ravel()])
+                                     for i in range(20)]) + "\n")
+    kp = read_keypoint_positions(f)
+    assert kp.times[1] - kp.times[0] == MIN_FRAME_TIME and check_frame_time(float(kp.times[1] - kp.times[0])) is None
+    traj = read_keypoints(f)
+    assert check_frame_time(traj.retargeted.frame_time) is None
+    T2 = np.arange(20) * 1e-4 * (1 - 2e-9)  # beyond round-off: refused
+    f.write_text("\n".join([head] + [",".join([repr(float(T2[i]))] + [f"{x:.6f}" for x in pts[i].ravel()])
+                                     for i in range(20)]) + "\n")
+    with pytest.raises(KeypointError, match=r"near\.csv: line 3: .*below the minimum of 0\.0001 s"):
+        read_keypoint_positions(f)
+
+
+def test_review_09_file_size_limit_checked_before_reading(tmp_path) -> None:
+    assert MAX_FILE_BYTES == 256 << 20
+    ok = write_csv(tmp_path / "ok.csv", kinect_points()[:10])
+    size = ok.stat().st_size
+    with open(ok, "r+b") as fh:  # sparse: NUL bytes after the text, to exactly the limit
+        fh.truncate(MAX_FILE_BYTES)
+    with pytest.raises(KeypointError, match=r"ok\.csv: line 12: longer than"):  # read: past the size check
+        read_keypoint_positions(ok)
+    with open(ok, "r+b") as fh:
+        fh.truncate(MAX_FILE_BYTES + 1)
+    with pytest.raises(KeypointError, match=r"ok\.csv: 268,435,457 bytes, more than 268,435,456 \(MAX_FILE_BYTES"):
+        read_keypoint_positions(ok)
+    assert size < MAX_FILE_BYTES
+
+
+def test_review_09_line_length_limit_accepted_over_refused(tmp_path) -> None:
+    import tracemalloc  # noqa: PLC0415
+
+    assert MAX_LINE_BYTES == 1 << 20
+    row = " ".join(f"{x:.4f}" for x in kinect_points()[0].ravel())
+    pad = MAX_LINE_BYTES - len(row) - 1  # the newline
+    f = tmp_path / "long.txt"
+    f.write_text("# layout: rows\n" + row + " " * pad + "\n" + row + "\n")
+    assert len(read_keypoint_positions(f, "kinect-v1", rate=30).times) == 2
+    f.write_text("# layout: rows\n" + row + " " * (pad + 1) + "\n" + row + "\n")
+    with pytest.raises(KeypointError, match=r"long\.txt: line 2: longer than 1,048,576 bytes \(MAX_LINE_BYTES\)"):
+        read_keypoint_positions(f, "kinect-v1", rate=30)
+    # a 64 MiB line is refused in memory of about one line's limit, not the line's size
+    big = tmp_path / "big.csv"
+    big.write_bytes(b"1," * (32 << 20) + b"\n")
+    tracemalloc.start()
+    try:
+        with pytest.raises(KeypointError, match=r"big\.csv: line 1: longer than"):
+            read_keypoint_positions(big)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 16 * MAX_LINE_BYTES
+
+
+def test_review_09_max_cells_4001_accepted_4002_refused(tmp_path) -> None:
+    assert MAX_CELLS == 4001 == 4 * MAX_POINTS + 1
+    ok = _csv_with_extra(tmp_path / "ok.csv", [f"c{i}" for i in range(MAX_CELLS - 61)], frames=3)
+    assert read_keypoint_positions(ok).positions.shape[0] >= 2
+    bad = _csv_with_extra(tmp_path / "bad.csv", [f"c{i}" for i in range(MAX_CELLS - 60)], frames=3)
+    with pytest.raises(KeypointError, match=r"bad\.csv: line 1: 4,002 header cells, more than 4,001 \(MAX_CELLS"):
+        read_keypoint_positions(bad)
+    t = tmp_path / "wide.txt"
+    t.write_text("# layout: rows\n" + " ".join(["1"] * 4002) + "\n")
+    with pytest.raises(KeypointError, match=r"wide\.txt: line 2: 4,002 numbers, more than 4,001 \(MAX_CELLS"):
+        read_keypoint_positions(t)
+
+
+def test_review_09_max_points_1000_accepted_1001_refused(tmp_path) -> None:
+    assert MAX_POINTS == 1000
+    extra = [f"P{i}{a}" for i in range(MAX_POINTS - 20) for a in "XYZ"]
+    ok = _csv_with_extra(tmp_path / "ok.csv", extra, frames=3)
+    assert read_keypoint_positions(ok, "kinect-v1").positions.shape[1] >= MAX_POINTS
+    bad = _csv_with_extra(tmp_path / "bad.csv", extra + ["QX", "QY", "QZ"], frames=3)
+    with pytest.raises(KeypointError, match=r"bad\.csv: line 1: 1,001 points a frame, more than 1,000 \(MAX_POINTS"):
+        read_keypoint_positions(bad, "kinect-v1")
+    t = tmp_path / "t.txt"
+    t.write_text("# layout: rows\n" + " ".join(["1"] * 3003) + "\n")
+    with pytest.raises(KeypointError, match=r"t\.txt: line 2: 1,001 points a frame, more than 1,000 \(MAX_POINTS"):
+        read_keypoint_positions(t)
+
+
+def test_review_09_rows_layout_counts_every_point(tmp_path) -> None:
+    # 1,000 points a line: 2,000 lines are MAX_POINT_FRAMES exactly (read; refused later for the skeleton),
+    # 2,001 are over (the old count, (width - 1) // 3 = 999 points a line, let them through)
+    line = " ".join(["1"] * 3000)
+    f = tmp_path / "rows.txt"
+    f.write_text("# layout: rows\n" + "\n".join([line] * (MAX_POINT_FRAMES // 1000)) + "\n")
+    with pytest.raises(KeypointError) as at:
+        read_keypoint_positions(f)
+    assert "MAX_POINT_FRAMES" not in str(at.value) and "1000 points" in str(at.value)
+    f.write_text("# layout: rows\n" + "\n".join([line] * (MAX_POINT_FRAMES // 1000 + 1)) + "\n")
+    with pytest.raises(KeypointError, match=r"rows\.txt: more than 2,000,000 frames x points \(MAX_POINT_FRAMES"):
+        read_keypoint_positions(f)
+
+
+@pytest.mark.parametrize("cell", ["\u0661", "\u0967\u0968", "1_0", "\uff11", "1\u00a02"])
+def test_review_12_csv_numbers_are_ascii_as_in_bvh(tmp_path, cell) -> None:
+    f = write_csv(tmp_path / "u.csv", kinect_points()[:10])
+    lines = f.read_text().splitlines()
+    cells = lines[4].split(",")
+    cells[3] = cell
+    lines[4] = ",".join(cells)
+    f.write_text("\n".join(lines) + "\n")
+    with pytest.raises(KeypointError, match=r"u\.csv: line 5, column 'HipCenterZ': not a number: "
+                                            + re.escape(repr(cell))):
+        read_keypoint_positions(f)
+
+
+@pytest.mark.parametrize("sep", ["\u00a0", "\u0085", "\u2028", "\u3000"])
+def test_review_12_tables_split_on_ascii_whitespace_only(tmp_path, sep) -> None:
+    rows = [" ".join(f"{x:.4f}" for x in p.ravel()) for p in kinect_points()[:5]]
+    f = tmp_path / "s.txt"
+    f.write_text("# layout: rows\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    assert read_keypoint_positions(f, "kinect-v1").positions.shape[0] >= 1
+    cells = rows[2].split(" ")
+    rows[2] = " ".join(cells[:5]) + " " + cells[5] + sep + cells[6] + " " + " ".join(cells[7:])
+    f.write_text("# layout: rows\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    with pytest.raises(KeypointError, match=r"s\.txt: line 4: 59 numbers, line 2 has 60"):
+        read_keypoint_positions(f, "kinect-v1")
+
+
+def test_review_12_table_digits_and_utkinect_detection_are_ascii(tmp_path) -> None:
+    rows = [" ".join(f"{x:.4f}" for x in p.ravel()) for p in kinect_points()[:5]]
+    f = tmp_path / "d.txt"
+    f.write_text("# layout: rows\n" + "\n".join(rows[:3] + [rows[3].replace("0", "\u0660", 1)] + rows[4:]) + "\n")
+    with pytest.raises(KeypointError, match=r"d\.txt: line 5, column \d+: not a number"):
+        read_keypoint_positions(f, "kinect-v1")
+    # 61 cells whose first is an Arabic-Indic integer: not told to be utkinect
+    f.write_text("\u0661 " + rows[0] + "\n")
+    with pytest.raises(KeypointError, match=r"d\.txt: line 1: cannot tell the table's layout"):
+        read_keypoint_positions(f)
+
+
+def test_review_12_ascii_check_is_fast_on_2m_points(tmp_path) -> None:
+    row = ",".join(["0.5"] + [f"{x:.4f}" for x in kinect_points()[0].ravel()])
+    f = tmp_path / "big.csv"
+    frames = MAX_POINT_FRAMES // 20
+    f.write_text(_header([]) + "\n" + "\n".join(row.replace("0.5", f"{i / 30:.5f}", 1) for i in range(frames)) + "\n")
+    assert _cpu(lambda: read_keypoint_positions(f, rate=30)) < 60.0
+
+
+def test_review_14_seconds_names_are_never_read_as_milliseconds(tmp_path) -> None:
+    pts = kinect_points()[:10]
+    slow = np.arange(10) * 1.0  # 1 Hz
+    for name in ("time", "t", "seconds", "time_s", "sec", "Time"):
+        f = write_csv(tmp_path / "s.csv", pts, slow, time_name=name, scale=1.0)
+        kp = read_keypoint_positions(f, "kinect-v1")
+        assert kp.rate == 1.0 and kp.times[-1] == 9.0, name
+    for name in ("Timestamp", "ts"):  # ambiguous: a step of a second or more is milliseconds
+        f = write_csv(tmp_path / "a.csv", pts, slow * 0.0333, time_name=name, scale=1000.0)
+        assert abs(read_keypoint_positions(f, "kinect-v1").rate - 1 / 0.0333) < 1e-6, name
+    for name in ("time_ms", "Timestamp (ms)", "t[msec]"):  # the name says ms: whatever the steps
+        f = write_csv(tmp_path / "m.csv", pts, slow * 1e-3 * 100, time_name=name, scale=1000.0)
+        assert abs(read_keypoint_positions(f, "kinect-v1").rate - 10.0) < 1e-9, name
