@@ -180,3 +180,29 @@ def test_render_a_keypoint_file_with_its_matches(raise_csv, tmp_path, capsys) ->
     out = tmp_path / "m.png"
     assert main(["render", str(raise_csv), "--matches", "-o", str(out), "--size", "160x120"]) == 0
     assert out.stat().st_size > 0 and "raise still" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("command", ["import", "classify"])
+@pytest.mark.parametrize("rate", ["1e-300", "1e-12"])
+def test_review_05_tiny_rate_is_one_line_naming_the_file_and_rate(raise_csv, capsys, command, rate) -> None:
+    assert main([command, str(raise_csv), "--skeleton", "kinect-v1", "--rate", rate]) == 1
+    line = _one_error_line(capsys)
+    assert f"{raise_csv}: --rate {float(rate):g} Hz is below 1e-06 Hz" in line and "above the maximum" in line
+
+
+def test_review_06_epoch_seconds_import(tmp_path, capsys) -> None:
+    f = write_csv(tmp_path / "epoch.csv", kinect_points(), TIMES + 1.7e9, time_name="time", scale=1.0)
+    assert main(["import", str(f), "--skeleton", "kinect-v1", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)["captures"][0]
+    assert d["frames"] == len(TIMES) and d["fit"]["ok"]
+
+
+def test_review_07_export_bvh_of_a_file_at_the_minimum_frame_time(tmp_path, capsys) -> None:
+    pts = kinect_points()[:40]
+    t = np.arange(40) * 1e-4 * (1 - 5e-10)
+    f = write_csv(tmp_path / "fast.csv", pts, t, time_name="time", scale=1.0)
+    f.write_text("\n".join([f.read_text().splitlines()[0]] + [",".join([repr(float(t[i]))] + ln.split(",")[1:])
+                                                                 for i, ln in enumerate(f.read_text().splitlines()[1:])]) + "\n")
+    out = tmp_path / "fast.bvh"
+    assert main(["export-bvh", str(f), "-o", str(out), "--skeleton", "kinect-v1"]) == 0, capsys.readouterr().err
+    assert "Frame Time: 0.0001" in out.read_text()

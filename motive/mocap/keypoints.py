@@ -441,11 +441,10 @@ def _numbers(path: Path, cells: list[str], line: int, columns: list[str] | None,
                                     f"+-{MAX_COORDINATE:g}")
             raise KeypointError(f"{path}: line {line}, {col}: not a number: {_cut(c)!r} (ASCII decimals, as "
                                 "'-1.25e-3', or an empty cell or nan for a lost point)")
-    mag = np.abs(np.nan_to_num(a, posinf=np.inf, neginf=np.inf))
+    bad = np.abs(a) > MAX_COORDINATE  # NaN (lost) compares False, an infinity True
     if time_index is not None:
-        mag[time_index] = 0.0 if math.isfinite(a[time_index]) or math.isnan(a[time_index]) else np.inf
-    bad = np.isinf(a) | (mag > MAX_COORDINATE)
-    if np.any(bad):
+        bad[time_index] = math.isinf(a[time_index])  # a time: any finite value
+    if bad.any():
         i = int(np.flatnonzero(bad)[0])
         col = f"column {columns[i]!r}" if columns else f"column {i + 1 + offset}"
         if i == time_index:
