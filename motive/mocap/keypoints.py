@@ -48,7 +48,11 @@ mapping uses NaN) are dropped and counted (a :class:`KeypointWarning`, and
 :attr:`KeypointTrajectory.dropped_frames`); the rest are resampled (linear
 interpolation) onto a regular grid from 0 at ``rate`` Hz, by default the
 file's median rate. Time stamps that do not strictly increase, or a step
-below :data:`MIN_FRAME_TIME`, are refused naming the row; ``rate=`` (``--rate
+outside :data:`MIN_FRAME_TIME` to :data:`~motive.mocap.bvh_types.MAX_FRAME_TIME`
+(:func:`~motive.mocap.bvh_types.check_frame_time`; a step within a relative
+``1e-9`` of the minimum, decimal round-off, is the minimum), are refused
+naming the row, as is a recording longer than
+:data:`~motive.movement.MAX_SECONDS`; ``rate=`` (``--rate
 HZ``) ignores the file's times and takes its frames ``1/rate`` apart. A file
 without times is taken at its layout's rate (MSR Action3D 15 Hz) or its
 skeleton's (:attr:`~motive.mocap.presets.KeypointPreset.rate`, 30 Hz).
