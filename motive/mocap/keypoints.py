@@ -710,11 +710,14 @@ def _read_npy(path: Path) -> _Raw:
                 among = ", ".join(map(str, headers)) or "none"
                 raise KeypointError(f"{path}: no 'positions' array (T, J, 3) among {_cut(among)}")
             shape, dtype = headers[key]
+    except KeypointError:
+        raise
     except (zipfile.BadZipFile, OSError, zlib.error, NotImplementedError, RuntimeError, EOFError, ValueError) as exc:
         # zlib.error: corrupt deflate data; NotImplementedError: an unsupported compression method;
         # RuntimeError: an encrypted member ("password required")
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise KeypointError(f"{path}: not a readable .npz archive: {_cut(first)}") from None
+        what = "a readable .npz archive" if path.suffix.lower() == ".npz" else "a readable .npy array"
+        raise KeypointError(f"{path}: not {what}: {_cut(first)}") from None
     if len(shape) != 3 or shape[2] != 3:
         raise KeypointError(f"{path}: positions of shape {shape}; the shape must be (frames, points, 3)")
     if dtype.kind not in "fiu":
