@@ -984,3 +984,27 @@ def test_review_14_seconds_names_are_never_read_as_milliseconds(tmp_path) -> Non
     for name in ("time_ms", "Timestamp (ms)", "t[msec]"):  # the name says ms: whatever the steps
         f = write_csv(tmp_path / "m.csv", pts, slow * 1e-3 * 100, time_name=name, scale=1000.0)
         assert abs(read_keypoint_positions(f, "kinect-v1").rate - 10.0) < 1e-9, name
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(cell=st.text(alphabet=st.sampled_from(list("0123456789+-.eE_ n") + ["\u0661", "\u0967", "\u00a0", "\uff10"]),
+                    min_size=1, max_size=8))
+def test_review_12_a_cell_is_read_only_when_it_is_an_ascii_number(tmp_path, cell) -> None:
+    import math  # noqa: PLC0415
+
+    f = write_csv(tmp_path / "h.csv", kinect_points()[:4])
+    lines = f.read_text().splitlines()
+    cells = lines[2].split(",")
+    cells[1] = cell
+    lines[2] = ",".join(cells)
+    f.write_text("\n".join(lines) + "\n")
+    ascii_number = re.fullmatch(r" *[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)? *", cell) is not None
+    try:
+        kp = read_keypoint_positions(f, "kinect-v1", rate=30)
+    except KeypointError as exc:
+        assert str(exc).count("\n") == 0 and "h.csv: line 3" in str(exc)
+        if ascii_number:
+            assert abs(float(cell)) > 1e6 or math.isinf(float(cell)), str(exc)
+        return
+    assert ascii_number or cell.strip(" ") == "", cell
+    assert kp.positions.shape[0] >= 1
