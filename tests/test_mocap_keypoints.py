@@ -1000,7 +1000,9 @@ def test_review_12_a_cell_is_read_only_when_it_is_an_ascii_number(tmp_path, cell
     f.write_text("\n".join(lines) + "\n")
     ascii_number = re.fullmatch(r" *[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)? *", cell) is not None
     try:
-        kp = read_keypoint_positions(f, "kinect-v1", rate=30)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", KeypointWarning)  # an empty cell: the frame is lost and dropped
+            kp = read_keypoint_positions(f, "kinect-v1", rate=30)
     except KeypointError as exc:
         assert str(exc).count("\n") == 0 and "h.csv: line 3" in str(exc)
         if ascii_number:
