@@ -925,8 +925,9 @@ def read_keypoint_positions(path: str | os.PathLike[str], skeleton: SkeletonArg 
         bad = np.flatnonzero(~((steps >= MIN_FRAME_TIME) & (steps <= MAX_FRAME_TIME)))  # check_frame_time's bounds
         if len(bad):
             i = int(bad[0]) + 1
+            reason = _frame_time_reason(check_frame_time(float(steps[i - 1])))
             why = ("does not increase" if steps[i - 1] <= 0 else
-                   f"is {steps[i - 1]:.3g} s after the previous: a {_frame_time_reason(check_frame_time(steps[i - 1]))}")
+                   f"is {steps[i - 1]:.3g} s after the previous: a {reason}")
             raise KeypointError(f"{p}: {word} {rows[i]}: time {t[i]:.6g} s {why}; times must strictly increase "
                                 f"{MIN_FRAME_TIME:g} s to {MAX_FRAME_TIME:g} s apart: give --rate HZ (rate=) to "
                                 "ignore the file's times")
