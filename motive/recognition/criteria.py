@@ -651,24 +651,40 @@ def relation_checks(relations: Sequence["Relation"], f: Features) -> None:
     _relation_rows(plan, f)
 
 
-def _relation_rows(plan: _RelationPlan, f: Features) -> tuple[Array, NDArray[np.bool_]]:
+def _relation_rows(plan: _RelationPlan, f: Features, M: Array | None = None, S: NDArray[np.bool_] | None = None,
+                   out: NDArray[np.intp] | None = None) -> tuple[Array, NDArray[np.bool_]]:
     """Margins and states ``(relations, T)`` of ``plan``'s relations on ``f`` (those ``f``'s cache already
-    holds taken from it), the checks put into the cache."""
+    holds taken from it), the checks put into the cache.
+
+    With ``M``, ``S`` and ``out`` (one row index each relation), the margins and states go into those rows
+    of ``M`` and ``S`` (:class:`StatePlan`'s own matrices, so that they are not held twice) and ``M``, ``S``
+    are returned. The margins and hysteresis are worked out :data:`_PIECE` elements (relations times
+    samples) at a time, so that a long recording's temporaries are a few rows, not a few ``(relations, T)``
+    matrices; each row is its own, so the result is the same however the rows are grouped.
+    """
     cache = f.cache
     have = [cache.get(("raw", k)) for k in plan.keys]
-    V = np.empty((len(plan.keys), len(f)))
+    n, T = len(plan.keys), len(f)
+    V = np.empty((n, T))
+    if M is None or S is None or out is None:
+        M, S, out = np.empty((n, T)), np.empty((n, T), dtype=bool), np.arange(n, dtype=np.intp)
     for (a, b), rows in plan.pairs.items():
         d = f.positions_t(a) - f.positions_t(b)                               # (T, 3), as Relation._evaluate
         for k, along in rows:
             V[k] = (np.linalg.norm(d, axis=-1) if along is None else d @ along) / f.height
-    M = np.minimum(V - plan.lo, plan.hi - V)   # exactly v - min or max - v when a bound is absent
-    S = schmitt_rows(M, plan.hyst, getattr(f, "starts", None))
+    starts = getattr(f, "starts", None)
+    per = max(1, _PIECE // max(T, 1))
+    for i in range(0, n, per):
+        v = V[i:i + per]
+        m = np.minimum(v - plan.lo[i:i + per], plan.hi[i:i + per] - v)   # exactly v - min or max - v when a bound is absent
+        M[out[i:i + per]] = m
+        S[out[i:i + per]] = schmitt_rows(m, plan.hyst[i:i + per], starts)
     for k, key in enumerate(plan.keys):
-        c = have[k]
+        c, r = have[k], out[k]
         if c is None:
-            cache[("raw", key)] = Check(M[k], S[k], V[k], "h")
+            cache[("raw", key)] = Check(M[r], S[r], V[k], "h")
         else:  # what the cache holds is what the criterion answers
-            M[k], S[k] = c.margin, c.state
+            M[r], S[r] = c.margin, c.state
     return M, S
 
 
@@ -742,7 +758,7 @@ class StatePlan:
         S = np.empty((len(self.nodes), T), dtype=bool)
         M = np.empty((len(self.nodes), T))
         if self.relations:
-            M[self._rel_rows], S[self._rel_rows] = _relation_rows(self._rel_plan, f)
+            _relation_rows(self._rel_plan, f, M, S, self._rel_rows)   # into M's and S's rows
         if self._plain:
             cache = f.cache
             have = [cache.get(("raw", k)) for _, _, k in self._plain]
