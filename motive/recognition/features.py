@@ -157,6 +157,12 @@ def facing_ahead(body: Body, local: Array, orientations: Array, positions: Array
     return loc, glo, pos, yaw
 
 
+#: Most joint-samples (samples times moving joints) :meth:`Features._joint_speeds` works on at once:
+#: 2**16, a few MB of quaternions and temporaries however long the recording (all of a 270,000-frame
+#: capture's ~20 moving joints at once are 170 MB of quaternions and several times that in temporaries),
+#: yet an ordinary clip (under ~27 s at 120 Hz) is one piece.
+SPEED_PIECE = 2**16
+
 #: Widths beyond this are held at it (``2**53``, the largest range of integers a float holds exactly): the
 #: window is then far longer than any series, and ``FACING_SECONDS / dt`` may be infinite for a tiny ``dt``.
 _WIDEST = 2**53
@@ -422,8 +428,13 @@ class Features:
         if out is None:
             names = [j for j in self.body.joints if self.local(j).ndim != 1]
             if names:
-                Q = np.stack([self.local(j) for j in names], axis=1)
-                S = R.angle_between(Q[1:], Q[:-1]) / dt[:, None]
+                # a piece of samples at a time (each speed is of two neighbouring samples alone, so the
+                # same as all at once): a long recording's temporaries stay bounded
+                S = np.empty((dt.size, len(names)))
+                step = max(1, SPEED_PIECE // len(names))
+                for i in range(0, dt.size, step):
+                    Q = np.stack([self.local(j)[i:i + step + 1] for j in names], axis=1)
+                    S[i:i + step] = R.angle_between(Q[1:], Q[:-1]) / dt[i:i + step, None]
             else:
                 S = np.zeros((dt.size, 0))
             col: dict[Any, int] = {j: k for k, j in enumerate(names)}
