@@ -137,24 +137,33 @@ def add_capture_arguments(p: argparse.ArgumentParser, prefix: str = "for a .bvh 
                         "carried rigidly; default: refuse it, naming them)")
 
 
-def read_trajectory(path: Path | str, args: argparse.Namespace | None = None, bvh: Any = None) -> Any:
+def read_trajectory(path: Path | str, args: argparse.Namespace | None = None, bvh: Any = None, *,
+                    recognise: bool = False) -> Any:
     """A ``.bvh`` (or 3D keypoint) file as a :class:`~motive.kinematics.Trajectory` on the default body, not fitted.
 
     What the recogniser reads (fitting simple movements is for import and
     storage). ``args`` supplies ``--skeleton``, ``--lenient`` and ``--partial``
     (:func:`add_capture_arguments`); without it the file is read strictly with
     a detected skeleton. ``bvh``: the file already read (it is not read
-    again). Errors are one-line :class:`CommandError` s.
+    again). Errors are one-line :class:`CommandError` s. ``recognise``: the trajectory is for the
+    recogniser, so a recording longer than it takes
+    (:data:`~motive.recognition.recogniser.MAX_RECOGNISER_SAMPLES`) is refused, naming the file, as soon
+    as its frame count is known (before retargeting).
     """
     from ..mocap import trajectory_from_bvh  # noqa: PLC0415
     from ..mocap.keypoints import KeypointTrajectory  # noqa: PLC0415
+    from ..recognition.recogniser import check_recording_length  # noqa: PLC0415
 
-    if isinstance(bvh, KeypointTrajectory):  # a keypoint file already read
-        return bvh
-    if bvh is None and capture_kind(path) == "keypoints":
-        return read_keypoint_file(path, args)
+    if isinstance(bvh, KeypointTrajectory) or (bvh is None and capture_kind(path) == "keypoints"):
+        traj = bvh if bvh is not None else read_keypoint_file(path, args)
+        if recognise:
+            n = len(traj.times)
+            check_recording_length(n, float(traj.times[-1] - traj.times[0]) if n else 0.0, str(path))
+        return traj
     if bvh is None:
         bvh, _ = read_capture(Path(path), getattr(args, "lenient", False))
+    if recognise:
+        check_recording_length(bvh.n_frames, max(bvh.n_frames - 1, 0) * bvh.frame_time, str(path))
     try:
         return trajectory_from_bvh(bvh, getattr(args, "skeleton", None), partial=getattr(args, "partial", False))
     except ValueError as exc:  # mapping errors are ValueErrors with a located message

@@ -18,7 +18,7 @@ def _classify(resolved: Resolved, path: str, args: argparse.Namespace, src: Sour
     if resolved.source == "bvh":
         from ._capture import read_trajectory  # noqa: PLC0415
 
-        traj = read_trajectory(path, args, resolved.bvh)
+        traj = read_trajectory(path, args, resolved.bvh, recognise=True)
         return rec.classify(traj, explain=False), traj
     result = rec.classify(resolved.movement, resolved.initial, resolved.body, explain=False)
     return result, resolved.trajectory(30.0)

@@ -50,7 +50,7 @@ def spans_for(resolved: Resolved, path: str, args: argparse.Namespace) -> list[A
             if resolved.source == "bvh":
                 from ._capture import read_trajectory  # noqa: PLC0415
 
-                return rec.find(read_trajectory(path, args, resolved.bvh), names or None)
+                return rec.find(read_trajectory(path, args, resolved.bvh, recognise=True), names or None)
             return rec.find(resolved.movement, names or None, initial=resolved.initial, body=resolved.body)
         except SampleLimitError as exc:
             from ._limits import limit_error  # noqa: PLC0415

@@ -126,7 +126,7 @@ def _classify_one(clf: Any, name: str, kind: str, payload: Any, args: argparse.N
 
         if not payload.exists():
             raise CommandError(f"{payload}: no such file")
-        traj = read_trajectory(payload, args)
+        traj = read_trajectory(payload, args, recognise=True)
         source: dict = {"source": "bvh"}
         if capture_kind(payload) == "keypoints":  # what the points could not say, and the frames lost
             source = {"source": "keypoints", "dropped_frames": traj.dropped_frames,

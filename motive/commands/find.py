@@ -59,7 +59,7 @@ def spans_of(rec: Any, names: list[str] | None, target: str, args: argparse.Name
 
         if not path.is_file():
             raise CommandError(f"{path}: no such file")
-        return [(target, rec.find(read_trajectory(path, args), names))]
+        return [(target, rec.find(read_trajectory(path, args, recognise=True), names))]
     if path.suffix.lower() == ".toml":
         inputs = list(toml_movements(path, src))
         closed = [i for i in inputs if not i[1].is_open]

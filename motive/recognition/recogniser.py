@@ -53,7 +53,8 @@ from .parser import Derivation, EventParser
 
 __all__ = ["Recogniser", "Match", "Result", "Span", "OpenVerdict", "Timings", "EventGrammar", "default_recogniser",
            "recogniser_for",
-           "default_event_grammar", "open_members", "HOLD", "RATE", "EVENTS_CFG", "EVENTS_PCFG"]
+           "default_event_grammar", "open_members", "HOLD", "RATE", "EVENTS_CFG", "EVENTS_PCFG",
+           "MAX_RECOGNISER_SAMPLES", "RecordingLimitError", "check_recording_length"]
 
 #: Smallest evidence (event confidences times error probabilities) for a class to hold.
 HOLD = 0.5
@@ -61,6 +62,53 @@ HOLD = 0.5
 ASSUMED_ENTRY = 0.6
 #: Sample rate (Hz) at which symbolic movements are turned into trajectories.
 RATE = 40.0
+#: Most samples of one trajectory the recogniser takes (classify, find): 150,000, about 21 minutes at
+#: 120 Hz. Its memory is about 8 KB a sample beyond the trajectory itself (the per-sample states and
+#: margins of every detector's criteria, the joints' speeds and the features' caches), so that a BVH
+#: capture of 150,000 frames of 31 joints classifies in 1.35 GB and the whole command runs under a 2 GB
+#: address space; the longest capture the BVH reader accepts (2**23 joint-frames: 270,000 frames of 31
+#: joints) would need over 2 GB. A longer recording is refused before anything is worked out on it; cut
+#: it into parts and classify or find on each.
+MAX_RECOGNISER_SAMPLES = 150_000
+
+
+class RecordingLimitError(ValueError):
+    """A trajectory of more samples than the recogniser takes (:data:`MAX_RECOGNISER_SAMPLES`).
+
+    Not a :class:`~motive.kinematics.SampleLimitError`: ``--max-samples`` does not raise it.
+
+    Attributes
+    ----------
+    count : int
+        The recording's samples.
+    limit : int
+        The limit it exceeds.
+    what : str
+        The recording, as the message names it (its file on the command line).
+    """
+
+    def __init__(self, message: str, count: int, limit: int, what: str):
+        super().__init__(message)
+        self.count, self.limit, self.what = count, limit, what
+
+
+def _duration_text(seconds: float) -> str:
+    return f"{seconds / 60.0:.1f} minutes" if seconds >= 60.0 else f"{seconds:.3g} s"
+
+
+def check_recording_length(count: int, duration: float, what: str = "the recording") -> None:
+    """Refuse (:class:`RecordingLimitError`) a recording of ``count`` samples over ``duration`` seconds
+    above :data:`MAX_RECOGNISER_SAMPLES`, with its numbers and the remedy; ``what`` names it."""
+    limit = MAX_RECOGNISER_SAMPLES
+    if count <= limit:
+        return
+    per = limit * duration / max(count - 1, 1) if count > 1 else 0.0
+    raise RecordingLimitError(
+        f"{what}: {count:,} samples ({_duration_text(duration)}), more than the recogniser's limit of {limit:,} samples "
+        f"(about {per / 60.0:.0f} minutes of this recording): cut it into parts of at most {limit:,} frames and "
+        "classify or find on each part", count, limit, what)
+
+
 #: Movements :meth:`Recogniser.classify_many` samples and detects on together.
 _BATCH = 128
 #: Most parses a recogniser remembers (the oldest is forgotten first).
@@ -510,6 +558,9 @@ class Recogniser:
     def events_many(self, trajs: Sequence[Trajectory]) -> list[tuple[Features, list[Event]]]:
         """:meth:`events` of several trajectories, their per-sample detector states evaluated together
         (:func:`~motive.recognition.detectors.detect_many`); the same events as one at a time."""
+        for t in trajs:  # before anything is worked out on them
+            n = len(t.times)
+            check_recording_length(n, float(t.times[-1] - t.times[0]) if n else 0.0)
         fs = [Features.from_trajectory(t, None, captured=True) for t in trajs]
         out = []
         for kind in (True, False):
