@@ -9,13 +9,20 @@ everything in one piece.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_mocap_synth import BANDAI_NAMES, capture_bvh, example_motion
 
-from motive import Trajectory, default_body, sample
-from motive.recognition import Recogniser, criteria, features
+from motive import Trajectory, default_body, mocap, sample
+from motive.cli import main
+from motive.kinematics import SampleLimitError
+from motive.mocap import read_bvh, write_bvh
+from motive.recognition import Recogniser, criteria, features, recogniser
+from motive.recognition.recogniser import RecordingLimitError, check_recording_length
 from motive.recognition.classes import LIBRARY_DIR
 from motive.recognition.criteria import Relation, relation_checks
 from motive.recognition.features import Features
@@ -103,3 +110,60 @@ def test_finding_03_joint_speeds_in_pieces_equal_all_at_once(T, piece, seed):
     assert np.array_equal(S, S0)
     assert S.shape == (T - 1, len(col0) // 2)
     assert np.all(np.isfinite(S0)) and np.all(S0 >= 0.0)
+
+
+# -- the recogniser's limit on its input: MAX_RECOGNISER_SAMPLES ----------------------------------------
+
+def test_finding_04_recogniser_limit_150000_accepted_150001_refused():
+    assert recogniser.MAX_RECOGNISER_SAMPLES == 150_000
+    check_recording_length(150_000, 1249.99, "LONG.bvh")          # just under: accepted
+    with pytest.raises(RecordingLimitError) as exc:
+        check_recording_length(150_001, 2250.0, "LONG.bvh")     # just over: refused
+    msg = str(exc.value)
+    assert msg.startswith("LONG.bvh: 150,001 samples (37.5 minutes), more than the recogniser's limit of 150,000")
+    assert "cut it into parts" in msg and "\n" not in msg
+    assert not isinstance(exc.value, SampleLimitError)   # not a --max-samples matter
+
+
+def test_finding_05_long_trajectory_refused_before_features(recording, monkeypatch):
+    T = len(recording.times)
+    rec = Recogniser(LIBRARY_DIR)
+    monkeypatch.setattr(recogniser, "MAX_RECOGNISER_SAMPLES", T)
+    assert rec.find(recording, ["raise_right_hand"]) is not None        # at the limit: accepted
+    monkeypatch.setattr(recogniser, "MAX_RECOGNISER_SAMPLES", T - 1)
+
+    def no_features(*a, **k):
+        raise AssertionError("features built for a refused recording")
+
+    monkeypatch.setattr(recogniser.Features, "from_trajectory", no_features)
+    for run in (lambda: rec.classify(recording), lambda: rec.find(recording), lambda: rec.classify_many([recording])):
+        with pytest.raises(RecordingLimitError, match=f"{T:,} samples"):
+            run()
+
+
+@pytest.fixture(scope="module")
+def capture(tmp_path_factory) -> tuple[Path, int]:
+    d = tmp_path_factory.mktemp("long")
+    tr, _ = example_motion()
+    root = np.tile(default_body().root_position, (len(tr.times), 1))
+    f = write_bvh(capture_bvh(tr.orientations, root, BANDAI_NAMES, seed=1), d / "clip.bvh")
+    return f, read_bvh(f).n_frames
+
+
+@pytest.mark.parametrize("argv", (["classify"], ["classify", "--spans"], ["find", "raise_right_hand"]))
+def test_finding_06_long_capture_refused_in_one_line_before_retargeting(argv, capture, monkeypatch, capsys):
+    f, n = capture
+    monkeypatch.setattr(recogniser, "MAX_RECOGNISER_SAMPLES", n)
+    assert main([*argv, str(f)]) == 0                                    # at the limit: accepted
+    capsys.readouterr()
+    monkeypatch.setattr(recogniser, "MAX_RECOGNISER_SAMPLES", n - 1)
+
+    def no_retarget(*a, **k):
+        raise AssertionError("retargeted a refused capture")
+
+    monkeypatch.setattr(mocap, "trajectory_from_bvh", no_retarget)
+    assert main([*argv, str(f)]) == 1
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1
+    assert err.startswith(f"motive: {f}: {n:,} samples (") and f"limit of {n - 1:,} samples" in err
+    assert "cut it into parts" in err and "Traceback" not in err
