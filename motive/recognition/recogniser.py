@@ -63,12 +63,14 @@ ASSUMED_ENTRY = 0.6
 #: Sample rate (Hz) at which symbolic movements are turned into trajectories.
 RATE = 40.0
 #: Most samples of one trajectory the recogniser takes (classify, find): 150,000, about 21 minutes at
-#: 120 Hz. Its memory is about 8 KB a sample beyond the trajectory itself (the per-sample states and
-#: margins of every detector's criteria, the joints' speeds and the features' caches), so that a BVH
-#: capture of 150,000 frames of 31 joints classifies in 1.35 GB and the whole command runs under a 2 GB
-#: address space; the longest capture the BVH reader accepts (2**23 joint-frames: 270,000 frames of 31
-#: joints) would need over 2 GB. A longer recording is refused before anything is worked out on it; cut
-#: it into parts and classify or find on each.
+#: 120 Hz. A captured trajectory on the default body is about 4.2 KB a sample and the recogniser works
+#: about 5 KB a sample above it (every detector criterion's per-sample states and margins, the joints'
+#: speeds, the features' caches): ``motive classify`` on a 150,000-frame, 31-joint BVH capture peaks at
+#: 1.35 GB and runs under a 2 GB address space, while the longest capture the BVH reader accepts
+#: (2**23 joint-frames: 270,000 frames of 31 joints) needs more than 2 GB for its trajectory and the
+#: recogniser together. A longer recording is refused before anything is worked out on it (on the
+#: command line as soon as a capture's frame count is read); cut it into parts and classify or find
+#: on each.
 MAX_RECOGNISER_SAMPLES = 150_000
 
 
