@@ -55,7 +55,7 @@ def _results(traj: Trajectory) -> tuple:
     return c.to_dict(), [s.to_dict() for s in spans]
 
 
-def test_finding_01_long_recording_in_pieces_same_classes_and_spans(recording, monkeypatch):
+def test_finding_12_long_recording_in_pieces_same_classes_and_spans(recording, monkeypatch):
     T = len(recording.times)
     assert T > 2000
     monkeypatch.setattr(criteria, "_PIECE", 1 << 40)        # every relation row at once
@@ -68,7 +68,7 @@ def test_finding_01_long_recording_in_pieces_same_classes_and_spans(recording, m
         assert _results(recording) == whole
 
 
-def test_finding_02_relation_rows_in_pieces_equal_all_at_once(recording, monkeypatch):
+def test_finding_12_relation_rows_in_pieces_equal_all_at_once(recording, monkeypatch):
     rels = [Relation("right_wrist", "right_shoulder", "y", min=-0.1, hysteresis=0.02),
             Relation("right_wrist", "right_shoulder", "-x", max=0.13, hysteresis=0.02),
             Relation("left_hand", "neck", "distance", min=0.05, max=0.3),
@@ -88,7 +88,7 @@ def test_finding_02_relation_rows_in_pieces_equal_all_at_once(recording, monkeyp
 
 @given(st.integers(2, 300), st.integers(1, 200), st.integers(0, 2**31 - 1))
 @settings(max_examples=30, deadline=None)
-def test_finding_03_joint_speeds_in_pieces_equal_all_at_once(T, piece, seed):
+def test_finding_12_joint_speeds_in_pieces_equal_all_at_once(T, piece, seed):
     body = default_body()
     rng = np.random.default_rng(seed)
     times = np.cumsum(rng.uniform(0.001, 0.05, T))
@@ -114,7 +114,7 @@ def test_finding_03_joint_speeds_in_pieces_equal_all_at_once(T, piece, seed):
 
 # -- the recogniser's limit on its input: MAX_RECOGNISER_SAMPLES ----------------------------------------
 
-def test_finding_04_recogniser_limit_150000_accepted_150001_refused():
+def test_finding_12_recogniser_limit_150000_accepted_150001_refused():
     assert recogniser.MAX_RECOGNISER_SAMPLES == 150_000
     check_recording_length(150_000, 1249.99, "LONG.bvh")          # just under: accepted
     with pytest.raises(RecordingLimitError) as exc:
@@ -125,7 +125,7 @@ def test_finding_04_recogniser_limit_150000_accepted_150001_refused():
     assert not isinstance(exc.value, SampleLimitError)   # not a --max-samples matter
 
 
-def test_finding_05_long_trajectory_refused_before_features(recording, monkeypatch):
+def test_finding_12_long_trajectory_refused_before_features(recording, monkeypatch):
     T = len(recording.times)
     rec = Recogniser(LIBRARY_DIR)
     monkeypatch.setattr(recogniser, "MAX_RECOGNISER_SAMPLES", T)
@@ -151,7 +151,7 @@ def capture(tmp_path_factory) -> tuple[Path, int]:
 
 
 @pytest.mark.parametrize("argv", (["classify"], ["classify", "--spans"], ["find", "raise_right_hand"]))
-def test_finding_06_long_capture_refused_in_one_line_before_retargeting(argv, capture, monkeypatch, capsys):
+def test_finding_12_long_capture_refused_in_one_line_before_retargeting(argv, capture, monkeypatch, capsys):
     f, n = capture
     monkeypatch.setattr(recogniser, "MAX_RECOGNISER_SAMPLES", n)
     assert main([*argv, str(f)]) == 0                                    # at the limit: accepted

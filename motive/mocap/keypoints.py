@@ -126,8 +126,8 @@ MAX_POINT_FRAMES = 2_000_000
 #: times: a time column may hold epoch seconds or a millisecond counter; its span is bounded by MAX_SECONDS.
 MAX_COORDINATE = MAX_LENGTH
 
-#: Longest header cell (column name) or ``.npz`` point name, characters: 200, the store's name length
-#: (``String(200)`` in :mod:`motive.store.models`); real point names have under 30.
+#: Longest header cell (column name) or ``.npz`` point name, characters: 200. Real point names have under
+#: 30 (``ShoulderCenterX``, ``left_wrist_y``); 200 leaves room for a namespace or a file's own prefixes.
 MAX_NAME_LENGTH = 200
 
 #: Most points a frame: 1,000 (MediaPipe has 33, Kinect v2 25, a dense marker set a few hundred).
