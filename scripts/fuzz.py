@@ -21,7 +21,8 @@ nesting, odd strings, inserted bytes) and reads it through the public API:
 
 A case passes when it ends in a motive error (NotationError, MovementError,
 BodyError, BVHError, KeypointError) whose problems name the file, or in a correct result
-(finite positions, an exact round trip), within 2 s and 1 GB (peak traced
+(finite positions, a round trip exact but for round-off in what a body derives
+from its offsets, :data:`ROUND_TRIP_RTOL`), within 2 s and 1 GB (peak traced
 by ``tracemalloc``; see :data:`TIME_LIMIT`). Anything else is a finding: its input is saved to
 ``--out`` so it can be replayed with ``--replay FILE``.
 
@@ -38,6 +39,7 @@ slowest cases.
 from __future__ import annotations
 
 import argparse
+import math
 import collections
 import random
 import re
@@ -287,11 +289,31 @@ def check_library(data: bytes, path: Path, lib: Library) -> str:
             outcome = "class refused"
     text = dumps(entries)
     back = read_text(text, "<written>", check_refs=False)
-    if [e.to_dict() for e in back.entries] != [e.to_dict() for e in entries]:
+    if not _same([e.to_dict() for e in back.entries], [e.to_dict() for e in entries]):
         raise Finding("written entries read back different")
     if lib.store is not None:
         outcome += ", " + _load_into_store(path, lib.store)
     return outcome
+
+
+#: Relative difference allowed between a number written and the number read back. Numbers the file gives
+#: come back exactly (they are written in their shortest round-trip form); what a body derives from them
+#: does not always: a segment is kept as its length and direction and written as their product, so an
+#: offset of ``[0.18, -0.03, 250000]`` comes back a few units in the last place off (``250000.00000006662``
+#: against ``...665``), the same body to 1e-15.
+ROUND_TRIP_RTOL = 1e-12
+
+
+def _same(a, b) -> bool:
+    """``a == b``, numbers within :data:`ROUND_TRIP_RTOL` of each other."""
+    if isinstance(a, float) or isinstance(b, float):
+        return (isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool)
+                and not isinstance(b, bool) and math.isclose(a, b, rel_tol=ROUND_TRIP_RTOL, abs_tol=1e-300))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return type(a) is type(b) and len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    return a == b
 
 
 def _dump(store) -> list[str]:

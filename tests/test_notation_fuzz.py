@@ -76,3 +76,19 @@ def test_unmutated_library_files_read_sample_and_round_trip(workdir, name):
 def test_named_bad_values(workdir, line):
     """Values the fuzzer found or the issue names, as fixed cases: each a NotationError naming the file, or a result."""
     assert _run(f"[movement.m]\n{line}\n".encode(), workdir) in ("NotationError", "read", "sample refused")
+
+
+#: Inputs ``scripts/fuzz.py`` found (issue 23's 2,000-case run, seed 1), as edits of the shipped files.
+FOUND = {
+    # a body offset 250000 times longer than its neighbours: the body keeps a segment as length and
+    # direction and writes their product, which comes back a few units in the last place off
+    "body offset of 250000 m round-trips within round-off": ("body.toml", "[0.18, -0.03, 0]", "[0.18, -0.03, 250000]"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(FOUND))
+def test_fuzz_findings_are_errors_or_results(workdir, case):
+    name, old, new = FOUND[case]
+    data = LIB.files[name]
+    assert old.encode() in data
+    assert _run(data.replace(old.encode(), new.encode(), 1), workdir) in ("NotationError", "read", "sample refused")
