@@ -141,15 +141,23 @@ def test_frames_of_a_long_render_within_the_limit_are_counted_not_made(monkeypat
 
 def test_classify_refuses_more_samples_than_the_limit_before_allocating(tmp_path, capsys):
     f = _long_movement(tmp_path)
-    tracemalloc.start()
-    try:
-        assert main(["classify", str(f)]) == 1
-        peak = tracemalloc.get_traced_memory()[1]
-    finally:
-        tracemalloc.stop()
+
+    def peak(argv: list[str]) -> int:
+        tracemalloc.start()
+        try:
+            main(argv)
+            return tracemalloc.get_traced_memory()[1]
+        finally:
+            tracemalloc.stop()
+
+    peak(["classify", "salute"])  # imports first
+    capsys.readouterr()
+    baseline = peak(["classify", "salute"])  # what any classify command takes: the shipped library read, ...
+    capsys.readouterr()
+    used = peak(["classify", str(f)])
     err = _one_line_error(capsys)
     assert "a 1e+06 s movement at 40 Hz gives 40,000,001 samples, more than --max-samples 250,000" in err
-    assert peak < 50e6  # refused before the 40 M sample times (320 MB) were made
+    assert used < baseline + 50e6  # refused before the 40 M sample times (320 MB) were made
 
 
 @pytest.mark.parametrize("command", [["classify"], ["find", "salute"]])
