@@ -31,7 +31,7 @@ Usage::
     python scripts/fuzz.py --cases 5000 --seed 1 --kind all   # library|bvh|keypoints|all
     python scripts/fuzz.py --replay fuzz-findings/library-17.toml
 
-Times are CPU times (a case may take 2 s and 20 s per MB of its input), so
+Times are CPU times (a case may take 2 s and 40 s per MB of its input), so
 other work on the machine does not make findings; the report prints the
 slowest cases.
 """
@@ -64,12 +64,13 @@ from motive.notation import NotationError, dumps, read_paths, read_text  # noqa:
 
 LIBRARY = ROOT / "library"
 DATA = ROOT.parent / "shared" / "data"
-#: CPU seconds one case may take, its store step apart: 2 s, and 20 s more per MB of input (a library case reads its
-#: file twice, about 4 s per MB each, and tracemalloc more than doubles that): a bound proportional to the input.
-#: CPU time, not the wall clock, so that other work on the machine does not make findings; a case that waits
-#: instead of working is caught by WALL_LIMIT.
+#: CPU seconds one case may take, its store step apart: 2 s, and 40 s more per MB of input, a bound proportional
+#: to the input. A library case reads its file twice and samples its movements: the shipped negatives.toml
+#: (118 KB) takes 0.4 s of CPU, 2.4 s under tracemalloc (about 20 s per MB), and up to 4.4 s beside other work
+#: on a 2-core machine: 40 s per MB. CPU time, not the wall clock, so that other work does not make findings;
+#: a case that waits instead of working is caught by WALL_LIMIT.
 TIME_LIMIT = 2.0
-TIME_PER_MB = 20.0
+TIME_PER_MB = 40.0
 WALL_LIMIT = 60.0  # wall-clock seconds of one case, whatever the load
 STORE_TIME_LIMIT = 4.0  # CPU seconds of a library case's store step (the file read again, inserted, the classes built)
 _STORE_SECONDS = [0.0]  # the last store step's time, kept apart from the case's
