@@ -13,7 +13,11 @@ only a library file's problems take one line each. A command-line argument
 that is not UTF-8 text is refused, by position, before any command runs.
 
 Every subcommand accepts ``--json`` (machine-readable output on stdout) and
-``--debug``, before or after the subcommand's name. Help texts are printed as
+``--debug``, before or after the subcommand's name; so does every command that
+reads a library with ``--db URL`` (:data:`GLOBAL_DB_DEST`). A command with
+``--db`` that is not given one takes ``$MOTIVE_DB`` as if it were given
+(:func:`_apply_db_defaults`): a database it names must exist, as one ``--db``
+names must, and errors about it say it came from ``$MOTIVE_DB``. Help texts are printed as
 plain text (reStructuredText markup in descriptions is removed).
 """
 
@@ -30,7 +34,8 @@ from typing import Any, NoReturn, Sequence
 
 from ._text import MAX_QUOTED, cut_middle, escape
 
-__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "warn", "message_lines", "MAX_LINE"]
+__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "warn", "message_lines", "MAX_LINE",
+           "did_you_mean"]
 
 #: Longest line the command prints about an error or warning, in characters
 #: (after escaping): 2,000. motive's own messages stay well below it (a body's
@@ -39,6 +44,28 @@ __all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "
 #: driver's statement dump) and is cut in the middle, keeping the start, which
 #: names the file, and the end, which gives the remedy.
 MAX_LINE = 2000
+
+
+#: Where the top-level parser keeps a ``--db`` given before the command's name
+#: (``motive --db X list``); :func:`main` moves it to the command's own ``db``.
+GLOBAL_DB_DEST = "global_db"
+
+#: Where :func:`main` notes that a command's ``db`` came from ``$MOTIVE_DB``.
+DB_ORIGIN_DEST = "db_origin"
+
+
+def did_you_mean(word: object, options: Sequence[str]) -> str:
+    """``"; did you mean 'x'?"`` for the option of ``options`` closest to ``word``, or ``""`` when none is close.
+
+    The one suggestion the commands give for a misspelt name (a movement,
+    class, joint, pose or body): :func:`difflib.get_close_matches`, cutoff 0.6.
+    """
+    import difflib  # noqa: PLC0415
+
+    if not isinstance(word, str) or not options:
+        return ""
+    near = difflib.get_close_matches(word, list(options), n=1)
+    return f"; did you mean {near[0]!r}?" if near else ""
 
 
 class CommandError(Exception):
@@ -180,12 +207,14 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="motive",
         description="Represent, store, classify and view articulated human movement. "
-                    "'motive COMMAND --help' describes each command; --json and --debug go before or after it.",
+                    "'motive COMMAND --help' describes each command; --json, --debug and --db go before or after it.",
         parents=[common_options(suppress=False)],
     )
     from . import __version__
 
     parser.add_argument("--version", action="version", version=f"motive {__version__}")
+    parser.add_argument("--db", metavar="URL", dest=GLOBAL_DB_DEST, default=None,
+                        help="library database, for the commands that read one (the same as after the command's name)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     from . import commands
 
@@ -258,6 +287,42 @@ def _non_utf8_argument(argv: Sequence[str]) -> str | None:
     return None
 
 
+def _apply_db_defaults(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """Give the command a ``--db`` from before its name, else ``$MOTIVE_DB``; a usage error for one it does not take.
+
+    A ``--db`` after the command's name wins over one before it. A command
+    that reads a library and is given neither takes ``$MOTIVE_DB`` (when set)
+    as its ``--db``, so a missing database it names is an error, never a
+    silent fall-back to the shipped library; :data:`DB_ORIGIN_DEST` records it.
+    """
+    import os  # noqa: PLC0415
+
+    given = getattr(args, GLOBAL_DB_DEST, None)
+    if hasattr(args, GLOBAL_DB_DEST):
+        delattr(args, GLOBAL_DB_DEST)
+    takes_db = hasattr(args, "db")
+    if given is not None:
+        if not takes_db:
+            parser.error(f"--db: 'motive {getattr(args, 'command', None) or ''}' reads no library database")
+        if args.db is None:
+            args.db = given
+    env = os.environ.get("MOTIVE_DB")
+    if takes_db and args.db is None and env:
+        args.db = env
+        setattr(args, DB_ORIGIN_DEST, "$MOTIVE_DB")
+
+
+def _from_env_db(args: argparse.Namespace | None, line: str) -> str:
+    """``line`` with ``$MOTIVE_DB: `` in front when it is about the database ``$MOTIVE_DB`` gave the command."""
+    if args is None or getattr(args, DB_ORIGIN_DEST, None) is None or "$MOTIVE_DB" in line:
+        return line
+    db = str(getattr(args, "db", "") or "")
+    forms = {db, db.split("://", 1)[-1].lstrip("/")} - {""}
+    if any(f in line for f in forms):
+        return f"$MOTIVE_DB: {line}"
+    return line
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``motive`` command on ``argv`` (default ``sys.argv[1:]``); the exit status.
 
@@ -279,6 +344,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser.print_usage(sys.stderr)
             print("motive: name a command; 'motive --help' lists them", file=sys.stderr)
             return 2
+        _apply_db_defaults(parser, args)
         with warnings.catch_warnings():
             if not getattr(args, "debug", False):  # numpy's "overflow encountered in ..." would print above the one-line error
                 warnings.filterwarnings("ignore", message=r".*encountered in ", category=RuntimeWarning)
@@ -294,7 +360,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if getattr(args, "debug", False) if args is not None else "--debug" in argv:
             raise
         code = getattr(exc, "code", 1) if isinstance(exc, CommandError) else 1
-        print("motive: " + "\n".join(message_lines(exc)), file=sys.stderr)
+        lines = message_lines(exc)
+        lines[0] = _from_env_db(args, lines[0])
+        print("motive: " + "\n".join(lines), file=sys.stderr)
         return code
 
 

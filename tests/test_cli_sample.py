@@ -8,7 +8,7 @@ from motive.cli import main
 
 
 def test_sample_salute_json(capsys, tmp_path, monkeypatch):
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
     assert main(["sample", "salute", "--every", "1", "--json"]) == 0
     rows = json.loads(capsys.readouterr().out)["rows"]
     assert [r["t"] for r in rows] == [0, 1, 2, 3, 4, 5, 6, 7]
@@ -16,7 +16,7 @@ def test_sample_salute_json(capsys, tmp_path, monkeypatch):
 
 
 def test_errors_are_one_line(capsys, tmp_path, monkeypatch):
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
     assert main(["sample", "salute", "--joint", "tail"]) == 1
     err = capsys.readouterr().err
     assert err.startswith("motive: body 'default' has no joint 'tail'") and err.count("\n") == 1

@@ -23,7 +23,7 @@ LIBRARY = Path(__file__).resolve().parents[1] / "library"
 @pytest.fixture
 def no_db(tmp_path, monkeypatch):
     """No library database: the shipped files."""
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
 
 
 @pytest.fixture

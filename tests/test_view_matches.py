@@ -20,7 +20,7 @@ except ViewUnavailable as exc:  # pragma: no cover - depends on the machine
 
 
 def test_render_matches_side_by_side(tmp_path, capsys, monkeypatch):
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))  # no library database: the shipped files
+    monkeypatch.delenv("MOTIVE_DB", raising=False)  # no library database: the shipped files
     out = tmp_path / "m.png"
     assert main(["render", "wave_right_hand_hello", "--matches", "-o", str(out), "--json"]) == 0  # from the shipped files
     assert json.loads(capsys.readouterr().out)["movement"] == "wave_right_hand_hello"
@@ -55,7 +55,7 @@ def _labels(name: str) -> list[str]:
 
 
 def test_matches_never_show_the_input_beside_itself(tmp_path, monkeypatch):
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))  # the shipped files
+    monkeypatch.delenv("MOTIVE_DB", raising=False)  # the shipped files
     labels = _labels("wave_right_hand_hello")
     # wave_right_hand's only exemplar is the input: said on its own label, not drawn twice
     assert labels[0] == "wave_right_hand_hello: exemplar of wave_right_hand"
@@ -64,7 +64,7 @@ def test_matches_never_show_the_input_beside_itself(tmp_path, monkeypatch):
 
 
 def test_matches_pick_the_exemplar_most_like_the_input(tmp_path, monkeypatch):
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
     labels = _labels("raise_right_hand_high")
     shown = {lab.split(": ")[0]: lab.split(": ")[1] for lab in labels[1:]}
     # raise_hand's exemplars are the right, left and both-hands raises: with the right one the input itself,

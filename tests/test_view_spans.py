@@ -104,7 +104,7 @@ def run_json(capsys, *argv) -> dict:
 
 
 def test_render_spans_of_a_capture_writes_the_covering_class_in_each_frame(recording_bvh, tmp_path, capsys, monkeypatch):
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))  # the shipped classes
+    monkeypatch.delenv("MOTIVE_DB", raising=False)  # the shipped classes
     found = run_json(capsys, "classify", str(recording_bvh), "--spans")["spans"]
     assert found, "the recording's gestures are found"
     caps = [(s["start"], s["end"], s["class"]) for s in found]
@@ -129,7 +129,7 @@ def test_render_spans_of_a_capture_writes_the_covering_class_in_each_frame(recor
 
 
 def test_render_spans_takes_class_names_and_library_movements(tmp_path, capsys, monkeypatch):
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
     every = run_json(capsys, "render", "flagging_wave", "--spans", "-o", str(tmp_path / "a.png"), "--size", f"{W}x{H}")
     classes = {s["class"] for s in every["spans"]}
     assert "wave_both_hands" in classes
@@ -140,7 +140,7 @@ def test_render_spans_takes_class_names_and_library_movements(tmp_path, capsys, 
 
 
 def test_render_spans_of_a_toml_file_to_mp4(tmp_path, capsys, monkeypatch):
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
     f = tmp_path / "hello.toml"
     assert main(["show", "wave_right_hand_hello", "--kind", "movement"]) == 0
     f.write_text(capsys.readouterr().out)
@@ -159,7 +159,7 @@ def test_render_spans_of_a_toml_file_to_mp4(tmp_path, capsys, monkeypatch):
 
 
 def test_spans_errors_are_one_line(tmp_path, capsys, monkeypatch, recording_bvh):
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
     out = str(tmp_path / "x.png")
     for argv, words in ((["render", "salute", "--spans", "no_such_class", "-o", out], "--spans: no class 'no_such_class'"),
                         (["render", "salute", "--spans", str(recording_bvh), "-o", out], "give the movement before it"),
@@ -175,7 +175,7 @@ def test_view_spans_passes_the_spans_to_the_window(tmp_path, capsys, monkeypatch
     """Without a display to look at: the window function gets the spans' captions, and --json lists the spans."""
     import motive.view.window as window
 
-    monkeypatch.setenv("MOTIVE_DB", str(tmp_path / "none.db"))
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
     got = {}
 
     def fake_play(clip, **kw):

@@ -143,7 +143,7 @@ def _caption_pixels_in_window(screen) -> int:
 
 def _counts_while_playing(display: str, argv: list[str], tmp_path: Path, grabs: int) -> list[int]:
     env = env_for(display)
-    env["MOTIVE_DB"] = str(tmp_path / "none.db")  # the shipped classes
+    env.pop("MOTIVE_DB", None)  # no library database: the shipped classes
     p = subprocess.Popen([sys.executable, "-m", "motive.cli", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, env=env)
     counts = []
