@@ -374,5 +374,7 @@ def test_cli_learn(tmp_path: Path, capsys, monkeypatch):
     assert "not parsed: nod exemplar still" in capsys.readouterr().out
     # $MOTIVE_DB is honoured: a database without classes gives no exemplars
     monkeypatch.setenv("MOTIVE_DB", f"sqlite:///{tmp_path / 'none.db'}")
+    assert main(["db", "init"]) == 0  # it must exist: a missing $MOTIVE_DB is an error, as a missing --db is
+    capsys.readouterr()
     assert main(["learn", "--dry-run", "--json"]) in (0, 1)
     assert json.loads(capsys.readouterr().out)["classes"]

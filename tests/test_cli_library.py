@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -69,8 +70,8 @@ def test_errors_are_one_line(db, capsys, tmp_path):
     assert rc != 0 and "no such file" in err
 
 
-def test_list_and_show_read_the_shipped_library_before_there_is_a_database(db, capsys):
-    """As classify, render and sample do: without --db and before db init, the shipped files, said in one line."""
+def test_list_and_show_read_the_shipped_library_before_there_is_a_database(capsys):
+    """As classify, render and sample do: without --db (nor $MOTIVE_DB) and before db init, the shipped files, said in one line."""
     from motive.commands._dbopts import SHIPPED_NOTE
     from motive.notation import read_paths
     from motive.resources import LIBRARY_DIR
@@ -84,7 +85,7 @@ def test_list_and_show_read_the_shipped_library_before_there_is_a_database(db, c
     assert err.count("\n") == 1
     rc, out, err = run(capsys, "show", "nothing_here")
     assert rc == 1 and err.splitlines()[-1].startswith("motive: no entry named 'nothing_here'")
-    assert not db.exists()  # nothing was created
+    assert not (Path(os.environ["XDG_DATA_HOME"]) / "motive" / "library.db").exists()  # nothing was created
 
 
 def test_bad_file_lists_every_problem(db, capsys, tmp_path):
