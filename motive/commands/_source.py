@@ -22,9 +22,37 @@ import argparse
 from pathlib import Path
 from typing import Any, Callable
 
-from ..cli import CommandError
+from ..cli import CommandError, did_you_mean
 
-__all__ = ["Source", "open_store", "class_source", "recogniser", "entry_parts", "read_toml"]
+__all__ = ["Source", "open_store", "class_source", "recogniser", "entry_parts", "read_toml", "looks_like_file",
+           "not_a_movement", "INPUT_FILES"]
+
+#: What a movement argument may be as a file, for the messages of :func:`not_a_movement`.
+INPUT_FILES = "a library (.toml) or capture file (.bvh, .csv, .txt, .npy, .npz)"
+
+
+def looks_like_file(text: str) -> bool:
+    """Whether a command-line name is meant as a file: it exists, or has a suffix (``notes.md``) or a slash."""
+    path = Path(text)
+    return "/" in text or "\\" in text or bool(path.suffix) or path.exists()
+
+
+def not_a_movement(text: str, names: Any, remedy: str = "") -> CommandError:
+    """The one-line error for a movement argument ``text`` that names no movement.
+
+    A path-like ``text`` (:func:`looks_like_file`) is said to be a file that is
+    not a library or capture file (or a folder, or no such file) instead of a
+    missing movement; any other is ``no movement named ...`` with the closest
+    of ``names`` suggested (:func:`motive.cli.did_you_mean`) and ``remedy``.
+    """
+    path = Path(text)
+    if looks_like_file(text):
+        if path.is_dir():
+            return CommandError(f"{text}: a folder, not {INPUT_FILES}")
+        if path.exists():
+            return CommandError(f"{text}: not {INPUT_FILES}")
+        return CommandError(f"{text}: no such file")
+    return CommandError(f"no movement named {text!r}{did_you_mean(text, list(names))}" + (f" ({remedy})" if remedy else ""))
 
 
 def open_store(db: str | None) -> Any | None:
@@ -135,6 +163,10 @@ class Source:
             return self.lib.entries(kind)
         return [e for e in self.doc.entries if e.kind == kind]
 
+    def names(self, kind: str) -> list[str]:
+        """The names of every entry of ``kind`` (for a did-you-mean)."""
+        return [e.name for e in self.entries(kind)]
+
     def movement(self, name: str) -> tuple[Any, Any, Any] | None:
         """``(movement, initial pose, body)`` of the movement called ``name``, or ``None``."""
         e = self._entry("movement", name)
@@ -154,13 +186,13 @@ class Source:
             return e.pose
         if name == "rest":
             return None
-        raise CommandError(f"no pose named {name!r}")
+        raise CommandError(f"no pose named {name!r}{did_you_mean(name, self.names('pose') + ['rest'])}")
 
     def body(self, name: str) -> Any:
         """The body called ``name``."""
         e = self._entry("body", name)
         if e is None:
-            raise CommandError(f"no body named {name!r}")
+            raise CommandError(f"no body named {name!r}{did_you_mean(name, self.names('body'))}")
         return e.body
 
 

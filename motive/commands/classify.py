@@ -26,7 +26,7 @@ from typing import Any, Iterator
 from ..cli import CommandError, emit
 from ._capture import add_capture_arguments, capture_kind
 from ._limits import add_max_samples, bounded_int, limit_error
-from ._source import Source, read_toml, recogniser
+from ._source import Source, not_a_movement, read_toml, recogniser
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -111,8 +111,8 @@ def _inputs(args: argparse.Namespace, src: Source) -> Iterator[tuple[str, str, A
             if text in ("salute", "flagging_wave", "listing_3_2"):
                 found = (getattr(examples, text)(), None, None)
             else:
-                raise CommandError(f"no movement named {text!r} (give a library movement, a .toml, a .bvh or a 3D "
-                                   "keypoint file)")
+                raise not_a_movement(text, src.names("movement") + ["salute", "flagging_wave", "listing_3_2"],
+                                     "give a library movement, a .toml, a .bvh or a 3D keypoint file")
         mv, pose, body = found
         if isinstance(mv, SimpleMovement):
             raise CommandError(f"{text!r} is a simple movement (no joint): classify a super movement that applies it")

@@ -22,11 +22,11 @@ from pathlib import Path
 
 from typing import Any
 
-from ..cli import CommandError, emit, warn
+from ..cli import CommandError, did_you_mean, emit, warn
 
 from ._capture import add_capture_arguments, capture_kind
 from ._limits import add_max_samples, limit_error
-from ._source import Source, recogniser
+from ._source import Source, not_a_movement, recogniser
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -73,8 +73,8 @@ def spans_of(rec: Any, names: list[str] | None, target: str, args: argparse.Name
     else:
         found = src.movement(target)
         if found is None:
-            raise CommandError(f"find: {target!r} is neither a .bvh or 3D keypoint file, a .toml file nor a library "
-                               "movement")
+            raise not_a_movement(target, src.names("movement"), "give a library movement, a .toml, a .bvh or a 3D "
+                                 "keypoint file")
         inputs = [(target, *found)]
     out = []
     for name, mv, pose, body in inputs:
@@ -91,8 +91,9 @@ def check_names(rec: Any, names: list[str], what: str = "find") -> None:
     """A one-line :class:`CommandError` naming the known classes when a name in ``names`` is not one of ``rec``'s."""
     unknown = [n for n in names if n not in rec.classes.classes]
     if unknown:
-        raise CommandError(f"{what}: no class {', '.join(map(repr, unknown))}; known: "
-                           f"{', '.join(sorted(rec.classes.classes))}")
+        known = sorted(rec.classes.classes)
+        raise CommandError(f"{what}: no class {', '.join(map(repr, unknown))}{did_you_mean(unknown[0], known)} "
+                           f"('motive list --kind class' lists the {len(known)} classes)")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
-from ..cli import CommandError, emit
+from ..cli import CommandError, did_you_mean, emit
 from ._dbopts import db_options, open_library
 from ._limits import MAX_OPTION_INT, bounded_int
 from .list import describe
@@ -44,6 +45,22 @@ def _movement_arg(lib, spec: str):
             raise CommandError(f"{spec}: expected one movement to test, found {len(movs)}")
         return movs[0]
     return lib.movement(spec)
+
+
+def check_joints(lib: Any, joints: list[str]) -> None:
+    """A one-line :class:`CommandError` for the first of ``joints`` that no body (the default one or a stored one) has.
+
+    A misspelt ``--joint`` would otherwise match no movement, which reads as an
+    answer ("no movement matches"); the error suggests the closest joint name.
+    """
+    from ..body import default_body  # noqa: PLC0415
+
+    known = set(default_body().joints)
+    for entry in lib.entries("body"):
+        known.update(entry.body.joints)
+    for joint in joints:
+        if joint not in known:
+            raise CommandError(f"--joint: no body has a joint {joint!r}{did_you_mean(joint, sorted(known))}")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -90,6 +107,8 @@ def run(args: argparse.Namespace) -> int:
                 lines += [f"  exemplar {m.name:<30} {m.description}" for m in ms]
             emit(args, data, "\n".join(lines) or "(no classes)")
             return 0
+        if args.joint:
+            check_joints(lib, args.joint)
         rows = lib.query(args.text, joint=args.joint, is_open=args.is_open, limit=args.limit)
     emit(args, [s.to_dict() for s in rows], "\n".join(describe(s) for s in rows) or "(no movement matches)")
     return 0

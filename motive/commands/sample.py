@@ -6,7 +6,7 @@ import argparse
 
 import numpy as np
 
-from ..cli import CommandError, emit
+from ..cli import CommandError, did_you_mean, emit
 from ..kinematics import sample
 from ._limits import check_count
 from ._resolve import add_movement_arguments, resolve_movement
@@ -36,7 +36,9 @@ def run(args: argparse.Namespace) -> int:
                 f"rows for a {span:g} s {'movement' if traj is None else 'capture'}", "give a larger --every")
     body = resolved.body
     if args.joint not in body:
-        raise CommandError(f"body {body.name!r} has no joint {args.joint!r}; its joints are {', '.join(body.joints)}")
+        hint = did_you_mean(args.joint, body.joints)
+        raise CommandError(f"--joint: body {body.name!r} has no joint {args.joint!r}"
+                           + (hint or f"; its joints are {', '.join(body.joints)}"))
     if traj is None:  # sampled at the rows' times only
         times = np.append(np.arange(0.0, span, args.every), span) if span > 0 else np.zeros(1)
         traj = sample(resolved.movement, body, times=times, initial=resolved.initial, max_samples=args.max_samples)
