@@ -37,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
     body = resolved.body
     if args.joint not in body:
         hint = did_you_mean(args.joint, body.joints)
-        raise CommandError(f"--joint: body {body.name!r} has no joint {args.joint!r}"
+        raise CommandError(f"body {body.name!r} has no joint {args.joint!r}"
                            + (hint or f"; its joints are {', '.join(body.joints)}"))
     if traj is None:  # sampled at the rows' times only
         times = np.append(np.arange(0.0, span, args.every), span) if span > 0 else np.zeros(1)
