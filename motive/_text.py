@@ -11,11 +11,33 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["brief", "cut_middle", "escape", "ESCAPED", "MAX_QUOTED"]
+__all__ = ["brief", "count_of", "cut_middle", "escape", "plural", "ESCAPED", "MAX_QUOTED"]
 
 #: Longest value quoted in a message, in characters: 80 (the README's promise),
 #: so a message never echoes a whole large value back.
 MAX_QUOTED = 80
+
+
+#: Nouns whose plural is not the noun + "s" (the ones motive counts in its messages).
+_PLURALS = {"body": "bodies", "class": "classes", "entry": "entries", "match": "matches", "pass": "passes"}
+
+
+def plural(noun: str, n: int = 2) -> str:
+    """``noun`` as it goes with a count of ``n``: itself for 1, else its plural.
+
+    >>> plural("body", 0), plural("class", 2), plural("file", 1), plural("movement", 3)
+    ('bodies', 'classes', 'file', 'movements')
+    """
+    if n == 1:
+        return noun
+    if noun in _PLURALS:
+        return _PLURALS[noun]
+    return noun[:-1] + "ies" if noun.endswith("y") and noun[-2:-1] not in "aeiou" else noun + "s"
+
+
+def count_of(n: int, noun: str) -> str:
+    """``n`` and ``noun`` agreeing: ``count_of(0, "body")`` is ``'0 bodies'``, ``count_of(1, "file")`` ``'1 file'``."""
+    return f"{n} {plural(noun, n)}"
 
 
 def brief(value: object, limit: int = MAX_QUOTED) -> str:

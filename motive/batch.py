@@ -81,7 +81,9 @@ class BatchReport:
 
     def __str__(self) -> str:
         rate = f", {self.processed / self.seconds:.1f} clips/s" if self.seconds > 0 and self.processed else ""
-        return (f"{self.task}: {self.files} file(s): {self.ok} done, {len(self.failed)} failed, {self.skipped} skipped "
+        from ._text import count_of  # noqa: PLC0415
+
+        return (f"{self.task}: {count_of(self.files, 'file')}: {self.ok} done, {len(self.failed)} failed, {self.skipped} skipped "
                 f"(done before) in {self.seconds:.1f} s on {self.workers}{rate}")
 
 

@@ -69,6 +69,15 @@ def read_keypoint_file(path: Path | str, args: argparse.Namespace | None = None)
     return traj
 
 
+def not_a_file(path: Path | str) -> CommandError:
+    """The one line for a capture ``path`` that is not a file: a folder (with the command that reads a
+    folder of captures, ``motive batch import``) or nothing at all."""
+    if Path(path).is_dir():
+        return CommandError(f"{path}: is a folder, not a capture file; to import every .bvh file in it, run "
+                            f"`motive batch import {path} --store` (or --jsonl OUT)")
+    return CommandError(f"{path}: no such file")
+
+
 def capture_error(path: Path | str, exc: Exception) -> CommandError:
     """A reading or retargeting error as one line, ``path: message``, in the command line's words.
 
@@ -94,7 +103,7 @@ def read_capture(path: Path, lenient: bool = False) -> tuple[Any, list[str]]:
     from ..mocap import BVHError, BVHWarning, read_bvh  # noqa: PLC0415
 
     if not Path(path).is_file():
-        raise CommandError(f"{path}: no such file")
+        raise not_a_file(path)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", BVHWarning)
         try:

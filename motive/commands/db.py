@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .._text import count_of, plural
 from ..cli import CommandError, emit, needs_subcommand
 from ._dbopts import PROGRESS_THRESHOLD, db_options, open_library
 
@@ -42,7 +43,7 @@ def run_init(args: argparse.Namespace) -> int:
         counts = lib.counts()
         emit(args, {"db": lib.location, "schema_version": lib.schema_version, "counts": counts},
              f"library ready at {lib.location} (schema version {lib.schema_version}; "
-             + ", ".join(f"{n} {k}" for k, n in counts.items()) + ")")
+             + ", ".join(count_of(n, k) for k, n in counts.items()) + ")")
     return 0
 
 
@@ -58,6 +59,8 @@ def run_load(args: argparse.Namespace) -> int:
     missing = [p for p in args.paths if not Path(p).exists()]
     if missing:
         raise CommandError(f"no such file or folder: {', '.join(missing)}")
+    for p in args.paths:
+        _check_library_file(Path(p))
     bar = {"bar": None}
 
     def on_count(n: int) -> None:
@@ -81,11 +84,28 @@ def run_load(args: argparse.Namespace) -> int:
     return 0
 
 
+def _check_library_file(path: "Path") -> None:
+    """Refuse a named file that is not a library file (``.toml``) before reading it, saying what it is.
+
+    A capture (``.bvh``, or a 3D keypoint file: ``.csv``, ``.txt``, ``.npy``, ``.npz``) becomes a movement
+    with ``motive import``; anything else is named with the suffix library files have. Folders are searched
+    for ``*.toml`` and pass.
+    """
+    if path.is_dir() or path.suffix.lower() == ".toml":
+        return
+    from ._capture import capture_kind  # noqa: PLC0415
+
+    if path.suffix.lower() == ".bvh" or capture_kind(path) is not None:
+        raise CommandError(f"{path}: is a capture, not a library file (library files are .toml); to turn it into "
+                           f"a stored movement, run `motive import {path} --store`")
+    raise CommandError(f"{path}: not a library file: library files are TOML, named *.toml")
+
+
 def run_info(args: argparse.Namespace) -> int:
     with open_library(args) as lib:
         counts = lib.counts()
         emit(args, {"db": lib.location, "schema_version": lib.schema_version, "counts": counts},
-             f"{lib.location}\nschema version {lib.schema_version}\n" + "\n".join(f"{k:>9}: {n}" for k, n in counts.items()))
+             f"{lib.location}\nschema version {lib.schema_version}\n" + "\n".join(f"{plural(k):>10}: {n}" for k, n in counts.items()))
     return 0
 
 

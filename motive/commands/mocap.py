@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..cli import CommandError, emit
-from ._capture import add_capture_arguments, capture_error, capture_kind, rate_of, read_capture
+from ._capture import add_capture_arguments, capture_error, capture_kind, not_a_file, rate_of, read_capture
 from ._dbopts import db_options, open_library
 from ._limits import add_max_samples, bounded_int
 
@@ -83,7 +83,7 @@ def run_import(args: argparse.Namespace) -> int:
     files = [Path(f) for f in args.files]
     for f in files:
         if not f.is_file():
-            raise CommandError(f"{f}: no such file")
+            raise not_a_file(f)
     names = _names(files, args.name)
     captures = []
     bar = tqdm(list(zip(files, names)), desc="import", unit="file", file=sys.stderr,
@@ -162,6 +162,9 @@ def run_export(args: argparse.Namespace) -> int:
     rate_ok = 1.0 / MAX_FRAME_TIME <= args.rate <= 1.0 / MIN_FRAME_TIME
     if not args.scale > 0:
         raise CommandError(f"--scale must be > 0, got {args.scale}")
+    if Path(args.output).suffix.lower() != ".bvh":  # before any work: nothing is written under another file type
+        raise CommandError(f"-o {args.output}: export-bvh writes BVH; give an output file ending in .bvh "
+                           f"(e.g. -o {Path(args.output).with_suffix('.bvh').name if Path(args.output).name else 'out.bvh'})")
     if Path(args.name).suffix.lower() == ".bvh":  # a capture: retargeted onto the body, frames as captured
         src = Path(args.name)
         cap, _ = read_capture(src, args.lenient)
@@ -176,7 +179,7 @@ def run_export(args: argparse.Namespace) -> int:
 
         src = Path(args.name)
         if not src.is_file():
-            raise CommandError(f"{src}: no such file")
+            raise not_a_file(src)
         r = read_keypoint_file(src, args).retargeted
         bvh = trajectory_to_bvh(r.body, r.local, r.frame_time or 1.0 / args.rate, r.root_positions, scale=args.scale)
         label = f"{src.stem} (3D keypoints, skeleton {r.skeleton})"

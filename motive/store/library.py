@@ -92,7 +92,10 @@ class LoadReport:
                 "added_names": [f"{k}:{n}" for k, n in self.added], "replaced_names": [f"{k}:{n}" for k, n in self.replaced]}
 
     def __str__(self) -> str:
-        return f"{self.files} file(s): {len(self.added)} added, {len(self.replaced)} replaced, {len(self.unchanged)} unchanged"
+        from .._text import count_of  # noqa: PLC0415
+
+        return (f"{count_of(self.files, 'file')}: {len(self.added)} added, {len(self.replaced)} replaced, "
+                f"{len(self.unchanged)} unchanged")
 
 
 def _chunks(seq: Sequence[Any], n: int) -> Iterator[Sequence[Any]]:
@@ -252,7 +255,10 @@ class Library:
             self._sqlite_file = Path(u.database).expanduser()
             if not create and not self._sqlite_file.exists():
                 raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with `motive db init`, or fill it with the shipped library: `motive db load --shipped`")
-            if readonly and not self._sqlite_file.is_file():
+            if self._sqlite_file.is_dir():
+                raise NotInitialisedError(f"{self._sqlite_file} is a folder, not a database file; give a library database "
+                                          f"file with --db (e.g. --db {self._sqlite_file / 'library.db'})")
+            if readonly and self._sqlite_file.exists() and not self._sqlite_file.is_file():
                 raise NotInitialisedError(f"{self._sqlite_file} is not a file; give the library database file with --db")
             if readonly and self._sqlite_file.stat().st_size == 0:
                 raise NotInitialisedError(f"{self._sqlite_file} is empty, not a motive library; create it with `motive db init`, or fill it with the shipped library: `motive db load --shipped`")
