@@ -20,10 +20,28 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["LIBRARY_DIR", "GRAMMAR_DIR", "shipped_dir", "checkout_root"]
+__all__ = ["LIBRARY_DIR", "GRAMMAR_DIR", "shipped_dir", "checkout_root", "user_data_dir", "learned_pcfg"]
 
 #: Folder name in a checkout -> package that ships it in the wheel.
 _PACKAGES = {"library": "motive._library", "grammars": "motive._grammars"}
+
+
+def user_data_dir() -> Path:
+    """The user's data folder for motive, where what motive writes by default lives (never the package).
+
+    :func:`platformdirs.user_data_dir` for ``motive``: on Linux ``$XDG_DATA_HOME/motive`` (default
+    ``~/.local/share/motive``); the same folder as the default library database
+    (:func:`motive.store.default_url`). Not created here.
+    """
+    from platformdirs import user_data_dir as _user_data_dir  # noqa: PLC0415
+
+    return Path(_user_data_dir("motive", appauthor=False))
+
+
+def learned_pcfg() -> Path:
+    """Where ``motive learn`` writes the learned rule probabilities by default and the recogniser reads them
+    from when the file exists: ``events.pcfg`` in :func:`user_data_dir`."""
+    return user_data_dir() / "events.pcfg"
 
 
 def checkout_root() -> Path | None:

@@ -7,7 +7,9 @@ $MOTIVE_DB or the default database when it exists), else the shipped library
 files. Every exemplar of every class is sampled, turned into events and
 parsed as its class's grammar symbol (grammars/events.cfg); the rules of the
 parses are counted with add-one smoothing and the probabilities written
-atomically to grammars/events.pcfg (or --out). With no exemplar that parses,
+atomically to events.pcfg in the user's data folder (on Linux
+$XDG_DATA_HOME/motive; or --out), which the recogniser then reads instead of
+the shipped one. With no exemplar that parses,
 nothing is written. Exemplars that do not parse are named.
 """
 
@@ -27,7 +29,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                         "database when it exists, else the shipped files)")
     p.add_argument("--classes", metavar="PATH", action="append", help="library files or folders instead")
     p.add_argument("--grammar", metavar="CFG", default=None, help="event grammar rules (default grammars/events.cfg)")
-    p.add_argument("--out", metavar="PCFG", default=None, help="where to write (default beside the rules, .pcfg)")
+    p.add_argument("--out", metavar="PCFG", default=None, help="where to write (default: events.pcfg in the user's data folder, which classify "
+                        "and find then use; with --grammar, beside those rules)")
     p.add_argument("--dry-run", action="store_true", help="estimate and report, but write nothing")
     p.set_defaults(func=run)
 
@@ -38,7 +41,14 @@ def run(args: argparse.Namespace) -> int:
     from ..recognition.recogniser import EVENTS_CFG, EventGrammar, Recogniser  # noqa: PLC0415
 
     cfg = Path(args.grammar) if args.grammar else EVENTS_CFG
-    out = Path(args.out) if args.out else cfg.with_suffix(".pcfg")
+    if args.out:
+        out = Path(args.out)
+    elif args.grammar:  # the user's own rules: their probabilities beside them
+        out = cfg.with_suffix(".pcfg")
+    else:  # never into the installed package: the user's data folder, where the recogniser looks first
+        from ..resources import learned_pcfg  # noqa: PLC0415
+
+        out = learned_pcfg()
     try:
         if args.classes:
             cs = load_classes([Path(p) for p in args.classes])
@@ -60,7 +70,12 @@ def run(args: argparse.Namespace) -> int:
         return 1
     report["written"] = not args.dry_run
     if not args.dry_run:
-        write_event_pcfg(learned, out, cfg.name)
+        try:
+            if not args.out and not args.grammar:
+                out.parent.mkdir(parents=True, exist_ok=True)  # the user's data folder, made on first use
+            write_event_pcfg(learned, out, cfg.name)
+        except OSError as exc:
+            raise CommandError(f"learn: cannot write {out}: {exc.strerror or exc}; nothing written") from None
     head = (f"{'estimated (dry run, nothing written)' if args.dry_run else 'wrote'} {out}: {report['productions']} rules "
             f"from {len(learned.parsed)} of {report['exemplars']} exemplars")
     emit(args, report, "\n".join([head] + lines))

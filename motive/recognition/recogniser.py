@@ -394,9 +394,18 @@ class EventGrammar:
 
     @classmethod
     def load(cls, cfg: str | Path | None = None, pcfg: str | Path | None = None) -> "EventGrammar":
-        """From files (default the shipped ``grammars/events.cfg`` and ``events.pcfg`` when present)."""
+        """From files (default the shipped ``grammars/events.cfg``; its probabilities from ``events.pcfg`` in
+        the user's data folder when ``motive learn`` wrote one there, :func:`motive.resources.learned_pcfg`,
+        else the shipped ``events.pcfg`` when present)."""
+        from ..resources import learned_pcfg  # noqa: PLC0415
+
         c = Path(cfg) if cfg is not None else EVENTS_CFG
-        p = Path(pcfg) if pcfg is not None else c.with_suffix(".pcfg")
+        if pcfg is not None:
+            p = Path(pcfg)
+        elif cfg is None and learned_pcfg().is_file():
+            p = learned_pcfg()
+        else:
+            p = c.with_suffix(".pcfg")
         try:
             text = c.read_text(encoding="utf-8")
         except OSError as exc:
