@@ -284,18 +284,21 @@ def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
 
 
 def add_movement_arguments(p: argparse.ArgumentParser, samples: str = "samples of a defined movement", *,
-                           rate: bool | str = True) -> None:
+                           rate: bool | str = True, after_spans: bool = False) -> None:
     """The ``NAME|FILE`` argument and the options every viewing command takes.
 
     ``--initial POSE``, ``--db URL``, ``--max-samples N`` and, for a ``.bvh``
     capture, ``--skeleton``, ``--lenient`` and ``--partial``
     (:func:`add_capture_arguments`).
 
-    ``samples`` says what ``--max-samples`` counts for the command.
+    ``samples`` says what ``--max-samples`` counts for the command. With
+    ``after_spans`` the ``NAME|FILE`` may be left out here, for a command whose
+    ``--spans [CLASS...]`` took it (:func:`motive.commands._spans.settle_spans`
+    gives it back).
     """
     from ._dbopts import DB_HELP  # noqa: PLC0415
 
-    p.add_argument("movement", metavar="NAME|FILE",
+    p.add_argument("movement", metavar="NAME|FILE", nargs="?" if after_spans else None,
                    help="a movement name (salute, flagging_wave, a library movement), a .toml file defining one movement, "
                         "or a .bvh capture")
     p.add_argument("--initial", metavar="POSE", default=None,

@@ -18,14 +18,39 @@ from ..cli import CommandError
 from ._resolve import Resolved
 from ._source import Source, recogniser
 
-__all__ = ["add_spans_argument", "spans_for", "captions_of"]
+__all__ = ["add_spans_argument", "settle_spans", "spans_for", "captions_of"]
 
 
 def add_spans_argument(p: argparse.ArgumentParser, shown: str) -> None:
-    """``--spans [CLASS...]``: spot the classes (all, or those named) and show each span's class ``shown``."""
+    """``--spans [CLASS...]`` and ``--span-classes NAME,...``: spot the classes (all, or those named) and show
+    each span's class ``shown``. The command calls :func:`settle_spans` first."""
     p.add_argument("--spans", nargs="*", default=None, metavar="CLASS",
                    help=f"find every occurrence of the classes (all, or those named, as motive find does) and {shown} "
-                        "the class of the one covering the current time; give the movement before --spans")
+                        "the class of the one covering the current time; the movement goes before --spans or, "
+                        "when it is not there, is --spans's first word (render --spans flagging_wave -o x.png)")
+    p.add_argument("--span-classes", default=None, metavar="NAME,...",
+                   help="only these classes (comma separated) for --spans; implies --spans")
+
+
+def settle_spans(args: argparse.Namespace) -> None:
+    """Put ``--spans``'s words where they belong, before anything else is done.
+
+    ``--spans`` takes any words after it as class names, so ``render --spans
+    flagging_wave -o x.png`` left the movement out: when no movement came
+    before ``--spans``, its first word is the movement and the rest are
+    classes. ``--span-classes NAME,...`` adds classes (and turns ``--spans``
+    on). No movement at all is one line naming ``NAME|FILE``.
+    """
+    if getattr(args, "span_classes", None) is not None:
+        names = [n.strip() for n in args.span_classes.split(",") if n.strip()]
+        if not names:
+            raise CommandError("--span-classes needs class names, comma separated (e.g. --span-classes wave_both_hands)")
+        args.spans = [*(args.spans or []), *names]
+    if args.movement is None:
+        if not args.spans:
+            raise CommandError(f"{args.command}: give the movement to show (NAME|FILE), e.g. motive {args.command} "
+                               "flagging_wave" + (" -o out.png" if args.command == "render" else ""))
+        args.movement = args.spans.pop(0)
 
 
 def spans_for(resolved: Resolved, path: str, args: argparse.Namespace) -> list[Any]:

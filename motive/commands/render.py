@@ -8,7 +8,7 @@ from pathlib import Path
 from ..cli import CommandError, emit
 from ._limits import bounded_int, check_count
 from ._resolve import add_movement_arguments, resolve_movement
-from ._spans import add_spans_argument, captions_of, spans_for
+from ._spans import add_spans_argument, captions_of, settle_spans, spans_for
 
 #: The rate (Hz) a defined movement is sampled at to be drawn; frames between samples are interpolated.
 RATE = 60.0
@@ -55,7 +55,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
             "finds in the movement on the floor while it lasts."
         ),
     )
-    add_movement_arguments(p, f"samples (a defined movement is sampled at {RATE:g} Hz) or frames")
+    add_movement_arguments(p, f"samples (a defined movement is sampled at {RATE:g} Hz) or frames", after_spans=True)
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file: .png, .gif or .mp4")
     p.add_argument("--size", type=parse_size, default=None, metavar="WxH", help="image size in pixels (default 480x640 stills, 240x320 GIF, 640x480 MP4)")
     p.add_argument("--fps", type=float, default=None, metavar="N", help="animation frame rate (default 12 for GIF, 30 for MP4)")
@@ -72,6 +72,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 
 
 def run(args: argparse.Namespace) -> int:
+    settle_spans(args)
     out = Path(args.output)
     ext = out.suffix.lower()
     if ext not in (".png", ".gif", ".mp4"):

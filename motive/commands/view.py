@@ -6,7 +6,7 @@ import argparse
 
 from ..cli import CommandError, emit
 from ._resolve import add_movement_arguments, resolve_movement
-from ._spans import add_spans_argument, captions_of, spans_for
+from ._spans import add_spans_argument, captions_of, settle_spans, spans_for
 from .render import parse_size
 
 
@@ -21,7 +21,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
             "--spans shows the class of each occurrence that motive find finds in the movement while it lasts."
         ),
     )
-    add_movement_arguments(p, "samples (a defined movement is sampled at 60 Hz)")
+    add_movement_arguments(p, "samples (a defined movement is sampled at 60 Hz)", after_spans=True)
     p.add_argument("--speed", type=float, default=1.0, help="movement seconds per second (default 1)")
     p.add_argument("--once", action="store_true", help="play once and close at the end instead of looping")
     p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS", help="close after this many seconds")
@@ -32,6 +32,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 
 
 def run(args: argparse.Namespace) -> int:
+    settle_spans(args)
     from ..view import ViewUnavailable  # noqa: PLC0415
     from ..view.window import NoDisplay, display_problem, play  # noqa: PLC0415
 
