@@ -102,6 +102,8 @@ def learn_event_grammar(rec: Recogniser) -> Learned:
 
 def write_event_pcfg(learned: Learned, path: str | Path, cfg_name: str = "events.cfg") -> Path:
     """Write the learned probabilities atomically (temporary file, then rename)."""
-    header = (f"# Rule probabilities for {cfg_name}, estimated by `motive learn` from {len(learned.parsed)} "
-              f"exemplar(s) with add-one smoothing. Do not edit: edit {cfg_name} and re-run.")
+    from .._text import count_of  # noqa: PLC0415
+
+    header = (f"# Rule probabilities for {cfg_name}, estimated by `motive learn` from "
+              f"{count_of(len(learned.parsed), 'exemplar')} with add-one smoothing. Do not edit: edit {cfg_name} and re-run.")
     return write_text_atomic(Path(path), learned.text(header))

@@ -410,7 +410,15 @@ class EventGrammar:
             text = c.read_text(encoding="utf-8")
         except OSError as exc:
             raise ValueError(f"{c}: cannot read the event grammar: {exc.strerror or exc}") from None
-        ptext = p.read_text(encoding="utf-8") if p.is_file() else None
+        ptext = None
+        if p.is_file():
+            try:
+                ptext = p.read_text(encoding="utf-8")
+                PCFG.fromstring(ptext)
+            except (OSError, UnicodeDecodeError, ValueError) as exc:
+                what = getattr(exc, "strerror", None) or str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+                raise ValueError(f"{p}: cannot read the event grammar's rule probabilities: {what}; re-run "
+                                 "`motive learn`, or delete the file to use the shipped ones") from None
         return cls(text, ptext, str(c))
 
     def __repr__(self) -> str:
