@@ -110,6 +110,22 @@ def find_clips(inputs: Iterable[str | os.PathLike]) -> list[Path]:
     return list(out)
 
 
+def _refuse_no_clips(task: str, inputs: Iterable[str | os.PathLike], store: str | None) -> None:
+    """A run that finds no clip is a mistake (a wrong folder, captures of another type), not 0 files done: a
+    :class:`BatchError` naming the folders and what was searched for. The store's own problem (a corrupt file,
+    a wrong password) is said first, as a run with clips says it; a store not there yet is not created."""
+    if store is not None:
+        from .store import Library, NotInitialisedError  # noqa: PLC0415
+
+        try:
+            Library(store).close()
+        except NotInitialisedError:
+            pass
+    where = ", ".join(str(x) for x in inputs)
+    raise BatchError(f"batch {task}: no clip found under {where} (searched every folder below for *.bvh files, "
+                     "any case); give the folder that holds the .bvh captures, or name capture files")
+
+
 def file_sha256(path: str | os.PathLike) -> str:
     """The SHA-256 of a file's bytes (hex), read in 1 MiB blocks."""
     h = hashlib.sha256()
@@ -406,6 +422,8 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
         raise BatchError("nothing would keep the results: give a JSONL file, a store, or both")
     options = dict(options or {})
     files = find_clips(inputs)
+    if not files:
+        _refuse_no_clips(task, inputs, store)
     report = BatchReport(task, files=len(files))
     out = _JsonlOut(Path(jsonl)) if jsonl is not None else None
     lib = None

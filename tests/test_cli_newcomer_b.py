@@ -97,12 +97,12 @@ def test_issue22_batch_on_a_folder_without_clips_is_an_error(tmp_path, capsys, t
     assert not out.exists()
 
 
-def test_issue22_batch_folder_with_a_clip_passes_the_check(tmp_path):
-    from motive.commands.batch import _check_clips_found
-
-    (tmp_path / "a" / "b").mkdir(parents=True)
-    (tmp_path / "a" / "b" / "Take.BVH").write_text("")
-    _check_clips_found("classify", [str(tmp_path / "a")])  # no error
+def test_issue22_batch_no_clip_with_a_missing_store_creates_nothing(tmp_path, capsys):
+    (tmp_path / "empty").mkdir()
+    db = tmp_path / "new.db"
+    assert main(["batch", "import", str(tmp_path / "empty"), "--store", "--db", str(db)]) == 1
+    assert "no clip found under" in _one_line(_err(capsys))
+    assert not db.exists()
 
 
 @pytest.mark.parametrize("out", ("out.txt", "out", "out.bvh.gz"))

@@ -11,7 +11,6 @@ naming its file. The exit status is 1 when any file failed.
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 import sys
 
 from ..cli import CommandError, emit, needs_subcommand
@@ -63,26 +62,6 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.set_defaults(func=needs_subcommand(p, "a task"))
 
 
-def _has_clip(folder: Path) -> bool:
-    """Whether any ``.bvh`` file (any case) is under ``folder``; stops at the first."""
-    return any(f.suffix.lower() == ".bvh" and f.is_file() for f in folder.rglob("*"))
-
-
-def _check_clips_found(task: str, inputs: list[str]) -> None:
-    """Refuse a run that would find no clip at all: every input a folder (those that exist) with no ``.bvh`` under it.
-
-    A run over nothing is a mistake (a wrong folder, captures of another type), not a success of 0 files.
-    Inputs that do not exist are left to :func:`motive.batch.find_clips` to name.
-    """
-    paths = [Path(x) for x in inputs]
-    if any(not p.is_dir() for p in paths):
-        return
-    if not any(_has_clip(p) for p in paths):
-        where = ", ".join(str(p) for p in paths)
-        raise CommandError(f"batch {task}: no clip found under {where} (searched every folder below for *.bvh files, "
-                           "any case); give the folder that holds the .bvh captures, or name capture files")
-
-
 def run_batch_command(args: argparse.Namespace) -> int:
     from ..batch import BatchError, run_batch
     from ..store import resolve_url
@@ -94,7 +73,6 @@ def run_batch_command(args: argparse.Namespace) -> int:
     if not args.store and args.jsonl is None:
         raise CommandError(f"batch {args.task}: nothing would keep the results; give --store, --jsonl OUT, or both")
     from ._capture import rate_of  # noqa: PLC0415
-    _check_clips_found(args.task, args.inputs)
 
     options = {"skeleton": args.skeleton, "lenient": args.lenient, "partial": args.partial, "rate": rate_of(args)}
     if args.task == "classify":
