@@ -34,6 +34,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator, Mapping
 
+from ._text import count_of, plural
+
 __all__ = ["TASKS", "Job", "BatchReport", "BatchError", "find_clips", "file_sha256", "run_job", "run_batch",
            "classify_capture", "read_jsonl_done"]
 
@@ -81,8 +83,6 @@ class BatchReport:
 
     def __str__(self) -> str:
         rate = f", {self.processed / self.seconds:.1f} clips/s" if self.seconds > 0 and self.processed else ""
-        from ._text import count_of  # noqa: PLC0415
-
         return (f"{self.task}: {count_of(self.files, 'file')}: {self.ok} done, {len(self.failed)} failed, {self.skipped} skipped "
                 f"(done before) in {self.seconds:.1f} s on {self.workers}{rate}")
 
@@ -458,7 +458,7 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
             n = workers or os.cpu_count() or 1
             if n < 1:
                 raise BatchError(f"--workers must be >= 1, got {n}")
-            report.workers = f"{n} local worker{'s' if n != 1 else ''}"
+            report.workers = f"{n} local {plural('worker', n)}"
             if jobs:
                 _preload(task, options.get("classes"))
             results = _local(jobs, n, retries)

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from .._text import count_of
 from ..cli import CommandError, emit
 from ._capture import add_capture_arguments, capture_error, capture_kind, not_a_file, rate_of, read_capture
 from ._dbopts import db_options, open_library
@@ -121,7 +122,7 @@ def run_import(args: argparse.Namespace) -> int:
                 + (f"; partial mapping: {len(um)} joints not mapped, carried rigidly ({', '.join(um)})" if um else ""))
         lines.append(head if args.summary else head + "\n" + str(r) + "\n")
     if stored:
-        lines.append(f"stored {len(stored) // 2} movement(s) and their initial poses: {', '.join(stored[1::2])}")
+        lines.append(f"stored {count_of(len(stored) // 2, 'movement')} and their initial poses: {', '.join(stored[1::2])}")
     emit(args, {"captures": data, "stored": stored}, "\n".join(lines).rstrip())
     return 0
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from .._text import count_of
 from ..cli import CommandError, emit
 from ._limits import bounded_int, check_count
 from ._resolve import add_movement_arguments, resolve_movement
@@ -152,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(str(exc)) from None
     path = save(images, out, fps)
     kind = "still" if len(images) == 1 else ("strip" if ext == ".png" else "animation")
-    text = f"{path}: {resolved.name} {kind}, {len(images)} frame{'s' if len(images) != 1 else ''}, {w}x{h}"
+    text = f"{path}: {resolved.name} {kind}, {count_of(len(images), 'frame')}, {w}x{h}"
     if ext != ".png":
         text += f", {fps:g} fps"
     data = {"path": str(path), "movement": resolved.name, "frames": len(images), "width": w, "height": h,
@@ -161,6 +162,6 @@ def run(args: argparse.Namespace) -> int:
         data["spans"] = [s.to_dict() for s in spans]
         if ext == ".png":
             data["captions"] = shown  # the class(es) written in each frame ("" between spans)
-        text += f", {len(spans)} span{'s' if len(spans) != 1 else ''} of classes shown" + "".join(f"\n  {s}" for s in spans)
+        text += f", {count_of(len(spans), 'span')} of classes shown" + "".join(f"\n  {s}" for s in spans)
     emit(args, data, text)
     return 0

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from .._text import count_of
 from ..cli import CommandError, emit
 from ._resolve import add_movement_arguments, resolve_movement
 from ._spans import add_spans_argument, captions_of, settle_spans, spans_for
@@ -75,6 +76,6 @@ def run(args: argparse.Namespace) -> int:
     text = f"{resolved.name}: {result.frames} frames in {result.seconds:.1f} s ({result.fps:.0f} fps), {result.reason}"
     if spans is not None:
         data["spans"] = [s.to_dict() for s in spans]
-        text += f"; {len(spans)} span{'s' if len(spans) != 1 else ''} of classes shown" + "".join(f"\n  {s}" for s in spans)
+        text += f"; {count_of(len(spans), 'span')} of classes shown" + "".join(f"\n  {s}" for s in spans)
     emit(args, data, text)
     return {"interrupt": 130, "sigterm": 143}.get(result.reason, 0)
