@@ -38,7 +38,7 @@ def test_import_json_and_text(clips: list[Path], capsys) -> None:
 def test_import_store_then_export(clips: list[Path], tmp_path: Path, capsys) -> None:
     db = str(tmp_path / "lib.db")
     assert main(["import", "--db", db, "--store", "--name", "take", *map(str, clips), "--summary"]) == 0
-    assert "stored 2 movement(s)" in capsys.readouterr().out
+    assert "stored 2 movements and their initial poses" in capsys.readouterr().out
     assert main(["show", "--db", db, "take_clip0"]) == 0
     assert "take_clip0.start" in capsys.readouterr().out
     out = tmp_path / "take.bvh"
