@@ -34,6 +34,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator, Mapping
 
+from ._text import count_of, plural
+
 __all__ = ["TASKS", "Job", "BatchReport", "BatchError", "find_clips", "file_sha256", "run_job", "run_batch",
            "classify_capture", "read_jsonl_done"]
 
@@ -81,7 +83,7 @@ class BatchReport:
 
     def __str__(self) -> str:
         rate = f", {self.processed / self.seconds:.1f} clips/s" if self.seconds > 0 and self.processed else ""
-        return (f"{self.task}: {self.files} file(s): {self.ok} done, {len(self.failed)} failed, {self.skipped} skipped "
+        return (f"{self.task}: {count_of(self.files, 'file')}: {self.ok} done, {len(self.failed)} failed, {self.skipped} skipped "
                 f"(done before) in {self.seconds:.1f} s on {self.workers}{rate}")
 
 
@@ -106,6 +108,22 @@ def find_clips(inputs: Iterable[str | os.PathLike]) -> list[Path]:
         for f in found:
             out.setdefault(f.resolve(), None)
     return list(out)
+
+
+def _refuse_no_clips(task: str, inputs: Iterable[str | os.PathLike], store: str | None) -> None:
+    """A run that finds no clip is a mistake (a wrong folder, captures of another type), not 0 files done: a
+    :class:`BatchError` naming the folders and what was searched for. The store's own problem (a corrupt file,
+    a wrong password) is said first, as a run with clips says it; a store not there yet is not created."""
+    if store is not None:
+        from .store import Library, NotInitialisedError  # noqa: PLC0415
+
+        try:
+            Library(store).close()
+        except NotInitialisedError:
+            pass
+    where = ", ".join(str(x) for x in inputs)
+    raise BatchError(f"batch {task}: no clip found under {where} (searched every folder below for *.bvh files, "
+                     "any case); give the folder that holds the .bvh captures, or name capture files")
 
 
 def file_sha256(path: str | os.PathLike) -> str:
@@ -404,6 +422,8 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
         raise BatchError("nothing would keep the results: give a JSONL file, a store, or both")
     options = dict(options or {})
     files = find_clips(inputs)
+    if not files:
+        _refuse_no_clips(task, inputs, store)
     report = BatchReport(task, files=len(files))
     out = _JsonlOut(Path(jsonl)) if jsonl is not None else None
     lib = None
@@ -438,7 +458,7 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
             n = workers or os.cpu_count() or 1
             if n < 1:
                 raise BatchError(f"--workers must be >= 1, got {n}")
-            report.workers = f"{n} local worker{'s' if n != 1 else ''}"
+            report.workers = f"{n} local {plural('worker', n)}"
             if jobs:
                 _preload(task, options.get("classes"))
             results = _local(jobs, n, retries)

@@ -5,10 +5,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from .._text import count_of
 from ..cli import CommandError, emit
 from ._limits import bounded_int, check_count
 from ._resolve import add_movement_arguments, resolve_movement
-from ._spans import add_spans_argument, captions_of, spans_for
+from ._spans import add_spans_argument, captions_of, settle_spans, spans_for
 
 #: The rate (Hz) a defined movement is sampled at to be drawn; frames between samples are interpolated.
 RATE = 60.0
@@ -55,7 +56,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
             "finds in the movement on the floor while it lasts."
         ),
     )
-    add_movement_arguments(p, f"samples (a defined movement is sampled at {RATE:g} Hz) or frames")
+    add_movement_arguments(p, f"samples (a defined movement is sampled at {RATE:g} Hz) or frames", after_spans=True)
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file: .png, .gif or .mp4")
     p.add_argument("--size", type=parse_size, default=None, metavar="WxH", help="image size in pixels (default 480x640 stills, 240x320 GIF, 640x480 MP4)")
     p.add_argument("--fps", type=float, default=None, metavar="N", help="animation frame rate (default 12 for GIF, 30 for MP4)")
@@ -72,6 +73,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 
 
 def run(args: argparse.Namespace) -> int:
+    settle_spans(args)
     out = Path(args.output)
     ext = out.suffix.lower()
     if ext not in (".png", ".gif", ".mp4"):
@@ -151,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(str(exc)) from None
     path = save(images, out, fps)
     kind = "still" if len(images) == 1 else ("strip" if ext == ".png" else "animation")
-    text = f"{path}: {resolved.name} {kind}, {len(images)} frame{'s' if len(images) != 1 else ''}, {w}x{h}"
+    text = f"{path}: {resolved.name} {kind}, {count_of(len(images), 'frame')}, {w}x{h}"
     if ext != ".png":
         text += f", {fps:g} fps"
     data = {"path": str(path), "movement": resolved.name, "frames": len(images), "width": w, "height": h,
@@ -160,6 +162,6 @@ def run(args: argparse.Namespace) -> int:
         data["spans"] = [s.to_dict() for s in spans]
         if ext == ".png":
             data["captions"] = shown  # the class(es) written in each frame ("" between spans)
-        text += f", {len(spans)} span{'s' if len(spans) != 1 else ''} of classes shown" + "".join(f"\n  {s}" for s in spans)
+        text += f", {count_of(len(spans), 'span')} of classes shown" + "".join(f"\n  {s}" for s in spans)
     emit(args, data, text)
     return 0

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import argparse
 
+from .._text import count_of
 from ..cli import CommandError, emit
 from ._resolve import add_movement_arguments, resolve_movement
-from ._spans import add_spans_argument, captions_of, spans_for
+from ._spans import add_spans_argument, captions_of, settle_spans, spans_for
 from .render import parse_size
 
 
@@ -21,7 +22,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
             "--spans shows the class of each occurrence that motive find finds in the movement while it lasts."
         ),
     )
-    add_movement_arguments(p, "samples (a defined movement is sampled at 60 Hz)")
+    add_movement_arguments(p, "samples (a defined movement is sampled at 60 Hz)", after_spans=True)
     p.add_argument("--speed", type=float, default=1.0, help="movement seconds per second (default 1)")
     p.add_argument("--once", action="store_true", help="play once and close at the end instead of looping")
     p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS", help="close after this many seconds")
@@ -32,6 +33,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 
 
 def run(args: argparse.Namespace) -> int:
+    settle_spans(args)
     from ..view import ViewUnavailable  # noqa: PLC0415
     from ..view.window import NoDisplay, display_problem, play  # noqa: PLC0415
 
@@ -74,6 +76,6 @@ def run(args: argparse.Namespace) -> int:
     text = f"{resolved.name}: {result.frames} frames in {result.seconds:.1f} s ({result.fps:.0f} fps), {result.reason}"
     if spans is not None:
         data["spans"] = [s.to_dict() for s in spans]
-        text += f"; {len(spans)} span{'s' if len(spans) != 1 else ''} of classes shown" + "".join(f"\n  {s}" for s in spans)
+        text += f"; {count_of(len(spans), 'span')} of classes shown" + "".join(f"\n  {s}" for s in spans)
     emit(args, data, text)
     return {"interrupt": 130, "sigterm": 143}.get(result.reason, 0)

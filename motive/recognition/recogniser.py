@@ -394,14 +394,31 @@ class EventGrammar:
 
     @classmethod
     def load(cls, cfg: str | Path | None = None, pcfg: str | Path | None = None) -> "EventGrammar":
-        """From files (default the shipped ``grammars/events.cfg`` and ``events.pcfg`` when present)."""
+        """From files (default the shipped ``grammars/events.cfg``; its probabilities from ``events.pcfg`` in
+        the user's data folder when ``motive learn`` wrote one there, :func:`motive.resources.learned_pcfg`,
+        else the shipped ``events.pcfg`` when present)."""
+        from ..resources import learned_pcfg  # noqa: PLC0415
+
         c = Path(cfg) if cfg is not None else EVENTS_CFG
-        p = Path(pcfg) if pcfg is not None else c.with_suffix(".pcfg")
+        if pcfg is not None:
+            p = Path(pcfg)
+        elif cfg is None and learned_pcfg().is_file():
+            p = learned_pcfg()
+        else:
+            p = c.with_suffix(".pcfg")
         try:
             text = c.read_text(encoding="utf-8")
         except OSError as exc:
             raise ValueError(f"{c}: cannot read the event grammar: {exc.strerror or exc}") from None
-        ptext = p.read_text(encoding="utf-8") if p.is_file() else None
+        ptext = None
+        if p.is_file():
+            try:
+                ptext = p.read_text(encoding="utf-8")
+                PCFG.fromstring(ptext)
+            except (OSError, UnicodeDecodeError, ValueError) as exc:
+                what = getattr(exc, "strerror", None) or str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+                raise ValueError(f"{p}: cannot read the event grammar's rule probabilities: {what}; re-run "
+                                 "`motive learn`, or delete the file to use the shipped ones") from None
         return cls(text, ptext, str(c))
 
     def __repr__(self) -> str:
