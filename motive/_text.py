@@ -10,8 +10,9 @@ problem line of its own, or move text around with a bidi control.
 from __future__ import annotations
 
 import re
+from typing import Sequence
 
-__all__ = ["brief", "count_of", "cut_middle", "escape", "plural", "ESCAPED", "MAX_QUOTED"]
+__all__ = ["brief", "count_of", "cut_middle", "did_you_mean", "escape", "plural", "ESCAPED", "MAX_QUOTED"]
 
 #: Longest value quoted in a message, in characters: 80 (the README's promise),
 #: so a message never echoes a whole large value back.
@@ -108,3 +109,18 @@ def cut_middle(text: str, limit: int) -> str:
     keep = limit - len(mark)
     head = (keep + 1) // 2
     return text[:head] + mark + text[len(text) - (keep - head):]
+
+
+def did_you_mean(word: object, options: Sequence[str]) -> str:
+    """``"; did you mean 'x'?"`` for the option of ``options`` closest to ``word``, or ``""`` when none is close.
+
+    The one suggestion motive gives for a misspelt name (a movement, class,
+    joint, pose, body, interpolation kind or key, keypoint column):
+    :func:`difflib.get_close_matches`, cutoff 0.6.
+    """
+    import difflib  # noqa: PLC0415
+
+    if not isinstance(word, str) or not options:
+        return ""
+    near = difflib.get_close_matches(word, list(options), n=1)
+    return f"; did you mean {near[0]!r}?" if near else ""

@@ -32,7 +32,7 @@ import sys
 import warnings
 from typing import Any, NoReturn, Sequence
 
-from ._text import MAX_QUOTED, cut_middle, escape
+from ._text import MAX_QUOTED, cut_middle, did_you_mean, escape
 
 __all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "warn", "message_lines", "MAX_LINE",
            "did_you_mean"]
@@ -52,20 +52,6 @@ GLOBAL_DB_DEST = "global_db"
 
 #: Where :func:`main` notes that a command's ``db`` came from ``$MOTIVE_DB``.
 DB_ORIGIN_DEST = "db_origin"
-
-
-def did_you_mean(word: object, options: Sequence[str]) -> str:
-    """``"; did you mean 'x'?"`` for the option of ``options`` closest to ``word``, or ``""`` when none is close.
-
-    The one suggestion the commands give for a misspelt name (a movement,
-    class, joint, pose or body): :func:`difflib.get_close_matches`, cutoff 0.6.
-    """
-    import difflib  # noqa: PLC0415
-
-    if not isinstance(word, str) or not options:
-        return ""
-    near = difflib.get_close_matches(word, list(options), n=1)
-    return f"; did you mean {near[0]!r}?" if near else ""
 
 
 class CommandError(Exception):

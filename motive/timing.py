@@ -14,7 +14,6 @@ library stores them. Evaluation is vectorised: ``f(u)`` takes any array.
 
 from __future__ import annotations
 
-import difflib
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -23,7 +22,7 @@ from typing import Any, ClassVar, Mapping, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._text import brief
+from ._text import brief, did_you_mean
 
 __all__ = [
     "Pieces",
@@ -469,11 +468,6 @@ INTERP_KEYS: dict[str, tuple[str, ...]] = {
 _INTERP_NEEDS = {"profile": ("accelerations",), "table": ("u", "f"), "combined": ("first", "second")}
 
 
-def _did_you_mean(word: Any, options: Sequence[str]) -> str:
-    near = difflib.get_close_matches(word, options, n=1) if isinstance(word, str) else []
-    return f"; did you mean {near[0]!r}?" if near else ""
-
-
 def _real(v: Any, what: str) -> float:
     """A finite number (not a boolean, not a string) as a float; ``ValueError`` naming ``what`` otherwise."""
     if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
@@ -510,11 +504,11 @@ def interp_from_dict(data: Mapping[str, Any]) -> InterpFn:
     kind = data.get("kind")
     if not isinstance(kind, str) or kind not in INTERP_KEYS:
         raise ValueError(f"unknown interpolation kind {brief(kind, 60)}; expected linear, profile, ease, table or combined"
-                         + _did_you_mean(kind, list(INTERP_KEYS)))
+                         + did_you_mean(kind, list(INTERP_KEYS)))
     allowed = ("kind",) + INTERP_KEYS[kind]
     for k in data:
         if k not in allowed:
-            raise ValueError(f"unknown key {brief(k, 60)} in {'an' if kind[0] in 'aeiou' else 'a'} {kind} interpolation{_did_you_mean(k, allowed)} "
+            raise ValueError(f"unknown key {brief(k, 60)} in {'an' if kind[0] in 'aeiou' else 'a'} {kind} interpolation{did_you_mean(k, allowed)} "
                              f"(it has {', '.join(allowed)})")
     for k in _INTERP_NEEDS.get(kind, ()):
         if k not in data:

@@ -102,6 +102,7 @@ from typing import Iterable, Iterator, Mapping, Union
 import numpy as np
 from numpy.typing import NDArray
 
+from .._text import did_you_mean
 from ..body import MAX_LENGTH, Body, default_body
 from ..kinematics import Trajectory, forward_kinematics
 from ..movement import MAX_SECONDS, SuperMovement
@@ -832,8 +833,7 @@ def _assemble(path: Path, raw: _Raw, sk: _Skeleton, body: Body, partial: bool) -
         src = sk.derived.get(point)
         want = src if src else (point,)
         absent = [w for w in want if _norm(w) not in index]
-        close = difflib.get_close_matches(absent[0], list(names), n=1, cutoff=0.6)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
+        hint = did_you_mean(absent[0], list(names))
         where = f"{path}: line 1: no columns " if raw.row_word == "line" and raw.names is not None else f"{path}: no "
         header = raw.names is not None and raw.row_word == "line"
         cols = f" ({absent[0]}X, {absent[0]}Y, {absent[0]}Z)" if header else ""

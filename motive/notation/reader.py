@@ -12,7 +12,6 @@ and converted by :mod:`motive.notation.values` and the core constructors.
 
 from __future__ import annotations
 
-import difflib
 import os
 import re
 import sys
@@ -24,6 +23,7 @@ from .. import rotation as R
 from ..body import Body, BodyError, Joint, JointLimits, Limb, Pose, default_body
 from ..movement import FREE, MovementError, SimpleMovement, Step, super_movement
 from .entries import KINDS, NAME_RE, NAME_RULE, BodyEntry, Document, MovementClass, MovementEntry, PoseEntry, check_criteria
+from .._text import did_you_mean
 from .errors import NotationError, Problem, brief
 from .locate import Key, Locator
 from .values import parse_angle, parse_axis, parse_interp, parse_open, parse_path, parse_seconds, parse_vector, unit_fixed_point
@@ -823,8 +823,7 @@ def check_references(doc: Document, known: Mapping[str, Iterable[str]] | None = 
         label = f"body {brief(e.body)}" if e.body else 'the default body (name another with body = "...")'
         for j in names:
             if j not in body:
-                near = difflib.get_close_matches(j, body.joints, n=1)
-                add(e, (j,), f"{label} has no joint {brief(j)}" + (f"; did you mean {near[0]!r}?" if near else ""))
+                add(e, (j,), f"{label} has no joint {brief(j)}" + did_you_mean(j, body.joints))
 
     for e in doc.entries:
         if isinstance(e, MovementEntry):
