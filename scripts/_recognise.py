@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["api", "classify_names", "find_spans", "first_is", "predicted"]
+__all__ = ["api", "classify_names", "find_spans", "first_is", "predicted", "add_sensor_arguments", "sensor_options"]
 
 
 def api() -> str:
@@ -77,3 +77,27 @@ def first_is(ranked: list[str], label: str) -> bool:
         _GENERAL = _general()
     first = ranked[0].split(" ")[0]
     return label in _GENERAL.get(first, frozenset({first}))
+
+
+def add_sensor_arguments(ap: Any) -> None:
+    """The simulated-sensor options both generated-suite scripts take (:mod:`motive.generate.sensor`)."""
+    ap.add_argument("--sensor", choices=("kinect",), help="through a simulated sensor (motive.generate.sensor)")
+    ap.add_argument("--rate", type=float, default=30.0, help="the sensor's frames per second (default 30; Kinect v1 15-30)")
+    ap.add_argument("--untrimmed", action="store_true", help="with --sensor: 1-2 s of a calibration pose before and after")
+    ap.add_argument("--jitter", type=float, default=1.0, metavar="SCALE",
+                    help="with --sensor: the per-joint jitter times SCALE (default 1: KINECT_V1_SIGMA, 1-3 cm)")
+    ap.add_argument("--lost", type=float, default=0.02, metavar="SHARE", help="with --sensor: share of frames lost (default 0.02)")
+    ap.add_argument("--wobble", type=float, default=0.03, metavar="SD",
+                    help="with --sensor: relative frame-to-frame bone length wobble (default 0.03)")
+
+
+def sensor_options(a: Any, prog: str) -> dict | None:
+    """The sensor's options from parsed arguments (``None`` without ``--sensor``); bad values stop ``prog``."""
+    if a.untrimmed and not a.sensor:
+        raise SystemExit(f"{prog}: --untrimmed needs --sensor kinect")
+    if not (a.rate > 0 and a.jitter >= 0 and 0 <= a.lost < 0.5 and a.wobble >= 0):
+        raise SystemExit(f"{prog}: --rate must be > 0 Hz, --jitter and --wobble >= 0, --lost in [0, 0.5); got "
+                         f"{a.rate:g}, {a.jitter:g}, {a.wobble:g}, {a.lost:g}")
+    if not a.sensor:
+        return None
+    return {"rate": a.rate, "untrimmed": a.untrimmed, "jitter": a.jitter, "lost": a.lost, "wobble": a.wobble}

@@ -13,7 +13,13 @@ are true spans overlapped by a found span of their class that misses the
 tolerance, with the signed offsets (found minus true) of the nearest. The
 recogniser is called through ``scripts/_recognise.py`` only.
 
+``--sensor kinect`` spots in each recording as a Kinect v1 would have seen it
+(``evaluate_styles.sensed``: :mod:`motive.generate.sensor` and the keypoint
+reader's path) and reports the clean figure next to it; ``--untrimmed`` adds
+1-2 s of a calibration pose before and after (the true spans shift with it).
+
     PYTHONPATH=$PWD .venv/bin/python scripts/evaluate_spans.py [--recordings 20] [--minutes 2] [--workers N] [--json] [--jsonl FILE]
+        [--sensor kinect [--rate 30] [--untrimmed]]
 """
 
 from __future__ import annotations
@@ -28,11 +34,14 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _recognise import api, find_spans  # noqa: E402
+from _recognise import add_sensor_arguments, api, find_spans, sensor_options  # noqa: E402
+from evaluate_styles import sensed  # noqa: E402
 
 from motive.generate import GESTURES, recording  # noqa: E402
 
 _MINUTES = 2.0
+#: The simulated sensor (set by ``main`` before the workers fork), as ``evaluate_styles._SENSOR``.
+_SENSOR: dict | None = None
 
 
 def match(true: list[dict], found: list[dict], tolerance: float) -> list[tuple[dict, dict]]:
@@ -57,11 +66,24 @@ def run_one(seed: int) -> dict:
     t0 = time.perf_counter()
     try:
         rec = recording(seed, _MINUTES)
+        true = [s.to_dict() for s in rec.spans]
+        clean = duration = None
+        if _SENSOR is not None:
+            clean = find_spans(rec.movement, rec.initial, rec.body, names=list(GESTURES))
+            kt, frames = sensed(rec.trajectory(60.0), [seed, 20, 1], _SENSOR)
+            for t in true:  # the calibration pose before the recording moves its spans later
+                t["start"] += frames.lead
+                t["end"] += frames.lead
+            duration = float(frames.times[-1])
         t1 = time.perf_counter()
-        found = find_spans(rec.movement, rec.initial, rec.body, names=list(GESTURES))
+        if _SENSOR is None:
+            found = find_spans(rec.movement, rec.initial, rec.body, names=list(GESTURES))
+        else:
+            found = find_spans(kt, None, kt.body, names=list(GESTURES))
         t2 = time.perf_counter()
-        return {"seed": seed, "body": rec.body.name, "true": [s.to_dict() for s in rec.spans],
-                "found": found, "seconds_build": t1 - t0, "seconds_find": t2 - t1, "duration": rec.duration, "error": None}
+        return {"seed": seed, "body": rec.body.name, "true": true, "found": found, "clean_found": clean,
+                "clean_true": [s.to_dict() for s in rec.spans], "seconds_build": t1 - t0, "seconds_find": t2 - t1,
+                "duration": duration or rec.duration, "error": None}
     except Exception as exc:  # noqa: BLE001 - reported per recording
         return {"seed": seed, "true": [], "found": [], "seconds_build": 0.0, "seconds_find": 0.0, "duration": 0.0,
                 "error": f"{type(exc).__name__}: {exc}"}
@@ -75,6 +97,17 @@ def _stats(xs: list[float]) -> dict:
 
 
 def report(rows: list[dict], tolerance: float, wall: float, workers: int) -> dict:
+    rep = _report(rows, tolerance, wall, workers)
+    rep["sensor"] = _SENSOR
+    rep["clean"] = None
+    if _SENSOR is not None:
+        ok = [r for r in rows if r.get("clean_found") is not None]
+        c = _report([{**r, "true": r["clean_true"], "found": r["clean_found"]} for r in ok], tolerance, wall, workers)
+        rep["clean"] = {k: c[k] for k in ("precision", "recall", "true", "found", "matched")}
+    return rep
+
+
+def _report(rows: list[dict], tolerance: float, wall: float, workers: int) -> dict:
     per: dict[str, dict] = {c: {"true": 0, "found": 0, "matched": 0, "start": [], "end": []} for c in GESTURES}
     near_start: list[float] = []
     near_end: list[float] = []
@@ -136,6 +169,12 @@ def print_report(rep: dict) -> None:
         print("errors: " + "; ".join(f"seed {e['seed']}: {e['error']}" for e in rep["errors"][:5]))
     print()
     print(f"recogniser: {rep['recogniser']}")
+    if rep["sensor"] is not None:
+        sn, c = rep["sensor"], rep["clean"]
+        print(f"sensor: simulated Kinect v1 at {sn['rate']:g} Hz, jitter x{sn['jitter']:g}, {sn['lost']:.0%} of frames lost, "
+              f"bones wobble {sn['wobble']:.0%}" + (", untrimmed (calibration pose before and after)"
+              if sn["untrimmed"] else "") + f"; the same recordings clean: precision {_f(c['precision'])}, recall "
+              f"{_f(c['recall'])} ({c['matched']} matched of {c['true']} true, {c['found']} found)")
     print(f"precision {_f(rep['precision'])}, recall {_f(rep['recall'])} ({rep['matched']} matched of {rep['true']} true, "
           f"{rep['found']} found; start and end within {rep['tolerance_s']} s)")
     print(f"start error mean {_f(rep['start_error_s']['mean'])} s (max {_f(rep['start_error_s']['max'])}), end error mean "
@@ -151,7 +190,7 @@ def print_report(rep: dict) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    global _MINUTES
+    global _MINUTES, _SENSOR
     ap = argparse.ArgumentParser(description="Spot gestures in generated recordings (issue 11) and report precision, recall and span errors.")
     ap.add_argument("--recordings", type=int, default=20, help="how many recordings, seeds 0.. (default 20)")
     ap.add_argument("--minutes", type=float, default=2.0, help="length of each recording (default 2)")
@@ -159,7 +198,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     ap.add_argument("--json", action="store_true", help="print the report as JSON")
     ap.add_argument("--jsonl", type=Path, metavar="FILE", help="write each recording's true, found and matched spans, one JSON object per line")
+    add_sensor_arguments(ap)
     a = ap.parse_args(argv)
+    _SENSOR = sensor_options(a, "evaluate_spans")
     if a.workers < 1 or a.recordings < 1 or not a.minutes > 0 or not a.tolerance > 0:
         raise SystemExit("evaluate_spans: --workers and --recordings must be >= 1, --minutes and --tolerance > 0")
     _MINUTES = a.minutes

@@ -11,7 +11,15 @@ gives the *gesture accuracy*: every label outside the six gestures is folded
 into ``other`` (is a gesture told apart from everything else, and which).
 The recogniser is called through ``scripts/_recognise.py`` only.
 
+``--sensor kinect`` classifies each movement as a Kinect v1 would have seen
+it (:func:`motive.generate.sensor.kinect_like`: per-joint jitter, ``--rate``
+Hz, lost frames, wobbling bones), taken through the keypoint reader's path
+(:func:`motive.generate.sensor.sensor_trajectory`), and reports the clean
+figure next to it; ``--untrimmed`` adds 1-2 s of a calibration pose (T, A or
+idle standing, drawn per movement) before and after.
+
     PYTHONPATH=$PWD .venv/bin/python scripts/evaluate_styles.py [-n 1050] [--seed 0] [--workers N] [--json] [--jsonl FILE]
+        [--sensor kinect [--rate 30] [--untrimmed]]
 """
 
 from __future__ import annotations
@@ -27,11 +35,33 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _recognise import api, classify_names, first_is, predicted  # noqa: E402
+from _recognise import add_sensor_arguments, api, classify_names, first_is, predicted, sensor_options  # noqa: E402
 
 from motive.generate import GESTURES, LABELS, build_spec, suite_specs  # noqa: E402
 
 COLUMNS = LABELS + ("none",)
+
+#: The simulated sensor (set by ``main`` before the workers fork): ``None`` clean, else
+#: ``{"rate": Hz, "untrimmed": bool, "seed": suite seed}``.
+_SENSOR: dict | None = None
+
+
+def sensed(traj, seed: list[int], sensor: dict):
+    """``traj`` as the simulated Kinect gives it (settings as :data:`_SENSOR`), read back through the keypoint
+    path, seeded by ``seed``: ``(KeypointTrajectory, SensorFrames)``."""
+    import numpy as np
+
+    from motive.generate.sensor import CALIBRATION_POSES, KINECT_V1_SIGMA, kinect_like, sensor_trajectory
+
+    rng = np.random.default_rng(seed)
+    pad = {}
+    if sensor["untrimmed"]:
+        pad = {"lead": float(rng.uniform(1.0, 2.0)), "trail": float(rng.uniform(1.0, 2.0)),
+               "pose": str(rng.choice(CALIBRATION_POSES))}
+    sigma = {j: s * sensor["jitter"] for j, s in KINECT_V1_SIGMA.items()}
+    frames = kinect_like(traj, rng, rate=sensor["rate"], sigma=sigma, lost_share=sensor["lost"],
+                         bone_wobble=sensor["wobble"], **pad)
+    return sensor_trajectory(frames, traj.body), frames
 
 
 def run_one(spec) -> dict:
@@ -39,21 +69,27 @@ def run_one(spec) -> dict:
     t0 = time.perf_counter()
     try:
         g = build_spec(spec)
+        clean = None
+        if _SENSOR is not None:
+            clean = predicted(classify_names(g.movement, g.initial, g.body), LABELS)
+            kt, _ = sensed(g.trajectory(60.0), [_SENSOR["seed"], 20, spec.index], _SENSOR)
         t1 = time.perf_counter()
-        ranked = classify_names(g.movement, g.initial, g.body)
+        ranked = classify_names(g.movement, g.initial, g.body) if _SENSOR is None else classify_names(kt, None, kt.body)
         t2 = time.perf_counter()
         pred = predicted(ranked, LABELS)
         err = None
     except Exception as exc:  # noqa: BLE001 - reported per item
         t1 = t2 = time.perf_counter()
-        ranked, pred, err, g = [], "none", f"{type(exc).__name__}: {exc}", None
+        ranked, pred, err, g, clean = [], "none", f"{type(exc).__name__}: {exc}", None, None
     label = spec.label
     ok = pred == label or (label == "rest" and pred == "none")
+    clean_ok = None if clean is None else (clean == label or (label == "rest" and clean == "none"))
     fold = (lambda x: x if x in GESTURES else "other")
     return {"index": spec.index, "label": label, "predicted": pred, "correct": ok,
             "gesture_correct": fold(label) == fold(pred if pred != "none" else "rest"),
             "first_correct": err is None and first_is(ranked, label),
             "ranked": ranked[:6], "params": (g.params if g is not None else spec.to_dict()), "error": err,
+            "clean_predicted": clean, "clean_correct": clean_ok,
             "seconds_build": t1 - t0, "seconds_classify": t2 - t1}
 
 
@@ -84,6 +120,8 @@ def report(rows: list[dict], wall: float, workers: int) -> dict:
     return {
         "recogniser": api(), "movements": len(rows),
         "accuracy": sum(r["correct"] for r in rows) / len(rows),
+        "sensor": _SENSOR,
+        "clean_accuracy": _share([r["clean_correct"] for r in rows if r.get("clean_correct") is not None]),
         "gesture_accuracy": sum(r["gesture_correct"] for r in rows) / len(rows),
         "first_ranked_accuracy": sum(r["first_correct"] for r in rows) / len(rows),
         "first_ranked_misses": dict(Counter(f"{r['label']} -> {(r['ranked'] or ['none'])[0].split(' ')[0]}"
@@ -127,6 +165,12 @@ def print_report(rep: dict) -> None:
         print(f"errors ({len(rep['errors'])}): " + "; ".join(f"#{e['index']} {e['label']}: {e['error']}" for e in rep["errors"][:5]))
     print()
     print(f"recogniser: {rep['recogniser']}")
+    if rep["sensor"] is not None:
+        sn = rep["sensor"]
+        ca = rep["clean_accuracy"]
+        print(f"sensor: simulated Kinect v1 at {sn['rate']:g} Hz, jitter x{sn['jitter']:g}, {sn['lost']:.0%} of frames lost, "
+              f"bones wobble {sn['wobble']:.0%}" + (", untrimmed (calibration pose before and after)"
+              if sn["untrimmed"] else "") + f"; the same movements clean: accuracy {'-' if ca is None else f'{ca:.3f}'}")
     print(f"accuracy: {rep['accuracy']:.3f} ({round(rep['accuracy'] * rep['movements'])}/{rep['movements']}); "
           f"gesture accuracy (hard negatives and rest folded into 'other'): {rep['gesture_accuracy']:.3f}")
     fm = ", ".join(f"{k} {n}" for k, n in list(rep["first_ranked_misses"].items())[:4])
@@ -137,7 +181,8 @@ def print_report(rep: dict) -> None:
           f"{'-' if nr is None else f'{nr:.3f}'}")
     print(f"speed: {rep['movements_per_second']:.1f} movements/s end to end ({rep['movements']} in {rep['wall_seconds']:.1f} s on "
           f"{rep['workers']} worker(s)); classification alone {rep['classify_movements_per_second']:.1f} movements/s "
-          f"of worker time (generation {rep['seconds_build']:.1f} s)")
+          f"of worker time (generation{'' if rep['sensor'] is None else ', the sensor and the clean classification'} "
+          f"{rep['seconds_build']:.1f} s)")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -148,7 +193,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     ap.add_argument("--json", action="store_true", help="print the report as JSON")
     ap.add_argument("--jsonl", type=Path, metavar="FILE", help="write each movement's label, prediction, ranking and parameters, one JSON object per line")
+    add_sensor_arguments(ap)
     a = ap.parse_args(argv)
+    global _SENSOR
+    _SENSOR = sensor_options(a, "evaluate_styles")
+    if _SENSOR is not None:
+        _SENSOR["seed"] = a.seed
     if a.workers < 1:
         raise SystemExit("evaluate_styles: --workers must be >= 1")
     if a.n < len(LABELS):
@@ -181,7 +231,7 @@ def main(argv: list[str] | None = None) -> int:
         from motive._files import write_text_atomic
 
         write_text_atomic(a.jsonl, "".join(json.dumps({k: r[k] for k in ("index", "label", "predicted", "correct", "gesture_correct", "first_correct", "ranked",
-                                                                           "params", "error")}) + "\n" for r in rows))
+                                                                           "params", "error", "clean_predicted")}) + "\n" for r in rows))
     if a.json:
         json.dump(rep, sys.stdout, indent=2)
         print()

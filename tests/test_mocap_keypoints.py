@@ -76,6 +76,16 @@ def write_csv(path: Path, pts: np.ndarray, times: np.ndarray | None = TIMES, tim
     return path
 
 
+def set_cell(path: Path, line: int, column: int, cell: str) -> Path:
+    """Replace one cell of a CSV file (``line`` 0 is the header) and write it back."""
+    lines = path.read_text().splitlines()
+    cells = lines[line].split(",")
+    cells[column] = cell
+    lines[line] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
 def _err(traj, truth: np.ndarray = TRUTH) -> float:
     """Largest distance of a joint from the truth (both with the base at the same place at frame 0)."""
     a = traj.positions - traj.positions[:1, :1]
@@ -249,13 +259,9 @@ def test_unknown_twist_is_marked_not_invented(tmp_path) -> None:
 
 
 def test_bvh_retargeting_has_no_unknown_twist() -> None:
-    from test_mocap_synth import capture_bvh, example_motion
+    from test_mocap_synth import example_capture
 
-    from test_mocap_synth import BANDAI_NAMES
-
-    tr, _ = example_motion()
-    root = np.tile(BODY.root_position, (len(tr.times), 1))
-    r = retarget_bvh(capture_bvh(tr.orientations, root, BANDAI_NAMES))
+    r = retarget_bvh(example_capture())
     assert r.unknown_twist == () and r.dropped_frames == 0
 
 
@@ -384,17 +390,10 @@ def test_missing_joint_column_named_with_did_you_mean(tmp_path) -> None:
 
 
 def test_non_numeric_cell_names_line_and_column(tmp_path) -> None:
-    f = write_csv(tmp_path / "x.csv", kinect_points())
-    lines = f.read_text().splitlines()
-    cells = lines[5].split(",")
-    cells[7] = "oops"
-    lines[5] = ",".join(cells)
-    f.write_text("\n".join(lines))
+    f = set_cell(write_csv(tmp_path / "x.csv", kinect_points()), 5, 7, "oops")
     with pytest.raises(KeypointError, match=r"x\.csv: line 6, column 'ShoulderCenterX': not a number: 'oops'"):
         read_keypoints(f)
-    cells[7] = "inf"
-    lines[5] = ",".join(cells)
-    f.write_text("\n".join(lines))
+    set_cell(f, 5, 7, "inf")
     with pytest.raises(KeypointError, match=r"line 6, column 'ShoulderCenterX': inf is not a finite number"):
         read_keypoints(f)
 
@@ -811,11 +810,7 @@ def test_review_06_large_absolute_time_stamps_accepted(tmp_path) -> None:
     with pytest.raises(KeypointError, match=r"inf\.csv: line 4, column 'time': time 1e400 is not a finite number"):
         read_keypoint_positions(f, "kinect-v1")
     # a coordinate is still bounded by MAX_COORDINATE
-    lines = f.read_text().splitlines()
-    cells = lines[2].split(",")
-    cells[1] = "1e7"
-    lines[2] = ",".join(cells)
-    f.write_text("\n".join(lines) + "\n")
+    set_cell(f, 2, 1, "1e7")
     with pytest.raises(KeypointError, match=r"inf\.csv: line 3, column 'HipCenterX': 1e7 is not a finite number within"):
         read_keypoint_positions(f, "kinect-v1")
 
@@ -927,12 +922,7 @@ def test_review_09_rows_layout_counts_every_point(tmp_path) -> None:
 
 @pytest.mark.parametrize("cell", ["\u0661", "\u0967\u0968", "1_0", "\uff11", "1\u00a02"])
 def test_review_12_csv_numbers_are_ascii_as_in_bvh(tmp_path, cell) -> None:
-    f = write_csv(tmp_path / "u.csv", kinect_points()[:10])
-    lines = f.read_text().splitlines()
-    cells = lines[4].split(",")
-    cells[3] = cell
-    lines[4] = ",".join(cells)
-    f.write_text("\n".join(lines) + "\n")
+    f = set_cell(write_csv(tmp_path / "u.csv", kinect_points()[:10]), 4, 3, cell)
     with pytest.raises(KeypointError, match=r"u\.csv: line 5, column 'HipCenterZ': not a number: "
                                             + re.escape(repr(cell))):
         read_keypoint_positions(f)
@@ -992,12 +982,7 @@ def test_review_14_seconds_names_are_never_read_as_milliseconds(tmp_path) -> Non
 def test_review_12_a_cell_is_read_only_when_it_is_an_ascii_number(tmp_path, cell) -> None:
     import math  # noqa: PLC0415
 
-    f = write_csv(tmp_path / "h.csv", kinect_points()[:4])
-    lines = f.read_text().splitlines()
-    cells = lines[2].split(",")
-    cells[1] = cell
-    lines[2] = ",".join(cells)
-    f.write_text("\n".join(lines) + "\n")
+    f = set_cell(write_csv(tmp_path / "h.csv", kinect_points()[:4]), 2, 1, cell)
     ascii_number = re.fullmatch(r" *[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)? *", cell) is not None
     try:
         with warnings.catch_warnings():
@@ -1010,3 +995,23 @@ def test_review_12_a_cell_is_read_only_when_it_is_an_ascii_number(tmp_path, cell
         return
     assert ascii_number or cell.strip(" ") == "", cell
     assert kp.positions.shape[0] >= 1
+
+
+def test_finding_points_in_memory_take_the_file_path(tmp_path) -> None:
+    """keypoints_from_array (the simulated sensor's way in) reads as the same points in an .npz do."""
+    from motive.mocap import keypoints_from_array
+
+    pts = kinect_points()
+    pts[5:8] = np.nan  # a lost run
+    f = _npz(tmp_path / "same.npz", positions=pts, times=TIMES, joints=np.array(K1.names))
+    with pytest.warns(KeypointWarning, match="dropped 3 of"):
+        a = read_keypoint_positions(f, "kinect-v1")
+    with pytest.warns(KeypointWarning, match=r"<sim>: dropped 3 of"):
+        b = keypoints_from_array(pts, K1.names, TIMES, "kinect-v1", source="<sim>")
+    np.testing.assert_array_equal(a.positions, b.positions)
+    np.testing.assert_array_equal(a.times, b.times)
+    assert (a.names, a.rate, a.dropped_frames) == (b.names, b.rate, b.dropped_frames)
+    with pytest.raises(KeypointError, match=r"^<sim>: positions must have shape \(T, J, 3\)"):
+        keypoints_from_array(pts[..., :2], K1.names, source="<sim>")
+    with pytest.raises(KeypointError, match=r"^<sim>: 19 names for 20 points"):
+        keypoints_from_array(pts, K1.names[:19], source="<sim>")

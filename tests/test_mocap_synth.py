@@ -79,6 +79,14 @@ def capture_bvh(orientations: np.ndarray, root: np.ndarray, names: dict[str, str
     return BVH(tuple(joints), frame_time, np.concatenate(cols, axis=1))
 
 
+def example_capture(names: dict[str, str] | None = None, **kw) -> BVH:
+    """:func:`example_motion` standing in place (the default body's root position every frame) as a BVH capture
+    on the ``names`` skeleton (default :data:`BANDAI_NAMES`); ``kw`` as :func:`capture_bvh` takes them."""
+    tr, _ = example_motion()
+    root = np.tile(default_body().root_position, (len(tr.times), 1))
+    return capture_bvh(tr.orientations, root, BANDAI_NAMES if names is None else names, **kw)
+
+
 # -- the helper's own check -------------------------------------------------
 
 def example_motion(initial=None):

@@ -19,6 +19,7 @@ from typing import Iterator
 
 import numpy as np
 
+from .._progress import progress_bar
 from .bodies import BODY_NAMES
 from .gestures import _HEIGHTS, _SPEED, LABELS, WAVE_JOINTS, Generated, _family, generate
 
@@ -75,7 +76,17 @@ def build_spec(spec: Spec) -> Generated:
     return g
 
 
-def style_suite(n: int = 1050, seed: int = 0, labels: tuple[str, ...] = LABELS) -> Iterator[Generated]:
-    """The style suite's movements, built one at a time (see :func:`suite_specs`)."""
-    for spec in suite_specs(n, seed, labels):
-        yield build_spec(spec)
+def style_suite(n: int = 1050, seed: int = 0, labels: tuple[str, ...] = LABELS, *,
+                progress: bool | None = None) -> Iterator[Generated]:
+    """The style suite's movements, built one at a time (see :func:`suite_specs`).
+
+    Building all 1,050 takes tens of seconds, so a bar of movements built
+    shows on stderr: ``progress=None`` (the default) shows it only when
+    stderr is a terminal, ``True`` always, ``False`` never.
+    """
+    bar = progress_bar(suite_specs(n, seed, labels), desc="style suite", unit="movement", progress=progress)
+    try:
+        for spec in bar:
+            yield build_spec(spec)
+    finally:
+        bar.close()  # also when the caller stops early

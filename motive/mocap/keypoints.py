@@ -112,7 +112,7 @@ from .presets import KEYPOINT_PRESETS, KeypointPreset, SkeletonMapping, mapping_
 from .retarget import IncompleteMappingError, Retargeted, required_joints, retarget_positions
 
 __all__ = ["KeypointError", "KeypointWarning", "KeypointTrajectory", "Keypoints", "read_keypoints",
-           "read_keypoint_positions", "keypoint_kind", "trajectory_from_keypoints", "KEYPOINT_SUFFIXES",
+           "read_keypoint_positions", "keypoints_from_array", "keypoint_kind", "trajectory_from_keypoints", "KEYPOINT_SUFFIXES",
            "LAYOUTS", "MIN_FRAME_TIME", "MAX_POINT_FRAMES", "MAX_COORDINATE", "MAX_NAME_LENGTH", "MAX_FILE_BYTES",
            "MAX_LINE_BYTES", "MAX_POINTS", "MAX_CELLS"]
 
@@ -889,7 +889,61 @@ def read_keypoint_positions(path: str | os.PathLike[str], skeleton: SkeletonArg 
     :class:`KeypointError` (one line naming the file and row) for every bad file.
     """
     p = Path(path)
-    body = default_body() if body is None else body
+    _check_rate(p, rate)
+    return _on_grid(p, _read_raw(p), skeleton, rate, default_body() if body is None else body, partial)
+
+
+def keypoints_from_array(positions: Array, names: Iterable[str] | None = None, times: Array | None = None,
+                         skeleton: SkeletonArg = None, rate: float | None = None, *, body: Body | None = None,
+                         partial: bool = False, source: str = "<array>") -> Keypoints:
+    """Points held in memory, levelled and resampled as :func:`read_keypoint_positions` does a file's.
+
+    The path a simulated sensor's output takes (:mod:`motive.generate.sensor`):
+    the same lost-frame dropping, resampling, levelling and skeleton rules as
+    an ``.npz`` holding ``positions``, ``times`` and ``joints``.
+
+    Parameters
+    ----------
+    positions : ndarray, shape ``(T, J, 3)``
+        In the skeleton's units and axes; a frame with any mapped point NaN,
+        or every mapped point zero, is lost (dropped and counted).
+    names : sequence of str, length ``J``, optional
+        Point names; default the skeleton's own order.
+    times : ndarray, shape ``(T,)``, optional
+        Seconds; default frames ``1/rate`` (else the skeleton's rate) apart.
+    skeleton, rate, body, partial
+        As :func:`read_keypoints`.
+    source : str
+        What error messages and warnings name in place of a file.
+
+    Raises
+    ------
+    KeypointError
+        One line naming ``source`` and the frame or value at fault.
+    """
+    p = Path(source)
+    _check_rate(p, rate)
+    pos = np.asarray(positions, dtype=np.float64)
+    if pos.ndim != 3 or pos.shape[2] != 3 or pos.shape[0] < 1:
+        raise KeypointError(f"{p}: positions must have shape (T, J, 3) with T >= 1, got {pos.shape}")
+    if np.any(np.isinf(pos)) or np.max(np.abs(np.nan_to_num(pos)), initial=0.0) > MAX_COORDINATE:
+        raise KeypointError(f"{p}: positions must be finite (NaN for a lost point) and at most {MAX_COORDINATE:g} "
+                            "in magnitude")
+    _check_cells(p, pos.shape[0] * pos.shape[1])
+    nm = None if names is None else tuple(str(n) for n in names)
+    if nm is not None and len(nm) != pos.shape[1]:
+        raise KeypointError(f"{p}: {len(nm)} names for {pos.shape[1]} points a frame; give one name a point")
+    t = None
+    if times is not None:
+        t = np.asarray(times, dtype=np.float64)
+        if t.shape != pos.shape[:1] or not np.all(np.isfinite(t)):
+            raise KeypointError(f"{p}: times must be {pos.shape[0]} finite seconds, one a frame, got shape {t.shape}")
+    raw = _Raw(pos, nm, t, np.arange(pos.shape[0]), row_word="frame")
+    return _on_grid(p, raw, skeleton, rate, default_body() if body is None else body, partial)
+
+
+def _check_rate(p: Path, rate: float | None) -> None:
+    """Refuse a ``rate`` (``--rate HZ``) that is not a positive frame rate :func:`check_frame_time` accepts."""
     if rate is not None:
         if isinstance(rate, bool) or not isinstance(rate, (int, float)) or not math.isfinite(rate) or rate <= 0:
             raise KeypointError(f"{p}: rate must be a positive number of frames per second, got {_cut(rate)!r}")
@@ -898,7 +952,10 @@ def read_keypoint_positions(path: str | os.PathLike[str], skeleton: SkeletonArg 
             side = (f"above {1 / MIN_FRAME_TIME:g} Hz" if 1.0 / rate < MIN_FRAME_TIME else
                     f"below {1 / MAX_FRAME_TIME:g} Hz")
             raise KeypointError(f"{p}: --rate {rate:g} Hz is {side}: a {_frame_time_reason(why)}")
-    raw = _read_raw(p)
+
+
+def _on_grid(p: Path, raw: _Raw, skeleton: SkeletonArg, rate: float | None, body: Body, partial: bool) -> Keypoints:
+    """Raw points (a file's or an array's) named, lost frames dropped, resampled and levelled (module docs)."""
     sk = _skeleton(p, skeleton)
     if raw.skeleton is not None:
         if sk is not None and sk.name != raw.skeleton.name and not (sk.names is None and raw.names is not None):
@@ -948,7 +1005,7 @@ def read_keypoint_positions(path: str | os.PathLike[str], skeleton: SkeletonArg 
         if raw.repeats:
             parts.append(f"{raw.repeats} repeating the previous row's frame number")
         warnings.warn(KeypointWarning(f"{p}: dropped {dropped} of {N + raw.repeats} frames: {', '.join(parts)}"),
-                      stacklevel=2)
+                      stacklevel=3)
     tk, pk = t[keep], pos[keep]
     duration = float(tk[-1] - tk[0])
     if not duration <= MAX_SECONDS:  # before the grid is sized
