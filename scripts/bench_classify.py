@@ -9,12 +9,20 @@ pose or one of the library's poses, and classified one at a time
 the same movements, is sampling them alone (``motive.sample`` at the same
 rate): the ratio says what recognition costs on top of the kinematics.
 
+``--explain`` instead times each movement three ways, taking turns in
+the same process: sampling it alone (the baseline), ``classify(...,
+explain=False)`` and ``classify(..., explain=True)`` with the explanation
+read (``Result.to_dict()`` and every match's ``lines()``, so that the lazy
+text is built); it prints the milliseconds per movement of each and the
+ratios (classify / sampling, explained / not).
+
 ``--spot MINUTES`` instead builds a recording of that length at 120 Hz
 (the library's exemplars one after another with rests between, sampled
 and concatenated) and times ``Recogniser.find`` on it, against sampling it.
 
     .venv/bin/python scripts/bench_classify.py            # 2,000 movements
     .venv/bin/python scripts/bench_classify.py -n 500 --many
+    .venv/bin/python scripts/bench_classify.py -n 300 --explain --cpu
     .venv/bin/python scripts/bench_classify.py --spot 10
     OPENBLAS_NUM_THREADS=1 .venv/bin/python scripts/bench_classify.py --repeat 3   # best of three
 """
@@ -72,11 +80,46 @@ def recording(minutes: float, rate: float = 120.0) -> Trajectory:
                       np.concatenate(pos), body, parts[0].movement)
 
 
+def explain_cost(work: list, body, clock, repeat: int, load: str, cpu: bool) -> int:
+    """Per movement, in turns: sampling, classify without explanations, classify with them (read)."""
+    rec = Recogniser(LIBRARY_DIR)
+    for mv, pose in work[:5]:  # warm the code paths and the parse memo of both kinds
+        rec.classify(mv, pose, explain=False)
+        rec.classify(mv, pose, explain=True).to_dict()
+    tot = {"sampling": 0.0, "classify": 0.0, "classify, explained": 0.0}
+    for _ in range(repeat):
+        for mv, pose in work:
+            t0 = clock()
+            rec.trajectory(mv, pose, body)
+            t1 = clock()
+            rec.classify(mv, pose, explain=False)
+            t2 = clock()
+            r = rec.classify(mv, pose, explain=True)
+            r.to_dict()
+            for m in r.matches:
+                m.lines()
+            t3 = clock()
+            tot["sampling"] += t1 - t0
+            tot["classify"] += t2 - t1
+            tot["classify, explained"] += t3 - t2
+    n = len(work) * repeat
+    print(f"{len(work)} movements x {len(rec.classes)} classes, {repeat} round(s), taking turns "
+          f"({'CPU' if cpu else 'wall'} time; load average {load}):")
+    for k, v in tot.items():
+        print(f"  {k:20s} {1000 * v / n:7.2f} ms per movement ({n / v:,.0f}/s)")
+    base = tot["sampling"]
+    print(f"classify costs {tot['classify'] / base:.2f}x the sampling; explained {tot['classify, explained'] / base:.2f}x; "
+          f"explanations on cost {tot['classify, explained'] / tot['classify']:.2f}x explanations off")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("-n", type=int, default=2000, help="movements to classify (default 2000)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--many", action="store_true", help="classify_many on the whole list instead of one at a time")
+    ap.add_argument("--explain", action="store_true",
+                    help="time classify with and without explanations against sampling, movement by movement")
     ap.add_argument("--spot", type=float, metavar="MINUTES", help="time find() on a recording this long (120 Hz)")
     ap.add_argument("--repeat", type=int, default=1, help="runs; the best is reported")
     ap.add_argument("--cpu", action="store_true",
@@ -101,6 +144,8 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     work = movements(args.n, args.seed)
     body = default_body()
+    if args.explain:
+        return explain_cost(work, body, clock, max(1, args.repeat), load, args.cpu)
     best = None
     for run in range(max(1, args.repeat)):
         rec = Recogniser(LIBRARY_DIR)

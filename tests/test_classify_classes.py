@@ -157,3 +157,21 @@ def test_cli_classify_jsonl(capsys):
         lines[1]["matches"][0]["class"] == "wave_left_hand"
     assert main(["classify", "raise_right_hand_high", "--explain", "--near-misses", "--classes", str(LIBRARY_DIR)]) == 0
     assert "RAISE_HAND" in capsys.readouterr().out
+
+
+def test_finding_a_manner_is_decided_once(clf):
+    """Issue 21: 38 of 195 captured raises listed both ``raise_right_hand quickly`` and ``raise_right_hand_slowly``.
+
+    A brisk raise (peak speed over 4.5 rad/s: "quickly") that goes on moving a little for over 2 s (the
+    library's ``raise_right_hand_slowly``: the arm moving for 2 s or more) gets the library's manner only.
+    """
+    brisk_then_drift = super_movement({"right_shoulder": [(0, simple(quat(2.7, axis(*FWD)), ease(), 0.5)),
+                                                          (0, simple(quat(0.1, axis(*FWD)), ease(), 1.8))]})
+    names = clf.classify(brisk_then_drift).names
+    assert "raise_right_hand_slowly" in names and "raise_right_hand quickly" not in names, names
+    brisk = clf.classify(mv({"right_shoulder": [(2.8, FWD)]}, 0.5)).names  # no library manner: the automatic one
+    assert "raise_right_hand quickly" in brisk and "raise_right_hand_slowly" not in brisk, brisk
+    for movement in (brisk_then_drift, mv({"right_shoulder": [(2.8, FWD)]}, 5.0), mv({"left_shoulder": [(2.8, FWD)]}, 0.5)):
+        bases = [n.split(" ")[0].removesuffix("_slowly") for n in clf.classify(movement).names
+                 if n.endswith((" quickly", " slowly", "_slowly"))]
+        assert len(bases) == len(set(bases)), bases  # at most one manner of each class

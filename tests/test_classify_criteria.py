@@ -10,11 +10,11 @@ import pytest
 
 from motive import Pose, default_body, quat, sample, simple, super_movement
 from motive.recognition.classes import LIBRARY_DIR, load_classes
-from motive.recognition.criteria import (AllOf, AnyOf, JointAngle, Not, Oscillation, OrientationNear, Relation,
+from motive.recognition.criteria import (AllOf, AnyOf, JointAngle, Not, OrientationNear, Relation,
                                       SegmentDirection, Speed, criterion_from_dict, schmitt)
-from motive.recognition.features import sample_features, twist_angle
+from motive.recognition.features import Features, sample_times, twist_angle
 from motive.rotation import axis
-from motive.timing import ease, linear
+from motive.timing import ease
 
 EXAMPLES = [
     JointAngle("right_shoulder", "-x", math.pi / 4, math.pi),
@@ -26,7 +26,6 @@ EXAMPLES = [
     Relation("right_hand", "left_hand", "distance", min=0.3, frame="root"),
     Speed(max_peak=1.0, joints=("right_shoulder",)),
     Speed(max_duration=0.6, min_peak=4.5, mode="any"),
-    Oscillation("right_wrist", "right_shoulder", "x", 3, 0.04, during=Relation("right_wrist", "right_shoulder", min=0.0)),
     AllOf((Relation("right_wrist", "right_shoulder", min=0.04), SegmentDirection("right_elbow", "y", 0.6)),
           when="reach", seconds=0.3),
     AnyOf((JointAngle("neck", "x", 0.1, 1.0), Not(Relation("left_wrist", "neck", max=0.0)))),
@@ -75,16 +74,10 @@ def _raise(angle=2.8, duration=1.5):
     return super_movement({"right_shoulder": [(0, simple(quat(angle, axis(-1, 0, 0)), ease(), duration))]})
 
 
-def test_sampler_agrees_with_kinematics():
-    m = super_movement({"right_shoulder": [(0.2, simple(quat(1.0, axis(-1, 0.3, 0)), ease(), 1.0)),
-                                           (0.1, simple(quat(0.5, axis(0, 0, 1)), linear(), 0.4))],
-                        "right_elbow": [(0, simple(quat(1.3, axis(-1, 0, 0)), ease("in"), 0.7))]})
-    pose = Pose({"spine": (0.2, axis(1, 0, 0)), "right_elbow": (0.3, axis(-1, 0, 0))})
-    b = default_body()
-    f = sample_features(m, b, pose)
-    tr = sample(m, b, times=f.times, initial=pose)
-    for j in b.joints:
-        np.testing.assert_allclose(f.positions_t(j), tr.position(j), atol=1e-12)
+def sample_features(movement, body, initial=None, samples=24):
+    """The features the recogniser reads of a closed movement: sampled at ``sample_times`` by motive.sample."""
+    return Features.from_trajectory(sample(movement, body, times=sample_times(movement, samples), initial=initial),
+                                    movement, captured=False)
 
 
 def test_quantifiers():
@@ -101,22 +94,16 @@ def test_quantifiers():
     assert not o.held and "start" in o.detail       # already up at the start is not reaching it
 
 
-def test_speed_and_oscillation():
+def test_speed():
     slow = sample_features(_raise(duration=5.0), default_body())
     quick = sample_features(_raise(duration=0.4), default_body())
     assert Speed(max_peak=1.0).outcome(slow).held and not Speed(max_peak=1.0).outcome(quick).held
     assert Speed(max_duration=0.6, min_peak=4.5, mode="any").outcome(quick).held
-    swing = [simple(quat(0.6, axis(0, 0, s)), ease(), 0.4) for s in (1, -1, 1, -1)]
-    wave = super_movement({"right_shoulder": [simple(quat(2.5, axis(0, 0, -1)), ease(), 1.0), *swing]})
-    f = sample_features(wave, default_body())
-    osc = Oscillation("right_wrist", "right_shoulder", "x", 2, 0.03, during=Relation("right_wrist", "right_shoulder", min=0.0))
-    assert osc.outcome(f).held and osc.count(f)[0] >= 3
-    assert not osc.outcome(sample_features(_raise(), default_body())).held
 
 
 def test_a_body_turned_at_the_root_is_sampled_in_the_frame_that_turns_with_it():
-    """sample_features (the lazy sampler) and from_trajectory give a turned body the same body frame: the
-    hand raised in front stays in front (+z) of the body however the root faces."""
+    """Features of a turned body are in the frame that turns with it: the hand raised in front stays in
+    front (+z) of the body however the root faces."""
     b = default_body()
     ahead = sample_features(_raise(1.5), b)
     turned = sample_features(_raise(1.5), b, Pose({"hip": (math.pi / 2, axis(0, 1, 0))}))

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from nltk.grammar import Nonterminal
 from nltk.parse import ViterbiParser
 
+from motive._lazy import Lazy
 from motive import Trajectory, default_body, quat, sample, simple, super_movement
 from motive.recognition import Recogniser, Span, default_event_grammar, load_detectors
 from motive.recognition.classes import LIBRARY_DIR
@@ -378,3 +379,85 @@ def test_cli_learn(tmp_path: Path, capsys, monkeypatch):
     capsys.readouterr()
     assert main(["learn", "--dry-run", "--json"]) in (0, 1)
     assert json.loads(capsys.readouterr().out)["classes"]
+
+
+# -- speed: nltk and explanations only when needed -------------------------------------
+
+
+def test_finding_classify_imports_no_nltk(tmp_path):
+    """`motive classify` reads the event grammar without nltk (whose import pulls in scipy.stats and the
+    rest of nltk); an explanation's parse tree (nltk.Tree) imports it when asked for."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from motive.cli import main; main(sys.argv[1:]); "
+            "print('nltk' in sys.modules, file=sys.stderr)")
+    env = {"PYTHONPATH": str(Path(__file__).resolve().parent.parent), "XDG_DATA_HOME": str(tmp_path),
+           "HOME": str(tmp_path), "PATH": "/usr/bin:/bin"}
+    plain = subprocess.run([sys.executable, "-c", code, "classify", "salute"], env=env, capture_output=True, text=True)
+    assert plain.returncode == 0 and plain.stdout.startswith("salute:"), plain.stderr
+    assert plain.stderr.strip().splitlines()[-1] == "False"
+    explained = subprocess.run([sys.executable, "-c", code, "classify", "salute", "--explain"], env=env,
+                               capture_output=True, text=True)
+    assert explained.returncode == 0 and "parses as" in explained.stdout
+    assert explained.stderr.strip().splitlines()[-1] == "True"
+
+
+def test_finding_read_rules_agrees_with_nltk():
+    """The grammar reader gives nltk's productions for the shipped grammar and nltk's error for bad text."""
+    from nltk.grammar import CFG, PCFG
+
+    from motive.recognition.parser import read_rules
+    from motive.recognition.recogniser import EVENTS_CFG, EVENTS_PCFG
+
+    for path, prob in ((EVENTS_CFG, False), (EVENTS_PCFG, True)):
+        text = path.read_text(encoding="utf-8")
+        theirs = [(str(p.lhs()), tuple(str(x) if isinstance(x, Nonterminal) else ("'", x) for x in p.rhs()),
+                   p.prob() if prob else None) for p in (PCFG if prob else CFG).fromstring(text).productions()]
+        assert [(r.lhs, r.rhs, r.prob) for r in read_rules(text, prob)] == theirs
+    text = "A -> B 'x' | 'y'\nB -> 'z' [0.5]\n"
+    with pytest.raises(ValueError) as ours:
+        read_rules(text)
+    with pytest.raises(ValueError) as nltks:
+        CFG.fromstring(text)
+    assert str(ours.value) == str(nltks.value)
+    assert [(r.lhs, r.rhs) for r in read_rules("A -> B 'x' | 'y'\nB -> 'z'")] == \
+        [("A", ("B", ("'", "x"))), ("A", (("'", "y"),)), ("B", (("'", "z"),))]
+
+
+def test_finding_explanations_are_built_when_read():
+    """classify(explain=True) leaves the explanation text to be built on first read, and what is read then is
+    what the eager path (near misses, which decide on it) gives."""
+    from motive.examples import flagging_wave
+
+    rec = Recogniser(LIBRARY_DIR)
+    lazy = rec.classify(flagging_wave(), explain=True)
+    assert any(not Lazy.is_built(m, "missing") for m in lazy.matches)  # nothing formatted yet
+    eager = Recogniser(LIBRARY_DIR).classify(flagging_wave(), explain=True, near_misses=True)
+    got, want = lazy.to_dict(), eager.to_dict()
+    want.pop("near_misses", None)
+    assert got == want
+    assert [m.lines() for m in lazy.matches] == [m.lines() for m in eager.matches]
+
+
+def test_finding_misspelt_class_in_the_rival_tables_is_refused():
+    """Issue 21: a class name misspelt in [suppresses] or [explains] loaded silently (its rule then did nothing)."""
+    from dataclasses import replace as _replace  # noqa: PLC0415
+
+    from motive.recognition import Recogniser  # noqa: PLC0415
+    from motive.recognition.detectors import DetectorSet, default_detectors  # noqa: PLC0415
+
+    shipped = default_detectors()
+    for table in ("suppresses", "explains"):
+        tabs = {"suppresses": dict(shipped.suppresses), "explains": dict(shipped.explains)}
+        tabs[table]["wave_right_hand"] = ("raise_rigth_hand",)
+        dets = DetectorSet(shipped.detectors, tabs["suppresses"], "my_detectors.toml", tabs["explains"])
+        with pytest.raises(ValueError) as err:
+            Recogniser(detectors=dets)
+        assert str(err.value) == (f"my_detectors.toml: [{table}] wave_right_hand: 'raise_rigth_hand' is no class; "
+                                  "did you mean 'raise_right_hand'?")
+    # the shipped tables name shipped classes only, so a part of the classes builds with them
+    from motive.recognition.classes import load_classes  # noqa: PLC0415
+
+    part = [c for c in load_classes().classes.values() if c.name in ("raise_right_hand", "wave_right_hand")]
+    assert Recogniser([_replace(c) for c in part]).classes.classes.keys() == {"raise_right_hand", "wave_right_hand"}

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_mocap_synth import BANDAI_NAMES, capture_bvh, example_motion
+from test_mocap_synth import example_capture
 
 from motive import Trajectory, default_body, mocap, sample
 from motive.cli import main
@@ -144,9 +144,7 @@ def test_finding_12_long_trajectory_refused_before_features(recording, monkeypat
 @pytest.fixture(scope="module")
 def capture(tmp_path_factory) -> tuple[Path, int]:
     d = tmp_path_factory.mktemp("long")
-    tr, _ = example_motion()
-    root = np.tile(default_body().root_position, (len(tr.times), 1))
-    f = write_bvh(capture_bvh(tr.orientations, root, BANDAI_NAMES, seed=1), d / "clip.bvh")
+    f = write_bvh(example_capture(seed=1), d / "clip.bvh")
     return f, read_bvh(f).n_frames
 
 

@@ -9,18 +9,18 @@
   the conditions of state detectors and the moment criteria of classes;
 * :mod:`.features` -- joint positions and orientations the criteria read;
 * :mod:`.classes` -- class definitions and where they load from;
-* :mod:`.grammar`, :mod:`.lexer` -- the reference's movement grammar over
-  simple movements (Fig. 4.2), and ``motive learn`` of rule probabilities;
+* :mod:`.learning` -- ``motive learn``: the event grammar's rule probabilities
+  from the classes' exemplars;
 * :mod:`.api` -- :func:`classify` and :func:`find`, also ``motive.classify``
   and ``motive.find``.
 """
 
 from .api import classify, classify_open, classify_trajectory, find
 from .classes import ADVERBS, ClassDef, ClassSet, load_classes
-from .criteria import (AllOf, AnyOf, Criterion, JointAngle, Not, Oscillation, OrientationNear, Relation,
-                       SegmentDirection, Speed, criterion_from_dict)
+from .criteria import (AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear, Relation, SegmentDirection,
+                       Speed, criterion_from_dict)
 from .detectors import Detector, DetectorSet, Event, load_detectors
-from .features import Features, sample_features
+from .features import Features
 from .recogniser import (EventGrammar, Match, OpenVerdict, Recogniser, Result, Span, default_event_grammar,
                          default_recogniser)
 
@@ -31,9 +31,9 @@ default_classifier = default_recogniser
 __all__ = [
     "classify", "classify_open", "classify_trajectory", "find",
     "ADVERBS", "ClassDef", "ClassSet", "load_classes",
-    "AllOf", "AnyOf", "Criterion", "JointAngle", "Not", "Oscillation", "OrientationNear", "Relation",
+    "AllOf", "AnyOf", "Criterion", "JointAngle", "Not", "OrientationNear", "Relation",
     "SegmentDirection", "Speed", "criterion_from_dict",
-    "Detector", "DetectorSet", "Event", "load_detectors", "Features", "sample_features",
+    "Detector", "DetectorSet", "Event", "load_detectors", "Features",
     "EventGrammar", "Match", "OpenVerdict", "Recogniser", "Result", "Span", "default_event_grammar",
     "default_recogniser", "Classifier", "default_classifier",
 ]

@@ -468,12 +468,12 @@ def load_classes(source: Any = None) -> ClassSet:
 def _default_store() -> ClassSet | None:
     """Classes of the default library database, or ``None`` when there is none (or it has no criteria)."""
     try:
-        from .._dburl import resolve_url  # noqa: PLC0415 - no SQLAlchemy import for a database that is not there
+        from .._dburl import default_missing, resolve_url  # noqa: PLC0415 - no SQLAlchemy import for a database that is not there
 
+        if default_missing():
+            return None
         url = resolve_url(None)
     except Exception:  # noqa: BLE001
-        return None
-    if url.startswith("sqlite:///") and not Path(url[len("sqlite:///"):]).exists():
         return None
     try:
         from ..store import Library  # noqa: PLC0415

@@ -38,7 +38,6 @@ Kinds (``kind`` in the plain data):
 ``direction``  :class:`SegmentDirection` -- a segment inside a cone around a direction
 ``relation``   :class:`Relation` -- a body-size normalised offset between two joints
 ``speed``      :class:`Speed` -- duration / peak angular speed (the adverbs "slowly", "quickly")
-``oscillation``:class:`Oscillation` -- side-to-side swings: reversals of a relative offset
 ``all``, ``any``, ``not`` -- combinations.
 
 Units: radians, seconds; distances as fractions of the body's height.
@@ -53,12 +52,13 @@ from typing import Any, ClassVar, Mapping, Sequence
 import numpy as np
 from numpy.typing import NDArray
 
+from .._lazy import Lazy
 from .. import rotation as R
 from .features import Features, twist_angle
 
 __all__ = [
     "Criterion", "Check", "Outcome", "JointAngle", "OrientationNear", "SegmentDirection", "Relation",
-    "Speed", "Oscillation", "AllOf", "AnyOf", "Not", "criterion_from_dict", "WHENS", "schmitt", "schmitt_rows",
+    "Speed", "AllOf", "AnyOf", "Not", "criterion_from_dict", "WHENS", "schmitt", "schmitt_rows",
     "relation_checks", "run_bounds", "StatePlan",
 ]
 
@@ -150,35 +150,14 @@ class Outcome:
 
     held: bool
     criterion: "Criterion"
-    _detail: Any
+    detail: Any = Lazy(empty=str)  # the line, or a function that formats it (on first read)
     score: float = 0.0
     at: float | None = None
-    _parts: Any = None
+    parts: Any = Lazy(empty=list)  # the parts, or a function that evaluates them (on first read)
 
     def __post_init__(self) -> None:
         # a plain bool (comparisons of numpy scalars give numpy bools, which json cannot write)
         self.held = bool(self.held)
-
-    @property
-    def detail(self) -> str:
-        """One line (built on first use: classification without explanations never formats text)."""
-        if callable(self._detail):
-            self._detail = self._detail()
-        return self._detail
-
-    @detail.setter
-    def detail(self, v: str) -> None:
-        self._detail = v
-
-    @property
-    def parts(self) -> list["Outcome"]:
-        if callable(self._parts):
-            self._parts = self._parts()
-        return self._parts or []
-
-    @parts.setter
-    def parts(self, v: Any) -> None:
-        self._parts = v
 
     def to_dict(self) -> dict[str, Any]:
         d: dict[str, Any] = {"held": self.held, "criterion": self.criterion.label(), "detail": self.detail,
@@ -273,7 +252,7 @@ class Criterion:
         c = f.cache.get(key)
         if c is not None:
             return c
-        if self.when is not None and not isinstance(self, (Speed, Oscillation)):
+        if self.when is not None and not isinstance(self, Speed):
             o = self.outcome(f)
             T = len(f)
             c = Check(np.full(T, o.score if o.held else -abs(o.score) - 1e-9), np.full(T, o.held),
@@ -460,10 +439,17 @@ class JointAngle(Criterion):
 
 
 def _axis_text(a: Sequence[float]) -> str:
-    for k, v in _AXES.items():
-        if np.allclose(a, v):
-            return k
-    return "(" + ", ".join(f"{x:.2f}" for x in a) + ")"
+    """An axis's name (``"x"``, ``"-z"``, ``"x-z"``) when it is one of :data:`_AXES`, else its rounded components."""
+    key = tuple(float(x) for x in a)
+    hit = _AXIS_NAMES.get(key)
+    if hit is None:
+        hit = _AXIS_NAMES[key] = next((k for k, v in _AXES.items() if np.allclose(key, v)),
+                                      "(" + ", ".join(f"{x:.2f}" for x in key) + ")")
+    return hit
+
+
+#: :func:`_axis_text` by axis (a criterion's axes are few, and its labels are built for every explanation).
+_AXIS_NAMES: dict[tuple[float, ...], str] = {}
 
 
 @dataclass(frozen=True)
@@ -695,7 +681,7 @@ _PLAIN_LEAVES: tuple[type, ...] = (JointAngle, OrientationNear, SegmentDirection
 class StatePlan:
     """Per-sample states of many criteria trees at once, their shared parts evaluated once.
 
-    The trees (no ``when``, no speed or oscillation in them: see
+    The trees (no ``when``, no speed in them: see
     :func:`motive.recognition.detectors.per_sample`) are flattened into
     distinct nodes in post-order; :meth:`states` fills a ``(nodes, samples)``
     matrix of states and one of margins: the relations together
@@ -922,104 +908,6 @@ class Speed(Criterion):
         return Outcome(margin >= 0, self, lambda: self.describe_at(f, 0), margin)
 
 
-@dataclass(frozen=True)
-class Oscillation(Criterion):
-    """Side-to-side swings: the offset of ``joint`` from ``relative_to`` along
-    ``along`` reverses direction at least ``min_reversals`` times, each swing
-    at least ``amplitude`` body heights, counted only over the samples where
-    ``during`` (a criterion, e.g. "the wrist above the shoulder") holds.
-
-    A reversal is a turning point of a zig-zag with hysteresis ``amplitude``:
-    the offset must move back by ``amplitude`` from its last extreme.
-    """
-
-    joint: str
-    relative_to: str
-    along: Any = "x"
-    min_reversals: int = 2
-    amplitude: float = 0.03
-    during: Criterion | None = None
-    when: str | None = None
-    seconds: float = 0.0
-    fraction: float = 0.0
-    hysteresis: float = 0.0
-    kind: ClassVar[str] = "oscillation"
-
-    def __post_init__(self) -> None:
-        v = _vec(self.along, "oscillation.along")
-        named = [k for k, x in _AXES.items() if x == v]
-        object.__setattr__(self, "along", named[0] if named else v)
-        if isinstance(self.during, Mapping):
-            object.__setattr__(self, "during", criterion_from_dict(self.during))
-        if int(self.min_reversals) != self.min_reversals or self.min_reversals < 1:
-            raise ValueError(f"oscillation: min_reversals must be an integer >= 1, got {self.min_reversals!r}")
-        if not math.isfinite(self.amplitude) or self.amplitude <= 0:
-            raise ValueError(f"oscillation: amplitude must be > 0, got {self.amplitude!r}")
-        self._check_common()
-
-    def label(self) -> str:
-        gate = f" while {self.during.label()}" if self.during is not None else ""
-        return (f"{self.joint} swings along {_axis_text(_vec(self.along, 'along'))} relative to {self.relative_to}: "
-                f">= {self.min_reversals} reversals of >= {self.amplitude:g} h{gate}")
-
-    def count(self, f: Features) -> tuple[int, float]:
-        """``(reversals, largest swing in body heights)`` over the gated samples."""
-        key = ("osc", _key(self))
-        c = f.cache.get(key)
-        if c is not None:
-            return c
-        d = f.positions_t(self.joint) - f.positions_t(self.relative_to)
-        x = (d @ _along_vec(self)) / f.height
-        if self.during is not None:
-            x = x[self.during.evaluate(f).state]
-        c = _reversals(x, self.amplitude)
-        f.cache[key] = c
-        return c
-
-    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
-        n, _ = self.count(f)
-        return np.full(len(f), float(n - self.min_reversals)), np.full(len(f), float(n)), ""
-
-    def describe_at(self, f: Features, i: int) -> str:
-        n, swing = self.count(f)
-        return f"{self.label()}: {n} reversals, largest swing {swing:.3f} h"
-
-    def outcome(self, f: Features, default_when: str = "reach") -> Outcome:
-        n, _ = self.count(f)
-        return Outcome(n >= self.min_reversals, self, lambda: self.describe_at(f, 0), float(n - self.min_reversals))
-
-
-def _reversals(x: Array, amp: float) -> tuple[int, float]:
-    """Turning points of a zig-zag with hysteresis ``amp`` and the largest swing."""
-    if x.size < 3:
-        return 0, 0.0
-    xs = x.tolist()
-    direction = 0
-    ext = xs[0]
-    lo = hi = xs[0]
-    count = 0
-    swing = 0.0
-    for v in xs[1:]:
-        if direction >= 0 and v > ext:
-            ext = v
-        elif direction <= 0 and v < ext:
-            ext = v
-        if direction == 0:
-            lo, hi = min(lo, v), max(hi, v)
-            if hi - lo >= amp:
-                direction = 1 if v >= hi else -1
-                ext = v
-                swing = hi - lo
-            continue
-        if direction > 0 and ext - v >= amp:
-            swing = max(swing, ext - v)
-            direction, ext, count = -1, v, count + 1
-        elif direction < 0 and v - ext >= amp:
-            swing = max(swing, v - ext)
-            direction, ext, count = 1, v, count + 1
-    return count, swing
-
-
 # ---------------------------------------------------------------------------
 # combinations
 
@@ -1078,8 +966,8 @@ class AllOf(_Combination):
         if not o.held:
             # the sample where most parts hold, for the explanation
             i = int(np.argmax(chk.value + 1e-6 * np.arange(len(f))))
-        o.parts = lambda: [Outcome(bool(c.evaluate(f).state[i]), c, c.describe_at(f, i), float(c.evaluate(f).margin[i]),
-                                   float(f.times[i])) for c in self.of]
+        o.parts = lambda: [Outcome(bool(c.evaluate(f).state[i]), c, lambda c=c: c.describe_at(f, i),
+                                   float(c.evaluate(f).margin[i]), float(f.times[i])) for c in self.of]
         return o
 
     def describe_at(self, f: Features, i: int) -> str:
@@ -1126,7 +1014,7 @@ class Not(Criterion):
 
 
 _KINDS: dict[str, type] = {c.kind: c for c in (JointAngle, OrientationNear, SegmentDirection, Relation, Speed,
-                                                Oscillation, AllOf, AnyOf, Not)}
+                                                AllOf, AnyOf, Not)}
 
 
 def criterion_from_dict(data: Mapping[str, Any]) -> Criterion:
@@ -1151,8 +1039,6 @@ def criterion_from_dict(data: Mapping[str, Any]) -> Criterion:
         kw["of"] = tuple(criterion_from_dict(c) for c in kw.get("of", ()))
     elif kind == "not":
         kw["of"] = criterion_from_dict(kw["of"])
-    elif kind == "oscillation" and kw.get("during") is not None:
-        kw["during"] = criterion_from_dict(kw["during"])
     for k in ("axis", "direction", "target"):
         if k in kw and isinstance(kw[k], list):
             kw[k] = tuple(kw[k])

@@ -92,7 +92,7 @@ from numpy.typing import NDArray
 from .criteria import AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear, Relation, SegmentDirection, _vec, \
     StatePlan, criterion_from_dict, run_bounds
 from .features import Features, ahead
-from .grammar import GRAMMAR_DIR
+from ..resources import GRAMMAR_DIR
 
 __all__ = ["Detector", "DetectorSet", "Event", "load_detectors", "detect", "detect_many", "per_sample", "DETECTORS_FILE"]
 
@@ -949,7 +949,7 @@ def swing_events(d: Detector, f: Features, gate: NDArray[np.bool_] | None, rival
 
 def per_sample(c: Any) -> bool:
     """Whether a criterion's state at a sample depends on that sample alone (hysteresis aside): no ``when``,
-    no speed or oscillation, in it or in its parts. Such states can be evaluated on many movements at once."""
+    no speed, in it or in its parts. Such states can be evaluated on many movements at once."""
     if getattr(c, "when", None) is not None:
         return False
     if isinstance(c, (AllOf, AnyOf)):

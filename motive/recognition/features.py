@@ -5,19 +5,11 @@ joint, how is it oriented (in the body frame or relative to its parent),
 which way does a segment point -- at a set of sample times, and remembers
 every answer, so that many criteria on the same movement share the work.
 
-Two sources:
-
-* :func:`sample_features` applies a closed movement to a body itself, at a few
-  sample times (by default 24 evenly spaced plus every step's start and end, so
-  the turning points of a movement are always seen). It evaluates joints
-  lazily: a joint's body-frame orientation and position are computed only when
-  a criterion asks for them, from the chain above it, with constant (not
-  moving) joints kept as single quaternions. The equations are those of
-  :mod:`motive.kinematics` (Eq. 2.2-2.5 of the reference); the tests check
-  both agree. A movement whose root turns or starts turned goes through
-  :meth:`Features.from_trajectory`, so that the frame turns with the body.
-* :meth:`Features.from_trajectory` wraps an already sampled
-  :class:`motive.kinematics.Trajectory` (e.g. captured motion).
+It is built from a sampled :class:`motive.kinematics.Trajectory`
+(:meth:`Features.from_trajectory`): a closed movement sampled by
+:func:`motive.kinematics.sample` at :func:`sample_times` (by default 24 evenly
+spaced times plus every step's start and end, so the turning points of a
+movement are always seen), or captured motion.
 
 Conventions: seconds, metres, quaternions ``(w, x, y, z)``; body frame ``+y``
 up, ``+x`` the body's left, ``+z`` ahead. Distances that criteria compare are
@@ -34,15 +26,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import rotation as R
-from ..body import Body, Pose, default_body
+from ..body import Body
 from ..kinematics import Trajectory
 from ..movement import SuperMovement
 
-__all__ = ["Features", "sample_features", "sample_times", "twist_angle", "qmul_t", "rotate_t"]
+__all__ = ["Features", "sample_times", "twist_angle", "qmul_t", "rotate_t"]
 
 Array = NDArray[np.float64]
 
-#: Evenly spaced samples per movement used by :func:`sample_features` (plus the step boundaries).
+#: Evenly spaced samples per movement of :func:`sample_times` (plus the step boundaries).
 DEFAULT_SAMPLES = 24
 
 
@@ -206,8 +198,9 @@ def ahead(v: Array, yaw: Array) -> Array:
 class Features:
     """Joint orientations and positions of one movement on one body at sample times.
 
-    Build with :func:`sample_features` or :meth:`from_trajectory`. All
-    accessors return arrays over the sample times and cache them.
+    Build with :meth:`from_trajectory` (of :func:`motive.kinematics.sample`'s trajectory or a capture's):
+    the one forward kinematics is the sampler's. All accessors return arrays over the sample times and
+    cache them.
 
     Attributes
     ----------
@@ -215,7 +208,7 @@ class Features:
         Seconds, ascending.
     body : Body
     movement : SuperMovement or None
-        The (closed) movement, when known; speed criteria and the lexer use it.
+        The (closed) movement, when known; speed criteria use it.
     height : float
         The body's rest height in metres (:attr:`motive.body.Body.height`).
     weights : ndarray, shape ``(T,)``
@@ -227,8 +220,8 @@ class Features:
     """
 
     def __init__(self, times: Array, body: Body, movement: SuperMovement | None,
-                 local_fn: Callable[[int], Array], *, global_fn: Callable[[int], Array] | None = None,
-                 position_fn: Callable[[int], Array] | None = None, captured: bool = False):
+                 local_fn: Callable[[int], Array], *, global_fn: Callable[[int], Array],
+                 position_fn: Callable[[int], Array], captured: bool = False):
         self.times = np.asarray(times, dtype=np.float64)
         self.body = body
         self.movement = movement
@@ -262,7 +255,7 @@ class Features:
         """Features of an already sampled trajectory (every sample is used).
 
         ``movement`` defaults to ``traj.movement``; pass the fitted movement of
-        a capture so that speed criteria and the lexer can use it.
+        a capture so that speed criteria can use it.
         """
         body = traj.body
         mv = traj.movement if movement is None else movement
@@ -331,13 +324,7 @@ class Features:
         q = self._global.get(i)
         if q is not None:
             return q
-        if self._global_fn is not None:
-            q = self._global_fn(i)
-        else:
-            p = int(self.body.parents[i])
-            lq = self.local(i)
-            q = lq if p < 0 else qmul_t(self.orientation(p), lq)
-        self._global[i] = q
+        q = self._global[i] = self._global_fn(i)
         return q
 
     def position(self, joint: str | int) -> Array:
@@ -346,16 +333,7 @@ class Features:
         v = self._pos.get(i)
         if v is not None:
             return v
-        if self._position_fn is not None:
-            v = self._position_fn(i)
-        else:
-            p = int(self.body.parents[i])
-            if p < 0:
-                v = self.body.root_position
-            else:
-                off = self.body.offsets[i]
-                v = self.position(p) + (rotate_t(self.orientation(p), off) if np.any(off) else 0.0)
-        self._pos[i] = v
+        v = self._pos[i] = self._position_fn(i)
         return v
 
     def positions_t(self, joint: str | int) -> Array:
@@ -501,79 +479,3 @@ def _speed_from_movement(movement: SuperMovement, joints: list[str] | None) -> t
     if hi < lo:
         return 0.0, 0.0, 0.0
     return peak, lo, hi
-
-
-def _local_track(seq, q0: Array, t: Array) -> Array:
-    """Local orientations ``(T, 4)`` of one joint's step sequence from ``q0`` (Eq. 2.2/2.3)."""
-    T = t.size
-    out = np.empty((T, 4))
-    out[:] = q0
-    before = np.asarray(q0, dtype=np.float64)
-    clock = 0.0
-    for s in seq:
-        m = s.movement
-        start = clock + s.delay
-        clock = start + m.duration
-        n = np.asarray(m.axis, dtype=np.float64)
-        after = qmul_t(before, np.concatenate([[math.cos(m.angle / 2)], math.sin(m.angle / 2) * n]))
-        i0 = int(np.searchsorted(t, start, side="right"))
-        i1 = int(np.searchsorted(t, clock, side="left"))
-        if i1 > i0:
-            u = (t[i0:i1] - start) / m.duration
-            h = 0.5 * m.angle * m.interp(u)
-            # B * [cos h, sin h n] = cos h B + sin h (B * [0, n])
-            bn = qmul_t(before, np.concatenate([[0.0], n]))
-            out[i0:i1] = np.cos(h)[:, None] * before + np.sin(h)[:, None] * bn
-        out[max(i1, i0):] = after
-        # samples exactly at the end of the step
-        before = after
-    return out
-
-
-def sample_features(movement: SuperMovement, body: Body | None = None, initial: Pose | ArrayLike | None = None,
-                    *, samples: int = DEFAULT_SAMPLES, times: ArrayLike | None = None) -> Features:
-    """Apply a closed movement to ``body`` from ``initial`` and return lazy :class:`Features`.
-
-    Parameters
-    ----------
-    movement : SuperMovement
-        Closed.
-    body : Body, optional
-        Default :func:`motive.body.default_body`.
-    initial : Pose or ndarray ``(J, 4)``, optional
-        Initial local orientations; default the rest pose.
-    samples : int
-        Evenly spaced samples over ``[0, end]``, to which every step's start
-        and end are added (see :func:`sample_times`).
-    times : array ``(T,)``, optional
-        Explicit ascending sample times (seconds) instead.
-    """
-    body = default_body() if body is None else body
-    movement._require_closed("classification")
-    body.check_joints(movement.joints)
-    if initial is None:
-        q0 = None
-    elif isinstance(initial, Pose):
-        q0 = initial.local_array(body)
-    else:
-        q0 = R.check_quaternion(initial, name="initial")
-    t = sample_times(movement, samples) if times is None else np.sort(np.asarray(times, dtype=np.float64).ravel())
-    tracks = {body.index(j): seq for j, seq in movement.tracks if seq}
-    root = body.index(body.root)
-    turned = root in tracks or (q0 is not None and not np.allclose(q0[root], R.identity()))
-    if turned or any(getattr(s.movement, "path", None) is not None for _, _, s in movement.steps()):
-        # curved paths (cones, waypoints): the core sampler knows them; a root that turns or starts turned:
-        # the frame turns with the body (facing_ahead, in from_trajectory)
-        from ..kinematics import sample  # noqa: PLC0415
-
-        return Features.from_trajectory(sample(movement, body, times=t, initial=initial), movement, captured=False)
-    ident = R.identity()
-
-    def local_fn(i: int) -> Array:
-        start = ident if q0 is None else q0[i]
-        seq = tracks.get(i)
-        if seq is None:
-            return start
-        return _local_track(seq, start, t)
-
-    return Features(t, body, movement, local_fn)

@@ -55,7 +55,7 @@ class Learned:
 
 def _count(d: Derivation, counts: Counter) -> None:
     if d.production is not None:
-        counts[(d.production.lhs(), d.production.rhs())] += 1
+        counts[d.production.key()] += 1
     for kind, v in d.children:
         if kind == "rule":
             _count(v, counts)
@@ -89,11 +89,13 @@ def learn_event_grammar(rec: Recogniser) -> Learned:
             _count(occ[0], counts)
             out.parsed.append((c.name, ex))
     by_lhs: dict[Any, list] = {}
-    for p in grammar.cfg.productions():
-        by_lhs.setdefault(p.lhs(), []).append(p)
+    # nltk's productions of the same text, in the same order as the grammar's rules
+    for p, r in zip(grammar.cfg.productions(), grammar.cfg_rules, strict=True):
+        by_lhs.setdefault(p.lhs(), []).append((p, r))
     prods = []
-    for lhs, ps in by_lhs.items():
-        n = [counts[(p.lhs(), p.rhs())] + 1 for p in ps]
+    for lhs, pr in by_lhs.items():
+        ps = [p for p, _ in pr]
+        n = [counts[r.key()] + 1 for _, r in pr]
         tot = sum(n)
         prods += [ProbabilisticProduction(p.lhs(), p.rhs(), prob=k / tot) for p, k in zip(ps, n)]
     out.productions = prods

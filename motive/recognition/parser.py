@@ -30,13 +30,11 @@ Cost: ``O(n^2 L |G|)`` for ``n`` events and spans of at most ``L`` events
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Any, Sequence
 
-from nltk.grammar import PCFG, Nonterminal
-from nltk.tree import Tree
-
-__all__ = ["EventParser", "Derivation", "P_INSERT", "P_DELETE"]
+__all__ = ["EventParser", "Derivation", "Rule", "read_rules", "P_INSERT", "P_DELETE"]
 
 #: Probability of one unexpected event inside a constituent.
 P_INSERT = 0.75
@@ -44,6 +42,91 @@ P_INSERT = 0.75
 P_DELETE = 0.25
 
 _NEG = -math.inf
+
+
+@dataclass(frozen=True)
+class Rule:
+    """One production of the grammar.
+
+    ``rhs`` holds a nonterminal as its name (``str``) and a terminal as
+    ``("'", token)``, the parser's own form; ``prob`` is its probability
+    (``None`` in a grammar read without probabilities).
+    """
+
+    lhs: str
+    rhs: tuple
+    prob: float | None = None
+
+    def key(self) -> tuple:
+        """``(lhs, rhs)``: the production without its probability."""
+        return (self.lhs, self.rhs)
+
+
+# The plain form of nltk's grammar text that the shipped grammars use: one rule a line, ``LHS -> ...``,
+# alternatives split by ``|``, terminals quoted, a probability ``[p]`` after each alternative (PCFG).
+# Anything else (continued lines, directives, a malformed line) is read by nltk itself (read_rules).
+_NT = r"[\w/][\w/^<>-]*+"  # possessive, as nltk reads a nonterminal: as long as it goes
+_LINE = re.compile(rf"({_NT})\s*->\s*")
+_TOKEN = re.compile(rf"(?:({_NT})|'([^']{{1,200}})'|\"([^\"]{{1,200}})\"|\[(\d*\.?\d+)\]|(\|))\s*")
+
+
+def _read_plain(text: str, probabilistic: bool) -> list[Rule] | None:
+    """The rules of plain grammar text (see :func:`read_rules`), or ``None`` for anything else."""
+    out: list[Rule] = []
+    sums: dict[str, float] = {}
+    for line in text.split("\n"):
+        line = line.strip()
+        if not line or line.startswith("#"):
+            continue
+        m = _LINE.match(line)
+        if m is None or line.endswith("\\"):
+            return None
+        lhs, pos = m.group(1), m.end()
+        alts: list[list] = [[]]
+        probs: list[float | None] = [None]
+        while pos < len(line):
+            t = _TOKEN.match(line, pos)
+            if t is None:
+                return None
+            nt, q1, q2, pr, bar = t.groups()
+            if bar is not None:
+                alts.append([])
+                probs.append(None)
+            elif pr is not None:
+                if not probabilistic or probs[-1] is not None or float(pr) > 1.0:
+                    return None
+                probs[-1] = float(pr)
+            elif probs[-1] is not None:  # an item after its alternative's probability
+                return None
+            else:
+                alts[-1].append(nt if nt is not None else ("'", q1 if q1 is not None else q2))
+            pos = t.end()
+        if probabilistic and any(x is None for x in probs):
+            return None
+        for rhs, pr in zip(alts, probs):
+            out.append(Rule(lhs, tuple(rhs), pr))
+            sums[lhs] = sums.get(lhs, 0.0) + (pr or 0.0)
+    if not out or (probabilistic and not all(0.99 < x < 1.01 for x in sums.values())):  # nltk's PCFG.EPSILON
+        return None
+    return out
+
+
+def read_rules(text: str, probabilistic: bool = False) -> list[Rule]:
+    """The productions of grammar text in nltk's CFG (or, ``probabilistic``, PCFG) format, in order.
+
+    The plain form (one rule a line, the form of ``grammars/events.cfg`` and
+    ``events.pcfg``) is read here, without importing nltk, to the productions
+    ``nltk.CFG.fromstring`` / ``nltk.PCFG.fromstring`` give; any other text is
+    read by nltk, whose ``ValueError`` names the line at fault.
+    """
+    plain = _read_plain(text, probabilistic)
+    if plain is not None:
+        return plain
+    from nltk.grammar import CFG, PCFG, Nonterminal  # noqa: PLC0415
+
+    g = (PCFG if probabilistic else CFG).fromstring(text)
+    return [Rule(str(p.lhs()), tuple(str(x) if isinstance(x, Nonterminal) else ("'", x) for x in p.rhs()),
+                 p.prob() if probabilistic else None) for p in g.productions()]
 
 
 @dataclass(frozen=True)
@@ -62,8 +145,8 @@ class Derivation:
     children : tuple
         ``(kind, value)`` pairs: ``("rule", Derivation)``, ``("event", index)``,
         ``("insert", index)``, ``("delete", terminal)``.
-    production : Any
-        The nltk production used.
+    production : Rule
+        The production used.
     """
 
     symbol: str
@@ -119,8 +202,11 @@ class Derivation:
                 out.append(v)
         return out
 
-    def tree(self, tokens: Sequence[str]) -> Tree:
-        """An nltk tree; inserted events appear as ``(INSERTED tok)``, deleted terminals as ``(MISSING tok)``."""
+    def tree(self, tokens: Sequence[str]) -> Any:
+        """An ``nltk.Tree``; inserted events appear as ``(INSERTED tok)``, deleted terminals as ``(MISSING tok)``.
+        (nltk is imported here, for explanations only.)"""
+        from nltk.tree import Tree  # noqa: PLC0415
+
         kids: list[Any] = []
         for kind, v in self.children:
             if kind == "rule":
@@ -139,22 +225,29 @@ class EventParser:
 
     Parameters
     ----------
-    grammar : nltk.PCFG
+    grammar : sequence of Rule, or nltk.PCFG
+        The productions with their probabilities (:func:`read_rules`; an nltk
+        PCFG's are taken as they are).
     p_insert, p_delete : float
         Error probabilities (0 turns an error kind off).
     max_span : int
         Longest span, in events.
     """
 
-    def __init__(self, grammar: PCFG, *, p_insert: float = P_INSERT, p_delete: float = P_DELETE, max_span: int = 40):
-        self.grammar = grammar
+    def __init__(self, grammar: Any, *, p_insert: float = P_INSERT, p_delete: float = P_DELETE, max_span: int = 40):
         self.l_ins = math.log(p_insert) if p_insert > 0 else None
         self.l_del = math.log(p_delete) if p_delete > 0 else None
         self.max_span = int(max_span)
-        self.prods = list(grammar.productions())
-        self.rhs = [tuple(str(x) if isinstance(x, Nonterminal) else ("'", x) for x in p.rhs()) for p in self.prods]
-        self.lhs = [str(p.lhs()) for p in self.prods]
-        self.lp = [math.log(p.prob()) if p.prob() > 0 else _NEG for p in self.prods]
+        if hasattr(grammar, "productions"):  # an nltk PCFG (its nonterminals have a symbol(), terminals are str)
+            grammar = [Rule(str(p.lhs()), tuple(str(x) if hasattr(x, "symbol") else ("'", x) for x in p.rhs()), p.prob())
+                       for p in grammar.productions()]
+        self.prods: list[Rule] = list(grammar)
+        self.rhs = [r.rhs for r in self.prods]
+        self.lhs = [r.lhs for r in self.prods]
+        self.lp = [math.log(r.prob) if r.prob > 0 else _NEG for r in self.prods]
+        self._by_lhs: dict[str, list[int]] = {}
+        for k, s in enumerate(self.lhs):
+            self._by_lhs.setdefault(s, []).append(k)
         # per rule and dot position: the nonterminal wanted there (or None) and the terminal (or None)
         self._nts = [tuple(x if isinstance(x, str) else None for x in r) + (None,) for r in self.rhs]
         self._terms = [tuple(x[1] if not isinstance(x, str) else None for x in r) + (None,) for r in self.rhs]
@@ -177,12 +270,12 @@ class EventParser:
             if s in seen:
                 continue
             seen.add(s)
-            for p in self.grammar.productions(lhs=Nonterminal(s)):
-                for x in p.rhs()[:1] if first_only else p.rhs():
-                    if isinstance(x, Nonterminal):
-                        stack.append(str(x))
+            for k in self._by_lhs.get(s, ()):
+                for x in self.rhs[k][:1] if first_only else self.rhs[k]:
+                    if isinstance(x, str):
+                        stack.append(x)
                     else:
-                        terms.add(x)
+                        terms.add(x[1])
         return frozenset(terms)
 
     def terminals_of(self, symbol: str) -> frozenset:

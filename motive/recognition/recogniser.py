@@ -39,7 +39,6 @@ from pathlib import Path
 from typing import Any, Iterable, Iterator, Sequence
 
 import numpy as np
-from nltk.grammar import PCFG, CFG, Nonterminal, ProbabilisticProduction
 
 from ..body import Body, Pose, default_body
 from ..kinematics import MAX_SAMPLES, Trajectory, check_sample_count, sample, sample_many
@@ -48,8 +47,10 @@ from .classes import ADVERBS, ClassDef, load_classes
 from .criteria import Outcome
 from .detectors import DetectorSet, Event, default_detectors, detect_many
 from .features import Features, sample_times
-from .grammar import GRAMMAR_DIR
-from .parser import Derivation, EventParser
+from ..resources import GRAMMAR_DIR, LIBRARY_DIR
+from .parser import Derivation, EventParser, Rule, read_rules
+from .._lazy import Lazy
+from .._text import did_you_mean, escape
 
 __all__ = ["Recogniser", "Match", "Result", "Span", "OpenVerdict", "Timings", "EventGrammar", "default_recogniser",
            "recogniser_for",
@@ -184,9 +185,11 @@ class Match:
     base: str = ""
     adverb: str | None = None
     depth: int = 1
-    outcomes: list[Outcome] = field(default_factory=list)
+    #: The class's criteria, or a function that evaluates them (a failed class's, when its explanation is read).
+    outcomes: Any = Lazy(empty=list)
     symbol: dict | None = None
-    missing: list[str] = field(default_factory=list)
+    #: Why it failed or what it tolerated, or a function that builds it (explanations are formatted when first read).
+    missing: Any = Lazy(empty=list)
     failed_refines: list[str] = field(default_factory=list)
     suppressed_by: str | None = None
     #: A manner (a speed refinement) of a class that another holding class explains over the same time:
@@ -351,6 +354,13 @@ class Timings:
 # the grammar
 
 
+def _unreadable_probabilities(path: str, exc: BaseException) -> ValueError:
+    """The one-line error for a rule-probabilities file that cannot be read or parsed, with the remedy."""
+    what = getattr(exc, "strerror", None) or str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    return ValueError(f"{path}: cannot read the event grammar's rule probabilities: {what}; re-run "
+                      "`motive learn`, or delete the file to use the shipped ones")
+
+
 class EventGrammar:
     """The event grammar: nltk CFG text with rule probabilities (nltk PCFG text) beside it.
 
@@ -359,38 +369,67 @@ class EventGrammar:
     probabilities still ranks (every alternative equally likely).
     """
 
-    def __init__(self, cfg_text: str, pcfg_text: str | None = None, source: str = ""):
+    def __init__(self, cfg_text: str, pcfg_text: str | None = None, source: str = "", *, pcfg_source: str | None = None):
+        """``pcfg_source``: the file ``pcfg_text`` was read from (:meth:`load`); its problems, an empty file's
+        too, then name it with the remedy."""
         self.source = source
         self.cfg_text = cfg_text
         try:
-            self.cfg = CFG.fromstring(cfg_text)
+            rules = read_rules(cfg_text)
         except ValueError as exc:
             raise ValueError(f"{source or 'event grammar'}: {exc}") from None
         learned: dict[tuple, float] = {}
-        if pcfg_text:
+        if pcfg_text or (pcfg_text is not None and pcfg_source is not None):
             try:
-                for p in PCFG.fromstring(pcfg_text).productions():
-                    learned[(p.lhs(), p.rhs())] = p.prob()
+                for r in read_rules(pcfg_text, probabilistic=True):
+                    learned[r.key()] = float(r.prob)  # type: ignore[arg-type]
             except ValueError as exc:
+                if pcfg_source is not None:
+                    raise _unreadable_probabilities(pcfg_source, exc) from None
                 raise ValueError(f"{source or 'event grammar'} probabilities: {exc}") from None
-        by_lhs: dict[Any, list] = {}
-        for p in self.cfg.productions():
-            by_lhs.setdefault(p.lhs(), []).append(p)
-        prods = []
+        by_lhs: dict[str, list[Rule]] = {}
+        for r in rules:
+            by_lhs.setdefault(r.lhs, []).append(r)
+        prods: list[Rule] = []
         for lhs, ps in by_lhs.items():
-            known = [learned.get((p.lhs(), p.rhs())) for p in ps]
+            known = [learned.get(r.key()) for r in ps]
             have = sum(x for x in known if x is not None)
-            free = [p for p, x in zip(ps, known) if x is None]
+            free = [r for r, x in zip(ps, known) if x is None]
             share = (max(0.0, 1.0 - have) / len(free)) if free else 0.0
             if free and share <= 0:
                 share = 1.0 / len(ps)
             probs = [x if x is not None else share for x in known]
             tot = sum(probs)
-            prods += [ProbabilisticProduction(p.lhs(), p.rhs(), prob=x / tot) for p, x in zip(ps, probs)]
-        self.pcfg = PCFG(self.cfg.start(), prods)
-        self.symbols = {str(p.lhs()) for p in prods}
-        self.terminals = {t for p in prods for t in p.rhs() if isinstance(t, str)}
-        self.parser = EventParser(self.pcfg)
+            prods += [Rule(r.lhs, r.rhs, x / tot) for r, x in zip(ps, probs)]
+        #: The rules (in the text's order) without and with their probabilities.
+        self.cfg_rules, self.rules = rules, prods
+        self.symbols = {r.lhs for r in prods}
+        self.terminals = {t[1] for r in prods for t in r.rhs if not isinstance(t, str)}
+        self.parser = EventParser(prods)
+        self._cfg: Any = None
+        self._pcfg: Any = None
+
+    @property
+    def cfg(self) -> Any:
+        """The rules as an ``nltk.CFG`` (built on first use: classification does not import nltk)."""
+        if self._cfg is None:
+            from nltk.grammar import CFG  # noqa: PLC0415
+
+            self._cfg = CFG.fromstring(self.cfg_text)
+        return self._cfg
+
+    @property
+    def pcfg(self) -> Any:
+        """The rules with their probabilities as an ``nltk.PCFG`` (built on first use)."""
+        if self._pcfg is None:
+            from nltk.grammar import PCFG, Nonterminal, ProbabilisticProduction  # noqa: PLC0415
+
+            def item(x: Any) -> Any:
+                return Nonterminal(x) if isinstance(x, str) else x[1]
+
+            self._pcfg = PCFG(self.cfg.start(), [ProbabilisticProduction(Nonterminal(r.lhs), [item(x) for x in r.rhs],
+                                                                                prob=r.prob) for r in self.rules])
+        return self._pcfg
 
     @classmethod
     def load(cls, cfg: str | Path | None = None, pcfg: str | Path | None = None) -> "EventGrammar":
@@ -414,15 +453,12 @@ class EventGrammar:
         if p.is_file():
             try:
                 ptext = p.read_text(encoding="utf-8")
-                PCFG.fromstring(ptext)
-            except (OSError, UnicodeDecodeError, ValueError) as exc:
-                what = getattr(exc, "strerror", None) or str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-                raise ValueError(f"{p}: cannot read the event grammar's rule probabilities: {what}; re-run "
-                                 "`motive learn`, or delete the file to use the shipped ones") from None
-        return cls(text, ptext, str(c))
+            except (OSError, UnicodeDecodeError) as exc:
+                raise _unreadable_probabilities(str(p), exc) from None
+        return cls(text, ptext, str(c), pcfg_source=str(p) if ptext is not None else None)
 
     def __repr__(self) -> str:
-        return f"EventGrammar({len(self.symbols)} symbols, {len(self.pcfg.productions())} rules from {self.source or 'text'})"
+        return f"EventGrammar({len(self.symbols)} symbols, {len(self.rules)} rules from {self.source or 'text'})"
 
 
 _GRAMMAR: EventGrammar | None = None
@@ -467,6 +503,39 @@ class _Found:
     end: float | None
 
 
+_SHIPPED_CLASSES: frozenset[str] | None = None
+
+
+def _shipped_class_names() -> frozenset[str]:
+    """The names of the shipped library's classes (read once, and only when a table names a class not loaded)."""
+    global _SHIPPED_CLASSES
+    if _SHIPPED_CLASSES is None:
+        _SHIPPED_CLASSES = frozenset(load_classes(LIBRARY_DIR).classes)
+    return _SHIPPED_CLASSES
+
+
+def _check_rival_tables(detectors: DetectorSet, loaded: set[str]) -> None:
+    """Every class name in the detectors' ``[suppresses]`` and ``[explains]`` tables must be a class.
+
+    A name the loaded classes lack is allowed when it is a shipped class
+    (the shipped tables name every shipped class, and a class set may be a
+    part of them); any other is a misspelling, which would make its rule
+    silently do nothing: a :class:`ValueError` naming the file, the table,
+    the key and the name, with the closest class suggested.
+    """
+    unknown = [(table, key, name) for table, tab in (("suppresses", detectors.suppresses), ("explains", detectors.explains))
+               for key, names in tab.items() for name in (key, *names) if name not in loaded]
+    if not unknown:
+        return
+    shipped = _shipped_class_names()
+    bad = [u for u in unknown if u[2] not in shipped]
+    if bad:
+        table, key, name = bad[0]
+        more = f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""
+        raise ValueError(f"{detectors.source or 'detectors'}: [{table}] {key}: {escape(name)!r} is no class"
+                         f"{did_you_mean(name, sorted(loaded | shipped))}{more}")
+
+
 class Recogniser:
     """Classes, detectors and the event grammar, ready to classify and spot.
 
@@ -503,6 +572,7 @@ class Recogniser:
         missing = sorted(self.grammar.terminals - self.detectors.terminals)
         if missing:
             raise ValueError(f"{self.grammar.source}: terminals no detector emits: {', '.join(missing[:8])}")
+        _check_rival_tables(self.detectors, {c.name for c in self.classes})
         self._depth: dict[str, int] = {}
         for c in self.classes:
             self._depth_of(c.name)
@@ -771,8 +841,10 @@ class Recogniser:
                 if d is None:
                     ok, prob, ev = False, 0.0, 0.0
                     m.symbol = {"symbol": c.symbol, "found": False, "span": None}
-                    if explain or near_misses:
+                    if near_misses:  # whether it came close decides the near misses
                         m.missing, m.near = self._absent(c.symbol, fd.stream, f)
+                    elif explain:  # only read when the explanation is
+                        m.missing = lambda c=c, fd=fd: self._absent(c.symbol, fd.stream, f)[0]
                 else:
                     prob, ev = d.score, d.evidence
                     ok = ev >= HOLD - 1e-12
@@ -782,7 +854,7 @@ class Recogniser:
                     m.specificity = len(d.events())
                     m.swings = sum(self._is_swing(fd.stream[k].detector) for k in d.events())
                     if explain or near_misses or not ok:
-                        m.missing = self._describe(d, fd.stream, ok)
+                        m.missing = lambda d=d, fd=fd, ok=ok: self._describe(d, fd.stream, ok)
                     if explain:
                         m.symbol["tree"] = d.tree([e.token for e in fd.stream]).pformat(margin=100)
             elif refined := [memo[r] for r in c.refines if memo[r].held]:
@@ -792,13 +864,21 @@ class Recogniser:
                 prob = min(x.probability for x in refined)
                 ev = min(x.evidence for x in refined)
             if c.criteria and (ok or explain or near_misses):
-                s = time.perf_counter()
-                ff = f
-                if m.start is not None and m.end is not None and (m.start > traj.times[0] + 1e-6):
-                    ff = Features.from_trajectory(_sliced(traj, m.start, traj.times[-1]), None, captured=True)
-                m.outcomes = [cr.outcome(ff) for cr in c.criteria]
-                ok = ok and all(o.held for o in m.outcomes)
-                self.timings.criteria += time.perf_counter() - s
+                start = m.start if m.end is not None else None
+
+                def outcomes(c: ClassDef = c, start: float | None = start) -> list[Outcome]:
+                    ff = f
+                    if start is not None and start > traj.times[0] + 1e-6:
+                        ff = Features.from_trajectory(_sliced(traj, start, traj.times[-1]), None, captured=True)
+                    return [cr.outcome(ff) for cr in c.criteria]
+
+                if ok:
+                    s = time.perf_counter()
+                    m.outcomes = outcomes()
+                    ok = all(o.held for o in m.outcomes)
+                    self.timings.criteria += time.perf_counter() - s
+                else:  # they cannot change the verdict: evaluated when the explanation is read
+                    m.outcomes = outcomes
             m.probability, m.evidence = prob, ev
             m.held = ok and not failed
             return m
@@ -855,13 +935,27 @@ class Recogniser:
         return Result(matches, misses, events, float(traj.times[-1] - traj.times[0]) if len(traj.times) else 0.0)
 
     def _qualify(self, memo: dict[str, Match], names: list[str], f: Features) -> list[Match]:
-        """Speed qualifiers ("slowly", "quickly") of each matching class without an explicit refinement by that adverb."""
+        """Speed qualifiers ("slowly", "quickly") of each matching class without an explicit refinement by that adverb.
+
+        A manner is decided once for an occurrence, never two: where a class
+        of the library that refines this one with a manner holds (the author's
+        definition, ``raise_right_hand_slowly``), no automatic manner is
+        added to it; and where both automatic manners hold (a short movement
+        at a low peak speed: "quickly" by its duration, "slowly" by its
+        speed), the evidence contradicts itself and neither is given.
+        """
+        manners: dict[str, set[str]] = {}
+        for c in self.classes:
+            if c.adverb and c.name in memo and memo[c.name].held:
+                for r in c.refines:
+                    manners.setdefault(r, set()).add(c.adverb)
         extra = []
         for n in names:
             m = memo[n]
-            if not m.held or m.adverb:
+            if not m.held or m.adverb or n in manners:
                 continue
             joints = self._class_joints(n)
+            found = []
             for adv, crit in ADVERBS.items():
                 if (n, adv) in self._qualified:
                     continue
@@ -870,8 +964,10 @@ class Recogniser:
                     c2 = self._adverbs[(n, adv)] = replace(crit, joints=tuple(joints))
                 o = c2.outcome(f)
                 if o.held:
-                    extra.append(Match(f"{n} {adv}", True, m.probability, m.evidence, m.start, m.end, n, adv,
+                    found.append(Match(f"{n} {adv}", True, m.probability, m.evidence, m.start, m.end, n, adv,
                                        m.depth + 1, [*m.outcomes, o], m.symbol, specificity=m.specificity + 0.5))
+            if len(found) == 1:
+                extra.extend(found)
         return extra
 
     def _class_joints(self, name: str) -> list[str]:

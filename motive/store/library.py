@@ -254,14 +254,16 @@ class Library:
         if u.get_backend_name() == "sqlite" and u.database and u.database != ":memory:":
             self._sqlite_file = Path(u.database).expanduser()
             if not create and not self._sqlite_file.exists():
-                raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with `motive db init`, or fill it with the shipped library: `motive db load --shipped`")
+                raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with the shipped "
+                                          "library (`motive db load --shipped`) or empty (`motive db init`)")
             if self._sqlite_file.is_dir():
                 raise NotInitialisedError(f"{self._sqlite_file} is a folder, not a database file; give a library database "
                                           f"file with --db (e.g. --db {self._sqlite_file / 'library.db'})")
             if readonly and self._sqlite_file.exists() and not self._sqlite_file.is_file():
                 raise NotInitialisedError(f"{self._sqlite_file} is not a file; give the library database file with --db")
             if readonly and self._sqlite_file.stat().st_size == 0:
-                raise NotInitialisedError(f"{self._sqlite_file} is empty, not a motive library; create it with `motive db init`, or fill it with the shipped library: `motive db load --shipped`")
+                raise NotInitialisedError(f"{self._sqlite_file} is empty, not a motive library; create it with the "
+                                          "shipped library (`motive db load --shipped`) or empty (`motive db init`)")
         self.engine = make_engine(self.url, readonly=readonly)
         self._writer = writer(self.engine)
         try:
@@ -335,7 +337,8 @@ class Library:
             state = read_state(conn)
         if state.empty:
             if not create:
-                raise NotInitialisedError(f"no motive library at {self.location}; create it with `motive db init`")
+                raise NotInitialisedError(f"no motive library at {self.location}; create it with the shipped library "
+                                          "(`motive db load --shipped`) or empty (`motive db init`)")
             with self._writer.begin() as conn:  # one transaction under the write lock; a second creator waits and finds the tables
                 state = read_state(conn)
                 if state.empty:
