@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-__all__ = ["default_url", "resolve_url"]
+__all__ = ["default_url", "resolve_url", "default_missing"]
 
 
 def default_url() -> str:
@@ -39,3 +39,15 @@ def resolve_url(url: str | None = None) -> str:
     elif url.startswith(("postgresql://", "postgres://")):
         url = "postgresql+psycopg://" + url.split("://", 1)[1]
     return url
+
+
+def default_missing() -> bool:
+    """Whether the library ``resolve_url(None)`` names is an SQLite file that does not exist yet.
+
+    What a command without ``--db`` asks before it reads the shipped files
+    instead: answered without importing SQLAlchemy (about 0.3 s of a
+    command's start-up). A file that exists may still hold no library; the
+    store says so when it is opened.
+    """
+    url = resolve_url(None)
+    return url.startswith("sqlite:///") and not Path(url[len("sqlite:///"):]).exists()

@@ -25,6 +25,7 @@ shipped files). Results come back as small JSON-able dicts.
 
 from __future__ import annotations
 
+import fnmatch
 import hashlib
 import json
 import os
@@ -88,19 +89,33 @@ class BatchReport:
 
 
 # -- files -------------------------------------------------------------------
-def find_clips(inputs: Iterable[str | os.PathLike]) -> list[Path]:
-    """Every ``.bvh`` file (any case) under the folders, and the files named, sorted and without repeats.
+#: What a folder is searched for when no pattern is given: BVH files, any case.
+DEFAULT_PATTERN = "*.bvh"
+
+
+def find_clips(inputs: Iterable[str | os.PathLike], pattern: str = DEFAULT_PATTERN) -> list[Path]:
+    """Every file whose name matches ``pattern`` under the folders, and the files named, sorted and without repeats.
+
+    ``pattern`` is a shell pattern on the file's name (:meth:`pathlib.PurePath.match`,
+    case-insensitive: ``*.bvh`` finds ``.BVH``), searched in every folder
+    below; ``*_skeleton3D.txt`` picks the MSR Action3D keypoint files out of
+    a folder that also holds a README and labels. Named files are taken as
+    they are.
 
     Raises
     ------
     BatchError
-        An input that does not exist.
+        An input that does not exist, or a pattern with a folder separator.
     """
+    if not pattern or "/" in pattern or "\\" in pattern:
+        raise BatchError(f"--pattern {pattern!r}: a pattern on file names (like *.bvh or *_skeleton3D.txt), "
+                         "without a folder; every folder below is searched")
+    folded = pattern.casefold()
     out: dict[Path, None] = {}
     for x in inputs:
         p = Path(x)
         if p.is_dir():
-            found = sorted(f for f in p.rglob("*") if f.suffix.lower() == ".bvh" and f.is_file())
+            found = sorted(f for f in p.rglob("*") if fnmatch.fnmatchcase(f.name.casefold(), folded) and f.is_file())
         elif p.is_file():
             found = [p]
         else:
@@ -110,7 +125,8 @@ def find_clips(inputs: Iterable[str | os.PathLike]) -> list[Path]:
     return list(out)
 
 
-def _refuse_no_clips(task: str, inputs: Iterable[str | os.PathLike], store: str | None) -> None:
+def _refuse_no_clips(task: str, inputs: Iterable[str | os.PathLike], store: str | None,
+                     pattern: str = DEFAULT_PATTERN) -> None:
     """A run that finds no clip is a mistake (a wrong folder, captures of another type), not 0 files done: a
     :class:`BatchError` naming the folders and what was searched for. The store's own problem (a corrupt file,
     a wrong password) is said first, as a run with clips says it; a store not there yet is not created."""
@@ -122,8 +138,10 @@ def _refuse_no_clips(task: str, inputs: Iterable[str | os.PathLike], store: str 
         except NotInitialisedError:
             pass
     where = ", ".join(str(x) for x in inputs)
-    raise BatchError(f"batch {task}: no clip found under {where} (searched every folder below for *.bvh files, "
-                     "any case); give the folder that holds the .bvh captures, or name capture files")
+    other = ("give the folder that holds the .bvh captures, --pattern for keypoint files (--pattern '*.csv'), "
+             "or name capture files") if pattern == DEFAULT_PATTERN else "give another --pattern or folder"
+    raise BatchError(f"batch {task}: no clip found under {where} (searched every folder below for {pattern} files, "
+                     f"any case); {other}")
 
 
 def file_sha256(path: str | os.PathLike) -> str:
@@ -383,13 +401,14 @@ def _dask(jobs: list[Job], scheduler: str, retries: int) -> Iterator[dict[str, A
 def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os.PathLike | None = None,
               store: str | None = None, workers: int | None = None, scheduler: str | None = None,
               options: Mapping[str, Any] | None = None, retries: int = 1, progress: bool | None = None,
-              on_result: Callable[[dict[str, Any]], None] | None = None) -> BatchReport:
-    """Run ``task`` on every BVH file under ``inputs``; write results as they come; skip what is done.
+              on_result: Callable[[dict[str, Any]], None] | None = None,
+              pattern: str = DEFAULT_PATTERN, create_store: bool = True) -> BatchReport:
+    """Run ``task`` on every capture file under ``inputs``; write results as they come; skip what is done.
 
     Parameters
     ----------
     task : {"import", "classify"}
-    inputs : folders (searched recursively for ``*.bvh``) or files
+    inputs : folders (searched recursively for ``pattern``) or files (BVH or 3D keypoints)
     jsonl : path, optional
         Append one JSON object per clip (``file, sha256, task, ok, error, result, seconds``).
     store : str, optional
@@ -406,6 +425,12 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
         A tqdm bar on stderr (default: when stderr is a terminal).
     on_result : callable, optional
         Called with every result, in the order they arrive.
+    pattern : str
+        What folders are searched for (:func:`find_clips`); default ``*.bvh``.
+    create_store : bool
+        Create the ``store`` library when it does not exist (the default); ``False`` (the command line's
+        ``--store``: only ``motive db init`` and ``db load`` create a library) raises
+        :class:`~motive.store.NotInitialisedError` instead.
 
     Returns
     -------
@@ -421,9 +446,9 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
     if jsonl is None and store is None:
         raise BatchError("nothing would keep the results: give a JSONL file, a store, or both")
     options = dict(options or {})
-    files = find_clips(inputs)
+    files = find_clips(inputs, pattern)
     if not files:
-        _refuse_no_clips(task, inputs, store)
+        _refuse_no_clips(task, inputs, store, pattern)
     report = BatchReport(task, files=len(files))
     out = _JsonlOut(Path(jsonl)) if jsonl is not None else None
     lib = None
@@ -434,16 +459,15 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
         if store is not None:
             from .store import Library  # noqa: PLC0415
 
-            lib = Library(store, create=True)  # created here, once; the workers write to it through the URL
+            lib = Library(store, create=create_store)  # created here (unless not create_store), once; the workers write to it through the URL
             options["store"] = lib.url
             in_db = lib.clips_done(task)
             done = in_db if done is None else done & in_db
-        from tqdm import tqdm  # noqa: PLC0415
+        from ._progress import progress_bar  # noqa: PLC0415
 
-        tqdm.monitor_interval = 0  # no monitor thread: the local pool forks, and forking a threaded process is unsafe
         jobs: list[Job] = []
         seen: set[str] = set()
-        for f in tqdm(files, desc="hashing", unit="file", file=sys.stderr, disable=not progress if progress is not None else None, leave=False):
+        for f in progress_bar(files, desc="hashing", unit="file", progress=progress):
             h = file_sha256(f)
             if h in done or h in seen:  # type: ignore[operator]
                 report.skipped += 1
@@ -462,7 +486,7 @@ def run_batch(task: str, inputs: Iterable[str | os.PathLike], *, jsonl: str | os
             if jobs:
                 _preload(task, options.get("classes"))
             results = _local(jobs, n, retries)
-        bar = tqdm(total=len(jobs), desc=task, unit="clip", file=sys.stderr, disable=not progress if progress is not None else None)
+        bar = progress_bar(total=len(jobs), desc=task, unit="clip", progress=progress, leave=True)
         try:
             for res in results:
                 if lib is not None and not res.get("stored"):

@@ -34,8 +34,8 @@ from typing import Any, NoReturn, Sequence
 
 from ._text import MAX_QUOTED, cut_middle, did_you_mean, escape
 
-__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "warn", "message_lines", "MAX_LINE",
-           "did_you_mean"]
+__all__ = ["main", "build_parser", "CommandError", "emit", "needs_subcommand", "warn", "note", "message_lines",
+           "MAX_LINE", "did_you_mean", "LIBRARY_RULE", "print_notes"]
 
 #: Longest line the command prints about an error or warning, in characters
 #: (after escaping): 2,000. motive's own messages stay well below it (a body's
@@ -114,7 +114,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def emit(args: argparse.Namespace, data: Any, text: str | None = None) -> None:
-    """Print ``data`` as JSON when ``--json`` was given, else ``text`` (or ``data``)."""
+    """Print ``data`` as JSON when ``--json`` was given, else ``text`` (or ``data``); the run's notes first, on stderr."""
+    print_notes()
     if getattr(args, "json", False):
         json.dump(data, sys.stdout, indent=2, default=_json_default)
         sys.stdout.write("\n")
@@ -143,6 +144,31 @@ def warn(message: str) -> None:
     if line not in _warned:
         _warned.add(line)
         print(f"motive: warning: {line}", file=sys.stderr)
+
+
+_notes: list[str] = []  # notes waiting for the command's result (:func:`note`)
+
+
+def note(message: str) -> None:
+    """Say ``motive: note: <message>`` on stderr, on one line, once per run, with the command's result.
+
+    What a command says about how it works that is not a warning: which
+    library it reads (:data:`motive.commands._dbopts.SHIPPED_NOTE`). It is
+    printed when the command gives its result (:func:`emit`, or when it
+    returns), not when it fails: an error stays the one line
+    :func:`main` prints.
+    """
+    line = cut_middle(escape(_SPACES.sub(" ", str(message)).strip(" ")), MAX_LINE)
+    if line not in _notes:
+        _notes.append(line)
+
+
+def print_notes() -> None:
+    """Print the notes :func:`note` has kept, once."""
+    for line in _notes:
+        if "note: " + line not in _warned:
+            _warned.add("note: " + line)
+            print(f"motive: note: {line}", file=sys.stderr)
 
 
 def _motive_warnings_as_lines(previous: Any) -> Any:
@@ -188,12 +214,22 @@ def _json_default(o: Any) -> Any:
     raise TypeError(f"cannot encode {type(o).__name__} as JSON")
 
 
+#: Which library a command reads, as ``motive --help`` states it (docs/store.md says the same at more length).
+LIBRARY_RULE = ("Which library: a command reads one library, --db URL if given, else $MOTIVE_DB, else library.db in "
+                "the user data folder ($XDG_DATA_HOME/motive on Linux). A library named by --db or $MOTIVE_DB must "
+                "exist. Until the default one does, reading commands read the shipped library files instead and say "
+                "so in a note on stderr. Only 'motive db init' (an empty library) and 'motive db load' (e.g. "
+                "--shipped) create a library; 'import --store' and 'batch ... --store' add to an existing one. The "
+                "reference examples salute, flagging_wave and listing_3_2 are known by name in every library.")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``motive`` parser with every subcommand of :mod:`motive.commands`."""
     parser = _Parser(
         prog="motive",
         description="Represent, store, classify and view articulated human movement. "
                     "'motive COMMAND --help' describes each command; --json, --debug and --db go before or after it.",
+        epilog=LIBRARY_RULE,
         parents=[common_options(suppress=False)],
     )
     from . import __version__
@@ -323,6 +359,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     args: argparse.Namespace | None = None
     _warned.clear()
+    _notes.clear()
     try:
         parser = build_parser()
         args = parser.parse_args(argv)  # a usage error exits with status 2 (SystemExit passes)
@@ -336,6 +373,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 warnings.filterwarnings("ignore", message=r".*encountered in ", category=RuntimeWarning)
                 warnings.showwarning = _motive_warnings_as_lines(warnings.showwarning)  # restored when the block ends
             rc = args.func(args)
+        print_notes()  # a command that printed its result without emit()
         return int(rc or 0)
     except KeyboardInterrupt:
         print("motive: interrupted", file=sys.stderr)

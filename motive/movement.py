@@ -35,7 +35,7 @@ import math
 import struct
 from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import Any, Iterable, Iterator, Mapping, Sequence, Union
+from typing import Any, ClassVar, Iterable, Iterator, Mapping, Sequence, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -96,6 +96,7 @@ class Free:
     """An attribute left undefined: any value is admitted. Use the singleton :data:`FREE`."""
 
     _instance: "Free | None" = None
+    __motive_open__ = True  # motive.rotation.OPEN_MARK: refused by quat() and axis() with the pair form
 
     def __new__(cls) -> "Free":
         if cls._instance is None:
@@ -118,6 +119,7 @@ class Range:
 
     lo: float
     hi: float
+    __motive_open__: ClassVar[bool] = True  # motive.rotation.OPEN_MARK
 
     def __post_init__(self) -> None:
         for b in (self.lo, self.hi):
@@ -207,6 +209,7 @@ class Choice:
     """
 
     values: tuple
+    __motive_open__: ClassVar[bool] = True  # motive.rotation.OPEN_MARK
 
     def __post_init__(self) -> None:
         vals = self.values if isinstance(self.values, tuple) else tuple(self.values)

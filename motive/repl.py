@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import atexit
 import code
+import contextlib
 import multiprocessing as mp
 import os
 import queue as queue_mod
@@ -182,8 +183,25 @@ def move(movement: Any, body: Any = None, *, to: str | os.PathLike[str] | None =
     return None
 
 
-def namespace() -> dict[str, Any]:
-    """The prompt's global names."""
+def open_prompt_library(db: str | None = None) -> Any:
+    """The library the prompt's ``library`` is, by the rule every command follows (:data:`motive.cli.LIBRARY_RULE`).
+
+    ``db`` (``--db``), else ``$MOTIVE_DB``, else the default database; until
+    the default exists, the shipped library files loaded into an in-memory
+    library, with the one note reading commands give (what is added to it
+    from the prompt is not kept). A library that is named but missing or
+    unreadable is a :class:`motive.cli.CommandError`. The caller closes it.
+    """
+    import argparse  # noqa: PLC0415
+
+    from .commands._dbopts import keep_library  # noqa: PLC0415
+
+    return keep_library(argparse.Namespace(db=db), write=True, shipped=True)
+
+
+def namespace(db: str | None = None, library: Any = None) -> dict[str, Any]:
+    """The prompt's global names; ``library`` as given, else as :func:`open_prompt_library` opens it (the caller
+    closes it)."""
     import motive  # noqa: PLC0415
     from . import examples  # noqa: PLC0415
 
@@ -195,13 +213,7 @@ def namespace() -> dict[str, Any]:
     ns["listing_3_2"] = examples.listing_3_2()
     ns["examples"] = examples
     ns["move"] = move
-    ns["library"] = None
-    try:
-        from .store import Library  # noqa: PLC0415
-
-        ns["library"] = Library()
-    except Exception:  # no library yet, or none readable: the prompt works without one
-        pass
+    ns["library"] = library if library is not None else open_prompt_library(db)
     try:
         from .recognition import classify  # noqa: PLC0415
 
@@ -218,26 +230,28 @@ and move(movement) to see it (move(m, to="out.gif") renders to a file).
 {display}Ctrl-D or exit() to leave."""
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Run the prompt until end of input; close the window on the way out."""
+def main(argv: list[str] | None = None, db: str | None = None) -> int:
+    """Run the prompt until end of input on the library ``db`` names (:func:`open_prompt_library`); close the
+    window and the library on the way out."""
     import motive  # noqa: PLC0415
     from .view.window import display_problem  # noqa: PLC0415
 
-    ns = namespace()
-    problem = display_problem()
-    display = f"No window here ({problem}).\n" if problem else "move() opens a window beside this prompt.\n"
-    banner = BANNER.format(version=motive.__version__, classify=", classify" if "classify" in ns else "", display=display)
-    console = code.InteractiveConsole(ns)
-    try:
-        console.interact(banner=banner, exitmsg="")
-    except SystemExit:
-        pass
-    finally:
-        _STAGE.close()
-        lib = ns.get("library")
-        if lib is not None:
-            try:
-                lib.close()
-            except Exception:
-                pass
+    with contextlib.ExitStack() as stack:
+        lib = open_prompt_library(db)
+        stack.callback(lib.close)  # closed whatever happens next
+        ns = namespace(library=lib)
+        from .cli import print_notes  # noqa: PLC0415
+
+        print_notes()  # which library the prompt reads, before the prompt
+        problem = display_problem()
+        display = f"No window here ({problem}).\n" if problem else "move() opens a window beside this prompt.\n"
+        banner = BANNER.format(version=motive.__version__, classify=", classify" if "classify" in ns else "",
+                               display=display)
+        console = code.InteractiveConsole(ns)
+        try:
+            console.interact(banner=banner, exitmsg="")
+        except SystemExit:
+            pass
+        finally:
+            _STAGE.close()
     return 0

@@ -60,8 +60,23 @@ IDENTITY.setflags(write=False)
 _EPS = 1e-12
 
 
+#: The attribute that marks an open value (:class:`motive.movement.Range`,
+#: ``Choice``, ``FREE``): this module sits below :mod:`motive.movement` and
+#: knows them only by it.
+OPEN_MARK = "__motive_open__"
+
+
+def _open_error(name: str, value: object) -> ValueError:
+    """The error for an open value given where a rotation needs numbers, with the form that takes it."""
+    return ValueError(f"{name}: {brief(value, 60)} is an open value, and a quaternion is one rotation: write an open "
+                      "rotation as the pair (angle, axis), e.g. simple((Range(0.5, 1.0), axis(-1, 0, 0)), ...), "
+                      "or give a number")
+
+
 def _as_float(a: ArrayLike, name: str) -> Array:
-    """``a`` as float64; ``ValueError`` naming ``name`` for text, ragged arrays or numbers beyond float range."""
+    """``a`` as float64; ``ValueError`` naming ``name`` for text, open values, ragged arrays or numbers beyond float range."""
+    if getattr(a, OPEN_MARK, False):
+        raise _open_error(name, a)
     if isinstance(a, (str, bytes)):
         raise ValueError(f"{name}: expected numbers, got {brief(a)}")
     try:
@@ -102,6 +117,8 @@ def axis(x: float, y: float, z: float) -> Array:
     array([-1.,  0.,  0.])
     """
     for c in (x, y, z):
+        if getattr(c, OPEN_MARK, False):
+            raise _open_error(f"axis({brief(x, 20)}, {brief(y, 20)}, {brief(z, 20)})", c)
         if isinstance(c, (bool, np.bool_)):
             raise ValueError(f"axis({x!r}, {y!r}, {z!r}): components must be numbers, not booleans")
     v = _as_float([x, y, z], f"axis({brief(x, 20)}, {brief(y, 20)}, {brief(z, 20)})")
@@ -145,6 +162,9 @@ def quat(angle: ArrayLike, ax: ArrayLike) -> Array:
     -------
     ndarray, shape ``(..., 4)``
     """
+    for what, v in (("angle", angle), ("axis", ax)):
+        if getattr(v, OPEN_MARK, False):
+            raise _open_error(f"quat: the {what}", v)
     a = _as_float(angle, "angle")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"quat: the angle must be finite, got {angle!r}")

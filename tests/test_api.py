@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import motive
 
 
@@ -91,3 +93,22 @@ def test_texts_say_where_the_default_database_is():
 
     for doc in (motive.store.__doc__, motive.store.Library.__doc__):
         assert "user data" in doc and "platformdirs" in doc
+
+
+def test_finding_repl_reads_the_library_by_the_rule(tmp_path, monkeypatch, capsys):
+    """Issue 22's one rule for which library: the prompt's ``library`` follows it as every command does."""
+    from motive.cli import CommandError, print_notes
+    from motive.repl import namespace
+
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "data"))
+    ns = namespace()  # no library yet: the shipped files, in memory, with the note
+    try:
+        assert "salute" in ns["library"] and "wave_right_hand" in ns["library"]
+    finally:
+        ns["library"].close()
+    print_notes()
+    assert "reading the shipped library files" in capsys.readouterr().err
+    assert not (tmp_path / "data" / "motive" / "library.db").exists()  # nothing created
+    with pytest.raises(CommandError, match="no motive library at"):
+        namespace(str(tmp_path / "missing.db"))  # a named library must exist

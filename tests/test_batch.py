@@ -108,6 +108,8 @@ def db(request, tmp_path) -> str:
 
 def test_import_store_resumable(clips, db, tmp_path, capsys):
     args = ["batch", "import", str(clips), "--store", "--db", db, "--workers", "2"]
+    assert main(["db", "init", "--db", db]) == 0  # --store adds to a library; only db init and db load create one
+    capsys.readouterr()
     assert main(args + ["--json"]) == 1  # one clip failed
     out = capsys.readouterr()
     rep = json.loads(out.out)
@@ -253,3 +255,21 @@ def test_stopping_early_drops_the_queued_jobs(monkeypatch):
     first = next(results)
     results.close()  # what an interrupted loop does (GeneratorExit at the yield)
     assert first["ok"] and time.perf_counter() - t0 < 5.0  # all 40 would take 10 s on 2 workers
+
+
+def test_finding_batch_classify_reads_classes_from_db_by_the_rule(clips, tmp_path, capsys, monkeypatch):
+    """Review of issue 22's rule: batch classify parsed --db but took the classes from each worker's default."""
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "data"))
+    out = tmp_path / "r.jsonl"
+    one = str(clips / "nod_yes.bvh")
+    assert main(["batch", "classify", one, "--jsonl", str(out), "--db", str(tmp_path / "missing.db"), "--workers", "1"]) == 1
+    assert "no motive library at" in capsys.readouterr().err and not out.exists()  # a named library must exist
+    # a library without classes: the shipped ones, as motive classify --db takes them
+    empty = str(tmp_path / "empty.db")
+    assert main(["--db", empty, "db", "init"]) == 0
+    assert main(["batch", "classify", one, "--jsonl", str(out), "--db", empty, "--workers", "1"]) == 0
+    capsys.readouterr()
+    assert main(["classify", one, "--db", empty, "--json"]) == 0
+    want = [m["class"] for m in json.loads(capsys.readouterr().out)["matches"]]
+    assert lines(out)[0]["result"]["classes"] == want

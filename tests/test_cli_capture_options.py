@@ -9,9 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_mocap_synth import BANDAI_NAMES, capture_bvh, example_motion
+from test_mocap_synth import BANDAI_NAMES, example_capture
 
-from motive.body import default_body
 from motive.cli import main, warn
 from motive.mocap import BVHError, BVHWarning, load_capture, read_bvh, write_bvh
 
@@ -20,14 +19,12 @@ from motive.mocap import BVHError, BVHWarning, load_capture, read_bvh, write_bvh
 def files(tmp_path_factory) -> dict[str, Path]:
     """``short``: declares 5 frames more than it holds; ``cmu_like``: only hip, spine, neck and head fit bandai."""
     d = tmp_path_factory.mktemp("captures")
-    tr, _ = example_motion()
-    root = np.tile(default_body().root_position, (len(tr.times), 1))
-    good = write_bvh(capture_bvh(tr.orientations, root, BANDAI_NAMES, seed=1), d / "good.bvh")
+    good = write_bvh(example_capture(seed=1), d / "good.bvh")
     frames = read_bvh(good).n_frames
     short = d / "short.bvh"
     short.write_text(good.read_text().replace(f"Frames: {frames}", f"Frames: {frames + 5}"))
     names = {k: (v if k in ("hip", "spine", "neck", "head") else "cmu_" + v) for k, v in BANDAI_NAMES.items()}
-    cmu_like = write_bvh(capture_bvh(tr.orientations, root, names, seed=3), d / "cmu_like.bvh")
+    cmu_like = write_bvh(example_capture(names, seed=3), d / "cmu_like.bvh")
     return {"good": good, "short": short, "cmu_like": cmu_like, "frames": frames}
 
 

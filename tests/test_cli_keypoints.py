@@ -44,9 +44,10 @@ def test_classify_json_says_keypoints_dropped_frames_and_unknown_twist(tmp_path,
     assert data["source"] == "keypoints" and data["dropped_frames"] == 1
     assert set(data["unknown_twist"]) == {"right_wrist", "left_wrist", "right_ankle", "left_ankle"}
     assert data["matches"][0]["class"] == "raise_right_hand"
-    warns = [ln for ln in cap.err.splitlines() if ln.strip()]
+    warns = [ln for ln in cap.err.splitlines() if ln.strip() and not ln.startswith("motive: note: ")]
     assert warns == [f"motive: warning: {f}: dropped 1 of {len(TIMES)} frames: 1 where the skeleton was lost "
                      "(every point zero or NaN)"]
+    assert cap.err.count("motive: note: ") == 1  # the classes come from the shipped files: no library yet
 
 
 def test_non_increasing_times_one_line_with_the_remedy_then_rate_reads_it(tmp_path, capsys) -> None:
@@ -156,15 +157,12 @@ def test_export_bvh_of_a_keypoint_file_classifies_the_same(raise_csv, tmp_path, 
 
 
 def test_capture_kind_one_place_by_suffix_and_content(tmp_path, raise_csv, capsys) -> None:
-    from test_mocap_synth import BANDAI_NAMES, capture_bvh, example_motion
+    from test_mocap_synth import example_capture
 
-    from motive.body import default_body
     from motive.commands._capture import capture_kind
     from motive.mocap import write_bvh
 
-    tr, _ = example_motion()
-    root = np.tile(default_body().root_position, (len(tr.times), 1))
-    bvh_txt = write_bvh(capture_bvh(tr.orientations, root, BANDAI_NAMES), tmp_path / "clip.txt")
+    bvh_txt = write_bvh(example_capture(), tmp_path / "clip.txt")
     assert capture_kind(bvh_txt) == "bvh"  # a .txt that holds a BVH is read as one
     assert capture_kind(raise_csv) == "keypoints" and capture_kind(tmp_path / "x.npz") == "keypoints"
     assert capture_kind(tmp_path / "x.toml") is None
@@ -206,3 +204,25 @@ def test_review_07_export_bvh_of_a_file_at_the_minimum_frame_time(tmp_path, caps
     out = tmp_path / "fast.bvh"
     assert main(["export-bvh", str(f), "-o", str(out), "--skeleton", "kinect-v1"]) == 0, capsys.readouterr().err
     assert "Frame Time: 0.0001" in out.read_text()
+
+
+def test_batch_pattern_finds_keypoint_files_in_a_folder(tmp_path, capsys) -> None:
+    """Issue 20: a folder search found only *.bvh; --pattern takes a dataset's keypoint files and leaves its README."""
+    data = tmp_path / "data"
+    (data / "s01").mkdir(parents=True)
+    write_csv(data / "s01" / "a01_skeleton.CSV", kinect_points())
+    (data / "README.csv").write_text("not, a, capture\n")
+    out = tmp_path / "r.jsonl"
+    assert main(["batch", "classify", str(data), "--pattern", "*_skeleton.csv", "--jsonl", str(out), "--workers", "1",
+                 "--rate", "30"]) == 0
+    rows = [json.loads(r) for r in out.read_text().splitlines()]
+    assert [Path(r["file"]).name for r in rows] == ["a01_skeleton.CSV"] and rows[0]["ok"]
+    assert "raise_right_hand" in rows[0]["result"]["classes"]
+    # the default still searches for BVH files, and says how to take keypoints
+    assert main(["batch", "classify", str(data), "--jsonl", str(out)]) == 1
+    line = _one_error_line(capsys)
+    assert "searched every folder below for *.bvh files" in line and "--pattern" in line
+    assert main(["batch", "classify", str(data), "--pattern", "*.xyz", "--jsonl", str(out)]) == 1
+    assert "for *.xyz files" in _one_error_line(capsys)
+    assert main(["batch", "classify", str(data), "--pattern", "s01/*.csv", "--jsonl", str(out)]) == 1
+    assert "without a folder" in _one_error_line(capsys)

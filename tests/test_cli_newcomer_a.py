@@ -54,8 +54,9 @@ def test_issue22_global_db_after_wins_over_before(capsys, tmp_path, library):
 
 
 def test_issue22_global_db_for_command_without_db_is_usage_error(capsys, tmp_path):
+    # every command that runs takes --db now (repl too: its library follows the rule); a group of commands does not
     with pytest.raises(SystemExit) as e:
-        main(["--db", str(tmp_path / "x.db"), "repl"])
+        main(["--db", str(tmp_path / "x.db"), "batch"])
     assert e.value.code == 2
     assert "reads no library database" in one_error_line(capsys.readouterr().err)
 

@@ -246,3 +246,32 @@ def test_issue22_db_init_and_info_say_plurals(tmp_path, capsys):
     assert main(["db", "load", str(ROOT / "library" / "body.toml"), "--db", db]) == 0, _err(capsys)
     out = capsys.readouterr().out
     assert ": 1 file: " in out and "file(s)" not in out
+
+
+def test_finding_quat_of_a_range_says_how_to_write_an_open_rotation():
+    """Issue 22: the README says any attribute may be a Range, but quat(Range(1, 2), ...) raised a bare ValueError."""
+    from motive import FREE, axis, interp, quat, simple
+    from motive.movement import Choice, Range, is_open
+
+    for angle, ax, what in ((Range(1, 2), axis(-1, 0, 0), "the angle"), (Choice([1.0, 2.0]), axis(1, 0, 0), "the angle"),
+                            (1.0, FREE, "the axis")):
+        with pytest.raises(ValueError) as err:
+            quat(angle, ax)
+        text = str(err.value)
+        assert text.startswith(f"quat: {what}: ") and "open value" in text and "simple((Range(" in text
+    with pytest.raises(ValueError, match="open value"):
+        axis(Range(0, 1), 0, 0)
+    # the form the message gives is accepted and stays open
+    assert is_open(simple((Range(1, 2), axis(-1, 0, 0)), interp([1, 0, -1]), FREE))
+
+
+def test_finding_plurals_in_counts_of_results(capsys):
+    """Issue 22's plurals: the result lines count with the plural helper, not 'N thing(s)'."""
+    assert main(["list", "--kind", "movement"]) == 0
+    out = capsys.readouterr().out
+    assert "(s)" not in out and " joints, " in out and " steps" in out
+    from motive.resources import LIBRARY_DIR  # noqa: PLC0415
+
+    assert main(["find", "salute", str(LIBRARY_DIR / "reference.toml")]) == 0  # a file of movements: a count each
+    out = capsys.readouterr().out
+    assert "(s)" not in out and "salute: 1 occurrence\n" in out, out

@@ -155,6 +155,6 @@ def test_find_takes_a_toml_file_as_classify_does(capsys, no_db):
     rc, out, err = run(capsys, "find", "salute", str(ref), "--jsonl")
     lines = [json.loads(x) for x in out.splitlines()]
     assert rc == 0 and lines and all(x["input"] == "salute" for x in lines)
-    assert "skipped 1 open movement(s)" in err and "salute_any" in err
+    assert "skipped 1 open movement (an open movement stands for many)" in err and "salute_any" in err
     rc, _, err = run(capsys, "find", "salute", str(LIBRARY / "poses.toml"))
     assert rc == 1 and "defines no closed super movement" in err

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import subprocess
+import sys
 from collections import defaultdict
 from pathlib import Path
 
@@ -177,3 +180,15 @@ def test_matches_still_shows_the_peak_of_a_raise_and_lower():
     tr = sample(up_down, rate=60)
     assert 1.0 <= peak_time(tr) <= 1.5  # held up between the two
     assert moved_joints(tr) == {"right_shoulder"}
+
+
+def test_python_dash_m_motive_is_the_command(tmp_path):
+    """``python -m motive`` runs the same command as the ``motive`` script, from any folder."""
+    env = {k: v for k, v in os.environ.items() if k != "MOTIVE_DB"}
+    env["XDG_DATA_HOME"] = str(tmp_path / "data")
+    for argv, status, stream, start in ((["--help"], 0, "stdout", "usage: motive "),
+                                        (["show", "no_such_movement_xyz"], 1, "stderr", "motive: ")):
+        run = subprocess.run([sys.executable, "-m", "motive", *argv], cwd=tmp_path, env=env, capture_output=True,
+                             text=True, timeout=120, check=False)
+        assert run.returncode == status, run.stderr
+        assert getattr(run, stream).strip().splitlines()[-1 if stream == "stderr" else 0].startswith(start), run.stderr

@@ -6,9 +6,8 @@ import json
 import warnings
 from pathlib import Path
 
-import numpy as np
 import pytest
-from test_mocap_synth import BANDAI_NAMES, capture_bvh, example_motion
+from test_mocap_synth import BANDAI_NAMES, example_capture
 
 from motive.body import default_body
 from motive.cli import main
@@ -17,12 +16,8 @@ from motive.mocap import read_bvh, write_bvh
 
 @pytest.fixture()
 def clips(tmp_path: Path) -> list[Path]:
-    tr, _ = example_motion()
-    root = np.tile(default_body().root_position, (len(tr.times), 1))
-    out = []
-    for k, yaw in enumerate((0.0, 140.0)):
-        out.append(write_bvh(capture_bvh(tr.orientations, root, BANDAI_NAMES, yaw_deg=yaw, seed=k), tmp_path / f"clip{k}.bvh"))
-    return out
+    return [write_bvh(example_capture(yaw_deg=yaw, seed=k), tmp_path / f"clip{k}.bvh")
+            for k, yaw in enumerate((0.0, 140.0))]
 
 
 def test_import_json_and_text(clips: list[Path], capsys) -> None:
@@ -37,8 +32,11 @@ def test_import_json_and_text(clips: list[Path], capsys) -> None:
 
 def test_import_store_then_export(clips: list[Path], tmp_path: Path, capsys) -> None:
     db = str(tmp_path / "lib.db")
+    assert main(["db", "init", "--db", db]) == 0  # --store adds to a library; only db init and db load create one
     assert main(["import", "--db", db, "--store", "--name", "take", *map(str, clips), "--summary"]) == 0
     assert "stored 2 movements and their initial poses" in capsys.readouterr().out
+    assert main(["import", "--db", db, "--store", "--name", "one", str(clips[0]), "--summary"]) == 0
+    assert "stored 1 movement and its initial pose: one" in capsys.readouterr().out
     assert main(["show", "--db", db, "take_clip0"]) == 0
     assert "take_clip0.start" in capsys.readouterr().out
     out = tmp_path / "take.bvh"
@@ -63,15 +61,8 @@ def test_errors(tmp_path: Path, capsys) -> None:
 
 def _cmu_like(tmp_path: Path) -> Path:
     """A capture whose names are CMU's: only hip, spine, neck and head match the bandai preset."""
-    from test_mocap_synth import capture_bvh as cap
-
-    tr, _ = example_motion()
-    root = np.tile(default_body().root_position, (len(tr.times), 1))
-    names = dict(BANDAI_NAMES)
-    for k, v in list(names.items()):
-        if k not in ("hip", "spine", "neck", "head"):
-            names[k] = "cmu_" + v
-    return write_bvh(cap(tr.orientations, root, names, seed=3), tmp_path / "cmu_like.bvh")
+    names = {k: (v if k in ("hip", "spine", "neck", "head") else "cmu_" + v) for k, v in BANDAI_NAMES.items()}
+    return write_bvh(example_capture(names, seed=3), tmp_path / "cmu_like.bvh")
 
 
 def test_import_refuses_a_mapping_that_leaves_out_most_of_the_body(tmp_path: Path, capsys) -> None:

@@ -157,6 +157,15 @@ def test_finding_01_scan_agrees_with_the_parsed_depth(lines):
     assert (_shape_problem(text) is None) == (_too_deep(data) is None), text
 
 
+def test_finding_01_an_empty_array_at_the_limit_is_not_too_deep():
+    """Found by the test above: an empty array whose key path is at the limit holds nothing deeper, and the
+    parsed data is not too deep; the scan counted the array's bracket as a value one deeper."""
+    text = "[" + ".".join(["a"] * 24) + "]\n" + ".".join(["a"] * 8) + " = []\n"
+    assert _too_deep(tomllib.loads(text)) is None and _shape_problem(text) is None
+    deeper = text.replace("= []", "= [1]")
+    assert _too_deep(tomllib.loads(deeper)) is not None and _shape_problem(deeper) is not None
+
+
 # -- 2: choices and members ---------------------------------------------------------------------
 
 from motive import FREE, Range, axis, linear, quat, simple, super_movement  # noqa: E402

@@ -141,12 +141,9 @@ def test_side_by_side_two_movements(tmp_path):
     top = slice(0, img.shape[0] // 4)
     assert red(img[top, :half]).sum() > 20 and red(img[top, half:]).sum() < 5
     assert blue(img[top, half:]).sum() > 20 and blue(img[top, :half]).sum() < 5
-    # labels: light text on the dark floor in front of each body (the background is light too, but bluish)
-    low = img[img.shape[0] // 2:].astype(int)
-    light = (low.sum(-1) > 600) & (low[..., 2] <= low[..., 0])
-    assert light[:, :half].sum() > 20 and light[:, half:].sum() > 20
-    floor = (low.sum(-1) < 300)
-    assert floor.sum() > 1000  # and the floor under them is dark: the text reads
+    # labels: dark ink on the pale background over each body (nothing else up there is dark)
+    ink = img[: img.shape[0] // 4].astype(int).sum(-1) < 250
+    assert ink[:, :half].sum() > 100 and ink[:, half:].sum() > 100
     with pytest.raises(ValueError):
         view_side_by_side([a, b], ["one"], to=tmp_path / "x.png")
 

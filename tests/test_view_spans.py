@@ -186,8 +186,9 @@ def test_view_spans_passes_the_spans_to_the_window(tmp_path, capsys, monkeypatch
     monkeypatch.setattr(window, "play", fake_play)
     info = run_json(capsys, "view", "wave_right_hand_hello", "--spans", "--time-limit", "1")
     assert [s["class"] for s in info["spans"]] == ["wave_right_hand"]
-    assert [(round(a, 3), round(b, 3), c) for a, b, c in got["captions"]] == [(s["start"], s["end"], s["class"])
-                                                                             for s in info["spans"]]
+    scene = got["clip"]  # the scene built before the window opens (commands.view.view_scene), captions and all
+    assert [(round(a, 3), round(b, 3), c) for a, b, c in scene.captions] == [(s["start"], s["end"], s["class"])
+                                                                            for s in info["spans"]]
     monkeypatch.setattr(window, "display_problem", lambda: "no display (DISPLAY and WAYLAND_DISPLAY are not set)")
     assert main(["view", "wave_right_hand_hello", "--spans"]) == 1
     assert "motive render wave_right_hand_hello --spans -o" in capsys.readouterr().err

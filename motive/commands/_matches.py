@@ -62,22 +62,21 @@ def peak_time(trajectory: Any) -> float:
         has = parents >= 0
         q[:, has] = qmul(conjugate(g[:, parents[has]]), g[:, has])
         q[:, ~has] = q[:1, ~has]  # the root's turning (where the capture faces) is not the gesture
+    from ..view.scene import held_peak  # noqa: PLC0415
+
     turned = angle_between(q[:1], q).sum(axis=1)  # (T,)
-    near = turned >= turned.max() - 0.02 * max(float(turned.max()), 1e-9)
-    first = int(np.argmax(near))
-    last = first + (int(np.argmin(near[first:])) if not near[first:].all() else len(near) - first) - 1
-    return float(trajectory.times[(first + last) // 2])  # the middle of the first time it is held there
+    return held_peak(turned, trajectory.times)  # the middle of the first time it is held there
 
 
 def _exemplars(src: Source) -> tuple[dict[str, tuple[tuple[str, ...], tuple[str, ...]]], Any]:
     """Class name -> (exemplar names, classes it refines), and a function giving (movement, initial pose) by name.
 
-    From ``src`` (the ``--db`` library, else the shipped files), where the
-    recogniser's classes come from too.
+    From where the recogniser's classes come from (:meth:`Source.class_entries`): the library read
+    when it defines classes, else the shipped files.
     """
-    classes = {c.name: (tuple(c.exemplars), tuple(c.refines)) for c in src.entries("class")}
-    movements = {e.name: e for e in src.entries("movement")}
-    poses = {e.name: e.pose for e in src.entries("pose")}
+    classes = {c.name: (tuple(c.exemplars), tuple(c.refines)) for c in src.class_entries("class")}
+    movements = {e.name: e for e in src.class_entries("movement")}
+    poses = {e.name: e.pose for e in src.class_entries("pose")}
 
     def get(name: str):
         e = movements[name]

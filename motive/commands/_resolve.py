@@ -9,15 +9,18 @@ place. Order:
    reader's warnings into ``motive: warning:`` lines), retarget with
    ``--skeleton`` and, with ``--partial``, an incomplete mapping;
 2. a path ending in ``.toml``: the one movement that library file defines;
-3. a movement in the movement library (:class:`motive.store.Library`, the
-   default database or ``--db``), when the library exists and has it;
-4. without ``--db``, a movement of the shipped library files
-   (:data:`motive.resources.LIBRARY_DIR`);
-5. a reference movement from :mod:`motive.examples` (``salute``,
-   ``flagging_wave``, ``listing_3_2``).
+3. a movement of the one library the command reads
+   (:class:`motive.commands._source.Source`: ``--db`` or ``$MOTIVE_DB``,
+   else the default database, else until that exists the shipped library
+   files, with a note), where the reference examples (``salute``,
+   ``flagging_wave``, ``listing_3_2``) are always known;
+4. anything else is one line: a path-like argument (an existing file, a
+   slash, a suffix) says what the file is not, a name the closest movement
+   names (:func:`motive.commands._source.not_a_movement`).
 
-``--initial POSE`` (a pose name or a ``.toml`` file with one pose) replaces
-the movement's own initial pose.
+``--initial POSE`` (a pose name, ``rest`` or a ``.toml`` file defining one
+pose, :meth:`motive.commands._source.Source.initial_pose`) replaces the
+movement's own initial pose.
 """
 
 from __future__ import annotations
@@ -27,16 +30,13 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Callable
 
-from ..body import Body, Pose, default_body
+from ..body import Body, Pose
 from ..cli import CommandError
 from ._capture import add_capture_arguments, capture_error, capture_kind, read_capture, read_keypoint_file
 from ._limits import add_max_samples, limit_error
-from ._source import entry_parts, read_toml
+from ._source import EXAMPLES, INITIAL_HELP, MOVEMENT_REMEDY, Source, not_a_movement, read_toml
 
-__all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "resolve_pose", "EXAMPLES", "add_movement_arguments"]
-
-#: Reference movements known by name without a library.
-EXAMPLES: tuple[str, ...] = ("salute", "flagging_wave", "listing_3_2")
+__all__ = ["Resolved", "CapturedTrajectory", "resolve_movement", "EXAMPLES", "add_movement_arguments"]
 
 
 @dataclass(frozen=True)
@@ -84,12 +84,6 @@ class Resolved:
                           max_samples=MAX_SAMPLES if max_samples is None else max_samples)
         except SampleLimitError as exc:
             raise limit_error(f"{self.name}: {exc.what}{' ' + note if note else ''}", exc, "samples", remedy) from None
-
-
-def _examples() -> dict[str, Callable[[], Any]]:
-    from .. import examples  # noqa: PLC0415
-
-    return {n: getattr(examples, n) for n in EXAMPLES}
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,53 +135,6 @@ def _from_bvh(path: Path, args: argparse.Namespace) -> Resolved:
     return Resolved(path.stem, ret.body, None, "bvh", None, lambda rate: traj, bvh)
 
 
-class _Lookup:
-    """Movements, poses and bodies by name: the library database when it exists, then the shipped files.
-
-    The shipped files (:data:`motive.resources.LIBRARY_DIR`) are read once,
-    only when the database does not have the name, so every command knows the
-    shipped library's names from any folder, with or without ``motive db init``.
-    """
-
-    def __init__(self, args: argparse.Namespace, example: bool = False):
-        self.db = getattr(args, "db", None)
-        self.example = example  # a reference example is meant when nothing else has the name
-        self._doc = None
-
-    def _library(self, name: str, kind: str) -> Any | None:
-        from ._source import open_store  # noqa: PLC0415
-
-        try:
-            lib = open_store(self.db)  # None: no library yet
-        except CommandError:  # a library that cannot be read: say so unless an example is meant
-            if self.example:
-                return None
-            raise
-        if lib is None:
-            return None
-        with lib:
-            found = lib.find(name, [kind])
-        return found[0] if found else None
-
-    def _shipped(self, name: str, kind: str) -> Any | None:
-        if self.db is not None:  # a library was named: only that one
-            return None
-        if self._doc is None:
-            from ..notation import read_paths  # noqa: PLC0415
-            from ..resources import LIBRARY_DIR  # noqa: PLC0415
-
-            self._doc = read_paths([LIBRARY_DIR])
-        try:
-            return self._doc.get(kind, name)
-        except KeyError:
-            return None
-
-    def entry(self, name: str, kind: str) -> Any | None:
-        """The entry of ``kind`` called ``name``, or ``None``."""
-        found = self._library(name, kind)
-        return found if found is not None else self._shipped(name, kind)
-
-
 def _closed_super(name: str, mv: Any) -> Any:
     from ..movement import SimpleMovement, SuperMovement, is_open  # noqa: PLC0415
 
@@ -202,12 +149,7 @@ def _closed_super(name: str, mv: Any) -> Any:
     return mv
 
 
-def _entry_parts(entry: Any, lookup: _Lookup, doc: Any = None) -> tuple[Body, Pose | None]:
-    """The body and initial pose a movement entry names, from ``doc`` first, then the library."""
-    return entry_parts(entry, lambda kind, name: lookup.entry(name, kind), doc)
-
-
-def _from_toml(path: Path, args: argparse.Namespace) -> Resolved:
+def _from_toml(path: Path, src: Source) -> Resolved:
     """The one movement defined in a library file (its pose and body from the file or the library)."""
     doc = read_toml(path)
     movements = [e for e in doc.movements if not e.is_simple]  # simple movements are parts, not something to show
@@ -216,27 +158,8 @@ def _from_toml(path: Path, args: argparse.Namespace) -> Resolved:
         raise CommandError(f"{path}: defines {len(movements)} super movements{' (' + names + ')' if names else ''}; "
                            "give a file with one, or load it (motive db load) and name the movement")
     entry = movements[0]
-    body, initial = _entry_parts(entry, _Lookup(args), doc)
+    body, initial = src.parts(entry, doc)
     return Resolved(entry.name, body, _closed_super(entry.name, entry.movement), "file", initial)
-
-
-def resolve_pose(spec: str, args: argparse.Namespace) -> Pose | None:
-    """An initial pose from a name (the library, then the shipped files) or a ``.toml`` file defining one pose.
-
-    ``"rest"`` is the rest pose (``None``: every joint at identity).
-    """
-    if spec == "rest":
-        return None
-    path = Path(spec)
-    if path.suffix.lower() == ".toml":
-        poses = read_toml(path).poses
-        if len(poses) != 1:
-            raise CommandError(f"{path}: defines {len(poses)} poses; --initial needs a file with one")
-        return poses[0].pose
-    found = _Lookup(args).entry(spec, "pose")
-    if found is None:
-        raise CommandError(f"--initial {spec}: no pose of that name (motive list --kind pose lists them; 'rest' is the rest pose)")
-    return found.pose
 
 
 def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
@@ -248,12 +171,15 @@ def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
         A movement name, a ``.toml`` library file defining one movement, or a ``.bvh`` file.
     args : argparse.Namespace
         The command's options: ``--db`` is used when present, and
-        ``--initial POSE`` replaces the movement's own initial pose.
+        ``--initial POSE`` replaces the movement's own initial pose
+        (:meth:`motive.commands._source.Source.initial_pose`).
 
     Raises
     ------
     CommandError
-        With one line naming the known movements when nothing matches.
+        One line: for a name that names no movement, the closest names
+        (:func:`motive.commands._source.not_a_movement`); for a path-like
+        argument, what the file is not.
     """
     text = str(name_or_path)
     path = Path(text)
@@ -262,24 +188,20 @@ def resolve_movement(name_or_path: str, args: argparse.Namespace) -> Resolved:
         if initial is not None:
             raise CommandError(f"{path}: captured motion starts from its own first frame; --initial is for defined movements")
         return _from_bvh(path, args)
-    if path.suffix.lower() == ".toml":
-        resolved = _from_toml(path, args)
-    elif path.suffix and path.exists():
-        raise CommandError(f"{path}: cannot show a {path.suffix} file; give a movement name, a .toml, a .bvh or a "
-                           "3D keypoint file (.csv, .txt, .npy, .npz)")
-    else:
-        lookup = _Lookup(args, example=text in EXAMPLES)
-        entry = lookup.entry(text, "movement")
-        if entry is not None:
-            body, pose = _entry_parts(entry, lookup)
-            resolved = Resolved(text, body, _closed_super(text, entry.movement), "library", pose)
-        elif text in EXAMPLES:
-            resolved = Resolved(text, default_body(), _examples()[text](), "example")
+    with Source(getattr(args, "db", None)) as src:  # opened only when a name is looked up
+        if path.suffix.lower() == ".toml":
+            resolved = _from_toml(path, src)
         else:
-            raise CommandError(f"no movement named {text!r}: try one of {', '.join(EXAMPLES)}, a library movement "
-                               "(motive list), a .toml or a .bvh file")
-    if initial is not None:
-        resolved = replace(resolved, initial=resolve_pose(initial, args))
+            if (path.suffix and path.exists()) or "/" in text or "\\" in text:  # a file, not a library or capture one
+                raise not_a_movement(text, (), MOVEMENT_REMEDY)
+            found = src.find("movement", text)
+            if found is None:
+                raise not_a_movement(text, src.names("movement"), MOVEMENT_REMEDY)
+            entry, origin = found
+            body, pose = src.parts(entry)
+            resolved = Resolved(text, body, _closed_super(text, entry.movement), origin, pose)
+        if initial is not None:
+            resolved = replace(resolved, initial=src.initial_pose(initial))
     return resolved
 
 
@@ -301,8 +223,7 @@ def add_movement_arguments(p: argparse.ArgumentParser, samples: str = "samples o
     p.add_argument("movement", metavar="NAME|FILE", nargs="?" if after_spans else None,
                    help="a movement name (salute, flagging_wave, a library movement), a .toml file defining one movement, "
                         "or a .bvh capture")
-    p.add_argument("--initial", metavar="POSE", default=None,
-                   help="start from this pose (a library pose, a .toml file with one pose, or rest) instead of the movement's own")
+    p.add_argument("--initial", metavar="POSE", default=None, help=INITIAL_HELP)
     p.add_argument("--db", metavar="URL", default=None, help=DB_HELP)
     add_max_samples(p, samples)
     add_capture_arguments(p, rate=rate)

@@ -1,11 +1,17 @@
-"""Where the recognising commands take movements and classes from: one choice, made here.
+"""Where the commands take movements, poses and classes from: one choice, made here.
 
-``classify``, ``find`` and ``--matches`` / ``--spans`` of ``render`` and
-``view`` read
+``classify``, ``find``, the viewing commands (``sample``, ``render``,
+``view``, ``plot``, ``export-bvh``, through
+:func:`motive.commands._resolve.resolve_movement`) and ``--matches`` /
+``--spans`` read
 
-* movements, poses and bodies from the library database (``--db URL``, or
-  the default database when it exists), else from the shipped library files
-  (:class:`Source`);
+* movements, poses and bodies from the library database (``--db URL`` or
+  ``$MOTIVE_DB``, or the default database when it exists), else from the
+  shipped library files, with a note (:class:`Source`); the reference
+  examples (:data:`EXAMPLES`) by name in any library;
+* ``--initial`` (``classify`` and the viewing commands; ``find`` has none)
+  as a pose name, ``rest`` or a ``.toml`` file defining one pose
+  (:meth:`Source.initial_pose`);
 * classes from ``--classes PATH...`` when given, else from that database when
   it holds class definitions, else from the shipped files
   (:func:`class_source`), and build their :class:`~motive.recognition.Recogniser`
@@ -22,13 +28,24 @@ import argparse
 from pathlib import Path
 from typing import Any, Callable
 
+from .._text import count_of
 from ..cli import CommandError, did_you_mean
 
-__all__ = ["Source", "open_store", "class_source", "recogniser", "entry_parts", "read_toml", "looks_like_file",
-           "not_a_movement", "INPUT_FILES"]
+__all__ = ["Source", "open_store", "shipped_document", "class_source", "recogniser", "entry_parts", "read_toml",
+           "looks_like_file", "not_a_movement", "INPUT_FILES", "EXAMPLES", "MOVEMENT_REMEDY", "INITIAL_HELP"]
+
+#: Reference movements known by name in every library (a library that lacks one has it from the shipped files).
+EXAMPLES: tuple[str, ...] = ("salute", "flagging_wave", "listing_3_2")
 
 #: What a movement argument may be as a file, for the messages of :func:`not_a_movement`.
 INPUT_FILES = "a library (.toml) or capture file (.bvh, .csv, .txt, .npy, .npz)"
+
+#: The help of ``--initial POSE``, the same in every command that takes it.
+INITIAL_HELP = ("start from this pose instead of the movement's own: a library pose, rest, or a .toml file "
+                "defining exactly one pose")
+
+#: The remedy every command gives for a movement name that names nothing.
+MOVEMENT_REMEDY = "motive list lists the library's movements; or give a .toml, a .bvh or a 3D keypoint file"
 
 
 def looks_like_file(text: str) -> bool:
@@ -65,6 +82,11 @@ def open_store(db: str | None) -> Any | None:
         does not exist), or when the default one exists but cannot be read (a
         newer schema, a missing driver, a database error).
     """
+    if db is None:
+        from .._dburl import default_missing  # noqa: PLC0415
+
+        if default_missing():  # no library yet: the shipped files, without importing the store
+            return None
     from sqlalchemy.exc import SQLAlchemyError  # noqa: PLC0415
 
     from ..store import Library, LibraryError, NotInitialisedError, SchemaError  # noqa: PLC0415
@@ -121,26 +143,64 @@ def entry_parts(entry: Any, find: Callable[[str, str], Any], doc: Any = None) ->
     return body, pose
 
 
-class Source:
-    """Movements, poses and bodies by name: the library database when there is one, else the shipped files.
+def shipped_document() -> Any:
+    """The shipped library files (:data:`motive.resources.LIBRARY_DIR`) as one :class:`~motive.notation.Document`."""
+    from ..notation import read_paths  # noqa: PLC0415
+    from ..resources import LIBRARY_DIR  # noqa: PLC0415
 
-    ``lib`` is the open :class:`~motive.store.Library` (or ``None``), ``doc``
-    the shipped files' :class:`~motive.notation.Document` when there is no
+    return read_paths([LIBRARY_DIR])
+
+
+class Source:
+    """Movements, poses and bodies by name, from the one library the command reads.
+
+    The rule every command follows (:data:`motive.cli.LIBRARY_RULE`): the
+    database ``db`` names (``--db`` or ``$MOTIVE_DB``; it must exist), else
+    the default database when it exists, else the shipped library files,
+    with one note on stderr (:data:`motive.commands._dbopts.SHIPPED_NOTE`).
+    The reference examples (:data:`EXAMPLES`) are known by name in any
+    library: one that lacks them has them from the shipped files.
+
+    The library is opened on first use (:attr:`lib`, :attr:`doc`), so a
+    command given only files reads none. ``lib`` is the open
+    :class:`~motive.store.Library` (``None`` without a database), ``doc`` the
+    shipped files' :class:`~motive.notation.Document` when there is no
     database. Close with :meth:`close` (or use as a context manager).
     """
 
     def __init__(self, db: str | None):
-        self.lib = open_store(db)
-        self.doc = None
-        if self.lib is None:
-            from ..notation import read_paths  # noqa: PLC0415
-            from ..resources import LIBRARY_DIR  # noqa: PLC0415
+        self.db = db
+        self._opened = False
+        self._lib: Any = None
+        self._doc: Any = None
+        self._shipped: Any = None  # the shipped files, for the examples a database lacks
 
-            self.doc = read_paths([LIBRARY_DIR])
+    def _open(self) -> None:
+        if self._opened:
+            return
+        self._opened = True
+        self._lib = open_store(self.db)
+        if self._lib is None:
+            from ._dbopts import shipped_note  # noqa: PLC0415
+
+            self._doc = self._shipped = shipped_document()
+            shipped_note()
+
+    @property
+    def lib(self) -> Any:
+        """The library database read (``None``: the shipped files are read instead, :attr:`doc`)."""
+        self._open()
+        return self._lib
+
+    @property
+    def doc(self) -> Any:
+        """The shipped library files when there is no database, else ``None``."""
+        self._open()
+        return self._doc
 
     def close(self) -> None:
-        if self.lib is not None:
-            self.lib.close()
+        if self._lib is not None:
+            self._lib.close()
 
     def __enter__(self) -> "Source":
         return self
@@ -148,24 +208,40 @@ class Source:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
-    def _entry(self, kind: str, name: str) -> Any | None:
+    def find(self, kind: str, name: str) -> tuple[Any, str] | None:
+        """``(entry, origin)`` of the entry of ``kind`` called ``name``, or ``None``.
+
+        ``origin`` is ``"library"`` (the library read) or ``"example"`` (a
+        reference example the library lacks, from the shipped files).
+        """
         if self.lib is not None:
             found = self.lib.find(name, [kind])
-            return found[0] if found else None
+            if found:
+                return found[0], "library"
+            if kind != "movement" or name not in EXAMPLES:
+                return None
+            if self._shipped is None:
+                self._shipped = shipped_document()
+            return self._shipped.get("movement", name), "example"
         try:
-            return self.doc.get(kind, name)
+            return self.doc.get(kind, name), "library"
         except KeyError:
             return None
 
+    def _entry(self, kind: str, name: str) -> Any | None:
+        found = self.find(kind, name)
+        return found[0] if found is not None else None
+
     def entries(self, kind: str) -> list[Any]:
-        """Every entry of ``kind`` (``"movement"``, ``"class"``, ``"pose"``, ``"body"``)."""
+        """Every entry of ``kind`` (``"movement"``, ``"class"``, ``"pose"``, ``"body"``) of the library read."""
         if self.lib is not None:
             return self.lib.entries(kind)
         return [e for e in self.doc.entries if e.kind == kind]
 
     def names(self, kind: str) -> list[str]:
-        """The names of every entry of ``kind`` (for a did-you-mean)."""
-        return [e.name for e in self.entries(kind)]
+        """The names of every entry of ``kind`` (for a did-you-mean); movements include :data:`EXAMPLES`."""
+        names = [e.name for e in self.entries(kind)]
+        return list(dict.fromkeys(names + list(EXAMPLES))) if kind == "movement" else names
 
     def movement(self, name: str) -> tuple[Any, Any, Any] | None:
         """``(movement, initial pose, body)`` of the movement called ``name``, or ``None``."""
@@ -179,14 +255,52 @@ class Source:
         """``(body, initial pose)`` a movement entry names: from ``doc`` (the file it is in) first, then here."""
         return entry_parts(entry, self._entry, doc)
 
-    def pose(self, name: str) -> Any:
-        """The pose called ``name`` (``"rest"``: ``None``, the rest pose)."""
-        e = self._entry("pose", name)
+    def initial_pose(self, spec: str) -> Any:
+        """The pose ``--initial SPEC`` means, the same for every command that takes it.
+
+        ``spec`` is ``"rest"`` (``None``: every joint at identity), a pose of
+        the library read, or a ``.toml`` file defining exactly one pose (a
+        ``.toml`` suffix, a slash, or an existing file mean a file). Anything
+        else is a one-line :class:`CommandError` naming ``spec``: a pose name
+        with the closest names suggested, a file that does not exist, is not
+        a library file, does not parse, or defines no pose or several.
+        """
+        path = Path(spec)
+        if path.suffix.lower() == ".toml" or "/" in spec or "\\" in spec or path.exists():
+            if path.is_dir():
+                raise CommandError(f"--initial {spec}: a folder, not a .toml file defining one pose")
+            if not path.is_file():
+                raise CommandError(f"--initial {spec}: no such file")
+            if path.suffix.lower() != ".toml":
+                raise CommandError(f"--initial {spec}: not a library file (.toml) defining one pose")
+            poses = read_toml(path).poses
+            if len(poses) != 1:
+                names = f" ({', '.join(p.name for p in poses)})" if poses else ""
+                raise CommandError(f"--initial {spec}: defines {count_of(len(poses), 'pose')}{names}; --initial needs "
+                                   "a .toml file defining exactly one")
+            return poses[0].pose
+        e = self._entry("pose", spec)
         if e is not None:
             return e.pose
-        if name == "rest":
+        if spec == "rest":
             return None
-        raise CommandError(f"no pose named {name!r}{did_you_mean(name, self.names('pose') + ['rest'])}")
+        raise CommandError(f"--initial {spec}: no pose of that name{did_you_mean(spec, self.names('pose') + ['rest'])} "
+                           "(motive list --kind pose lists them; 'rest' is the rest pose; or give a .toml file "
+                           "defining one pose)")
+
+    def defines_classes(self) -> bool:
+        """Whether the library database read defines classes (criteria or a grammar symbol); without one, the
+        classes (and their exemplars) come from the shipped files (:func:`class_source`)."""
+        return self.lib is not None and any(c.criteria or c.symbol for c in self.lib.entries("class"))
+
+    def class_entries(self, kind: str) -> list[Any]:
+        """Every entry of ``kind`` where the classes and their exemplars come from (:func:`class_source`): the
+        library read when it defines classes or is the shipped files, else the shipped files."""
+        if self.lib is None or self.defines_classes():
+            return self.entries(kind)
+        if self._shipped is None:
+            self._shipped = shipped_document()
+        return [e for e in self._shipped.entries if e.kind == kind]
 
     def body(self, name: str) -> Any:
         """The body called ``name``."""
@@ -202,7 +316,7 @@ def class_source(paths: list[str] | None, src: Source) -> Any:
     is read once per command)."""
     if paths:
         return [Path(p) for p in paths]
-    if src.lib is not None and any(c.criteria or c.symbol for c in src.lib.entries("class")):
+    if src.defines_classes():
         return src.lib
     from ..resources import LIBRARY_DIR  # noqa: PLC0415
 

@@ -1,4 +1,4 @@
-"""``motive batch``: import or classify every BVH file under folders, in parallel, resumable.
+"""``motive batch``: import or classify every capture file (BVH, or 3D keypoints with --pattern) under folders, in parallel, resumable.
 
 ``motive batch import DIR... --store [--db URL] [--jsonl OUT]`` and
 ``motive batch classify DIR... --jsonl OUT [--store]``: a progress bar, a
@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..batch import DEFAULT_PATTERN
 from ..cli import CommandError, emit, needs_subcommand
 from ._capture import add_capture_arguments
 from ._dbopts import db_options
@@ -34,10 +35,14 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     bsub = p.add_subparsers(dest="batch_command", metavar="TASK")
     run = argparse.ArgumentParser(add_help=False)
     run.add_argument("inputs", nargs="+", metavar="DIR",
-                     help="folder searched recursively for *.bvh (or a .bvh or 3D keypoint file: .csv, .txt, "
-                          ".npy, .npz)")
+                     help="folder searched recursively for --pattern files (or a .bvh or 3D keypoint file: .csv, "
+                          ".txt, .npy, .npz)")
+    run.add_argument("--pattern", metavar="GLOB", default=DEFAULT_PATTERN,
+                     help="file names to take in the folders, any case (default *.bvh; '*_skeleton3D.txt' for MSR "
+                          "Action3D keypoints, with --skeleton kinect-v1)")
     run.add_argument("--jsonl", metavar="OUT", default=None, help="append one JSON object per clip to OUT (resumes from it)")
-    run.add_argument("--store", action="store_true", help="write results to the library database (--db; resumes from it)")
+    run.add_argument("--store", action="store_true", help="write results to the library database (--db; resumes from "
+                     "it), which must exist (motive db load --shipped or motive db init creates it)")
     run.add_argument("--workers", type=bounded_int(1, MAX_WORKERS), default=None, metavar="N", help="local worker processes (default: the cores)")
     run.add_argument("--scheduler", metavar="ADDRESS", default=None,
                      help="run on the Dask distributed scheduler at ADDRESS (tcp://host:8786) instead of local processes")
@@ -54,12 +59,28 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                          description="Read and retarget every BVH file and classify its trajectory (nothing is fitted); one JSON "
                                      "object per clip (classes ranked) to --jsonl, and with --store to the library's clips table.")
     pc.add_argument("--classes", metavar="URL|PATH", default=None,
-                    help="classes to use: a database URL or library files every worker reaches (default: each worker's "
-                         "default library, $MOTIVE_DB there, else the shipped files)")
+                    help="classes to use: a database URL or library files every worker reaches (default: the "
+                         "library --db or $MOTIVE_DB names when it defines classes, else each worker's default "
+                         "library, else the shipped files)")
     pc.add_argument("--spans", action="store_true",
                     help="also every occurrence of every class in each clip, with start and end times (as motive find)")
     pc.set_defaults(func=run_batch_command, task="classify")
     p.set_defaults(func=needs_subcommand(p, "a task"))
+
+
+def _classes_of(db: str | None) -> str | None:
+    """Where the workers take classes from without ``--classes``, by the rule every command follows
+    (:class:`motive.commands._source.Source`): the library ``--db`` (or ``$MOTIVE_DB``) names, which must
+    exist, when it defines classes, else the shipped files; without ``--db``, each worker's default (the
+    default library when it defines classes, else the shipped files)."""
+    if db is None:
+        return None
+    from ..resources import LIBRARY_DIR  # noqa: PLC0415
+    from ..store import resolve_url  # noqa: PLC0415
+    from ._source import Source  # noqa: PLC0415
+
+    with Source(db) as src:
+        return resolve_url(db) if src.defines_classes() else str(LIBRARY_DIR)
 
 
 def run_batch_command(args: argparse.Namespace) -> int:
@@ -76,7 +97,7 @@ def run_batch_command(args: argparse.Namespace) -> int:
 
     options = {"skeleton": args.skeleton, "lenient": args.lenient, "partial": args.partial, "rate": rate_of(args)}
     if args.task == "classify":
-        options["classes"] = args.classes
+        options["classes"] = args.classes if args.classes is not None else _classes_of(args.db)
         options["spans"] = args.spans
     else:
         options["prefix"] = args.prefix
@@ -92,7 +113,8 @@ def run_batch_command(args: argparse.Namespace) -> int:
     try:
         report = run_batch(args.task, args.inputs, jsonl=args.jsonl, store=resolve_url(args.db) if args.store else None,
                            workers=args.workers, scheduler=args.scheduler, options=options, retries=args.retries,
-                           on_result=on_result)
+                           on_result=on_result, pattern=args.pattern,
+                           create_store=False)  # --store adds to an existing library
     except BatchError as exc:
         raise CommandError(str(exc)) from exc
     except Exception as exc:  # the store refusing to open (schema, driver, a corrupt file) is one line too

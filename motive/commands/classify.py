@@ -2,9 +2,9 @@
 
 motive classify NAME|FILE... [--initial POSE] [--spans] [--explain] [--near-misses] [--json | --jsonl]
 
-Each input is a movement of the library (the database given by --db or the
-default one when it exists, else the shipped library files, else a
-reference example), a library text file (.toml: every movement in it, from
+Each input is a movement of the library (--db, else $MOTIVE_DB, else the
+default database; until that exists, the shipped library files; the
+reference examples salute, flagging_wave and listing_3_2 in any), a library text file (.toml: every movement in it, from
 the initial pose and on the body its entry names) or a captured .bvh file
 (read, retargeted onto the default body and classified from its
 trajectory; --initial, --body and --feasible are for defined movements and
@@ -23,23 +23,25 @@ import sys
 from pathlib import Path
 from typing import Any, Iterator
 
+from .._text import count_of
 from ..cli import CommandError, emit
 from ._capture import add_capture_arguments, capture_kind
 from ._limits import add_max_samples, bounded_int, limit_error
-from ._source import Source, not_a_movement, read_toml, recogniser
+from ._dbopts import DB_HELP
+from ._source import INITIAL_HELP, MOVEMENT_REMEDY, Source, not_a_movement, read_toml, recogniser
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser("classify", parents=[common], help="classify movements (library names, .toml or .bvh files)",
                        description=__doc__.split("\n\n")[1] if __doc__ else None)
     p.add_argument("inputs", nargs="+", metavar="NAME|FILE")
-    p.add_argument("--initial", metavar="POSE", help="initial pose (a library pose name) for symbolic movements")
+    p.add_argument("--initial", metavar="POSE", help=INITIAL_HELP + " (for defined movements)")
     p.add_argument("--explain", action="store_true",
                    help="show the event stream with times, parse trees, probabilities and criteria margins")
     p.add_argument("--spans", action="store_true", help="every occurrence of every class, with start and end times")
     p.add_argument("--near-misses", action="store_true", help="also show classes that narrowly failed, and why")
     p.add_argument("--jsonl", action="store_true", help="one JSON object per input, one per line")
-    p.add_argument("--db", metavar="URL", default=None, help="library database (default: $MOTIVE_DB or the default database, else the shipped files)")
+    p.add_argument("--db", metavar="URL", default=None, help=DB_HELP)
     p.add_argument("--classes", metavar="PATH", action="append", help="library files or folders to read classes from instead")
     p.add_argument("--body", metavar="BODY", help="a library body to apply the movements to (its joint limits count with --feasible)")
     p.add_argument("--feasible", action="store_true",
@@ -93,7 +95,7 @@ def _inputs(args: argparse.Namespace, src: Source) -> Iterator[tuple[str, str, A
     """
     from ..movement import SimpleMovement  # noqa: PLC0415
 
-    initial = src.pose(args.initial) if args.initial else None
+    initial = src.initial_pose(args.initial) if args.initial else None
     for text in args.inputs:
         path = Path(text)
         if capture_kind(path):  # a .bvh or a 3D keypoint file
@@ -104,15 +106,9 @@ def _inputs(args: argparse.Namespace, src: Source) -> Iterator[tuple[str, str, A
             for name, mv, pose, body in toml_movements(path, src):
                 yield name, "movement", (mv, initial if args.initial else pose, body)
             continue
-        found = src.movement(text)
+        found = src.movement(text)  # the reference examples are known in every library
         if found is None:
-            from .. import examples  # noqa: PLC0415
-
-            if text in ("salute", "flagging_wave", "listing_3_2"):
-                found = (getattr(examples, text)(), None, None)
-            else:
-                raise not_a_movement(text, src.names("movement") + ["salute", "flagging_wave", "listing_3_2"],
-                                     "give a library movement, a .toml, a .bvh or a 3D keypoint file")
+            raise not_a_movement(text, src.names("movement"), MOVEMENT_REMEDY)
         mv, pose, body = found
         if isinstance(mv, SimpleMovement):
             raise CommandError(f"{text!r} is a simple movement (no joint): classify a super movement that applies it")
@@ -172,7 +168,7 @@ def _text(obj: dict, args: argparse.Namespace) -> str:
         more = f" (+{len(vs) - 1} more)" if len(vs) > 1 else ""
         return f"{obj['input']}: cannot be performed by body {obj['body']!r}: {vs[0]}{more}"
     if "spans" in obj:
-        head = f"{obj['input']}: " + (f"{len(obj['spans'])} occurrence(s)" if obj["spans"] else "no class found")
+        head = f"{obj['input']}: " + (f"{count_of(len(obj['spans']), 'occurrence')}" if obj["spans"] else "no class found")
         return "\n".join([head] + [f"  {s['start']:8.2f} - {s['end']:8.2f} s  {s['class']}  (p = {s['probability']:.2f})"
                                     for s in obj["spans"]])
     names = [m["class"] for m in obj["matches"]]

@@ -14,11 +14,11 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p = sub.add_parser("db", parents=[common], help="create and load the movement library database",
                        description="Create the movement library database and load library files (TOML) into it.")
     dsub = p.add_subparsers(dest="db_command", metavar="ACTION")
-    dbo = db_options()
-    pi = dsub.add_parser("init", parents=[common, dbo], help="create the database (no change if it exists)",
+    dbo, create = db_options(), db_options(creates=True)
+    pi = dsub.add_parser("init", parents=[common, create], help="create the database (no change if it exists)",
                          description="Create the library tables; an existing library of this schema version is left as it is.")
     pi.set_defaults(func=run_init)
-    pl = dsub.add_parser("load", parents=[common, dbo], help="load library files or folders (one transaction)",
+    pl = dsub.add_parser("load", parents=[common, create], help="load library files or folders (one transaction)",
                          description="Load library files (folders are searched for *.toml) in one transaction: entries are "
                                      "added or replaced by name, unchanged ones left alone; if any file has a problem every "
                                      "problem is listed and nothing changes.")
@@ -102,10 +102,23 @@ def _check_library_file(path: "Path") -> None:
 
 
 def run_info(args: argparse.Namespace) -> int:
-    with open_library(args) as lib:
+    """Where the library is and what it holds; before the default library exists, the shipped files that are read
+    in its place (with the note every reading command gives)."""
+    with open_library(args, shipped=True) as lib:
         counts = lib.counts()
+        lines = "\n".join(f"{plural(k):>10}: {n}" for k, n in counts.items())
+        if lib.url == "sqlite://":  # no library yet: the shipped files, read into memory
+            from ..resources import LIBRARY_DIR  # noqa: PLC0415
+            from ..store import resolve_url  # noqa: PLC0415
+            from ..store.engine import describe_url  # noqa: PLC0415
+
+            where = describe_url(resolve_url(args.db))
+            emit(args, {"db": None, "default": where, "shipped": str(LIBRARY_DIR), "counts": counts},
+                 f"no library database yet at {where}; commands read the shipped library files ({LIBRARY_DIR}):\n"
+                 + lines)
+            return 0
         emit(args, {"db": lib.location, "schema_version": lib.schema_version, "counts": counts},
-             f"{lib.location}\nschema version {lib.schema_version}\n" + "\n".join(f"{plural(k):>10}: {n}" for k, n in counts.items()))
+             f"{lib.location}\nschema version {lib.schema_version}\n" + lines)
     return 0
 
 
@@ -124,7 +137,8 @@ def run_upgrade(args: argparse.Namespace) -> int:
         f = Path(url.split("///", 1)[1])
         location = str(f)
         if not f.exists():
-            raise CommandError(f"no motive library at {f}; create it with `motive db init`")
+            raise CommandError(f"no motive library at {f}; create it with the shipped library (`motive db load --shipped`) "
+                               "or empty (`motive db init`)")
     else:
         from sqlalchemy.engine import make_url
 

@@ -22,11 +22,13 @@ from pathlib import Path
 
 from typing import Any
 
+from .._text import count_of
 from ..cli import CommandError, did_you_mean, emit, warn
 
 from ._capture import add_capture_arguments, capture_kind
 from ._limits import add_max_samples, limit_error
-from ._source import Source, not_a_movement, recogniser
+from ._dbopts import DB_HELP
+from ._source import MOVEMENT_REMEDY, Source, not_a_movement, recogniser
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
@@ -35,8 +37,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("args", nargs="+", metavar="CLASS... FILE",
                    help="one or more class names, then the recording: a .bvh file, a .toml library file or a movement name")
     p.add_argument("--jsonl", action="store_true", help="one JSON object per occurrence: class, start, end, probability")
-    p.add_argument("--db", metavar="URL", default=None,
-                   help="library database (default: $MOTIVE_DB or the default database, else the shipped files)")
+    p.add_argument("--db", metavar="URL", default=None, help=DB_HELP)
     p.add_argument("--classes", metavar="PATH", action="append", help="library files or folders to read classes from instead")
     add_capture_arguments(p, "for a .bvh recording: ")
     add_max_samples(p, "samples of a movement (the recogniser samples movements at 40 Hz)")
@@ -68,13 +69,12 @@ def spans_of(rec: Any, names: list[str] | None, target: str, args: argparse.Name
                                f"{' (open: ' + ', '.join(i[0] for i in inputs) + ')' if inputs else ''}")
         if len(closed) < len(inputs):
             skipped = [i[0] for i in inputs if i[1].is_open]
-            warn(f"{path}: skipped {len(skipped)} open movement(s), which stand for many: {', '.join(skipped)}")
+            warn(f"{path}: skipped {count_of(len(skipped), 'open movement')} (an open movement stands for many): {', '.join(skipped)}")
         inputs = closed
     else:
         found = src.movement(target)
         if found is None:
-            raise not_a_movement(target, src.names("movement"), "give a library movement, a .toml, a .bvh or a 3D "
-                                 "keypoint file")
+            raise not_a_movement(target, src.names("movement"), MOVEMENT_REMEDY)
         inputs = [(target, *found)]
     out = []
     for name, mv, pose, body in inputs:
@@ -112,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if several:
         data: Any = [{"input": name, "spans": [s.to_dict() for s in spans]} for name, spans in found]
-        text = "\n".join(f"{name}: " + (f"{len(spans)} occurrence(s)" if spans else f"no occurrence of {', '.join(names)}")
+        text = "\n".join(f"{name}: " + (f"{count_of(len(spans), 'occurrence')}" if spans else f"no occurrence of {', '.join(names)}")
                          + "".join(f"\n  {s}" for s in spans) for name, spans in found)
     else:
         spans = found[0][1]

@@ -2,9 +2,9 @@
 
 motive learn [--db URL | --classes PATH...] [--grammar CFG] [--out PCFG] [--dry-run] [--json]
 
-Classes and exemplars come from --classes, else the database (--db, else
-$MOTIVE_DB or the default database when it exists), else the shipped library
-files. Every exemplar of every class is sampled, turned into events and
+Classes and exemplars come from --classes, else the library every command
+reads (--db, else $MOTIVE_DB, else the default database; until that exists,
+the shipped library files, with a note). Every exemplar of every class is sampled, turned into events and
 parsed as its class's grammar symbol (grammars/events.cfg); the rules of the
 parses are counted with add-one smoothing and the probabilities written
 atomically to events.pcfg in the user's data folder (on Linux
@@ -19,14 +19,14 @@ import argparse
 from pathlib import Path
 
 from ..cli import CommandError, emit
+from ._dbopts import DB_HELP
+from ._source import Source, class_source
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser("learn", parents=[common], help="re-estimate grammar rule probabilities from the exemplars",
                        description=__doc__.split("\n\n")[1] if __doc__ else None)
-    p.add_argument("--db", metavar="URL", default=None,
-                   help="library database to read classes and exemplars from (default: $MOTIVE_DB or the default "
-                        "database when it exists, else the shipped files)")
+    p.add_argument("--db", metavar="URL", default=None, help=DB_HELP)
     p.add_argument("--classes", metavar="PATH", action="append", help="library files or folders instead")
     p.add_argument("--grammar", metavar="CFG", default=None, help="event grammar rules (default grammars/events.cfg)")
     p.add_argument("--out", metavar="PCFG", default=None, help="where to write (default: events.pcfg in the user's data folder, which classify "
@@ -52,10 +52,9 @@ def run(args: argparse.Namespace) -> int:
     try:
         if args.classes:
             cs = load_classes([Path(p) for p in args.classes])
-        elif args.db:
-            cs = load_classes(args.db if "://" in args.db else f"sqlite:///{args.db}")
-        else:
-            cs = load_classes(None)  # $MOTIVE_DB or the default database, else the shipped files
+        else:  # the library the rule picks (--db, $MOTIVE_DB, the default database, else the shipped files)
+            with Source(args.db) as src:
+                cs = load_classes(class_source(None, src))
         grammar = EventGrammar(cfg.read_text(encoding="utf-8"), None, str(cfg))
         rec = Recogniser(cs, grammar=grammar)
     except (OSError, ValueError) as exc:

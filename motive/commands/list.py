@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from .._text import count_of
 from ..cli import emit
 from ._dbopts import db_options, open_library
 
@@ -21,7 +22,7 @@ def describe(s) -> str:
     """One line for a summary."""
     if s.kind == "movement":
         state = "open" if s.is_open else "closed"
-        what = "simple" if s.simple else f"{len(s.joints)} joint(s), {s.steps} step(s)"
+        what = "simple" if s.simple else f"{count_of(len(s.joints), 'joint')}, {count_of(s.steps, 'step')}"
         return f"{s.kind:<8} {s.name:<34} {state:<6} {what:<24} {s.description}"
     return f"{s.kind:<8} {s.name:<34} {s.description}"
 

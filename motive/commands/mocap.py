@@ -28,7 +28,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("--min-duration", type=float, default=0.0, metavar="S", help="shortest simple movement, seconds")
     p.add_argument("--keep-facing", action="store_true", help="do not turn the capture to face +z")
     p.add_argument("--name", default=None, help="movement name (with several files: a prefix); default the file's stem")
-    p.add_argument("--store", action="store_true", help="add the movements and their initial poses to the library")
+    p.add_argument("--store", action="store_true", help="add the movements and their initial poses to the library, "
+                   "which must exist (motive db load --shipped or motive db init creates it)")
     p.add_argument("--summary", action="store_true", help="one line per file instead of the per-joint table")
     p.set_defaults(func=run_import)
 
@@ -85,6 +86,12 @@ def run_import(args: argparse.Namespace) -> int:
     for f in files:
         if not f.is_file():
             raise not_a_file(f)
+    if args.store:  # before any fitting: --store adds to a library, it never creates one (db init, db load do)
+        try:
+            with open_library(args):
+                pass
+        except CommandError as exc:
+            raise CommandError(f"import --store: {exc}") from None
     names = _names(files, args.name)
     captures = []
     bar = tqdm(list(zip(files, names)), desc="import", unit="file", file=sys.stderr,
@@ -122,7 +129,9 @@ def run_import(args: argparse.Namespace) -> int:
                 + (f"; partial mapping: {len(um)} joints not mapped, carried rigidly ({', '.join(um)})" if um else ""))
         lines.append(head if args.summary else head + "\n" + str(r) + "\n")
     if stored:
-        lines.append(f"stored {count_of(len(stored) // 2, 'movement')} and their initial poses: {', '.join(stored[1::2])}")
+        n = len(stored) // 2
+        lines.append(f"stored {count_of(n, 'movement')} and {'its initial pose' if n == 1 else 'their initial poses'}: "
+                     f"{', '.join(stored[1::2])}")
     emit(args, {"captures": data, "stored": stored}, "\n".join(lines).rstrip())
     return 0
 
@@ -144,7 +153,7 @@ def _store(args: argparse.Namespace, captures: list) -> list[str]:
         except ValueError as exc:
             raise CommandError(f"{f}: cannot store as {n!r}: {exc}") from exc
         names += [pose_name, n]
-    with open_library(args, create=True) as lib:
+    with open_library(args, write=True) as lib:  # an existing library (checked before fitting)
         lib.add_all(entries)
     return names
 

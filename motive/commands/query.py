@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from .._text import count_of
 from ..cli import CommandError, did_you_mean, emit
 from ._dbopts import db_options, open_library
 from ._limits import MAX_OPTION_INT, bounded_int
@@ -17,7 +18,8 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
         "query", parents=[common, db_options()], help="find movements by text, joint, open/closed; classes; what admits a movement",
         description="Find movements in the library. Conditions combine: 'motive query wave --joint right_elbow --closed'. "
                     "--classes lists classes with their exemplars; --admits lists the stored movements (and classes) that "
-                    "admit a closed movement, given by library name or as a TOML file defining one movement.")
+                    "admit a closed movement, given by library name or as a TOML file defining one movement. Without --db and before 'motive db init' "
+                    "or 'db load', the shipped library's (with a note on stderr).")
     p.add_argument("text", nargs="?", help="text in the name or description")
     p.add_argument("--joint", action="append", metavar="JOINT", help="moves this joint (repeat for several)")
     g = p.add_mutually_exclusive_group()
@@ -64,7 +66,7 @@ def check_joints(lib: Any, joints: list[str]) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    with open_library(args) as lib:
+    with open_library(args, shipped=True) as lib:
         if args.feasible_for:
             from ..store.feasibility import feasibility
 
@@ -73,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
             body = lib.body(args.feasible_for).body
             clf = Recogniser(lib)
             rep = feasibility(lib, body, classify=lambda m, initial, b: clf.classify(m, initial, b, explain=False).names)
-            lines = [f"body {body.name!r}: {len(rep.feasible)} movement(s) feasible, {len(rep.infeasible)} not"
+            lines = [f"body {body.name!r}: {count_of(len(rep.feasible), 'movement')} feasible, {len(rep.infeasible)} not"
                      + (f", {len(rep.skipped)} skipped" if rep.skipped else "")]
             for name, vs in rep.infeasible.items():
                 lines.append(f"  cannot: {name:<32} {vs[0]}" + (f" (+{len(vs) - 1} more)" if len(vs) > 1 else ""))
@@ -88,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
             found = lib.admitting(entry.movement)
             classes = lib.classes_admitting(entry.movement)
             data = {"movement": entry.name, "admitted_by": [e.name for e in found], "classes": [c.name for c in classes]}
-            lines = [f"{entry.name} is admitted by {len(found)} stored movement(s):"] + [f"  {e.name:<34} {e.description}" for e in found]
+            lines = [f"{entry.name} is admitted by {count_of(len(found), 'stored movement')}:"] + [f"  {e.name:<34} {e.description}" for e in found]
             lines.append("classes: " + (", ".join(c.name for c in classes) or "(none)"))
             emit(args, data, "\n".join(lines))
             return 0

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any, Sequence
 
 from .._text import count_of
 from ..cli import CommandError, emit
@@ -43,14 +44,34 @@ def parse_times(text: str) -> list[float]:
     return out
 
 
+def default_still_time(resolved: Any, clips: Sequence[Any], peak: float | None = None) -> float:
+    """The time (seconds) of a still when ``--at`` is not given.
+
+    * with ``--matches``, ``peak``: when the movement is turned furthest from
+      its first pose (each exemplar is shown at its own);
+    * a capture (``.bvh``, keypoints: no symbolic movement), its moment of
+      most movement (:meth:`~motive.view.scene.Clip.most_moved_time`): its
+      last frame is usually the rest pose it ends in;
+    * a defined movement, its end: the pose it moves to (``salute`` ends
+      with the hand across the chest).
+    """
+    if peak is not None:
+        return float(peak)
+    if resolved.movement is None:
+        return clips[0].most_moved_time()
+    return max(c.end for c in clips)
+
+
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser(
         "render",
         parents=[common],
         help="render a movement to .png, .gif or .mp4 (no display needed)",
         description=(
-            "Render a movement on the body offscreen (CPU). A .png is a still at --at SECONDS (default: the end; with "
-            "--matches, when the movement is furthest from its first pose), "
+            "Render a movement on the body offscreen (CPU). A .png is a still at --at SECONDS, framed on the pose "
+            "it shows (default: a defined movement's end, the pose it moves to; a capture's moment of most movement, "
+            "as its last frame is usually the rest pose; with --matches, when the movement is furthest from its "
+            "first pose), "
             "or a strip of frames when --at lists several times or --frames N is given; .gif and .mp4 are "
             "animations at --fps frames per second. --spans writes the class of each occurrence that motive find "
             "finds in the movement on the floor while it lasts."
@@ -60,7 +81,9 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="output file: .png, .gif or .mp4")
     p.add_argument("--size", type=parse_size, default=None, metavar="WxH", help="image size in pixels (default 480x640 stills, 240x320 GIF, 640x480 MP4)")
     p.add_argument("--fps", type=float, default=None, metavar="N", help="animation frame rate (default 12 for GIF, 30 for MP4)")
-    p.add_argument("--at", type=parse_times, default=None, metavar="SECONDS", help="time of the still, or times of a strip (comma separated)")
+    p.add_argument("--at", type=parse_times, default=None, metavar="SECONDS", help="time of the still, or times of a strip (comma separated); default: a defined movement's "
+                        "end, a capture's frame farthest from its first and last poses (joints' summed distance, "
+                        "root travel and turning taken away), with --matches the movement's peak")
     p.add_argument("--frames", type=bounded_int(1, MAX_STRIP_FRAMES), default=None, metavar="N",
                    help=f"a .png strip of N frames spread over the movement (1 to {MAX_STRIP_FRAMES})")
     p.add_argument("--speed", type=float, default=1.0, help="animation speed, movement seconds per second (default 1)")
@@ -95,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np  # noqa: PLC0415
 
     from ..view import ViewUnavailable  # noqa: PLC0415
-    from ..view.offscreen import Renderer, frame_count, frame_times, save  # noqa: PLC0415
+    from ..view.offscreen import Renderer, default_camera, frame_count, frame_times, image_size, save  # noqa: PLC0415
     from ..view.scene import Clip, Scene  # noqa: PLC0415
 
     still_at = None
@@ -134,7 +157,10 @@ def run(args: argparse.Namespace) -> int:
         if args.frames:
             times = np.linspace(start, end, args.frames)
         else:
-            times = np.asarray(args.at if args.at is not None else [end if still_at is None else still_at], dtype=float)
+            if args.at is not None:
+                times = np.asarray(args.at, dtype=float)
+            else:
+                times = np.asarray([default_still_time(resolved, clips, still_at)])
     else:
         # wall-clock frames: at speed s, frame k shows movement time start + k * s / fps
         times = start + frame_times(0.0, (end - start) / args.speed, fps) * args.speed
@@ -144,19 +170,24 @@ def run(args: argparse.Namespace) -> int:
             scene = Scene(clips, labels, traces=args.trace, captions=captions_of(spans or []))
         except ValueError as exc:
             raise CommandError(str(exc)) from None
-        with Renderer(scene, w, h) as r:
-            images, shown = [], []
-            for t in times:
-                images.append(r.render(float(t)))
-                shown.append(scene.caption)
+        camera = None
+        if len(times) == 1 and len(clips) == 1:  # a still: centred on the pose it shows
+            camera = default_camera(scene, w, h, at=float(times[0]))
+        with Renderer(scene, w, h, camera) as r:
+            shown: list[str] = []
+            images = r.frames(times, each=lambda _t: shown.append(scene.caption))
     except ViewUnavailable as exc:
         raise CommandError(str(exc)) from None
     path = save(images, out, fps)
     kind = "still" if len(images) == 1 else ("strip" if ext == ".png" else "animation")
-    text = f"{path}: {resolved.name} {kind}, {count_of(len(images), 'frame')}, {w}x{h}"
+    fw, fh = image_size(path)  # the file's own pixels: a strip is its frames side by side
+    text = f"{path}: {resolved.name} {kind}, {count_of(len(images), 'frame')}, {fw}x{fh}"
+    if (fw, fh) != (w, h):
+        text += f" (each frame {w}x{h})"
     if ext != ".png":
         text += f", {fps:g} fps"
-    data = {"path": str(path), "movement": resolved.name, "frames": len(images), "width": w, "height": h,
+    data = {"path": str(path), "movement": resolved.name, "frames": len(images), "width": fw, "height": fh,
+            "frame_width": w, "frame_height": h,
             "fps": fps if ext != ".png" else None, "times": [float(t) for t in times]}
     if spans is not None:
         data["spans"] = [s.to_dict() for s in spans]

@@ -6,12 +6,14 @@ import argparse
 
 from ..cli import emit
 from ._dbopts import db_options, open_library
+from ._source import EXAMPLES, shipped_document
 
 
 def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     p = sub.add_parser("show", parents=[common, db_options()], help="show a library entry by name",
                        description="Show the entries called NAME (a movement and a class may share a name) as library text. "
-                       "Without --db and before 'motive db init' or 'db load', the shipped library's (with a note on stderr).")
+                       "Without --db and before 'motive db init' or 'db load', the shipped library's (with a note on stderr); "
+                       "the reference examples (salute, flagging_wave, listing_3_2) in any library.")
     p.add_argument("name", metavar="NAME")
     p.add_argument("--kind", choices=("movement", "class", "pose", "body"), help="only the entry of this kind")
     p.set_defaults(func=run)
@@ -23,6 +25,8 @@ def run(args: argparse.Namespace) -> int:
 
     with open_library(args, shipped=True) as lib:
         found = lib.find(args.name, [args.kind] if args.kind else ("movement", "class", "pose", "body"))
+        if not found and args.name in EXAMPLES and args.kind in (None, "movement"):  # known in every library
+            found = [shipped_document().get("movement", args.name)]
         if not found:
             lib.get(args.name, args.kind)  # raises with suggestions
             raise LibraryError(f"no entry named {args.name!r}")

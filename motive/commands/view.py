@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
 from .._text import count_of
 from ..cli import CommandError, emit
-from ._resolve import add_movement_arguments, resolve_movement
+from .._progress import progress_bar
+from ._resolve import Resolved, add_movement_arguments, resolve_movement
 from ._spans import add_spans_argument, captions_of, settle_spans, spans_for
 from .render import parse_size
 
@@ -32,6 +34,56 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
     p.set_defaults(func=run)
 
 
+def view_scene(resolved: Resolved, args: argparse.Namespace, progress: bool | None = None) -> tuple[Any, list | None]:
+    """What the window will show, built before it opens: the scene and the spans found (``None`` without ``--spans``).
+
+    The seconds before the window shows go here: finding the spans,
+    classifying the movement for ``--matches``, sampling it, building the
+    bodies' meshes (and importing open3d). A bar of these steps, named as
+    each starts, shows on stderr (``progress=None``: only when stderr is a
+    terminal).
+    """
+    from ..view.scene import Clip, Scene  # noqa: PLC0415
+
+    steps = (["finding spans"] if args.spans is not None else []) + \
+        ["classifying for --matches" if args.matches else "sampling", "building meshes"]
+    bar = progress_bar(total=len(steps), desc="view", unit="step", progress=progress)
+    done: list[str] = []
+
+    def step() -> None:  # the step before is done; name the next
+        if done:
+            bar.update(1)
+        done.append(steps[len(done)])
+        bar.set_description_str(f"view: {done[-1]}", refresh=False)
+        bar.refresh()  # a few slow steps: each one shown as it starts, whatever tqdm's least interval
+
+    try:
+        spans = None
+        if args.spans is not None:
+            step()
+            spans = spans_for(resolved, args.movement, args)
+        step()
+        if args.matches:
+            from ._matches import matches_for  # noqa: PLC0415
+
+            trajs, labels = matches_for(resolved, args.movement, args)
+            clips = [Clip.from_trajectory(t, name) for t, name in zip(trajs, labels)]
+        else:
+            traj = resolved.trajectory(60.0, args.max_samples, note="(view samples movements at 60 Hz)")
+            clips, labels = [Clip.from_trajectory(traj, resolved.name)], None  # a capture has no movement to name it
+        step()
+        scene = Scene(clips, labels, captions=captions_of(spans or []))
+        from ..view.offscreen import default_camera  # noqa: PLC0415
+
+        default_camera(scene, *args.size)  # labels sized for the window (fit_labels) before their meshes are made
+        scene.geometries()  # the meshes (and open3d) now, not while the window waits
+        bar.update(1)
+        bar.refresh()
+    finally:
+        bar.close()
+    return scene, spans
+
+
 def run(args: argparse.Namespace) -> int:
     settle_spans(args)
     from ..view import ViewUnavailable  # noqa: PLC0415
@@ -50,23 +102,10 @@ def run(args: argparse.Namespace) -> int:
         more = " --spans" if args.spans is not None else ""
         raise CommandError(f"{problem}: render to a file instead, e.g. "
                            f"motive render {args.movement}{more} -o {resolved.name}.gif")
-    spans = spans_for(resolved, args.movement, args) if args.spans is not None else None
     try:
-        if args.matches:
-            from ..view.window import view_side_by_side  # noqa: PLC0415
-            from ._matches import matches_for  # noqa: PLC0415
-
-            trajs, labels = matches_for(resolved, args.movement, args)
-            result = view_side_by_side(trajs, labels, speed=args.speed, loop=not args.once, exit_at_end=args.once,
-                                       time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name} and its classes")
-        else:
-            from ..view.scene import Clip  # noqa: PLC0415
-
-            traj = resolved.trajectory(60.0, args.max_samples, note="(view samples movements at 60 Hz)")
-            clip = Clip.from_trajectory(traj, resolved.name)  # a capture has no movement to name it
-            result = play(clip, speed=args.speed, loop=not args.once, exit_at_end=args.once,
-                          time_limit=args.time_limit, size=args.size, title=f"motive: {resolved.name}",
-                          captions=captions_of(spans or []))
+        scene, spans = view_scene(resolved, args)  # a bar of its steps on a terminal
+        result = play(scene, speed=args.speed, loop=not args.once, exit_at_end=args.once, time_limit=args.time_limit,
+                      size=args.size, title=f"motive: {resolved.name}" + (" and its classes" if args.matches else ""))
     except NoDisplay as exc:
         raise CommandError(f"{exc}, e.g. motive render {args.movement} -o {resolved.name}.gif") from None
     except ViewUnavailable as exc:

@@ -561,11 +561,12 @@ def _s_value(text: str, i: int, depth: int, path: list[str], limit: int) -> tupl
     state, vdepth = VALUE, depth
     while True:
         if state == VALUE:  # a value at vdepth
-            if vdepth > limit:
-                return i, "deep"
             top = stack[-1][0] if stack else ""
+            start = i
             i = (_S_ARRAY_RUN if top == "[" else _S_BLANKS).match(text, i).end()
             c = text[i] if i < n else ""
+            if vdepth > limit and not (c == "]" and top == "["):  # (an empty array holds nothing that deep)
+                return start, "deep"
             if c == "[":
                 stack.append((c, vdepth))
                 i += 1

@@ -134,7 +134,8 @@ def upgrade(url: str, location: str | None = None) -> tuple[int, int]:
         with writer(engine).begin() as conn:  # the write lock: one upgrader at a time, loads wait
             state = read_state(conn)
             if state.empty:
-                raise SchemaError(f"no motive library at {location}; create it with `motive db init`")
+                raise SchemaError(f"no motive library at {location}; create it with the shipped library "
+                                  "(`motive db load --shipped`) or empty (`motive db init`)")
             try:
                 check_state(state, location)
                 return SCHEMA_VERSION, SCHEMA_VERSION  # already current

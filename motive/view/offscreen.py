@@ -13,20 +13,23 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any, Callable, Iterable, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .._progress import progress_bar
 from ._o3d import open3d
 from .camera import Camera, frame_points
-from .scene import Clip, Scene
+from .scene import LABEL_CHAR_WIDTH, Clip, Scene
 
 __all__ = [
     "BACKGROUND",
     "Renderer",
     "apply_camera",
     "default_camera",
+    "fit_labels",
+    "MIN_LABEL_PIXELS",
     "frame_count",
     "frame_times",
     "render_frames",
@@ -35,6 +38,7 @@ __all__ = [
     "save_gif",
     "save_mp4",
     "save",
+    "image_size",
 ]
 
 Image = NDArray[np.uint8]
@@ -43,9 +47,65 @@ Image = NDArray[np.uint8]
 BACKGROUND = (0.93, 0.95, 0.98)
 
 
-def default_camera(scene: Scene, width: int, height: int) -> Camera:
-    """A camera that frames every pose of the scene's clips, and the floor under them."""
-    return frame_points(scene.framing_points(), width, height, floor_y=scene.floor_height())
+#: The least height in pixels of a line of label text (ascender to descender) that :func:`fit_labels` aims for:
+#: at 14 pixels the small letters are about 7 pixels tall, the smallest that read at a glance.
+MIN_LABEL_PIXELS = 14.0
+
+#: :func:`fit_labels` does not wrap label lines shorter than this many characters.
+MIN_LABEL_CHARS = 6
+
+#: The tallest :func:`fit_labels` makes a label line, in body heights.
+MAX_LABEL_CAP = 0.25
+
+
+def default_camera(scene: Scene, width: int, height: int, at: float | None = None) -> Camera:
+    """A camera that frames every pose of the scene's clips, and the floor under them.
+
+    ``at``: frame only the poses at ``at`` seconds (a still centred on the
+    bodies as they are then; see :meth:`Scene.framing_points`). A scene
+    with labels whose meshes are not built yet first has them fitted to the
+    image (:func:`fit_labels`).
+    """
+    if scene.labels and not scene.meshes_built:
+        return fit_labels(scene, width, height, at=at)
+    return frame_points(scene.framing_points(at), width, height, floor_y=scene.floor_height())
+
+
+def fit_labels(scene: Scene, width: int, height: int, min_pixels: float = MIN_LABEL_PIXELS,
+               at: float | None = None) -> Camera:
+    """Size and wrap the scene's labels so every line is at least ``min_pixels`` tall in a ``width`` x ``height`` image.
+
+    A label line may be no wider than the space between its body and the
+    next (so labels never overlap), and the letters of all labels are one
+    size. Seen whole, a row of four bodies at 640x480 leaves a label that
+    fits that width a few pixels tall; so this measures the smallest line
+    (the farthest from the camera) through the camera that frames the
+    scene, makes the letters as tall as ``min_pixels`` needs (raising
+    :attr:`Scene.label_cap`, to at most :data:`MAX_LABEL_CAP` body heights)
+    and wraps the lines to fit the width (:attr:`Scene.label_chars`,
+    :func:`~motive.view.scene.wrap_name`; not below
+    :data:`MIN_LABEL_CHARS` characters), and frames again, until the
+    lines are tall enough or can grow no more. Returns the camera that
+    frames the scene so labelled.
+    """
+    if scene.meshes_built:
+        raise ValueError("fit_labels: the scene's label meshes are already built")
+    scene.label_chars, scene.label_cap = None, type(scene).label_cap
+    body_h = max(c.body.height for c in scene.clips)
+    camera = frame_points(scene.framing_points(at), width, height, floor_y=scene.floor_height())
+    for _ in range(8):
+        px = scene.label_pixels(camera)
+        if px.size == 0 or float(px.min()) >= min_pixels - 1e-6:
+            break
+        need = min(1.02 * min_pixels * scene.label_height / float(px.min()), MAX_LABEL_CAP * body_h)  # metres
+        chars = max(MIN_LABEL_CHARS, int(scene.label_width / (LABEL_CHAR_WIDTH * need)))
+        longest = max(len(t) for text in scene.labels or [] for t in text.split(": "))
+        setting = (None if chars >= longest else chars, max(scene.label_cap, need / body_h))
+        if setting == (scene.label_chars, scene.label_cap):
+            break  # as tall as they may be
+        scene.label_chars, scene.label_cap = setting
+        camera = frame_points(scene.framing_points(at), width, height, floor_y=scene.floor_height())
+    return camera
 
 
 def apply_camera(vis: Any, camera: Camera) -> None:
@@ -112,9 +172,20 @@ class Renderer:
         np.clip(img, 0.0, 255.0, out=img)
         return img.astype(np.uint8)
 
-    def frames(self, times: Iterable[float]) -> list[Image]:
-        """One image per time."""
-        return [self.render(float(t)) for t in times]
+    def frames(self, times: Iterable[float], *, progress: bool | None = None,
+               each: Callable[[float], Any] | None = None) -> list[Image]:
+        """One image per time (seconds), with a bar of frames on stderr (see :func:`motive._progress.progress_bar`).
+
+        ``progress``: ``None`` shows the bar only when stderr is a terminal.
+        ``each``: called after every frame with its time (e.g. to note the
+        caption then on screen).
+        """
+        out = []
+        for t in progress_bar(list(times), desc="render", unit="frame", progress=progress):
+            out.append(self.render(float(t)))
+            if each is not None:
+                each(float(t))
+        return out
 
     def close(self) -> None:
         """Destroy the hidden window and free the visualizer.
@@ -166,15 +237,16 @@ def frame_times(start: float, end: float, fps: float) -> NDArray[np.float64]:
 
 def render_frames(clips: Clip | Sequence[Clip], times: Iterable[float], width: int = 640, height: int = 480,
                   *, labels: Sequence[str] | None = None, camera: Camera | None = None,
-                  captions: Sequence[tuple[float, float, str]] = ()) -> list[Image]:
+                  captions: Sequence[tuple[float, float, str]] = (), progress: bool | None = None) -> list[Image]:
     """Render one or more clips (side by side) at ``times`` seconds.
 
     ``captions``: ``(start, end, text)`` shown on the floor within each span
-    (see :class:`~motive.view.scene.Scene`).
+    (see :class:`~motive.view.scene.Scene`). ``progress``: a bar of frames
+    on stderr (``None``: when stderr is a terminal).
     """
     cl = [clips] if isinstance(clips, Clip) else list(clips)
     with Renderer(Scene(cl, labels=labels, captions=captions), width, height, camera) as r:
-        return r.frames(times)
+        return r.frames(times, progress=progress)
 
 
 def _pil():
@@ -212,8 +284,10 @@ def save_strip(images: Sequence[Image], path: str | os.PathLike[str], gap: int =
     return save_png(out, path)
 
 
-def save_gif(images: Sequence[Image], path: str | os.PathLike[str], fps: float) -> Path:
+def save_gif(images: Sequence[Image], path: str | os.PathLike[str], fps: float, *, progress: bool | None = None) -> Path:
     """Write an animated, looping GIF (Pillow) at ``fps`` frames per second, one GIF frame per image.
+
+    ``progress``: a bar of the frames as they are encoded, on stderr (``None``: when stderr is a terminal).
 
     Frames share one adaptive palette so the file stays small. Pillow merges a
     frame identical to the one before into it (a longer duration); to keep
@@ -230,7 +304,8 @@ def save_gif(images: Sequence[Image], path: str | os.PathLike[str], fps: float) 
     pal_img = mosaic.quantize(colors=63, method=PILImage.Quantize.MEDIANCUT)
     palette = (pal_img.getpalette() or [])[: 63 * 3]
     palette += [0] * (63 * 3 - len(palette))
-    indexed = [np.asarray(PILImage.fromarray(im).quantize(palette=pal_img, dither=PILImage.Dither.NONE)) for im in images]
+    indexed = [np.asarray(PILImage.fromarray(im).quantize(palette=pal_img, dither=PILImage.Dither.NONE))
+               for im in progress_bar(images, desc="encode", unit="frame", progress=progress)]
     corner = int(indexed[0][0, 0])
     spare = 63
     palette = palette + palette[3 * corner: 3 * corner + 3]
@@ -250,8 +325,11 @@ def save_gif(images: Sequence[Image], path: str | os.PathLike[str], fps: float) 
     return p
 
 
-def save_mp4(images: Sequence[Image], path: str | os.PathLike[str], fps: float) -> Path:
-    """Write an H.264 MP4 (imageio + imageio-ffmpeg). Sizes are padded to even numbers."""
+def save_mp4(images: Sequence[Image], path: str | os.PathLike[str], fps: float, *, progress: bool | None = None) -> Path:
+    """Write an H.264 MP4 (imageio + imageio-ffmpeg). Sizes are padded to even numbers.
+
+    ``progress``: a bar of the frames as they are encoded, on stderr (``None``: when stderr is a terminal).
+    """
     if not images:
         raise ValueError("save_mp4: no images")
     try:
@@ -263,20 +341,36 @@ def save_mp4(images: Sequence[Image], path: str | os.PathLike[str], fps: float) 
     ph, pw = h + h % 2, w + w % 2
     with imageio.get_writer(p, format="FFMPEG", fps=fps, codec="libx264", pixelformat="yuv420p",
                             macro_block_size=1, quality=7) as writer:
-        for im in images:
+        for im in progress_bar(images, desc="encode", unit="frame", progress=progress):
             if (ph, pw) != (h, w):
                 im = np.pad(im, ((0, ph - h), (0, pw - w), (0, 0)), mode="edge")
             writer.append_data(im)
     return p
 
 
-def save(images: Sequence[Image], path: str | os.PathLike[str], fps: float = 12.0) -> Path:
-    """Write by extension: ``.png`` (one image, or a strip of several), ``.gif``, ``.mp4``."""
+def image_size(path: str | os.PathLike[str]) -> tuple[int, int]:
+    """Width and height in pixels of an image or video file as written (PNG, GIF: Pillow; MP4: its first frame)."""
+    p = Path(path)
+    if p.suffix.lower() == ".mp4":
+        import imageio.v2 as imageio  # noqa: PLC0415
+
+        with imageio.get_reader(p, format="FFMPEG") as reader:
+            w, h = reader.get_meta_data()["size"]
+        return int(w), int(h)
+    with _pil().open(p) as im:
+        return int(im.width), int(im.height)
+
+
+def save(images: Sequence[Image], path: str | os.PathLike[str], fps: float = 12.0, *, progress: bool | None = None) -> Path:
+    """Write by extension: ``.png`` (one image, or a strip of several), ``.gif``, ``.mp4``.
+
+    ``progress``: a bar of an animation's frames as they are encoded (``None``: when stderr is a terminal).
+    """
     ext = Path(path).suffix.lower()
     if ext == ".png":
         return save_png(images[0], path) if len(images) == 1 else save_strip(images, path)
     if ext == ".gif":
-        return save_gif(images, path, fps)
+        return save_gif(images, path, fps, progress=progress)
     if ext == ".mp4":
-        return save_mp4(images, path, fps)
+        return save_mp4(images, path, fps, progress=progress)
     raise ValueError(f"{path}: unknown image type {ext or '(none)'}; use .png, .gif or .mp4")

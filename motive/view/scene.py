@@ -38,6 +38,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..body import Body
 from ..rotation import as_matrix
 from ._o3d import open3d
+from .camera import DEFAULT_DIRECTION
 
 __all__ = [
     "LEFT",
@@ -51,8 +52,11 @@ __all__ = [
     "floor_geometry",
     "label_geometry",
     "LABEL_COLOUR",
+    "CAPTION_COLOUR",
     "caption_at",
     "caption_texts",
+    "held_peak",
+    "wrap_name",
 ]
 
 Array = NDArray[np.float64]
@@ -136,6 +140,33 @@ class Clip:
     def duration(self) -> float:
         return self.end - self.start
 
+    def most_moved_time(self) -> float:
+        """The moment of most movement, seconds: the time a still of a capture shows by default.
+
+        Each sample's pose is measured against the clip's first and its last
+        pose: the sum over joints of how far each joint is from where it was
+        (``(T, J)`` distances in body heights, so bodies of any size compare),
+        after taking away where the root is and which way it faces (a walk
+        or a turn is not a gesture, and the camera follows the body anyway).
+        The score of a sample is the smaller of its two sums, and the time of
+        the highest wins (:func:`held_peak`: the middle of the first stretch
+        within 2% of it, when the pose is held).
+
+        Why both ends, and not the median pose: a capture usually starts
+        and ends at rest (or in a calibration T-pose), the poses a still
+        should not show, while a gesture held for most of the clip would
+        make the median the gesture itself, and the still the rest pose.
+        """
+        if self.times.size < 2:
+            return self.start
+        rel = self.positions - self.positions[:, :1]  # (T, J, 3): the root's travel taken away
+        root = as_matrix(self.orientations[:, 0])  # (T, 3, 3): and its turning
+        rel = np.einsum("tji,tkj->tki", root, rel)  # root.T @ rel, each sample in its root's frame
+        h = max(self.body.height, 1e-9)
+        from_first = np.linalg.norm(rel - rel[:1], axis=-1).sum(axis=1) / h  # (T,)
+        from_last = np.linalg.norm(rel - rel[-1:], axis=-1).sum(axis=1) / h
+        return held_peak(np.minimum(from_first, from_last), self.times)
+
     def at(self, t: float) -> tuple[Array, Array]:
         """Orientations ``(J, 4)`` and positions ``(J, 3)`` at time ``t`` seconds."""
         times = self.times
@@ -154,6 +185,25 @@ class Clip:
         q /= np.linalg.norm(q, axis=-1, keepdims=True)
         p = (1 - u) * self.positions[k] + u * self.positions[k + 1]
         return q, p
+
+
+def held_peak(score: ArrayLike, times: ArrayLike, tolerance: float = 0.02) -> float:
+    """The time of the highest ``score`` ``(T,)`` at ``times`` ``(T,)`` seconds; when it is held, the middle of the hold.
+
+    The hold is the first stretch of samples within ``tolerance`` (a
+    fraction) of the highest score, so a pose kept for a while is shown
+    half-way through, not at the sample that happens to be a hair higher.
+    """
+    sc = np.asarray(score, dtype=np.float64)
+    t = np.asarray(times, dtype=np.float64)
+    sc = np.where(np.isnan(sc), -np.inf, sc)  # a frame without a score is never the peak
+    if not np.isfinite(sc).any():
+        return float(t[len(t) // 2])
+    top = float(sc[np.isfinite(sc)].max())
+    near = sc >= top - tolerance * max(top, 1e-9)
+    first = int(np.argmax(near))
+    last = first + (int(np.argmin(near[first:])) if not near[first:].all() else len(near) - first) - 1
+    return float(t[(first + last) // 2])
 
 
 # ---------------------------------------------------------------------------
@@ -475,16 +525,30 @@ def trace_geometry(points: ArrayLike, colour: ArrayLike, radius: float = 0.006, 
     return m
 
 
-#: Label text colour: light, to read on the floor, which the renderer's lights leave dark grey.
-LABEL_COLOUR = (0.98, 0.97, 0.90)
-#: How far labels lean back from upright (degrees): they stand on the floor, tilted towards the sky.
+#: Caption text colour: light, to read on the floor, which the renderer's lights leave dark grey.
+CAPTION_COLOUR = (0.98, 0.97, 0.90)
+#: Label text colour: dark ink, to read on the pale background above the bodies.
+LABEL_COLOUR = (0.10, 0.12, 0.20)
+#: How far captions lean back from upright (degrees): they stand on the floor, tilted towards the sky.
 LABEL_TILT_DEG = 45.0
 
 
 def label_up() -> Array:
-    """The direction up a label's lines, ``(3,)``: up and away from a front camera, :data:`LABEL_TILT_DEG` from upright."""
+    """The direction up a caption's lines, ``(3,)``: up and away from a front camera, :data:`LABEL_TILT_DEG` from upright."""
     t = np.radians(LABEL_TILT_DEG)
     return np.array([0.0, np.cos(t), -np.sin(t)])
+
+
+def label_yaw() -> float:
+    """How far labels turn about ``+y`` (radians) to face the default camera (:data:`~motive.view.camera.DEFAULT_DIRECTION`)."""
+    d = np.asarray(DEFAULT_DIRECTION, dtype=np.float64)
+    return float(np.arctan2(d[0], d[2]))
+
+
+def label_right() -> Array:
+    """The direction along a label's lines, ``(3,)``: the image's right as the default camera sees it."""
+    a = label_yaw()
+    return np.array([np.cos(a), 0.0, -np.sin(a)])
 
 
 #: open3d's text font: the height of a line (ascender to descender) in its mesh units, and the
@@ -493,14 +557,16 @@ _FONT_LINE_UNITS = 13.0
 LABEL_CHAR_WIDTH = 0.7
 
 
-def label_geometry(text: str, centre: ArrayLike, height: float = 0.12, colour: ArrayLike = LABEL_COLOUR) -> Any:
-    """Text standing on the floor, leaning back :data:`LABEL_TILT_DEG`, readable from the front.
+def label_geometry(text: str, centre: ArrayLike, height: float = 0.12, colour: ArrayLike = CAPTION_COLOUR,
+                   tilt: float = LABEL_TILT_DEG, yaw: float = 0.0) -> Any:
+    """Text readable from the front: by default standing on the floor, leaning back :data:`LABEL_TILT_DEG`.
 
     ``centre`` is the middle of the text's bottom edge; ``height`` is the
     height of a line of text in metres (every label of that height has
     letters of one size; a line is about ``LABEL_CHAR_WIDTH * height`` wide
-    per character). Uses open3d's text mesh
-    (``open3d.t.geometry.TriangleMesh.create_text``).
+    per character). ``tilt``: degrees leaning back from upright (0: upright);
+    ``yaw``: radians turned about ``+y`` from facing ``+z``. Uses open3d's
+    text mesh (``open3d.t.geometry.TriangleMesh.create_text``).
     """
     o3d = open3d()
     m = o3d.t.geometry.TriangleMesh.create_text(text or " ", depth=0.5).to_legacy()
@@ -512,14 +578,44 @@ def label_geometry(text: str, centre: ArrayLike, height: float = 0.12, colour: A
     mid = (lo + hi) / 2
     v = (v - [mid[0], lo[1], mid[2]]) * scale  # the font mesh is upright in the x-y plane, facing +z; bottom edge at 0
     # stand it on the floor facing +z, leaning back so it reads from a front camera and stays above the floor
-    tilt = np.radians(-LABEL_TILT_DEG)
-    c, s = np.cos(tilt), np.sin(tilt)
+    lean = np.radians(-tilt)
+    c, s = np.cos(lean), np.sin(lean)
     rot = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    rot = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]]) @ rot
     v = v @ rot.T + np.asarray(centre, dtype=np.float64)
     m.vertices = o3d.utility.Vector3dVector(v)
     m.compute_vertex_normals()
     m.paint_uniform_color(np.asarray(colour, dtype=np.float64))
     return m
+
+
+def wrap_name(text: str, width: int | None) -> list[str]:
+    """``text`` in lines of at most ``width`` characters, broken after ``_``, ``-`` or a space where it can be.
+
+    ``wave_right_hand_hello`` at 12 is ``["wave_right_", "hand_hello"]``;
+    a word longer than ``width`` is cut. ``None``: one line.
+    """
+    if width is None or len(text) <= width:
+        return [text]
+    width = max(1, int(width))
+    pieces = re.findall(r"[^_\- ]*[_\- ]?", text)
+    lines: list[str] = []
+    line = ""
+    for piece in (p for p in pieces if p):
+        while len(piece) > width:  # a word longer than a line
+            if line:
+                lines.append(line)
+                line = ""
+            lines.append(piece[:width])
+            piece = piece[width:]
+        if len(line) + len(piece.rstrip()) > width:
+            lines.append(line)
+            line = ""
+        line += piece
+    if line:
+        lines.append(line)
+    return [x.rstrip() for x in lines if x.strip()] or [text[:width]]
 
 
 # ---------------------------------------------------------------------------
@@ -584,6 +680,11 @@ class Scene:
         spans. Light letters, like the labels, in front of them.
     """
 
+    #: Most characters on a label line (``None``: a label's parts unwrapped); see :func:`motive.view.offscreen.fit_labels`.
+    label_chars: int | None = None
+    #: The tallest a label line may be, in body heights (:func:`~motive.view.offscreen.fit_labels` may raise it).
+    label_cap: float = 0.09
+
     def __init__(self, clips: Sequence[Clip], labels: Sequence[str] | None = None, spacing: float | None = None, floor: bool = True,
                  traces: Sequence[str] = (), captions: Sequence[tuple[float, float, str]] = ()):
         if not clips:
@@ -626,6 +727,11 @@ class Scene:
         self.set_time(min(c.start for c in self.clips))
 
     @property
+    def meshes_built(self) -> bool:
+        """Whether the floor and label meshes are made (after that, :attr:`label_chars` and :attr:`label_cap` are fixed)."""
+        return self._static is not None
+
+    @property
     def start(self) -> float:
         return min(c.start for c in self.clips)
 
@@ -650,35 +756,78 @@ class Scene:
         return np.vstack(pts + heads)
 
     def label_lines(self) -> list[list[str]]:
-        """Each label as the lines it is written in: a label ``"class: exemplar"`` takes two lines."""
-        return [[part for part in text.split(": ")] for text in self.labels or []]
+        """Each label as the lines it is written in: a label ``"class: exemplar"`` takes two lines.
+
+        With :attr:`label_chars` set, a line longer than that is wrapped
+        (:func:`wrap_name`) so the letters can be taller in the same width.
+        """
+        return [[line for part in parts for line in part] for parts in self._label_parts()]
+
+    def _label_parts(self) -> list[list[list[str]]]:
+        """Per label, its parts (split at ``": "``), each as its wrapped lines."""
+        return [[wrap_name(part, self.label_chars) for part in text.split(": ")] for text in self.labels or []]
+
+    def label_pixels(self, camera: Any) -> Array:
+        """The height in pixels of every label line seen through ``camera``, ``(L,)`` (empty without labels).
+
+        The distance between the projections of a line's bottom middle and
+        its top (one :attr:`label_height` up the leaning label), so
+        perspective and the lean are both counted.
+        """
+        places = [centre for lines in self.label_places() for centre, _, _ in lines]
+        if not places:
+            return np.zeros(0)
+        bottom = np.asarray(places)
+        top = bottom + [0.0, self.label_height, 0.0]
+        return np.linalg.norm(camera.project(top) - camera.project(bottom), axis=-1)
+
+    def label_boxes(self, camera: Any) -> Array:
+        """Every label line's box in pixels through ``camera``, ``(L, 4)``: left, top, right, bottom."""
+        boxes = []
+        up = np.array([0.0, self.label_height, 0.0])
+        for lines in self.label_places():
+            for centre, width, _ in lines:
+                half = width / 2 * label_right()
+                corners = camera.project(np.array([centre - half, centre + half, centre - half + up, centre + half + up]))
+                boxes.append([*corners.min(0), *corners.max(0)])
+        return np.asarray(boxes, dtype=np.float64).reshape(-1, 4)
 
     def label_places(self) -> list[list[tuple[Array, float, str]]]:
-        """Per clip, each line of its label: the middle of its bottom edge on the floor, its width (metres) and text.
+        """Per clip, each line of its label: the middle of its bottom edge, its width (metres) and text.
 
-        The lines are stacked up the leaning label as on a sign, the first on
-        top; each is at most :meth:`label_width` wide.
+        Labels stand upright over the bodies, above the highest any of them
+        reaches (heads and raised hands), turned to face the default camera
+        (:func:`label_right`), where a wide picture of a row of bodies has
+        room to spare: the lines are stacked as on a sign, the first on top,
+        the last lines of all labels on one level; each is at most
+        :meth:`label_width` wide, so neighbours never overlap.
         """
         if not self.labels:
             return []
         pts = self.points()
-        y = self.floor_height()
         h = max(c.body.height for c in self.clips)
         lh = self.label_height
-        zfront = float(pts[:, 2].max()) + 0.1 * h
+        y = float(pts[:, 1].max()) + 0.06 * h
         out = []
-        for c, b, lines in zip(self.clips, self.bodies, self.label_lines()):
+        for c, b, parts in zip(self.clips, self.bodies, self._label_parts()):
             x = float(np.mean(c.positions[0, :, 0]) + b.offset[0])
-            base = np.array([x, y + 0.005, zfront])
-            out.append([(base + (len(lines) - 1 - k) * 1.2 * lh * label_up(), LABEL_CHAR_WIDTH * lh * max(len(t), 1), t)
-                        for k, t in enumerate(lines)])
+            base = np.array([x, y, float(np.mean(c.positions[0, :, 2]))])
+            # from the bottom line up: 1.2 line heights a line, half a line more between parts (class, exemplar)
+            rises, rise = [], 0.0
+            for part in reversed(parts):
+                for _ in part:
+                    rises.append(rise)
+                    rise += 1.2 * lh
+                rise += 0.5 * lh
+            lines = [t for part in parts for t in part]
+            out.append([(base + [0.0, r, 0.0], LABEL_CHAR_WIDTH * lh * max(len(t), 1), t)
+                        for r, t in zip(reversed(rises), lines)])
         return out
 
     def caption_place(self) -> tuple[Array, list[float]]:
         """Where captions stand, and how big: the middle of their bottom edge on the floor, and each one's line height (metres).
 
-        In front of the labels (or where a label would be), centred under
-        the bodies. Each caption (one per :attr:`caption_texts`) is as large
+        In front of the bodies' feet, centred under them. Each caption (one per :attr:`caption_texts`) is as large
         as a label may be (0.09 body heights) unless it is too long to fit
         the width (1.6 body heights for one body, the row of bodies for
         several); a caption of several classes is one line (``"a, b"``):
@@ -690,8 +839,6 @@ class Scene:
         heights = [float(min(0.09 * h, 0.95 * width / (LABEL_CHAR_WIDTH * max(len(t), 1)))) for t in self.caption_texts]
         x = float(np.mean([np.mean(c.positions[0, :, 0]) + b.offset[0] for c, b in zip(self.clips, self.bodies)]))
         zfront = float(pts[:, 2].max()) + 0.16 * h  # clear of the feet, whose spheres reach past their joints
-        if self.labels:
-            zfront += 1.2 * self.label_height * max(len(lines) for lines in self.label_lines()) + 0.05 * h
         return np.array([x, self.floor_height() + 0.005, zfront]), heights
 
     @property
@@ -701,23 +848,39 @@ class Scene:
 
     @property
     def label_height(self) -> float:
-        """Line height of the labels, metres: one size for all, small enough that neighbours do not run together."""
+        """Line height of the labels, metres: one size for all, small enough that neighbours do not run together.
+
+        At most :attr:`label_cap` body heights, and as tall as the longest line
+        (:meth:`label_lines`) allows in :attr:`label_width`.
+        """
         h = max(c.body.height for c in self.clips)
         longest = max((len(t) for lines in self.label_lines() for t in lines), default=1) or 1
-        return float(min(0.09 * h, self.label_width / (LABEL_CHAR_WIDTH * longest)))
+        return float(min(self.label_cap * h, self.label_width / (LABEL_CHAR_WIDTH * longest)))
 
-    def framing_points(self) -> Array:
-        """What a camera must keep in view: :meth:`points` and the labels' corners, ``(N, 3)``."""
+    def framing_points(self, at: float | None = None) -> Array:
+        """What a camera must keep in view: :meth:`points` and the labels' corners, ``(N, 3)`` metres.
+
+        ``at``: instead of every pose, only the bodies' mesh vertices at
+        ``at`` seconds, where they are then (a still framed on the pose it
+        shows, root travel included: the camera goes where the body is). The
+        scene is left posed at ``at``.
+        """
         extra = []
-        up = self.label_height * label_up()
+        up = np.array([0.0, self.label_height, 0.0])
         for lines in self.label_places():
             for centre, width, _ in lines:
-                extra += [centre - [width / 2, 0, 0], centre + [width / 2, 0, 0], centre + up]
+                half = width / 2 * label_right()
+                extra += [centre - half, centre + half, centre - half + up, centre + half + up]
         if self.caption_texts:
             centre, heights = self.caption_place()
             half = max(LABEL_CHAR_WIDTH * lh * len(t) for t, lh in zip(self.caption_texts, heights)) / 2
             extra += [centre - [half, 0, 0], centre + [half, 0, 0], centre + max(heights) * label_up()]
-        return np.vstack([self.points()] + ([np.asarray(extra)] if extra else []))
+        if at is None:
+            body = self.points()
+        else:
+            self.set_time(at)
+            body = np.vstack([b.vertices for b in self.bodies])
+        return np.vstack([body] + ([np.asarray(extra)] if extra else []))
 
     def set_time(self, t: float) -> None:
         """Pose every body at time ``t`` seconds (clips hold their last pose)."""
@@ -775,7 +938,8 @@ class Scene:
                 pad = 0.4 * h
                 out.append(floor_geometry((lo[0] - pad, hi[0] + pad), (lo[2] - pad, hi[2] + pad), y, tile=0.2 * h))
             for lines in self.label_places():
-                out += [label_geometry(text, centre, height=self.label_height) for centre, _, text in lines]
+                out += [label_geometry(text, centre, height=self.label_height, colour=LABEL_COLOUR, tilt=0.0, yaw=label_yaw())
+                        for centre, _, text in lines]
             for c, b in zip(self.clips, self.bodies):
                 for j in self.traces:
                     colour = 0.6 * _side_colour(side_of(j))

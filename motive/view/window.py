@@ -193,8 +193,11 @@ def play(
 
     Parameters
     ----------
-    clips : Clip, Trajectory, or a sequence of them
-        Shown left to right in the image; they share one clock.
+    clips : Clip, Trajectory, a sequence of them, or a Scene
+        Shown left to right in the image; they share one clock. A
+        :class:`~motive.view.scene.Scene` built beforehand (see
+        :func:`motive.commands.view.view_scene`) is shown as it is, and
+        ``labels`` and ``captions`` are then its own.
     labels : sequence of str, optional
         One per clip, written on the floor.
     speed : float
@@ -234,7 +237,7 @@ def play(
     if problem:
         raise NoDisplay(f"{problem}: use 'motive render' to render to an image file instead")
     o3d = open3d()
-    scene = Scene(_as_clips(clips), labels=labels, captions=captions)
+    scene = clips if isinstance(clips, Scene) else Scene(_as_clips(clips), labels=labels, captions=captions)
     vis = o3d.visualization.VisualizerWithKeyCallback()
     state = {"stop": None}
     clock = Clock(scene.start, scene.end, speed=speed, loop=loop)
@@ -258,6 +261,7 @@ def play(
             nonlocal scene, clock
             vis.clear_geometries()
             scene = new
+            default_camera(scene, int(size[0]), int(size[1]))  # labels sized for the window before their meshes are made
             for g in scene.geometries():
                 vis.add_geometry(g)
             reset_camera()
@@ -268,6 +272,7 @@ def play(
             w, h = p.intrinsic.width, p.intrinsic.height
             apply_camera(vis, default_camera(scene, w or int(size[0]), h or int(size[1])))
 
+        default_camera(scene, int(size[0]), int(size[1]))  # labels sized for the window before their meshes are made
         for g in scene.geometries():
             vis.add_geometry(g)
         reset_camera()

@@ -1,0 +1,7 @@
+"""``python -m motive ...``: the ``motive`` command (:func:`motive.cli.main`)."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())
