@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import rotation as R
-from ._text import brief
+from ._text import brief, plural
 
 __all__ = [
     "BodyError",
@@ -305,7 +305,7 @@ class Body:
         lims = dict(limits or {})
         unknown = sorted(j for j in lims if j not in index)
         if unknown:
-            raise BodyError(f"body {name!r}: limits for joint(s) {unknown} it does not have")
+            raise BodyError(f"body {name!r}: limits for {plural('joint', len(unknown))} {unknown} it does not have")
         for j, l in lims.items():
             if not isinstance(l, JointLimits):
                 raise BodyError(f"body {name!r}: limits of {j!r} must be JointLimits, got {l!r}")
@@ -456,7 +456,7 @@ class Body:
         missing = [n for n in names if n not in self._index]
         if missing:
             raise BodyError(
-                f"{what} uses joint(s) {', '.join(repr(m) for m in missing)} that body {self.name!r} lacks; "
+                f"{what} uses {plural('joint', len(missing))} {', '.join(repr(m) for m in missing)} that body {self.name!r} lacks; "
                 f"its joints are {', '.join(self._joints)}"
             )
 

@@ -196,6 +196,7 @@ def needs_subcommand(parser: argparse.ArgumentParser, noun: str) -> Any:
         print(f"{parser.prog}: name {noun}; '{parser.prog} --help' lists them", file=sys.stderr)
         return 2
 
+    run.groups_commands = True  # type: ignore[attr-defined]  # (motive --db X db: the missing action is the error)
     return run
 
 
@@ -325,6 +326,8 @@ def _apply_db_defaults(parser: argparse.ArgumentParser, args: argparse.Namespace
     takes_db = hasattr(args, "db")
     if given is not None:
         if not takes_db:
+            if getattr(getattr(args, "func", None), "groups_commands", False):
+                return  # (motive --db X db: naming no action is the error, which the command prints)
             parser.error(f"--db: 'motive {getattr(args, 'command', None) or ''}' reads no library database")
         if args.db is None:
             args.db = given

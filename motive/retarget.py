@@ -21,6 +21,7 @@ from typing import Mapping
 import numpy as np
 
 from . import rotation as R
+from ._text import plural
 from .body import Body, Pose
 from .kinematics import segment_direction
 from .movement import Choice, Free, MovementError, SimpleMovement, Step, SuperMovement
@@ -114,9 +115,9 @@ def retarget(
     if missing or absent:
         parts = []
         if missing:
-            parts.append(f"joint(s) {', '.join(missing)} have no counterpart on body {target.name!r}")
+            parts.append(f"{plural('joint', len(missing))} {', '.join(missing)} {'has' if len(missing) == 1 else 'have'} no counterpart on body {target.name!r}")
         if absent:
-            parts.append(f"mapped joint(s) {', '.join(absent)} are not on body {target.name!r}")
+            parts.append(f"mapped {plural('joint', len(absent))} {', '.join(absent)} {'is' if len(absent) == 1 else 'are'} not on body {target.name!r}")
         raise MovementError("retarget: " + "; ".join(parts) + "; give a mapping for them")
     source.check_joints(list(mapping), what="retarget mapping")
     align = rest_alignment(source, target, mapping)

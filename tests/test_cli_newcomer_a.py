@@ -53,12 +53,15 @@ def test_issue22_global_db_after_wins_over_before(capsys, tmp_path, library):
     assert rc == 0 and "salute" in out, err
 
 
-def test_issue22_global_db_for_command_without_db_is_usage_error(capsys, tmp_path):
-    # every command that runs takes --db now (repl too: its library follows the rule); a group of commands does not
-    with pytest.raises(SystemExit) as e:
-        main(["--db", str(tmp_path / "x.db"), "batch"])
-    assert e.value.code == 2
-    assert "reads no library database" in one_error_line(capsys.readouterr().err)
+def test_issue22_global_db_for_a_group_names_the_missing_action(capsys, tmp_path):
+    # every command that runs takes --db now (repl too: its library follows the rule); a group of commands
+    # (db, batch) runs nothing, and what is missing is the action, whose own --db would be taken
+    for group in ("batch", "db"):
+        rc = main(["--db", str(tmp_path / "x.db"), group])
+        assert rc == 2
+        err = capsys.readouterr().err
+        assert f"motive {group}: name a" in err and "reads no library database" not in err, err
+        assert not (tmp_path / "x.db").exists()
 
 
 # 2. $MOTIVE_DB naming a missing database

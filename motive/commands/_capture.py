@@ -23,6 +23,8 @@ __all__ = ["add_capture_arguments", "capture_error", "capture_kind", "rate_of", 
 def capture_kind(path: Path | str) -> str | None:
     """``"bvh"``, ``"keypoints"`` or ``None`` (not a capture): the one place a command tells a capture by suffix and
     content (:func:`motive.mocap.keypoints.keypoint_kind`)."""
+    if not Path(path).suffix:  # a name such as ``salute``: no capture format is without a suffix, and
+        return None            # motive.mocap (62 ms of the start-up) need not be imported to say so
     from ..mocap.keypoints import keypoint_kind  # noqa: PLC0415
 
     return keypoint_kind(path)

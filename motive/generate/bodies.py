@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from typing import Mapping
 
+from .._text import plural
 from ..body import Body, Limb, Segment, default_body
 
 __all__ = ["BODY_NAMES", "PROPORTIONS", "body_named", "bodies", "proportioned"]
@@ -58,7 +59,7 @@ def proportioned(factors: Mapping[str, float], name: str) -> Body:
     """
     unknown = set(factors) - {"torso", "head", "clavicle", "upper_arm", "forearm", "hand", "leg"}
     if unknown:
-        raise ValueError(f"proportioned: unknown part(s) {sorted(unknown)}")
+        raise ValueError(f"proportioned: unknown {plural('part', len(unknown))} {sorted(unknown)}")
     base = default_body()
     limbs = [Limb(tuple(Segment(s.heavy, s.light, s.length * float(factors.get(_part(s), 1.0)), s.direction)
                         for s in limb.segments), limb.name) for limb in base.limbs]

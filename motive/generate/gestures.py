@@ -43,6 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import rotation as R
+from .._text import plural
 from ..body import Body, Pose
 from ..movement import SuperMovement
 from .arms import (arm_for_height, arm_lengths, arm_pose, arm_to_point, direction, leg_pose, midline_out, palm_twist,
@@ -172,7 +173,7 @@ def draw_params(label: str, rng: np.random.Generator, **fixed: Any) -> dict:
                                                               str(rng.choice(("right", "left"), p=(0.7, 0.3)))))
     unknown = set(fixed) - set(p) - {"height", "joint", "joint2", "second", "phase", "cycles", "side", "seconds"}
     if unknown:
-        raise KeyError(f"{label}: unknown parameter(s) {sorted(unknown)}")
+        raise KeyError(f"{label}: unknown {plural('parameter', len(unknown))} {sorted(unknown)}")
     p.update(fixed)
     if "height" in p and p["height"] not in HEIGHTS:
         raise ValueError(f"{label}: height must be one of {HEIGHTS}, got {p['height']!r}")

@@ -30,6 +30,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
+from .._text import plural
 from ..movement import FREE, MAX_CHOICE_MEMBERS, Choice, Free, Range
 from ..timing import LINEAR, Ease, InterpFn, interp, interp_from_dict
 from .errors import brief
@@ -203,7 +204,7 @@ def parse_path(v: Any):
     if v["kind"] == "cone":
         unknown = set(v) - {"kind", "half_angle", "tilt", "turns", "twist"}
         if unknown:
-            raise ValueError(f"unknown key(s) {sorted(unknown)} in a cone path; it has half_angle, tilt, turns, twist")
+            raise ValueError(f"unknown {plural('key', len(unknown))} {sorted(unknown)} in a cone path; it has half_angle, tilt, turns, twist")
         if "half_angle" not in v:
             raise ValueError("a cone path needs half_angle")
         return Cone(
@@ -214,7 +215,7 @@ def parse_path(v: Any):
         )
     unknown = set(v) - {"kind", "orientations"}
     if unknown:
-        raise ValueError(f"unknown key(s) {sorted(unknown)} in a waypoints path; it has orientations")
+        raise ValueError(f"unknown {plural('key', len(unknown))} {sorted(unknown)} in a waypoints path; it has orientations")
     ors = v.get("orientations")
     if not isinstance(ors, list) or not ors:
         raise ValueError("a waypoints path needs orientations = [{angle = ..., axis = ...}, ...]")

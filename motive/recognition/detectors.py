@@ -92,6 +92,7 @@ from numpy.typing import NDArray
 from .criteria import AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear, Relation, SegmentDirection, _vec, \
     StatePlan, criterion_from_dict, run_bounds
 from .features import Features, ahead
+from .peaks import find_peaks
 from ..resources import GRAMMAR_DIR
 
 __all__ = ["Detector", "DetectorSet", "Event", "load_detectors", "detect", "detect_many", "per_sample", "DETECTORS_FILE"]
@@ -703,19 +704,6 @@ def _smooth(x: Array, width: int) -> Array:
     return np.convolve(xp, k, mode="valid")
 
 
-_FIND_PEAKS: Any = None
-
-
-def _find_peaks() -> Any:
-    """``scipy.signal.find_peaks``, imported on first use (scipy.signal takes a while to import)."""
-    global _FIND_PEAKS
-    if _FIND_PEAKS is None:
-        from scipy.signal import find_peaks  # noqa: PLC0415
-
-        _FIND_PEAKS = find_peaks
-    return _FIND_PEAKS
-
-
 def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int64]:
     """Indices of alternating extrema of ``s`` with prominence at least ``hyst``.
 
@@ -726,9 +714,8 @@ def _turning_points(s: Array, hyst: float, ends: bool = False) -> NDArray[np.int
     if s.size < 3 or hyst <= 0 or float(s.max()) - float(s.min()) < hyst:
         # (no extremum is more prominent than the signal's range, and the ends need that range too)
         return np.zeros(0, dtype=np.int64)
-    find_peaks = _find_peaks()
-    hi, _ = find_peaks(s, prominence=hyst)
-    lo, _ = find_peaks(-s, prominence=hyst)
+    hi = find_peaks(s, hyst)
+    lo = find_peaks(-s, hyst)
     idx = np.concatenate([hi, lo])
     kind = np.concatenate([np.ones(hi.size, np.int8), -np.ones(lo.size, np.int8)])
     order = np.argsort(idx, kind="stable")
