@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import rotation as R
-from ._text import brief
+from ._text import brief, plural
 from .timing import LINEAR, Ease, InterpFn, interp_from_dict
 
 __all__ = [
@@ -454,7 +454,7 @@ class SimpleMovement:
         path_keys = {"half_angle", "tilt", "turns"}
         unknown = set(values) - {"angle", "axis", "interp", "duration", "path"} - path_keys
         if unknown:
-            raise MovementError(f"close: unknown attribute(s) {sorted(unknown)}; expected angle, axis, interp, duration, path")
+            raise MovementError(f"close: unknown {plural('attribute', len(unknown))} {sorted(unknown)}; expected angle, axis, interp, duration, path")
         new: dict[str, Any] = {}
         path_values = {k: values.pop(k) for k in list(values) if k in path_keys}
         if path_values:
@@ -660,7 +660,7 @@ class SuperMovement:
         names = [j for j, _ in tracks]
         dup = sorted({j for j in names if names.count(j) > 1})
         if dup:
-            raise MovementError(f"super movement: joint(s) {dup} appear twice; give each joint one sequence")
+            raise MovementError(f"super movement: {plural('joint', len(dup))} {dup} {'appears' if len(dup) == 1 else 'appear'} twice; give each joint one sequence")
         object.__setattr__(self, "tracks", tracks)
 
     # -- access ---------------------------------------------------------------

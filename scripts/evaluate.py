@@ -1005,7 +1005,9 @@ def main(argv: list[str] | None = None) -> int:
         for x in lines:
             print(f"  {x}", file=out)
         if worse:
-            print(f"worse on {len(worse)} dataset(s): {', '.join(worse)}", file=out)
+            from motive._text import count_of
+
+            print(f"worse on {count_of(len(worse), 'dataset')}: {', '.join(worse)}", file=out)
     return 0
 
 

@@ -53,6 +53,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._lazy import Lazy
+from .._text import plural
 from .. import rotation as R
 from .features import Features, twist_angle
 
@@ -1033,7 +1034,7 @@ def criterion_from_dict(data: Mapping[str, Any]) -> Criterion:
     names = {f.name for f in fields(cls)}
     extra = sorted(set(data) - names - {"kind"})
     if extra:
-        raise ValueError(f"{kind}: unknown key(s) {', '.join(extra)}; it takes {', '.join(sorted(names))}")
+        raise ValueError(f"{kind}: unknown {plural('key', len(extra))} {', '.join(extra)}; it takes {', '.join(sorted(names))}")
     kw = {k: v for k, v in data.items() if k != "kind"}
     if kind in ("all", "any"):
         kw["of"] = tuple(criterion_from_dict(c) for c in kw.get("of", ()))

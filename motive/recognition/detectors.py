@@ -93,6 +93,7 @@ from .criteria import AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear,
     StatePlan, criterion_from_dict, run_bounds
 from .features import Features, ahead
 from .peaks import find_peaks
+from .._text import plural
 from ..resources import GRAMMAR_DIR
 
 __all__ = ["Detector", "DetectorSet", "Event", "load_detectors", "detect", "detect_many", "per_sample", "DETECTORS_FILE"]
@@ -263,6 +264,11 @@ def _inline(v: Any, raw: Mapping[str, Mapping], where: str, depth: int = 0) -> A
 
 
 def _criterion_joints(c: Any) -> set[str]:
+    """The joints of the pose ``c`` describes, which must come to rest when it is ``still`` and whose speed times
+    its onsets. A ``not`` clause describes what is absent (the other arm not also out), so its joints are not
+    part of the pose: a hand held out to guide is held while the other arm moves."""
+    if isinstance(c, Not):
+        return set()
     out: set[str] = set()
     for k in ("joint", "a", "b"):
         x = getattr(c, k, None)
@@ -333,7 +339,7 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
              "min_travel", "minus", "relative_to", "rival", "rival_everywhere", "quadrature", "rhythm", "still"}
     extra = sorted(set(d) - known)
     if extra:
-        raise ValueError(f"{where}: unknown key(s) {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
+        raise ValueError(f"{where}: unknown {plural('key', len(extra))} {', '.join(extra)}; a detector takes {', '.join(sorted(known))}")
     only = {"still": "state", "quadrature": "swing", "rhythm": "swing", "relative_to": "swing", "minus": "swing",
             "rival": "swing", "rival_everywhere": "swing"}
     wrong = sorted(k for k, kd in only.items() if k in d and kind != kd)
