@@ -42,3 +42,34 @@ def test_a_one_handed_guide_in_an_untrimmed_recording_is_still_found(label: str)
     g = _first(label)
     assert label in _classes(g.trajectory(60.0))
     assert label in _classes(_untrimmed(g, "t"))
+
+
+# -- a bow bends forward: a trunk that leans to the side more than it dips is balancing, not bowing ----------
+
+def _spine(axis: tuple[float, float, float], deg: float):
+    """The spine turned ``deg`` about ``axis`` (the body's frame: x to the left, z ahead) and back."""
+    from motive.notation import read_text
+
+    a = list(axis)
+    b = [-v for v in axis]
+    doc = read_text(f'''
+[movement.m]
+spine = [
+  {{angle = "{deg}deg", axis = {a}, interp = "ease_in_out", duration = 0.8}},
+  {{delay = 0.4, angle = "{deg}deg", axis = {b}, interp = "ease_in_out", duration = 0.8}},
+]
+''')
+    return doc.movements[0].movement
+
+
+def _has_bow(m) -> bool:
+    return "bow" in {n.split(" ")[0] for n in classify(m, explain=False).names}
+
+
+@pytest.mark.parametrize("deg", [25, 40])
+def test_a_forward_dip_is_a_bow_and_a_side_lean_is_not(deg: float) -> None:
+    assert _has_bow(_spine((1.0, 0.0, 0.0), deg))
+    # leaning to the side with the trunk also tipping forward by about half as much (a side kick, a golf swing)
+    assert not _has_bow(_spine((0.5, 0.0, 0.87), deg))
+    # a bow with a little sideways lean in it is still a bow
+    assert _has_bow(_spine((0.95, 0.0, 0.32), deg))
