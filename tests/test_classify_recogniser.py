@@ -136,6 +136,11 @@ def test_detectors_are_defined_once_and_expand_by_side(tmp_path: Path):
     bad.write_text('[detector.z]\nwhen = {ref = "nothing"}\n')
     with pytest.raises(ValueError, match="ref 'nothing' names no state detector"):
         load_detectors(bad)
+    # a held pose needs joints to come to rest: a not clause's do not count (what is absent is not held)
+    bad.write_text('[detector.w]\nstill = 0.2\nwhen = {kind = "not", of = {kind = "relation", a = "right_wrist", '
+                   'b = "neck", along = "y", min = 0.1}}\n')
+    with pytest.raises(ValueError, match="detector.w: still needs a pose whose joints come to rest"):
+        load_detectors(bad)
 
 
 def _swings(rec: Recogniser, mv) -> list:

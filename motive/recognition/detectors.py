@@ -69,7 +69,8 @@ its events are the grammar's terminals. Two kinds:
 
 Sided detectors (``sided = true``) are written once with ``{side}`` (and
 ``{other}``, ``{out}`` = the axis pointing away from the body on that side:
-``-x`` right, ``x`` left) and expand to ``right_NAME`` and ``left_NAME``.
+``-x`` right, ``x`` left, and ``{in}``, the other one, towards the midline and so
+the other side's ``{out}``) and expand to ``right_NAME`` and ``left_NAME``.
 A condition may include another state detector with ``{ref = "NAME"}``.
 
 Every formula runs on arrays over all samples (numpy, no per-sample Python
@@ -360,7 +361,11 @@ def _detector(name: str, d: Mapping[str, Any], raw: Mapping[str, Mapping], where
         still = d.get("still", 0.0)
         if isinstance(still, bool) or not isinstance(still, (int, float)) or not (math.isfinite(still) and still >= 0):
             raise ValueError(f"{where}: still must be a speed >= 0 (body heights per second), got {still!r}")
-        return Detector(name, "state", desc, crit, ms, joints=tuple(sorted(_criterion_joints(crit))), still=float(still))
+        joints = tuple(sorted(_criterion_joints(crit)))
+        if still > 0 and not joints:
+            raise ValueError(f"{where}: still needs a pose whose joints come to rest; its condition names none "
+                             "outside a not clause")
+        return Detector(name, "state", desc, crit, ms, joints=joints, still=float(still))
     if kind == "swing":
         seg = d.get("segment")
         if not (isinstance(seg, list) and len(seg) == 2 and all(isinstance(s, str) for s in seg)):

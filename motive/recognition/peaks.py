@@ -2,10 +2,11 @@
 
 This is :func:`scipy.signal.find_peaks` with only its ``prominence`` argument
 (the same peaks, the same order), written here because ``import scipy.signal``
-costs more than half a second -- it pulls in ``scipy.stats``, ``scipy.interpolate``
-and ``scipy.ndimage`` -- which was 40% of ``motive classify salute``'s wall
-time, for one function. ``tests/test_recognition_peaks.py`` checks it against
-scipy's on random signals with plateaus and ties.
+pulls in ``scipy.stats``, ``scipy.interpolate`` and ``scipy.ndimage``: about a
+third of ``motive classify salute``'s CPU time (``scripts/bench_startup.py
+--cpu``), for one function. ``tests/test_recognition_peaks.py`` checks it
+against scipy's on random signals with plateaus, ties and NaNs (a NaN is a
+wall, as in scipy: no comparison with it holds).
 
 The definitions are scipy's:
 
@@ -70,7 +71,7 @@ def _range_min(lo: list[Array], a: NDArray[np.int64], b: NDArray[np.int64]) -> A
 
 #: Above this many peak-sample pairs, :func:`prominences` searches by sparse tables; at or below it, by one
 #: ``(P, T)`` comparison, which is fewer numpy calls -- the common case, a stretch of a few hundred samples.
-BROADCAST_CELLS = 1 << 16
+BROADCAST_CELLS = 1 << 14
 
 
 def prominences(x: Array, peaks: NDArray[np.int64]) -> Array:
@@ -90,7 +91,7 @@ def _prominences_broadcast(x: Array, peaks: NDArray[np.int64]) -> Array:
     v = x[peaks]
     j = np.arange(x.size)
     p = peaks[:, None]
-    higher = x > v[:, None]                                            # (P, T)
+    higher = ~(x <= v[:, None])                                        # (P, T); a NaN stops a search too
     left = np.where(higher & (j < p), j, -1).max(axis=1)               # nearest higher sample on each side
     right = np.where(higher & (j > p), j, x.size).min(axis=1)          # (-1 and T: none, the signal's end)
     inside = (j > left[:, None]) & (j < right[:, None])
