@@ -888,7 +888,7 @@ def compare(before: dict[str, dict], now: dict[str, dict]) -> tuple[list[str], l
 
 def run(desc: Description, items: list[dict], workers: int, pool=None, setup: float = 0.0) -> tuple[dict, list[dict]]:  # noqa: ANN001
     """Classify (and, for recordings, spot in) the items; the report and the clip rows."""
-    from tqdm import tqdm
+    from motive._progress import progress_bar
 
     if pool is None and _CLASSIFIER is None:
         _init_worker()
@@ -898,7 +898,7 @@ def run(desc: Description, items: list[dict], workers: int, pool=None, setup: fl
     if desc.labels_from == "segments":
         jobs = [(it["path"], it["listed"], reader, desc.candidates, desc.labels["frame_rate"]) for it in items]
         recordings = []
-        with tqdm(total=len(jobs), desc=desc.name, unit="recording", disable=None, file=sys.stderr) as bar:
+        with progress_bar(total=len(jobs), desc=desc.name, unit="recording", leave=True) as bar:
             for got in (pool.imap(spot_recording, jobs) if pool else map(spot_recording, jobs)):
                 recordings.append(got)
                 bar.update(1)
@@ -910,7 +910,7 @@ def run(desc: Description, items: list[dict], workers: int, pool=None, setup: fl
         by_path: dict[str, dict] = {}
         paths = [r["path"] for r in items]
         jobs = [(paths[k:k + BATCH], reader, desc.candidates) for k in range(0, len(paths), BATCH)]
-        with tqdm(total=len(items), desc=desc.name, unit="clip", disable=None, file=sys.stderr) as bar:
+        with progress_bar(total=len(items), desc=desc.name, unit="clip", leave=True) as bar:
             for job, got in zip(jobs, pool.imap(_clip_batch, jobs) if pool else map(_clip_batch, jobs)):
                 for p, res in zip(job[0], got):
                     by_path[p] = res

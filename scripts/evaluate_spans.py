@@ -204,17 +204,17 @@ def main(argv: list[str] | None = None) -> int:
     if a.workers < 1 or a.recordings < 1 or not a.minutes > 0 or not a.tolerance > 0:
         raise SystemExit("evaluate_spans: --workers and --recordings must be >= 1, --minutes and --tolerance > 0")
     _MINUTES = a.minutes
-    from tqdm import tqdm
+    from motive._progress import progress_bar
 
     t0 = time.perf_counter()
     seeds = list(range(a.recordings))
     if a.workers == 1:
-        rows = [run_one(s) for s in tqdm(seeds, desc="recordings", unit="rec", disable=None, file=sys.stderr)]
+        rows = [run_one(s) for s in progress_bar(seeds, desc="recordings", unit="rec", leave=True)]
     else:
         ctx = get_context("fork") if sys.platform.startswith("linux") else get_context()
         with ctx.Pool(a.workers) as pool:
-            rows = list(tqdm(pool.imap(run_one, seeds), total=len(seeds), desc="recordings", unit="rec",
-                             disable=None, file=sys.stderr))
+            rows = list(progress_bar(pool.imap(run_one, seeds), total=len(seeds), desc="recordings", unit="rec",
+                                     leave=True))
     wall = time.perf_counter() - t0
     rep = report(rows, a.tolerance, wall, a.workers)
     if a.jsonl:

@@ -210,19 +210,19 @@ def main(argv: list[str] | None = None) -> int:
         if bad:
             raise SystemExit(f"evaluate_styles: unknown label(s) {bad}; expected some of {', '.join(LABELS)}")
         specs = [s for s in specs if s.label in keep]
-    from tqdm import tqdm
+    from motive._progress import progress_bar
 
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     t0 = time.perf_counter()
     rows: list[dict] = []
     if a.workers == 1:
-        for s in tqdm(specs, desc="movements", unit="mv", disable=None, file=sys.stderr):
+        for s in progress_bar(specs, desc="movements", unit="mv", leave=True):
             rows.append(run_one(s))
     else:
         ctx = get_context("fork") if sys.platform.startswith("linux") else get_context()
         with ctx.Pool(a.workers) as pool:
-            for r in tqdm(pool.imap_unordered(run_one, specs, chunksize=8), total=len(specs), desc="movements",
-                          unit="mv", disable=None, file=sys.stderr):
+            for r in progress_bar(pool.imap_unordered(run_one, specs, chunksize=8), total=len(specs), desc="movements",
+                                  unit="mv", leave=True):
                 rows.append(r)
     wall = time.perf_counter() - t0
     rows.sort(key=lambda r: (LABELS.index(r["label"]), r["index"]))

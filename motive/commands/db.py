@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 from .._text import count_of, plural
 from ..cli import CommandError, emit, needs_subcommand
@@ -65,9 +64,9 @@ def run_load(args: argparse.Namespace) -> int:
 
     def on_count(n: int) -> None:
         if n > PROGRESS_THRESHOLD:
-            from tqdm import tqdm
+            from .._progress import progress_bar
 
-            bar["bar"] = tqdm(total=n, unit="entry", file=sys.stderr, disable=not sys.stderr.isatty(), desc="loading")
+            bar["bar"] = progress_bar(total=n, unit="entry", desc="loading", leave=True)
 
     def on_progress(n: int) -> None:
         if bar["bar"] is not None:

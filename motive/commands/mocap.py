@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -76,7 +75,7 @@ def _import_keypoints(f: Path, args: argparse.Namespace, notes: dict) -> Any:
 
 
 def run_import(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
+    from .._progress import progress_bar
 
     from ..mocap import BVHError, capture_from_bvh
 
@@ -94,8 +93,8 @@ def run_import(args: argparse.Namespace) -> int:
             raise CommandError(f"import --store: {exc}") from None
     names = _names(files, args.name)
     captures = []
-    bar = tqdm(list(zip(files, names)), desc="import", unit="file", file=sys.stderr,
-               disable=len(files) < 2 or not sys.stderr.isatty())
+    bar = progress_bar(list(zip(files, names)), desc="import", unit="file", leave=True,
+                       progress=None if len(files) >= 2 else False)
     notes: dict[Path, list[str]] = {}
     for f, n in bar:
         if capture_kind(f) == "keypoints":  # 3D keypoints: --skeleton and --rate; a dropped-frames note is a warning
