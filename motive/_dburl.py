@@ -10,7 +10,10 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-__all__ = ["default_url", "resolve_url", "default_missing"]
+__all__ = ["default_url", "resolve_url", "default_missing", "CREATE_HINT"]
+
+#: How to make a library database where none is, ending every "no motive library at ..." message.
+CREATE_HINT = "create it with the shipped library (`motive db load --shipped`) or empty (`motive db init`)"
 
 
 def default_url() -> str:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from .._dburl import CREATE_HINT
 from .._text import count_of, plural
 from ..cli import CommandError, emit, needs_subcommand
 from ._dbopts import PROGRESS_THRESHOLD, db_options, open_library
@@ -136,8 +137,7 @@ def run_upgrade(args: argparse.Namespace) -> int:
         f = Path(url.split("///", 1)[1])
         location = str(f)
         if not f.exists():
-            raise CommandError(f"no motive library at {f}; create it with the shipped library (`motive db load --shipped`) "
-                               "or empty (`motive db init`)")
+            raise CommandError(f"no motive library at {f}; {CREATE_HINT}")
     else:
         from sqlalchemy.engine import make_url
 

@@ -24,6 +24,7 @@ from sqlalchemy import Select, and_, delete, exists, func, insert, or_, select
 from sqlalchemy.engine import make_url
 from sqlalchemy.orm import Session
 
+from .._dburl import CREATE_HINT
 from ..movement import Choice, Free, Range, SimpleMovement, SuperMovement
 from ..notation.entries import KINDS, BodyEntry, Document, Entry, MovementClass, MovementEntry, PoseEntry, entry_from_dict
 from ..notation.errors import NotationError, Problem
@@ -254,16 +255,14 @@ class Library:
         if u.get_backend_name() == "sqlite" and u.database and u.database != ":memory:":
             self._sqlite_file = Path(u.database).expanduser()
             if not create and not self._sqlite_file.exists():
-                raise NotInitialisedError(f"no motive library at {self._sqlite_file}; create it with the shipped "
-                                          "library (`motive db load --shipped`) or empty (`motive db init`)")
+                raise NotInitialisedError(f"no motive library at {self._sqlite_file}; {CREATE_HINT}")
             if self._sqlite_file.is_dir():
                 raise NotInitialisedError(f"{self._sqlite_file} is a folder, not a database file; give a library database "
                                           f"file with --db (e.g. --db {self._sqlite_file / 'library.db'})")
             if readonly and self._sqlite_file.exists() and not self._sqlite_file.is_file():
                 raise NotInitialisedError(f"{self._sqlite_file} is not a file; give the library database file with --db")
             if readonly and self._sqlite_file.stat().st_size == 0:
-                raise NotInitialisedError(f"{self._sqlite_file} is empty, not a motive library; create it with the "
-                                          "shipped library (`motive db load --shipped`) or empty (`motive db init`)")
+                raise NotInitialisedError(f"{self._sqlite_file} is empty, not a motive library; {CREATE_HINT}")
         self.engine = make_engine(self.url, readonly=readonly)
         self._writer = writer(self.engine)
         try:
@@ -337,8 +336,7 @@ class Library:
             state = read_state(conn)
         if state.empty:
             if not create:
-                raise NotInitialisedError(f"no motive library at {self.location}; create it with the shipped library "
-                                          "(`motive db load --shipped`) or empty (`motive db init`)")
+                raise NotInitialisedError(f"no motive library at {self.location}; {CREATE_HINT}")
             with self._writer.begin() as conn:  # one transaction under the write lock; a second creator waits and finds the tables
                 state = read_state(conn)
                 if state.empty:

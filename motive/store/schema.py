@@ -20,6 +20,7 @@ from pathlib import Path
 
 from sqlalchemy import Connection, inspect, insert, select, text
 
+from .._dburl import CREATE_HINT
 from .engine import make_engine, writer
 from .models import SCHEMA_VERSION, Base, MetaRow
 
@@ -134,8 +135,7 @@ def upgrade(url: str, location: str | None = None) -> tuple[int, int]:
         with writer(engine).begin() as conn:  # the write lock: one upgrader at a time, loads wait
             state = read_state(conn)
             if state.empty:
-                raise SchemaError(f"no motive library at {location}; create it with the shipped library "
-                                  "(`motive db load --shipped`) or empty (`motive db init`)")
+                raise SchemaError(f"no motive library at {location}; {CREATE_HINT}")
             try:
                 check_state(state, location)
                 return SCHEMA_VERSION, SCHEMA_VERSION  # already current
