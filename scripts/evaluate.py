@@ -69,6 +69,12 @@ from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from _recognise import predicted as top  # noqa: E402  (the top-ranked candidate, as every evaluation script reads it)
+
+from motive._text import count_of, plural  # noqa: E402
+
 GESTURES = ("raise_right_hand", "raise_left_hand", "raise_both_hands", "wave_right_hand", "wave_left_hand", "wave_both_hands")
 LABELS = GESTURES + ("none",)
 #: Clips a worker reads and classifies together.
@@ -374,7 +380,7 @@ def read_items(desc: Description, root: Path) -> list[dict]:
             need = {desc.labels["file_column"], desc.labels["column"]}
             missing = need - set(reader.fieldnames or [])
             if missing:
-                raise SystemExit(f"evaluate: {path}:1: missing column(s) {', '.join(sorted(missing))}; found {reader.fieldnames}")
+                raise SystemExit(f"evaluate: {path}:1: missing {plural('column', len(missing))} {', '.join(sorted(missing))}; found {reader.fieldnames}")
             given = desc.labels.get("by")
             if given is not None and given not in (reader.fieldnames or []):
                 from motive._text import did_you_mean
@@ -425,7 +431,7 @@ def read_labels(folder: Path) -> list[dict]:
         reader = csv.DictReader(fh)
         missing = {"file", "label"} - set(reader.fieldnames or [])
         if missing:
-            raise SystemExit(f"evaluate: {path}:1: missing column(s) {', '.join(sorted(missing))}; found {reader.fieldnames}")
+            raise SystemExit(f"evaluate: {path}:1: missing {plural('column', len(missing))} {', '.join(sorted(missing))}; found {reader.fieldnames}")
         for line, row in enumerate(reader, start=2):
             if row["label"] not in LABELS:
                 raise SystemExit(f"evaluate: {path}:{line}: unknown label {row['label']!r}; expected one of {', '.join(LABELS)}")
@@ -453,11 +459,6 @@ def _init_worker() -> None:
     from motive.recognition import default_recogniser
 
     _CLASSIFIER = default_recogniser()
-
-
-def top(ranked: list[str], candidates: tuple[str, ...]) -> str:
-    """The top-ranked name of ``ranked`` among ``candidates`` (adverbs after a space dropped), else ``none``."""
-    return next((n.split(" ")[0] for n in ranked if n.split(" ")[0] in candidates), "none")
 
 
 def _row(path: str, ranked: list[str], frames: int | None, read: float, classify: float, error: str | None,
@@ -702,9 +703,8 @@ def report(rows: list[dict], wall: float, workers: int, setup: float = 0.0, desc
         cs = tuple(k.split("|"))
         tp = sum(1 for r, good in zip(rows, ok) if desc.target(r["label"]) == k and good)
         predicted = sum(1 for r in rows if r["predicted"] in cs)
-        right = sum(1 for r, good in zip(rows, ok) if r["predicted"] in cs and good and desc.target(r["label"]) == k)
         actual = sum(1 for r in rows if desc.target(r["label"]) == k)
-        per_class[k] = {"precision": right / predicted if predicted else None, "recall": tp / actual if actual else None,
+        per_class[k] = {"precision": tp / predicted if predicted else None, "recall": tp / actual if actual else None,
                         "support": actual}
     groups_by: dict[str, list[bool]] = defaultdict(list)
     for r, good in zip(rows, ok):
@@ -1005,8 +1005,6 @@ def main(argv: list[str] | None = None) -> int:
         for x in lines:
             print(f"  {x}", file=out)
         if worse:
-            from motive._text import count_of
-
             print(f"worse on {count_of(len(worse), 'dataset')}: {', '.join(worse)}", file=out)
     return 0
 
