@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from functools import lru_cache
 from typing import Any, ClassVar, Mapping, Sequence
 
 import numpy as np
@@ -441,16 +442,12 @@ class JointAngle(Criterion):
 
 def _axis_text(a: Sequence[float]) -> str:
     """An axis's name (``"x"``, ``"-z"``, ``"x-z"``) when it is one of :data:`_AXES`, else its rounded components."""
-    key = tuple(float(x) for x in a)
-    hit = _AXIS_NAMES.get(key)
-    if hit is None:
-        hit = _AXIS_NAMES[key] = next((k for k, v in _AXES.items() if np.allclose(key, v)),
-                                      "(" + ", ".join(f"{x:.2f}" for x in key) + ")")
-    return hit
+    return _axis_name(tuple(float(x) for x in a))
 
 
-#: :func:`_axis_text` by axis (a criterion's axes are few, and its labels are built for every explanation).
-_AXIS_NAMES: dict[tuple[float, ...], str] = {}
+@lru_cache(maxsize=None)  # a criterion's axes are few, and its labels are built for every explanation
+def _axis_name(key: tuple[float, ...]) -> str:
+    return next((k for k, v in _AXES.items() if np.allclose(key, v)), "(" + ", ".join(f"{x:.2f}" for x in key) + ")")
 
 
 @dataclass(frozen=True)

@@ -303,7 +303,7 @@ class EventParser:
                 if x in seen:
                     continue
                 seen.add(x)
-                stack.extend(r[0] for k, r in enumerate(self.rhs) if self.lhs[k] == x and r and isinstance(r[0], str))
+                stack.extend(self.rhs[k][0] for k in self._by_lhs.get(x, ()) if self.rhs[k] and isinstance(self.rhs[k][0], str))
             if len(self._lc) > 4096:
                 self._lc.clear()
             out = self._lc[symbols] = frozenset(seen)
@@ -320,7 +320,7 @@ class EventParser:
                 if x in seen:
                     continue
                 seen.add(x)
-                stack.extend(y for k, r in enumerate(self.rhs) if self.lhs[k] == x for y in r if isinstance(y, str))
+                stack.extend(y for k in self._by_lhs.get(x, ()) for y in self.rhs[k] if isinstance(y, str))
             idx = {tok: [k for k in ks if self.lhs[k] in seen] for tok, ks in self.by_first.items()}
             idx = self._by_first_of[symbols] = {tok: ks for tok, ks in idx.items() if ks}
         return idx

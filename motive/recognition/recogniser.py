@@ -577,6 +577,11 @@ class Recogniser:
         for c in self.classes:
             self._depth_of(c.name)
         self._qualified = {(r, c.adverb) for c in self.classes for r in c.refines if c.adverb}
+        #: class -> the library's classes that refine it with a manner (``raise_right_hand`` -> its ``_slowly``)
+        self._mannered: dict[str, list[str]] = {}
+        for c in self.classes:
+            for r in (c.refines if c.adverb else ()):
+                self._mannered.setdefault(r, []).append(c.name)
         self._needed = {e[:-1] if e[-1] in "+-" else e for e in self.grammar.terminals}
         self._adverbs: dict[tuple[str, str], Any] = {}
         self._joints_of: dict[str, list[str]] = {}
@@ -944,15 +949,10 @@ class Recogniser:
         at a low peak speed: "quickly" by its duration, "slowly" by its
         speed), the evidence contradicts itself and neither is given.
         """
-        manners: dict[str, set[str]] = {}
-        for c in self.classes:
-            if c.adverb and c.name in memo and memo[c.name].held:
-                for r in c.refines:
-                    manners.setdefault(r, set()).add(c.adverb)
         extra = []
         for n in names:
             m = memo[n]
-            if not m.held or m.adverb or n in manners:
+            if not m.held or m.adverb or any(x in memo and memo[x].held for x in self._mannered.get(n, ())):
                 continue
             joints = self._class_joints(n)
             found = []
