@@ -174,6 +174,7 @@ class Source:
         self._lib: Any = None
         self._doc: Any = None
         self._shipped: Any = None  # the shipped files, for the examples a database lacks
+        self._defines: bool | None = None  # whether the database defines classes (asked once)
 
     def _open(self) -> None:
         if self._opened:
@@ -198,6 +199,13 @@ class Source:
         self._open()
         return self._doc
 
+    @property
+    def shipped(self) -> Any:
+        """The shipped library files' :class:`~motive.notation.Document`, read once (:attr:`doc` without a database)."""
+        if self._shipped is None:
+            self._shipped = shipped_document()
+        return self._shipped
+
     def close(self) -> None:
         if self._lib is not None:
             self._lib.close()
@@ -220,9 +228,7 @@ class Source:
                 return found[0], "library"
             if kind != "movement" or name not in EXAMPLES:
                 return None
-            if self._shipped is None:
-                self._shipped = shipped_document()
-            return self._shipped.get("movement", name), "example"
+            return self.shipped.get("movement", name), "example"
         try:
             return self.doc.get(kind, name), "library"
         except KeyError:
@@ -291,16 +297,16 @@ class Source:
     def defines_classes(self) -> bool:
         """Whether the library database read defines classes (criteria or a grammar symbol); without one, the
         classes (and their exemplars) come from the shipped files (:func:`class_source`)."""
-        return self.lib is not None and any(c.criteria or c.symbol for c in self.lib.entries("class"))
+        if self._defines is None:
+            self._defines = self.lib is not None and any(c.criteria or c.symbol for c in self.lib.entries("class"))
+        return self._defines
 
     def class_entries(self, kind: str) -> list[Any]:
         """Every entry of ``kind`` where the classes and their exemplars come from (:func:`class_source`): the
         library read when it defines classes or is the shipped files, else the shipped files."""
         if self.lib is None or self.defines_classes():
             return self.entries(kind)
-        if self._shipped is None:
-            self._shipped = shipped_document()
-        return [e for e in self._shipped.entries if e.kind == kind]
+        return [e for e in self.shipped.entries if e.kind == kind]
 
     def body(self, name: str) -> Any:
         """The body called ``name``."""
@@ -318,13 +324,10 @@ def class_source(paths: list[str] | None, src: Source) -> Any:
         return [Path(p) for p in paths]
     if src.defines_classes():
         return src.lib
+    from ..recognition.classes import classes_from_document  # noqa: PLC0415
     from ..resources import LIBRARY_DIR  # noqa: PLC0415
 
-    if src.doc is not None:
-        from ..recognition.classes import classes_from_document  # noqa: PLC0415
-
-        return classes_from_document(src.doc, str(LIBRARY_DIR))
-    return LIBRARY_DIR
+    return classes_from_document(src.shipped, str(LIBRARY_DIR))
 
 
 def recogniser(args: argparse.Namespace, src: Source) -> Any:
