@@ -249,21 +249,20 @@ def kinect_like(source: "Trajectory | Array", rng: np.random.Generator, *, times
     dt0 = float(np.median(np.diff(t0))) if len(t0) > 1 else 1.0 / rate
     parts, t_parts = [pos0], [t0 - t0[0]]
     lead_s = trail_s = 0.0
+    n_set = int(round(settle / dt0))
+    ease = (np.arange(n_set) + 1.0) / (n_set + 1.0)
+    ease = ease * ease * (3.0 - 2.0 * ease)  # smoothstep: the arms start and stop at rest, in and out of the pose
     if lead > 0:
         cal = calibration_positions(pos0[0], body, pose)
-        n_hold, n_set = int(round(lead / dt0)), int(round(settle / dt0))
-        w = (np.arange(n_set) + 1.0) / (n_set + 1.0)
-        w = w * w * (3.0 - 2.0 * w)  # smoothstep: arms start and stop at rest
-        pre = np.concatenate([np.repeat(cal[None], n_hold, axis=0), _blend(cal, pos0[0], w, parents)])
+        n_hold = int(round(lead / dt0))
+        pre = np.concatenate([np.repeat(cal[None], n_hold, axis=0), _blend(cal, pos0[0], ease, parents)])
         lead_s = len(pre) * dt0
         parts.insert(0, pre)
         t_parts = [np.arange(len(pre)) * dt0, t_parts[0] + lead_s]
     if trail > 0:
         cal = calibration_positions(pos0[-1], body, pose)
-        n_hold, n_set = int(round(trail / dt0)), int(round(settle / dt0))
-        w = (np.arange(n_set) + 1.0) / (n_set + 1.0)
-        w = w * w * (3.0 - 2.0 * w)
-        post = np.concatenate([_blend(pos0[-1], cal, w, parents), np.repeat(cal[None], n_hold, axis=0)])
+        n_hold = int(round(trail / dt0))
+        post = np.concatenate([_blend(pos0[-1], cal, ease, parents), np.repeat(cal[None], n_hold, axis=0)])
         trail_s = len(post) * dt0
         parts.append(post)
         t_parts.append(t_parts[-1][-1] + (np.arange(len(post)) + 1.0) * dt0)
