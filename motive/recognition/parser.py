@@ -256,6 +256,7 @@ class EventParser:
         for k, r in enumerate(self.rhs):
             self.by_first.setdefault(r[0], []).append(k)
         self._reach: dict[str, frozenset] = {}
+        self._repeats: dict[str, bool] = {}
         self._first: dict[str, frozenset | None] = {}
         self._by_first_of: dict[frozenset, dict[Any, list[int]]] = {}
         self._lc: dict[frozenset, frozenset] = {}
@@ -283,6 +284,26 @@ class EventParser:
         out = self._reach.get(symbol)
         if out is None:
             out = self._reach[symbol] = self._terminals_below(symbol, first_only=False)
+        return out
+
+    def _below(self, symbol: str) -> set[str]:
+        """The nonterminals reached from ``symbol`` through one rule or more (``symbol`` only when recursive)."""
+        seen: set[str] = set()
+        stack = [y for k in self._by_lhs.get(symbol, ()) for y in self.rhs[k] if isinstance(y, str)]
+        while stack:
+            x = stack.pop()
+            if x in seen:
+                continue
+            seen.add(x)
+            stack.extend(y for k in self._by_lhs.get(x, ()) for y in self.rhs[k] if isinstance(y, str))
+        return seen
+
+    def repeats(self, symbol: str) -> bool:
+        """Whether ``symbol`` derives a cycle made again and again: some nonterminal at or below it is
+        recursive (``JABS -> JAB | JAB JABS``), so a derivation can be one cycle or any number of them."""
+        out = self._repeats.get(symbol)
+        if out is None:
+            out = self._repeats[symbol] = any(x in self._below(x) for x in {symbol} | self._below(symbol))
         return out
 
     def first_terminals(self, symbol: str) -> frozenset | None:
