@@ -126,7 +126,9 @@ def test_a_jab_landing_palm_down_straightens_the_arm(rec, seed):
 @pytest.mark.parametrize("speed", [0.6, 1.0, 1.8])
 def test_a_slash_struck_again_and_again_is_one_slash(rec, speed):
     """Each stroke of a slash is wound up anew, the hand high and out, and the hand tilts as it goes up: the
-    slash's derivation covers every stroke, so a second wind-up is not a raise or a wave of its own."""
+    slash's occurrence covers every stroke that goes across the body, so a second wind-up is not a raise or
+    a wave of its own. A first wind-up that never comes across the body (the hand lowered again before
+    the next stroke) is at most a raise of its own, and nothing else (classify says what find says)."""
     for seed in range(8):
         g = generate("slash", np.random.default_rng(seed), speed=speed, cycles=2)
         r = rec.classify(g.movement, g.initial, g.body, explain=False)
@@ -135,8 +137,13 @@ def test_a_slash_struck_again_and_again_is_one_slash(rec, speed):
         ups = [e for e in r.events if e.token == f"{side}_hand_up+"]
         across = [e for e in r.events if e.token == f"{side}_hand_across+"]
         m = next(m for m in r.matches if m.name == "slash")
-        # from the first wind-up to the last stroke across the body
-        assert len(ups) >= 2 and m.start <= ups[0].end and m.end >= across[-1].end - 1e-9, (seed, m)
+        assert len(ups) >= 2 and m.end >= across[-1].end - 1e-9, (seed, m)
+        if m.start <= ups[0].end:  # from the first wind-up to the last stroke across the body
+            continue
+        # the first wind-up came back down without a stroke across: a raise, before the slash
+        assert not [e for e in across if e.start < m.start], (seed, m)
+        assert {s.name for s in r.spans} <= {"slash", f"raise_{side}_hand"}, (seed, r.spans)
+        assert not {n for n in r.names if n.startswith(("wave", "point", "guide"))}, (seed, r.names)
 
 
 def test_a_hand_at_the_side_of_the_head_is_not_at_the_mouth(rec):

@@ -158,6 +158,12 @@ def _result_dict(r: Any, explain: bool) -> dict:
     return d
 
 
+def _match_text(m: dict) -> str:
+    """``class (p)``, with the class it is reported within (``find`` gives that class's span for it)."""
+    within = f", within {m['within']}" if m.get("within") else ""
+    return f"{m['class']} ({m['probability']:.2f}{within})"
+
+
 def _text(obj: dict, args: argparse.Namespace) -> str:
     r = obj.get("_result")
     if obj.get("open"):
@@ -172,7 +178,7 @@ def _text(obj: dict, args: argparse.Namespace) -> str:
         return "\n".join([head] + [f"  {s['start']:8.2f} - {s['end']:8.2f} s  {s['class']}  (p = {s['probability']:.2f})"
                                     for s in obj["spans"]])
     names = [m["class"] for m in obj["matches"]]
-    lines = [f"{obj['input']}: " + (", ".join(f"{m['class']} ({m['probability']:.2f})" for m in obj["matches"])
+    lines = [f"{obj['input']}: " + (", ".join(_match_text(m) for m in obj["matches"])
                                     if names else "no class")]
     if r is not None and (args.explain or args.near_misses):
         if r.events and args.explain:

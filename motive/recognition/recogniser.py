@@ -200,6 +200,12 @@ class Match:
     specificity: float = 0
     near: bool = True
     core_end: float | None = None
+    #: The class whose occurrence this one is reported within (:meth:`Recogniser.find` gives that class's
+    #: span for it: it refines or explains this one over most of its time); None for a report of its own.
+    within: str | None = None
+    #: How many occurrences of the class the input holds (its span runs from the first to the last; its
+    #: probability, derivation and criteria are the best one's).
+    occurrences: int = 0
 
     def rank_key(self) -> tuple:
         # an adverb refines its base's depth only against that base: a deeper class (both hands over one
@@ -236,6 +242,10 @@ class Match:
         if self.adverb:
             d["adverb"] = self.adverb
             d["base"] = self.base
+        if self.within:
+            d["within"] = self.within
+        if self.occurrences > 1:
+            d["occurrences"] = self.occurrences
         if explain:
             d["evidence"] = round(self.evidence, 4)
             d["criteria"] = [o.to_dict() for o in self.outcomes]
@@ -287,12 +297,20 @@ class Result:
         Classes that narrowly failed (when asked for), with reasons.
     events : list of Event
         The event stream, in time order.
+    duration : float
+        Seconds.
+    spans : list of Span
+        The same decision as :meth:`Recogniser.find`'s: each occurrence of a
+        class asked for that stands, in time order (a class that refines or
+        explains another over its time reports it).
     """
 
     matches: list[Match]
     near_misses: list[Match] = field(default_factory=list)
     events: list[Event] = field(default_factory=list)
     duration: float = 0.0
+    #: The classes' occurrences as :meth:`Recogniser.find` reports them (the same decision, as spans).
+    spans: list[Span] = field(default_factory=list)
 
     @property
     def names(self) -> list[str]:
@@ -824,10 +842,25 @@ class Recogniser:
 
     def _decide(self, traj: Trajectory, f: Features, events: list[Event], *, explain: bool, near_misses: bool,
                 only: Iterable[str] | None) -> Result:
+        """The classes of the whole input, ranked: the occurrences that stand in :meth:`_settle` (the
+        decision :meth:`find` reports as spans), a class's best one giving its match; then the classes
+        without a symbol (manners) on what they refine, and the automatic manners."""
         t0 = time.perf_counter()
+        names = list(only) if only is not None else list(self.classes.classes)
+        settled = self._settle(traj, events, names)
         memo: dict[str, Match] = {}
         cache: dict[str, _Found] = {}
-        tokens = [e.token for e in events]
+        slices: dict[tuple[float, float], Features] = {}
+
+        def on(start: float | None, end: float | None) -> Features:
+            """The features of the input from ``start`` to ``end`` seconds (all of it without times)."""
+            if start is None or end is None:
+                return f
+            ff = slices.get((start, end))
+            if ff is None:
+                sl = _sliced(traj, start, end)
+                ff = slices[(start, end)] = f if sl is traj else Features.from_trajectory(sl, None, captured=True)
+            return ff
 
         def check(name: str) -> Match:
             m = memo.get(name)
@@ -841,40 +874,63 @@ class Recogniser:
                 return m
             prob, ev, ok = 1.0, 1.0, True
             if c.symbol:
-                fd = self._found(c, events, cache, explain or near_misses)
-                d = fd.deriv
-                if d is None:
+                live, gone = settled.of(name)
+                # its own report first (the occurrence find gives), then one reported within another class's
+                best, m.within = max(live, key=lambda x: (x[1] is None, x[0].probability, x[0].end - x[0].start),
+                                     default=(None, None))
+                why, stands = None, best is not None
+                if best is None and gone:  # the occurrence that went, and why
+                    best, why = max(gone, key=lambda g: (g[0].probability, g[0].end - g[0].start))
+                if best is None and settled.failed.get(name):  # one whose criteria failed
+                    best = max(settled.failed[name], key=lambda o: (o.probability, o.end - o.start))
+                if best is None:
+                    fd = self._found(c, events, cache, explain or near_misses)
                     ok, prob, ev = False, 0.0, 0.0
                     m.symbol = {"symbol": c.symbol, "found": False, "span": None}
+                    if fd.deriv is not None:  # a derivation that did not hold (explanations only)
+                        d = fd.deriv
+                        m.symbol = {"symbol": c.symbol, "found": False, "span": [d.start, d.end],
+                                    "probability": d.probability}
+                        if explain or near_misses:
+                            m.missing = lambda d=d, fd=fd: self._describe(d, fd.stream, False)
+                            prob, ev = d.score, d.evidence
                     if near_misses:  # whether it came close decides the near misses
                         m.missing, m.near = self._absent(c.symbol, fd.stream, f)
-                    elif explain:  # only read when the explanation is
+                    elif explain and fd.deriv is None:  # only read when the explanation is
                         m.missing = lambda c=c, fd=fd: self._absent(c.symbol, fd.stream, f)[0]
                 else:
-                    prob, ev = d.score, d.evidence
-                    ok = ev >= HOLD - 1e-12
-                    m.symbol = {"symbol": c.symbol, "found": ok, "span": [d.start, d.end], "probability": d.probability}
-                    m.start, m.end = fd.start, fd.end
-                    m.core_end = self._core_end(d, fd.stream)
-                    m.specificity = len(d.events())
-                    m.swings = sum(self._is_swing(fd.stream[k].detector) for k in d.events())
-                    if explain or near_misses or not ok:
-                        m.missing = lambda d=d, fd=fd, ok=ok: self._describe(d, fd.stream, ok)
+                    d, stream = best.deriv, best.stream
+                    prob, ev = best.probability, d.evidence
+                    ok = stands
+                    m.symbol = {"symbol": c.symbol, "found": True, "span": [d.start, d.end], "probability": d.probability}
+                    # over the whole input: from its first occurrence to its last (of those its best is
+                    # one of: its own reports, else those reported within another class's)
+                    group = [o for o, w in live if (w is None) == (m.within is None)] if stands else [best]
+                    m.start, m.end = min(o.start for o in group), max(o.end for o in group)
+                    m.core_end, m.occurrences = max(o.core_end for o in group), len(group)
+                    m.specificity, m.swings = best.used, best.swings
+                    m.outcomes = list(best.outcomes)
+                    if why is not None:
+                        if why[0] == "refines":
+                            m.failed_refines = [why[1]]
+                        else:
+                            m.suppressed_by = why[1]
+                    if explain or near_misses:
+                        m.missing = lambda d=d, stream=stream: self._describe(d, stream, True)
                     if explain:
-                        m.symbol["tree"] = d.tree([e.token for e in fd.stream]).pformat(margin=100)
+                        m.symbol["tree"] = d.tree([e.token for e in stream]).pformat(margin=100)
             elif refined := [memo[r] for r in c.refines if memo[r].held]:
-                # a refinement without a symbol of its own (an adverb): the span of what it refines
+                # a refinement without a symbol of its own (a manner): the span of what it refines
                 m.start = min(x.start for x in refined if x.start is not None) if any(x.start is not None for x in refined) else None
                 m.end = max(x.end for x in refined if x.end is not None) if any(x.end is not None for x in refined) else None
                 prob = min(x.probability for x in refined)
                 ev = min(x.evidence for x in refined)
-            if c.criteria and (ok or explain or near_misses):
-                start = m.start if m.end is not None else None
+            if c.criteria and not c.symbol and (ok or explain or near_misses):
+                # a class without a symbol: its criteria on the time of what it refines (all the input without)
+                start, end = (m.start, m.end) if m.end is not None else (None, None)
 
-                def outcomes(c: ClassDef = c, start: float | None = start) -> list[Outcome]:
-                    ff = f
-                    if start is not None and start > traj.times[0] + 1e-6:
-                        ff = Features.from_trajectory(_sliced(traj, start, traj.times[-1]), None, captured=True)
+                def outcomes(c: ClassDef = c, start: float | None = start, end: float | None = end) -> list[Outcome]:
+                    ff = on(start, end)
                     return [cr.outcome(ff) for cr in c.criteria]
 
                 if ok:
@@ -888,20 +944,9 @@ class Recogniser:
             m.held = ok and not failed
             return m
 
-        names = list(only) if only is not None else list(self.classes.classes)
         for n in names:
             check(n)
-        # suppression (_beats): a holding class wins over the classes it suppresses when it covers over
-        # half the loser's time or the two are staggered (one begun while the other went on, going on
-        # after it ended: one movement); of two classes that suppress each other, one over half the
-        # other's time, the one whose state lasts later (the movement goes on in it; then the more
-        # probable) stays
-        held = [memo[n] for n in names if memo[n].held]
-        dropped = {held[i].name: held[j].name for i, j in _suppressed(held, self.detectors.suppresses).items()}
-        for n, by in dropped.items():
-            memo[n].held = False
-            memo[n].suppressed_by = by
-        # a refinement of a suppressed class does not hold either
+        # a refinement of a class that does not hold does not hold either
         for n in sorted(names, key=self._depth_of):
             m = memo[n]
             if m.held and any(not memo[r].held for r in self.classes[n].refines if r in memo):
@@ -937,7 +982,8 @@ class Recogniser:
                     misses.append(m)
             misses.sort(key=Match.rank_key)
         self.timings.parsing += time.perf_counter() - t0
-        return Result(matches, misses, events, float(traj.times[-1] - traj.times[0]) if len(traj.times) else 0.0)
+        return Result(matches, misses, events, float(traj.times[-1] - traj.times[0]) if len(traj.times) else 0.0,
+                      settled.spans)
 
     def _qualify(self, memo: dict[str, Match], names: list[str], f: Features) -> list[Match]:
         """Speed qualifiers ("slowly", "quickly") of each matching class without an explicit refinement by that adverb.
@@ -965,7 +1011,8 @@ class Recogniser:
                 o = c2.outcome(f)
                 if o.held:
                     found.append(Match(f"{n} {adv}", True, m.probability, m.evidence, m.start, m.end, n, adv,
-                                       m.depth + 1, [*m.outcomes, o], m.symbol, specificity=m.specificity + 0.5))
+                                       m.depth + 1, [*m.outcomes, o], m.symbol, specificity=m.specificity + 0.5,
+                                       within=m.within, occurrences=m.occurrences))
             if len(found) == 1:
                 extra.extend(found)
         return extra
@@ -1036,9 +1083,23 @@ class Recogniser:
         for n in want:
             if n not in self.classes.classes:
                 raise ValueError(f"find: no class {n!r}; known: {', '.join(sorted(self.classes.classes))}")
+        return self._settle(traj, events, want).spans
+
+    def _settle(self, traj: Trajectory, events: list[Event], want: Iterable[str]) -> _Settled:
+        """The one decision over a recording's occurrences, for :meth:`classify` and :meth:`find` alike.
+
+        The classes ``want`` take part with what they refine and what
+        suppresses them (the closure, :meth:`_involved`). Each one's symbol
+        is spotted (:meth:`_spot`), its criteria checked on each occurrence's
+        own time, and the rules of :meth:`find` decide which occurrences
+        stand (:meth:`_decision`).
+        """
+        want = list(want)
         involved = self._involved(want)
         occ: list[_Occurrence] = []
+        failed: dict[str, list[_Occurrence]] = {}
         cache: dict[str, list[_Occurrence]] = {}
+        slices: dict[tuple[float, float], Features] = {}
         for n in sorted(involved, key=self._depth_of):
             c = self.classes[n]
             if not c.symbol:
@@ -1046,21 +1107,45 @@ class Recogniser:
             got = cache.get(c.symbol)
             if got is None:
                 got = cache[c.symbol] = self._spot(c.symbol, events)
+            got = [replace(o, name=n) for o in got]
             if c.criteria:
                 # the moment criteria, on the stretch the occurrence covers
-                got = [o for o in got if all(cr.outcome(Features.from_trajectory(_sliced(traj, o.start, o.end), None,
-                                                                                 captured=True)).held
-                                             for cr in c.criteria)]
-            occ += [replace(o, name=n) for o in got]
-        return self._resolve(occ, want, {n for n in involved if self.classes[n].symbol})
+                t0 = time.perf_counter()
+                kept = []
+                for o in got:
+                    ff = slices.get((o.start, o.end))
+                    if ff is None:
+                        ff = slices[(o.start, o.end)] = Features.from_trajectory(_sliced(traj, o.start, o.end), None,
+                                                                                 captured=True)
+                    o = replace(o, outcomes=tuple(cr.outcome(ff) for cr in c.criteria))
+                    if all(x.held for x in o.outcomes):
+                        kept.append(o)
+                    else:
+                        failed.setdefault(n, []).append(o)
+                got = kept
+                self.timings.criteria += time.perf_counter() - t0
+            occ += got
+        occ, alive, why, spans, within = self._decision(occ, want, {n for n in involved if self.classes[n].symbol})
+        return _Settled(occ, alive, why, failed, spans, within)
 
     def _resolve(self, occ: list["_Occurrence"], want: Iterable[str], spotted: Iterable[str]) -> list[Span]:
         """The spans :meth:`find` reports of the classes ``want`` among the occurrences ``occ`` of the
-        classes ``spotted`` (see there)."""
+        classes ``spotted`` (see there; :meth:`_decision` in full)."""
+        return self._decision(occ, want, spotted)[3]
+
+    def _decision(self, occ: Sequence["_Occurrence"], want: Iterable[str], spotted: Iterable[str]
+                  ) -> tuple[list[_Occurrence], set[int], dict[int, tuple[str, str]], list[Span], dict[int, str]]:
+        """The rules of :meth:`find` over the occurrences ``occ`` of the classes ``spotted``: the
+        occurrences (a winner's times grown over those it suppressed), the indices of those that stand,
+        why each other one went, the spans reported for the classes ``want`` and the standing
+        occurrences of those classes reported within another's (-> that class). A pure function of its
+        arguments and the class and rival tables."""
+        occ = list(occ)
         asked, seen = set(want), set(spotted) | {o.name for o in occ}
         by_name: dict[str, list[int]] = {}
         for i, o in enumerate(occ):
             by_name.setdefault(o.name, []).append(i)
+        why: dict[int, tuple[str, str]] = {}
 
         def over_half(i: int, names: Iterable[str], among: set[int] | None = None) -> list[int]:
             """The occurrences of ``names`` (of ``among``, when given) over half of occurrence ``i``'s time."""
@@ -1083,8 +1168,10 @@ class Recogniser:
         alive = set(range(len(occ)))
         for n in sorted(by_name, key=self._depth_of):
             for i in by_name[n]:
-                if any(r in seen and not over_half(i, [r], alive) for r in self.classes[n].refines):
+                r = next((r for r in self.classes[n].refines if r in seen and not over_half(i, [r], alive)), None)
+                if r is not None:
                     alive.discard(i)
+                    why[i] = ("refines", r)
         # suppression, the decision classify makes (_beats): an occurrence that one of a class suppressing
         # it is over, or staggered with, is dropped (over it, for two classes that suppress each other: then
         # the one whose state lasts later stays); a dropped occurrence suppresses nothing
@@ -1093,34 +1180,59 @@ class Recogniser:
         live = sorted(alive)
         pos = {i: k for k, i in enumerate(live)}
         rivals = [[pos[j] for j in sharing(i, suppressors[occ[i].name], alive)] for i in live]
-        lost = {live[k] for k in _suppressed([occ[i] for i in live], sup, rivals)}
+        beaten = _suppressed([occ[i] for i in live], sup, rivals)
+        lost = {live[k] for k in beaten}
+        for k, w in beaten.items():
+            why[live[k]] = ("suppressed", occ[live[w]].name)
         alive -= lost
         # the winners explain a loser's events: what a winner's class suppresses goes over the loser's
         # time too (a punch that wins over a boxing guard takes the raise the guard held)
         taken: set[int] = set()
-        for i in lost:
+        for i in sorted(lost):
             for w in sharing(i, suppressors[occ[i].name], alive):
                 if _beats(occ[w], occ[i], sup):
-                    taken.update(over_half_of(i, sup.get(occ[w].name, ()), alive))
+                    for j in over_half_of(i, sup.get(occ[w].name, ()), alive):
+                        if j not in taken:
+                            taken.add(j)
+                            why[j] = ("suppressed", occ[w].name)
         alive -= taken
         # and a general class's occurrence goes with a suppressed refinement's over most of its time: the
         # refinement read the same events, and the suppressor explains them (a clap's two hands held up
         # in front are neither a both-hands raise nor a one-hand raise)
         gone = lost | taken
         for i in sorted(alive):
-            if over_half(i, [c.name for c in self.classes if occ[i].name in c.refines], gone):
+            by = over_half(i, [c.name for c in self.classes if occ[i].name in c.refines], gone)
+            if by:
                 alive.discard(i)
+                why[i] = ("suppressed", why.get(by[0], ("suppressed", occ[by[0]].name))[1])
+        # a winner's occurrence runs over the time of those it suppressed: the limb went on from one into
+        # the other, one movement (a slash's first wind-up, read as a raise, is the slash's)
+        for k, w in sorted(beaten.items()):
+            i, j = live[k], live[w]
+            if j in alive:
+                occ[j] = replace(occ[j], start=min(occ[j].start, occ[i].start), end=max(occ[j].end, occ[i].end))
         # one occurrence, one report: a class asked for that refines or explains another, over most of its time
         out = []
+        under: dict[int, int] = {}
+        within: dict[int, str] = {}
         for i in sorted(alive):
             n = occ[i].name
             if n not in asked:
                 continue
             over = [c.name for c in self.classes if n in c.refines and c.name in asked]
             over += [a for a, inner in self.detectors.explains.items() if n in inner and a in asked]
-            if not over_half(i, over, alive):
+            by = over_half(i, over, alive)
+            if by:
+                under[i] = by[0]
+            else:
                 out.append(occ[i].span())
-        return sorted(out, key=lambda s: (s.start, s.end, s.name))
+        for i, j in under.items():  # the report it is in: what it is within may be within another in turn
+            seen_: set[int] = {i}
+            while j in under and j not in seen_:
+                seen_.add(j)
+                j = under[j]
+            within[i] = occ[j].name
+        return occ, alive, why, sorted(out, key=lambda s: (s.start, s.end, s.name)), within
 
     def _involved(self, want: Iterable[str]) -> set[str]:
         """The classes whose occurrences decide those of ``want``: what each refines, and what suppresses
@@ -1137,6 +1249,14 @@ class Recogniser:
         return out
 
     def _spot(self, symbol: str, events: list[Event]) -> list["_Occurrence"]:
+        """The occurrences of ``symbol`` in ``events``: holding derivations, fewest errors first, that
+        neither skip an exit nor hold a gap, none overlapping another. For a symbol whose derivations
+        repeat a cycle (:meth:`~.parser.EventParser.repeats`: steps, swings, jabs, strokes), those that
+        abut (the next begun within :data:`SAME_MOMENT` of the last one's end: the limb went on from one
+        into the next) are joined into one occurrence: the gesture made again and again without a pause
+        is one movement, not one per cycle (its derivations split where a sensor's noise broke the
+        cycle's pattern). Joining those up to :data:`MAX_GAP` apart was tried and not kept: it joins
+        separate gestures (spotting recall 0.960 to 0.933, the Kinect style suite 0.350 to 0.310)."""
         stream = self._stream(symbol, events)
         chosen: list[_Occurrence] = []
         for d in _fewest_errors_first(self._occurrences(symbol, stream), stream):
@@ -1145,8 +1265,27 @@ class Recogniser:
             a, b = self._times(d, stream)
             if any(not (b <= o.start or a >= o.end) for o in chosen):
                 continue
-            chosen.append(_Occurrence(symbol, a, b, self._core_end(d, stream), d.score))
-        return sorted(chosen, key=lambda o: o.start)
+            used = d.events()
+            chosen.append(_Occurrence(symbol, a, b, self._core_end(d, stream), d.score, d, stream, used=len(used),
+                                      swings=sum(self._is_swing(stream[k].detector) for k in used)))
+        chosen.sort(key=lambda o: o.start)
+        if not self.grammar.parser.repeats(symbol):  # a gesture made once (a drink, a nod): each is its own
+            return chosen
+        out: list[_Occurrence] = []
+        for o in chosen:
+            last = out[-1] if out else None
+            if last is not None and o.start <= last.end + SAME_MOMENT:
+                # one movement: its probability the parts' mean over their time, its derivation the best part's
+                wa, wb = max(1e-9, last.end - last.start), max(1e-9, o.end - o.start)
+                best = last if last.deriv_probability >= o.deriv_probability else o
+                out[-1] = replace(best, start=last.start, end=max(last.end, o.end),
+                                  core_end=max(last.core_end, o.core_end),
+                                  probability=(last.probability * wa + o.probability * wb) / (wa + wb),
+                                  used=last.used + o.used, swings=last.swings + o.swings,
+                                  parts=last.parts + o.parts)
+            else:
+                out.append(o)
+        return out
 
     # -- open movements -----------------------------------------------------------------------
     def classify_open(self, movement: SuperMovement, initial: Pose | None = None, body: Body | None = None, *,
@@ -1176,17 +1315,61 @@ class Recogniser:
 
 @dataclass(frozen=True)
 class _Occurrence:
-    """A class's occurrence while :meth:`Recogniser.find` decides: its times, when its last state ends
-    (``core_end``, as :attr:`Match.core_end`) and its probability."""
+    """A class's occurrence while :meth:`Recogniser._settle` decides: its times, when its last state ends
+    (``core_end``, as :attr:`Match.core_end`), its probability, and the derivation it comes from (with
+    the stream the derivation indexes and the class's criteria on its time)."""
 
     name: str
     start: float
     end: float
     core_end: float
     probability: float
+    deriv: Derivation | None = field(default=None, compare=False, repr=False)
+    stream: Sequence[Event] = field(default=(), compare=False, repr=False)
+    outcomes: tuple[Outcome, ...] = field(default=(), compare=False, repr=False)
+    #: The events its (best) derivation uses, how many of them are swings, and how many derivations it joins
+    #: (a cycle of a gesture made again and again, each part its own derivation).
+    used: int = field(default=0, compare=False)
+    swings: int = field(default=0, compare=False)
+    parts: int = field(default=1, compare=False)
+
+    @property
+    def deriv_probability(self) -> float:
+        """The score of the derivation it keeps (its best part's)."""
+        return self.deriv.score if self.deriv is not None else self.probability
 
     def span(self) -> Span:
         return Span(self.name, self.start, self.end, self.probability)
+
+
+@dataclass
+class _Settled:
+    """What :meth:`Recogniser._settle` decided: every occurrence of the classes involved, which of them
+    stand (``alive``), why each other one went (``why``: index -> ``("refines", CLASS)`` or
+    ``("suppressed", CLASS)``), the occurrences whose criteria failed (``failed``: class -> occurrences)
+    the spans reported for the classes asked for (one occurrence, one report) and, for each standing
+    occurrence not reported, the class it is reported within."""
+
+    occ: list[_Occurrence]
+    alive: set[int]
+    why: dict[int, tuple[str, str]]
+    failed: dict[str, list[_Occurrence]]
+    spans: list[Span]
+    #: standing occurrence -> the class asked for that refines or explains it over most of its time
+    #: (its report is that class's)
+    within: dict[int, str] = field(default_factory=dict)
+
+    def of(self, name: str) -> tuple[list[tuple[_Occurrence, str | None]], list[tuple[_Occurrence, tuple[str, str]]]]:
+        """The standing occurrences of class ``name`` with the class each is reported within (None: its
+        own report), and the dropped ones with why they went."""
+        live, gone = [], []
+        for i, o in enumerate(self.occ):
+            if o.name == name:
+                if i in self.alive:
+                    live.append((o, self.within.get(i)))
+                else:
+                    gone.append((o, self.why.get(i, ("suppressed", "?"))))
+        return live, gone
 
 
 def _beats(k: Any, m: Any, sup: dict[str, tuple[str, ...]]) -> bool:
