@@ -605,6 +605,7 @@ class Recogniser:
         self._joints_of: dict[str, list[str]] = {}
         #: Parses by (symbol, tokens, confidences, least evidence): see :meth:`_occurrences`.
         self._parses: dict[tuple, tuple[Derivation, ...]] = {}
+        self._closures: dict[frozenset, frozenset] = {}
 
     def __repr__(self) -> str:
         return f"Recogniser({len(self.classes)} classes, {len(self.detectors)} detectors)"
@@ -1179,7 +1180,11 @@ class Recogniser:
         suppressors = {n: [a for a, losers in sup.items() if n in losers] for n in by_name}
         live = sorted(alive)
         pos = {i: k for k, i in enumerate(live)}
-        rivals = [[pos[j] for j in sharing(i, suppressors[occ[i].name], alive)] for i in live]
+        # each one's rivals, the one over most of its time first (then the earliest): the winner it is
+        # credited to, whose time grows over it below, does not depend on the order of ``occ``
+        rivals = [[pos[j] for j in sorted(sharing(i, suppressors[occ[i].name], alive),
+                                          key=lambda j, i=i: (-_overlap(occ[j], occ[i]), occ[j].start, occ[j].end,
+                                                              occ[j].name))] for i in live]
         beaten = _suppressed([occ[i] for i in live], sup, rivals)
         lost = {live[k] for k in beaten}
         for k, w in beaten.items():
@@ -1207,10 +1212,16 @@ class Recogniser:
                 why[i] = ("suppressed", why.get(by[0], ("suppressed", occ[by[0]].name))[1])
         # a winner's occurrence runs over the time of those it suppressed: the limb went on from one into
         # the other, one movement (a slash's first wind-up, read as a raise, is the slash's)
+        # (never into another standing occurrence of its own class: each grows from the times _spot gave)
+        first = list(occ)
         for k, w in sorted(beaten.items()):
             i, j = live[k], live[w]
             if j in alive:
-                occ[j] = replace(occ[j], start=min(occ[j].start, occ[i].start), end=max(occ[j].end, occ[i].end))
+                mates = [first[m] for m in by_name[occ[j].name] if m != j and m in alive]
+                lo = max([m.end for m in mates if m.end <= first[j].start], default=-math.inf)
+                hi = min([m.start for m in mates if m.start >= first[j].end], default=math.inf)
+                occ[j] = replace(occ[j], start=min(occ[j].start, max(lo, occ[i].start)),
+                                 end=max(occ[j].end, min(hi, occ[i].end)))
         # one occurrence, one report: a class asked for that refines or explains another, over most of its time
         out = []
         under: dict[int, int] = {}
@@ -1234,9 +1245,17 @@ class Recogniser:
             within[i] = occ[j].name
         return occ, alive, why, sorted(out, key=lambda s: (s.start, s.end, s.name)), within
 
-    def _involved(self, want: Iterable[str]) -> set[str]:
+    def _involved(self, want: Iterable[str]) -> frozenset[str]:
         """The classes whose occurrences decide those of ``want``: what each refines, and what suppresses
-        each (closed under both: a class suppressed in its turn suppresses nothing)."""
+        each (closed under both: a class suppressed in its turn suppresses nothing). Cached per set asked:
+        the class tables do not change after construction."""
+        key = frozenset(want)
+        hit = self._closures.get(key)
+        if hit is None:
+            hit = self._closures[key] = frozenset(self._closure(key))
+        return hit
+
+    def _closure(self, want: Iterable[str]) -> set[str]:
         out, todo = set(), list(want)
         sup = self.detectors.suppresses
         while todo:
@@ -1258,6 +1277,8 @@ class Recogniser:
         cycle's pattern). Joining those up to :data:`MAX_GAP` apart was tried and not kept: it joins
         separate gestures (spotting recall 0.960 to 0.933, the Kinect style suite 0.350 to 0.310)."""
         stream = self._stream(symbol, events)
+        if not stream:
+            return []
         chosen: list[_Occurrence] = []
         for d in _fewest_errors_first(self._occurrences(symbol, stream), stream):
             if _skips_an_exit(d, stream) or _has_a_gap(d, stream):
