@@ -115,3 +115,14 @@ def test_the_spans_of_a_result_are_what_find_reports(rec):
     r = rec.classify(mv, pose, body, explain=True)
     assert r.spans == rec.find(mv, initial=pose, body=body)
     assert all(m.occurrences >= 1 for m in r.matches if rec.classes[m.base].symbol)
+
+
+def test_a_winner_does_not_take_the_time_of_a_loser_that_holds_another_gesture(rec):
+    """In generated recording 0 an arm circle is read from 60.9 s to 69.4 s, across a both-hands raise,
+    a drink and the start of a right-hand wave (66.9-72.4 s). The wave suppresses the circle, but the
+    circle's time is more than one movement: the wave keeps its own start, and the drink stands."""
+    r = recording(0)
+    spans = [s for s in rec.find(r.movement, initial=r.initial, body=r.body) if 58.0 < s.end and s.start < 75.0]
+    wave = [s for s in spans if s.name == "wave_right_hand"]
+    assert len(wave) == 1 and abs(wave[0].start - 66.86) < 0.3, spans
+    assert any(s.name == "drink" for s in spans)

@@ -1212,11 +1212,20 @@ class Recogniser:
                 why[i] = ("suppressed", why.get(by[0], ("suppressed", occ[by[0]].name))[1])
         # a winner's occurrence runs over the time of those it suppressed: the limb went on from one into
         # the other, one movement (a slash's first wind-up, read as a raise, is the slash's)
-        # (never into another standing occurrence of its own class: each grows from the times _spot gave)
+        # (never into another standing occurrence of its own class: each grows from the times _spot gave;
+        # and not over a loser that holds another standing occurrence, over most of that one's time and
+        # outside the winner's: its time is then more than one movement, as an arm circle read across a
+        # raise, a drink and the start of a wave is)
         first = list(occ)
+
+        def spans_another(i: int, j: int) -> bool:
+            return any(m != j and _overlap(first[m], occ[i]) >= 0.5 * max(1e-9, first[m].end - first[m].start)
+                       and _overlap(first[m], first[j]) < 0.5 * max(1e-9, first[m].end - first[m].start)
+                       for m in alive)
+
         for k, w in sorted(beaten.items()):
             i, j = live[k], live[w]
-            if j in alive:
+            if j in alive and not spans_another(i, j):
                 mates = [first[m] for m in by_name[occ[j].name] if m != j and m in alive]
                 lo = max([m.end for m in mates if m.end <= first[j].start], default=-math.inf)
                 hi = min([m.start for m in mates if m.start >= first[j].end], default=math.inf)
