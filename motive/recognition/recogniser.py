@@ -59,7 +59,7 @@ __all__ = ["Recogniser", "Match", "Result", "Span", "OpenVerdict", "Timings", "E
 
 #: Smallest evidence (event confidences times error probabilities) for a class to hold.
 HOLD = 0.5
-#: Confidence of the entry into a state a capture starts in (its start was not seen).
+#: Confidence of the entry into a state an input starts in (its start was not seen), capture or movement alike.
 ASSUMED_ENTRY = 0.6
 #: Sample rate (Hz) at which symbolic movements are turned into trajectories.
 RATE = 40.0
@@ -662,9 +662,13 @@ class Recogniser:
     def events(self, traj: Trajectory) -> tuple[Features, list[Event]]:
         """The features and the time-ordered event stream of a trajectory.
 
-        A trajectory that is not the sampling of a movement (a capture, whose
-        first frame need not be where the movement began) may start inside a
-        state: its entry is then assumed, at confidence :data:`ASSUMED_ENTRY`.
+        A trajectory may start inside a state (a capture's first frame need
+        not be where the movement began; a movement may start from a pose
+        that holds one): its entry is then assumed, at confidence
+        :data:`ASSUMED_ENTRY`. The rule is the same for the sampling of a
+        movement and for a capture, so that a movement, its sampled
+        trajectory and its own BVH export read the same events (issue 21,
+        point 3; the suite's and the library's classes did not change).
         """
         return self.events_many([traj])[0]
 
@@ -675,16 +679,8 @@ class Recogniser:
             n = len(t.times)
             check_recording_length(n, float(t.times[-1] - t.times[0]) if n else 0.0)
         fs = [Features.from_trajectory(t, None, captured=True) for t in trajs]
-        out = []
-        for kind in (True, False):
-            # captures (their entries assumed) and samplings of movements
-            ks = [k for k, t in enumerate(trajs) if _captured(t) is kind]
-            if ks:
-                got = detect_many([fs[k] for k in ks], self.detectors, self._needed,
-                                  assume_entry=ASSUMED_ENTRY if kind else None)
-                out += [(k, by) for k, by in zip(ks, got)]
-        out.sort(key=lambda x: x[0])
-        return [(fs[k], sorted((e for v in by.values() for e in v), key=lambda e: e.order)) for k, by in out]
+        got = detect_many(fs, self.detectors, self._needed, assume_entry=ASSUMED_ENTRY)
+        return [(f, sorted((e for v in by.values() for e in v), key=lambda e: e.order)) for f, by in zip(fs, got)]
 
     # -- parsing -----------------------------------------------------------------------
     def _stream(self, symbol: str, events: list[Event]) -> list[Event]:
@@ -1570,12 +1566,6 @@ def _fewest_errors_first(occ: list[Derivation], stream: list[Event]) -> list[Der
         return len(dele) + sum(1 for k in ins if not mirrored(stream[k]))
 
     return sorted(hold, key=lambda d: (errors(d), -(d.end - d.start), -d.logp))
-
-
-def _captured(traj: Trajectory) -> bool:
-    """A trajectory that is not the sampling of a symbolic movement (its first frame need not be at rest)."""
-    mv = traj.movement
-    return mv is None or not getattr(mv, "tracks", ())
 
 
 def _overlap(a: Any, b: Any) -> float:
