@@ -126,3 +126,12 @@ def test_a_winner_does_not_take_the_time_of_a_loser_that_holds_another_gesture(r
     wave = [s for s in spans if s.name == "wave_right_hand"]
     assert len(wave) == 1 and abs(wave[0].start - 66.86) < 0.3, spans
     assert any(s.name == "drink" for s in spans)
+
+
+def test_a_clap_is_one_report(rec):
+    """The clap exemplar: the both-hands guard its hands pass through is listed within the clap, and
+    find gives the clap alone (``[explains]``)."""
+    mv, pose, body = rec.classes.exemplars["clap_example"]
+    r, spans = _agree(rec, mv, pose, body)
+    assert [s.name for s in spans] == ["clap"]
+    assert {m.name: m.within for m in r.matches}.get("boxing_guard") == "clap"
