@@ -26,7 +26,6 @@ raise and wave gestures are the candidates, ``none`` has none).
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import os
 import sys
@@ -37,6 +36,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _recognise import add_sensor_arguments, sensor_options  # noqa: E402
+from evaluate import read_labels  # noqa: E402
 
 from motive.generate import GESTURES, LABELS  # noqa: E402
 
@@ -92,27 +92,6 @@ def _clip_item(job: tuple[str, str]) -> dict:
 
 #: The suite's candidates: every label but rest (a rest is no class).
 SUITE_CANDIDATES: tuple[str, ...] = tuple(x for x in LABELS if x != "rest")
-
-
-def read_clips(folder: Path) -> list[tuple[str, str]]:
-    """``(path, label)`` of every clip a folder's ``labels.csv`` lists (columns ``file, label``)."""
-    path = folder / "labels.csv"
-    if not path.is_file():
-        raise SystemExit(f"calibration: {path} does not exist (a CSV with columns file, label)")
-    out = []
-    with path.open(newline="") as fh:
-        reader = csv.DictReader(fh)
-        missing = {"file", "label"} - set(reader.fieldnames or [])
-        if missing:
-            raise SystemExit(f"calibration: {path}:1: missing column(s) {', '.join(sorted(missing))}")
-        for line, row in enumerate(reader, start=2):
-            clip = folder / row["file"]
-            if not clip.is_file():
-                raise SystemExit(f"calibration: {path}:{line}: no such clip {clip}")
-            out.append((str(clip), row["label"]))
-    if not out:
-        raise SystemExit(f"calibration: {path} lists no clips")
-    return out
 
 
 def calibration(rows: list[dict], candidates: tuple[str, ...]) -> dict:
@@ -225,7 +204,8 @@ def main(argv: list[str] | None = None) -> int:
         raise SystemExit("calibration: nothing to measure (--suite 0 and no --data)")
     if a.plot is not None and not a.plot.parent.is_dir():
         raise SystemExit(f"calibration: --plot: no folder {a.plot.parent}")
-    jobs = {name: read_clips(d) for name, d in ((d.name, d) for d in a.data)}  # every file checked before work
+    # every folder's labels and clips checked before any work (evaluate's reader: its labels are the six and none)
+    jobs = {d.name: [(r["path"], r["label"]) for r in read_labels(d)] for d in a.data}
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     t0 = time.perf_counter()
     reports: dict[str, dict] = {}

@@ -32,7 +32,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Iterable, Sequence
 
 __all__ = ["EventParser", "Derivation", "Rule", "read_rules", "P_INSERT", "P_DELETE"]
 
@@ -286,10 +286,10 @@ class EventParser:
             out = self._reach[symbol] = self._terminals_below(symbol, first_only=False)
         return out
 
-    def _below(self, symbol: str) -> set[str]:
-        """The nonterminals reached from ``symbol`` through one rule or more (``symbol`` only when recursive)."""
+    def _reachable(self, starts: Iterable[str]) -> set[str]:
+        """``starts`` and every nonterminal reached from them through the rules."""
         seen: set[str] = set()
-        stack = [y for k in self._by_lhs.get(symbol, ()) for y in self.rhs[k] if isinstance(y, str)]
+        stack = list(starts)
         while stack:
             x = stack.pop()
             if x in seen:
@@ -297,6 +297,10 @@ class EventParser:
             seen.add(x)
             stack.extend(y for k in self._by_lhs.get(x, ()) for y in self.rhs[k] if isinstance(y, str))
         return seen
+
+    def _below(self, symbol: str) -> set[str]:
+        """The nonterminals reached from ``symbol`` through one rule or more (``symbol`` only when recursive)."""
+        return self._reachable(y for k in self._by_lhs.get(symbol, ()) for y in self.rhs[k] if isinstance(y, str))
 
     def repeats(self, symbol: str) -> bool:
         """Whether ``symbol`` derives a cycle made again and again: some nonterminal at or below it is
@@ -334,14 +338,7 @@ class EventParser:
         """:attr:`by_first` restricted to the rules reachable from ``symbols``."""
         idx = self._by_first_of.get(symbols)
         if idx is None:
-            seen: set[str] = set()
-            stack = [s for s in symbols]
-            while stack:
-                x = stack.pop()
-                if x in seen:
-                    continue
-                seen.add(x)
-                stack.extend(y for k in self._by_lhs.get(x, ()) for y in self.rhs[k] if isinstance(y, str))
+            seen = self._reachable(symbols)
             idx = {tok: [k for k in ks if self.lhs[k] in seen] for tok, ks in self.by_first.items()}
             idx = self._by_first_of[symbols] = {tok: ks for tok, ks in idx.items() if ks}
         return idx
