@@ -286,8 +286,9 @@ class EventParser:
             out = self._reach[symbol] = self._terminals_below(symbol, first_only=False)
         return out
 
-    def _reachable(self, starts: Iterable[str]) -> set[str]:
-        """``starts`` and every nonterminal reached from them through the rules."""
+    def _reachable(self, starts: Iterable[str], first_only: bool = False) -> set[str]:
+        """``starts`` and every nonterminal reached from them through the rules (``first_only``: through
+        the first symbol of each rule alone, the left corners)."""
         seen: set[str] = set()
         stack = list(starts)
         while stack:
@@ -295,7 +296,8 @@ class EventParser:
             if x in seen:
                 continue
             seen.add(x)
-            stack.extend(y for k in self._by_lhs.get(x, ()) for y in self.rhs[k] if isinstance(y, str))
+            stack.extend(y for k in self._by_lhs.get(x, ()) for y in (self.rhs[k][:1] if first_only else self.rhs[k])
+                         if isinstance(y, str))
         return seen
 
     def _below(self, symbol: str) -> set[str]:
@@ -321,14 +323,7 @@ class EventParser:
         """``symbols`` and every nonterminal that can begin a derivation of one of them."""
         out = self._lc.get(symbols)
         if out is None:
-            seen: set[str] = set()
-            stack = list(symbols)
-            while stack:
-                x = stack.pop()
-                if x in seen:
-                    continue
-                seen.add(x)
-                stack.extend(self.rhs[k][0] for k in self._by_lhs.get(x, ()) if self.rhs[k] and isinstance(self.rhs[k][0], str))
+            seen = self._reachable(symbols, first_only=True)
             if len(self._lc) > 4096:
                 self._lc.clear()
             out = self._lc[symbols] = frozenset(seen)
