@@ -1353,8 +1353,8 @@ class _Occurrence:
     deriv: Derivation | None = field(default=None, compare=False, repr=False)
     stream: Sequence[Event] = field(default=(), compare=False, repr=False)
     outcomes: tuple[Outcome, ...] = field(default=(), compare=False, repr=False)
-    #: The events its (best) derivation uses, how many of them are swings, and how many derivations it joins
-    #: (a cycle of a gesture made again and again, each part its own derivation).
+    #: The events its derivations use (summed over the parts it joins), how many of them are swings, and
+    #: how many derivations it joins (a gesture made again and again, each part its own derivation).
     used: int = field(default=0, compare=False)
     swings: int = field(default=0, compare=False)
     parts: int = field(default=1, compare=False)
