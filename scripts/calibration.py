@@ -15,11 +15,15 @@ right.
 
 Sources: the generated style suite (``--suite N`` movements, 0 for none;
 its 20 non-rest labels are the candidates, ``rest`` has none), the same
-suite through the simulated Kinect v1 (``--sensor kinect``), and folders of
-captured clips with a ``labels.csv`` (``--data DIR``, repeatable: the six
-raise and wave gestures are the candidates, ``none`` has none).
+suite through the simulated Kinect v1 (``--sensor kinect``), folders of
+captured clips with a ``labels.csv`` (``DIR...``: the six raise and wave
+gestures are the candidates, ``none`` has none) and the clip datasets of
+``scripts/datasets`` (``--dataset NAME``, repeatable, under ``--data ROOT``
+as for ``scripts/evaluate.py``: a label's true classes and the candidates
+are its description's; a recording dataset such as utkinect, labelled by
+segments, is refused).
 
-    .venv/bin/python scripts/calibration.py --workers 2 --data DATA/bandai-dev --plot calibration.png
+    .venv/bin/python scripts/calibration.py --workers 2 DATA/bandai-dev --dataset msr-action3d --plot calibration.png
     .venv/bin/python scripts/calibration.py --suite 210 --sensor kinect --json
 """
 
@@ -36,9 +40,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from _recognise import add_sensor_arguments, sensor_options  # noqa: E402
-from evaluate import read_labels  # noqa: E402
+from evaluate import DATA, find_description, folder_description, read_clip, read_items  # noqa: E402
 
-from motive.generate import GESTURES, LABELS  # noqa: E402
+from motive.generate import LABELS  # noqa: E402
 
 #: Bins of the reliability table: tenths of probability.
 BINS = 10
@@ -72,22 +76,22 @@ def _suite_item(spec) -> dict:
 
             kt, _ = sensed(g.trajectory(60.0), [_SENSOR["seed"], 20, spec.index], _SENSOR)
             r = classify(kt, body=kt.body, explain=False)
-        return {"label": spec.label, "p": probabilities(r, SUITE_CANDIDATES), "error": None}
+        return {"truth": (spec.label,), "p": probabilities(r, SUITE_CANDIDATES), "error": None}
     except Exception as exc:  # noqa: BLE001 - reported per item
-        return {"label": spec.label, "p": None, "error": f"{type(exc).__name__}: {exc}"}
+        return {"truth": (spec.label,), "p": None, "error": f"{type(exc).__name__}: {exc}"}
 
 
-def _clip_item(job: tuple[str, str]) -> dict:
-    """Classify one captured clip: its label and the six gestures' probabilities."""
+def _clip_item(job: tuple[str, tuple[str, ...], tuple[str, ...], dict]) -> dict:
+    """Classify one captured clip (``path``, its true classes, the candidates, the dataset's reader): its
+    truth and the candidates' probabilities."""
     from motive import classify
-    from motive.mocap import load_trajectory
 
-    path, label = job
+    path, truth, candidates, reader = job
     try:
-        r = classify(load_trajectory(path), explain=False)
-        return {"label": label, "p": probabilities(r, GESTURES), "error": None}
+        r = classify(read_clip(path, reader), explain=False)
+        return {"truth": truth, "p": probabilities(r, candidates), "error": None}
     except Exception as exc:  # noqa: BLE001 - reported per item
-        return {"label": label, "p": None, "error": f"{path}: {type(exc).__name__}: {exc}"}
+        return {"truth": truth, "p": None, "error": f"{path}: {type(exc).__name__}: {exc}"}
 
 
 #: The suite's candidates: every label but rest (a rest is no class).
@@ -95,7 +99,8 @@ SUITE_CANDIDATES: tuple[str, ...] = tuple(x for x in LABELS if x != "rest")
 
 
 def calibration(rows: list[dict], candidates: tuple[str, ...]) -> dict:
-    """Brier score, ECE and the reliability table of ``rows`` (``label``, ``p`` per candidate).
+    """Brier score, ECE and the reliability table of ``rows`` (``truth``: the input's true classes;
+    ``p``: a probability per candidate, None for an input that failed).
 
     Returns ``{"inputs", "pairs", "errors", "brier", "brier_never", "ece", "bins": [{"lo", "hi", "n",
     "mean_p", "observed"}]}`` (``brier_never``: the score of giving every class 0)."""
@@ -103,7 +108,7 @@ def calibration(rows: list[dict], candidates: tuple[str, ...]) -> dict:
 
     ok = [r for r in rows if r["p"] is not None]
     p = np.array([r["p"] for r in ok], dtype=float).reshape(-1, len(candidates))
-    y = np.array([[r["label"] == c for c in candidates] for r in ok], dtype=float).reshape(-1, len(candidates))
+    y = np.array([[c in r["truth"] for c in candidates] for r in ok], dtype=float).reshape(-1, len(candidates))
     p, y = p.ravel(), y.ravel()
     k = np.minimum((p * BINS).astype(int), BINS - 1)
     bins = []
@@ -185,8 +190,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--suite", type=int, default=1050, metavar="N",
                     help="generated style suite movements (default 1050; 0 for none)")
     ap.add_argument("--seed", type=int, default=0, help="suite seed (default 0)")
-    ap.add_argument("--data", type=Path, action="append", default=[], metavar="DIR",
-                    help="a folder of captured clips with labels.csv (repeatable)")
+    ap.add_argument("folders", nargs="*", type=Path, metavar="DIR", help="folders of captured clips with labels.csv")
+    ap.add_argument("--dataset", action="append", default=[], metavar="NAME",
+                    help="a clip dataset of scripts/datasets (or a description .toml), repeatable")
+    ap.add_argument("--data", type=Path, default=DATA, metavar="ROOT",
+                    help="the folder holding the datasets' folders (default $MOTIVE_SHARED_DATA, else ../shared/data)")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
     ap.add_argument("--plot", type=Path, metavar="FILE", help="write the reliability diagram (.png, .svg, .pdf)")
     ap.add_argument("--json", action="store_true", help="print the reports as JSON")
@@ -200,12 +208,19 @@ def main(argv: list[str] | None = None) -> int:
         raise SystemExit("calibration: --workers must be >= 1")
     if a.suite < 0:
         raise SystemExit(f"calibration: --suite must be >= 0, got {a.suite}")
-    if a.suite == 0 and not a.data:
-        raise SystemExit("calibration: nothing to measure (--suite 0 and no --data)")
+    if a.suite == 0 and not a.folders and not a.dataset:
+        raise SystemExit("calibration: nothing to measure (--suite 0, no DIR and no --dataset)")
     if a.plot is not None and not a.plot.parent.is_dir():
         raise SystemExit(f"calibration: --plot: no folder {a.plot.parent}")
-    # every folder's labels and clips checked before any work (evaluate's reader: its labels are the six and none)
-    jobs = {d.name: [(r["path"], r["label"]) for r in read_labels(d)] for d in a.data}
+    # every description, label and clip checked before any work (evaluate's readers)
+    jobs: dict[str, tuple[tuple[str, ...], list]] = {}
+    for desc in [folder_description(d) for d in a.folders] + [find_description(n) for n in a.dataset]:
+        if desc.labels_from not in ("csv", "regex"):
+            raise SystemExit(f"calibration: {desc.name} is labelled by segments of recordings; calibration reads "
+                             f"datasets of one labelled clip each")
+        items = read_items(desc, a.data)
+        jobs[desc.name] = (desc.candidates, [(it["path"], tuple(c for c in desc.classes[it["label"]] if c != "none"),
+                                              desc.candidates, desc.reader) for it in items])
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     t0 = time.perf_counter()
     reports: dict[str, dict] = {}
@@ -214,8 +229,8 @@ def main(argv: list[str] | None = None) -> int:
 
         name = "style suite" + (" (simulated Kinect v1)" if _SENSOR is not None else "")
         reports[name] = calibration(_run(_suite_item, suite_specs(a.suite, a.seed), a.workers, name), SUITE_CANDIDATES)
-    for name, clips in jobs.items():
-        reports[name] = calibration(_run(_clip_item, clips, a.workers, name), GESTURES)
+    for name, (candidates, clips) in jobs.items():
+        reports[name] = calibration(_run(_clip_item, clips, a.workers, name), candidates)
     wall = time.perf_counter() - t0
     if a.plot is not None:
         plot(reports, a.plot)
