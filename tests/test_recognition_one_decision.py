@@ -52,8 +52,9 @@ def test_classify_and_find_agree_on_every_library_movement(rec, monkeypatch):
         _agree(rec, got.movement, got.initial, got.body)
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+@pytest.mark.parametrize("seed", range(20))
 def test_classify_and_find_agree_on_spotting_recordings(rec, seed):
+    """Every recording of scripts/evaluate_spans.py (seeds 0-19, two minutes each)."""
     r = recording(seed, 2.0)
     _, spans = _agree(rec, r.movement, r.initial, r.body, names=list(GESTURES))
     assert spans  # the recording holds gestures, and some are found
