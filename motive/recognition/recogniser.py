@@ -844,20 +844,10 @@ class Recogniser:
         without a symbol (manners) on what they refine, and the automatic manners."""
         t0 = time.perf_counter()
         names = list(only) if only is not None else list(self.classes.classes)
-        settled = self._settle(traj, events, names)
+        on = _Slices(traj, f)
+        settled = self._settle(traj, events, names, on)
         memo: dict[str, Match] = {}
         cache: dict[str, _Found] = {}
-        slices: dict[tuple[float, float], Features] = {}
-
-        def on(start: float | None, end: float | None) -> Features:
-            """The features of the input from ``start`` to ``end`` seconds (all of it without times)."""
-            if start is None or end is None:
-                return f
-            ff = slices.get((start, end))
-            if ff is None:
-                sl = _sliced(traj, start, end)
-                ff = slices[(start, end)] = f if sl is traj else Features.from_trajectory(sl, None, captured=True)
-            return ff
 
         def check(name: str) -> Match:
             m = memo.get(name)
@@ -1080,23 +1070,22 @@ class Recogniser:
         for n in want:
             if n not in self.classes.classes:
                 raise ValueError(f"find: no class {n!r}; known: {', '.join(sorted(self.classes.classes))}")
-        return self._settle(traj, events, want).spans
+        return self._settle(traj, events, want, _Slices(traj, f)).spans
 
-    def _settle(self, traj: Trajectory, events: list[Event], want: Iterable[str]) -> _Settled:
+    def _settle(self, traj: Trajectory, events: list[Event], want: Iterable[str], on: "_Slices") -> _Settled:
         """The one decision over a recording's occurrences, for :meth:`classify` and :meth:`find` alike.
 
         The classes ``want`` take part with what they refine and what
         suppresses them (the closure, :meth:`_involved`). Each one's symbol
         is spotted (:meth:`_spot`), its criteria checked on each occurrence's
-        own time, and the rules of :meth:`find` decide which occurrences
-        stand (:meth:`_decision`).
+        own time (``on``: the input's features by stretch), and the rules of
+        :meth:`find` decide which occurrences stand (:meth:`_decision`).
         """
         want = list(want)
         involved = self._involved(want)
         occ: list[_Occurrence] = []
         failed: dict[str, list[_Occurrence]] = {}
         cache: dict[str, list[_Occurrence]] = {}
-        slices: dict[tuple[float, float], Features] = {}
         for n in sorted(involved, key=self._depth_of):
             c = self.classes[n]
             if not c.symbol:
@@ -1110,10 +1099,7 @@ class Recogniser:
                 t0 = time.perf_counter()
                 kept = []
                 for o in got:
-                    ff = slices.get((o.start, o.end))
-                    if ff is None:
-                        ff = slices[(o.start, o.end)] = Features.from_trajectory(_sliced(traj, o.start, o.end), None,
-                                                                                 captured=True)
+                    ff = on(o.start, o.end)
                     o = replace(o, outcomes=tuple(cr.outcome(ff) for cr in c.criteria))
                     if all(x.held for x in o.outcomes):
                         kept.append(o)
@@ -1366,6 +1352,25 @@ class _Occurrence:
 
     def span(self) -> Span:
         return Span(self.name, self.start, self.end, self.probability)
+
+
+class _Slices:
+    """The features of an input's stretches, each worked out once per classify or find call: ``on(start,
+    end)`` from ``start`` to ``end`` seconds (the whole input's ``f`` without times, or when the stretch
+    is all of it)."""
+
+    def __init__(self, traj: Trajectory, f: Features):
+        self.traj, self.f = traj, f
+        self._got: dict[tuple[float, float], Features] = {}
+
+    def __call__(self, start: float | None, end: float | None) -> Features:
+        if start is None or end is None:
+            return self.f
+        ff = self._got.get((start, end))
+        if ff is None:
+            sl = _sliced(self.traj, start, end)
+            ff = self._got[(start, end)] = self.f if sl is self.traj else Features.from_trajectory(sl, None, captured=True)
+        return ff
 
 
 @dataclass
