@@ -92,7 +92,8 @@ def add_sensor_arguments(ap: Any) -> None:
 
 
 def sensor_options(a: Any, prog: str) -> dict | None:
-    """The sensor's options from parsed arguments (``None`` without ``--sensor``); bad values stop ``prog``."""
+    """The sensor's options from parsed arguments (``None`` without ``--sensor``); bad values stop ``prog``.
+    With a ``--seed`` (the suite's), it is kept as ``"seed"``: the sensor's noise is seeded by it."""
     if a.untrimmed and not a.sensor:
         raise SystemExit(f"{prog}: --untrimmed needs --sensor kinect")
     if not (a.rate > 0 and a.jitter >= 0 and 0 <= a.lost < 0.5 and a.wobble >= 0):
@@ -100,4 +101,7 @@ def sensor_options(a: Any, prog: str) -> dict | None:
                          f"{a.rate:g}, {a.jitter:g}, {a.wobble:g}, {a.lost:g}")
     if not a.sensor:
         return None
-    return {"rate": a.rate, "untrimmed": a.untrimmed, "jitter": a.jitter, "lost": a.lost, "wobble": a.wobble}
+    out = {"rate": a.rate, "untrimmed": a.untrimmed, "jitter": a.jitter, "lost": a.lost, "wobble": a.wobble}
+    if hasattr(a, "seed"):
+        out["seed"] = a.seed
+    return out

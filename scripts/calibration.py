@@ -202,8 +202,6 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     global _SENSOR
     _SENSOR = sensor_options(a, "calibration")
-    if _SENSOR is not None:
-        _SENSOR["seed"] = a.seed
     if a.workers < 1:
         raise SystemExit("calibration: --workers must be >= 1")
     if a.suite < 0:

@@ -197,8 +197,6 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     global _SENSOR
     _SENSOR = sensor_options(a, "evaluate_styles")
-    if _SENSOR is not None:
-        _SENSOR["seed"] = a.seed
     if a.workers < 1:
         raise SystemExit("evaluate_styles: --workers must be >= 1")
     if a.n < len(LABELS):
