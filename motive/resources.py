@@ -99,5 +99,5 @@ def shipped_dir(name: str) -> Path:
 
 #: The shipped movement library (movements, poses, bodies and classes, TOML).
 LIBRARY_DIR: Path = shipped_dir("library")
-#: The shipped event grammar and detectors (``events.cfg``, ``events.pcfg``, ``detectors.toml``).
+#: The shipped event grammar and detectors (``events.pcfg``, the learned probabilities of the classes' rules, and ``detectors.toml``).
 GRAMMAR_DIR: Path = shipped_dir("grammars")

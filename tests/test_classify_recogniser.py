@@ -365,9 +365,10 @@ def test_cli_learn(tmp_path: Path, capsys, monkeypatch):
     rep = json.loads(capsys.readouterr().out)
     assert rep["written"] and rep["parsed"] == rep["exemplars"] > 0 and out.is_file()
     from motive.recognition import EventGrammar
-    from motive.recognition.recogniser import EVENTS_CFG
 
-    EventGrammar(EVENTS_CFG.read_text(), out.read_text())  # reads back
+    back = EventGrammar(default_event_grammar().cfg_text, out.read_text())  # reads back, every rule learned
+    assert {r.key() for r in back.rules} == {r.key() for r in default_event_grammar().rules}
+    assert "the classes' rules" in out.read_text().splitlines()[0]
     # no exemplars: refuse to rewrite
     empty = tmp_path / "empty.toml"
     empty.write_text('format = 1\n[class.lonely]\ndescription = "no exemplars"\nsymbol = "NOD"\n')
@@ -416,10 +417,9 @@ def test_finding_read_rules_agrees_with_nltk():
     from nltk.grammar import CFG, PCFG
 
     from motive.recognition.parser import read_rules
-    from motive.recognition.recogniser import EVENTS_CFG, EVENTS_PCFG
+    from motive.recognition.recogniser import EVENTS_PCFG
 
-    for path, prob in ((EVENTS_CFG, False), (EVENTS_PCFG, True)):
-        text = path.read_text(encoding="utf-8")
+    for text, prob in ((default_event_grammar().cfg_text, False), (EVENTS_PCFG.read_text(encoding="utf-8"), True)):
         theirs = [(str(p.lhs()), tuple(str(x) if isinstance(x, Nonterminal) else ("'", x) for x in p.rhs()),
                    p.prob() if prob else None) for p in (PCFG if prob else CFG).fromstring(text).productions()]
         assert [(r.lhs, r.rhs, r.prob) for r in read_rules(text, prob)] == theirs
@@ -449,20 +449,20 @@ def test_finding_explanations_are_built_when_read():
 
 
 def test_finding_misspelt_class_in_the_rival_tables_is_refused():
-    """Issue 21: a class name misspelt in [suppresses] or [explains] loaded silently (its rule then did nothing)."""
+    """Issue 21: a class name misspelt in [suppresses] or [explains] loaded silently (its rule then did nothing).
+    Those are now the class's own ``suppresses`` and ``explains``; a misspelt name is refused with the closest."""
     from dataclasses import replace as _replace  # noqa: PLC0415
 
     from motive.recognition import Recogniser  # noqa: PLC0415
-    from motive.recognition.detectors import DetectorSet, default_detectors  # noqa: PLC0415
+    from motive.recognition.classes import ClassSet, load_classes  # noqa: PLC0415
 
-    shipped = default_detectors()
-    for table in ("suppresses", "explains"):
-        tabs = {"suppresses": dict(shipped.suppresses), "explains": dict(shipped.explains)}
-        tabs[table]["wave_right_hand"] = ("raise_rigth_hand",)
-        dets = DetectorSet(shipped.detectors, tabs["suppresses"], "my_detectors.toml", tabs["explains"])
+    shipped = load_classes(LIBRARY_DIR)
+    for key in ("suppresses", "explains"):
+        cs = ClassSet(dict(shipped.classes), dict(shipped.exemplars), "mine")
+        cs.classes["wave_right_hand"] = _replace(cs.classes["wave_right_hand"], **{key: ("raise_rigth_hand",)})
         with pytest.raises(ValueError) as err:
-            Recogniser(detectors=dets)
-        assert str(err.value) == (f"my_detectors.toml: [{table}] wave_right_hand: 'raise_rigth_hand' is no class; "
+            Recogniser(cs)
+        assert str(err.value) == (f"class 'wave_right_hand': {key}: 'raise_rigth_hand' is no class; "
                                   "did you mean 'raise_right_hand'?")
     # the shipped tables name shipped classes only, so a part of the classes builds with them
     from motive.recognition.classes import load_classes  # noqa: PLC0415

@@ -107,7 +107,7 @@ def test_resources_point_at_the_checkout_from_a_checkout():
     assert resources.checkout_root() == REPO
     assert resources.LIBRARY_DIR == REPO / "library"
     assert resources.GRAMMAR_DIR == REPO / "grammars"
-    assert (resources.GRAMMAR_DIR / "events.cfg").is_file()
+    assert (resources.GRAMMAR_DIR / "detectors.toml").is_file() and (resources.GRAMMAR_DIR / "events.pcfg").is_file()
     with pytest.raises(ValueError, match="no shipped folder 'data'"):
         resources.shipped_dir("data")
 
@@ -176,7 +176,7 @@ def test_wheel_installs_and_runs_anywhere(installed, tmp_path):
                                   "print(r.GRAMMAR_DIR); print(r.checkout_root())"], work, env).stdout.split("\n")
     assert Path(where[0]).is_relative_to(bin_.parent), where
     assert Path(where[1]).is_relative_to(site) and Path(where[1], "classes.toml").is_file(), where
-    assert Path(where[2]).is_relative_to(site) and Path(where[2], "events.cfg").is_file(), where
+    assert Path(where[2]).is_relative_to(site) and Path(where[2], "detectors.toml").is_file(), where
     assert where[3] == "None"
 
     out = _run([*motive, "db", "init", "--json"], work, env).stdout

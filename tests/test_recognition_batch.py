@@ -242,13 +242,13 @@ def test_the_cache_sees_an_edited_class_file(tmp_path):
     lib = tmp_path / "library"
     shutil.copytree(LIBRARY_DIR, lib)
     a = recogniser_for(lib)
-    assert recogniser_for(lib) is a and "beckon" in a.classes.classes
+    assert recogniser_for(lib) is a and "bow" in a.classes.classes
     f = lib / "classes.toml"
     text = f.read_text()
-    start = text.index("[class.beckon]")
+    start = text.index("[class.bow]")  # a class no other names (suppresses, explains, refines)
     end = text.index("\n[", start + 1)
     f.write_text(text[:start] + text[end + 1:])
     st = f.stat()
     os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns + 1_000_000_000))
     b = recogniser_for(lib)
-    assert b is not a and "beckon" not in b.classes.classes
+    assert b is not a and "bow" not in b.classes.classes

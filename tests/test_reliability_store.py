@@ -197,7 +197,7 @@ def test_finding_06_nested_criterion_parameters_checked(shipped, tmp_path, capsy
 
 def test_finding_06_unknown_grammar_symbol_refused(shipped, tmp_path, capsys):
     _refused_class(capsys, shipped, tmp_path, '[class.symbolic]\ndescription = "x"\nsymbol = "NOPE"\n',
-                   "class 'symbolic': symbol: the event grammar has no symbol 'NOPE'")
+                   "class 'symbolic': symbol: no class's rules define the symbol NOPE; give the class rules")
 
 
 def _chain(n: int, prefix: str = "c") -> str:

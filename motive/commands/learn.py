@@ -5,7 +5,7 @@ motive learn [--db URL | --classes PATH...] [--grammar CFG] [--out PCFG] [--dry-
 Classes and exemplars come from --classes, else the library every command
 reads (--db, else $MOTIVE_DB, else the default database; until that exists,
 the shipped library files, with a note). Every exemplar of every class is sampled, turned into events and
-parsed as its class's grammar symbol (grammars/events.cfg); the rules of the
+parsed as its class's grammar symbol (the rules of the classes' tables); the rules of the
 parses are counted with add-one smoothing and the probabilities written
 atomically to events.pcfg in the user's data folder (on Linux
 $XDG_DATA_HOME/motive; or --out), which the recogniser then reads instead of
@@ -28,7 +28,7 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
                        description=__doc__.split("\n\n")[1] if __doc__ else None)
     p.add_argument("--db", metavar="URL", default=None, help=DB_HELP)
     p.add_argument("--classes", metavar="PATH", action="append", help="library files or folders instead")
-    p.add_argument("--grammar", metavar="CFG", default=None, help="event grammar rules (default grammars/events.cfg)")
+    p.add_argument("--grammar", metavar="CFG", default=None, help="event grammar rules of your own (nltk CFG text; default: the rules of the classes)")
     p.add_argument("--out", metavar="PCFG", default=None, help="where to write (default: events.pcfg in the user's data folder, which classify "
                         "and find then use; with --grammar, beside those rules)")
     p.add_argument("--dry-run", action="store_true", help="estimate and report, but write nothing")
@@ -38,12 +38,12 @@ def register(sub: argparse._SubParsersAction, common: argparse.ArgumentParser) -
 def run(args: argparse.Namespace) -> int:
     from ..recognition.classes import load_classes  # noqa: PLC0415
     from ..recognition.learning import learn_event_grammar, write_event_pcfg  # noqa: PLC0415
-    from ..recognition.recogniser import EVENTS_CFG, EventGrammar, Recogniser  # noqa: PLC0415
+    from ..recognition.recogniser import EventGrammar, Recogniser, grammar_of  # noqa: PLC0415
 
-    cfg = Path(args.grammar) if args.grammar else EVENTS_CFG
+    cfg = Path(args.grammar) if args.grammar else None
     if args.out:
         out = Path(args.out)
-    elif args.grammar:  # the user's own rules: their probabilities beside them
+    elif cfg is not None:  # the user's own rules: their probabilities beside them
         out = cfg.with_suffix(".pcfg")
     else:  # never into the installed package: the user's data folder, where the recogniser looks first
         from ..resources import learned_pcfg  # noqa: PLC0415
@@ -55,12 +55,16 @@ def run(args: argparse.Namespace) -> int:
         else:  # the library the rule picks (--db, $MOTIVE_DB, the default database, else the shipped files)
             with Source(args.db) as src:
                 cs = load_classes(class_source(None, src))
-        grammar = EventGrammar(cfg.read_text(encoding="utf-8"), None, str(cfg))
+        if cfg is not None:
+            grammar = EventGrammar(cfg.read_text(encoding="utf-8"), None, str(cfg))
+        else:  # the classes' own rules, without probabilities: learning estimates them afresh
+            grammar = EventGrammar(grammar_of(cs).cfg_text, None, "the classes' rules")
         rec = Recogniser(cs, grammar=grammar)
     except (OSError, ValueError) as exc:
         raise CommandError(f"learn: {exc}") from None
     learned = learn_event_grammar(rec)
-    report = {**learned.report(), "classes": cs.source or "library", "rules": str(cfg), "out": str(out)}
+    report = {**learned.report(), "classes": cs.source or "library", "rules": str(cfg) if cfg else "the classes' rules",
+              "out": str(out)}
     lines = [f"  not parsed: {c} exemplar {e}: {r}" for c, e, r in learned.unparsed]
     if not learned.parsed:
         report["written"] = False
@@ -72,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             if not args.out and not args.grammar:
                 out.parent.mkdir(parents=True, exist_ok=True)  # the user's data folder, made on first use
-            write_event_pcfg(learned, out, cfg.name)
+            write_event_pcfg(learned, out, cfg.name if cfg else "the classes' rules")
         except OSError as exc:
             raise CommandError(f"learn: cannot write {out}: {exc.strerror or exc}; nothing written") from None
     head = (f"{'estimated (dry run, nothing written)' if args.dry_run else 'wrote'} {out}: {report['productions']} rules "

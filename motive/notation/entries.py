@@ -243,6 +243,10 @@ class MovementEntry:
 class MovementClass:
     """A class of movements (Chapter 4): a general definition and its exemplars.
 
+    Everything about a class is in its one table: what it is (definitions,
+    exemplars, refines, adverb) and how the classifier tells it (symbol,
+    rules, criteria, the classes it suppresses and explains).
+
     Parameters
     ----------
     name : str
@@ -259,9 +263,23 @@ class MovementClass:
     adverb : str or None
         The manner this class adds to the one it refines (``"slowly"``).
     symbol : str or None
-        The grammar nonterminal that stands for the class (filled by the classifier).
+        The event-grammar nonterminal that stands for the class.
     criteria : tuple of dict
-        Classification criteria, plain data kept unchanged (filled by the classifier).
+        Classification criteria, plain data kept unchanged (read by the classifier).
+    rules : tuple of str
+        Event-grammar productions in nltk's CFG notation (``"A -> 'e+' 'e' | B"``):
+        those of the class's symbol and of the helper symbols only it uses
+        (read by the classifier, which checks them).
+    suppresses : tuple of str
+        Classes this one wins over when both hold over overlapping times (a
+        hard negative over the gesture its events resemble).
+    suppresses_why : str
+        The physical reason, required when ``suppresses`` names any class.
+    explains : tuple of str
+        Classes whose occurrences inside this one's are part of it (a wave
+        begins with a raise), reported as this one.
+    explains_why : str
+        The reason, required when ``explains`` names any class.
     """
 
     name: str
@@ -272,21 +290,33 @@ class MovementClass:
     adverb: str | None = None
     symbol: str | None = None
     criteria: tuple[dict, ...] = ()
+    rules: tuple[str, ...] = ()
+    suppresses: tuple[str, ...] = ()
+    suppresses_why: str = ""
+    explains: tuple[str, ...] = ()
+    explains_why: str = ""
     kind = "class"
 
     def __post_init__(self) -> None:
         check_name(self.name, "class")
-        for k in ("definitions", "exemplars", "refines"):
+        for k in ("definitions", "exemplars", "refines", "suppresses", "explains"):
             object.__setattr__(self, k, _names(getattr(self, k), k))
-        for k in ("adverb", "symbol", "description"):
+        for k in ("adverb", "symbol", "description", "suppresses_why", "explains_why"):
             v = getattr(self, k)
             if v is not None and not isinstance(v, str):
                 raise ValueError(f"{k}: expected a string, got {brief(v)}")
+        rules = (self.rules,) if isinstance(self.rules, str) else self.rules
+        if not isinstance(rules, (list, tuple)) or not all(isinstance(r, str) for r in rules):
+            raise ValueError(f"rules: expected an array of grammar rules (text), got {brief(self.rules)}")
+        object.__setattr__(self, "rules", tuple(rules))
+        for k in ("suppresses", "explains"):
+            if getattr(self, k) and not getattr(self, k + "_why").strip():
+                raise ValueError(f"{k}: give the reason in {k}_why (what in the movement makes this class win)")
         object.__setattr__(self, "criteria", check_criteria(self.criteria))
 
     def __hash__(self) -> int:
         return hash((self.name, self.description, self.definitions, self.exemplars, self.refines, self.adverb, self.symbol,
-                     json.dumps(self.criteria, sort_keys=True)))
+                     json.dumps(self.criteria, sort_keys=True), self.rules, self.suppresses, self.explains))
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -299,6 +329,11 @@ class MovementClass:
             "adverb": self.adverb,
             "symbol": self.symbol,
             "criteria": [dict(c) for c in self.criteria],
+            "rules": list(self.rules),
+            "suppresses": list(self.suppresses),
+            "suppresses_why": self.suppresses_why,
+            "explains": list(self.explains),
+            "explains_why": self.explains_why,
         }
 
     @classmethod
@@ -312,6 +347,11 @@ class MovementClass:
             data.get("adverb"),
             data.get("symbol"),
             tuple(data.get("criteria", ())),
+            tuple(data.get("rules", ())),
+            tuple(data.get("suppresses", ())),
+            data.get("suppresses_why", "") or "",
+            tuple(data.get("explains", ())),
+            data.get("explains_why", "") or "",
         )
 
 

@@ -23,6 +23,7 @@ from .. import rotation as R
 from ..body import Body, BodyError, Joint, JointLimits, Limb, Pose, default_body
 from ..movement import FREE, MovementError, SimpleMovement, Step, super_movement
 from .entries import KINDS, NAME_RE, NAME_RULE, BodyEntry, Document, MovementClass, MovementEntry, PoseEntry, check_criteria
+from .._sides import expand
 from .._text import did_you_mean
 from .errors import NotationError, Problem, brief
 from .locate import Key, Locator
@@ -57,7 +58,8 @@ MOVEMENT_META = ("description", "kind", "pose", "body")
 STEP_KEYS = ("delay", "angle", "axis", "interp", "duration", "path")
 SIMPLE_KEYS = ("angle", "axis", "interp", "duration", "path")
 POSE_META = ("description", "body")
-CLASS_KEYS = ("description", "definitions", "exemplars", "refines", "adverb", "symbol", "criteria")
+CLASS_KEYS = ("description", "definitions", "exemplars", "refines", "adverb", "symbol", "criteria", "rules", "suppresses",
+              "suppresses_why", "explains", "explains_why", "sided")
 BODY_KEYS = ("description", "root_position", "limbs", "limits")
 
 
@@ -337,16 +339,28 @@ def _body(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> BodyEntry | None:
         return None
 
 
-def _class(ctx: _Ctx, name: str, t: Mapping[str, Any]) -> MovementClass | None:
-    base: tuple[Key, ...] = ("class", name)
+def _class(ctx: _Ctx, name: str, t: Mapping[str, Any], written: str | None = None) -> MovementClass | None:
+    """The class ``name`` of table ``t``; ``written``: the name as the file writes it (a sided class's
+    ``wave_{side}_hand``), which problems are reported under."""
+    base: tuple[Key, ...] = ("class", written or name)
     ok = True
     vals: dict[str, Any] = {}
     for k, v in t.items():
         p = base + (k,)
-        if k not in CLASS_KEYS:
-            ctx.add(p, f"unknown key {brief(k)}; a class has {', '.join(CLASS_KEYS)}")
+        if k not in CLASS_KEYS or k == "sided":
+            ctx.add(p, f"unknown key {brief(k)}; a class has {', '.join(CLASS_KEYS)}" + did_you_mean(str(k), CLASS_KEYS))
             ok = False
-        elif k in ("definitions", "exemplars", "refines"):
+        elif k == "rules":
+            if isinstance(v, str):
+                v = [v]
+            if not isinstance(v, list):
+                ctx.add(p, f"expected an array of grammar rules (\"SYMBOL -> 'event' ...\"), got {brief(v)}")
+                ok = False
+                continue
+            for i, x in enumerate(v):
+                ok &= _text(ctx, p + (i,), x) is not None
+            vals[k] = tuple(v)
+        elif k in ("definitions", "exemplars", "refines", "suppresses", "explains"):
             if isinstance(v, str):
                 v = [v]
             if not isinstance(v, list):
@@ -390,21 +404,47 @@ def _parse(ctx: _Ctx, data: Mapping[str, Any], doc: Document) -> None:
             ctx.add((top,), f"expected tables [{top}.NAME], got {brief(v)}", where="", key=top)
             continue
         for name, t in v.items():
+            if top == "class" and isinstance(t, Mapping) and "sided" in t:
+                _sided_class(ctx, name, t, doc)
+                continue
             if not NAME_RE.match(name):
                 ctx.add((top, name), f"{top} name {brief(name)}: use {NAME_RULE}", key="")
                 continue
             if not isinstance(t, Mapping):
                 ctx.add((top, name), f"expected a table [{top}.{name}], got {brief(t)}", key="")
                 continue
-            try:
-                entry = _PARSERS[top](ctx, name, t)
-            except (ValueError, TypeError, OverflowError, ArithmeticError, LookupError, RecursionError) as exc:
-                # a safety net: every check above names its key; this names at least the entry
-                ctx.add((top, name), f"cannot read it: {brief(str(exc), 200)}", key="")
-                entry = None
-            doc.sources[(top, name)] = (ctx.file, ctx.loc.line((top, name)))
-            if entry is not None:
-                doc.entries.append(entry)
+            _enter(ctx, doc, top, name, t)
+
+
+def _enter(ctx: _Ctx, doc: Document, top: str, name: str, t: Mapping[str, Any], written: str | None = None) -> None:
+    """Read the table ``t`` as the entry ``name`` of kind ``top`` into ``doc`` (its source recorded; an entry
+    with problems left out). ``written``: the name as the file writes it, when it differs (a sided class)."""
+    try:
+        entry = _class(ctx, name, t, written) if written is not None else _PARSERS[top](ctx, name, t)
+    except (ValueError, TypeError, OverflowError, ArithmeticError, LookupError, RecursionError) as exc:
+        # a safety net: every check above names its key; this names at least the entry
+        ctx.add((top, written or name), f"cannot read it: {brief(str(exc), 200)}", key="")
+        entry = None
+    doc.sources[(top, name)] = (ctx.file, ctx.loc.line((top, written or name)))
+    if entry is not None:
+        doc.entries.append(entry)
+
+
+def _sided_class(ctx: _Ctx, name: str, t: Mapping[str, Any], doc: Document) -> None:
+    """A class written once for both sides (``sided = true``, :mod:`motive._sides`): its right and left
+    copies, each entered as a class of its own (problems are reported under the name as written)."""
+    if t["sided"] is not True:
+        ctx.add(("class", name, "sided"), f"expected true (or leave it out), got {brief(t['sided'])}")
+        return
+    if "{side}" not in name:
+        ctx.add(("class", name), "a sided class's name says where the side goes, with {side} (wave_{side}_hand)",
+                key="")
+        return
+    for _side, full, body in expand(name, t):
+        if not NAME_RE.match(full):
+            ctx.add(("class", name), f"class name {brief(full)}: use {NAME_RULE}", key="")
+            return
+        _enter(ctx, doc, "class", full, body, written=name)
 
 
 def _too_deep(data: Any, limit: int = MAX_NESTING) -> tuple[Key, ...] | None:
@@ -815,7 +855,7 @@ def check_references(doc: Document, known: Mapping[str, Iterable[str]] | None = 
 
     def ref(e: Any, path: tuple[Key, ...], kind: str, name: str | None) -> None:
         if name is not None and name not in names[kind]:
-            add(e, path, f"no {kind} named {brief(name)} is defined")
+            add(e, path, f"no {kind} named {brief(name)} is defined" + did_you_mean(name, sorted(names[kind])))
 
     def joints(e: Any, names: Iterable[str]) -> None:
         body = bodies.get(e.body) if e.body else default_body()
@@ -836,7 +876,8 @@ def check_references(doc: Document, known: Mapping[str, Iterable[str]] | None = 
             ref(e, ("body",), "body", e.body)
             joints(e, e.pose.orientations)
         elif isinstance(e, MovementClass):
-            for k, kind in (("definitions", "movement"), ("exemplars", "movement"), ("refines", "class")):
+            for k, kind in (("definitions", "movement"), ("exemplars", "movement"), ("refines", "class"),
+                            ("suppresses", "class"), ("explains", "class")):
                 for i, n in enumerate(getattr(e, k)):
                     ref(e, (k, i), kind, n)
     return problems

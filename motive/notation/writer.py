@@ -107,6 +107,14 @@ def _class(e: MovementClass) -> list[str]:
     for k in ("adverb", "symbol"):
         if getattr(e, k) is not None:
             out.append(f"{k} = {format_string(getattr(e, k))}")
+    if e.rules:
+        out.append("rules = [")
+        out += [f"  {format_string(r)}," for r in e.rules]
+        out.append("]")
+    for k in ("suppresses", "explains"):
+        if getattr(e, k):
+            out.append(f"{k} = {format_value(list(getattr(e, k)))}")
+            out.append(f"{k}_why = {format_string(getattr(e, k + '_why'))}")
     if e.criteria:
         out.append("criteria = [")
         out += [f"  {format_value(c)}," for c in e.criteria]
@@ -228,10 +236,26 @@ def merge_text(text: str, entries: Iterable[Entry], file: str = "<text>") -> str
         lines = text.splitlines(keepends=True)
         if lines and not lines[-1].endswith("\n"):
             lines[-1] += "\n"
-        preamble, blocks = _blocks(lines, [(doc.sources[key][1] - 1, key) for key in old])
+        # one table may define several entries (a sided class: its right and left copies share the header)
+        at_line: dict[int, list[tuple[str, str]]] = {}
+        for key in old:
+            at_line.setdefault(doc.sources[key][1] - 1, []).append(key)
+        preamble, blocks = _blocks(lines, [(line, keys[0]) for line, keys in at_line.items()])
+        together = {keys[0]: keys for keys in at_line.values()}
         pieces: list[list[str]] = [preamble]
         kinds_last: dict[str, int] = {}
         for key, comments, table in blocks:
+            keys = together[key]
+            if len(keys) > 1:  # kept as written while every copy is unchanged; else written out one by one
+                if all(k in mine and _same(old[k], mine[k]) for k in keys):
+                    pieces.append(comments + table)
+                elif any(k in mine for k in keys):
+                    fresh = dumps([mine[k] for k in keys if k in mine]).split("\n", 1)[1].lstrip("\n")
+                    pieces.append(comments + fresh.splitlines(keepends=True) + ["\n"])
+                else:
+                    continue
+                kinds_last[key[0]] = len(pieces) - 1
+                continue
             if key not in mine:
                 continue  # removed, with the comments about it
             if not _same(old[key], mine[key]):

@@ -21,7 +21,7 @@ from .criteria import (AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear
                        Speed, criterion_from_dict)
 from .detectors import Detector, DetectorSet, Event, load_detectors
 from .features import Features
-from .recogniser import (EventGrammar, Match, OpenVerdict, Recogniser, Result, Span, default_event_grammar,
+from .recogniser import (EventGrammar, Match, OpenVerdict, Recogniser, Result, Span, default_event_grammar, grammar_of,
                          default_recogniser)
 
 #: The recogniser under the name the commands and earlier versions use.
@@ -34,6 +34,6 @@ __all__ = [
     "AllOf", "AnyOf", "Criterion", "JointAngle", "Not", "OrientationNear", "Relation",
     "SegmentDirection", "Speed", "criterion_from_dict",
     "Detector", "DetectorSet", "Event", "load_detectors", "Features",
-    "EventGrammar", "Match", "OpenVerdict", "Recogniser", "Result", "Span", "default_event_grammar",
+    "EventGrammar", "Match", "OpenVerdict", "Recogniser", "Result", "Span", "default_event_grammar", "grammar_of",
     "default_recogniser", "Classifier", "default_classifier",
 ]

@@ -2,9 +2,13 @@
 
 A :class:`ClassDef` is a class of the movement library (Chapter 4) reduced to
 what classification needs: ``criteria`` (:mod:`.criteria`, all must hold),
-an optional grammar ``symbol`` (some span of the movement must parse as it),
-``refines`` (more general classes that must hold too: their criteria are
-inherited) and an ``adverb`` (the manner a refinement adds, e.g. "slowly").
+an optional grammar ``symbol`` (some span of the movement must parse as it)
+and the ``rules`` that define it, ``refines`` (more general classes that
+must hold too: their criteria are inherited), an ``adverb`` (the manner a
+refinement adds, e.g. "slowly"), and the classes it ``suppresses`` and
+``explains``, each with its reason. Everything about a class is in its one
+table of the library; the event grammar is the rules of the classes
+(:func:`motive.recognition.recogniser.grammar_of`).
 
 Classes are data. They load from, in order of preference:
 
@@ -30,6 +34,7 @@ from typing import Any, Mapping, Sequence
 
 from ..body import Body, Pose, default_body
 from ..movement import SuperMovement
+from .._text import did_you_mean
 from .criteria import Criterion, Speed, criterion_from_dict
 
 __all__ = ["ClassDef", "ClassSet", "ADVERBS", "LIBRARY_DIR", "MAX_REFINES_DEPTH", "load_classes", "classes_from_document",
@@ -74,6 +79,15 @@ class ClassDef:
         The manner this class adds to what it refines.
     exemplars : tuple of str
         Names of closed movements that are members.
+    rules : tuple of str
+        Event-grammar productions (nltk CFG notation) the class brings: its
+        symbol's and its helpers'. The recogniser's grammar is the rules of
+        its classes (:func:`motive.recognition.recogniser.grammar_of`).
+    suppresses, explains : tuple of str
+        Classes this one wins over when both hold over overlapping times, and
+        those whose occurrences inside its own are part of it.
+    suppresses_why, explains_why : str
+        Their reasons (what in the movement makes it so).
     """
 
     name: str
@@ -83,15 +97,20 @@ class ClassDef:
     refines: tuple[str, ...] = ()
     adverb: str | None = None
     exemplars: tuple[str, ...] = ()
+    rules: tuple[str, ...] = ()
+    suppresses: tuple[str, ...] = ()
+    suppresses_why: str = ""
+    explains: tuple[str, ...] = ()
+    explains_why: str = ""
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str):
             raise ValueError(f"a class name must be text, got {self.name!r:.60}")
-        for k in ("symbol", "adverb"):
+        for k in ("symbol", "adverb", "suppresses_why", "explains_why"):
             v = getattr(self, k)
             if v is not None and not isinstance(v, str):
                 raise ValueError(f"{k} must be text, got {v!r:.60}")
-        for k in ("refines", "exemplars"):
+        for k in ("refines", "exemplars", "rules", "suppresses", "explains"):
             v = getattr(self, k)
             if isinstance(v, (str, bytes)) or not isinstance(v, Sequence) or not all(isinstance(x, str) for x in v):
                 raise ValueError(f"{k} must be a list of names, got {v!r:.60}")
@@ -117,6 +136,11 @@ class ClassDef:
             refines=data.get("refines", ()) or (),
             adverb=data.get("adverb") or None,
             exemplars=data.get("exemplars", ()) or (),
+            rules=data.get("rules", ()) or (),
+            suppresses=data.get("suppresses", ()) or (),
+            suppresses_why=str(data.get("suppresses_why", "") or ""),
+            explains=data.get("explains", ()) or (),
+            explains_why=str(data.get("explains_why", "") or ""),
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -124,6 +148,8 @@ class ClassDef:
             "name": self.name, "description": self.description,
             "criteria": [c.to_dict() for c in self.criteria], "symbol": self.symbol,
             "refines": list(self.refines), "adverb": self.adverb, "exemplars": list(self.exemplars),
+            "rules": list(self.rules), "suppresses": list(self.suppresses), "suppresses_why": self.suppresses_why,
+            "explains": list(self.explains), "explains_why": self.explains_why,
         }
 
     def joints(self) -> set[str]:
@@ -264,7 +290,8 @@ class ClassSet:
         for c in classes.values():
             for r in c.refines:
                 if r not in classes:
-                    probs.append((c.name, (c.name,), f"class {c.name!r} refines unknown class {r!r}"))
+                    probs.append((c.name, (c.name,), f"class {c.name!r} refines unknown class {r!r}"
+                                                     + did_you_mean(r, sorted(classes))))
         depth: dict[str, int] = {}
         state: dict[str, int] = {}  # 1: on the path being walked, 2: done
         for root in classes:
@@ -372,17 +399,22 @@ def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, 
             probs += exc.problems
             refines = [r for r in getattr(c, "refines", ()) or () if isinstance(r, str)]
             cs.classes[c.name] = ClassDef(c.name, refines=tuple(refines))
-    symbols: set[str] | None = None
-    for c, file, line in new:  # the symbol names a nonterminal of the event grammar classify parses with
-        sym = cs.classes[c.name].symbol
-        if sym:
-            if symbols is None:
-                from .recogniser import default_event_grammar  # noqa: PLC0415 - only when a class names a symbol
+    # the symbols and rules: every symbol a class names or a rule uses is defined by some class's rules
+    # (these, or the shipped classes'), every rule reads (recogniser.grammar_of, which classify builds)
+    graded = [cs.classes[c.name] for c, _f, _l in new if cs.classes[c.name].symbol or cs.classes[c.name].rules]
+    if graded:
+        from .recogniser import grammar_of  # noqa: PLC0415 - only when a class names a symbol
 
-                symbols = set(default_event_grammar().symbols)
-            if sym not in symbols:
-                probs.append(Problem(file or "<library>", line, f"class {c.name!r}", "symbol",
-                                     f"the event grammar has no symbol {sym!r}; it has {', '.join(sorted(symbols)[:12])}, ..."))
+        try:
+            grammar_of(graded)
+        except ValueError as exc:
+            msg = str(exc)
+            file, line = next(((f, n) for c, f, n in new if f"class {c.name!r}" in msg), (new[0][1], new[0][2]))
+            who = next((c.name for c, _f, _n in new if f"class {c.name!r}" in msg), new[0][0].name)
+            own = cs.classes[who].symbol
+            key = "symbol" if own and f"define the symbol {own};" in msg else "rules"
+            probs.append(Problem(file or "<library>", line, f"class {who!r}", key,
+                                 msg.replace(f"class {who!r}: ", "", 1)[:300]))
     # a refinement problem the stored classes alone do not have is the new file's, whichever class it names
     # (a new class under a stored chain of MAX_REFINES_DEPTH makes the stored top of it too deep)
     alone = ClassSet()

@@ -1,7 +1,7 @@
 """The event layer: named detectors turn a trajectory into timed events.
 
 A *detector* is defined once, by name, in ``grammars/detectors.toml`` and
-referenced by that name from the event grammar (``grammars/events.cfg``):
+referenced by that name from the event grammar (the classes' ``rules``):
 its events are the grammar's terminals. Two kinds:
 
 ``state``
@@ -94,6 +94,7 @@ from .criteria import AllOf, AnyOf, Criterion, JointAngle, Not, OrientationNear,
     StatePlan, criterion_from_dict, run_bounds
 from .features import Features, ahead
 from .peaks import find_peaks
+from .._sides import expand
 from .._text import plural
 from ..resources import GRAMMAR_DIR
 
@@ -103,9 +104,6 @@ Array = NDArray[np.float64]
 
 #: The shipped detector definitions.
 DETECTORS_FILE = GRAMMAR_DIR / "detectors.toml"
-
-_SIDES = {"right": {"side": "right", "other": "left", "out": "-x", "in": "x"},
-          "left": {"side": "left", "other": "right", "out": "x", "in": "-x"}}
 
 
 @dataclass(frozen=True)
@@ -235,18 +233,6 @@ class Detector:
         return (self.name + "+", self.name, self.name + "-") if self.kind != "swing" else (self.name,)
 
 
-def _subst(v: Any, sub: Mapping[str, str]) -> Any:
-    if isinstance(v, str):
-        for k, x in sub.items():
-            v = v.replace("{" + k + "}", x)
-        return v
-    if isinstance(v, list):
-        return [_subst(x, sub) for x in v]
-    if isinstance(v, Mapping):
-        return {k: _subst(x, sub) for k, x in v.items()}
-    return v
-
-
 def _inline(v: Any, raw: Mapping[str, Mapping], where: str, depth: int = 0) -> Any:
     """Replace ``{ref = NAME}`` tables by the named state detector's condition."""
     if depth > 20:
@@ -288,20 +274,13 @@ class DetectorSet:
     ----------
     detectors : dict
         ``name -> Detector`` in file order (a gate before the swings it gates).
-    suppresses : dict
-        ``class -> classes it wins over`` when both hold over overlapping
-        times (a hard negative over the gesture it resembles).
-    explains : dict
-        ``class -> classes inside it`` that spotting does not report
-        separately (a wave explains the raise it begins with); both still
-        hold when a whole movement is classified.
+
+    Which class wins over which, and which explains which, is the classes'
+    own (``suppresses`` and ``explains`` in each class's table).
     """
 
-    def __init__(self, detectors: Mapping[str, Detector], suppresses: Mapping[str, tuple[str, ...]] | None = None,
-                 source: str = "", explains: Mapping[str, tuple[str, ...]] | None = None):
+    def __init__(self, detectors: Mapping[str, Detector], source: str = ""):
         self.detectors = dict(detectors)
-        self.suppresses = {k: tuple(v) for k, v in (suppresses or {}).items()}
-        self.explains = {k: tuple(v) for k, v in (explains or {}).items()}
         self.source = source
         #: What :func:`detect_many` works out once per set of detectors asked for.
         self.plans: dict[Any, Any] = {}
@@ -455,23 +434,22 @@ def load_detectors(path: str | Path | None = None) -> DetectorSet:
         if not isinstance(d, Mapping):
             raise ValueError(f"{p}: detector.{name} must be a table")
         if d.get("sided"):
-            for side, sub in _SIDES.items():
-                full = f"{side}_{name}"
-                body = _subst({k: v for k, v in d.items() if k != "sided"}, sub)
+            for side, full, body in expand(name, d):
                 raw[full] = body
                 order.append((full, body, f"{p}: detector.{name} ({side})"))
         else:
             raw[name] = dict(d)
             order.append((name, dict(d), f"{p}: detector.{name}"))
     dets = {name: _detector(name, body, raw, where) for name, body, where in order}
-    tabs = {}
     for key in ("suppresses", "explains"):
-        t = data.get(key, {})
-        if not isinstance(t, Mapping) or not all(isinstance(v, list) and all(isinstance(x, str) for x in v)
-                                                 for v in t.values()):
-            raise ValueError(f"{p}: [{key}] maps a class to a list of class names")
-        tabs[key] = {k: tuple(v) for k, v in t.items()}
-    return DetectorSet(dets, tabs["suppresses"], str(p), tabs["explains"])
+        if key in data:  # the tables of motive 0.1's first detector files
+            raise ValueError(f"{p}: [{key}] is no longer read here: each class says what it {key} in its own table "
+                             f"({key} = [...] with {key}_why = \"the reason\", in library/classes.toml or your "
+                             "library file)")
+    unknown = sorted(set(data) - {"format", "detector"})
+    if unknown:
+        raise ValueError(f"{p}: unknown table {unknown[0]!r}; a detector file has format and [detector.NAME] tables")
+    return DetectorSet(dets, str(p))
 
 
 _DEFAULT: DetectorSet | None = None

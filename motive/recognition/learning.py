@@ -102,10 +102,10 @@ def learn_event_grammar(rec: Recogniser) -> Learned:
     return out
 
 
-def write_event_pcfg(learned: Learned, path: str | Path, cfg_name: str = "events.cfg") -> Path:
+def write_event_pcfg(learned: Learned, path: str | Path, cfg_name: str = "the classes' rules") -> Path:
     """Write the learned probabilities atomically (temporary file, then rename)."""
     from .._text import count_of  # noqa: PLC0415
 
     header = (f"# Rule probabilities for {cfg_name}, estimated by `motive learn` from "
-              f"{count_of(len(learned.parsed), 'exemplar')} with add-one smoothing. Do not edit: edit {cfg_name} and re-run.")
+              f"{count_of(len(learned.parsed), 'exemplar')} with add-one smoothing. Do not edit: edit {cfg_name} and re-run `motive learn`.")
     return write_text_atomic(Path(path), learned.text(header))

@@ -1,6 +1,6 @@
 """A probabilistic, error-tolerant chart parser over event streams.
 
-The event grammar (``grammars/events.cfg``, probabilities in
+The event grammar (the rules of the classes' tables in ``library/classes.toml``, probabilities in
 ``grammars/events.pcfg``) is an nltk PCFG whose terminals are detector events.
 :class:`EventParser` finds, for one nonterminal and a sequence of events, the
 most probable derivation of every span (a Viterbi chart over dotted rules, in
@@ -114,7 +114,7 @@ def _read_plain(text: str, probabilistic: bool) -> list[Rule] | None:
 def read_rules(text: str, probabilistic: bool = False) -> list[Rule]:
     """The productions of grammar text in nltk's CFG (or, ``probabilistic``, PCFG) format, in order.
 
-    The plain form (one rule a line, the form of ``grammars/events.cfg`` and
+    The plain form (one rule a line, the form of the classes' ``rules`` and
     ``events.pcfg``) is read here, without importing nltk, to the productions
     ``nltk.CFG.fromstring`` / ``nltk.PCFG.fromstring`` give; any other text is
     read by nltk, whose ``ValueError`` names the line at fault.

@@ -7,7 +7,7 @@ as it is. Then:
 
 1. **events** -- every detector of ``grammars/detectors.toml``
    (:mod:`.detectors`) runs over the trajectory's samples;
-2. **parse** -- each class's grammar symbol (``grammars/events.cfg``) is
+2. **parse** -- each class's grammar symbol (its table's ``rules``) is
    parsed over the events of its own terminals with the error-tolerant
    Viterbi parser (:mod:`.parser`): a class's best occurrence is its most
    probable derivation over any span;
@@ -18,8 +18,8 @@ as it is. Then:
    confidences and error probabilities, 1 for a clean parse of sure events)
    is at least :data:`HOLD`, its criteria hold and every class it refines
    holds; a class that another holding class *suppresses* over overlapping
-   times (``[suppresses]`` in ``detectors.toml``: a hard negative over the
-   gesture its events resemble) is dropped; speed qualifiers (adverbs) then
+   times (its ``suppresses``, in the class's table with the reason: a hard
+   negative over the gesture its events resemble) is dropped; speed qualifiers (adverbs) then
    refine each matching class.
 
 Ranking: deeper in the ``refines`` hierarchy first (both hands before one
@@ -54,7 +54,7 @@ from .._text import did_you_mean, escape
 
 __all__ = ["Recogniser", "Match", "Result", "Span", "OpenVerdict", "Timings", "EventGrammar", "default_recogniser",
            "recogniser_for",
-           "default_event_grammar", "open_members", "HOLD", "RATE", "EVENTS_CFG", "EVENTS_PCFG",
+           "default_event_grammar", "grammar_of", "open_members", "HOLD", "RATE", "EVENTS_PCFG",
            "MAX_RECOGNISER_SAMPLES", "RecordingLimitError", "check_recording_length"]
 
 #: Smallest evidence (event confidences times error probabilities) for a class to hold.
@@ -116,7 +116,7 @@ def check_recording_length(count: int, duration: float, what: str = "the recordi
 _BATCH = 128
 #: Most parses a recogniser remembers (the oldest is forgotten first).
 _PARSE_MEMO = 4096
-EVENTS_CFG = GRAMMAR_DIR / "events.cfg"
+#: The shipped rule probabilities of the classes' grammar rules (``motive learn`` writes the user's own).
 EVENTS_PCFG = GRAMMAR_DIR / "events.pcfg"
 
 
@@ -387,13 +387,15 @@ class EventGrammar:
     probabilities still ranks (every alternative equally likely).
     """
 
-    def __init__(self, cfg_text: str, pcfg_text: str | None = None, source: str = "", *, pcfg_source: str | None = None):
+    def __init__(self, cfg_text: str, pcfg_text: str | None = None, source: str = "", *, pcfg_source: str | None = None,
+                 empty_ok: bool = False):
         """``pcfg_source``: the file ``pcfg_text`` was read from (:meth:`load`); its problems, an empty file's
-        too, then name it with the remedy."""
+        too, then name it with the remedy. ``empty_ok``: no rules is a grammar that parses nothing (the
+        classes of :func:`grammar_of` may all be criteria alone), not an error."""
         self.source = source
         self.cfg_text = cfg_text
-        try:
-            rules = read_rules(cfg_text)
+        try:  # no rules at all: classes of criteria alone, which parse nothing
+            rules = read_rules(cfg_text) if cfg_text.strip() or not empty_ok else []
         except ValueError as exc:
             raise ValueError(f"{source or 'event grammar'}: {exc}") from None
         learned: dict[tuple, float] = {}
@@ -421,6 +423,8 @@ class EventGrammar:
             prods += [Rule(r.lhs, r.rhs, x / tot) for r, x in zip(ps, probs)]
         #: The rules (in the text's order) without and with their probabilities.
         self.cfg_rules, self.rules = rules, prods
+        #: symbol -> the class whose rules define it (a grammar of classes, :func:`grammar_of`; else empty)
+        self.owners: dict[str, str] = {}
         self.symbols = {r.lhs for r in prods}
         self.terminals = {t[1] for r in prods for t in r.rhs if not isinstance(t, str)}
         self.parser = EventParser(prods)
@@ -451,42 +455,163 @@ class EventGrammar:
 
     @classmethod
     def load(cls, cfg: str | Path | None = None, pcfg: str | Path | None = None) -> "EventGrammar":
-        """From files (default the shipped ``grammars/events.cfg``; its probabilities from ``events.pcfg`` in
-        the user's data folder when ``motive learn`` wrote one there, :func:`motive.resources.learned_pcfg`,
-        else the shipped ``events.pcfg`` when present)."""
-        from ..resources import learned_pcfg  # noqa: PLC0415
-
-        c = Path(cfg) if cfg is not None else EVENTS_CFG
-        if pcfg is not None:
-            p = Path(pcfg)
-        elif cfg is None and learned_pcfg().is_file():
-            p = learned_pcfg()
-        else:
-            p = c.with_suffix(".pcfg")
+        """From a rules file of your own (nltk CFG text; its probabilities from ``pcfg``, else the ``.pcfg``
+        beside it when present), or with ``cfg=None`` the shipped classes' rules (:func:`grammar_of`; their
+        probabilities from ``pcfg``, else :func:`_probabilities_file`)."""
+        if cfg is None:
+            return grammar_of(load_classes(LIBRARY_DIR), pcfg)
+        c = Path(cfg)
+        p = Path(pcfg) if pcfg is not None else c.with_suffix(".pcfg")
         try:
             text = c.read_text(encoding="utf-8")
         except OSError as exc:
             raise ValueError(f"{c}: cannot read the event grammar: {exc.strerror or exc}") from None
-        ptext = None
-        if p.is_file():
-            try:
-                ptext = p.read_text(encoding="utf-8")
-            except (OSError, UnicodeDecodeError) as exc:
-                raise _unreadable_probabilities(str(p), exc) from None
-        return cls(text, ptext, str(c), pcfg_source=str(p) if ptext is not None else None)
+        return cls(text, _read_probabilities(p), str(c), pcfg_source=str(p) if p.is_file() else None)
 
     def __repr__(self) -> str:
         return f"EventGrammar({len(self.symbols)} symbols, {len(self.rules)} rules from {self.source or 'text'})"
 
 
-_GRAMMAR: EventGrammar | None = None
+def _probabilities_file(pcfg: str | Path | None = None) -> Path:
+    """Where the rule probabilities come from: ``pcfg``; else ``events.pcfg`` in the user's data folder when
+    ``motive learn`` wrote one there (:func:`motive.resources.learned_pcfg`); else the shipped one."""
+    from ..resources import learned_pcfg  # noqa: PLC0415
+
+    if pcfg is not None:
+        return Path(pcfg)
+    mine = learned_pcfg()
+    return mine if mine.is_file() else EVENTS_PCFG
+
+
+def _read_probabilities(p: Path) -> str | None:
+    """The text of the probabilities file ``p``, or None when there is none."""
+    if not p.is_file():
+        return None
+    try:
+        return p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise _unreadable_probabilities(str(p), exc) from None
+
+
+_SHIPPED_SET: Any = None
+
+
+def _shipped_classes() -> Any:
+    """The shipped library's classes (read once, and only when asked for)."""
+    global _SHIPPED_SET
+    if _SHIPPED_SET is None:
+        _SHIPPED_SET = load_classes(LIBRARY_DIR)
+    return _SHIPPED_SET
+
+
+def _rules_of(c: ClassDef) -> list[Rule]:
+    """The productions of class ``c``'s ``rules``; a ValueError names the class and the rule at fault."""
+    out: list[Rule] = []
+    for i, line in enumerate(c.rules):
+        try:
+            got = read_rules(line)
+        except ValueError as exc:
+            raise ValueError(f"class {c.name!r}: rules[{i}] {escape(line)[:80]!r}: {str(exc).splitlines()[0]}") from None
+        if not got:
+            raise ValueError(f"class {c.name!r}: rules[{i}] is no rule; write SYMBOL -> 'event' ... | OTHER")
+        out += got
+    return out
+
+
+def grammar_of(classes: Any, pcfg: str | Path | None = None) -> EventGrammar:
+    """The event grammar of a set of classes: the rules each class brings, checked.
+
+    Parameters
+    ----------
+    classes : iterable of ClassDef
+        A :class:`~motive.recognition.classes.ClassSet` or any classes.
+    pcfg : path, optional
+        Rule probabilities (nltk PCFG text); default :func:`_probabilities_file`.
+
+    A symbol a class names, or a rule uses, that none of the classes' rules
+    define is taken from the shipped class that defines it (a class set may be
+    a part of the shipped library, or an old database whose classes carry no
+    rules); one that no class defines is a ``ValueError`` naming the class, with
+    the closest symbol suggested. A symbol's rules belong to one class: two
+    classes giving rules for the same symbol is a ``ValueError`` naming both.
+    """
+    own = list(classes)
+    owner: dict[str, str] = {}
+    rules: list[Rule] = []
+    lines: list[str] = []
+    used: dict[str, str] = {}  # symbol -> a class that needs it
+
+    def take(c: ClassDef, only_missing: bool) -> None:
+        got = _rules_of(c)
+        for r in got:
+            if only_missing and r.lhs in owner and owner[r.lhs] != c.name:
+                continue
+            if r.lhs in owner and owner[r.lhs] != c.name:
+                raise ValueError(f"classes {owner[r.lhs]!r} and {c.name!r} both give rules for {r.lhs}; a symbol's "
+                                 f"rules belong to one class (the other names it as its symbol, or uses it in a rule)")
+            owner[r.lhs] = c.name
+            rules.append(r)
+            lines.append(_rule_text(r))
+            for x in r.rhs:
+                if isinstance(x, str):
+                    used.setdefault(x, c.name)
+
+    for c in own:
+        take(c, False)
+        if c.symbol:
+            used.setdefault(c.symbol, c.name)
+    shipped: dict[str, ClassDef] | None = None
+    while True:
+        missing = [x for x in used if x not in owner]
+        if not missing:
+            break
+        if shipped is None:
+            shipped = {}
+            for sc in _shipped_classes():
+                for r in _rules_of(sc):
+                    shipped.setdefault(r.lhs, sc)
+        found = False
+        for x in missing:
+            sc = shipped.get(x)
+            if sc is not None:
+                take(sc, True)
+                found = True
+        if not found:
+            x = next(x for x in missing if x not in owner)
+            known = sorted(set(owner) | set(shipped))
+            raise ValueError(f"class {used[x]!r}: no class's rules define the symbol {x}{did_you_mean(x, known)}; "
+                             f"give the class rules = [\"{x} -> 'event' ...\"]")
+    names = sorted({c.name for c in own})
+    src = f"the rules of {len(names)} classes" if len(names) != 1 else f"the rules of class {names[0]!r}"
+    p = _probabilities_file(pcfg)
+    key = ("\n".join(lines), str(p), p.stat().st_mtime_ns if p.is_file() else 0)
+    hit = _GRAMMARS.get(key)
+    if hit is None:
+        text = _read_probabilities(p)
+        hit = EventGrammar(key[0], text, src, pcfg_source=str(p) if text is not None else None, empty_ok=True)
+        hit.owners = dict(owner)
+        if len(_GRAMMARS) > 32:
+            _GRAMMARS.clear()
+        _GRAMMARS[key] = hit
+    return hit
+
+
+#: Grammars built by :func:`grammar_of`, by their rules and probabilities file.
+_GRAMMARS: dict[tuple, EventGrammar] = {}
+
+
+def _rule_text(r: Rule) -> str:
+    """One production in nltk's CFG notation."""
+    def item(x: Any) -> str:
+        if isinstance(x, str):
+            return x
+        return f'"{x[1]}"' if "'" in x[1] else f"'{x[1]}'"
+    return f"{r.lhs} -> " + " ".join(item(x) for x in r.rhs)
 
 
 def default_event_grammar() -> EventGrammar:
-    global _GRAMMAR
-    if _GRAMMAR is None:
-        _GRAMMAR = EventGrammar.load()
-    return _GRAMMAR
+    """The event grammar of the shipped classes (:func:`grammar_of`)."""
+    return grammar_of(_shipped_classes())
 
 
 # ---------------------------------------------------------------------------
@@ -521,37 +646,38 @@ class _Found:
     end: float | None
 
 
-_SHIPPED_CLASSES: frozenset[str] | None = None
+def _rival_tables(classes: Any) -> tuple[dict[str, tuple[str, ...]], dict[str, tuple[str, ...]]]:
+    """``(suppresses, explains)``: class -> the classes it names in its ``suppresses`` and ``explains``.
 
-
-def _shipped_class_names() -> frozenset[str]:
-    """The names of the shipped library's classes (read once, and only when a table names a class not loaded)."""
-    global _SHIPPED_CLASSES
-    if _SHIPPED_CLASSES is None:
-        _SHIPPED_CLASSES = frozenset(load_classes(LIBRARY_DIR).classes)
-    return _SHIPPED_CLASSES
-
-
-def _check_rival_tables(detectors: DetectorSet, loaded: set[str]) -> None:
-    """Every class name in the detectors' ``[suppresses]`` and ``[explains]`` tables must be a class.
-
-    A name the loaded classes lack is allowed when it is a shipped class
-    (the shipped tables name every shipped class, and a class set may be a
-    part of them); any other is a misspelling, which would make its rule
-    silently do nothing: a :class:`ValueError` naming the file, the table,
-    the key and the name, with the closest class suggested.
+    Every name must be a class: one the loaded classes lack is allowed when it
+    is a shipped class (the shipped classes name one another, and a class set
+    may be a part of them); any other is a misspelling, which would make its
+    rule silently do nothing: a :class:`ValueError` naming the class, the key
+    and the name, with the closest class suggested.
     """
-    unknown = [(table, key, name) for table, tab in (("suppresses", detectors.suppresses), ("explains", detectors.explains))
-               for key, names in tab.items() for name in (key, *names) if name not in loaded]
-    if not unknown:
-        return
-    shipped = _shipped_class_names()
-    bad = [u for u in unknown if u[2] not in shipped]
+    loaded = {c.name for c in classes}
+    tabs: tuple[dict[str, tuple[str, ...]], dict[str, tuple[str, ...]]] = ({}, {})
+    bad: list[tuple[str, str, str]] = []
+    shipped: set[str] | None = None
+    for c in classes:
+        for key, tab in (("suppresses", tabs[0]), ("explains", tabs[1])):
+            names = getattr(c, key)
+            if not names:
+                continue
+            tab[c.name] = tuple(names)
+            for n in names:
+                if n in loaded:
+                    continue
+                if shipped is None:
+                    shipped = {x.name for x in _shipped_classes()}
+                if n not in shipped:
+                    bad.append((c.name, key, n))
     if bad:
-        table, key, name = bad[0]
+        name, key, n = bad[0]
         more = f" (and {len(bad) - 1} more)" if len(bad) > 1 else ""
-        raise ValueError(f"{detectors.source or 'detectors'}: [{table}] {key}: {escape(name)!r} is no class"
-                         f"{did_you_mean(name, sorted(loaded | shipped))}{more}")
+        raise ValueError(f"class {name!r}: {key}: {escape(n)!r} is no class"
+                         f"{did_you_mean(n, sorted(loaded | (shipped or set())))}{more}")
+    return tabs
 
 
 class Recogniser:
@@ -564,7 +690,7 @@ class Recogniser:
     detectors : DetectorSet, optional
         Default: the shipped ``grammars/detectors.toml``.
     grammar : EventGrammar, optional
-        Default: the shipped ``grammars/events.cfg`` / ``events.pcfg``.
+        Default: the rules of the classes (:func:`grammar_of`), probabilities from ``events.pcfg``.
     body : Body, optional
         For movements classified without one.
     rate : float
@@ -578,7 +704,7 @@ class Recogniser:
         if probs:
             raise ValueError("; ".join(probs))
         self.detectors = detectors or default_detectors()
-        self.grammar = grammar or default_event_grammar()
+        self.grammar = grammar or grammar_of(self.classes)
         self.body = body or default_body()
         self.rate = float(rate)
         #: Most samples :meth:`trajectory` takes of a movement (``None``: no limit); more is a SampleLimitError.
@@ -589,8 +715,16 @@ class Recogniser:
             raise ValueError(f"classes name grammar symbols the event grammar lacks: {', '.join(unknown)}")
         missing = sorted(self.grammar.terminals - self.detectors.terminals)
         if missing:
-            raise ValueError(f"{self.grammar.source}: terminals no detector emits: {', '.join(missing[:8])}")
-        _check_rival_tables(self.detectors, {c.name for c in self.classes})
+            t = missing[0]
+            who = sorted({self.grammar.owners.get(r.lhs, "") for r in self.grammar.rules
+                          if any(not isinstance(x, str) and x[1] == t for x in r.rhs)} - {""})
+            where = f"the rules of class {who[0]!r}" if who else self.grammar.source
+            more = f" (and {len(missing) - 1} more: {', '.join(missing[1:8])})" if len(missing) > 1 else ""
+            raise ValueError(f"{where}: no detector of {self.detectors.source or 'the detectors'} emits {t!r}"
+                             f"{did_you_mean(t, sorted(self.detectors.terminals))}{more}")
+        #: class -> the classes it wins over when both hold over overlapping times (its ``suppresses``)
+        #: and those whose occurrences inside its own are part of it (its ``explains``).
+        self.suppresses, self.explains = _rival_tables(self.classes)
         self._depth: dict[str, int] = {}
         for c in self.classes:
             self._depth_of(c.name)
@@ -945,7 +1079,7 @@ class Recogniser:
         # is quick and long, not the raising); the explainer carries its own manner. (A class explained by
         # one that only adds the other hand, or by the same events, keeps its manner: the reference's
         # "raise hand slowly".)
-        explained = _explained(memo, self.detectors.explains)
+        explained = _explained(memo, self.explains)
         for n in sorted(names, key=self._depth_of):
             m, c = memo[n], self.classes[n]
             if m.held and c.adverb and not c.symbol:
@@ -953,7 +1087,7 @@ class Recogniser:
                 if by is not None:
                     m.held, m.manner_of = False, by
         # (every class checked, the ones asked for and what they refine, shallow classes first)
-        _rank_explainers(memo, self.detectors.explains, self.classes, sorted(memo, key=self._depth_of))
+        _rank_explainers(memo, self.explains, self.classes, sorted(memo, key=self._depth_of))
         extra = self._qualify(memo, [n for n in names if n not in explained], f) \
             if any(memo[n].held for n in names) else []
         matches = sorted([memo[n] for n in names if memo[n].held] + extra, key=Match.rank_key)
@@ -1058,8 +1192,8 @@ class Recogniser:
           and a general class's occurrence goes with a suppressed refinement
           over it (the same events, explained by the suppressor);
         * one occurrence, one report: an occurrence goes when a class asked
-          for that refines it or explains it (``[explains]`` in
-          ``detectors.toml``: a raise inside a wave is the wave) is over it;
+          for that refines it or explains it (the class's ``explains``: a raise
+          inside a wave is the wave) is over it;
           a refinement that was not asked for takes nothing away.
 
         Classes without a symbol of their own (adverbs) are not spotted.
@@ -1158,7 +1292,7 @@ class Recogniser:
         # suppression, the decision classify makes (_beats): an occurrence that one of a class suppressing
         # it is over, or staggered with, is dropped (over it, for two classes that suppress each other: then
         # the one whose state lasts later stays); a dropped occurrence suppresses nothing
-        sup = self.detectors.suppresses
+        sup = self.suppresses
         suppressors = {n: [a for a, losers in sup.items() if n in losers] for n in by_name}
         live = sorted(alive)
         pos = {i: k for k, i in enumerate(live)}
@@ -1222,7 +1356,7 @@ class Recogniser:
             if n not in asked:
                 continue
             over = [c.name for c in self.classes if n in c.refines and c.name in asked]
-            over += [a for a, inner in self.detectors.explains.items() if n in inner and a in asked]
+            over += [a for a, inner in self.explains.items() if n in inner and a in asked]
             by = over_half(i, over, alive)
             if by:
                 under[i] = by[0]
@@ -1248,7 +1382,7 @@ class Recogniser:
 
     def _closure(self, want: Iterable[str]) -> set[str]:
         out, todo = set(), list(want)
-        sup = self.detectors.suppresses
+        sup = self.suppresses
         while todo:
             n = todo.pop()
             if n in out:
@@ -1462,7 +1596,7 @@ def _suppressed(items: Sequence[Any], sup: dict[str, tuple[str, ...]],
 
 def _explaining(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> Iterator[tuple[Match, Match]]:
     """``(explainer, explained)`` for every holding class that explains another holding one over
-    overlapping times (``[explains]``), in the table's order."""
+    overlapping times (the classes' ``explains``), in the table's order."""
     for a, inner in explains.items():
         m = memo.get(a)
         if m is None or not m.held:
@@ -1474,7 +1608,7 @@ def _explaining(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) ->
 
 
 def _explained(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> dict[str, str]:
-    """Holding classes that another holding class explains over overlapping times (``[explains]``) with
+    """Holding classes that another holding class explains over overlapping times (the classes' ``explains``) with
     more swings in its derivation -> ``"EXPLAINER, which explains CLASS"`` (the first such explainer in
     the table's order)."""
     out: dict[str, str] = {}
@@ -1486,7 +1620,7 @@ def _explained(memo: dict[str, Match], explains: dict[str, tuple[str, ...]]) -> 
 
 def _rank_explainers(memo: dict[str, Match], explains: dict[str, tuple[str, ...]], classes: Any,
                      order: list[str]) -> None:
-    """A holding class that explains another holding one over overlapping times (``[explains]``: both
+    """A holding class that explains another holding one over overlapping times (the classes' ``explains``: both
     hands waving explain one hand waving, however many swings that hand made) is at least as specific
     as it plus one, so that it ranks first; a refinement (with ``classes``, over ``order``: shallow classes
     first) ranks above what it refines, by a whole step when it has events of its own (both hands over one)

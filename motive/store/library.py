@@ -212,7 +212,8 @@ def _references(entry: Entry) -> list[tuple[str, str]]:
     if isinstance(entry, PoseEntry):
         return [("body", entry.body)] if entry.body else []
     if isinstance(entry, MovementClass):
-        return [("movement", n) for n in entry.definitions + entry.exemplars] + [("class", n) for n in entry.refines]
+        return [("movement", n) for n in entry.definitions + entry.exemplars] + \
+            [("class", n) for n in entry.refines + entry.suppresses + entry.explains]
     return []
 
 
@@ -428,6 +429,8 @@ class Library:
                 for k, n in _references(e):
                     wanted.setdefault(k, set()).add(n)
             known = {k: self._existing(s, k, sorted(ns)) for k, ns in wanted.items()}
+            if "class" in wanted:  # every stored class (they are few), so that a misspelt one gets the closest name
+                known["class"] |= set(s.execute(select(ClassRow.name)).scalars())
             given = {e.name for e in doc.entries if e.kind == "body"}  # a corrupt stored body the files replace need not be read
             stored = {e.name: e.body for e in self._decoded(  # the joints of stored bodies the files name
                 "body", s.execute(select(BodyRow.name, BodyRow.data).where(BodyRow.name.in_(sorted(known.get("body", set()) - given)))), strict=True)}
@@ -620,7 +623,7 @@ class Library:
         """Delete an entry; ``False`` if there was none.
 
         A movement that a class names (as definition or exemplar), a class
-        another refines, or a pose or body a movement names is kept unless
+        another refines, suppresses or explains, or a pose or body a movement names is kept unless
         ``force=True``; :class:`LibraryError` says who refers to it.
         """
         row = _ROW[_kind(kind)]
@@ -642,7 +645,7 @@ class Library:
     def _users(self, s: Session, kind: str, name: str) -> list[str]:
         users = []
         for c in self._decoded("class", s.execute(select(ClassRow.name, ClassRow.data))):
-            if ("movement", name) in [(k, n) for k, n in _references(c)] and kind == "movement" or (kind == "class" and name in c.refines):
+            if (kind, name) in _references(c):  # a definition or exemplar; a class it refines, suppresses, explains
                 users.append(f"class {c.name!r}")
         if kind in ("pose", "body"):
             col = MovementRow.pose if kind == "pose" else MovementRow.body
