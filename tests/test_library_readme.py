@@ -16,8 +16,9 @@ README = Path(__file__).resolve().parents[1] / "library" / "README.md"
 
 
 def test_finding_library_readme_class_example_loads_and_classifies(tmp_path):
-    blocks = [b for b in re.findall(r"```toml\n(.*?)```", README.read_text(encoding="utf-8"), re.S) if "[class." in b]
-    assert len(blocks) == 1, "library/README.md should show one class example"
+    blocks = [b for b in re.findall(r"```toml\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
+              if "[class.raise_right_hand_very_slowly]" in b]
+    assert len(blocks) == 1, "library/README.md should show the very-slow raise as its first class example"
     (tmp_path / "example.toml").write_text(blocks[0], encoding="utf-8")
     rec = Recogniser(load_classes([LIBRARY_DIR, tmp_path / "example.toml"]))
     mv = read_paths([LIBRARY_DIR]).get("movement", "raise_right_hand_slow").movement
