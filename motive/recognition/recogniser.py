@@ -49,6 +49,7 @@ from .detectors import DetectorSet, Event, default_detectors, detect_many
 from .features import Features, sample_times
 from ..resources import GRAMMAR_DIR, LIBRARY_DIR
 from .parser import Derivation, EventParser, Rule, read_rules
+from .posterior import posteriors
 from .._lazy import Lazy
 from .._text import did_you_mean, escape
 
@@ -126,7 +127,9 @@ EVENTS_PCFG = GRAMMAR_DIR / "events.pcfg"
 
 @dataclass(frozen=True)
 class Span:
-    """One occurrence of a class in a recording: ``name`` from ``start`` to ``end`` seconds."""
+    """One occurrence of a class in a recording: ``name`` from ``start`` to ``end`` seconds, with its
+    posterior ``probability`` against the occurrences over the same time and against chance
+    (:func:`~motive.recognition.posterior.posteriors`)."""
 
     name: str
     start: float
@@ -154,9 +157,15 @@ class Match:
         The class, or ``"<class> <adverb>"`` for an automatic qualification.
     held : bool
     probability : float
-        Of the class's best derivation: its evidence times the geometric mean
-        of its rule probabilities (so that a long wave and a short raise
-        compare); the raw product is ``symbol["probability"]``.
+        For a class that holds, its posterior against the other classes
+        listed over the same time and against chance
+        (:func:`~motive.recognition.posterior.posteriors`): comparable
+        across classes, the list's order. For one that does not, its best
+        derivation's score.
+    score : float
+        The best derivation's score, which the posterior is built from: its
+        evidence times the geometric mean of its rule probabilities (the raw
+        product is ``symbol["probability"]``).
     evidence : float
         Event confidences times error probabilities (decides ``held`` against :data:`HOLD`).
     start, end : float or None
@@ -206,6 +215,8 @@ class Match:
     #: How many occurrences of the class the input holds (its span runs from the first to the last; its
     #: probability, derivation and criteria are the best one's).
     occurrences: int = 0
+    #: The best derivation's score (see the class docstring); the posterior ``probability`` is built from it.
+    score: float = 0.0
 
     def rank_key(self) -> tuple:
         # an adverb refines its base's depth only against that base: a deeper class (both hands over one
@@ -235,7 +246,8 @@ class Match:
         return out
 
     def to_dict(self, explain: bool = True) -> dict[str, Any]:
-        d: dict[str, Any] = {"class": self.name, "held": self.held, "probability": round(self.probability, 4)}
+        d: dict[str, Any] = {"class": self.name, "held": self.held, "probability": round(self.probability, 4),
+                             "score": round(self.score, 4)}
         if self.start is not None:
             d["start"] = round(self.start, 3)
             d["end"] = round(float(self.end), 3)
@@ -263,7 +275,8 @@ class Match:
         """Readable explanation lines."""
         out = []
         if self.start is not None:
-            out.append(f"    p = {self.probability:.3g} (evidence {self.evidence:.2f}), {self.start:.2f}-{self.end:.2f} s")
+            said = f"posterior {self.probability:.3g}, score {self.score:.3g}" if self.held else f"score {self.probability:.3g}"
+            out.append(f"    p = {said} (evidence {self.evidence:.2f}), {self.start:.2f}-{self.end:.2f} s")
         for o in self.outcomes:
             out.extend(o.lines("    "))
         s = self.symbol
@@ -1061,7 +1074,7 @@ class Recogniser:
                     self.timings.criteria += time.perf_counter() - s
                 else:  # they cannot change the verdict: evaluated when the explanation is read
                     m.outcomes = outcomes
-            m.probability, m.evidence = prob, ev
+            m.probability, m.evidence, m.score = prob, ev, prob
             m.held = ok and not failed
             return m
 
@@ -1090,7 +1103,7 @@ class Recogniser:
         _rank_explainers(memo, self.explains, self.classes, sorted(memo, key=self._depth_of))
         extra = self._qualify(memo, [n for n in names if n not in explained], f) \
             if any(memo[n].held for n in names) else []
-        matches = sorted([memo[n] for n in names if memo[n].held] + extra, key=Match.rank_key)
+        matches = self._ranked([memo[n] for n in names if memo[n].held] + extra)
         misses: list[Match] = []
         if near_misses:
             for n in names:
@@ -1105,6 +1118,46 @@ class Recogniser:
         self.timings.parsing += time.perf_counter() - t0
         return Result(matches, misses, events, float(traj.times[-1] - traj.times[0]) if len(traj.times) else 0.0,
                       settled.spans)
+
+    def _ranked(self, held: list[Match]) -> list[Match]:
+        """The holding matches with their probabilities, in the list's order.
+
+        Each reading (a class; a class in a manner, "salute slowly", or a
+        library class that adds a manner, ``raise_right_hand_slowly``) gets
+        its posterior against the others over its time and against chance
+        (:func:`~motive.recognition.posterior.posteriors`). A class's
+        probability is then its own reading's, its manners' (a slow salute is
+        a salute) and, for a class another is reported within, theirs (a wave
+        holds the raise it begins with: :meth:`find` reports the wave); a
+        manner's is its own. The list runs by the classes reported on their
+        own, most probable first, each followed by what is reported within it,
+        each class's manners just before it (the most specific first).
+        """
+        post = posteriors([m.score for m in held], [m.specificity for m in held], [m.start for m in held],
+                          [m.end for m in held])
+        names = {m.name for m in held}
+        base: list[str] = []  # the class each reading is a manner of, or itself
+        for m in held:
+            if m.adverb and m.base != m.name:  # an automatic manner of its class
+                base.append(m.base)
+            elif m.adverb and not self.classes[m.name].symbol:  # a library class that adds a manner
+                base.append(next((r for r in self.classes[m.name].refines if r in names), m.name))
+            else:
+                base.append(m.name)
+        # the class each one is reported within (a manner with its class), or its class
+        within = {m.name: m.within for m in held if m.within in names}
+        top = [within.get(b, within.get(m.name, b)) for m, b in zip(held, base)]
+        total: dict[str, float] = {}
+        for k, m in enumerate(held):
+            for n in {m.name, base[k], top[k]}:
+                total[n] = total.get(n, 0.0) + float(post[k])
+        for m, b in zip(held, base):
+            m.probability = min(1.0, total[m.name])
+            if m.within is None and b in within:  # a manner of a class reported within another: there too
+                m.within = within[b]
+        order = sorted(range(len(held)), key=lambda k: (-round(total[top[k]], 4), top[k], base[k] != top[k],
+                                                        -round(total[base[k]], 4), base[k], held[k].rank_key()))
+        return [held[k] for k in order]
 
     def _qualify(self, memo: dict[str, Match], names: list[str], f: Features) -> list[Match]:
         """Speed qualifiers ("slowly", "quickly") of each matching class without an explicit refinement by that adverb.
@@ -1133,7 +1186,7 @@ class Recogniser:
                 if o.held:
                     found.append(Match(f"{n} {adv}", True, m.probability, m.evidence, m.start, m.end, n, adv,
                                        m.depth + 1, [*m.outcomes, o], m.symbol, specificity=m.specificity + 0.5,
-                                       within=m.within, occurrences=m.occurrences))
+                                       within=m.within, occurrences=m.occurrences, score=m.score))
             if len(found) == 1:
                 extra.extend(found)
         return extra
@@ -1361,14 +1414,25 @@ class Recogniser:
             if by:
                 under[i] = by[0]
             else:
-                out.append(occ[i].span())
+                out.append(i)
+        top: dict[int, int] = {}
         for i, j in under.items():  # the report it is in: what it is within may be within another in turn
             seen_: set[int] = {i}
             while j in under and j not in seen_:
                 seen_.add(j)
                 j = under[j]
-            within[i] = occ[j].name
-        return occ, alive, why, sorted(out, key=lambda s: (s.start, s.end, s.name)), within
+            within[i], top[i] = occ[j].name, j
+        # each reported occurrence's probability, as classify gives its matches: its posterior against the
+        # others over its time and against chance, with those of the occurrences reported within it (the
+        # raise a wave begins with)
+        standing = out + sorted(under)
+        post = posteriors([occ[i].probability for i in standing], [occ[i].used for i in standing],
+                          [occ[i].start for i in standing], [occ[i].end for i in standing])
+        total = dict(zip(out, (float(p) for p in post)))
+        for i, p in zip(standing[len(out):], post[len(out):]):
+            total[top[i]] = total.get(top[i], 0.0) + float(p)
+        spans = [replace(occ[i].span(), probability=min(1.0, total[i])) for i in out]
+        return occ, alive, why, sorted(spans, key=lambda s: (s.start, s.end, s.name)), within
 
     def _involved(self, want: Iterable[str]) -> frozenset[str]:
         """The classes whose occurrences decide those of ``want``: what each refines, and what suppresses
