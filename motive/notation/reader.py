@@ -347,28 +347,20 @@ def _class(ctx: _Ctx, name: str, t: Mapping[str, Any], written: str | None = Non
     vals: dict[str, Any] = {}
     for k, v in t.items():
         p = base + (k,)
-        if k not in CLASS_KEYS or k == "sided":
+        if k not in CLASS_KEYS:  # (sided is taken off by _sided_class)
             ctx.add(p, f"unknown key {brief(k)}; a class has {', '.join(CLASS_KEYS)}" + did_you_mean(str(k), CLASS_KEYS))
             ok = False
-        elif k == "rules":
+        elif k in ("definitions", "exemplars", "refines", "suppresses", "explains", "rules"):
+            names = k != "rules"  # a list of names, or of grammar rules (text)
             if isinstance(v, str):
                 v = [v]
             if not isinstance(v, list):
-                ctx.add(p, f"expected an array of grammar rules (\"SYMBOL -> 'event' ...\"), got {brief(v)}")
+                what = "names" if names else "grammar rules (\"SYMBOL -> 'event' ...\")"
+                ctx.add(p, f"expected an array of {what}, got {brief(v)}")
                 ok = False
                 continue
             for i, x in enumerate(v):
-                ok &= _text(ctx, p + (i,), x) is not None
-            vals[k] = tuple(v)
-        elif k in ("definitions", "exemplars", "refines", "suppresses", "explains"):
-            if isinstance(v, str):
-                v = [v]
-            if not isinstance(v, list):
-                ctx.add(p, f"expected an array of names, got {brief(v)}")
-                ok = False
-                continue
-            for i, x in enumerate(v):
-                ok &= _text(ctx, p + (i,), x, name=True) is not None
+                ok &= _text(ctx, p + (i,), x, name=names) is not None
             vals[k] = tuple(v)
         elif k == "criteria":
             try:
