@@ -240,3 +240,42 @@ def test_export_keeps_a_sided_table_while_both_copies_are_unchanged():
     gone = [e for e in entries if e.name != "greet_right_hand"]
     back = {e.name for e in read_text(merge_text(text, gone), "g.toml", check_refs=False).entries}
     assert back == {"greet_left_hand", "other"}
+
+
+def test_a_misspelt_joint_or_event_is_refused_when_the_class_loads(tmp_path, monkeypatch, capsys):
+    """A criterion's joint and a rule's event are names a class refers to too: refused with the closest when
+    the class file is read (--classes) and when it is loaded into a library (db load), not when a movement
+    is classified."""
+    joint = tmp_path / "joint.toml"
+    joint.write_text('format = 1\n[class.x]\nsymbol = "NOD"\n[[class.x.criteria]]\nkind = "direction"\n'
+                     'joint = "right_sholder"\ndirection = "z"\ncone = 0.35\n', encoding="utf-8")
+    event = tmp_path / "event.toml"
+    event.write_text('format = 1\n[class.y]\nsymbol = "NODZ"\nrules = ["NODZ -> \'head_dipp\' \'head_dip\'"]\n',
+                     encoding="utf-8")
+    with pytest.raises(NotationError) as err:
+        load_classes([LIBRARY_DIR, joint])
+    assert "joint.toml:4: class 'x': criteria: no body has a joint 'right_sholder'; did you mean 'right_shoulder'?" \
+        in str(err.value)
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "data"))
+    monkeypatch.setenv("HOME", str(tmp_path))
+    monkeypatch.delenv("MOTIVE_DB", raising=False)
+    assert _run(["db", "init"], capsys)[0] == 0 and _run(["db", "load", "--shipped"], capsys)[0] == 0
+    rc, out = _run(["db", "load", str(joint)], capsys)
+    assert rc != 0 and "no body has a joint 'right_sholder'; did you mean 'right_shoulder'?" in out
+    rc, out = _run(["db", "load", str(event)], capsys)
+    assert rc != 0 and "event.toml:2: class 'y': rules: no detector emits 'head_dipp'; did you mean 'head_dip'?" in out
+    # a joint of a body the library holds is a joint: the same class naming it loads
+    body = tmp_path / "body.toml"
+    body.write_text(textwrap.dedent('''
+        format = 1
+        [body.tailed]
+        root_position = [0, 1, 0]
+        limbs = [
+          {name = "torso", joints = ["hip", "spine", "neck"], offsets = [[0, 0.24, 0], [0, 0.28, 0]]},
+          {name = "tail", joints = ["hip", "tail_base"], offsets = [[0, 0, -0.3]]},
+        ]
+    ''').lstrip(), encoding="utf-8")
+    tail = tmp_path / "tail.toml"
+    tail.write_text(joint.read_text(encoding="utf-8").replace("right_sholder", "tail_base"), encoding="utf-8")
+    rc, out = _run(["db", "load", str(body), str(tail)], capsys)
+    assert rc == 0, out

@@ -30,7 +30,7 @@ import typing
 from dataclasses import dataclass, field, fields
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Iterable, Mapping, Sequence
 
 from ..body import Body, Pose, default_body
 from ..movement import SuperMovement
@@ -345,11 +345,13 @@ def classes_from_document(doc: Any, source: str = "") -> ClassSet:
     bodies = {b.name: b.body for b in doc.of_kind("body")}
     poses = {p.name: p.pose for p in doc.of_kind("pose")}
     moves = {m.name: m for m in doc.of_kind("movement")}
+    joints = known_joints(bodies.values())
     cs = ClassSet(source=source)
     for c in doc.of_kind("class"):
         file, line = doc.sources.get(("class", c.name), (source, 0))
         loc = doc.locators.get(file)
-        cs.classes[c.name] = _checked_class(c, file, (loc.line(("class", c.name, "criteria")) if loc else 0) or line)
+        cs.classes[c.name] = _checked_class(c, file, (loc.line(("class", c.name, "criteria")) if loc else 0) or line,
+                                            joints)
         for ex in c.exemplars:
             m = moves.get(ex)
             if m is None or _as_super(m.movement) is None:
@@ -359,17 +361,35 @@ def classes_from_document(doc: Any, source: str = "") -> ClassSet:
     return cs
 
 
-def _checked_class(c: Any, file: str, line: int = 0) -> ClassDef:
-    """A library class for the classifier, its criteria checked now: a ``NotationError`` names the class, file and line."""
+def _checked_class(c: Any, file: str, line: int = 0, joints: Iterable[str] | None = None) -> ClassDef:
+    """A library class for the classifier, its criteria checked now: a ``NotationError`` names the class, file and
+    line. ``joints``: the joints its criteria may name (those of the bodies known: a misspelt one is refused
+    here, with the closest, rather than when a movement is classified)."""
+    from ..notation import NotationError, Problem  # noqa: PLC0415
+
     try:
-        return ClassDef.from_dict(c.to_dict())
+        cd = ClassDef.from_dict(c.to_dict())
     except (ValueError, TypeError, KeyError, OverflowError) as exc:
-        from ..notation import NotationError, Problem  # noqa: PLC0415
-
         raise NotationError([Problem(file or "<library>", line, f"class {c.name!r}", "criteria", str(exc)[:300])]) from None
+    if joints is not None:
+        known = set(joints)
+        bad = sorted(j for j in cd.joints() if j not in known)
+        if bad:
+            raise NotationError([Problem(file or "<library>", line, f"class {c.name!r}", "criteria",
+                                         f"no body has a joint {bad[0]!r}{did_you_mean(bad[0], sorted(known))}")])
+    return cd
 
 
-def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, Sequence[str]]) -> list[Any]:
+def known_joints(bodies: Iterable[Body] = ()) -> set[str]:
+    """The joints a class's criteria may name: the default body's and those of ``bodies``."""
+    out = set(default_body().joints)
+    for b in bodies:
+        out.update(b.joints)
+    return out
+
+
+def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, Sequence[str]],
+                      joints: Iterable[str] | None = None) -> list[Any]:
     """Problems of library classes about to be stored, as :class:`~motive.notation.Problem` s.
 
     Each class of ``new`` (``(class entry, file, line)``) is built as the classifier
@@ -377,9 +397,12 @@ def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, 
     refinements of all of them together with the ``stored`` ones they join
     (``name -> refines``; a new class replaces a stored one of its name) are
     checked as :meth:`ClassSet.check` does before classifying: unknown classes,
-    cycles, chains longer than :data:`MAX_REFINES_DEPTH`; a ``symbol`` must be one
-    of the shipped event grammar's (as the recogniser requires). A problem only
-    among stored classes is not the new file's: it is left out.
+    cycles, chains longer than :data:`MAX_REFINES_DEPTH`; a ``symbol``, and every
+    symbol its ``rules`` use, must be defined by these classes' rules or the
+    shipped ones, and every event they use emitted by a detector
+    (:func:`~motive.recognition.recogniser.grammar_of`, as the recogniser
+    requires); with ``joints``, the joints the criteria name must be among them.
+    A problem only among stored classes is not the new file's: it is left out.
     """
     from ..notation import NotationError, Problem  # noqa: PLC0415
 
@@ -394,7 +417,7 @@ def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, 
     for c, file, line in new:
         where[c.name] = (file, line)
         try:
-            cs.classes[c.name] = _checked_class(c, file, line)
+            cs.classes[c.name] = _checked_class(c, file, line, joints)
         except NotationError as exc:
             probs += exc.problems
             refines = [r for r in getattr(c, "refines", ()) or () if isinstance(r, str)]
@@ -405,16 +428,29 @@ def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, 
     if graded:
         from .recogniser import grammar_of  # noqa: PLC0415 - only when a class names a symbol
 
+        from .detectors import default_detectors  # noqa: PLC0415
+
+        where_of = {c.name: (f, n) for c, f, n in new}
         try:
-            grammar_of(graded)
+            g = grammar_of(graded)
         except ValueError as exc:
             msg = str(exc)
-            file, line = next(((f, n) for c, f, n in new if f"class {c.name!r}" in msg), (new[0][1], new[0][2]))
             who = next((c.name for c, _f, _n in new if f"class {c.name!r}" in msg), new[0][0].name)
             own = cs.classes[who].symbol
             key = "symbol" if own and f"define the symbol {own};" in msg else "rules"
+            file, line = where_of[who]
             probs.append(Problem(file or "<library>", line, f"class {who!r}", key,
                                  msg.replace(f"class {who!r}: ", "", 1)[:300]))
+        else:  # the events the new classes' rules use: each emitted by a shipped detector
+            emitted = default_detectors().terminals
+            for r in g.rules:
+                who = g.owners.get(r.lhs)
+                bad = [x[1] for x in r.rhs if not isinstance(x, str) and x[1] not in emitted]
+                if who in where_of and bad:
+                    file, line = where_of[who]
+                    probs.append(Problem(file or "<library>", line, f"class {who!r}", "rules",
+                                         f"no detector emits {bad[0]!r}{did_you_mean(bad[0], sorted(emitted))}"))
+                    where_of.pop(who)  # one problem a class
     # a refinement problem the stored classes alone do not have is the new file's, whichever class it names
     # (a new class under a stored chain of MAX_REFINES_DEPTH makes the stored top of it too deep)
     alone = ClassSet()
@@ -437,10 +473,15 @@ def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, 
 
 def _from_library(lib: Any) -> ClassSet:
     entries = lib.entries("class")
+    try:
+        joints: set[str] | None = known_joints(b.body for b in lib.entries("body"))
+    except Exception:  # noqa: BLE001 - a body that cannot be read: its classes are not refused for it
+        joints = None
     cs = ClassSet(source=str(getattr(lib, "location", lambda: "")() if callable(getattr(lib, "location", None)) else getattr(lib, "location", "")))
     sources = {e.name: e.source for e in lib.list("class")} if entries and hasattr(lib, "list") else {}
     for c in entries:
-        cs.classes[c.name] = _checked_class(c, f"{cs.source} (loaded from {sources[c.name]})" if sources.get(c.name) else cs.source)
+        cs.classes[c.name] = _checked_class(c, f"{cs.source} (loaded from {sources[c.name]})" if sources.get(c.name) else cs.source,
+                                            joints=joints)
         for ex in c.exemplars:
             try:
                 m = lib.movement(ex)

@@ -375,7 +375,7 @@ class Library:
             said = [f"{p.where}: {p.message}" for p in self._joint_problems(s, entries)]
             classes = [e for e in entries if isinstance(e, MovementClass)]
             if classes:
-                said += [": ".join(x for x in (p.where, p.key, p.message) if x) for p in self._class_problems(s, [(c, "", 0) for c in classes])]
+                said += [": ".join(x for x in (p.where, p.key, p.message) if x) for p in self._class_problems(s, [(c, "", 0) for c in classes], [e.body for e in entries if e.kind == "body"])]
             if said:
                 raise LibraryError("; ".join(said) + "; nothing was changed")
             return self._add(s, entries, sources or {}, on_progress)
@@ -415,6 +415,7 @@ class Library:
             for _col, msg in column_problems(LibraryFileRow.__table__, {"path": r}):
                 problems.append(Problem(f, 0, "", "", f"its path below the folder loaded {msg}; load it from a folder nearer to it"))
         dumped: dict[tuple[str, str], str] = {}
+        faulty: set[tuple[str, str]] = set()  # entries the tables cannot hold: said once, not checked further
         for e in doc.entries:  # what the tables cannot hold, the same on every backend, before any insert
             key = (e.kind, e.name)
             dumped[key] = data = _dumps(e)
@@ -423,6 +424,7 @@ class Library:
             for k, msg in _entry_problems(e, data, ""):  # its source is its file's path, checked above
                 at = (loc.line((e.kind, e.name, *_key_path(k))) if loc else 0) or line
                 problems.append(Problem(f, at, f"{e.kind} {_shown(e.name)}", k, msg))
+                faulty.add(key)
         with self._write() as s, s.begin():
             wanted: dict[str, set[str]] = {}
             for e in doc.entries:
@@ -435,14 +437,14 @@ class Library:
             stored = {e.name: e.body for e in self._decoded(  # the joints of stored bodies the files name
                 "body", s.execute(select(BodyRow.name, BodyRow.data).where(BodyRow.name.in_(sorted(known.get("body", set()) - given)))), strict=True)}
             problems += check_references(doc, known, stored)
-            classes = [e for e in doc.entries if isinstance(e, MovementClass)]
+            classes = [e for e in doc.entries if isinstance(e, MovementClass) and ("class", e.name) not in faulty]
             if classes:
                 where = []
                 for c in classes:
                     f, line = doc.sources.get(("class", c.name), ("<library>", 0))
                     loc = doc.locators.get(f)
                     where.append((c, f, (loc.line(("class", c.name, "criteria")) if loc else 0) or line))
-                problems += self._class_problems(s, where)
+                problems += self._class_problems(s, where, [e.body for e in doc.entries if e.kind == "body"])
             if problems:
                 raise NotationError(problems)
             sources = {key: rel.get(f, Path(f).name) for key, (f, _line) in doc.sources.items()}
@@ -451,13 +453,21 @@ class Library:
         report.files = len(rel)
         return report
 
-    @staticmethod
-    def _class_problems(s: Session, new: Sequence[tuple[MovementClass, str, int]]) -> list[Problem]:
-        """Problems of classes about to be stored, checked as the classifier will build them, with the stored classes they join.
+    def _class_problems(self, s: Session, new: Sequence[tuple[MovementClass, str, int]],
+                        bodies: Sequence[Any] = ()) -> list[Problem]:
+        """Problems of classes about to be stored, checked as the classifier will build them, with the stored classes
+        they join; the joints their criteria name must be those of a body (the default, one stored, or one of
+        ``bodies``, the :class:`~motive.body.Body` values stored with them).
 
         One code path with classification: :func:`motive.recognition.classes.check_new_classes`.
         """
-        from ..recognition.classes import check_new_classes  # noqa: PLC0415 - the classifier only when classes load
+        from ..recognition.classes import check_new_classes, known_joints  # noqa: PLC0415 - the classifier only when classes load
+
+        try:
+            have = [e.body for e in self._decoded("body", s.execute(select(BodyRow.name, BodyRow.data)))]
+            joints: set[str] | None = known_joints([*have, *bodies])
+        except Exception:  # noqa: BLE001 - a stored body that cannot be read: reading it says so, a load need not
+            joints = None
 
         names = {c.name for c, _f, _l in new}
         stored: dict[str, list[str]] = {}
@@ -469,7 +479,7 @@ class Library:
             except (ValueError, AttributeError):
                 refines = []  # a corrupt row: reading it says so, a load need not
             stored[name] = [r for r in refines if isinstance(r, str)] if isinstance(refines, list) else []
-        return check_new_classes(new, stored)
+        return check_new_classes(new, stored, joints)
 
     @staticmethod
     def _keep_texts(s: Session, texts: Mapping[str, str]) -> None:
