@@ -133,6 +133,7 @@ def test_a_sided_class_is_two_classes_read_by_the_detectors_expander(tmp_path):
     ('[class.x]\nsymbol = "NOD"\nexplains = ["nod"]\nexplains_why = ""\n', 2, "give the reason in explains_why"),
     ('[class.x]\nrules = "NOD"\nrules_why = 1\n', 4, "unknown key 'rules_why'; a class has"),
     ('[class.x]\nrules = [1]\n', 3, "rules[0]: expected a string"),
+    ('[class."x_{side}"]\ndescription = "d"\n', 2, "says sided = true"),
 ])
 def test_a_bad_class_table_names_its_file_line_and_key(table, line, message):
     with pytest.raises(NotationError) as err:

@@ -400,7 +400,9 @@ def _parse(ctx: _Ctx, data: Mapping[str, Any], doc: Document) -> None:
                 _sided_class(ctx, name, t, doc)
                 continue
             if not NAME_RE.match(name):
-                ctx.add((top, name), f"{top} name {brief(name)}: use {NAME_RULE}", key="")
+                hint = "; a class written once for both sides with {side} says sided = true" \
+                    if top == "class" and "{side}" in name else ""
+                ctx.add((top, name), f"{top} name {brief(name)}: use {NAME_RULE}{hint}", key="")
                 continue
             if not isinstance(t, Mapping):
                 ctx.add((top, name), f"expected a table [{top}.{name}], got {brief(t)}", key="")
