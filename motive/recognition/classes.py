@@ -426,31 +426,24 @@ def check_new_classes(new: Sequence[tuple[Any, str, int]], stored: Mapping[str, 
     # (these, or the shipped classes'), every rule reads (recogniser.grammar_of, which classify builds)
     graded = [cs.classes[c.name] for c, _f, _l in new if cs.classes[c.name].symbol or cs.classes[c.name].rules]
     if graded:
-        from .recogniser import grammar_of  # noqa: PLC0415 - only when a class names a symbol
-
         from .detectors import default_detectors  # noqa: PLC0415
+        from .recogniser import GrammarError, grammar_of, unemitted  # noqa: PLC0415 - only when a class names a symbol
 
         where_of = {c.name: (f, n) for c, f, n in new}
         try:
             g = grammar_of(graded)
-        except ValueError as exc:
-            msg = str(exc)
-            who = next((c.name for c, _f, _n in new if f"class {c.name!r}" in msg), new[0][0].name)
-            own = cs.classes[who].symbol
-            key = "symbol" if own and f"define the symbol {own};" in msg else "rules"
+        except GrammarError as exc:
+            who = exc.class_name if exc.class_name in where_of else new[0][0].name
             file, line = where_of[who]
-            probs.append(Problem(file or "<library>", line, f"class {who!r}", key,
-                                 msg.replace(f"class {who!r}: ", "", 1)[:300]))
+            probs.append(Problem(file or "<library>", line, f"class {who!r}", exc.key,
+                                 str(exc).replace(f"class {who!r}: ", "", 1)[:300]))
         else:  # the events the new classes' rules use: each emitted by a shipped detector
             emitted = default_detectors().terminals
-            for r in g.rules:
-                who = g.owners.get(r.lhs)
-                bad = [x[1] for x in r.rhs if not isinstance(x, str) and x[1] not in emitted]
-                if who in where_of and bad:
+            for who, bad in unemitted(g, emitted).items():
+                if who in where_of:
                     file, line = where_of[who]
                     probs.append(Problem(file or "<library>", line, f"class {who!r}", "rules",
                                          f"no detector emits {bad[0]!r}{did_you_mean(bad[0], sorted(emitted))}"))
-                    where_of.pop(who)  # one problem a class
     # a refinement problem the stored classes alone do not have is the new file's, whichever class it names
     # (a new class under a stored chain of MAX_REFINES_DEPTH makes the stored top of it too deep)
     alone = ClassSet()

@@ -43,14 +43,14 @@ jitter's swings are sure events that each add to a reading's odds.
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Hashable, Iterable, Sequence
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .parser import P_DELETE
 
-__all__ = ["PER_EVENT", "posteriors"]
+__all__ = ["PER_EVENT", "posteriors", "pooled"]
 
 #: Log likelihood ratio an explained event adds to a class: ln(1 / P_DELETE) = ln 4.
 PER_EVENT = -math.log(P_DELETE)
@@ -90,3 +90,14 @@ def posteriors(scores: Sequence[float], explained: Sequence[float], starts: Sequ
     top = logit.max()
     w = np.exp(logit - top)
     return w / (np.exp(-top) + (together * w[None, :]).sum(axis=1))
+
+
+def pooled(post: Sequence[float], heads: Sequence[Iterable[Hashable]]) -> dict[Hashable, float]:
+    """Each reading's posterior added to each of its ``heads`` (itself, the class it is a manner of, the
+    class it is reported within): a class's probability with its manners' and those within it. Sums, not
+    capped at 1 (the callers cap what they report and order by the sums)."""
+    out: dict[Hashable, float] = {}
+    for p, hs in zip(post, heads):
+        for h in set(hs):
+            out[h] = out.get(h, 0.0) + float(p)
+    return out

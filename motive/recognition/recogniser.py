@@ -36,7 +36,7 @@ import math
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Iterable, Iterator, Sequence
+from typing import Any, Iterable, Iterator, Mapping, Sequence
 
 import numpy as np
 
@@ -49,13 +49,13 @@ from .detectors import DetectorSet, Event, default_detectors, detect_many
 from .features import Features, sample_times
 from ..resources import GRAMMAR_DIR, LIBRARY_DIR
 from .parser import Derivation, EventParser, Rule, read_rules
-from .posterior import posteriors
+from .posterior import pooled, posteriors
 from .._lazy import Lazy
 from .._text import did_you_mean, escape
 
 __all__ = ["Recogniser", "Match", "Result", "Span", "OpenVerdict", "Timings", "EventGrammar", "default_recogniser",
            "recogniser_for",
-           "default_event_grammar", "grammar_of", "open_members", "HOLD", "RATE", "EVENTS_PCFG",
+           "default_event_grammar", "grammar_of", "GrammarError", "unemitted", "open_members", "HOLD", "RATE", "EVENTS_PCFG",
            "MAX_RECOGNISER_SAMPLES", "RecordingLimitError", "check_recording_length"]
 
 #: Smallest evidence (event confidences times error probabilities) for a class to hold.
@@ -401,10 +401,11 @@ class EventGrammar:
     """
 
     def __init__(self, cfg_text: str, pcfg_text: str | None = None, source: str = "", *, pcfg_source: str | None = None,
-                 empty_ok: bool = False):
+                 empty_ok: bool = False, owners: Mapping[str, str] | None = None):
         """``pcfg_source``: the file ``pcfg_text`` was read from (:meth:`load`); its problems, an empty file's
         too, then name it with the remedy. ``empty_ok``: no rules is a grammar that parses nothing (the
-        classes of :func:`grammar_of` may all be criteria alone), not an error."""
+        classes of :func:`grammar_of` may all be criteria alone), not an error. ``owners``: symbol -> the class
+        whose rules define it (:func:`grammar_of`)."""
         self.source = source
         self.cfg_text = cfg_text
         try:  # no rules at all: classes of criteria alone, which parse nothing
@@ -437,7 +438,7 @@ class EventGrammar:
         #: The rules (in the text's order) without and with their probabilities.
         self.cfg_rules, self.rules = rules, prods
         #: symbol -> the class whose rules define it (a grammar of classes, :func:`grammar_of`; else empty)
-        self.owners: dict[str, str] = {}
+        self.owners: dict[str, str] = dict(owners or {})
         self.symbols = {r.lhs for r in prods}
         self.terminals = {t[1] for r in prods for t in r.rhs if not isinstance(t, str)}
         self.parser = EventParser(prods)
@@ -472,7 +473,7 @@ class EventGrammar:
         beside it when present), or with ``cfg=None`` the shipped classes' rules (:func:`grammar_of`; their
         probabilities from ``pcfg``, else :func:`_probabilities_file`)."""
         if cfg is None:
-            return grammar_of(load_classes(LIBRARY_DIR), pcfg)
+            return grammar_of(_shipped_classes(), pcfg)
         c = Path(cfg)
         p = Path(pcfg) if pcfg is not None else c.with_suffix(".pcfg")
         try:
@@ -517,6 +518,28 @@ def _shipped_classes() -> Any:
     return _SHIPPED_SET
 
 
+class GrammarError(ValueError):
+    """A class's symbol or rules that do not make a grammar: the message names the class; ``class_name`` is
+    that class and ``key`` the key of its table at fault (``"symbol"`` or ``"rules"``)."""
+
+    def __init__(self, message: str, class_name: str, key: str):
+        super().__init__(message)
+        self.class_name, self.key = class_name, key
+
+
+def unemitted(grammar: EventGrammar, emitted: set[str]) -> dict[str, list[str]]:
+    """The events the rules of ``grammar`` use that are not in ``emitted`` (what the detectors emit), by the
+    class whose rules use them (``""`` for rules no class owns), each class's in rule order."""
+    out: dict[str, list[str]] = {}
+    for r in grammar.rules:
+        for x in r.rhs:
+            if not isinstance(x, str) and x[1] not in emitted:
+                got = out.setdefault(grammar.owners.get(r.lhs, ""), [])
+                if x[1] not in got:
+                    got.append(x[1])
+    return out
+
+
 def _rules_of(c: ClassDef) -> list[Rule]:
     """The productions of class ``c``'s ``rules``; a ValueError names the class and the rule at fault."""
     out: list[Rule] = []
@@ -524,9 +547,11 @@ def _rules_of(c: ClassDef) -> list[Rule]:
         try:
             got = read_rules(line)
         except ValueError as exc:
-            raise ValueError(f"class {c.name!r}: rules[{i}] {escape(line)[:80]!r}: {str(exc).splitlines()[0]}") from None
+            raise GrammarError(f"class {c.name!r}: rules[{i}] {escape(line)[:80]!r}: {str(exc).splitlines()[0]}",
+                               c.name, "rules") from None
         if not got:
-            raise ValueError(f"class {c.name!r}: rules[{i}] is no rule; write SYMBOL -> 'event' ... | OTHER")
+            raise GrammarError(f"class {c.name!r}: rules[{i}] is no rule; write SYMBOL -> 'event' ... | OTHER", c.name,
+                               "rules")
         out += got
     return out
 
@@ -555,13 +580,13 @@ def grammar_of(classes: Any, pcfg: str | Path | None = None) -> EventGrammar:
     used: dict[str, str] = {}  # symbol -> a class that needs it
 
     def take(c: ClassDef, only_missing: bool) -> None:
-        got = _rules_of(c)
-        for r in got:
-            if only_missing and r.lhs in owner and owner[r.lhs] != c.name:
-                continue
-            if r.lhs in owner and owner[r.lhs] != c.name:
-                raise ValueError(f"classes {owner[r.lhs]!r} and {c.name!r} both give rules for {r.lhs}; a symbol's "
-                                 f"rules belong to one class (the other names it as its symbol, or uses it in a rule)")
+        for r in _rules_of(c):
+            if owner.get(r.lhs, c.name) != c.name:  # another class gives this symbol's rules
+                if only_missing:
+                    continue
+                raise GrammarError(f"classes {owner[r.lhs]!r} and {c.name!r} both give rules for {r.lhs}; a "
+                                   f"symbol's rules belong to one class (the other names it as its symbol, or uses "
+                                   f"it in a rule)", c.name, "rules")
             owner[r.lhs] = c.name
             rules.append(r)
             lines.append(_rule_text(r))
@@ -592,8 +617,10 @@ def grammar_of(classes: Any, pcfg: str | Path | None = None) -> EventGrammar:
         if not found:
             x = next(x for x in missing if x not in owner)
             known = sorted(set(owner) | set(shipped))
-            raise ValueError(f"class {used[x]!r}: no class's rules define the symbol {x}{did_you_mean(x, known)}; "
-                             f"give the class rules = [\"{x} -> 'event' ...\"]")
+            who = used[x]
+            raise GrammarError(f"class {who!r}: no class's rules define the symbol {x}{did_you_mean(x, known)}; "
+                               f"give the class rules = [\"{x} -> 'event' ...\"]", who,
+                               "symbol" if any(c.name == who and c.symbol == x for c in own) else "rules")
     names = sorted({c.name for c in own})
     src = f"the rules of {len(names)} classes" if len(names) != 1 else f"the rules of class {names[0]!r}"
     p = _probabilities_file(pcfg)
@@ -601,8 +628,8 @@ def grammar_of(classes: Any, pcfg: str | Path | None = None) -> EventGrammar:
     hit = _GRAMMARS.get(key)
     if hit is None:
         text = _read_probabilities(p)
-        hit = EventGrammar(key[0], text, src, pcfg_source=str(p) if text is not None else None, empty_ok=True)
-        hit.owners = dict(owner)
+        hit = EventGrammar(key[0], text, src, pcfg_source=str(p) if text is not None else None, empty_ok=True,
+                           owners=owner)
         if len(_GRAMMARS) > 32:
             _GRAMMARS.clear()
         _GRAMMARS[key] = hit
@@ -729,8 +756,7 @@ class Recogniser:
         missing = sorted(self.grammar.terminals - self.detectors.terminals)
         if missing:
             t = missing[0]
-            who = sorted({self.grammar.owners.get(r.lhs, "") for r in self.grammar.rules
-                          if any(not isinstance(x, str) and x[1] == t for x in r.rhs)} - {""})
+            who = sorted(c for c, ts in unemitted(self.grammar, self.detectors.terminals).items() if t in ts and c)
             where = f"the rules of class {who[0]!r}" if who else self.grammar.source
             more = f" (and {len(missing) - 1} more: {', '.join(missing[1:8])})" if len(missing) > 1 else ""
             raise ValueError(f"{where}: no detector of {self.detectors.source or 'the detectors'} emits {t!r}"
@@ -1147,10 +1173,7 @@ class Recogniser:
         # the class each one is reported within (a manner with its class), or its class
         within = {m.name: m.within for m in held if m.within in names}
         top = [within.get(b, within.get(m.name, b)) for m, b in zip(held, base)]
-        total: dict[str, float] = {}
-        for k, m in enumerate(held):
-            for n in {m.name, base[k], top[k]}:
-                total[n] = total.get(n, 0.0) + float(post[k])
+        total = pooled(post, [(m.name, b, t) for m, b, t in zip(held, base, top)])
         for m, b in zip(held, base):
             m.probability = min(1.0, total[m.name])
             if m.within is None and b in within:  # a manner of a class reported within another: there too
@@ -1428,9 +1451,7 @@ class Recogniser:
         standing = out + sorted(under)
         post = posteriors([occ[i].probability for i in standing], [occ[i].used for i in standing],
                           [occ[i].start for i in standing], [occ[i].end for i in standing])
-        total = dict(zip(out, (float(p) for p in post)))
-        for i, p in zip(standing[len(out):], post[len(out):]):
-            total[top[i]] = total.get(top[i], 0.0) + float(p)
+        total = pooled(post, [(i, top[i]) if i in top else (i,) for i in standing])
         spans = [replace(occ[i].span(), probability=min(1.0, total[i])) for i in out]
         return occ, alive, why, sorted(spans, key=lambda s: (s.start, s.end, s.name)), within
 
