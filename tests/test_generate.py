@@ -97,6 +97,14 @@ def test_every_builder_yields_a_closed_plausible_movement_on_every_body(label, s
     assert speed.max() < 12 * g.body.height * g.params["speed"] + 1e-9
 
 
+def test_a_long_armed_low_clap_keeps_the_elbows_down():
+    # the tall body's forearm is longer than the distance from its hanging elbow to this seed's low
+    # clap: the arm reaches with the elbow a little back, not by raising the upper arm forward with the
+    # forearm hanging (whose passage to the meeting pose swung the shoulders through their axial range)
+    g = generate("clap", np.random.default_rng(31), body="tall")
+    assert not _violations(g.trajectory(30)), [str(v) for v in _violations(g.trajectory(30))]
+
+
 def test_generation_is_deterministic_in_the_seed():
     a = generate("wave_both_hands", np.random.default_rng(5))
     b = generate("wave_both_hands", np.random.default_rng(5))

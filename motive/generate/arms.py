@@ -198,12 +198,18 @@ def arm_to_point(body: Body, side: str, target: ArrayLike, plane: float,
     ``target`` is metres from the shoulder joint in side coordinates; the
     upper arm stays in ``plane`` and its elevation is searched so that the
     forearm's length bridges the elbow and the target (as near as the arm
-    reaches), the lowest such elevation when several reach. Returns
+    reaches), the one nearest the hanging arm when several reach. Returns
     ``(upper, forearm, flex)``.
+
+    Negative elevations carry the elbow behind the body (shoulder extension,
+    searched to 45 degrees of the 60 the body allows): a target nearer the
+    hanging elbow than the forearm is long (the long-armed body's low clap)
+    is reached with the elbow a little back, as people do, rather than with
+    the upper arm raised forward and the forearm hanging from it.
     """
     l1, l2, _ = arm_lengths(body, side)
     tgt = np.asarray(target, dtype=np.float64)
-    elev = np.radians(np.linspace(0.0, 170.0, 341))
+    elev = np.radians(np.linspace(-45.0, 170.0, 431))  # 0.5-degree steps, 0 among them
     s = np.sin(elev)
     u = np.stack([s * math.sin(plane), -np.cos(elev), s * math.cos(plane)], axis=-1)
     d = tgt[None] - l1 * u
@@ -212,8 +218,9 @@ def arm_to_point(body: Body, side: str, target: ArrayLike, plane: float,
     flex = np.arccos(np.clip(np.sum(u * f, axis=-1), -1, 1))
     cost = np.abs(dist - l2) + 10.0 * np.maximum(flex - max_flex, 0.0)
     good = np.flatnonzero(cost < 0.01)
-    # of the elbow positions that reach, the lowest: people keep the elbow down
-    k = int(good[0]) if good.size else int(np.argmin(cost))
+    # of the elbow positions that reach, the nearest the hanging arm (forward before back on a tie):
+    # people keep the elbow down
+    k = int(good[np.lexsort((elev[good] < 0, np.abs(elev[good])))[0]]) if good.size else int(np.argmin(cost))
     return u[k], f[k], float(min(flex[k], max_flex))
 
 
