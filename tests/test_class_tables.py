@@ -253,6 +253,8 @@ def test_a_misspelt_joint_or_event_is_refused_when_the_class_loads(tmp_path, mon
     event = tmp_path / "event.toml"
     event.write_text('format = 1\n[class.y]\nsymbol = "NODZ"\nrules = ["NODZ -> \'head_dipp\' \'head_dip\'"]\n',
                      encoding="utf-8")
+    symbol = tmp_path / "symbol.toml"
+    symbol.write_text('format = 1\n[class.z]\nsymbol = "NODZ"\n', encoding="utf-8")
     with pytest.raises(NotationError) as err:
         load_classes([LIBRARY_DIR, joint])
     assert "joint.toml:4: class 'x': criteria: no body has a joint 'right_sholder'; did you mean 'right_shoulder'?" \
@@ -260,6 +262,12 @@ def test_a_misspelt_joint_or_event_is_refused_when_the_class_loads(tmp_path, mon
     monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "data"))
     monkeypatch.setenv("HOME", str(tmp_path))
     monkeypatch.delenv("MOTIVE_DB", raising=False)
+    # --classes: the grammar's problems are said at the line of the class's key, as the reader's are
+    rc, out = _run(["classify", "nod_yes", "--classes", str(LIBRARY_DIR), "--classes", str(event)], capsys)
+    assert rc != 0 and "event.toml:4: class 'y': rules: no detector of" in out and "emits 'head_dipp'; did you mean" \
+        in out, out
+    rc, out = _run(["classify", "nod_yes", "--classes", str(LIBRARY_DIR), "--classes", str(symbol)], capsys)
+    assert rc != 0 and "symbol.toml:3: class 'z': no class's rules define the symbol NODZ; did you mean" in out, out
     assert _run(["db", "init"], capsys)[0] == 0 and _run(["db", "load", "--shipped"], capsys)[0] == 0
     rc, out = _run(["db", "load", str(joint)], capsys)
     assert rc != 0 and "no body has a joint 'right_sholder'; did you mean 'right_shoulder'?" in out

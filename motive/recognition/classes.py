@@ -264,11 +264,21 @@ class ClassSet:
         Closed exemplar movements with their initial pose and body.
     source : str
         Where they came from (a path or a database URL).
+    lines : dict of (str, str) to (str, int)
+        For classes read from text files: ``(class, key)`` -> the file and line
+        of that key of its table (``key`` ``""``: the table itself), so that a
+        problem found later (the grammar its rules make) can be said there.
     """
 
     classes: dict[str, ClassDef] = field(default_factory=dict)
     exemplars: dict[str, tuple[SuperMovement, Pose | None, Body]] = field(default_factory=dict)
     source: str = ""
+    lines: dict[tuple[str, str], tuple[str, int]] = field(default_factory=dict)
+
+    def at(self, name: str, key: str = "") -> str:
+        """``"file:line: "`` of class ``name``'s ``key`` (or of its table) when read from a file, else ``""``."""
+        file, line = self.lines.get((name, key)) or self.lines.get((name, ""), ("", 0))
+        return f"{file}:{line}: " if file and line else (f"{file}: " if file else "")
 
     def __iter__(self):
         return iter(self.classes.values())
@@ -350,6 +360,9 @@ def classes_from_document(doc: Any, source: str = "") -> ClassSet:
     for c in doc.of_kind("class"):
         file, line = doc.sources.get(("class", c.name), (source, 0))
         loc = doc.locators.get(file)
+        cs.lines[(c.name, "")] = (file, line)
+        for key in ("symbol", "rules"):
+            cs.lines[(c.name, key)] = (file, (loc.line(("class", c.name, key)) if loc else 0) or line)
         cs.classes[c.name] = _checked_class(c, file, (loc.line(("class", c.name, "criteria")) if loc else 0) or line,
                                             joints)
         for ex in c.exemplars:

@@ -744,7 +744,10 @@ class Recogniser:
         if probs:
             raise ValueError("; ".join(probs))
         self.detectors = detectors or default_detectors()
-        self.grammar = grammar or grammar_of(self.classes)
+        try:
+            self.grammar = grammar or grammar_of(self.classes)
+        except GrammarError as exc:
+            raise GrammarError(f"{self.classes.at(exc.class_name, exc.key)}{exc}", exc.class_name, exc.key) from None
         self.body = body or default_body()
         self.rate = float(rate)
         #: Most samples :meth:`trajectory` takes of a movement (``None``: no limit); more is a SampleLimitError.
@@ -757,7 +760,9 @@ class Recogniser:
         if missing:
             t = missing[0]
             who = sorted(c for c, ts in unemitted(self.grammar, self.detectors.terminals).items() if t in ts and c)
-            where = f"the rules of class {who[0]!r}" if who else self.grammar.source
+            at = self.classes.at(who[0], "rules") if who else ""
+            where = (f"{at}class {who[0]!r}: rules" if at else f"the rules of class {who[0]!r}") if who \
+                else self.grammar.source
             more = f" (and {len(missing) - 1} more: {', '.join(missing[1:8])})" if len(missing) > 1 else ""
             raise ValueError(f"{where}: no detector of {self.detectors.source or 'the detectors'} emits {t!r}"
                              f"{did_you_mean(t, sorted(self.detectors.terminals))}{more}")
