@@ -1,7 +1,8 @@
 """Captured motion: BVH reading, writing and forward kinematics; 3D keypoint files
 (:func:`read_keypoints`, :mod:`~motive.mocap.keypoints`); retargeting
 captures onto motive bodies, fitting them with simple movements, and writing
-sampled movements as BVH.
+sampled movements as BVH; how much a recording's points jitter
+(:func:`measurement_noise`, :mod:`~motive.mocap.noise`).
 
 See :mod:`motive.mocap.bvh` for the file conventions (degrees in files,
 quaternions ``(w, x, y, z)`` in results, lengths in the file's unit unless
@@ -49,6 +50,7 @@ from .keypoints import (
     trajectory_from_keypoints,
 )
 from .fit import Fit, FitReport, fit_error, fit_tracks
+from .noise import measurement_noise
 from .presets import (
     KEYPOINT_PRESETS,
     PRESETS,
@@ -70,6 +72,7 @@ __all__ = [
     "CHANNEL_NAMES",
     "PositionMode",
     "read_bvh",
+    "measurement_noise",
     "parse_bvh",
     "write_bvh",
     "format_bvh",
