@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -40,6 +42,20 @@ def test_finding_jitter_has_the_per_joint_sigma(wave):
     d = dict(zip(f.joints, sd))
     assert d["left_hand"] > d["left_wrist"] > d["left_elbow"] > d["spine"]
     assert all(0.009 <= v <= 0.031 for j, v in d.items() if j != "right_hand")
+
+
+def test_finding_neighbouring_points_jitter_together_as_a_tracker_s_do(wave):
+    """A joint's error is its parent's plus its own part: the hand jitters against the wrist by
+    sqrt(3^2 - 2.5^2) = 1.66 cm, not the 3.9 cm of independent jitter (real Kinect skeletons: 1-7 mm,
+    scripts/sensor_noise.py), while each point keeps its own total."""
+    g, tr = wave
+    pos, t = _still(tr, 100.0)
+    f = kinect_like(pos, np.random.default_rng(2), times=t, body=g.body, bone_wobble=0.0, lost_share=0.0)
+    j = {n: i for i, n in enumerate(f.joints)}
+    rel = np.std(f.positions[:, j["right_hand"]] - f.positions[:, j["right_wrist"]], axis=0).mean()
+    assert rel == pytest.approx(math.sqrt(0.03 ** 2 - 0.025 ** 2), rel=0.06)
+    rel = np.std(f.positions[:, j["left_elbow"]] - f.positions[:, j["left_shoulder"]], axis=0).mean()
+    assert rel == pytest.approx(math.sqrt(0.02 ** 2 - 0.015 ** 2), rel=0.06)
 
 
 @pytest.mark.parametrize("rate", [15.0, 30.0])

@@ -5,7 +5,10 @@ positions array) and gives :class:`SensorFrames`: the joints as Kinect v1
 points (``kinect-v1`` names), at the sensor's frame rate, with
 
 * per-joint jitter (Gaussian, independent per frame and coordinate; more on
-  the hands, wrists and feet than on the trunk: :data:`KINECT_V1_SIGMA`);
+  the hands, wrists and feet than on the trunk: :data:`KINECT_V1_SIGMA`),
+  carried down the skeleton as a tracker's is: a joint's error is its
+  parent's plus a part of its own, so that neighbouring points jitter
+  together (:func:`chained_jitter`);
 * bone lengths that wobble from frame to frame (each bone's length scaled by
   ``1 + bone_wobble * N(0, 1)`` before the jitter);
 * lost frames (a share of the frames, in short runs, NaN: the tracker lost the
@@ -39,7 +42,7 @@ if TYPE_CHECKING:  # the mocap reader is imported only when frames are retargete
     from ..kinematics import Trajectory
     from ..mocap.keypoints import KeypointTrajectory
 
-__all__ = ["KINECT_V1_SIGMA", "CALIBRATION_POSES", "SensorFrames", "kinect_like", "sensor_trajectory",
+__all__ = ["KINECT_V1_SIGMA", "CALIBRATION_POSES", "SensorFrames", "kinect_like", "sensor_trajectory", "chained_jitter",
            "calibration_positions"]
 
 Array = NDArray[np.float64]
@@ -117,6 +120,22 @@ def _joints(bones: Array, parents: NDArray[np.int64]) -> Array:
         if parents[j] >= 0:
             out[..., j, :] += out[..., parents[j], :]
     return out
+
+
+def chained_jitter(sigma: Array, parents: NDArray[np.int64], shape: tuple[int, ...],
+                   rng: np.random.Generator) -> Array:
+    """Jitter ``(*shape, J, 3)`` whose standard deviation per coordinate is ``sigma`` ``(J,)`` at each
+    joint, carried down the skeleton (``parents``, in topological order): each joint's error is its
+    parent's plus its own part, of standard deviation ``sqrt(sigma_j^2 - sigma_parent^2)`` (none where a
+    joint is given less than its parent, which then jitters as much as its parent).
+
+    A skeleton tracker fits bones to the depth image: a point's error is mostly the error of the limb it
+    is on, and neighbouring points move together. Measured on real Kinect v1 skeletons
+    (``scripts/sensor_noise.py``), the hand jitters against its wrist by 1-7 mm (UTKinect, MSR Action3D),
+    against the 39 mm that independent jitter of 3 and 2.5 cm would give; chained, 17 mm.
+    """
+    own = np.sqrt(np.maximum(sigma ** 2 - np.where(parents >= 0, sigma[np.maximum(parents, 0)], 0.0) ** 2, 0.0))
+    return _joints(rng.standard_normal((*shape, len(parents), 3)) * own[:, None], parents)
 
 
 def calibration_positions(frame: Array, body: Body, pose: str = "t") -> Array:
@@ -284,7 +303,7 @@ def kinect_like(source: "Trajectory | Array", rng: np.random.Generator, *, times
         pos = _joints(bones * scale[..., None], parents)
     sig = {**KINECT_V1_SIGMA, **(dict(sigma) if sigma is not None else {})}
     s = np.array([sig.get(j, _DEFAULT_SIGMA) for j in body.joints])
-    pos = pos + rng.standard_normal(pos.shape) * s[None, :, None]
+    pos = pos + chained_jitter(s, parents, (n,), rng)
     lost = _lost_mask(n, lost_share, lost_run, rng)
     pos[lost] = np.nan
     keep = [i for i, j in enumerate(body.joints) if j in KINECT_V1.mapping.joints]
