@@ -47,8 +47,9 @@ __all__ = ["KINECT_V1_SIGMA", "CALIBRATION_POSES", "SensorFrames", "kinect_like"
 
 Array = NDArray[np.float64]
 
-#: Jitter per motive joint, metres (standard deviation of each coordinate, frame to frame), as Kinect v1
-#: skeleton tracking gives a person standing 2-3 m from the camera. The depth image's own random error is
+#: Jitter per motive joint, metres (standard deviation of each coordinate, frame to frame, in all: the part
+#: it shares with its parent and its own, :func:`chained_jitter`), as Kinect v1 skeleton tracking gives a
+#: person standing 2-3 m from the camera. The depth image's own random error is
 #: a few millimetres at 2 m and grows with the square of the distance; a tracked joint's jitter is larger,
 #: and depends on how many depth pixels vote for it and how often it is occluded or at the silhouette edge.
 KINECT_V1_SIGMA: dict[str, float] = {
