@@ -64,7 +64,8 @@ def figures(positions: np.ndarray, names: tuple[str, ...], rate: float) -> list[
         vs += [positions[:, [idx[side(a)]]] - positions[:, [idx[side(b)]]] for a, b in PAIRS]
         per_side.append([float(measurement_noise(v, rate)[0]) for v in vs])
     out = np.min(np.array(per_side), axis=0).tolist()
-    hand = positions[:, [idx[side("HandRight")] for side in sides]] - positions[:, [idx[side("WristRight")] for side in sides]]
+    hands, wrists = ([idx[side(n)] for side in sides] for n in ("HandRight", "WristRight"))
+    hand = positions[:, hands] - positions[:, wrists]
     length = float(np.median(np.linalg.norm(hand, axis=-1)))
     out.append(math.degrees(out[4] / length) if length > 0 else float("nan"))
     return out

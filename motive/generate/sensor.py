@@ -132,7 +132,7 @@ def chained_jitter(sigma: Array, parents: NDArray[np.int64], shape: tuple[int, .
 
     A skeleton tracker fits bones to the depth image: a point's error is mostly the error of the limb it
     is on, and neighbouring points move together. Measured on real Kinect v1 skeletons
-    (``scripts/sensor_noise.py``), the hand jitters against its wrist by 1-7 mm (UTKinect, MSR Action3D),
+    (``scripts/sensor_noise.py``), the hand jitters against its wrist by 1.5-7 mm (UTKinect, MSR Action3D),
     against the 39 mm that independent jitter of 3 and 2.5 cm would give; chained, 17 mm.
     """
     own = np.sqrt(np.maximum(sigma ** 2 - np.where(parents >= 0, sigma[np.maximum(parents, 0)], 0.0) ** 2, 0.0))

@@ -6,7 +6,8 @@ recording's own stillest stretches: over half a second a limb at rest, or
 moving smoothly, follows a quadratic in time closely (its acceleration
 changes slowly), so what a least-squares quadratic leaves is the sensor's.
 The windows where that residual is smallest are the stillest; a low quantile
-of them (:data:`STILL_SHARE`) is the noise. A recording that moves every
+of them (:data:`STILL_SHARE`), over the same quantile of white noise's own
+spread from window to window, is the noise. A recording that moves every
 moment (a clip that is all gesture) has no still window, and its figure is
 an upper bound.
 
@@ -54,8 +55,8 @@ def residual_sd(signal: ArrayLike, rate: float, window: float = WINDOW, share: f
     residual of a least-squares quadratic in time gives a variance per channel (residual sum of squares
     over its degrees of freedom), averaged over the channels; the ``share`` quantile of those over the
     recording, over the same quantile of a still window's (a chi-square over its degrees of freedom, so
-    that white noise reads as itself), square-rooted, is returned. ``0.0`` for a signal shorter than one window (nothing to tell
-    jitter from movement by).
+    that white noise reads as itself), square-rooted, is returned. ``0.0`` for a signal shorter than one
+    window (nothing to tell jitter from movement by).
     """
     if not rate > 0:
         raise ValueError(f"rate must be positive (Hz), got {rate!r}")
