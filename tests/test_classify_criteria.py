@@ -10,7 +10,7 @@ import pytest
 
 from motive import Pose, default_body, quat, sample, simple, super_movement
 from motive.recognition.classes import LIBRARY_DIR, load_classes
-from motive.recognition.criteria import (AllOf, AnyOf, JointAngle, Not, OrientationNear, Relation,
+from motive.recognition.criteria import (AllOf, AnyOf, JointAngle, Not, OrientationNear, Relation, Returns,
                                       SegmentDirection, Speed, criterion_from_dict, schmitt)
 from motive.recognition.features import Features, sample_times, twist_angle
 from motive.rotation import axis
@@ -26,6 +26,8 @@ EXAMPLES = [
     Relation("right_hand", "left_hand", "distance", min=0.3, frame="root"),
     Speed(max_peak=1.0, joints=("right_shoulder",)),
     Speed(max_duration=0.6, min_peak=4.5, mode="any"),
+    Returns("hip", "right_ankle", "y", tol=0.05),
+    Returns("hip", "left_ankle", (0, 1, 0), tol=0.08, settle=0.3),
     AllOf((Relation("right_wrist", "right_shoulder", min=0.04), SegmentDirection("right_elbow", "y", 0.6)),
           when="reach", seconds=0.3),
     AnyOf((JointAngle("neck", "x", 0.1, 1.0), Not(Relation("left_wrist", "neck", max=0.0)))),
@@ -50,6 +52,8 @@ def test_library_criteria_round_trip():
     {"kind": "angle", "joint": "x", "axis": "x", "lo": 2, "hi": 1}, {"kind": "relation", "a": "a", "b": "b"},
     {"kind": "relation", "a": "a", "b": "b", "min": 0, "when": "sometimes"}, {"kind": "speed"},
     {"kind": "relation", "a": "a", "b": "b", "min": 0, "colour": "red"}, "relation",
+    {"kind": "returns", "a": "hip"}, {"kind": "returns", "a": "hip", "b": "right_ankle", "tol": 0},
+    {"kind": "returns", "a": "hip", "b": "right_ankle", "settle": -1}, {"kind": "returns", "a": "a", "b": "b", "along": "q"},
 ])
 def test_bad_criteria_name_the_problem(bad):
     with pytest.raises(ValueError):
@@ -122,3 +126,33 @@ def test_a_state_plan_evaluates_a_relation_with_its_own_when_as_that_criterion_d
     np.testing.assert_array_equal(got[0], plain.evaluate(f).state)
     np.testing.assert_array_equal(got[1], timed.evaluate(f).state)
     assert not np.array_equal(got[0], got[1])  # the timed one is constant over the samples
+
+
+def test_a_bow_returns_the_hips_where_they_were_and_sitting_down_does_not():
+    """``returns``: the hips' height above the ankles at the end against the start (medians over 0.2 s).
+    The shipped bow holds it; the same bow with the hips lowered 0.1 body heights for good over its
+    second half (sitting down as the trunk straightens) does not, nor does the reverse (standing up);
+    a single mistracked frame at the end does not move the median."""
+    from motive.kinematics import Trajectory
+    from motive.recognition.classes import LIBRARY_DIR as LIB
+    from motive.notation import read_paths
+
+    doc = read_paths([LIB])
+    bow = next(e.movement for e in doc.movements if e.name == "bow_polite")
+    tr = sample(bow, rate=60)
+    c = Returns("hip", "right_ankle", "y", tol=0.05)
+    assert c.outcome(Features.from_trajectory(tr)).held
+    hip = tr.body.index("hip")
+    h = tr.body.height
+    late = np.clip((tr.times - tr.times[-1] / 2) / (tr.times[-1] / 4), 0.0, 1.0)  # 0 -> 1 over the 3rd quarter
+    for sign in (-1.0, 1.0):
+        pos = tr.positions.copy()
+        pos[:, hip, 1] += sign * 0.1 * h * late
+        moved = Trajectory(tr.times, tr.joints, tr.local, tr.orientations, pos, tr.body, tr.movement)
+        o = c.outcome(Features.from_trajectory(moved))
+        assert not o.held and o.score == pytest.approx(0.05 - 0.1, abs=1e-6)
+        assert f"changed by {sign * 0.1:+.3f} h" in o.detail
+    pos = tr.positions.copy()
+    pos[-1, hip, 1] -= 0.3 * h  # one frame the tracker got wrong
+    glitch = Trajectory(tr.times, tr.joints, tr.local, tr.orientations, pos, tr.body, tr.movement)
+    assert c.outcome(Features.from_trajectory(glitch)).held

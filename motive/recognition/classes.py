@@ -152,11 +152,15 @@ class ClassDef:
             "explains": list(self.explains), "explains_why": self.explains_why,
         }
 
-    def joints(self) -> set[str]:
-        """Joint names the criteria refer to."""
+    def joints(self, limb: bool = False) -> set[str]:
+        """Joint names the criteria refer to; with ``limb``, those of the limb the class moves (what its
+        manner is measured on): a ``returns`` criterion's points say where the body ends up, not which
+        limb moves, and are left out."""
         out: set[str] = set()
 
         def walk(c: Any) -> None:
+            if limb and getattr(c, "kind", None) == "returns":
+                return
             for k in ("joint", "a", "b", "relative_to"):
                 v = getattr(c, k, None)
                 if isinstance(v, str):

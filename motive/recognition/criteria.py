@@ -38,6 +38,7 @@ Kinds (``kind`` in the plain data):
 ``direction``  :class:`SegmentDirection` -- a segment inside a cone around a direction
 ``relation``   :class:`Relation` -- a body-size normalised offset between two joints
 ``speed``      :class:`Speed` -- duration / peak angular speed (the adverbs "slowly", "quickly")
+``returns``    :class:`Returns` -- a body-size normalised offset that ends where it began
 ``all``, ``any``, ``not`` -- combinations.
 
 Units: radians, seconds; distances as fractions of the body's height.
@@ -906,6 +907,68 @@ class Speed(Criterion):
         return Outcome(margin >= 0, self, lambda: self.describe_at(f, 0), margin)
 
 
+@dataclass(frozen=True)
+class Returns(Criterion):
+    """An offset between two body points that ends where it began, over the whole stretch (not per sample).
+
+    The offset is :class:`Relation`'s, ``(position(a) - position(b)) . along / height``
+    (body heights); its median over the last ``settle`` seconds must lie within
+    ``tol`` of its median over the first ``settle`` seconds. "The hips end as
+    high above the ankles as they began" is ``a = hip``, ``b = right_ankle``,
+    ``along = y``, ``tol = 0.05``: a gesture made standing returns the body to
+    where it was, while sitting down or standing up moves the hips for good.
+    """
+
+    a: str
+    b: str
+    along: Any = "y"
+    tol: float = 0.05
+    settle: float = 0.2
+    when: str | None = None
+    seconds: float = 0.0
+    fraction: float = 0.0
+    hysteresis: float = 0.0
+    kind: ClassVar[str] = "returns"
+
+    def __post_init__(self) -> None:
+        v = _vec(self.along, "returns.along")
+        named = [k for k, x in _AXES.items() if x == v]
+        object.__setattr__(self, "along", named[0] if named else v)
+        for n in ("tol", "settle"):
+            x = getattr(self, n)
+            if not isinstance(x, (int, float)) or isinstance(x, bool) or not math.isfinite(x) or x <= 0:
+                raise ValueError(f"returns: {n} must be a number > 0, got {x!r}")
+        self._check_common()
+
+    def label(self) -> str:
+        return f"{self.a} - {self.b} offset along {_axis_text(_vec(self.along, 'along'))} ends within {self.tol:g} h of where it began"
+
+    def measure(self, f: Features) -> tuple[float, float]:
+        """``(margin, change)``: ``tol - |change|`` and the change, body heights, from the start to the end."""
+        key = ("returns", _key(self))
+        got = f.cache.get(key)
+        if got is None:
+            v = ((f.positions_t(self.a) - f.positions_t(self.b)) @ np.asarray(_vec(self.along, "along"))) / f.height
+            t = f.times
+            first = v[t <= t[0] + self.settle] if len(t) else v
+            last = v[t >= t[-1] - self.settle] if len(t) else v
+            # medians: a frame the tracker got wrong does not move them
+            change = float(np.median(last) - np.median(first)) if len(v) else 0.0
+            got = f.cache[key] = (self.tol - abs(change), change)
+        return got
+
+    def _evaluate(self, f: Features) -> tuple[Array, Array, str]:
+        margin, change = self.measure(f)
+        return np.full(len(f), margin), np.full(len(f), change), "h"
+
+    def describe_at(self, f: Features, i: int) -> str:
+        return f"{self.label()}: changed by {self.measure(f)[1]:+.3f} h"
+
+    def outcome(self, f: Features, default_when: str = "reach") -> Outcome:
+        margin, _ = self.measure(f)
+        return Outcome(margin >= 0, self, lambda: self.describe_at(f, 0), margin)
+
+
 # ---------------------------------------------------------------------------
 # combinations
 
@@ -1011,8 +1074,8 @@ class Not(Criterion):
         return np.where(c.state, -np.maximum(c.margin, 1e-12), np.maximum(-c.margin, 0.0)), c.value, c.unit
 
 
-_KINDS: dict[str, type] = {c.kind: c for c in (JointAngle, OrientationNear, SegmentDirection, Relation, Speed,
-                                                AllOf, AnyOf, Not)}
+_KINDS: dict[str, type] = {c.kind: c for c in (JointAngle, OrientationNear, SegmentDirection, Relation, Returns,
+                                                Speed, AllOf, AnyOf, Not)}
 
 
 def criterion_from_dict(data: Mapping[str, Any]) -> Criterion:

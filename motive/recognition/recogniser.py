@@ -1232,7 +1232,7 @@ class Recogniser:
         stack = [c]
         while stack:
             k = stack.pop()
-            out |= {j for j in k.joints() if j.startswith(("right_", "left_"))}
+            out |= {j for j in k.joints(limb=True) if j.startswith(("right_", "left_"))}
             if k.symbol:
                 for t in self.grammar.parser.terminals_of(k.symbol):
                     d = self.detectors.detectors.get(t.rstrip("+-"))
