@@ -352,11 +352,13 @@ def test_finding_dataset_option_names_what_is_wrong(tmp_path):
 def test_floor_msr_bends_are_bows_and_kicks_and_swings_mostly_not():
     """A regression floor on a slice of msr-action3d (subjects 1-5): its bends stay bows, and its kicks and
     racket swings, whose trunk leans to the side as much as forward, are mostly not (the rival trunk_sway:
-    30 of these 50 were bows before it, 15 with it)."""
+    30 of these 50 were bows before it, 15 with it). 12 of the 15 bends were bows before a bow had to
+    return the hips where they were, 9 since: in three the bow's events end at the bottom of the bend,
+    where the legs' points are mistracked (docs/evaluation.md)."""
     d = _slice("msr-action3d")
     items = [i for i in evaluate.read_items(d, SHARED) if Path(i["path"]).name[4:7] in ("s01", "s02", "s03", "s04", "s05")]
     _, bends = evaluate.run(d, [i for i in items if i["label"] == "13"], 1)
     _, others = evaluate.run(d, [i for i in items if i["label"] in ("14", "15", "17", "18")], 1)
     assert len(bends) == 15 and len(others) == 50
-    assert sum(r["predicted"] == "bow" for r in bends) >= 12
+    assert sum(r["predicted"] == "bow" for r in bends) >= 9
     assert sum(r["predicted"] == "bow" for r in others) <= 20

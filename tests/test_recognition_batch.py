@@ -246,7 +246,7 @@ def test_the_cache_sees_an_edited_class_file(tmp_path):
     f = lib / "classes.toml"
     text = f.read_text()
     start = text.index("[class.bow]")  # a class no other names (suppresses, explains, refines)
-    end = text.index("\n[", start + 1)
+    end = text.index("\n[class.", start + 1)  # (with its criteria tables)
     f.write_text(text[:start] + text[end + 1:])
     st = f.stat()
     os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns + 1_000_000_000))

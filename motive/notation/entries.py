@@ -312,6 +312,9 @@ class MovementClass:
         for k in ("suppresses", "explains"):
             if getattr(self, k) and not getattr(self, k + "_why").strip():
                 raise ValueError(f"{k}: give the reason in {k}_why (what in the movement makes this class win)")
+            if getattr(self, k + "_why").strip() and not getattr(self, k):
+                raise ValueError(f"{k}_why: a reason for no {k}; give {k} = [...] (the classes it is the reason "
+                                 f"for) or leave {k}_why out")
         object.__setattr__(self, "criteria", check_criteria(self.criteria))
 
     def __hash__(self) -> int:

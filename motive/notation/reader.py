@@ -376,7 +376,11 @@ def _class(ctx: _Ctx, name: str, t: Mapping[str, Any], written: str | None = Non
     try:
         return MovementClass(name, **vals)
     except ValueError as exc:
-        ctx.add(base, str(exc))
+        key = str(exc).split(":", 1)[0]  # said at the key the message names, where the file has it
+        if key in CLASS_KEYS and key in t:
+            ctx.add(base + (key,), str(exc).split(": ", 1)[1])
+        else:
+            ctx.add(base, str(exc))
         return None
 
 
