@@ -53,7 +53,8 @@ def test_library_criteria_round_trip():
     {"kind": "relation", "a": "a", "b": "b", "min": 0, "when": "sometimes"}, {"kind": "speed"},
     {"kind": "relation", "a": "a", "b": "b", "min": 0, "colour": "red"}, "relation",
     {"kind": "returns", "a": "hip"}, {"kind": "returns", "a": "hip", "b": "right_ankle", "tol": 0},
-    {"kind": "returns", "a": "hip", "b": "right_ankle", "settle": -1}, {"kind": "returns", "a": "a", "b": "b", "along": "q"},
+    {"kind": "returns", "a": "hip", "b": "right_ankle", "settle": -1},
+    {"kind": "returns", "a": "a", "b": "b", "along": "q"},
 ])
 def test_bad_criteria_name_the_problem(bad):
     with pytest.raises(ValueError):

@@ -941,7 +941,8 @@ class Returns(Criterion):
         self._check_common()
 
     def label(self) -> str:
-        return f"{self.a} - {self.b} offset along {_axis_text(_vec(self.along, 'along'))} ends within {self.tol:g} h of where it began"
+        return (f"{self.a} - {self.b} offset along {_axis_text(_vec(self.along, 'along'))} ends within "
+                f"{self.tol:g} h of where it began")
 
     def measure(self, f: Features) -> tuple[float, float]:
         """``(margin, change)``: ``tol - |change|`` and the change, body heights, from the start to the end."""
