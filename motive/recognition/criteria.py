@@ -538,6 +538,13 @@ class SegmentDirection(Criterion):
         return self.cone - ang, ang, "rad"
 
 
+def _named(along: Any, what: str) -> Any:
+    """``along`` as the name of the axis it is (``"y"``), else as its unit vector; ``what`` names it in errors."""
+    v = _vec(along, what)
+    named = [k for k, x in _AXES.items() if x == v]
+    return named[0] if named else v
+
+
 @dataclass(frozen=True)
 class Relation(Criterion):
     """An offset between two body points, normalised by the body's height.
@@ -566,9 +573,7 @@ class Relation(Criterion):
 
     def __post_init__(self) -> None:
         if self.along != "distance":
-            v = _vec(self.along, "relation.along")
-            named = [k for k, x in _AXES.items() if x == v]
-            object.__setattr__(self, "along", named[0] if named else v)
+            object.__setattr__(self, "along", _named(self.along, "relation.along"))
         if self.min is None and self.max is None:
             raise ValueError("relation: give min, max or both (fractions of the body height)")
         if self.frame not in ("body", "root"):
@@ -931,9 +936,7 @@ class Returns(Criterion):
     kind: ClassVar[str] = "returns"
 
     def __post_init__(self) -> None:
-        v = _vec(self.along, "returns.along")
-        named = [k for k, x in _AXES.items() if x == v]
-        object.__setattr__(self, "along", named[0] if named else v)
+        object.__setattr__(self, "along", _named(self.along, "returns.along"))
         for n in ("tol", "settle"):
             x = getattr(self, n)
             if not isinstance(x, (int, float)) or isinstance(x, bool) or not math.isfinite(x) or x <= 0:
