@@ -39,7 +39,17 @@ __all__ = [
     "Document",
     "check_name",
     "check_criteria",
+    "KeyValueError",
 ]
+
+
+class KeyValueError(ValueError):
+    """A value of an entry that its other keys make wrong; ``key`` is the key at fault (where a file's
+    reader says the problem)."""
+
+    def __init__(self, key: str, message: str):
+        super().__init__(f"{key}: {message}")
+        self.key, self.message = key, message
 
 #: Entry kinds, in the order a file lists them.
 KINDS = ("body", "pose", "movement", "class")
@@ -311,10 +321,10 @@ class MovementClass:
         object.__setattr__(self, "rules", tuple(rules))
         for k in ("suppresses", "explains"):
             if getattr(self, k) and not getattr(self, k + "_why").strip():
-                raise ValueError(f"{k}: give the reason in {k}_why (what in the movement makes this class win)")
+                raise KeyValueError(k, f"give the reason in {k}_why (what in the movement makes this class win)")
             if getattr(self, k + "_why").strip() and not getattr(self, k):
-                raise ValueError(f"{k}_why: a reason for no {k}; give {k} = [...] (the classes it is the reason "
-                                 f"for) or leave {k}_why out")
+                raise KeyValueError(f"{k}_why", f"a reason for no {k}; give {k} = [...] (the classes it is the "
+                                    f"reason for) or leave {k}_why out")
         object.__setattr__(self, "criteria", check_criteria(self.criteria))
 
     def __hash__(self) -> int:

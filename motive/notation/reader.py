@@ -22,7 +22,8 @@ from typing import Any, Callable, Iterable, Mapping, Sequence
 from .. import rotation as R
 from ..body import Body, BodyError, Joint, JointLimits, Limb, Pose, default_body
 from ..movement import FREE, MovementError, SimpleMovement, Step, super_movement
-from .entries import KINDS, NAME_RE, NAME_RULE, BodyEntry, Document, MovementClass, MovementEntry, PoseEntry, check_criteria
+from .entries import (KINDS, NAME_RE, NAME_RULE, BodyEntry, Document, KeyValueError, MovementClass, MovementEntry,
+                      PoseEntry, check_criteria)
 from .._sides import expand
 from .._text import did_you_mean
 from .errors import NotationError, Problem, brief
@@ -375,12 +376,14 @@ def _class(ctx: _Ctx, name: str, t: Mapping[str, Any], written: str | None = Non
         return None
     try:
         return MovementClass(name, **vals)
-    except ValueError as exc:
-        key = str(exc).split(":", 1)[0]  # said at the key the message names, where the file has it
-        if key in CLASS_KEYS and key in t:
-            ctx.add(base + (key,), str(exc).split(": ", 1)[1])
+    except KeyValueError as exc:  # said at the key at fault, where the file has it
+        if exc.key in t:
+            ctx.add(base + (exc.key,), exc.message)
         else:
             ctx.add(base, str(exc))
+        return None
+    except ValueError as exc:
+        ctx.add(base, str(exc))
         return None
 
 

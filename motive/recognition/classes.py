@@ -365,10 +365,9 @@ def classes_from_document(doc: Any, source: str = "") -> ClassSet:
         file, line = doc.sources.get(("class", c.name), (source, 0))
         loc = doc.locators.get(file)
         cs.lines[(c.name, "")] = (file, line)
-        for key in ("symbol", "rules"):
+        for key in ("symbol", "rules", "criteria"):
             cs.lines[(c.name, key)] = (file, (loc.line(("class", c.name, key)) if loc else 0) or line)
-        cs.classes[c.name] = _checked_class(c, file, (loc.line(("class", c.name, "criteria")) if loc else 0) or line,
-                                            joints)
+        cs.classes[c.name] = _checked_class(c, file, cs.lines[(c.name, "criteria")][1], joints)
         for ex in c.exemplars:
             m = moves.get(ex)
             if m is None or _as_super(m.movement) is None:

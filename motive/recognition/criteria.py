@@ -952,7 +952,7 @@ class Returns(Criterion):
         key = ("returns", _key(self))
         got = f.cache.get(key)
         if got is None:
-            v = ((f.positions_t(self.a) - f.positions_t(self.b)) @ np.asarray(_vec(self.along, "along"))) / f.height
+            v = ((f.positions_t(self.a) - f.positions_t(self.b)) @ _along_vec(self)) / f.height
             t = f.times
             first = v[t <= t[0] + self.settle] if len(t) else v
             last = v[t >= t[-1] - self.settle] if len(t) else v
